@@ -1,0 +1,3 @@
+"""suspopt — optimisation-driven suspension design."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,10 @@
+"""Hardpoint sets, frames, mirroring and file I/O. Knows nothing of the other layers."""
+
+from .frames import FRAMES, from_iso, to_iso
+from .hardpoints import HardpointSet, SpringInfo, SuspensionInfo, VehicleInfo, WheelInfo
+from .io import load_hardpoints, read_points_csv, rename_points, save_hardpoints
+from .names import ADAMS, REQUIRED
+
+__all__ = ["FRAMES", "from_iso", "to_iso", "HardpointSet", "SpringInfo", "SuspensionInfo",
+           "VehicleInfo", "WheelInfo", "load_hardpoints", "read_points_csv", "rename_points",
+           "save_hardpoints", "ADAMS", "REQUIRED"]

@@ -1,0 +1,247 @@
+"""Hardpoint sets: one suspension corner, its wheel and the vehicle data its metrics need.
+
+Points are held in ISO 8855 (x forward, y left, z up), mm, whatever frame the file used;
+``source_frame`` remembers the file's frame so that saving writes it back the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from ..errors import InputError
+from . import names as N
+from .frames import FRAMES
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class SuspensionInfo(_Strict):
+    """The ``[suspension]`` table."""
+
+    name: str
+    type: Literal["double_wishbone", "macpherson"]
+    frame: Literal["iso8855", "adams"] = "iso8855"
+    side: Literal["left", "right"] = "left"
+    axle: Literal["front", "rear"] = "front"
+    spring_lower_body: Literal["lca", "uca", "knuckle"] = "lca"
+    source: str = ""
+    notes: str = ""
+
+
+class WheelInfo(_Strict):
+    """The ``[wheel]`` table."""
+
+    loaded_radius_mm: float = Field(gt=0)
+    tyre_rate_N_per_mm: float | None = Field(default=None, gt=0)
+
+
+class SpringInfo(_Strict):
+    """The optional ``[spring]`` table: coil spring data for the wheel rate."""
+
+    rate_N_per_mm: float | None = Field(default=None, gt=0)
+    free_length_mm: float | None = Field(default=None, gt=0)
+
+
+class VehicleInfo(_Strict):
+    """The optional ``[vehicle]`` table: data the anti-features and steering metrics need."""
+
+    wheelbase_mm: float | None = Field(default=None, gt=0)
+    cg_height_mm: float | None = Field(default=None, gt=0)
+    brake_front_fraction: float = Field(default=0.65, ge=0, le=1)
+    drive_front_fraction: float = Field(default=1.0, ge=0, le=1)
+    brakes: Literal["outboard", "inboard"] = "outboard"
+    c_factor_mm_per_rev: float | None = Field(default=None, gt=0)
+
+
+class HardpointSet:
+    """One corner's hardpoints (ISO 8855, mm) with its metadata.
+
+    Build with :func:`suspopt.geometry.io.load_hardpoints` or :meth:`from_dict`; the
+    constructor validates everything and raises :class:`InputError` on bad data.
+    """
+
+    def __init__(self, suspension: SuspensionInfo, wheel: WheelInfo,
+                 points: dict[str, np.ndarray], *, spring: SpringInfo | None = None,
+                 vehicle: VehicleInfo | None = None, source_frame: str | None = None):
+        self.suspension = suspension
+        self.wheel = wheel
+        self.spring = spring or SpringInfo()
+        self.vehicle = vehicle or VehicleInfo()
+        self.source_frame = source_frame or suspension.frame
+        self.points = {k: np.asarray(v, dtype=float).copy() for k, v in points.items()}
+        for v in self.points.values():
+            v.flags.writeable = False
+        _validate_points(self)
+
+    # -- convenience -------------------------------------------------------------------
+    @property
+    def type(self) -> str:
+        return self.suspension.type
+
+    @property
+    def side_sign(self) -> float:
+        """+1 for a left corner (outboard is +y in ISO 8855), -1 for a right one."""
+        return 1.0 if self.suspension.side == "left" else -1.0
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.points[name]
+
+    def point_names(self) -> tuple[str, ...]:
+        """The kinematically used points, required then optional present, in order."""
+        opt = tuple(n for n in N.OPTIONAL[self.type] if n in self.points)
+        return N.REQUIRED[self.type] + opt
+
+    def replace(self, points: dict[str, np.ndarray] | None = None, **meta) -> "HardpointSet":
+        """A copy with some points (ISO 8855 mm) and/or metadata tables replaced."""
+        new_points = dict(self.points)
+        new_points.update(points or {})
+        return HardpointSet(meta.get("suspension", self.suspension), meta.get("wheel", self.wheel),
+                            new_points, spring=meta.get("spring", self.spring),
+                            vehicle=meta.get("vehicle", self.vehicle),
+                            source_frame=self.source_frame)
+
+    def mirrored(self) -> "HardpointSet":
+        """The opposite corner: every point mirrored in the centre plane y = 0."""
+        flip = np.array([1.0, -1.0, 1.0])
+        side = "right" if self.suspension.side == "left" else "left"
+        return HardpointSet(self.suspension.model_copy(update={"side": side}), self.wheel,
+                            {k: v * flip for k, v in self.points.items()},
+                            spring=self.spring, vehicle=self.vehicle,
+                            source_frame=self.source_frame)
+
+    def ground_z(self) -> float:
+        """Height of the design ground plane (ISO z, mm): wheel centre minus the loaded
+        radius along the wheel plane's downward direction."""
+        wc, sp = self.points["wheel_center"], self.points["spindle"]
+        a = (sp - wc) / np.linalg.norm(sp - wc)
+        down = -(np.array([0.0, 0.0, 1.0]) - a[2] * a)
+        down /= np.linalg.norm(down)
+        return float(wc[2] + self.wheel.loaded_radius_mm * down[2])
+
+    def __repr__(self) -> str:
+        return (f"HardpointSet({self.suspension.name!r}, {self.type}, "
+                f"{self.suspension.side}, {len(self.points)} points)")
+
+    # -- construction from plain data -------------------------------------------------
+    @classmethod
+    def from_dict(cls, data: dict, *, file: str | None = None) -> "HardpointSet":
+        """Build from the parsed TOML structure (points in the declared frame)."""
+        from .frames import to_iso
+
+        if not isinstance(data, dict):
+            raise InputError("expected a table", file=file)
+        allowed = {"suspension", "wheel", "spring", "vehicle", "hardpoints", "import"}
+        for key in data:
+            if key not in allowed:
+                raise InputError(f"unknown table (expected one of {sorted(allowed)})",
+                                 file=file, key=key)
+        for key in ("suspension", "wheel"):
+            if key not in data:
+                raise InputError("missing table", file=file, key=f"[{key}]")
+        susp = _parse(SuspensionInfo, data["suspension"], "suspension", file)
+        wheel = _parse(WheelInfo, data["wheel"], "wheel", file)
+        spring = _parse(SpringInfo, data.get("spring", {}), "spring", file)
+        vehicle = _parse(VehicleInfo, data.get("vehicle", {}), "vehicle", file)
+        raw = data.get("hardpoints", {})
+        if not isinstance(raw, dict):
+            raise InputError("must be a table of [x, y, z] points", file=file, key="hardpoints")
+        raw = {name: _parse_xyz(xyz, f"hardpoints.{name}", file) for name, xyz in raw.items()}
+        if "import" in data:
+            from .io import imported_points
+
+            raw = imported_points(data["import"], raw, susp.side, file)
+        elif not raw:
+            raise InputError("missing table", file=file, key="[hardpoints]")
+        points = {name: to_iso(xyz, susp.frame) for name, xyz in raw.items()}
+        try:
+            return cls(susp, wheel, points, spring=spring, vehicle=vehicle)
+        except InputError as err:
+            raise err.located(file=file) from None
+
+    def to_dict(self, frame: str | None = None) -> dict:
+        """The TOML structure, points in ``frame`` (default: the frame it was read in)."""
+        from .frames import from_iso
+
+        frame = frame or self.source_frame
+        out = {"suspension": self.suspension.model_copy(update={"frame": frame}).model_dump(),
+               "wheel": self.wheel.model_dump(exclude_none=True)}
+        for key, table in (("spring", self.spring), ("vehicle", self.vehicle)):
+            d = table.model_dump(exclude_none=True, exclude_defaults=True)
+            if d:
+                out[key] = d
+        out["hardpoints"] = {k: [round(float(c), 6) for c in from_iso(v, frame)]
+                             for k, v in self.points.items()}
+        return out
+
+
+def _parse(model, data, key, file):
+    if not isinstance(data, dict):
+        raise InputError("must be a table", file=file, key=key)
+    try:
+        return model(**data)
+    except ValidationError as err:
+        e = err.errors()[0]
+        loc = ".".join([key] + [str(p) for p in e["loc"]])
+        msg = e["msg"]
+        if e["type"] == "extra_forbidden":
+            msg = f"unknown key (allowed: {', '.join(model.model_fields)})"
+        elif e["type"] == "missing":
+            msg = "missing key"
+        raise InputError(msg, file=file, key=loc) from None
+
+
+def _parse_xyz(xyz, key, file) -> np.ndarray:
+    if not isinstance(xyz, (list, tuple)) or len(xyz) != 3:
+        raise InputError("a point must be a list [x, y, z] of three numbers (mm)",
+                         file=file, key=key)
+    for c in xyz:
+        if isinstance(c, bool) or not isinstance(c, (int, float)):
+            raise InputError(f"coordinate {c!r} is not a number", file=file, key=key)
+        if not math.isfinite(c):
+            raise InputError(f"coordinate {c} is not finite", file=file, key=key)
+    return np.array(xyz, dtype=float)
+
+
+def _validate_points(hp: HardpointSet) -> None:
+    """Check the set is complete, finite and physically plausible."""
+    t = hp.type
+    for name, v in hp.points.items():
+        if v.shape != (3,) or not np.all(np.isfinite(v)):
+            raise InputError("coordinates must be three finite numbers", key=f"hardpoints.{name}")
+    missing = [n for n in N.REQUIRED[t] if n not in hp.points]
+    if missing:
+        raise InputError(f"missing point(s) for a {t} corner: {', '.join(missing)}",
+                         key="hardpoints")
+    for a, b in N.DISTINCT_PAIRS[t]:
+        if a in hp.points and b in hp.points:
+            d = float(np.linalg.norm(hp.points[a] - hp.points[b]))
+            if d < N.COINCIDENT_MM:
+                raise InputError(f"coincides with {b} (distance {d:.2g} mm): the joint "
+                                 "pair must define a link or an axis", key=f"hardpoints.{a}")
+    if ("damper_upper" in hp.points) != ("damper_lower" in hp.points):
+        raise InputError("give both damper_upper and damper_lower, or neither",
+                         key="hardpoints")
+    wc = hp.points["wheel_center"]
+    for name in N.KNUCKLE[t]:
+        d = float(np.linalg.norm(hp.points[name] - wc))
+        if d > N.UPRIGHT_REACH_MM:
+            raise InputError(
+                f"knuckle point is {d:.0f} mm from wheel_center, farther than a plausible "
+                f"upright ({N.UPRIGHT_REACH_MM:.0f} mm): the table is inconsistent "
+                "(points in different frames or a wrong digit?)", key=f"hardpoints.{name}")
+    inboard = -hp.side_sign * (hp.points["spindle"][1] - wc[1])
+    if inboard <= 0:
+        raise InputError(f"spindle must be inboard of wheel_center on a {hp.suspension.side} "
+                         "corner (check side and frame)", key="hardpoints.spindle")
+    for name in ("lca_front", "lca_rear", "tierod_inner") + (
+            ("uca_front", "uca_rear") if t == "double_wishbone" else ("strut_top",)):
+        if -hp.side_sign * (hp.points[name][1] - wc[1]) <= 0:
+            raise InputError(f"body-side point is outboard of wheel_center on a "
+                             f"{hp.suspension.side} corner (check side and frame)",
+                             key=f"hardpoints.{name}")

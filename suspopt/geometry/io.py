@@ -1,0 +1,159 @@
+"""Reading and writing hardpoint files: TOML (the native format) and CSV tables.
+
+A CSV table (``name,x,y,z``, mm, in the TOML's declared frame) is pulled in by an
+``[import]`` table in the TOML::
+
+    [import]
+    csv = "front_left.csv"      # relative to the TOML file
+    names = "adams"             # "suspopt" (default) or "adams" (hpl_/hpr_ names)
+    [import.mapping]            # optional explicit renames: suspopt name = name in the table
+    spindle = "hpl_spindle_align"
+
+Points in ``[hardpoints]`` override imported ones of the same name.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import tempfile
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import tomli_w
+
+from ..errors import InputError
+from . import names as N
+from .hardpoints import HardpointSet
+
+
+def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
+    """Load and validate a hardpoint TOML file (any frame), returned in ISO 8855."""
+    path = Path(path)
+    file = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("file not found", file=file) from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(f"cannot read: {err}", file=file) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"malformed TOML: {err}", file=file) from None
+    imp = data.get("import")
+    if isinstance(imp, dict) and isinstance(imp.get("csv"), str):
+        imp = dict(imp, csv=str((path.parent / imp["csv"]).resolve()))
+        data = dict(data, **{"import": imp})
+    return HardpointSet.from_dict(data, file=file)
+
+
+def save_hardpoints(hp: HardpointSet, path: str | os.PathLike, frame: str | None = None) -> None:
+    """Write ``hp`` as TOML (atomically: a failed write leaves no half-written file)."""
+    path = Path(path)
+    text = tomli_w.dumps(hp.to_dict(frame))
+    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def read_points_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
+    """Read a ``name,x,y,z`` table (header optional, ``#`` comments allowed)."""
+    file = str(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+    except FileNotFoundError:
+        raise InputError("file not found", file=file) from None
+    if rows and rows[0][0].strip().lower() == "name":
+        rows = rows[1:]
+    points = {}
+    for i, row in enumerate(rows, start=1):
+        if len(row) != 4:
+            raise InputError("expected 4 columns name,x,y,z", file=file, key=f"row {i}")
+        name = row[0].strip()
+        try:
+            xyz = np.array([float(c) for c in row[1:]])
+        except ValueError:
+            raise InputError("x, y, z must be numbers", file=file, key=name) from None
+        if not all(math.isfinite(c) for c in xyz):
+            raise InputError("coordinates must be finite", file=file, key=name)
+        if name in points:
+            raise InputError("point given twice", file=file, key=name)
+        points[name] = xyz
+    return points
+
+
+def rename_points(points: dict[str, np.ndarray], names: str, side: str,
+                  mapping: dict[str, str] | None = None, *, file: str | None = None
+                  ) -> dict[str, np.ndarray]:
+    """Map a table's point names to suspopt names.
+
+    ``names="adams"`` strips the ``hpl_`` (left) or ``hpr_`` (right) prefix and applies
+    :data:`suspopt.geometry.names.ADAMS`; ``mapping`` (suspopt name -> table name) is
+    applied first and wins. Names nobody maps are kept as free-form extra points.
+    """
+    mapping = dict(mapping or {})
+    out: dict[str, np.ndarray] = {}
+    used = set()
+    for target, source in mapping.items():
+        if source not in points:
+            raise InputError(f"mapped point {source!r} is not in the table",
+                             file=file, key=f"import.mapping.{target}")
+        out[target] = points[source]
+        used.add(source)
+    if names == "adams":
+        prefix = {"left": "hpl_", "right": "hpr_"}[side]
+        implied: dict[str, np.ndarray] = {}
+        for src, xyz in points.items():
+            if src in used or not src.startswith(prefix):
+                continue
+            targets = N.ADAMS.get(src[len(prefix):])
+            if targets is None:
+                out.setdefault(src[len(prefix):], xyz)
+                continue
+            used.add(src)
+            for t in targets:
+                # a one-to-one alias beats an implied one (an explicit upper seat beats
+                # the top mount as spring end)
+                if len(targets) == 1:
+                    out.setdefault(t, xyz)
+                else:
+                    implied.setdefault(t, xyz)
+        for t, xyz in implied.items():
+            out.setdefault(t, xyz)
+    elif names != "suspopt":
+        raise InputError(f"unknown naming {names!r} (expected 'suspopt' or 'adams')",
+                         file=file, key="import.names")
+    for src, xyz in points.items():
+        if src not in used:
+            out.setdefault(src, xyz)
+    return out
+
+
+def imported_points(table, explicit: dict[str, np.ndarray], side: str, file: str | None
+                    ) -> dict[str, np.ndarray]:
+    """Resolve an ``[import]`` table (see the module docstring)."""
+    if not isinstance(table, dict):
+        raise InputError("must be a table", file=file, key="import")
+    unknown = set(table) - {"csv", "names", "mapping"}
+    if unknown:
+        raise InputError("unknown key (allowed: csv, names, mapping)", file=file,
+                         key=f"import.{sorted(unknown)[0]}")
+    names = table.get("names", "suspopt")
+    mapping = table.get("mapping", {})
+    if not isinstance(mapping, dict) or not all(isinstance(v, str) for v in mapping.values()):
+        raise InputError("must be a table of suspopt_name = \"table name\"", file=file,
+                         key="import.mapping")
+    points = dict(explicit)
+    if "csv" in table:
+        points = {**read_points_csv(table["csv"]), **explicit}
+    return rename_points(points, names, side, mapping, file=file)

@@ -1,0 +1,1 @@
+"""Constraint models per suspension type, the continuation solver and the metrics."""

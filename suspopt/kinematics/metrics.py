@@ -1,0 +1,249 @@
+"""Metric expressions of one corner (DESIGN.md, "Metric definitions and sign conventions").
+
+All quantities are CasADi expressions of the pose q, travel z, rack travel, body roll
+and the hardpoint/vehicle parameters. Derivatives come from the exact constraint
+Jacobian: dq/dz = -J_q^-1 J_z (implicit function theorem), never finite differences.
+
+Ground-referenced quantities (scrub, trail, roll-centre and instant-centre heights)
+are measured from the horizontal ground plane through the *current* contact point: the
+tyre stays on the road as the body moves. At the design position this is the
+contact-point plane of DESIGN.md. The velocity-based ("kinematic") roll centre and the
+instant centres use the velocity of the knuckle point that coincides with the current
+contact point.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+
+from .templates import EZ, Corner, unit
+
+DEG = 180.0 / math.pi
+
+#: metric name -> (unit, short description); the order is the column order.
+METRICS = {
+    "camber_deg": ("deg", "camber, + top of wheel outboard"),
+    "toe_deg": ("deg", "toe, + toe-in"),
+    "caster_deg": ("deg", "caster, + top of steering axis rearward"),
+    "kpi_deg": ("deg", "kingpin inclination, + top inboard"),
+    "scrub_radius_mm": ("mm", "scrub radius, + axis ground intercept inboard of the CP"),
+    "mechanical_trail_mm": ("mm", "mechanical trail, + intercept ahead of the CP"),
+    "kingpin_offset_wc_mm": ("mm", "lateral wheel centre to steering axis offset at WC height"),
+    "half_track_mm": ("mm", "|y| of the contact point"),
+    "track_change_mm": ("mm", "change of full track for symmetric travel"),
+    "wheelbase_change_mm": ("mm", "x change of the wheel centre, + forward"),
+    "rc_height_mm": ("mm", "kinematic (velocity-based) roll-centre height"),
+    "rc_height_geometric_mm": ("mm", "geometric roll-centre height (link planes)"),
+    "fvsa_mm": ("mm", "front-view swing-arm length"),
+    "fvic_height_mm": ("mm", "front-view instant-centre height"),
+    "svsa_mm": ("mm", "side-view swing-arm length"),
+    "svic_height_mm": ("mm", "side-view instant-centre height"),
+    "anti_dive_pct": ("%", "anti-dive (front axle, braking)"),
+    "anti_lift_pct": ("%", "anti-lift (front: traction; rear: braking)"),
+    "anti_squat_pct": ("%", "anti-squat (rear axle, traction)"),
+    "spring_length_mm": ("mm", "spring length"),
+    "damper_length_mm": ("mm", "damper length"),
+    "spring_mr": ("-", "spring motion ratio -dL/dz"),
+    "spring_mr_gradient_per_mm": ("1/mm", "d(spring MR)/dz"),
+    "damper_mr": ("-", "damper motion ratio -dL/dz"),
+    "wheel_rate_N_per_mm": ("N/mm", "k MR^2 + F dMR/dz"),
+    "camber_gain_deg_per_mm": ("deg/mm", "d camber / dz"),
+    "bump_steer_deg_per_mm": ("deg/mm", "d toe / dz"),
+    "roll_camber_coeff": ("deg/deg", "d(camber to ground)/d(body roll)"),
+    "road_wheel_angle_deg": ("deg", "road-wheel steer angle, + to the left (yaw)"),
+    "steer_gain_deg_per_mm": ("deg/mm", "d(road-wheel angle)/d(rack)"),
+    "steering_ratio": ("-", "d(steering-wheel angle)/d(road-wheel angle)"),
+}
+
+#: vehicle parameter vector layout (NaN where unknown)
+VEHICLE_PARAMS = ("wheelbase_mm", "cg_height_mm", "brake_front_fraction",
+                  "drive_front_fraction", "brakes_inboard", "axle_front",
+                  "c_factor_mm_per_rev", "spring_rate_N_per_mm", "spring_free_length_mm",
+                  "spring_free_length_known")
+
+
+def wheel_frame(wc, spin_inboard, loaded_radius):
+    """Contact point and downward wheel-plane direction from the wheel centre."""
+    down = -(EZ - spin_inboard[2] * spin_inboard)
+    down = unit(down)
+    return wc + loaded_radius * down
+
+
+def roll_rotation(phi):
+    """Body-to-ground rotation for body roll phi (rad, + = left side up, ISO 8855)."""
+    c, s = ca.cos(phi), ca.sin(phi)
+    return ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, c, -s), ca.horzcat(0, s, c))
+
+
+def design_values(P, loaded_radius, side_sign):
+    """Contact point and half track at the design position."""
+    a0 = unit(P["spindle"] - P["wheel_center"])
+    cp0 = wheel_frame(P["wheel_center"], a0, loaded_radius)
+    return cp0, side_sign * cp0[1]
+
+
+def roll_travel(phi, P, loaded_radius, side_sign):
+    """Body-relative wheel travel (mm) of this corner for body roll phi (rad)."""
+    _, half_track0 = design_values(P, loaded_radius, side_sign)
+    return -side_sign * half_track0 * ca.tan(phi)
+
+
+def corner_metrics(kind, P, loaded_radius, veh, q, z, rack, phi, side_sign,
+                   spring_lower_body="lca"):
+    """Ordered dict of metric expressions (see :data:`METRICS`)."""
+    s = side_sign
+    V = dict(zip(VEHICLE_PARAMS, ca.vertsplit(veh)))
+    C = Corner(kind, P, q, rack, s, spring_lower_body)
+    res = C.closure(z)
+    Jq = ca.jacobian(res, q)
+    qz = -ca.solve(Jq, ca.jacobian(res, z))
+    qr = -ca.solve(Jq, ca.jacobian(res, rack))
+
+    def d_dz(f):
+        return ca.jacobian(f, q) @ qz + ca.jacobian(f, z)
+
+    def d_dr(f):
+        return ca.jacobian(f, q) @ qr + ca.jacobian(f, rack)
+
+    cp0, half_track0 = design_values(P, loaded_radius, s)
+    Rphi = roll_rotation(phi)
+    origin = ca.vertcat(0, 0, cp0[2])           # roll axis: centre plane, design ground
+
+    def G(X):                                   # body -> ground-frame position
+        return origin + Rphi @ (X - origin)
+
+    wc_b = C.knuckle(P["wheel_center"])
+    a = Rphi @ (C.R @ unit(P["spindle"] - P["wheel_center"]))
+    wc = G(wc_b)
+    cp = wheel_frame(wc, a, loaded_radius)
+    camber = ca.asin(a[2])
+    toe = ca.atan2(-a[0], -s * a[1])
+
+    lo_b, up_b = C.steering_axis()
+    lo, up = G(lo_b), G(up_b)
+    u = unit(up - lo)
+    caster = ca.atan2(-u[0], u[2])
+    kpi = ca.atan2(-s * u[1], u[2])
+    gi = lo + u * (cp[2] - lo[2]) / u[2]        # axis intercept with the ground plane
+    ak = lo + u * (wc[2] - lo[2]) / u[2]        # axis point at wheel-centre height
+    half_track = s * cp[1]
+
+    # velocities per unit bump travel (body motion, expressed in the ground frame)
+    t_dot = qz[0:3]
+    R_dot = ca.reshape(ca.jacobian(ca.vec(C.R), q) @ qz, 3, 3)
+    W = R_dot @ C.R.T
+    omega = Rphi @ ca.vertcat(W[2, 1], W[0, 2], W[1, 0])
+    cp_b = origin + Rphi.T @ (cp - origin)
+    v_cp = Rphi @ (t_dot + W @ (cp_b - wc_b))   # knuckle point at the contact point
+    v_wc = Rphi @ t_dot
+
+    rc = cp[1] * v_cp[1] / v_cp[2]
+    fvic_h = v_cp[1] / omega[0]
+    fvsa = ca.sqrt(v_cp[1] ** 2 + v_cp[2] ** 2) / ca.fabs(omega[0])
+    svic_h = -v_cp[0] / omega[1]
+    svsa = ca.sqrt(v_cp[0] ** 2 + v_cp[2] ** 2) / ca.fabs(omega[1])
+
+    # anti-features (virtual work: longitudinal over vertical velocity of the point the
+    # force acts through: CP for outboard brakes, WC for inboard brakes and for drive)
+    lh = V["wheelbase_mm"] / V["cg_height_mm"]
+    v_brk = V["brakes_inboard"] * v_wc + (1 - V["brakes_inboard"]) * v_cp
+    slope_brk = v_brk[0] / v_brk[2]
+    slope_drv = v_wc[0] / v_wc[2]
+    fb, fd, front = V["brake_front_fraction"], V["drive_front_fraction"], V["axle_front"]
+    nan = ca.DM(float("nan"))
+    anti_dive = ca.if_else(front > 0.5, 100 * fb * lh * slope_brk, nan)
+    anti_lift = ca.if_else(front > 0.5, 100 * fd * lh * slope_drv,
+                           -100 * (1 - fb) * lh * slope_brk)
+    anti_squat = ca.if_else(front > 0.5, nan, -100 * (1 - fd) * lh * slope_drv)
+
+    # springs and dampers
+    su, sl = C.spring_ends()
+    du, dl = C.damper_ends()
+    Ls = ca.norm_2(su - sl)
+    Ld = ca.norm_2(du - dl)
+    mr_s = -d_dz(Ls)
+    mr_d = -d_dz(Ld)
+    dmr = d_dz(mr_s)
+    k = V["spring_rate_N_per_mm"]
+    F = V["spring_free_length_known"] * k * (V["spring_free_length_mm"] - Ls)
+    wheel_rate = k * mr_s ** 2 + F * dmr
+
+    # roll: body-relative travel z(phi) = -s * half_track0 * tan(phi)
+    dz_dphi = -s * half_track0 / ca.cos(phi) ** 2
+    roll_camber = ca.jacobian(camber, phi) + d_dz(camber) * dz_dphi
+
+    yaw = -s * toe
+    steer_gain = d_dr(yaw) * DEG
+    ratio = (360.0 / V["c_factor_mm_per_rev"]) / ca.fabs(steer_gain)
+
+    # geometric roll centre: link lines in the plane x = x_wc, homogeneous coordinates
+    x_w = wc[0]
+    lca_line = _plane_line(G(P["lca_front"]), G(P["lca_rear"]), lo, x_w)
+    if kind == "double_wishbone":
+        upper_line = _plane_line(G(P["uca_front"]), G(P["uca_rear"]), up, x_w)
+    else:
+        top = G(P["strut_top"])
+        d = Rphi @ (P["strut_top"] - C.knuckle(P["strut_lower"]))
+        upper_line = ca.vertcat(d[1], d[2], -(d[1] * top[1] + d[2] * top[2]))
+    ic_h = ca.cross(lca_line, upper_line)
+    line = ca.cross(ca.vertcat(cp[1], cp[2], 1.0), ic_h)
+    rc_geo = -line[2] / line[1] - cp[2]
+
+    out = {
+        "camber_deg": camber * DEG,
+        "toe_deg": toe * DEG,
+        "caster_deg": caster * DEG,
+        "kpi_deg": kpi * DEG,
+        "scrub_radius_mm": s * (cp[1] - gi[1]),
+        "mechanical_trail_mm": gi[0] - cp[0],
+        "kingpin_offset_wc_mm": s * (wc[1] - ak[1]),
+        "half_track_mm": half_track,
+        "track_change_mm": 2 * (half_track - half_track0),
+        "wheelbase_change_mm": wc[0] - P["wheel_center"][0],
+        "rc_height_mm": rc,
+        "rc_height_geometric_mm": rc_geo,
+        "fvsa_mm": fvsa,
+        "fvic_height_mm": fvic_h,
+        "svsa_mm": svsa,
+        "svic_height_mm": svic_h,
+        "anti_dive_pct": anti_dive,
+        "anti_lift_pct": anti_lift,
+        "anti_squat_pct": anti_squat,
+        "spring_length_mm": Ls,
+        "damper_length_mm": Ld,
+        "spring_mr": mr_s,
+        "spring_mr_gradient_per_mm": dmr,
+        "damper_mr": mr_d,
+        "wheel_rate_N_per_mm": wheel_rate,
+        "camber_gain_deg_per_mm": d_dz(camber) * DEG,
+        "bump_steer_deg_per_mm": d_dz(toe) * DEG,
+        "roll_camber_coeff": roll_camber,
+        "road_wheel_angle_deg": yaw * DEG,
+        "steer_gain_deg_per_mm": steer_gain,
+        "steering_ratio": ratio,
+    }
+    assert list(out) == list(METRICS)
+    return out
+
+
+def _plane_line(a, b, c, x):
+    """Homogeneous (y, z) line where the plane through a, b, c meets the plane X = x."""
+    n = ca.cross(b - a, c - a)
+    return ca.vertcat(n[1], n[2], n[0] * x - ca.dot(n, a))
+
+
+def ackermann(delta_left, delta_right, track, wheelbase):
+    """Ackermann percentage and turning-circle diameter from both road-wheel angles.
+
+    Angles in deg (same sign for both wheels in a turn), track and wheelbase in mm.
+    Ackermann % = (d_i - d_o) / (d_i - d_o,ideal) with cot d_o,ideal = cot d_i + t/L;
+    turning circle = 2 L / sin d_o (outer front wheel path), in m.
+    """
+    di = ca.fmax(ca.fabs(delta_left), ca.fabs(delta_right)) / DEG
+    do = ca.fmin(ca.fabs(delta_left), ca.fabs(delta_right)) / DEG
+    do_ideal = ca.atan(1.0 / (1.0 / ca.tan(di) + track / wheelbase))
+    pct = 100 * (di - do) / (di - do_ideal)
+    circle = 2 * wheelbase / ca.sin(do) / 1000.0
+    return pct, circle

@@ -1,0 +1,306 @@
+"""Continuation solver: sweeps of wheel travel, rack travel and body roll.
+
+The fast path runs a whole continuation path (tangent predictor + Newton per station)
+as one compiled ``mapaccum`` call. Every station's closure residual and assembly-branch
+signs are checked afterwards; a path that fails them is re-solved by a careful
+continuation with step halving, which either succeeds or locates the position the
+geometry cannot reach, and says so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+
+from ..errors import KinematicsError
+from ..geometry import HardpointSet
+from .compiled import compiled
+from .metrics import METRICS, ackermann
+from .model import KinematicModel, model_for
+
+TOL_MM = 1e-10            # closure residual accepted (link-length error, mm)
+MIN_STEP = 1e-4           # smallest continuation step (mm) before giving up
+INPUT_COLUMNS = ("travel_mm", "rack_mm", "roll_deg", "wheel_travel_mm")
+BRANCH_NAMES = {"double_wishbone": ("lower arm", "upper arm", "tie rod"),
+                "macpherson": ("lower arm", "strut", "tie rod")}
+
+_ack_sym = [ca.SX.sym(n) for n in ("dl", "dr", "t", "L")]
+_ACKERMANN = ca.Function("ackermann", _ack_sym, list(ackermann(*_ack_sym)))
+
+
+@dataclass
+class Solution:
+    """Solved poses of a set of stations (columns), with the inputs that produced them."""
+
+    travel_mm: np.ndarray        # requested (heave) travel
+    rack_mm: np.ndarray
+    roll_deg: np.ndarray
+    wheel_travel_mm: np.ndarray  # body-relative wheel-centre travel actually solved
+    q: np.ndarray                # 6 x N knuckle poses
+    max_residual_mm: float = 0.0
+    info: dict = field(default_factory=dict)
+
+
+class CornerSolver:
+    """Numeric kinematics of one hardpoint set (compiled, cached per model)."""
+
+    def __init__(self, hp: HardpointSet):
+        self.hp = hp
+        self.model: KinematicModel = model_for(hp)
+        m = self.model
+        self.p = m.pack(hp)
+        self.veh = m.vehicle_vector(hp)
+        self._fast = _compiled_parts(m)
+        self._tiles = {}
+        self.branch0 = np.sign(np.array(m.branch(np.zeros(6), 0.0, self.p)).ravel())
+        if np.any(self.branch0 == 0):
+            raise KinematicsError("the design position sits on a dead point (a link is "
+                                  "tangent to its circle)", file=_file(hp))
+
+    # -- solving --------------------------------------------------------------------------
+    def solve(self, travel_mm, rack_mm=0.0, roll_deg=0.0) -> Solution:
+        """Solve the stations given by broadcasting travel, rack and roll arrays."""
+        t, r, f = np.broadcast_arrays(np.atleast_1d(np.asarray(travel_mm, float)),
+                                      np.atleast_1d(np.asarray(rack_mm, float)),
+                                      np.atleast_1d(np.asarray(roll_deg, float)))
+        t, r, f = t.ravel(), r.ravel(), f.ravel()
+        for name, arr in (("travel", t), ("rack", r), ("roll", f)):
+            if not np.all(np.isfinite(arr)):
+                raise KinematicsError(f"{name} values must be finite", file=_file(self.hp))
+        if np.any(np.abs(f) >= 45):
+            raise KinematicsError("roll angles must be within ±45 deg", file=_file(self.hp))
+        n = len(t)
+        zt = t
+        if np.any(f != 0):
+            zt = t + np.array(self._fast["roll_travel"](n)(np.radians(f)[None, :],
+                                                           self._tile(n))).ravel()
+        q = np.zeros((6, n))
+        racks = np.unique(r)
+        if np.any(racks != 0):
+            q_rack, worst = self._path(np.zeros(6), 0.0, 0.0, np.zeros_like(racks), racks,
+                                       what="rack")
+        else:
+            q_rack, worst = np.zeros((6, 1)), 0.0
+        for j, rv in enumerate(racks):
+            idx = np.nonzero(r == rv)[0] if len(racks) > 1 else slice(None)
+            zs, pos = np.unique(zt[idx], return_inverse=True)
+            qz, res = self._path(q_rack[:, j], 0.0, rv, zs, np.full_like(zs, rv), what="travel")
+            worst = max(worst, res)
+            q[:, idx] = qz[:, pos]
+        return Solution(t, r, f, zt, q, worst)
+
+    def _path(self, q0, z0, r0, zs, rs, what):
+        """Solve stations (zs, rs) by continuation from the solved point (q0, z0, r0).
+        Stations are visited outward from the start in both directions."""
+        n = len(zs)
+        out = np.zeros((6, n))
+        key = zs - z0 if what == "travel" else rs - r0
+        worst = 0.0
+        for sel in (np.nonzero(key >= 0)[0], np.nonzero(key < 0)[0][::-1]):
+            if len(sel) == 0:
+                continue
+            sel = sel[np.argsort(np.abs(key[sel]), kind="stable")]
+            U = np.vstack([zs[sel], rs[sel]])
+            Q, res = self._fast_path(q0, z0, r0, U)
+            if Q is None:
+                Q, res = self._careful_path(q0, z0, r0, U, what)
+            out[:, sel] = Q
+            worst = max(worst, res)
+        return out, worst
+
+    def _fast_path(self, q0, z0, r0, U):
+        n = U.shape[1]
+        acc = self._fast["accumulator"](n)
+        _, Y = acc(np.concatenate([q0, [z0, r0]]), U, self._tile(n))
+        Y = np.array(Y)
+        res = Y[6]
+        signs = np.sign(Y[7:])
+        if not np.all(np.isfinite(Y)) or res.max() > TOL_MM or \
+                np.any(signs != self.branch0[:, None]):
+            return None, None
+        return Y[:6], float(res.max())
+
+    def _careful_path(self, q0, z0, r0, U, what):
+        """Python continuation with step halving; raises where the geometry fails."""
+        step_res = self._fast["residual"]
+        q, z, r = np.array(q0, float), float(z0), float(r0)
+        out = np.zeros((6, U.shape[1]))
+        worst = 0.0
+        for k in range(U.shape[1]):
+            zt, rt = U[:, k]
+            h = 1.0
+            while (z, r) != (zt, rt):
+                zn, rn = z + h * (zt - z), r + h * (rt - r)
+                qn, ok, res = self._newton(step_res, q, z, r, zn, rn)
+                if ok:
+                    q, z, r = qn, zn, rn
+                    worst = max(worst, res)
+                    h = min(1.0, 2 * h)
+                    continue
+                h *= 0.5
+                if h * max(abs(zt - z), abs(rt - r)) < MIN_STEP:
+                    raise self._unreachable(what, zt, rt, z, r, qn)
+            out[:, k] = q
+        return out, worst
+
+    def _newton(self, fn, q, z, r, zn, rn):
+        """Predictor-corrector from (q, z, r) to (zn, rn)."""
+        res, J = (np.array(a) for a in fn(q, z, r, self.p))
+        Ju = self._fast["du"](q, z, r, self.p)
+        try:
+            qn = q - np.linalg.solve(J, res.ravel() + np.array(Ju) @ np.array([zn - z, rn - r]))
+        except np.linalg.LinAlgError:
+            return q, False, np.inf
+        for _ in range(30):
+            res, J = (np.array(a) for a in fn(qn, zn, rn, self.p))
+            res = res.ravel()
+            nr = float(np.max(np.abs(res)))
+            if not np.isfinite(nr) or nr > 1e3:
+                return qn, False, nr
+            if nr <= TOL_MM:
+                signs = np.sign(np.array(self.model.branch(qn, rn, self.p)).ravel())
+                return qn, bool(np.all(signs == self.branch0)), nr
+            try:
+                dq = np.linalg.solve(J, res)
+            except np.linalg.LinAlgError:
+                return qn, False, nr
+            if np.linalg.cond(J) > 1e12:
+                return qn, False, nr
+            qn = qn - dq
+        return qn, False, nr
+
+    def _unreachable(self, what, zt, rt, z, r, q_fail):
+        signs = np.sign(np.array(self.model.branch(q_fail, rt, self.p)).ravel())
+        flipped = [BRANCH_NAMES[self.hp.type][i] for i in np.nonzero(signs != self.branch0)[0]]
+        if what == "travel":
+            asked, got = f"wheel travel {zt:+.2f} mm", f"{z:+.2f} mm"
+        else:
+            asked, got = f"rack travel {rt:+.2f} mm", f"{r:+.2f} mm"
+        why = (f"the {', '.join(flipped)} would pass its dead point (assembly-branch change)"
+               if flipped else "the linkage cannot close")
+        return KinematicsError(f"{asked} is out of reach: {why}; the geometry reaches "
+                               f"{got} at most in that direction", file=_file(self.hp),
+                               key=f"--{what}")
+
+    def _tile(self, n, vec=None):
+        vec = self.p if vec is None else vec
+        key = (n, id(vec))
+        if key not in self._tiles:
+            self._tiles[key] = np.tile(vec[:, None], (1, n))
+        return self._tiles[key]
+
+    # -- metrics --------------------------------------------------------------------------
+    def metrics(self, sol: Solution) -> pd.DataFrame:
+        """Metric table of solved stations (DESIGN.md column names)."""
+        n = sol.q.shape[1]
+        M = np.array(self._fast["metrics"](n)(sol.q, sol.wheel_travel_mm, sol.rack_mm,
+                                               np.radians(sol.roll_deg), self._tile(n),
+                                               self._tile(n, self.veh)))
+        data = np.vstack([sol.travel_mm, sol.rack_mm, sol.roll_deg, sol.wheel_travel_mm, M])
+        return pd.DataFrame(data.T, columns=INPUT_COLUMNS + tuple(METRICS))
+
+    def sweep(self, travel_mm=0.0, rack_mm=0.0, roll_deg=0.0) -> pd.DataFrame:
+        """Full-factorial sweep over travel x rack x roll (row order: roll, rack, travel
+        with travel fastest), with the steering metrics that need both wheels."""
+        T, R, F = np.meshgrid(np.atleast_1d(travel_mm), np.atleast_1d(rack_mm),
+                              np.atleast_1d(roll_deg), indexing="ij")
+        t, r, f = (a.transpose(2, 1, 0).ravel() for a in (T, R, F))
+        sol = self.solve(t, r, f)
+        df = self.metrics(sol)
+        if np.any(r != 0):
+            # the opposite wheel at this station is this corner's mirror at (-rack, -roll)
+            other = self.metrics(self.solve(t, -r, -f))
+            pct, circle = self.ackermann(df["road_wheel_angle_deg"].to_numpy(),
+                                         -other["road_wheel_angle_deg"].to_numpy())
+            df["ackermann_pct"] = np.where(r != 0, pct, np.nan)
+            df["turning_circle_m"] = np.where(r != 0, circle, np.nan)
+        else:
+            df["ackermann_pct"] = np.nan
+            df["turning_circle_m"] = np.nan
+        df.attrs["max_residual_mm"] = sol.max_residual_mm
+        return df
+
+    def ackermann(self, delta_this, delta_other):
+        n = len(delta_this)
+        track = 2 * float(self.design()["half_track_mm"])
+        L = self.hp.vehicle.wheelbase_mm or float("nan")
+        pct, circle = _ACKERMANN.map(n)(delta_this, delta_other, track, L)
+        return np.array(pct).ravel(), np.array(circle).ravel()
+
+    def design(self) -> dict[str, float]:
+        """Metrics at the design position."""
+        m = np.array(self.model.metrics(np.zeros(6), 0.0, 0.0, 0.0, self.p, self.veh)).ravel()
+        return dict(zip(METRICS, m.tolist()))
+
+    def points(self, q, rack=0.0) -> dict[str, np.ndarray]:
+        """Positions (ISO 8855 mm) of the moving points at pose q."""
+        out = np.array(self._fast["points"](q, rack, self.p)).reshape(-1, 3)
+        return dict(zip(self._fast["point_names"], out))
+
+
+def _file(hp):
+    return getattr(hp, "file", None)
+
+
+_PARTS: dict[int, dict] = {}
+
+
+def _compiled_parts(m: KinematicModel) -> dict:
+    """Compiled step/metrics plus helpers, built once per model."""
+    key = id(m)
+    if key in _PARTS:
+        return _PARTS[key]
+    from .templates import Corner
+
+    step = compiled(m.step)
+    metrics = compiled(m.metrics)
+    q, z, r = ca.SX.sym("q", 6), ca.SX.sym("z"), ca.SX.sym("r")
+    p = ca.SX.sym("p", m.n_p)
+    res, _ = m.residual(q, z, r, p)
+    du = ca.Function("du", [q, z, r, p], [ca.jacobian(res, ca.vertcat(z, r))])
+    P, _ = m._unpack(p)
+    C = Corner(m.kind, P, q, r, m.side_sign, m.spring_lower_body)
+    moving = {"wheel_center": C.knuckle(P["wheel_center"]),
+              "spindle": C.knuckle(P["spindle"]),
+              "lca_outer": C.lca_outer(),
+              "tierod_outer": C.knuckle(P["tierod_outer"]),
+              "tierod_inner": C.tierod_inner(),
+              "spring_lower": C.spring_ends()[1],
+              "damper_lower": C.damper_ends()[1]}
+    if m.kind == "double_wishbone":
+        moving["uca_outer"] = C.knuckle(P["uca_outer"])
+    else:
+        moving["strut_lower"] = C.knuckle(P["strut_lower"])
+    parts = {
+        "accumulator": _BySize(lambda n: step.mapaccum("path", n, [0], [0])),
+        "metrics": _BySize(metrics.map),
+        "roll_travel": _BySize(m.roll_travel.map),
+        "residual": m.residual,
+        "du": du,
+        "points": ca.Function("points", [q, r, p], [ca.vertcat(*moving.values())]),
+        "point_names": tuple(moving),
+    }
+    _PARTS[key] = parts
+    return parts
+
+
+class _BySize:
+    """Vectorised variants of a function, built once per number of stations."""
+
+    def __init__(self, make):
+        self.make = make
+        self.cache = {}
+
+    def __call__(self, n: int) -> ca.Function:
+        if n not in self.cache:
+            self.cache[n] = self.make(n)
+        return self.cache[n]
+
+
+def kinematics_sweep(hp: HardpointSet, travel_mm=0.0, rack_mm=0.0, roll_deg=0.0) -> pd.DataFrame:
+    """Convenience: :meth:`CornerSolver.sweep` of a hardpoint set."""
+    return CornerSolver(hp).sweep(travel_mm, rack_mm, roll_deg)
+
