@@ -74,6 +74,7 @@ class HardpointSet:
         self.spring = spring or SpringInfo()
         self.vehicle = vehicle or VehicleInfo()
         self.source_frame = source_frame or suspension.frame
+        self.file: str | None = None        # where it was read from, for error messages
         self.points = {k: np.asarray(v, dtype=float).copy() for k, v in points.items()}
         for v in self.points.values():
             v.flags.writeable = False
@@ -101,10 +102,12 @@ class HardpointSet:
         """A copy with some points (ISO 8855 mm) and/or metadata tables replaced."""
         new_points = dict(self.points)
         new_points.update(points or {})
-        return HardpointSet(meta.get("suspension", self.suspension), meta.get("wheel", self.wheel),
-                            new_points, spring=meta.get("spring", self.spring),
-                            vehicle=meta.get("vehicle", self.vehicle),
-                            source_frame=self.source_frame)
+        new = HardpointSet(meta.get("suspension", self.suspension), meta.get("wheel", self.wheel),
+                           new_points, spring=meta.get("spring", self.spring),
+                           vehicle=meta.get("vehicle", self.vehicle),
+                           source_frame=self.source_frame)
+        new.file = self.file
+        return new
 
     def mirrored(self) -> "HardpointSet":
         """The opposite corner: every point mirrored in the centre plane y = 0."""

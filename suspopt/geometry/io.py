@@ -17,13 +17,13 @@ from __future__ import annotations
 import csv
 import math
 import os
-import tempfile
 import tomllib
 from pathlib import Path
 
 import numpy as np
 import tomli_w
 
+from ..atomic import write_text
 from ..errors import InputError
 from . import names as N
 from .hardpoints import HardpointSet
@@ -47,22 +47,14 @@ def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
     if isinstance(imp, dict) and isinstance(imp.get("csv"), str):
         imp = dict(imp, csv=str((path.parent / imp["csv"]).resolve()))
         data = dict(data, **{"import": imp})
-    return HardpointSet.from_dict(data, file=file)
+    hp = HardpointSet.from_dict(data, file=file)
+    hp.file = file
+    return hp
 
 
 def save_hardpoints(hp: HardpointSet, path: str | os.PathLike, frame: str | None = None) -> None:
     """Write ``hp`` as TOML (atomically: a failed write leaves no half-written file)."""
-    path = Path(path)
-    text = tomli_w.dumps(hp.to_dict(frame))
-    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    write_text(path, tomli_w.dumps(hp.to_dict(frame)))
 
 
 def read_points_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:

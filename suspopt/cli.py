@@ -1,0 +1,190 @@
+"""The ``suspopt`` command. Bad input: one line on stderr, exit code 2, nothing written."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .errors import InputError
+
+# (column, header, format) of the terminal sweep table
+TABLE_COLUMNS = (("travel_mm", "travel\nmm", ".1f"), ("rack_mm", "rack\nmm", ".1f"),
+                 ("roll_deg", "roll\ndeg", ".2f"), ("camber_deg", "camber\ndeg", ".3f"),
+                 ("toe_deg", "toe\ndeg", ".3f"), ("caster_deg", "caster\ndeg", ".2f"),
+                 ("kpi_deg", "KPI\ndeg", ".2f"), ("scrub_radius_mm", "scrub\nmm", ".1f"),
+                 ("mechanical_trail_mm", "trail\nmm", ".1f"),
+                 ("track_change_mm", "Δtrack\nmm", ".2f"), ("rc_height_mm", "RC\nmm", ".1f"),
+                 ("spring_mr", "MR\n-", ".4f"), ("road_wheel_angle_deg", "steer\ndeg", ".2f"))
+
+
+def parse_range(text: str, option: str) -> np.ndarray:
+    """``A:B:STEP`` (inclusive of B when on the grid) or a single value ``A``."""
+    parts = text.split(":")
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        raise InputError(f"expected A:B:STEP or a single number, got {text!r}",
+                         key=option) from None
+    if not all(math.isfinite(v) for v in vals):
+        raise InputError(f"values must be finite, got {text!r}", key=option)
+    if len(vals) == 1:
+        return np.array(vals)
+    if len(vals) != 3:
+        raise InputError(f"expected A:B:STEP, got {text!r}", key=option)
+    a, b, step = vals
+    if step <= 0:
+        raise InputError(f"STEP must be positive, got {step:g}", key=option)
+    if b < a:
+        raise InputError(f"B must not be below A, got {a:g}:{b:g}", key=option)
+    n = int(math.floor((b - a) / step + 1e-9)) + 1
+    if n > 100_000:
+        raise InputError(f"{n} stations is too many (at most 100000)", key=option)
+    return a + step * np.arange(n)
+
+
+def _check_output(path: str | None, option: str) -> None:
+    if path is None:
+        return
+    parent = Path(path).resolve().parent
+    if not parent.is_dir():
+        raise InputError(f"output folder {str(parent)!r} does not exist", key=option)
+
+
+def cmd_kinematics(args) -> int:
+    from .geometry import load_hardpoints
+    from .kinematics.reasons import undefined_reasons
+    from .kinematics.solver import CornerSolver
+
+    travel = parse_range(args.travel, "--travel") if args.travel else None
+    rack = parse_range(args.rack, "--rack") if args.rack else None
+    roll = parse_range(args.roll, "--roll") if args.roll else None
+    if travel is None and rack is None and roll is None:
+        travel = parse_range("-50:50:10", "--travel")
+    for path, opt in ((args.csv, "--csv"), (args.json, "--json"), (args.plot, "--plot")):
+        _check_output(path, opt)
+    if args.plot and Path(args.plot).suffix.lower() not in (".png", ".pdf", ".svg"):
+        raise InputError("plot file must end in .png, .pdf or .svg", key="--plot")
+
+    hp = load_hardpoints(args.hardpoints)
+    solver = CornerSolver(hp)
+    design = solver.design()
+    df = solver.sweep(travel if travel is not None else 0.0,
+                      rack if rack is not None else 0.0,
+                      roll if roll is not None else 0.0)
+    # everything is computed: only now write outputs (each atomically)
+    if args.csv:
+        from .atomic import write_text
+        write_text(args.csv, df.to_csv(index=False, float_format="%.9g", na_rep="nan"))
+    if args.json:
+        from .atomic import write_text
+        reasons = undefined_reasons(hp, design)
+        doc = {"suspopt_version": __version__,
+               "hardpoints": str(args.hardpoints),
+               "suspension": hp.suspension.name, "type": hp.type, "side": hp.suspension.side,
+               "position": "design",
+               "metrics": {k: (v if math.isfinite(v) else None) for k, v in design.items()},
+               "undefined": reasons,
+               "max_residual_mm": df.attrs.get("max_residual_mm", 0.0)}
+        write_text(args.json, json.dumps(doc, indent=2) + "\n")
+    if args.plot:
+        from .report.kinematics_plot import plot_sheet
+        plot_sheet(df, args.plot, title=f"{hp.suspension.name} — {hp.suspension.side} corner")
+    if not args.quiet:
+        _print_tables(hp, design, df)
+    return 0
+
+
+def _print_tables(hp, design, df) -> None:
+    from rich import box
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.table import Table
+
+    from .kinematics.metrics import METRICS
+    from .kinematics.reasons import undefined_reasons
+
+    con = Console(width=max(Console().width, 120))
+    reasons = undefined_reasons(hp, design)
+    t = Table(title=f"{hp.suspension.name} ({hp.suspension.side} corner) — design position",
+              box=box.SIMPLE)
+    t.add_column("metric")
+    t.add_column("value", justify="right")
+    t.add_column("meaning / why undefined")
+    for name, val in design.items():
+        t.add_row(name, _fmt(val, ".4g"), escape(reasons.get(name, METRICS[name][1])))
+    con.print(t)
+    s = Table(title=f"sweep: {len(df)} positions", box=box.SIMPLE_HEAD)
+    for _, head, _f in TABLE_COLUMNS:
+        s.add_column(head, justify="right")
+    for row in df[[c for c, _, _ in TABLE_COLUMNS]].itertuples(index=False):
+        s.add_row(*(_fmt(v, f) for v, (_, _, f) in zip(row, TABLE_COLUMNS)))
+    con.print(s)
+
+
+def _fmt(val: float, spec: str) -> str:
+    if not math.isfinite(val):
+        return str(val)
+    text = format(val, spec)
+    return text.lstrip("-") if float(text) == 0 else text
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="suspopt", description="Optimisation-driven suspension design.")
+    ap.add_argument("--version", action="version", version=f"suspopt {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True)
+    k = sub.add_parser("kinematics", help="kinematic sweep of a hardpoint file",
+                       description="Solve a corner over wheel travel, rack travel and/or body "
+                                   "roll (full factorial) and report the DESIGN.md metrics.")
+    k.add_argument("hardpoints", help="hardpoint TOML file")
+    k.add_argument("--travel", metavar="A:B:STEP", help="wheel travel, mm, + bump "
+                   "(default -50:50:10 when no sweep is given)")
+    k.add_argument("--rack", metavar="A:B:STEP", help="rack travel, mm, + toward the left")
+    k.add_argument("--roll", metavar="A:B:STEP", help="body roll, deg, + left side up")
+    k.add_argument("--csv", metavar="FILE", help="write the sweep table")
+    k.add_argument("--json", metavar="FILE", help="write the design-position metrics")
+    k.add_argument("--plot", metavar="FILE", help="write the plot sheet (.png/.pdf/.svg)")
+    k.add_argument("--quiet", action="store_true", help="print nothing on success")
+    k.set_defaults(func=cmd_kinematics)
+    return ap
+
+
+RANGE_OPTIONS = ("--travel", "--rack", "--roll")
+
+
+def _join_negative_ranges(argv: list[str]) -> list[str]:
+    """Let ``--travel -50:50:5`` through: argparse would read -50:50:5 as an option."""
+    out, i = [], 0
+    while i < len(argv):
+        a = argv[i]
+        if a in RANGE_OPTIONS and i + 1 < len(argv) and argv[i + 1].startswith("-") \
+                and argv[i + 1][1:2].isdigit() or (a in RANGE_OPTIONS and i + 1 < len(argv)
+                                                   and argv[i + 1][:2] == "-."):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser().parse_args(_join_negative_ranges(argv))
+    try:
+        return args.func(args)
+    except InputError as err:
+        print(f"suspopt: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("suspopt: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Plots and report documents. Reads results; never solves anything itself."""

@@ -1,0 +1,50 @@
+"""The kinematics plot sheet: the curves a chassis engineer reads first."""
+
+from __future__ import annotations
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from ..atomic import atomic_path  # noqa: E402
+
+PANELS = (("camber_deg", "camber [deg]"), ("toe_deg", "toe [deg] (+ in)"),
+          ("track_change_mm", "track change [mm]"), ("rc_height_mm", "roll-centre height [mm]"),
+          ("spring_mr", "spring motion ratio [-]"), ("caster_deg", "caster [deg]"),
+          ("scrub_radius_mm", "scrub radius [mm]"), ("kpi_deg", "KPI [deg]"))
+AXES = (("travel_mm", "wheel travel [mm] (+ bump)"), ("rack_mm", "rack travel [mm] (+ left)"),
+        ("roll_deg", "body roll [deg] (+ left up)"))
+
+
+def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "") -> None:
+    """Write the sheet (PNG, PDF or SVG by suffix) for a sweep table."""
+    x, xlabel = next(((c, lab) for c, lab in AXES if df[c].nunique() > 1), AXES[0])
+    others = [c for c, _ in AXES if c != x and df[c].nunique() > 1]
+    fig, axes = plt.subplots(2, 4, figsize=(15, 7.5), constrained_layout=True)
+    groups = df.groupby(others) if others else [((), df)]
+    for key, g in groups:
+        key = key if isinstance(key, tuple) else (key,)
+        label = ", ".join(f"{c} {v:g}" for c, v in zip(others, key)) or None
+        g = g.sort_values(x)
+        for ax, (col, ylabel) in zip(axes.flat, PANELS):
+            ax.plot(g[x], g[col], marker="." if len(g) < 30 else None, label=label)
+    for ax, (col, ylabel) in zip(axes.flat, PANELS):
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+        ax.axvline(0, color="0.6", lw=0.8)
+        lo, hi = ax.get_ylim()
+        if hi - lo < 1e-6:                      # a flat curve: show a sensible band
+            mid = 0.5 * (hi + lo)
+            ax.set_ylim(mid - 1, mid + 1)
+    if others and len(groups) <= 8:
+        axes.flat[0].legend(fontsize=7)
+    fig.suptitle(title or "suspopt kinematics")
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format=os.path.splitext(str(path))[1][1:] or "png")
+    plt.close(fig)
+
