@@ -6,6 +6,7 @@ Points are held in ISO 8855 (x forward, y left, z up), mm, whatever frame the fi
 
 from __future__ import annotations
 
+import difflib
 import math
 from typing import Literal
 
@@ -189,11 +190,16 @@ def _parse(model, data, key, file):
     try:
         return model(**data)
     except ValidationError as err:
-        e = err.errors()[0]
+        # an unknown key explains a "missing" one next to it (a unit typo): report it first
+        errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
+        e = errors[0]
         loc = ".".join([key] + [str(p) for p in e["loc"]])
         msg = e["msg"]
         if e["type"] == "extra_forbidden":
-            msg = f"unknown key (allowed: {', '.join(model.model_fields)})"
+            close = difflib.get_close_matches(str(e["loc"][-1]), model.model_fields, n=1)
+            hint = f"did you mean {close[0]!r}?" if close else \
+                f"allowed: {', '.join(model.model_fields)}"
+            msg = f"unknown key ({hint})"
         elif e["type"] == "missing":
             msg = "missing key"
         raise InputError(msg, file=file, key=loc) from None

@@ -21,6 +21,7 @@ import casadi as ca
 from .templates import EZ, Corner, unit
 
 DEG = 180.0 / math.pi
+OMEGA_AT_INFINITY = 1e-12      # rad/mm: knuckle rotation rate below which an IC is at infinity
 
 #: metric name -> (unit, short description); the order is the column order.
 METRICS = {
@@ -140,10 +141,15 @@ def corner_metrics(kind, P, loaded_radius, veh, q, z, rack, phi, side_sign,
     v_wc = Rphi @ t_dot
 
     rc = cp[1] * v_cp[1] / v_cp[2]
-    fvic_h = v_cp[1] / omega[0]
-    fvsa = ca.sqrt(v_cp[1] ** 2 + v_cp[2] ** 2) / ca.fabs(omega[0])
-    svic_h = -v_cp[0] / omega[1]
-    svsa = ca.sqrt(v_cp[0] ** 2 + v_cp[2] ** 2) / ca.fabs(omega[1])
+    # an instant centre farther than 1e12 mm is at infinity (parallel links): say so
+    # with inf / NaN rather than a huge number made of round-off
+    fv_inf = ca.fabs(omega[0]) < OMEGA_AT_INFINITY
+    sv_inf = ca.fabs(omega[1]) < OMEGA_AT_INFINITY
+    inf, nan = ca.DM(float("inf")), ca.DM(float("nan"))
+    fvic_h = ca.if_else(fv_inf, nan, v_cp[1] / omega[0])
+    fvsa = ca.if_else(fv_inf, inf, ca.sqrt(v_cp[1] ** 2 + v_cp[2] ** 2) / ca.fabs(omega[0]))
+    svic_h = ca.if_else(sv_inf, nan, -v_cp[0] / omega[1])
+    svsa = ca.if_else(sv_inf, inf, ca.sqrt(v_cp[0] ** 2 + v_cp[2] ** 2) / ca.fabs(omega[1]))
 
     # anti-features (virtual work: longitudinal over vertical velocity of the point the
     # force acts through: CP for outboard brakes, WC for inboard brakes and for drive)
@@ -152,7 +158,6 @@ def corner_metrics(kind, P, loaded_radius, veh, q, z, rack, phi, side_sign,
     slope_brk = v_brk[0] / v_brk[2]
     slope_drv = v_wc[0] / v_wc[2]
     fb, fd, front = V["brake_front_fraction"], V["drive_front_fraction"], V["axle_front"]
-    nan = ca.DM(float("nan"))
     anti_dive = ca.if_else(front > 0.5, 100 * fb * lh * slope_brk, nan)
     anti_lift = ca.if_else(front > 0.5, 100 * fd * lh * slope_drv,
                            -100 * (1 - fb) * lh * slope_brk)

@@ -9,6 +9,7 @@ geometry cannot reach, and says so.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -175,10 +176,12 @@ class CornerSolver:
     def _unreachable(self, what, zt, rt, z, r, q_fail):
         signs = np.sign(np.array(self.model.branch(q_fail, rt, self.p)).ravel())
         flipped = [BRANCH_NAMES[self.hp.type][i] for i in np.nonzero(signs != self.branch0)[0]]
+        # the reach is printed rounded toward the design position, so it is reachable
+        trunc = lambda v: math.trunc(v * 100) / 100  # noqa: E731
         if what == "travel":
-            asked, got = f"wheel travel {zt:+.2f} mm", f"{z:+.2f} mm"
+            asked, got = f"wheel travel {zt:+.2f} mm", f"{trunc(z):+.2f} mm"
         else:
-            asked, got = f"rack travel {rt:+.2f} mm", f"{r:+.2f} mm"
+            asked, got = f"rack travel {rt:+.2f} mm", f"{trunc(r):+.2f} mm"
         why = (f"the {', '.join(flipped)} would pass its dead point (assembly-branch change)"
                if flipped else "the linkage cannot close")
         return KinematicsError(f"{asked} is out of reach: {why}; the geometry reaches "

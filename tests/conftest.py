@@ -1,0 +1,39 @@
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HP = ROOT / "hardpoints"
+DATA = Path(__file__).resolve().parent / "data"
+
+os.environ.setdefault("SUSPOPT_CACHE", str(ROOT / ".pytest_cache" / "suspopt-compiled"))
+
+
+def cayley_np(g):
+    """Independent numpy Cayley rotation (reference for conservation checks)."""
+    g = np.asarray(g, float)
+    S = np.array([[0, -g[2], g[1]], [g[2], 0, -g[0]], [-g[1], g[0], 0]])
+    return np.eye(3) + 2.0 / (1.0 + g @ g) * (S + S @ S)
+
+
+def knuckle_np(hp, q, X):
+    c = hp.points["wheel_center"]
+    return c + q[:3] + cayley_np(q[3:]) @ (np.asarray(X) - c)
+
+
+@pytest.fixture(scope="session")
+def minicar():
+    from suspopt.geometry import load_hardpoints
+    return load_hardpoints(HP / "minicar_front.toml")
+
+
+@pytest.fixture(scope="session")
+def sedan():
+    from suspopt.geometry import load_hardpoints
+    return load_hardpoints(HP / "sedan_macpherson_front.toml")
+
+
+def all_hardpoint_files():
+    return sorted(HP.glob("*.toml"))
