@@ -24,3 +24,5 @@ class InputError(ValueError):
 
 class KinematicsError(InputError):
     """The geometry cannot reach a requested position (or would jump assembly branch)."""
+
+    station: float | None = None     # the wheel travel (mm) that failed, when known

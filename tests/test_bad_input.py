@@ -79,14 +79,14 @@ def test_unreachable_travel(capsys, tmp_path):
     code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--travel", "0:400:50")
     assert code == 2 and written == []
     assert len(err.strip().splitlines()) == 1
-    assert re.search(r"--travel: wheel travel \+\d+\.\d+ mm is out of reach", err)
+    assert re.search(r"--travel: wheel travel \+\d+\.\d+ mm, out of reach", err)
     assert "minicar_front.toml" in err
 
 
 def test_unreachable_rack(capsys, tmp_path):
     code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--rack", "0:200:20")
     assert code == 2 and written == []
-    assert re.search(r"--rack: rack travel \+\d+\.\d+ mm is out of reach", err)
+    assert re.search(r"--rack: rack travel \+\d+\.\d+ mm, out of reach", err)
 
 
 @pytest.mark.parametrize("spec,pattern", [("10:0:5", "B must not be below A"),

@@ -292,7 +292,7 @@ def test_unreachable_travel_is_located():
     with pytest.raises(KinematicsError) as info:
         s.solve(np.array([0.0, 500.0]))
     msg = str(info.value)
-    assert "+500.00 mm is out of reach" in msg
+    assert "+500.00 mm, out of reach" in msg
     reach = float(msg.split("reaches ")[1].split(" mm")[0])
     # the limit it names is really reachable, and a bit beyond is not
     s.solve(np.array([reach]))

@@ -26,6 +26,7 @@ from .metrics import METRICS, VEHICLE_PARAMS, corner_metrics, roll_travel
 from .templates import Corner
 
 NEWTON_ITERATIONS = 2     # per station after the tangent predictor, in the fast path
+CSE = {"cse": True}       # common-subexpression elimination: ~20 % fewer operations
 
 
 class KinematicModel:
@@ -52,7 +53,7 @@ class KinematicModel:
         m = corner_metrics(kind, P, radius, veh, q, z, rack, phi, side_sign, spring_lower_body)
         self.metrics = ca.Function("metrics", [q, z, rack, phi, p, veh],
                                    [ca.vertcat(*m.values())],
-                                   ["q", "z", "rack", "phi", "p", "veh"], ["m"])
+                                   ["q", "z", "rack", "phi", "p", "veh"], ["m"], CSE)
         self.roll_travel = ca.Function("roll_travel", [phi, p],
                                        [roll_travel(phi, P, radius, side_sign)])
 
@@ -72,7 +73,7 @@ class KinematicModel:
         rk, _ = self.residual(qk, u[0], u[1], p)
         out = ca.vertcat(qk, ca.norm_inf(rk), self.branch(qk, u[1], p))
         self.n_out = out.numel()
-        self.step = ca.Function("step", [state, u, p], [ca.vertcat(qk, u), out])
+        self.step = ca.Function("step", [state, u, p], [ca.vertcat(qk, u), out], CSE)
 
     # -- parameters ---------------------------------------------------------------------
     def _unpack(self, p):

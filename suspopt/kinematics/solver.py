@@ -88,7 +88,11 @@ class CornerSolver:
         for j, rv in enumerate(racks):
             idx = np.nonzero(r == rv)[0] if len(racks) > 1 else slice(None)
             zs, pos = np.unique(zt[idx], return_inverse=True)
-            qz, res = self._path(q_rack[:, j], 0.0, rv, zs, np.full_like(zs, rv), what="travel")
+            try:
+                qz, res = self._path(q_rack[:, j], 0.0, rv, zs, np.full_like(zs, rv),
+                                     what="travel")
+            except KinematicsError as err:
+                raise self._with_roll(err, t, f, zt) from None
             worst = max(worst, res)
             q[:, idx] = qz[:, pos]
         return Solution(t, r, f, zt, q, worst)
@@ -184,15 +188,26 @@ class CornerSolver:
             asked, got = f"rack travel {rt:+.2f} mm", f"{trunc(r):+.2f} mm"
         why = (f"the {', '.join(flipped)} would pass its dead point (assembly-branch change)"
                if flipped else "the linkage cannot close")
-        return KinematicsError(f"{asked} is out of reach: {why}; the geometry reaches "
-                               f"{got} at most in that direction", file=_file(self.hp),
-                               key=f"--{what}")
+        err = KinematicsError(f"{asked}, out of reach: {why}; the geometry reaches "
+                              f"{got} at most in that direction", file=_file(self.hp),
+                              key=f"--{what}")
+        err.station = zt if what == "travel" else None
+        return err
+
+    @staticmethod
+    def _with_roll(err, t, f, zt):
+        """Name the travel and roll that asked for an unreachable wheel travel."""
+        if not np.any(f != 0) or err.station is None:
+            return err
+        k = int(np.argmin(np.abs(zt - err.station)))
+        return KinematicsError(f"travel {t[k]:+.2f} mm at roll {f[k]:+.2f} deg needs "
+                               f"{err.reason}", file=err.file, key="--travel/--roll")
 
     def _tile(self, n, vec=None):
         vec = self.p if vec is None else vec
         key = (n, id(vec))
-        if key not in self._tiles:
-            self._tiles[key] = np.tile(vec[:, None], (1, n))
+        if key not in self._tiles:               # converted once: CasADi copies numpy
+            self._tiles[key] = ca.DM(np.tile(vec[:, None], (1, n)))
         return self._tiles[key]
 
     # -- metrics --------------------------------------------------------------------------

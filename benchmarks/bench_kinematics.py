@@ -1,0 +1,75 @@
+"""101-point bump sweep (-50...+50 mm), both suspension types.
+
+suspopt: one compiled continuation call per direction (tangent predictor + Newton per
+station) plus one vectorised metrics call. Baseline, in the same run: scipy ``fsolve``
+per point on the same closure constraints and their exact Jacobian, warm-started
+from the previous point.
+
+Floors (issue 2): the sweep in <= 2 ms and >= 50x faster than the baseline.
+Run: python benchmarks/bench_kinematics.py
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import fsolve
+
+from suspopt.geometry import load_hardpoints
+from suspopt.kinematics.solver import CornerSolver
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = {"double wishbone (minicar)": "minicar_front.toml",
+         "MacPherson (sedan)": "sedan_macpherson_front.toml"}
+TRAVEL = np.linspace(-50.0, 50.0, 101)
+
+
+def best_time(fn, repeat=50):
+    fn()
+    best = np.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def baseline_sweep(solver: CornerSolver) -> np.ndarray:
+    """The naive way: fsolve point by point from the design position outward."""
+    residual = solver.model.residual
+    p = solver.p
+    out = np.zeros((6, len(TRAVEL)))
+    order = np.argsort(np.abs(TRAVEL), kind="stable")
+    last = {1: np.zeros(6), -1: np.zeros(6)}
+    for k in order:
+        z = TRAVEL[k]
+        side = 1 if z >= 0 else -1
+        q = fsolve(lambda q: np.array(residual(q, z, 0.0, p)[0]).ravel(), last[side],
+                   fprime=lambda q: np.array(residual(q, z, 0.0, p)[1]), xtol=1e-13,
+                   diag=np.ones(6))
+        out[:, k] = q
+        if z != 0:          # MINPACK stalls from the round-off-sized z = 0 solution
+            last[side] = q
+    return out
+
+
+def main() -> None:
+    print(f"{'case':28s} {'poses':>9s} {'+metrics':>9s} {'fsolve':>9s} {'ratio':>7s} "
+          f"{'ratio+m':>7s}  floor (<=2 ms, >=50x)")
+    for label, file in CASES.items():
+        s = CornerSolver(load_hardpoints(ROOT / "hardpoints" / file))
+        t_pose = best_time(lambda: s.solve(TRAVEL))
+        t_full = best_time(lambda: s.metrics(s.solve(TRAVEL)))
+        t_base = best_time(lambda: baseline_sweep(s), repeat=3)
+        q_ref = baseline_sweep(s)
+        err = np.abs(s.solve(TRAVEL).q - q_ref).max()
+        ok = t_full <= 2e-3 and t_base / t_full >= 50
+        print(f"{label:28s} {t_pose * 1e3:7.3f}ms {t_full * 1e3:7.3f}ms {t_base * 1e3:7.1f}ms "
+              f"{t_base / t_pose:6.0f}x {t_base / t_full:6.0f}x  {'met' if ok else 'MISSED'}"
+              f"  (max pose difference {err:.1e})")
+
+
+if __name__ == "__main__":
+    main()
