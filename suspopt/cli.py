@@ -58,6 +58,7 @@ def _check_output(path: str | None, option: str) -> None:
 
 def cmd_kinematics(args) -> int:
     from .geometry import load_hardpoints
+    from .kinematics.metrics import METRICS
     from .kinematics.reasons import undefined_reasons
     from .kinematics.solver import CornerSolver
 
@@ -88,8 +89,10 @@ def cmd_kinematics(args) -> int:
                "hardpoints": str(args.hardpoints),
                "suspension": hp.suspension.name, "type": hp.type, "side": hp.suspension.side,
                "position": "design",
-               "metrics": {k: (v if math.isfinite(v) else None) for k, v in design.items()},
+               "metrics": {k: (v + 0.0 if math.isfinite(v) else None)
+                           for k, v in design.items()},
                "undefined": reasons,
+               "units": {k: unit for k, (unit, _) in METRICS.items()},
                "max_residual_mm": df.attrs.get("max_residual_mm", 0.0)}
         write_text(args.json, json.dumps(doc, indent=2) + "\n")
     if args.plot:

@@ -304,3 +304,42 @@ def test_non_finite_inputs_are_refused():
     s = solver("minicar_front.toml")
     with pytest.raises(KinematicsError, match="finite"):
         s.solve(np.array([0.0, np.nan]))
+
+
+def test_other_assembly_branch_is_detected_and_refused(minicar):
+    """The tie rod closes at a second knuckle rotation about the kingpin axis; that
+    pose satisfies every constraint but is another assembly: it must be refused."""
+    from scipy.optimize import brentq
+
+    s = CornerSolver(minicar)
+    P = minicar.points
+    lo, uo, c = P["lca_outer"], P["uca_outer"], P["wheel_center"]
+    u = (uo - lo) / np.linalg.norm(uo - lo)
+    L = np.linalg.norm(P["tierod_outer"] - P["tierod_inner"])
+
+    def rot(theta):
+        K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+        return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+
+    def gap(theta):
+        to = lo + rot(theta) @ (P["tierod_outer"] - lo)
+        return np.linalg.norm(to - P["tierod_inner"]) - L
+
+    thetas = np.linspace(0.05, 2 * np.pi - 0.05, 400)
+    k = np.nonzero(np.diff(np.sign([gap(t) for t in thetas])))[0][0]
+    theta2 = brentq(gap, thetas[k], thetas[k + 1], xtol=1e-14)
+    R = rot(theta2)
+    g = np.tan(theta2 / 2) * u                   # Cayley parameters of that rotation
+    t = (lo - c) - R @ (lo - c)
+    q_alt = np.concatenate([t, g])
+    z_alt = t[2]                                 # the turn about the inclined axis lifts the wheel
+    res = np.array(s.model.residual(q_alt, z_alt, 0.0, s.p)[0]).ravel()
+    assert np.abs(res).max() < 1e-8              # a genuine solution ...
+    signs = np.sign(np.array(s.model.branch(q_alt, 0.0, s.p)).ravel())
+    assert signs[2] != s.branch0[2]              # ... on the other tie-rod branch
+    # a Newton step that starts next to it converges there, and is refused
+    _, ok, resid = s._newton(s.model.residual, q_alt + 1e-6, z_alt, 0.0, z_alt, 0.0)
+    assert resid < 1e-9 and not ok
+    # while the sweep from the design position stays on the design branch
+    df = s.sweep(np.array([z_alt]))
+    assert abs(df["toe_deg"][0]) < 1.0 and abs(np.degrees(theta2)) > 20

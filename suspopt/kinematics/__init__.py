@@ -1,1 +1,22 @@
-"""Constraint models per suspension type, the continuation solver and the metrics."""
+"""Constraint models per suspension type, the continuation solver and the metrics.
+
+Typical use::
+
+    from suspopt.geometry import load_hardpoints
+    from suspopt.kinematics import CornerSolver
+
+    solver = CornerSolver(load_hardpoints("hardpoints/minicar_front.toml"))
+    solver.design()["camber_gain_deg_per_mm"]
+    table = solver.sweep(travel_mm=np.arange(-50, 51, 5))      # a pandas DataFrame
+
+For the optimiser, :func:`model_for` gives the symbolic model whose
+:meth:`~KinematicModel.closure_expr` and :meth:`~KinematicModel.metrics_expr` accept
+CasADi symbols for the hardpoint parameters.
+"""
+
+from .metrics import METRICS, VEHICLE_PARAMS, ackermann
+from .model import KinematicModel, model_for
+from .solver import CornerSolver, Solution, kinematics_sweep
+
+__all__ = ["METRICS", "VEHICLE_PARAMS", "ackermann", "KinematicModel", "model_for",
+           "CornerSolver", "Solution", "kinematics_sweep"]

@@ -29,9 +29,10 @@ METRICS = {
     "toe_deg": ("deg", "toe, + toe-in"),
     "caster_deg": ("deg", "caster, + top of steering axis rearward"),
     "kpi_deg": ("deg", "kingpin inclination, + top inboard"),
-    "scrub_radius_mm": ("mm", "scrub radius, + axis ground intercept inboard of the CP"),
-    "mechanical_trail_mm": ("mm", "mechanical trail, + intercept ahead of the CP"),
-    "kingpin_offset_wc_mm": ("mm", "lateral wheel centre to steering axis offset at WC height"),
+    "scrub_radius_mm": ("mm", "scrub radius, + axis ground intercept inboard of the CP "
+                              "(wheel axes)"),
+    "mechanical_trail_mm": ("mm", "mechanical trail, + intercept ahead of the CP (wheel axes)"),
+    "kingpin_offset_wc_mm": ("mm", "wheel centre to steering axis at WC height, + axis inboard"),
     "half_track_mm": ("mm", "|y| of the contact point"),
     "track_change_mm": ("mm", "change of full track for symmetric travel"),
     "wheelbase_change_mm": ("mm", "x change of the wheel centre, + forward"),
@@ -129,6 +130,9 @@ def corner_metrics(kind, P, loaded_radius, veh, q, z, rack, phi, side_sign,
     kpi = ca.atan2(-s * u[1], u[2])
     gi = lo + u * (cp[2] - lo[2]) / u[2]        # axis intercept with the ground plane
     ak = lo + u * (wc[2] - lo[2]) / u[2]        # axis point at wheel-centre height
+    # wheel axes in the ground plane (SAE J670): inboard along the spin axis, heading
+    inboard = unit(ca.vertcat(a[0], a[1], 0))
+    heading = s * ca.cross(EZ, inboard)
     half_track = s * cp[1]
 
     # velocities per unit bump travel (body motion, expressed in the ground frame)
@@ -201,9 +205,9 @@ def corner_metrics(kind, P, loaded_radius, veh, q, z, rack, phi, side_sign,
         "toe_deg": toe * DEG,
         "caster_deg": caster * DEG,
         "kpi_deg": kpi * DEG,
-        "scrub_radius_mm": s * (cp[1] - gi[1]),
-        "mechanical_trail_mm": gi[0] - cp[0],
-        "kingpin_offset_wc_mm": s * (wc[1] - ak[1]),
+        "scrub_radius_mm": ca.dot(gi - cp, inboard),
+        "mechanical_trail_mm": ca.dot(gi - cp, heading),
+        "kingpin_offset_wc_mm": ca.dot(ak - wc, inboard),
         "half_track_mm": half_track,
         "track_change_mm": 2 * (half_track - half_track0),
         "wheelbase_change_mm": wc[0] - P["wheel_center"][0],

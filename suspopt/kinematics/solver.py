@@ -10,7 +10,7 @@ geometry cannot reach, and says so.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -21,6 +21,7 @@ from ..geometry import HardpointSet
 from .compiled import compiled
 from .metrics import METRICS, ackermann
 from .model import KinematicModel, model_for
+from .templates import Corner
 
 TOL_MM = 1e-10            # closure residual accepted (link-length error, mm)
 MIN_STEP = 1e-4           # smallest continuation step (mm) before giving up
@@ -42,7 +43,6 @@ class Solution:
     wheel_travel_mm: np.ndarray  # body-relative wheel-centre travel actually solved
     q: np.ndarray                # 6 x N knuckle poses
     max_residual_mm: float = 0.0
-    info: dict = field(default_factory=dict)
 
 
 class CornerSolver:
@@ -263,15 +263,10 @@ def _file(hp):
     return getattr(hp, "file", None)
 
 
-_PARTS: dict[int, dict] = {}
-
-
 def _compiled_parts(m: KinematicModel) -> dict:
-    """Compiled step/metrics plus helpers, built once per model."""
-    key = id(m)
-    if key in _PARTS:
-        return _PARTS[key]
-    from .templates import Corner
+    """Compiled step/metrics plus helpers, built once per model (kept on the model)."""
+    if getattr(m, "_numeric_parts", None) is not None:
+        return m._numeric_parts
 
     step = compiled(m.step)
     metrics = compiled(m.metrics)
@@ -301,7 +296,7 @@ def _compiled_parts(m: KinematicModel) -> dict:
         "points": ca.Function("points", [q, r, p], [ca.vertcat(*moving.values())]),
         "point_names": tuple(moving),
     }
-    _PARTS[key] = parts
+    m._numeric_parts = parts
     return parts
 
 
