@@ -35,3 +35,23 @@ def planar_sla():
         "tierod_inner": (-150, *lo_in), "tierod_outer": (-150, *lo_out),
         "wheel_center": (0, 770, 310), "spindle": (0, 670, 310),
         "spring_upper": (0, 560, 600), "spring_lower": (0, 600, 132)}, radius=310.0)
+
+
+def side_view_planar(axle="front", brakes="outboard"):
+    """Arms with lateral (y) pivot axes, so the knuckle moves in the side-view plane
+    about the instant centre (x, z) = (-2000, 300) (front; mirrored in x for a rear
+    axle). The tie rod copies the lower arm 80 mm further inboard."""
+    sx = 1.0 if axle == "front" else -1.0
+    pts = {"lca_front": (-400, 400, 180), "lca_rear": (-400, 760, 180), "lca_outer": (0, 720, 150),
+           "uca_front": (-300, 400, 427.5), "uca_rear": (-300, 760, 427.5),
+           "uca_outer": (0, 700, 450), "tierod_inner": (-400, 640, 180),
+           "tierod_outer": (0, 640, 150), "wheel_center": (0, 780, 300),
+           "spindle": (0, 680, 300), "spring_upper": (-100, 600, 600),
+           "spring_lower": (-100, 600, 170)}
+    pts = {k: (sx * x, y, z) for k, (x, y, z) in pts.items()}
+    return HardpointSet(SuspensionInfo(name="side view", type="double_wishbone", axle=axle),
+                        WheelInfo(loaded_radius_mm=300.0),
+                        {k: np.array(v, float) for k, v in pts.items()},
+                        vehicle=VehicleInfo(wheelbase_mm=2600.0, cg_height_mm=520.0,
+                                            brake_front_fraction=0.7, drive_front_fraction=0.4,
+                                            brakes=brakes))

@@ -77,7 +77,8 @@ def test_right_corner_is_the_mirror_of_the_left(name):
     dr = right.sweep(travel, -rack, 0.0)
     # odd under mirroring: rack, yaw angle, and the roll derivative (+roll on the right
     # corner is -roll on the left one)
-    odd = ("rack_mm", "road_wheel_angle_deg", "roll_camber_coeff")
+    odd = ("rack_mm", "road_wheel_angle_deg", "roll_camber_coeff", "contact_point_y_mm",
+           "axle_rc_lateral_mm")
     for col in dl.columns:
         if col in odd:
             np.testing.assert_allclose(dr[col], -dl[col], rtol=1e-9, atol=1e-9, err_msg=col)

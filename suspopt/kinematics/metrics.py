@@ -33,6 +33,9 @@ METRICS = {
                               "(wheel axes)"),
     "mechanical_trail_mm": ("mm", "mechanical trail, + intercept ahead of the CP (wheel axes)"),
     "kingpin_offset_wc_mm": ("mm", "wheel centre to steering axis at WC height, + axis inboard"),
+    "contact_point_x_mm": ("mm", "contact point x (ISO 8855, ground frame)"),
+    "contact_point_y_mm": ("mm", "contact point y (ISO 8855, ground frame)"),
+    "contact_point_z_mm": ("mm", "contact point z (ISO 8855, ground frame)"),
     "half_track_mm": ("mm", "|y| of the contact point"),
     "track_change_mm": ("mm", "change of full track for symmetric travel"),
     "wheelbase_change_mm": ("mm", "x change of the wheel centre, + forward"),
@@ -208,6 +211,9 @@ def corner_metrics(kind, P, loaded_radius, veh, q, z, rack, phi, side_sign,
         "scrub_radius_mm": ca.dot(gi - cp, inboard),
         "mechanical_trail_mm": ca.dot(gi - cp, heading),
         "kingpin_offset_wc_mm": ca.dot(ak - wc, inboard),
+        "contact_point_x_mm": cp[0],
+        "contact_point_y_mm": cp[1],
+        "contact_point_z_mm": cp[2],
         "half_track_mm": half_track,
         "track_change_mm": 2 * (half_track - half_track0),
         "wheelbase_change_mm": wc[0] - P["wheel_center"][0],
@@ -241,6 +247,21 @@ def _plane_line(a, b, c, x):
     """Homogeneous (y, z) line where the plane through a, b, c meets the plane X = x."""
     n = ca.cross(b - a, c - a)
     return ca.vertcat(n[1], n[2], n[0] * x - ca.dot(n, a))
+
+
+def axle_roll_centre(y1, z1, h1, y2, z2, h2):
+    """Axle roll centre from both corners' force lines (front view, ground frame, mm).
+
+    Each corner's line runs from its contact point (y, z) through the point its own
+    roll-centre construction puts on the centre plane, (0, z + h). The lines meet at the
+    axle's kinematic roll centre; returned as (lateral y, height above the mean contact-
+    point height). For a symmetric axle this is (0, h).
+    """
+    # line i: z = z_i + h_i * (1 - y / y_i)
+    k1, k2 = h1 / y1, h2 / y2
+    y = ((z2 + h2) - (z1 + h1)) / (k2 - k1)
+    z = z1 + h1 - k1 * y
+    return y, z - 0.5 * (z1 + z2)
 
 
 def ackermann(delta_left, delta_right, track, wheelbase):

@@ -19,7 +19,7 @@ import pandas as pd
 from ..errors import KinematicsError
 from ..geometry import HardpointSet
 from .compiled import compiled
-from .metrics import METRICS, ackermann
+from .metrics import METRICS, ackermann, axle_roll_centre
 from .model import KinematicModel, model_for
 from .templates import Corner
 
@@ -31,6 +31,14 @@ BRANCH_NAMES = {"double_wishbone": ("lower arm", "upper arm", "tie rod"),
 
 _ack_sym = [ca.SX.sym(n) for n in ("dl", "dr", "t", "L")]
 _ACKERMANN = ca.Function("ackermann", _ack_sym, list(ackermann(*_ack_sym)))
+_rc_sym = [ca.SX.sym(n) for n in ("y1", "z1", "h1", "y2", "z2", "h2")]
+_AXLE_RC = ca.Function("axle_rc", _rc_sym, list(axle_roll_centre(*_rc_sym)))
+
+#: columns that :meth:`CornerSolver.sweep` adds from both corners of the axle
+AXLE_COLUMNS = {"ackermann_pct": ("%", "Ackermann, 100 % = ideal (both front wheels)"),
+                "turning_circle_m": ("m", "turning-circle diameter, 2 L / sin(outer angle)"),
+                "axle_rc_height_mm": ("mm", "axle roll centre from both corners' force lines"),
+                "axle_rc_lateral_mm": ("mm", "axle roll centre lateral position, + left")}
 
 
 @dataclass
@@ -228,17 +236,25 @@ class CornerSolver:
         t, r, f = (a.transpose(2, 1, 0).ravel() for a in (T, R, F))
         sol = self.solve(t, r, f)
         df = self.metrics(sol)
-        if np.any(r != 0):
-            # the opposite wheel at this station is this corner's mirror at (-rack, -roll)
-            other = self.metrics(self.solve(t, -r, -f))
-            pct, circle = self.ackermann(df["road_wheel_angle_deg"].to_numpy(),
-                                         -other["road_wheel_angle_deg"].to_numpy())
-            df["ackermann_pct"] = np.where(r != 0, pct, np.nan)
-            df["turning_circle_m"] = np.where(r != 0, circle, np.nan)
+        worst = sol.max_residual_mm
+        # the opposite wheel at a station is this corner's mirror image at (-rack, -roll)
+        if np.any(r != 0) or np.any(f != 0):
+            mirror_sol = self.solve(t, -r, -f)
+            other = self.metrics(mirror_sol)
+            worst = max(worst, mirror_sol.max_residual_mm)
         else:
-            df["ackermann_pct"] = np.nan
-            df["turning_circle_m"] = np.nan
-        df.attrs["max_residual_mm"] = sol.max_residual_mm
+            other = df
+        pct, circle = self.ackermann(df["road_wheel_angle_deg"].to_numpy(),
+                                     -other["road_wheel_angle_deg"].to_numpy())
+        df["ackermann_pct"] = np.where(r != 0, pct, np.nan)
+        df["turning_circle_m"] = np.where(r != 0, circle, np.nan)
+        y, h = (np.array(a).ravel() for a in _AXLE_RC.map(len(df))(
+            df["contact_point_y_mm"].to_numpy(), df["contact_point_z_mm"].to_numpy(),
+            df["rc_height_mm"].to_numpy(), -other["contact_point_y_mm"].to_numpy(),
+            other["contact_point_z_mm"].to_numpy(), other["rc_height_mm"].to_numpy()))
+        df["axle_rc_height_mm"] = h
+        df["axle_rc_lateral_mm"] = y
+        df.attrs["max_residual_mm"] = worst
         return df
 
     def ackermann(self, delta_this, delta_other):
