@@ -47,6 +47,14 @@ CASES = [
      r"wheel\.loaded_radius_mm: Input should be greater than 0"),
     ("wrong side", lambda s: s.replace('side = "left"', 'side = "right"'),
      r"hardpoints\.spindle: spindle must be inboard"),
+    ("upside down", lambda s: s.replace("[2972.7, -543.2, 88.7]", "[2972.7, -543.2, -188.7]"),
+     r"hardpoints\.uca_outer: must be above lca_outer"),
+    ("wrong type", lambda s: s.replace('type = "double_wishbone"', 'type = "multilink"'),
+     r"suspension\.type: Input should be 'double_wishbone' or 'macpherson'"),
+    ("text coordinate", lambda s: s.replace("[2843.9, -231.5, -197.1]", '["2843.9", -231.5, -197.1]'),
+     r"hardpoints\.lca_front: coordinate '2843.9' is not a number"),
+    ("damper half given", lambda s: s + "damper_upper = [2972.1, -380.5, 93.49]\n",
+     r"hardpoints: give both damper_upper and damper_lower"),
 ]
 
 
@@ -68,6 +76,22 @@ def test_inconsistent_seed001_rear_table(capsys, tmp_path):
     assert code == 2 and written == []
     assert "minicar_rear_as_printed.toml" in err
     assert re.search(r"knuckle point is 2\d\d\d mm from wheel_center.*upright", err)
+
+
+def test_failed_run_leaves_earlier_results_alone(capsys, tmp_path):
+    old = tmp_path / "out.csv"
+    old.write_text("earlier results\n")
+    code = main(["kinematics", str(HP / "minicar_front.toml"), "--travel", "0:400:50",
+                 "--csv", str(old), "--quiet"])
+    assert code == 2 and old.read_text() == "earlier results\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["out.csv"]
+
+
+def test_unreachable_roll_names_travel_and_roll(capsys, tmp_path):
+    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--roll", "0:40:10")
+    assert code == 2 and written == []
+    assert re.search(r"--travel/--roll: travel \+0\.00 mm at roll \+\d+\.00 deg needs wheel "
+                     r"travel -\d+\.\d+ mm, out of reach", err), err
 
 
 def test_missing_file(capsys, tmp_path):

@@ -344,3 +344,40 @@ def test_other_assembly_branch_is_detected_and_refused(minicar):
     # while the sweep from the design position stays on the design branch
     df = s.sweep(np.array([z_alt]))
     assert abs(df["toe_deg"][0]) < 1.0 and abs(np.degrees(theta2)) > 20
+
+
+@pytest.mark.parametrize("body", ["lca", "uca", "knuckle"])
+def test_spring_and_damper_carriers_match_central_differences(minicar, body):
+    """Spring on any carrier and a separate damper: MR is -dL/dz, and the carried points
+    keep their distances to the carrier's own joints (rigid body)."""
+    P = minicar.points
+    if body == "knuckle":
+        low = P["wheel_center"] + np.array([0.0, -60.0, 80.0])
+    else:
+        inner = 0.5 * (P[f"{body}_front"] + P[f"{body}_rear"])
+        low = 0.35 * inner + 0.65 * P[f"{body}_outer"]
+    pts = {"spring_lower": low, "spring_upper": low + np.array([5.0, 60.0, 250.0]),
+           "damper_lower": low + np.array([20.0, 0.0, 0.0]),
+           "damper_upper": low + np.array([20.0, 80.0, 240.0])}
+    hp = minicar.replace(pts, suspension=minicar.suspension.model_copy(
+        update={"spring_lower_body": body}))
+    s = CornerSolver(hp)
+    h = 1e-3
+    z = np.array([30 - h, 30, 30 + h])
+    df = s.sweep(z)
+    for what in ("spring", "damper"):
+        fd = (df[f"{what}_length_mm"][2] - df[f"{what}_length_mm"][0]) / (2 * h)
+        assert df[f"{what}_mr"][1] == pytest.approx(-fd, rel=1e-7)
+    assert df["spring_mr"][1] != pytest.approx(df["damper_mr"][1], rel=1e-3)
+    # rigid carrier: the lower spring seat keeps its distances to the carrier's joints
+    sol = s.solve(z)
+    for k in range(3):
+        pos = s.points(sol.q[:, k])
+        if body == "knuckle":
+            refs = {"wheel_center": pos["wheel_center"], "lca_outer": pos["lca_outer"]}
+        else:
+            refs = {f"{body}_front": P[f"{body}_front"], f"{body}_rear": P[f"{body}_rear"],
+                    f"{body}_outer": pos[f"{body}_outer"]}
+        for name, ref in refs.items():
+            assert np.linalg.norm(pos["spring_lower"] - ref) == pytest.approx(
+                np.linalg.norm(low - P[name]), abs=1e-9)

@@ -244,6 +244,13 @@ def _validate_points(hp: HardpointSet) -> None:
                 f"knuckle point is {d:.0f} mm from wheel_center, farther than a plausible "
                 f"upright ({N.UPRIGHT_REACH_MM:.0f} mm): the table is inconsistent "
                 "(points in different frames or a wrong digit?)", key=f"hardpoints.{name}")
+    lower, upper = ("lca_outer", "uca_outer") if t == "double_wishbone" else ("lca_outer", "strut_top")
+    if hp.points[upper][2] <= hp.points[lower][2]:
+        raise InputError(f"must be above {lower}: the steering axis runs upward from the lower "
+                         "ball joint (check the frame's z direction)", key=f"hardpoints.{upper}")
+    if t == "macpherson" and hp.points["strut_top"][2] <= hp.points["strut_lower"][2]:
+        raise InputError("must be above strut_lower (the strut axis points up to the top "
+                         "mount)", key="hardpoints.strut_top")
     inboard = -hp.side_sign * (hp.points["spindle"][1] - wc[1])
     if inboard <= 0:
         raise InputError(f"spindle must be inboard of wheel_center on a {hp.suspension.side} "
