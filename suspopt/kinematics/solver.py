@@ -34,12 +34,6 @@ _ACKERMANN = ca.Function("ackermann", _ack_sym, list(ackermann(*_ack_sym)))
 _rc_sym = [ca.SX.sym(n) for n in ("y1", "z1", "h1", "y2", "z2", "h2")]
 _AXLE_RC = ca.Function("axle_rc", _rc_sym, list(axle_roll_centre(*_rc_sym)))
 
-#: columns that :meth:`CornerSolver.sweep` adds from both corners of the axle
-AXLE_COLUMNS = {"ackermann_pct": ("%", "Ackermann, 100 % = ideal (both front wheels)"),
-                "turning_circle_m": ("m", "turning-circle diameter, 2 L / sin(outer angle)"),
-                "axle_rc_height_mm": ("mm", "axle roll centre from both corners' force lines"),
-                "axle_rc_lateral_mm": ("mm", "axle roll centre lateral position, + left")}
-
 
 @dataclass
 class Solution:
@@ -64,10 +58,11 @@ class CornerSolver:
         self.veh = m.vehicle_vector(hp)
         self._fast = _compiled_parts(m)
         self._tiles = {}
+        self._design = None
         self.branch0 = np.sign(np.array(m.branch(np.zeros(6), 0.0, self.p)).ravel())
         if np.any(self.branch0 == 0):
             raise KinematicsError("the design position sits on a dead point (a link is "
-                                  "tangent to its circle)", file=_file(hp))
+                                  "tangent to its circle)", file=hp.file)
 
     # -- solving --------------------------------------------------------------------------
     def solve(self, travel_mm, rack_mm=0.0, roll_deg=0.0) -> Solution:
@@ -78,9 +73,9 @@ class CornerSolver:
         t, r, f = t.ravel(), r.ravel(), f.ravel()
         for name, arr in (("travel", t), ("rack", r), ("roll", f)):
             if not np.all(np.isfinite(arr)):
-                raise KinematicsError(f"{name} values must be finite", file=_file(self.hp))
+                raise KinematicsError(f"{name} values must be finite", file=self.hp.file)
         if np.any(np.abs(f) >= 45):
-            raise KinematicsError("roll angles must be within ±45 deg", file=_file(self.hp))
+            raise KinematicsError("roll angles must be within ±45 deg", file=self.hp.file)
         n = len(t)
         zt = t
         if np.any(f != 0):
@@ -197,7 +192,7 @@ class CornerSolver:
         why = (f"the {', '.join(flipped)} would pass its dead point (assembly-branch change)"
                if flipped else "the linkage cannot close")
         err = KinematicsError(f"{asked}, out of reach: {why}; the geometry reaches "
-                              f"{got} at most in that direction", file=_file(self.hp),
+                              f"{got} at most in that direction", file=self.hp.file,
                               key=f"--{what}")
         err.station = zt if what == "travel" else None
         return err
@@ -230,7 +225,13 @@ class CornerSolver:
 
     def sweep(self, travel_mm=0.0, rack_mm=0.0, roll_deg=0.0) -> pd.DataFrame:
         """Full-factorial sweep over travel x rack x roll (row order: roll, rack, travel
-        with travel fastest), with the steering metrics that need both wheels."""
+        with travel fastest).
+
+        Columns: the inputs, :data:`METRICS`, then the axle metrics that need the opposite
+        corner (solved as this corner's mirror image): ``ackermann_pct`` and
+        ``turning_circle_m`` (rows with rack travel), ``axle_rc_height_mm`` and
+        ``axle_rc_lateral_mm`` (roll centre from both corners' force lines).
+        """
         T, R, F = np.meshgrid(np.atleast_1d(travel_mm), np.atleast_1d(rack_mm),
                               np.atleast_1d(roll_deg), indexing="ij")
         t, r, f = (a.transpose(2, 1, 0).ravel() for a in (T, R, F))
@@ -266,17 +267,15 @@ class CornerSolver:
 
     def design(self) -> dict[str, float]:
         """Metrics at the design position."""
-        m = np.array(self.model.metrics(np.zeros(6), 0.0, 0.0, 0.0, self.p, self.veh)).ravel()
-        return dict(zip(METRICS, m.tolist()))
+        if self._design is None:
+            m = np.array(self.model.metrics(np.zeros(6), 0.0, 0.0, 0.0, self.p, self.veh))
+            self._design = dict(zip(METRICS, m.ravel().tolist()))
+        return dict(self._design)
 
     def points(self, q, rack=0.0) -> dict[str, np.ndarray]:
         """Positions (ISO 8855 mm) of the moving points at pose q."""
         out = np.array(self._fast["points"](q, rack, self.p)).reshape(-1, 3)
         return dict(zip(self._fast["point_names"], out))
-
-
-def _file(hp):
-    return getattr(hp, "file", None)
 
 
 def _compiled_parts(m: KinematicModel) -> dict:
@@ -291,18 +290,7 @@ def _compiled_parts(m: KinematicModel) -> dict:
     res, _ = m.residual(q, z, r, p)
     du = ca.Function("du", [q, z, r, p], [ca.jacobian(res, ca.vertcat(z, r))])
     P, _ = m._unpack(p)
-    C = Corner(m.kind, P, q, r, m.side_sign, m.spring_lower_body)
-    moving = {"wheel_center": C.knuckle(P["wheel_center"]),
-              "spindle": C.knuckle(P["spindle"]),
-              "lca_outer": C.lca_outer(),
-              "tierod_outer": C.knuckle(P["tierod_outer"]),
-              "tierod_inner": C.tierod_inner(),
-              "spring_lower": C.spring_ends()[1],
-              "damper_lower": C.damper_ends()[1]}
-    if m.kind == "double_wishbone":
-        moving["uca_outer"] = C.knuckle(P["uca_outer"])
-    else:
-        moving["strut_lower"] = C.knuckle(P["strut_lower"])
+    moving = Corner(m.kind, P, q, r, m.side_sign, m.spring_lower_body).moving_points()
     parts = {
         "accumulator": _BySize(lambda n: step.mapaccum("path", n, [0], [0])),
         "metrics": _BySize(metrics.map),

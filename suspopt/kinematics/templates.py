@@ -105,12 +105,26 @@ class Corner:
         P = self.P
         if body == "knuckle":
             return self.knuckle(X)
-        if body == "body":
-            return X
         arm = {"lca": ("lca_front", "lca_rear", "lca_outer"),
                "uca": ("uca_front", "uca_rear", "uca_outer")}[body]
         Ra = arm_rotation(P[arm[0]], P[arm[1]], P[arm[2]], self.knuckle(P[arm[2]]))
         return P[arm[0]] + Ra @ (X - P[arm[0]])
+
+    def moving_points(self) -> dict:
+        """Current positions of the points that move (for drawings and checks)."""
+        P = self.P
+        out = {"wheel_center": self.knuckle(P["wheel_center"]),
+               "spindle": self.knuckle(P["spindle"]),
+               "lca_outer": self.lca_outer(),
+               "tierod_outer": self.knuckle(P["tierod_outer"]),
+               "tierod_inner": self.tierod_inner(),
+               "spring_lower": self.spring_ends()[1],
+               "damper_lower": self.damper_ends()[1]}
+        if self.kind == "double_wishbone":
+            out["uca_outer"] = self.knuckle(P["uca_outer"])
+        else:
+            out["strut_lower"] = self.knuckle(P["strut_lower"])
+        return out
 
     def spring_ends(self):
         return self.P["spring_upper"], self.carried(self.P["spring_lower"], self.spring_lower_body)
