@@ -69,10 +69,9 @@ VEHICLE_PARAMS = ("wheelbase_mm", "cg_height_mm", "brake_front_fraction",
                   "spring_free_length_known")
 
 
-def wheel_frame(wc, spin_inboard, loaded_radius):
-    """Contact point and downward wheel-plane direction from the wheel centre."""
-    down = -(EZ - spin_inboard[2] * spin_inboard)
-    down = unit(down)
+def contact_point(wc, spin_inboard, loaded_radius):
+    """Wheel centre + loaded radius along the wheel plane's downward direction."""
+    down = unit(-(EZ - spin_inboard[2] * spin_inboard))
     return wc + loaded_radius * down
 
 
@@ -85,7 +84,7 @@ def roll_rotation(phi):
 def design_values(P, loaded_radius, side_sign):
     """Contact point and half track at the design position."""
     a0 = unit(P["spindle"] - P["wheel_center"])
-    cp0 = wheel_frame(P["wheel_center"], a0, loaded_radius)
+    cp0 = contact_point(P["wheel_center"], a0, loaded_radius)
     return cp0, side_sign * cp0[1]
 
 
@@ -95,12 +94,11 @@ def roll_travel(phi, P, loaded_radius, side_sign):
     return -side_sign * half_track0 * ca.tan(phi)
 
 
-def corner_metrics(kind, P, loaded_radius, veh, q, z, rack, phi, side_sign,
-                   spring_lower_body="lca"):
-    """Ordered dict of metric expressions (see :data:`METRICS`)."""
-    s = side_sign
+def corner_metrics(C: Corner, q, z, phi, loaded_radius, veh):
+    """Ordered dict of metric expressions (see :data:`METRICS`) of corner C at pose q
+    (the symbol C was built with), travel z and body roll phi."""
+    s, P, rack, kind = C.s, C.P, C.rack, C.kind
     V = dict(zip(VEHICLE_PARAMS, ca.vertsplit(veh)))
-    C = Corner(kind, P, q, rack, s, spring_lower_body)
     res = C.closure(z)
     Jq = ca.jacobian(res, q)
     qz = -ca.solve(Jq, ca.jacobian(res, z))
@@ -122,7 +120,7 @@ def corner_metrics(kind, P, loaded_radius, veh, q, z, rack, phi, side_sign,
     wc_b = C.knuckle(P["wheel_center"])
     a = Rphi @ (C.R @ unit(P["spindle"] - P["wheel_center"]))
     wc = G(wc_b)
-    cp = wheel_frame(wc, a, loaded_radius)
+    cp = contact_point(wc, a, loaded_radius)
     camber = ca.asin(a[2])
     toe = ca.atan2(-a[0], -s * a[1])
 

@@ -50,7 +50,7 @@ class KinematicModel:
         self.residual = ca.Function("residual", [q, z, rack, p], [res, Jq],
                                     ["q", "z", "rack", "p"], ["res", "jac"])
         self.branch = ca.Function("branch", [q, rack, p], [corner.branch_indicators()])
-        m = corner_metrics(kind, P, radius, veh, q, z, rack, phi, side_sign, spring_lower_body)
+        m = corner_metrics(corner, q, z, phi, radius, veh)
         self.metrics = ca.Function("metrics", [q, z, rack, phi, p, veh],
                                    [ca.vertcat(*m.values())],
                                    ["q", "z", "rack", "phi", "p", "veh"], ["m"], CSE)
