@@ -55,3 +55,18 @@ def side_view_planar(axle="front", brakes="outboard"):
                         vehicle=VehicleInfo(wheelbase_mm=2600.0, cg_height_mm=520.0,
                                             brake_front_fraction=0.7, drive_front_fraction=0.4,
                                             brakes=brakes))
+
+
+def planar_macpherson():
+    """A planar MacPherson strut: lower-arm axis along x, knuckle points at x = 0, a tie
+    rod copying the lower arm 150 mm behind it. Its front-view instant centre is where
+    the lower-arm line meets the perpendicular to the strut through the top mount."""
+    lo_in, lo_out = (380.0, 160.0), (730.0, 140.0)
+    pts = {"lca_front": (200, *lo_in), "lca_rear": (-200, *lo_in), "lca_outer": (0, *lo_out),
+           "tierod_inner": (-150, *lo_in), "tierod_outer": (-150, *lo_out),
+           "strut_top": (0, 620, 850), "strut_lower": (0, 650, 430),
+           "spring_upper": (0, 625, 820), "spring_lower": (0, 655, 560),
+           "wheel_center": (0, 770, 310), "spindle": (0, 670, 310)}
+    return HardpointSet(SuspensionInfo(name="planar strut", type="macpherson"),
+                        WheelInfo(loaded_radius_mm=310.0),
+                        {k: np.array(v, float) for k, v in pts.items()})

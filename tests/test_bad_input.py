@@ -33,6 +33,8 @@ CASES = [
     ("unknown table", lambda s: s + "\n[tyres]\nx = 1\n", r"tyres: unknown table"),
     ("missing point", lambda s: re.sub(r"^uca_rear = .*$", "", s, flags=re.M),
      r"hardpoints: missing point\(s\) .*uca_rear"),
+    ("point name typo", lambda s: s.replace("uca_rear = ", "uca_raer = "),
+     r"missing point\(s\) .*uca_rear \(a typo\? 'uca_raer' for 'uca_rear'\?\)"),
     ("nan", lambda s: s.replace("[2843.9, -231.5, -197.1]", "[2843.9, nan, -197.1]"),
      r"hardpoints\.lca_front: coordinate nan is not finite"),
     ("unknown frame", lambda s: s.replace('frame = "adams"', 'frame = "sae"'),

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import HP, knuckle_np
-from geometries import parallel_equal_arms, planar_sla
+from geometries import parallel_equal_arms, planar_macpherson, planar_sla
 from suspopt.errors import KinematicsError
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.solver import CornerSolver
@@ -129,6 +129,21 @@ def test_planar_sla_instant_centre_closed_form():
     assert dtrack == pytest.approx((ic[1] - cp[1]) / (770 - ic[0]), rel=1e-6)
 
 
+def test_planar_macpherson_instant_centre_closed_form():
+    hp = planar_macpherson()
+    d = CornerSolver(hp).design()
+    yz = lambda n: hp[n][1:]  # noqa: E731
+    axis = yz("strut_top") - yz("strut_lower")
+    normal_point = yz("strut_top") + np.array([axis[1], -axis[0]])   # perpendicular line
+    ic = _line_intersection(yz("lca_front"), yz("lca_outer"), yz("strut_top"), normal_point)
+    cp = np.array([770.0, 0.0])
+    rc = cp[1] + (ic[1] - cp[1]) * (0 - cp[0]) / (ic[0] - cp[0])
+    assert d["rc_height_mm"] == pytest.approx(rc, abs=1e-9)
+    assert d["rc_height_geometric_mm"] == pytest.approx(rc, abs=1e-9)
+    assert d["fvsa_mm"] == pytest.approx(np.linalg.norm(ic - cp), rel=1e-12)
+    assert d["camber_gain_deg_per_mm"] == pytest.approx(-np.degrees(1 / (770 - ic[0])), rel=1e-10)
+
+
 # -- exact derivatives against central finite differences ----------------------------------
 
 @pytest.mark.parametrize("name", FILES)
@@ -225,6 +240,17 @@ def test_seed001_steering(minicar):
     assert inner["road_wheel_angle_deg"] > 0 > outer["road_wheel_angle_deg"]
     assert inner["camber_deg"] > 0 > outer["camber_deg"]
     assert (df["mechanical_trail_mm"] > 0).all()
+
+
+def test_seed001_outer_wheel_camber_in_roll(minicar):
+    # "a camber of 1.5 deg of the external wheel is obtained at a 2 deg roll" (body
+    # relative): roll -2 deg puts the left corner outside, in bump by 650 tan(2 deg)
+    df = CornerSolver(minicar).sweep(0.0, 0.0, -2.0)
+    body_camber = df["camber_deg"][0] + (-2.0)            # ground -> body frame
+    assert df["wheel_travel_mm"][0] == pytest.approx(650 * math.tan(math.radians(2)), rel=1e-12)
+    assert abs(body_camber) == pytest.approx(1.5, abs=0.2)
+    heave = CornerSolver(minicar).sweep(df["wheel_travel_mm"].to_numpy())
+    assert body_camber == pytest.approx(heave["camber_deg"][0], abs=1e-9)
 
 
 def test_ackermann_closed_form():

@@ -225,7 +225,12 @@ def _validate_points(hp: HardpointSet) -> None:
             raise InputError("coordinates must be three finite numbers", key=f"hardpoints.{name}")
     missing = [n for n in N.REQUIRED[t] if n not in hp.points]
     if missing:
-        raise InputError(f"missing point(s) for a {t} corner: {', '.join(missing)}",
+        known = set(N.REQUIRED[t]) | set(N.OPTIONAL[t])
+        extras = [n for n in hp.points if n not in known]
+        hints = [f"{close[0]!r} for {m!r}?" for m in missing
+                 if (close := difflib.get_close_matches(m, extras, n=1, cutoff=0.75))]
+        hint = f" (a typo? {'; '.join(hints)})" if hints else ""
+        raise InputError(f"missing point(s) for a {t} corner: {', '.join(missing)}{hint}",
                          key="hardpoints")
     for a, b in N.DISTINCT_PAIRS[t]:
         if a in hp.points and b in hp.points:
