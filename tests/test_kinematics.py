@@ -249,8 +249,10 @@ def test_seed001_outer_wheel_camber_in_roll(minicar):
     body_camber = df["camber_deg"][0] + (-2.0)            # ground -> body frame
     assert df["wheel_travel_mm"][0] == pytest.approx(650 * math.tan(math.radians(2)), rel=1e-12)
     assert abs(body_camber) == pytest.approx(1.5, abs=0.2)
+    # the same body travel in heave gives the same body camber (to 1e-5 deg: with toe,
+    # rolling the spin axis about x does not subtract exactly phi from its inclination)
     heave = CornerSolver(minicar).sweep(df["wheel_travel_mm"].to_numpy())
-    assert body_camber == pytest.approx(heave["camber_deg"][0], abs=1e-9)
+    assert body_camber == pytest.approx(heave["camber_deg"][0], abs=1e-5)
 
 
 def test_ackermann_closed_form():
