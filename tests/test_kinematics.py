@@ -409,3 +409,14 @@ def test_spring_and_damper_carriers_match_central_differences(minicar, body):
         for name, ref in refs.items():
             assert np.linalg.norm(pos["spring_lower"] - ref) == pytest.approx(
                 np.linalg.norm(low - P[name]), abs=1e-9)
+
+
+def test_compiled_code_agrees_with_the_casadi_virtual_machine(sedan):
+    from suspopt.kinematics.compiled import compiled
+    s = CornerSolver(sedan)
+    native = compiled(s.model.metrics)
+    rng = np.random.default_rng(1)
+    q = rng.normal(scale=[5, 5, 20, 0.02, 0.02, 0.02])
+    args = (q, 12.0, 8.0, 0.03, s.p, s.veh)
+    np.testing.assert_allclose(np.array(native(*args)), np.array(s.model.metrics(*args)),
+                               rtol=1e-12, atol=1e-12)

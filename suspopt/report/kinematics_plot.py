@@ -23,6 +23,10 @@ AXES = (("travel_mm", "wheel travel [mm] (+ bump)"), ("rack_mm", "rack travel [m
 def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "") -> None:
     """Write the sheet (PNG, PDF or SVG by suffix) for a sweep table."""
     x, xlabel = next(((c, lab) for c, lab in AXES if df[c].nunique() > 1), AXES[0])
+    panels = list(PANELS)
+    if df["roll_deg"].nunique() > 1 and "axle_rc_height_mm" in df:
+        # in roll the corner's symmetric construction is not the axle's roll centre
+        panels[3] = ("axle_rc_height_mm", "axle roll-centre height [mm]")
     others = [c for c, _ in AXES if c != x and df[c].nunique() > 1]
     fig, axes = plt.subplots(2, 4, figsize=(15, 7.5), constrained_layout=True)
     groups = df.groupby(others) if others else [((), df)]
@@ -30,9 +34,9 @@ def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "") -> No
         key = key if isinstance(key, tuple) else (key,)
         label = ", ".join(f"{c} {v:g}" for c, v in zip(others, key)) or None
         g = g.sort_values(x)
-        for ax, (col, ylabel) in zip(axes.flat, PANELS):
+        for ax, (col, ylabel) in zip(axes.flat, panels):
             ax.plot(g[x], g[col], marker="." if len(g) < 30 else None, label=label)
-    for ax, (col, ylabel) in zip(axes.flat, PANELS):
+    for ax, (col, ylabel) in zip(axes.flat, panels):
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
         ax.grid(True, alpha=0.3)
