@@ -81,7 +81,8 @@ def cmd_kinematics(args) -> int:
     # everything is computed: only now write outputs (each atomically)
     if args.csv:
         from .atomic import write_text
-        write_text(args.csv, df.to_csv(index=False, float_format="%.9g", na_rep="nan"))
+        table = df + 0.0                       # no "-0" in the file
+        write_text(args.csv, table.to_csv(index=False, float_format="%.9g", na_rep="nan"))
     if args.json:
         from .atomic import write_text
         reasons = undefined_reasons(hp, design)
@@ -164,15 +165,13 @@ def _join_negative_ranges(argv: list[str]) -> list[str]:
     """Let ``--travel -50:50:5`` through: argparse would read -50:50:5 as an option."""
     out, i = [], 0
     while i < len(argv):
-        a = argv[i]
-        if a in RANGE_OPTIONS and i + 1 < len(argv) and argv[i + 1].startswith("-") \
-                and argv[i + 1][1:2].isdigit() or (a in RANGE_OPTIONS and i + 1 < len(argv)
-                                                   and argv[i + 1][:2] == "-."):
-            out.append(f"{a}={argv[i + 1]}")
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if argv[i] in RANGE_OPTIONS and nxt[:1] == "-" and nxt[1:2].isdigit() | (nxt[1:2] == "."):
+            out.append(f"{argv[i]}={nxt}")
             i += 2
-            continue
-        out.append(a)
-        i += 1
+        else:
+            out.append(argv[i])
+            i += 1
     return out
 
 

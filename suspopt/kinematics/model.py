@@ -49,6 +49,8 @@ class KinematicModel:
         Jq = ca.jacobian(res, q)
         self.residual = ca.Function("residual", [q, z, rack, p], [res, Jq],
                                     ["q", "z", "rack", "p"], ["res", "jac"])
+        self.input_jacobian = ca.Function("input_jacobian", [q, z, rack, p],
+                                          [ca.jacobian(res, ca.vertcat(z, rack))])
         self.branch = ca.Function("branch", [q, rack, p], [corner.branch_indicators()])
         m = corner_metrics(corner, q, z, phi, radius, veh)
         self.metrics = ca.Function("metrics", [q, z, rack, phi, p, veh],
@@ -62,17 +64,14 @@ class KinematicModel:
         state = ca.SX.sym("state", 8)
         u = ca.SX.sym("u", 2)
         q_prev, z_prev, r_prev = state[0:6], state[6], state[7]
-        res_p = ca.substitute(res, ca.vertcat(q, z, rack), ca.vertcat(q_prev, z_prev, r_prev))
-        Jq_p = ca.substitute(Jq, ca.vertcat(q, z, rack), ca.vertcat(q_prev, z_prev, r_prev))
-        Ju_p = ca.substitute(ca.jacobian(res, ca.vertcat(z, rack)), ca.vertcat(q, z, rack),
-                             ca.vertcat(q_prev, z_prev, r_prev))
+        res_p, Jq_p = self.residual(q_prev, z_prev, r_prev, p)
+        Ju_p = self.input_jacobian(q_prev, z_prev, r_prev, p)
         qk = q_prev - ca.solve(Jq_p, res_p + Ju_p @ (u - ca.vertcat(z_prev, r_prev)))
         newton = ca.Function("newton", [q, z, rack, p], [q - ca.solve(Jq, res)])
         for _ in range(NEWTON_ITERATIONS):
             qk = newton(qk, u[0], u[1], p)
         rk, _ = self.residual(qk, u[0], u[1], p)
         out = ca.vertcat(qk, ca.norm_inf(rk), self.branch(qk, u[1], p))
-        self.n_out = out.numel()
         self.step = ca.Function("step", [state, u, p], [ca.vertcat(qk, u), out], CSE)
 
     # -- parameters ---------------------------------------------------------------------
@@ -84,10 +83,6 @@ class KinematicModel:
         """The parameter vector p of a hardpoint set."""
         xyz = [hp.points[n] for n in self.point_names]
         return np.concatenate(xyz + [np.array([hp.wheel.loaded_radius_mm])])
-
-    def unpack(self, p) -> dict[str, np.ndarray]:
-        p = np.asarray(p, dtype=float).ravel()
-        return {n: p[3 * i:3 * i + 3].copy() for i, n in enumerate(self.point_names)}
 
     @staticmethod
     def vehicle_vector(hp: HardpointSet) -> np.ndarray:

@@ -157,7 +157,7 @@ class CornerSolver:
     def _newton(self, fn, q, z, r, zn, rn):
         """Predictor-corrector from (q, z, r) to (zn, rn)."""
         res, J = (np.array(a) for a in fn(q, z, r, self.p))
-        Ju = self._fast["du"](q, z, r, self.p)
+        Ju = self.model.input_jacobian(q, z, r, self.p)
         try:
             qn = q - np.linalg.solve(J, res.ravel() + np.array(Ju) @ np.array([zn - z, rn - r]))
         except np.linalg.LinAlgError:
@@ -285,10 +285,8 @@ def _compiled_parts(m: KinematicModel) -> dict:
 
     step = compiled(m.step)
     metrics = compiled(m.metrics)
-    q, z, r = ca.SX.sym("q", 6), ca.SX.sym("z"), ca.SX.sym("r")
+    q, r = ca.SX.sym("q", 6), ca.SX.sym("r")
     p = ca.SX.sym("p", m.n_p)
-    res, _ = m.residual(q, z, r, p)
-    du = ca.Function("du", [q, z, r, p], [ca.jacobian(res, ca.vertcat(z, r))])
     P, _ = m._unpack(p)
     moving = Corner(m.kind, P, q, r, m.side_sign, m.spring_lower_body).moving_points()
     parts = {
@@ -296,7 +294,6 @@ def _compiled_parts(m: KinematicModel) -> dict:
         "metrics": _BySize(metrics.map),
         "roll_travel": _BySize(m.roll_travel.map),
         "residual": m.residual,
-        "du": du,
         "points": ca.Function("points", [q, r, p], [ca.vertcat(*moving.values())]),
         "point_names": tuple(moving),
     }
