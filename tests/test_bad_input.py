@@ -45,6 +45,12 @@ CASES = [
      r"hardpoints\.lca_front: a point must be a list \[x, y, z\]"),
     ("unit typo", lambda s: s.replace("loaded_radius_mm", "loaded_radius_m"),
      r"wheel\.loaded_radius_m: unknown key"),
+    ("radius in metres", lambda s: s.replace("343.0", "0.343"),
+     r"wheel\.loaded_radius_mm: 0\.343 mm puts the ground above the lower ball joint"),
+    ("points in metres", lambda s: re.sub(r"\[([-\d.]+), ([-\d.]+), ([-\d.]+)\]",
+                                          lambda m: "[" + ", ".join(str(float(v) / 1000)
+                                                                    for v in m.groups()) + "]", s),
+     r"hardpoints: the points span only 0\.\d+ mm: suspopt reads millimetres"),
     ("negative radius", lambda s: s.replace("343.0", "-343.0"),
      r"wheel\.loaded_radius_mm: Input should be greater than 0"),
     ("wrong side", lambda s: s.replace('side = "left"', 'side = "right"'),

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from conftest import DATA, HP, all_hardpoint_files
-from suspopt.geometry import load_hardpoints, read_points_csv, rename_points, save_hardpoints
+from suspopt.geometry import (load_hardpoints, read_points_csv, rename_points, save_hardpoints,
+                              write_points_csv)
 
 # seed 001 Table 9, as printed (MotionView frame: x rearward, y right, z up)
 TABLE9 = {"wheel_center": (2980, -650, -41.51), "lca_outer": (2957.1, -603.4, -172.9),
@@ -96,3 +97,22 @@ def test_csv_reader_rejects_bad_rows(tmp_path):
 def test_shipped_rear_table_is_not_among_the_hardpoint_sets():
     assert not (HP / "minicar_rear.toml").exists()
     assert (DATA / "minicar_rear_as_printed.toml").exists()
+
+
+@pytest.mark.parametrize("path", all_hardpoint_files(), ids=lambda p: p.name)
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_adams_csv_export_imports_back(path, side, tmp_path):
+    hp = load_hardpoints(path)
+    hp = hp if side == hp.suspension.side else hp.mirrored()
+    write_points_csv(hp, tmp_path / "pts.csv", names="adams", frame="adams")
+    prefix = "hpl_" if side == "left" else "hpr_"
+    assert all(line.startswith(prefix) for line in
+               (tmp_path / "pts.csv").read_text().splitlines()[1:])
+    toml = tmp_path / "via_csv.toml"
+    toml.write_text(f'[suspension]\nname = "x"\ntype = "{hp.type}"\nframe = "adams"\n'
+                    f'side = "{side}"\n[wheel]\nloaded_radius_mm = '
+                    f'{hp.wheel.loaded_radius_mm}\n[import]\ncsv = "pts.csv"\nnames = "adams"\n')
+    back = load_hardpoints(toml)
+    assert set(back.points) == set(hp.points)
+    for k in hp.points:
+        np.testing.assert_allclose(back[k], hp[k], atol=1e-6, err_msg=k)

@@ -5,6 +5,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from suspopt.geometry import load_hardpoints, save_hardpoints
 from suspopt.kinematics.model import model_for
 from suspopt.kinematics.solver import CornerSolver
 
@@ -59,7 +60,7 @@ def optimise(hp):
     return hp.replace(new_points), moved, bounds
 
 
-def test_ipopt_moves_hardpoints_to_kinematic_targets(minicar):
+def test_ipopt_moves_hardpoints_to_kinematic_targets(minicar, tmp_path):
     before = CornerSolver(minicar).design()
     assert before["camber_gain_deg_per_mm"] == pytest.approx(-0.058, abs=0.001)
     assert before["rc_height_mm"] == pytest.approx(99, abs=1.0)
@@ -68,9 +69,10 @@ def test_ipopt_moves_hardpoints_to_kinematic_targets(minicar):
     assert np.all(np.abs(moved) <= bounds + 1e-8)
     assert np.abs(moved).max() > 1.0                # it really had to move something
 
-    # independent confirmation: fresh numeric solver on the optimised file, and the
-    # derivatives re-derived by central differences of re-solved positions
-    s = CornerSolver(hp)
+    # independent confirmation: the optimised hardpoint file, written and read back, in a
+    # fresh numeric solver; the derivatives re-derived by central differences
+    save_hardpoints(hp, tmp_path / "optimised.toml")
+    s = CornerSolver(load_hardpoints(tmp_path / "optimised.toml"))
     d = s.design()
     assert d["camber_gain_deg_per_mm"] == pytest.approx(-0.050, abs=1e-7)
     assert d["rc_height_mm"] == pytest.approx(75.0, abs=1e-6)

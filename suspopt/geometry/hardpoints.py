@@ -232,6 +232,11 @@ def _validate_points(hp: HardpointSet) -> None:
         hint = f" (a typo? {'; '.join(hints)})" if hints else ""
         raise InputError(f"missing point(s) for a {t} corner: {', '.join(missing)}{hint}",
                          key="hardpoints")
+    req = np.array([hp.points[n] for n in N.REQUIRED[t]])
+    span = float(np.linalg.norm(req.max(axis=0) - req.min(axis=0)))
+    if span < N.MIN_SPAN_MM:
+        raise InputError(f"the points span only {span:.3g} mm: suspopt reads millimetres "
+                         "(are they in metres?)", key="hardpoints")
     for a, b in N.DISTINCT_PAIRS[t]:
         if a in hp.points and b in hp.points:
             d = float(np.linalg.norm(hp.points[a] - hp.points[b]))
@@ -256,6 +261,9 @@ def _validate_points(hp: HardpointSet) -> None:
     if t == "macpherson" and hp.points["strut_top"][2] <= hp.points["strut_lower"][2]:
         raise InputError("must be above strut_lower (the strut axis points up to the top "
                          "mount)", key="hardpoints.strut_top")
+    if hp.ground_z() >= hp.points["lca_outer"][2]:
+        raise InputError(f"{hp.wheel.loaded_radius_mm:g} mm puts the ground above the lower "
+                         "ball joint (is it in metres?)", key="wheel.loaded_radius_mm")
     inboard = -hp.side_sign * (hp.points["spindle"][1] - wc[1])
     if inboard <= 0:
         raise InputError(f"spindle must be inboard of wheel_center on a {hp.suspension.side} "

@@ -84,6 +84,32 @@ def read_points_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
     return points
 
 
+def write_points_csv(hp: HardpointSet, path: str | os.PathLike, names: str = "suspopt",
+                     frame: str | None = None) -> None:
+    """Write the points as a ``name,x,y,z`` table (mm, in ``frame``, default the file's),
+    with suspopt names or Adams/Car names (``hpl_``/``hpr_`` by side)."""
+    from .frames import from_iso
+
+    frame = frame or hp.source_frame
+    if names == "adams":
+        prefix = {"left": "hpl_", "right": "hpr_"}[hp.suspension.side]
+        inverse = {}
+        for adams, targets in N.ADAMS.items():
+            for t in targets:
+                # prefer a one-to-one alias (an explicit spring seat over the top mount)
+                if t not in inverse or (len(targets) == 1 and len(N.ADAMS[inverse[t]]) > 1):
+                    inverse[t] = adams
+        label = lambda n: prefix + inverse.get(n, n)  # noqa: E731
+    elif names == "suspopt":
+        label = lambda n: n  # noqa: E731
+    else:
+        raise ValueError(f"unknown naming {names!r}")
+    rows = ["name,x,y,z"] + [f"{label(n)},{x:.6f},{y:.6f},{z:.6f}"
+                             for n, (x, y, z) in ((n, from_iso(v, frame))
+                                                  for n, v in hp.points.items())]
+    write_text(path, "\n".join(rows) + "\n")
+
+
 def rename_points(points: dict[str, np.ndarray], names: str, side: str,
                   mapping: dict[str, str] | None = None, *, file: str | None = None
                   ) -> dict[str, np.ndarray]:
@@ -108,11 +134,11 @@ def rename_points(points: dict[str, np.ndarray], names: str, side: str,
         for src, xyz in points.items():
             if src in used or not src.startswith(prefix):
                 continue
+            used.add(src)
             targets = N.ADAMS.get(src[len(prefix):])
-            if targets is None:
+            if targets is None:                   # an extra point: keep it, unprefixed
                 out.setdefault(src[len(prefix):], xyz)
                 continue
-            used.add(src)
             for t in targets:
                 # a one-to-one alias beats an implied one (an explicit upper seat beats
                 # the top mount as spring end)

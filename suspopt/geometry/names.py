@@ -35,6 +35,7 @@ DISTINCT_PAIRS = {
                    ("wheel_center", "spindle"), ("spring_upper", "spring_lower")),
 }
 COINCIDENT_MM = 1e-3
+MIN_SPAN_MM = 50.0        # a corner smaller than this was written in metres
 
 # Adams/Car template names (without the hpl_/hpr_ side prefix) -> suspopt names.
 # One Adams point may feed two suspopt points (the top mount is the strut pivot and,
