@@ -420,3 +420,17 @@ def test_compiled_code_agrees_with_the_casadi_virtual_machine(sedan):
     args = (q, 12.0, 8.0, 0.03, s.p, s.veh)
     np.testing.assert_allclose(np.array(native(*args)), np.array(s.model.metrics(*args)),
                                rtol=1e-12, atol=1e-12)
+
+
+def test_tierod_arm_angle_closed_form(minicar):
+    P = minicar.points
+    lo, uo, to, ti = P["lca_outer"], P["uca_outer"], P["tierod_outer"], P["tierod_inner"]
+    u = (uo - lo) / np.linalg.norm(uo - lo)
+    arm = to - (lo + u * np.dot(to - lo, u))
+    rod = ti - to
+    expected = math.degrees(math.acos(arm @ rod / np.linalg.norm(arm) / np.linalg.norm(rod)))
+    s = CornerSolver(minicar)
+    assert s.design()["tierod_arm_angle_deg"] == pytest.approx(expected, abs=1e-9)
+    # seed 001 design rule: between 20 and 160 deg over the steering range
+    df = s.sweep(0.0, np.linspace(-47.1, 47.1, 9))
+    assert df["tierod_arm_angle_deg"].between(20, 160).all()

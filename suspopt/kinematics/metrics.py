@@ -60,6 +60,7 @@ METRICS = {
     "road_wheel_angle_deg": ("deg", "road-wheel steer angle, + to the left (yaw)"),
     "steer_gain_deg_per_mm": ("deg/mm", "d(road-wheel angle)/d(rack)"),
     "steering_ratio": ("-", "d(steering-wheel angle)/d(road-wheel angle)"),
+    "tierod_arm_angle_deg": ("deg", "angle between tie rod and steering arm (toggle at 0/180)"),
 }
 
 #: vehicle parameter vector layout (NaN where unknown)
@@ -184,6 +185,12 @@ def corner_metrics(C: Corner, q, z, phi, loaded_radius, veh):
     dz_dphi = -s * half_track0 / ca.cos(phi) ** 2
     roll_camber = ca.jacobian(camber, phi) + d_dz(camber) * dz_dphi
 
+    # steering arm: from the steering axis, perpendicular, to the outer tie-rod joint
+    to = G(C.knuckle(P["tierod_outer"]))
+    foot = lo + u * ca.dot(to - lo, u)
+    tierod = G(C.tierod_inner()) - to
+    tierod_arm = ca.acos(ca.dot(unit(to - foot), unit(tierod)))
+
     yaw = -s * toe
     steer_gain = d_dr(yaw) * DEG
     ratio = (360.0 / V["c_factor_mm_per_rev"]) / ca.fabs(steer_gain)
@@ -236,6 +243,7 @@ def corner_metrics(C: Corner, q, z, phi, loaded_radius, veh):
         "road_wheel_angle_deg": yaw * DEG,
         "steer_gain_deg_per_mm": steer_gain,
         "steering_ratio": ratio,
+        "tierod_arm_angle_deg": tierod_arm * DEG,
     }
     assert list(out) == list(METRICS)
     return out
