@@ -207,6 +207,10 @@ def test_seed001_front_design_position(minicar):
     # caster: the points give atan(15.6 / 261.6) = 3.41 deg; the thesis prints 3.79 deg
     assert d["caster_deg"] == pytest.approx(math.degrees(math.atan2(15.6, 261.6)), abs=1e-9)
     assert abs(d["caster_deg"] - 3.79) > 0.3
+    # 3.79 deg is reached only about 22 mm into bump, beyond the laden static deflection
+    z = np.arange(0.0, 40.0, 0.5)
+    at = np.interp(3.79, CornerSolver(minicar).sweep(z)["caster_deg"], z)
+    assert 20.0 < at < 24.0
     # closed form of the static steering axis (5L -> 5U) on the ground plane z = -384.51
     lo, up = np.array([-2957.1, 603.4, -172.9]), np.array([-2972.7, 543.2, 88.7])
     g = lo + (up - lo) * (-384.51 - lo[2]) / (up[2] - lo[2])
