@@ -13,6 +13,8 @@ import numpy as np
 from . import __version__
 from .errors import InputError
 
+MAX_POSITIONS = 1_000_000
+
 # (column, header, format) of the terminal sweep table
 TABLE_COLUMNS = (("travel_mm", "travel\nmm", ".1f"), ("rack_mm", "rack\nmm", ".1f"),
                  ("roll_deg", "roll\ndeg", ".2f"), ("camber_deg", "camber\ndeg", ".3f"),
@@ -43,9 +45,9 @@ def parse_range(text: str, option: str) -> np.ndarray:
     if b < a:
         raise InputError(f"B must not be below A, got {a:g}:{b:g}", key=option)
     n = int(math.floor((b - a) / step + 1e-9)) + 1
-    if n > 100_000:
-        raise InputError(f"{n} stations is too many (at most 100000)", key=option)
-    return a + step * np.arange(n)
+    if n > MAX_POSITIONS:
+        raise InputError(f"{n} stations is too many (at most {MAX_POSITIONS})", key=option)
+    return np.round(a + step * np.arange(n), 9)     # 0.1 steps without 0.30000000000000004
 
 
 def _check_output(path: str | None, option: str) -> None:
@@ -67,6 +69,10 @@ def cmd_kinematics(args) -> int:
     roll = parse_range(args.roll, "--roll") if args.roll else None
     if travel is None and rack is None and roll is None:
         travel = parse_range("-50:50:10", "--travel")
+    n = np.prod([len(a) for a in (travel, rack, roll) if a is not None])
+    if n > MAX_POSITIONS:
+        raise InputError(f"the sweep has {n} positions, more than {MAX_POSITIONS}",
+                         key="--travel/--rack/--roll")
     for path, opt in ((args.csv, "--csv"), (args.json, "--json"), (args.plot, "--plot")):
         _check_output(path, opt)
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".pdf", ".svg"):

@@ -131,6 +131,17 @@ def test_bad_range(capsys, tmp_path, spec, pattern):
     assert code == 2 and written == [] and f"--travel: " in err and pattern in err
 
 
+def test_roll_beyond_45_deg(capsys, tmp_path):
+    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--roll", "0:50:10")
+    assert code == 2 and written == [] and "--roll: roll angles must be within" in err
+
+
+def test_too_many_positions(capsys, tmp_path):
+    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--travel",
+                             "0:999:0.5", "--rack", "0:999:0.5")
+    assert code == 2 and written == [] and "more than 1000000" in err
+
+
 def test_output_folder_must_exist(capsys, tmp_path):
     code = main(["kinematics", str(HP / "minicar_front.toml"), "--csv",
                  str(tmp_path / "no" / "such" / "dir.csv"), "--quiet"])

@@ -73,9 +73,11 @@ class CornerSolver:
         t, r, f = t.ravel(), r.ravel(), f.ravel()
         for name, arr in (("travel", t), ("rack", r), ("roll", f)):
             if not np.all(np.isfinite(arr)):
-                raise KinematicsError(f"{name} values must be finite", file=self.hp.file)
+                raise KinematicsError(f"{name} values must be finite", file=self.hp.file,
+                                      key=f"--{name}")
         if np.any(np.abs(f) >= 45):
-            raise KinematicsError("roll angles must be within ±45 deg", file=self.hp.file)
+            raise KinematicsError("roll angles must be within ±45 deg", file=self.hp.file,
+                                  key="--roll")
         n = len(t)
         zt = t
         if np.any(f != 0):
