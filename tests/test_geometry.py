@@ -21,7 +21,8 @@ def test_adams_frame_is_converted_to_iso8855(minicar):
 
 def test_ground_plane_from_loaded_radius(minicar):
     # zero camber: the ground is 343 mm below the wheel centre (seed 001: z = -384.51)
-    assert minicar.ground_z() == pytest.approx(-384.51, abs=1e-9)
+    from suspopt.kinematics import CornerSolver
+    assert CornerSolver(minicar).design()["contact_point_z_mm"] == pytest.approx(-384.51, abs=1e-9)
 
 
 @pytest.mark.parametrize("path", all_hardpoint_files(), ids=lambda p: p.name)

@@ -119,15 +119,6 @@ class HardpointSet:
                             spring=self.spring, vehicle=self.vehicle,
                             source_frame=self.source_frame)
 
-    def ground_z(self) -> float:
-        """Height of the design ground plane (ISO z, mm): wheel centre minus the loaded
-        radius along the wheel plane's downward direction."""
-        wc, sp = self.points["wheel_center"], self.points["spindle"]
-        a = (sp - wc) / np.linalg.norm(sp - wc)
-        down = -(np.array([0.0, 0.0, 1.0]) - a[2] * a)
-        down /= np.linalg.norm(down)
-        return float(wc[2] + self.wheel.loaded_radius_mm * down[2])
-
     def __repr__(self) -> str:
         return (f"HardpointSet({self.suspension.name!r}, {self.type}, "
                 f"{self.suspension.side}, {len(self.points)} points)")
@@ -261,7 +252,7 @@ def _validate_points(hp: HardpointSet) -> None:
     if t == "macpherson" and hp.points["strut_top"][2] <= hp.points["strut_lower"][2]:
         raise InputError("must be above strut_lower (the strut axis points up to the top "
                          "mount)", key="hardpoints.strut_top")
-    if hp.ground_z() >= hp.points["lca_outer"][2]:
+    if wc[2] - hp.wheel.loaded_radius_mm >= hp.points["lca_outer"][2]:
         raise InputError(f"{hp.wheel.loaded_radius_mm:g} mm puts the ground above the lower "
                          "ball joint (is it in metres?)", key="wheel.loaded_radius_mm")
     inboard = -hp.side_sign * (hp.points["spindle"][1] - wc[1])
