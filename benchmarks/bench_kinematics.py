@@ -18,6 +18,7 @@ import numpy as np
 from scipy.optimize import fsolve
 
 from suspopt.geometry import load_hardpoints
+from suspopt.kinematics.compiled import native_enabled
 from suspopt.kinematics.solver import CornerSolver
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -56,6 +57,7 @@ def baseline_sweep(solver: CornerSolver) -> np.ndarray:
 
 
 def main() -> None:
+    print(f"native code: {'yes' if native_enabled() else 'no (CasADi virtual machine)'}")
     print(f"{'case':28s} {'poses':>9s} {'+metrics':>9s} {'fsolve':>9s} {'ratio':>7s} "
           f"{'ratio+m':>7s}  floor (<=2 ms, >=50x)")
     for label, file in CASES.items():

@@ -31,13 +31,16 @@ def _compiler() -> str | None:
     return None
 
 
+def native_enabled() -> bool:
+    """Whether hot functions are compiled to native code on this machine."""
+    return os.environ.get("SUSPOPT_NO_COMPILE") != "1" and _compiler() is not None
+
+
 def compiled(fn: ca.Function) -> ca.Function:
     """``fn`` compiled to native code (cached), or ``fn`` itself if that is not possible."""
-    if os.environ.get("SUSPOPT_NO_COMPILE") == "1":
+    if not native_enabled():
         return fn
     cc = _compiler()
-    if cc is None:
-        return fn
     key = hashlib.sha256(fn.serialize().encode()).hexdigest()[:24]
     name = fn.name()
     lib = cache_dir() / f"{name}_{key}.so"
