@@ -59,6 +59,7 @@ def _check_output(path: str | None, option: str) -> None:
 
 
 def cmd_kinematics(args) -> int:
+    from .atomic import write_text
     from .geometry import load_hardpoints
     from .kinematics.metrics import METRICS
     from .kinematics.reasons import undefined_reasons
@@ -86,11 +87,9 @@ def cmd_kinematics(args) -> int:
                       roll if roll is not None else 0.0)
     # everything is computed: only now write outputs (each atomically)
     if args.csv:
-        from .atomic import write_text
         table = df + 0.0                       # no "-0" in the file
         write_text(args.csv, table.to_csv(index=False, float_format="%.9g", na_rep="nan"))
     if args.json:
-        from .atomic import write_text
         reasons = undefined_reasons(hp, design)
         doc = {"suspopt_version": __version__,
                "hardpoints": str(args.hardpoints),

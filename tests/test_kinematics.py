@@ -371,7 +371,7 @@ def test_other_assembly_branch_is_detected_and_refused(minicar):
     signs = np.sign(np.array(s.model.branch(q_alt, 0.0, s.p)).ravel())
     assert signs[2] != s.branch0[2]              # ... on the other tie-rod branch
     # a Newton step that starts next to it converges there, and is refused
-    _, ok, resid = s._newton(s.model.residual, q_alt + 1e-6, z_alt, 0.0, z_alt, 0.0)
+    _, ok, resid = s._newton(q_alt + 1e-6, z_alt, 0.0, z_alt, 0.0)
     assert resid < 1e-9 and not ok
     # while the sweep from the design position stays on the design branch
     df = s.sweep(np.array([z_alt]))

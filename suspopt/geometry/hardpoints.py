@@ -1,7 +1,7 @@
 """Hardpoint sets: one suspension corner, its wheel and the vehicle data its metrics need.
 
 Points are held in ISO 8855 (x forward, y left, z up), mm, whatever frame the file used;
-``source_frame`` remembers the file's frame so that saving writes it back the same way.
+``suspension.frame`` remembers the file's frame so that saving writes it back the same way.
 """
 
 from __future__ import annotations
@@ -69,12 +69,11 @@ class HardpointSet:
 
     def __init__(self, suspension: SuspensionInfo, wheel: WheelInfo,
                  points: dict[str, np.ndarray], *, spring: SpringInfo | None = None,
-                 vehicle: VehicleInfo | None = None, source_frame: str | None = None):
+                 vehicle: VehicleInfo | None = None):
         self.suspension = suspension
         self.wheel = wheel
         self.spring = spring or SpringInfo()
         self.vehicle = vehicle or VehicleInfo()
-        self.source_frame = source_frame or suspension.frame
         self.file: str | None = None        # where it was read from, for error messages
         self.points = {k: np.asarray(v, dtype=float).copy() for k, v in points.items()}
         for v in self.points.values():
@@ -105,8 +104,7 @@ class HardpointSet:
         new_points.update(points or {})
         new = HardpointSet(meta.get("suspension", self.suspension), meta.get("wheel", self.wheel),
                            new_points, spring=meta.get("spring", self.spring),
-                           vehicle=meta.get("vehicle", self.vehicle),
-                           source_frame=self.source_frame)
+                           vehicle=meta.get("vehicle", self.vehicle))
         new.file = self.file
         return new
 
@@ -116,8 +114,7 @@ class HardpointSet:
         side = "right" if self.suspension.side == "left" else "left"
         return HardpointSet(self.suspension.model_copy(update={"side": side}), self.wheel,
                             {k: v * flip for k, v in self.points.items()},
-                            spring=self.spring, vehicle=self.vehicle,
-                            source_frame=self.source_frame)
+                            spring=self.spring, vehicle=self.vehicle)
 
     def __repr__(self) -> str:
         return (f"HardpointSet({self.suspension.name!r}, {self.type}, "
@@ -163,7 +160,7 @@ class HardpointSet:
         """The TOML structure, points in ``frame`` (default: the frame it was read in)."""
         from .frames import from_iso
 
-        frame = frame or self.source_frame
+        frame = frame or self.suspension.frame
         out = {"suspension": self.suspension.model_copy(update={"frame": frame}).model_dump(),
                "wheel": self.wheel.model_dump(exclude_none=True)}
         for key, table in (("spring", self.spring), ("vehicle", self.vehicle)):

@@ -90,7 +90,7 @@ def write_points_csv(hp: HardpointSet, path: str | os.PathLike, names: str = "su
     with suspopt names or Adams/Car names (``hpl_``/``hpr_`` by side)."""
     from .frames import from_iso
 
-    frame = frame or hp.source_frame
+    frame = frame or hp.suspension.frame
     if names == "adams":
         prefix = {"left": "hpl_", "right": "hpr_"}[hp.suspension.side]
         inverse = {}

@@ -16,7 +16,7 @@ CasADi symbols for the hardpoint parameters.
 
 from .metrics import METRICS, VEHICLE_PARAMS, ackermann
 from .model import KinematicModel, model_for
-from .solver import CornerSolver, Solution, kinematics_sweep
+from .solver import CornerSolver, Solution
 
 __all__ = ["METRICS", "VEHICLE_PARAMS", "ackermann", "KinematicModel", "model_for",
-           "CornerSolver", "Solution", "kinematics_sweep"]
+           "CornerSolver", "Solution"]

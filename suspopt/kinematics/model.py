@@ -37,7 +37,6 @@ class KinematicModel:
         self.point_names = tuple(point_names)
         self.spring_lower_body = spring_lower_body
         self.n_p = 3 * len(self.point_names) + 1
-        self.metric_names = tuple(METRICS)
 
         q = ca.SX.sym("q", 6)
         z, rack, phi = ca.SX.sym("z"), ca.SX.sym("rack"), ca.SX.sym("phi")
@@ -111,7 +110,7 @@ class KinematicModel:
     def metrics_expr(self, q, z, rack, phi, p, veh) -> dict:
         """Metric expressions by name (symbolic or numeric arguments)."""
         m = self.metrics(q, z, rack, phi, p, veh)
-        return {name: m[i] for i, name in enumerate(self.metric_names)}
+        return {name: m[i] for i, name in enumerate(METRICS)}
 
 
 @lru_cache(maxsize=32)

@@ -135,7 +135,6 @@ class CornerSolver:
 
     def _careful_path(self, q0, z0, r0, U, what):
         """Python continuation with step halving; raises where the geometry fails."""
-        step_res = self._fast["residual"]
         q, z, r = np.array(q0, float), float(z0), float(r0)
         out = np.zeros((6, U.shape[1]))
         worst = 0.0
@@ -144,7 +143,7 @@ class CornerSolver:
             h = 1.0
             while (z, r) != (zt, rt):
                 zn, rn = z + h * (zt - z), r + h * (rt - r)
-                qn, ok, res = self._newton(step_res, q, z, r, zn, rn)
+                qn, ok, res = self._newton(q, z, r, zn, rn)
                 if ok:
                     q, z, r = qn, zn, rn
                     worst = max(worst, res)
@@ -156,8 +155,9 @@ class CornerSolver:
             out[:, k] = q
         return out, worst
 
-    def _newton(self, fn, q, z, r, zn, rn):
+    def _newton(self, q, z, r, zn, rn):
         """Predictor-corrector from (q, z, r) to (zn, rn)."""
+        fn = self.model.residual
         res, J = (np.array(a) for a in fn(q, z, r, self.p))
         Ju = self.model.input_jacobian(q, z, r, self.p)
         try:
@@ -295,7 +295,6 @@ def _compiled_parts(m: KinematicModel) -> dict:
         "accumulator": _BySize(lambda n: step.mapaccum("path", n, [0], [0])),
         "metrics": _BySize(metrics.map),
         "roll_travel": _BySize(m.roll_travel.map),
-        "residual": m.residual,
         "points": ca.Function("points", [q, r, p], [ca.vertcat(*moving.values())]),
         "point_names": tuple(moving),
     }
@@ -314,9 +313,3 @@ class _BySize:
         if n not in self.cache:
             self.cache[n] = self.make(n)
         return self.cache[n]
-
-
-def kinematics_sweep(hp: HardpointSet, travel_mm=0.0, rack_mm=0.0, roll_deg=0.0) -> pd.DataFrame:
-    """Convenience: :meth:`CornerSolver.sweep` of a hardpoint set."""
-    return CornerSolver(hp).sweep(travel_mm, rack_mm, roll_deg)
-
