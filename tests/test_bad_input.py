@@ -46,7 +46,7 @@ CASES = [
     ("unit typo", lambda s: s.replace("loaded_radius_mm", "loaded_radius_m"),
      r"wheel\.loaded_radius_m: unknown key"),
     ("radius in metres", lambda s: s.replace("343.0", "0.343"),
-     r"wheel\.loaded_radius_mm: 0\.343 mm puts the ground above the lower ball joint"),
+     r"wheel\.loaded_radius_mm: 0\.343 is not plausible for a loaded tyre radius .*in metres\?"),
     ("points in metres", lambda s: re.sub(r"\[([-\d.]+), ([-\d.]+), ([-\d.]+)\]",
                                           lambda m: "[" + ", ".join(str(float(v) / 1000)
                                                                     for v in m.groups()) + "]", s),

@@ -11,18 +11,15 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import Field
 
 from ..errors import InputError
+from ..schema import Strict, parse_model
 from . import names as N
 from .frames import FRAMES
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class SuspensionInfo(_Strict):
+class SuspensionInfo(Strict):
     """The ``[suspension]`` table."""
 
     name: str
@@ -35,21 +32,21 @@ class SuspensionInfo(_Strict):
     notes: str = ""
 
 
-class WheelInfo(_Strict):
+class WheelInfo(Strict):
     """The ``[wheel]`` table."""
 
     loaded_radius_mm: float = Field(gt=0)
     tyre_rate_N_per_mm: float | None = Field(default=None, gt=0)
 
 
-class SpringInfo(_Strict):
+class SpringInfo(Strict):
     """The optional ``[spring]`` table: coil spring data for the wheel rate."""
 
     rate_N_per_mm: float | None = Field(default=None, gt=0)
     free_length_mm: float | None = Field(default=None, gt=0)
 
 
-class VehicleInfo(_Strict):
+class VehicleInfo(Strict):
     """The optional ``[vehicle]`` table: data the anti-features and steering metrics need."""
 
     wheelbase_mm: float | None = Field(default=None, gt=0)
@@ -136,10 +133,10 @@ class HardpointSet:
         for key in ("suspension", "wheel"):
             if key not in data:
                 raise InputError("missing table", file=file, key=f"[{key}]")
-        susp = _parse(SuspensionInfo, data["suspension"], "suspension", file)
-        wheel = _parse(WheelInfo, data["wheel"], "wheel", file)
-        spring = _parse(SpringInfo, data.get("spring", {}), "spring", file)
-        vehicle = _parse(VehicleInfo, data.get("vehicle", {}), "vehicle", file)
+        susp = parse_model(SuspensionInfo, data["suspension"], "suspension", file)
+        wheel = parse_model(WheelInfo, data["wheel"], "wheel", file)
+        spring = parse_model(SpringInfo, data.get("spring", {}), "spring", file)
+        vehicle = parse_model(VehicleInfo, data.get("vehicle", {}), "vehicle", file)
         raw = data.get("hardpoints", {})
         if not isinstance(raw, dict):
             raise InputError("must be a table of [x, y, z] points", file=file, key="hardpoints")
@@ -170,27 +167,6 @@ class HardpointSet:
         out["hardpoints"] = {k: [round(float(c), 6) for c in from_iso(v, frame)]
                              for k, v in self.points.items()}
         return out
-
-
-def _parse(model, data, key, file):
-    if not isinstance(data, dict):
-        raise InputError("must be a table", file=file, key=key)
-    try:
-        return model(**data)
-    except ValidationError as err:
-        # an unknown key explains a "missing" one next to it (a unit typo): report it first
-        errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
-        e = errors[0]
-        loc = ".".join([key] + [str(p) for p in e["loc"]])
-        msg = e["msg"]
-        if e["type"] == "extra_forbidden":
-            close = difflib.get_close_matches(str(e["loc"][-1]), model.model_fields, n=1)
-            hint = f"did you mean {close[0]!r}?" if close else \
-                f"allowed: {', '.join(model.model_fields)}"
-            msg = f"unknown key ({hint})"
-        elif e["type"] == "missing":
-            msg = "missing key"
-        raise InputError(msg, file=file, key=loc) from None
 
 
 def _parse_xyz(xyz, key, file) -> np.ndarray:

@@ -1,0 +1,108 @@
+"""Shared rules for input tables: strict pydantic models and one-line error messages.
+
+Every table a user writes (hardpoint files, study files) is a :class:`Strict` model:
+unknown keys are refused, strings are never coerced into numbers, ``inf``/``nan`` are
+refused, and a number outside the plausible range of its field (:data:`PLAUSIBLE`, by
+field name, so one name means one thing everywhere) is an error that says which typo it
+probably is. :func:`parse_model` turns a validation failure into one
+:class:`~suspopt.errors.InputError` line naming the file, the dotted key and the reason.
+"""
+
+from __future__ import annotations
+
+import difflib
+
+from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
+
+from .errors import InputError
+
+#: field name -> (lowest, highest plausible value, what a value outside usually is)
+PLAUSIBLE: dict[str, tuple[float, float, str]] = {
+    "loaded_radius_mm": (150.0, 700.0, "a loaded tyre radius (mm)"),
+    "tyre_rate_N_per_mm": (20.0, 2000.0, "a tyre vertical rate (N/mm)"),
+    "rate_N_per_mm": (1.0, 1000.0, "a coil-spring rate (N/mm)"),
+    "spring_rate_N_per_mm": (1.0, 1000.0, "a coil-spring rate (N/mm)"),
+    "free_length_mm": (20.0, 1500.0, "a spring free length (mm)"),
+    "wheelbase_mm": (1000.0, 8000.0, "a wheelbase (mm)"),
+    "cg_height_mm": (100.0, 3000.0, "a centre-of-gravity height (mm)"),
+    "c_factor_mm_per_rev": (10.0, 200.0, "a rack travel per steering-wheel turn (mm/rev)"),
+    "mass_kg": (50.0, 60000.0, "a vehicle mass (kg)"),
+    "unsprung_mass_kg": (1.0, 500.0, "an unsprung corner mass (kg)"),
+    "damping_N_s_per_m": (10.0, 100000.0, "a wheel damping coefficient (N s/m)"),
+    "arb_N_m_per_deg": (0.0, 20000.0, "an anti-roll-bar roll stiffness (N m/deg)"),
+}
+
+
+def check_plausible(name: str, value: float) -> None:
+    """Raise ``ValueError`` if ``value`` is outside the plausible range of field ``name``."""
+    if name not in PLAUSIBLE or value is None:
+        return
+    lo, hi, what = PLAUSIBLE[name]
+    if not lo <= value <= hi:
+        hint = ""
+        if value < lo and lo <= value * 1000 <= hi:
+            hint = " (in metres? suspopt reads millimetres)" if name.endswith("_mm") else \
+                " (a unit typo?)"
+        raise ValueError(f"{value:g} is not plausible for {what}: expected "
+                         f"{lo:g} to {hi:g}{hint}")
+
+
+class Strict(BaseModel):
+    """Base of every user-written table."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
+
+    @field_validator("*")
+    @classmethod
+    def _plausible(cls, v, info):
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            check_plausible(info.field_name, v)
+        return v
+
+
+def parse_model(model: type[BaseModel], data, key: str, file: str | None):
+    """``model(**data)``, or one :class:`InputError` naming ``file``, ``key.field`` and why."""
+    if not isinstance(data, dict):
+        raise InputError("must be a table", file=file, key=key)
+    try:
+        return model(**data)
+    except ValidationError as err:
+        raise validation_error(err, model, key, file) from None
+
+
+def validation_error(err: ValidationError, model, key: str, file: str | None) -> InputError:
+    """The first, most telling error of a pydantic failure, as one InputError line."""
+    # an unknown key explains a "missing" one next to it (a unit typo): report it first
+    errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
+    e = errors[0]
+    loc = ".".join(([key] if key else []) + [str(p) for p in e["loc"]])
+    msg = e["msg"]
+    if e["type"] == "extra_forbidden":
+        fields = _fields_at(model, e["loc"][:-1])
+        close = difflib.get_close_matches(str(e["loc"][-1]), fields, n=1)
+        hint = f"did you mean {close[0]!r}?" if close else f"allowed: {', '.join(fields)}"
+        msg = f"unknown key ({hint})"
+    elif e["type"] == "missing":
+        msg = "missing key"
+    elif e["type"] == "value_error":
+        msg = msg.removeprefix("Value error, ")
+    elif e["type"] in ("float_type", "int_type") and isinstance(e.get("input"), str):
+        msg = f"{e['input']!r} is text, not a number"
+    elif e["type"] == "finite_number":
+        msg = "must be a finite number"
+    return InputError(msg, file=file, key=loc)
+
+
+def _fields_at(model, loc) -> list[str]:
+    """Field names of the (nested) model at ``loc`` (best effort, for typo hints)."""
+    for part in loc:
+        field = getattr(model, "model_fields", {}).get(part)
+        if field is None:
+            break
+        ann = field.annotation
+        sub = [a for a in getattr(ann, "__args__", (ann,)) if isinstance(a, type)
+               and issubclass(a, BaseModel)]
+        if not sub:
+            break
+        model = sub[0]
+    return list(getattr(model, "model_fields", {}))
