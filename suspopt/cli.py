@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .errors import InputError
+from .errors import InputError, SuspoptError
 
 MAX_POSITIONS = 1_000_000
 
@@ -60,66 +60,56 @@ def _check_output(path: str | None, option: str) -> None:
 
 def cmd_kinematics(args) -> int:
     from .atomic import write_text
+    from .errors import KinematicsError
     from .geometry import load_hardpoints
-    from .kinematics.metrics import METRICS
-    from .kinematics.reasons import undefined_reasons
-    from .kinematics.solver import CornerSolver
+    from .kinematics.axle import Axle
 
-    travel = parse_range(args.travel, "--travel") if args.travel else None
-    rack = parse_range(args.rack, "--rack") if args.rack else None
-    roll = parse_range(args.roll, "--roll") if args.roll else None
+    travel = parse_range(args.travel, "travel_mm") if args.travel else None
+    rack = parse_range(args.rack, "rack_mm") if args.rack else None
+    roll = parse_range(args.roll, "roll_deg") if args.roll else None
     if travel is None and rack is None and roll is None:
-        travel = parse_range("-50:50:10", "--travel")
+        travel = parse_range("-50:50:10", "travel_mm")
     n = np.prod([len(a) for a in (travel, rack, roll) if a is not None])
     if n > MAX_POSITIONS:
         raise InputError(f"the sweep has {n} positions, more than {MAX_POSITIONS}",
-                         key="--travel/--rack/--roll")
-    for path, opt in ((args.csv, "--csv"), (args.json, "--json"), (args.plot, "--plot")):
-        _check_output(path, opt)
+                         key="travel_mm/rack_mm/roll_deg")
+    for path, key in ((args.csv, "csv"), (args.json, "json"), (args.plot, "plot")):
+        _check_output(path, key)
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".pdf", ".svg"):
-        raise InputError("plot file must end in .png, .pdf or .svg", key="--plot")
+        raise InputError("plot file must end in .png, .pdf or .svg", key="plot")
 
     hp = load_hardpoints(args.hardpoints)
-    solver = CornerSolver(hp)
-    design = solver.design()
-    df = solver.sweep(travel if travel is not None else 0.0,
-                      rack if rack is not None else 0.0,
-                      roll if roll is not None else 0.0)
+    try:
+        result = Axle(hp).sweep(travel if travel is not None else 0.0,
+                                rack if rack is not None else 0.0,
+                                roll if roll is not None else 0.0)
+    except KinematicsError as err:        # the sweep asked for a position out of reach
+        raise InputError(err.reason, file=err.file, key=err.key) from None
+    df = result.table
     # everything is computed: only now write outputs (each atomically)
     if args.csv:
         table = df + 0.0                       # no "-0" in the file
         write_text(args.csv, table.to_csv(index=False, float_format="%.9g", na_rep="nan"))
     if args.json:
-        reasons = undefined_reasons(hp, design)
-        doc = {"suspopt_version": __version__,
-               "hardpoints": str(args.hardpoints),
-               "suspension": hp.suspension.name, "type": hp.type, "side": hp.suspension.side,
-               "position": "design",
-               "metrics": {k: (v + 0.0 if math.isfinite(v) else None)
-                           for k, v in design.items()},
-               "undefined": reasons,
-               "units": {k: unit for k, (unit, _) in METRICS.items()},
-               "max_residual_mm": df.attrs.get("max_residual_mm", 0.0)}
-        write_text(args.json, json.dumps(doc, indent=2) + "\n")
+        write_text(args.json, json.dumps(result.to_json(), indent=2) + "\n")
     if args.plot:
         from .report.kinematics_plot import plot_sheet
         plot_sheet(df, args.plot, title=f"{hp.suspension.name} — {hp.suspension.side} corner")
     if not args.quiet:
-        _print_tables(hp, design, df)
+        _print_tables(result)
     return 0
 
 
-def _print_tables(hp, design, df) -> None:
+def _print_tables(result) -> None:
     from rich import box
     from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
 
     from .kinematics.metrics import METRICS
-    from .kinematics.reasons import undefined_reasons
 
+    hp, design, df, reasons = result.hardpoints, result.design, result.table, result.undefined
     con = Console(width=max(Console().width, 120))
-    reasons = undefined_reasons(hp, design)
     t = Table(title=f"{hp.suspension.name} ({hp.suspension.side} corner) — design position",
               box=box.SIMPLE)
     t.add_column("metric")
@@ -164,6 +154,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 RANGE_OPTIONS = ("--travel", "--rack", "--roll")
+#: neutral error keys -> the command-line options that give them
+OPTION_OF_KEY = {"travel_mm": "--travel", "rack_mm": "--rack", "roll_deg": "--roll",
+                 "csv": "--csv", "json": "--json", "plot": "--plot", "out": "--out"}
+
+
+def _cli_terms(err) -> str:
+    """The error line with neutral keys spelt as the options the user typed."""
+    if err.key:
+        key = "/".join(OPTION_OF_KEY.get(k, k) for k in err.key.split("/"))
+        err = err.located() if key == err.key else type(err)(err.reason, file=err.file, key=key)
+    return str(err)
 
 
 def _join_negative_ranges(argv: list[str]) -> list[str]:
@@ -186,8 +187,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except InputError as err:
-        print(f"suspopt: error: {err}", file=sys.stderr)
+        print(f"suspopt: error: {_cli_terms(err)}", file=sys.stderr)
         return 2
+    except SuspoptError as err:              # the input was fine; the solve was not
+        print(f"suspopt: failed: {_cli_terms(err)}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("suspopt: interrupted", file=sys.stderr)
         return 130

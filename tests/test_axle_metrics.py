@@ -82,7 +82,7 @@ def _fourbar_side(hp, travel):
 @pytest.mark.parametrize("phi_deg", [-3.0, 1.5, 4.0])
 def test_axle_roll_centre_in_roll_against_2d_fourbars(phi_deg):
     hp = planar_sla()
-    df = CornerSolver(hp).sweep(0.0, 0.0, phi_deg)
+    df = CornerSolver(hp).sweep(0.0, 0.0, phi_deg).table
     phi = math.radians(phi_deg)
     half = 770.0
     # left corner droops by half*tan(phi) for + roll; the right one (its mirror) bumps

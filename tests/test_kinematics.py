@@ -7,8 +7,9 @@ import pytest
 
 from conftest import HP, knuckle_np
 from geometries import parallel_equal_arms, planar_macpherson, planar_sla
-from suspopt.errors import KinematicsError
+from suspopt.errors import InputError, KinematicsError
 from suspopt.geometry import load_hardpoints
+from suspopt.kinematics.axle import Axle
 from suspopt.kinematics.solver import CornerSolver
 
 FILES = ["minicar_front.toml", "sedan_macpherson_front.toml",
@@ -73,8 +74,8 @@ def test_right_corner_is_the_mirror_of_the_left(name):
     left = solver(name)
     right = CornerSolver(left.hp.mirrored())
     travel, rack = np.linspace(-50, 50, 11), np.array([-20.0, 0.0, 20.0])
-    dl = left.sweep(travel, rack, 0.0)
-    dr = right.sweep(travel, -rack, 0.0)
+    dl = left.sweep(travel, rack, 0.0).table
+    dr = right.sweep(travel, -rack, 0.0).table
     # odd under mirroring: rack, yaw angle, and the roll derivative (+roll on the right
     # corner is -roll on the left one)
     odd = ("rack_mm", "road_wheel_angle_deg", "roll_camber_coeff", "contact_point_y_mm",
@@ -91,7 +92,7 @@ def test_right_corner_is_the_mirror_of_the_left(name):
 def test_parallel_equal_arms_closed_form():
     s = CornerSolver(parallel_equal_arms())
     z = np.linspace(-60, 60, 13)
-    df = s.sweep(z)
+    df = s.sweep(z).table
     np.testing.assert_allclose(df["camber_deg"], 0.0, atol=1e-9)
     np.testing.assert_allclose(df["toe_deg"], 0.0, atol=1e-9)
     # parallelogram: track follows the 400 mm arm's circle
@@ -124,7 +125,7 @@ def test_planar_sla_instant_centre_closed_form():
     # d(half track)/dz = (z_ic - z_cp) / (y_wc - y_ic)
     assert d["camber_gain_deg_per_mm"] == pytest.approx(-np.degrees(1 / (770 - ic[0])), rel=1e-10)
     h = 1e-3
-    df = CornerSolver(hp).sweep(np.array([-h, h]))
+    df = CornerSolver(hp).sweep(np.array([-h, h])).table
     dtrack = (df["half_track_mm"][1] - df["half_track_mm"][0]) / (2 * h)
     assert dtrack == pytest.approx((ic[1] - cp[1]) / (770 - ic[0]), rel=1e-6)
 
@@ -151,7 +152,7 @@ def test_planar_macpherson_instant_centre_closed_form():
 def test_exact_derivatives_match_central_differences(name, z0):
     s = solver(name)
     h = 1e-3
-    df = s.sweep(np.array([z0 - h, z0, z0 + h]))
+    df = s.sweep(np.array([z0 - h, z0, z0 + h])).table
     fd = lambda col: (df[col][2] - df[col][0]) / (2 * h)  # noqa: E731
     mid = df.iloc[1]
     assert mid["camber_gain_deg_per_mm"] == pytest.approx(fd("camber_deg"), rel=1e-6, abs=1e-9)
@@ -187,11 +188,11 @@ def _to_knuckle_frame(hp, q, X):
 def test_roll_camber_and_steer_gain_match_central_differences():
     s = solver("minicar_front.toml")
     h = 1e-4
-    df = s.sweep(0.0, 0.0, np.array([1.5 - h, 1.5, 1.5 + h]))
+    df = s.sweep(0.0, 0.0, np.array([1.5 - h, 1.5, 1.5 + h])).table
     assert df["roll_camber_coeff"][1] == pytest.approx(
         (df["camber_deg"][2] - df["camber_deg"][0]) / (2 * h), rel=1e-6)
     h = 1e-3
-    df = s.sweep(10.0, np.array([20 - h, 20, 20 + h]))
+    df = s.sweep(10.0, np.array([20 - h, 20, 20 + h])).table
     assert df["steer_gain_deg_per_mm"][1] == pytest.approx(
         (df["road_wheel_angle_deg"][2] - df["road_wheel_angle_deg"][0]) / (2 * h), rel=1e-6)
 
@@ -209,7 +210,7 @@ def test_seed001_front_design_position(minicar):
     assert abs(d["caster_deg"] - 3.79) > 0.3
     # 3.79 deg is reached only about 22 mm into bump, beyond the laden static deflection
     z = np.arange(0.0, 40.0, 0.5)
-    at = np.interp(3.79, CornerSolver(minicar).sweep(z)["caster_deg"], z)
+    at = np.interp(3.79, CornerSolver(minicar).sweep(z).table["caster_deg"], z)
     assert 20.0 < at < 24.0
     # closed form of the static steering axis (5L -> 5U) on the ground plane z = -384.51
     lo, up = np.array([-2957.1, 603.4, -172.9]), np.array([-2972.7, 543.2, 88.7])
@@ -219,7 +220,7 @@ def test_seed001_front_design_position(minicar):
 
 
 def test_seed001_front_over_the_stroke(minicar):
-    df = CornerSolver(minicar).sweep(np.arange(-50, 60.01, 2.5))
+    df = CornerSolver(minicar).sweep(np.arange(-50, 60.01, 2.5)).table
     # "toe always positive and below 1 deg": the points dip to -0.0023 deg between 0 and
     # +8 mm of bump (bump steer -0.0012 deg/mm at design), invisible on the thesis' plots
     assert (df["toe_deg"] > -0.01).all() and (df["toe_deg"] < 1.0).all()
@@ -236,7 +237,7 @@ def test_seed001_front_over_the_stroke(minicar):
 def test_seed001_steering(minicar):
     # case 10: C-factor 53 mm/rev, steering wheel +-320 deg
     rack = 320 / 360 * 53
-    df = CornerSolver(minicar).sweep(0.0, np.array([-rack, rack]))
+    df = CornerSolver(minicar).sweep(0.0, np.array([-rack, rack])).table
     assert df["turning_circle_m"].min() == pytest.approx(11.0, abs=0.5)
     assert df["ackermann_pct"].min() == pytest.approx(90.0, abs=5.0)
     # rack to the right (-y) turns the wheels left: the left wheel is then inner
@@ -249,19 +250,19 @@ def test_seed001_steering(minicar):
 def test_seed001_outer_wheel_camber_in_roll(minicar):
     # "a camber of 1.5 deg of the external wheel is obtained at a 2 deg roll" (body
     # relative): roll -2 deg puts the left corner outside, in bump by 650 tan(2 deg)
-    df = CornerSolver(minicar).sweep(0.0, 0.0, -2.0)
+    df = CornerSolver(minicar).sweep(0.0, 0.0, -2.0).table
     body_camber = df["camber_deg"][0] + (-2.0)            # ground -> body frame
     assert df["wheel_travel_mm"][0] == pytest.approx(650 * math.tan(math.radians(2)), rel=1e-12)
     assert abs(body_camber) == pytest.approx(1.5, abs=0.2)
     # the same body travel in heave gives the same body camber (to 1e-5 deg: with toe,
     # rolling the spin axis about x does not subtract exactly phi from its inclination)
-    heave = CornerSolver(minicar).sweep(df["wheel_travel_mm"].to_numpy())
+    heave = CornerSolver(minicar).sweep(df["wheel_travel_mm"].to_numpy()).table
     assert body_camber == pytest.approx(heave["camber_deg"][0], abs=1e-5)
 
 
 def test_ackermann_closed_form():
     s = solver("minicar_front.toml")
-    pct, circle = s.ackermann(np.array([30.0]), np.array([-24.0]))
+    pct, circle = Axle(s).ackermann(np.array([30.0]), np.array([-24.0]))
     di, do = math.radians(30), math.radians(24)
     do_ideal = math.atan(1 / (1 / math.tan(di) + 1300 / 2350))
     assert pct[0] == pytest.approx(100 * (di - do) / (di - do_ideal), rel=1e-12)
@@ -335,7 +336,7 @@ def test_unreachable_travel_is_located():
 
 def test_non_finite_inputs_are_refused():
     s = solver("minicar_front.toml")
-    with pytest.raises(KinematicsError, match="finite"):
+    with pytest.raises(InputError, match="travel_mm: values must be finite"):
         s.solve(np.array([0.0, np.nan]))
 
 
@@ -374,7 +375,7 @@ def test_other_assembly_branch_is_detected_and_refused(minicar):
     _, ok, resid = s._newton(q_alt + 1e-6, z_alt, 0.0, z_alt, 0.0)
     assert resid < 1e-9 and not ok
     # while the sweep from the design position stays on the design branch
-    df = s.sweep(np.array([z_alt]))
+    df = s.sweep(np.array([z_alt])).table
     assert abs(df["toe_deg"][0]) < 1.0 and abs(np.degrees(theta2)) > 20
 
 
@@ -396,7 +397,7 @@ def test_spring_and_damper_carriers_match_central_differences(minicar, body):
     s = CornerSolver(hp)
     h = 1e-3
     z = np.array([30 - h, 30, 30 + h])
-    df = s.sweep(z)
+    df = s.sweep(z).table
     for what in ("spring", "damper"):
         fd = (df[f"{what}_length_mm"][2] - df[f"{what}_length_mm"][0]) / (2 * h)
         assert df[f"{what}_mr"][1] == pytest.approx(-fd, rel=1e-7)
@@ -421,7 +422,7 @@ def test_compiled_code_agrees_with_the_casadi_virtual_machine(sedan):
     native = compiled(s.model.metrics)
     rng = np.random.default_rng(1)
     q = rng.normal(scale=[5, 5, 20, 0.02, 0.02, 0.02])
-    args = (q, 12.0, 8.0, 0.03, s.p, s.veh)
+    args = (q, 12.0, 8.0, 0.03, s.p)
     np.testing.assert_allclose(np.array(native(*args)), np.array(s.model.metrics(*args)),
                                rtol=1e-12, atol=1e-12)
 
@@ -436,5 +437,5 @@ def test_tierod_arm_angle_closed_form(minicar):
     s = CornerSolver(minicar)
     assert s.design()["tierod_arm_angle_deg"] == pytest.approx(expected, abs=1e-9)
     # seed 001 design rule: between 20 and 160 deg over the steering range
-    df = s.sweep(0.0, np.linspace(-47.1, 47.1, 9))
+    df = s.sweep(0.0, np.linspace(-47.1, 47.1, 9)).table
     assert df["tierod_arm_angle_deg"].between(20, 160).all()

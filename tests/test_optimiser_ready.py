@@ -10,9 +10,9 @@ from suspopt.kinematics.model import model_for
 from suspopt.kinematics.solver import CornerSolver
 
 STATIONS = (-40.0, -20.0, 20.0, 40.0)          # travel stations with closure constraints
-MOVES = [("lca_front", 2, 25.0), ("lca_rear", 2, 25.0), ("uca_front", 2, 25.0),
-         ("uca_rear", 2, 25.0), ("tierod_inner", 0, 40.0), ("tierod_inner", 1, 40.0),
-         ("tierod_inner", 2, 40.0)]
+MOVES = [("lca_front.z", 25.0), ("lca_rear.z", 25.0), ("uca_front.z", 25.0),
+         ("uca_rear.z", 25.0), ("tierod_inner.x", 40.0), ("tierod_inner.y", 40.0),
+         ("tierod_inner.z", 40.0)]
 TOE_BAND = 0.25                                 # deg, |toe| at the stations
 
 
@@ -20,20 +20,19 @@ def optimise(hp):
     m = model_for(hp)
     base = CornerSolver(hp)
     p0 = m.pack(hp)
-    veh = m.vehicle_vector(hp)
-    idx = [3 * m.point_names.index(n) + c for n, c, _ in MOVES]
+    idx = [m.layout.index(n) for n, _ in MOVES]
     dx = ca.SX.sym("dx", len(MOVES))
     p = ca.SX(ca.DM(p0))
     for k, i in enumerate(idx):
         p[i] = p0[i] + dx[k]
     Q = ca.SX.sym("Q", 6, len(STATIONS))
-    design = m.metrics_expr(np.zeros(6), 0.0, 0.0, 0.0, p, veh)
+    design = m.metrics_expr(np.zeros(6), 0.0, 0.0, 0.0, p)
     g, lbg, ubg = [], [], []
     for j, z in enumerate(STATIONS):                       # kinematic closure
         g.append(m.closure_expr(Q[:, j], z, 0.0, p))
         lbg += [0.0] * 6
         ubg += [0.0] * 6
-        toe = m.metrics_expr(Q[:, j], z, 0.0, 0.0, p, veh)["toe_deg"]
+        toe = m.metrics_expr(Q[:, j], z, 0.0, 0.0, p)["toe_deg"]
         g.append(toe)
         lbg.append(-TOE_BAND)
         ubg.append(TOE_BAND)
@@ -46,7 +45,7 @@ def optimise(hp):
     solver = ca.nlpsol("demo", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": False,
                                               "ipopt.tol": 1e-10})
     q0 = base.solve(np.array(STATIONS)).q
-    bounds = np.array([b for _, _, b in MOVES])
+    bounds = np.array([b for _, b in MOVES])
     lbx = np.concatenate([-bounds, -np.inf * np.ones(q0.size)])
     ubx = np.concatenate([bounds, np.inf * np.ones(q0.size)])
     sol = solver(x0=np.concatenate([np.zeros(len(MOVES)), q0.ravel(order="F")]),
@@ -54,9 +53,10 @@ def optimise(hp):
     assert solver.stats()["success"], solver.stats()["return_status"]
     moved = np.array(sol["x"][:len(MOVES)]).ravel()
     new_points = {}
-    for (name, c, _), d in zip(MOVES, moved):
-        new_points.setdefault(name, hp[name].copy())
-        new_points[name][c] += d
+    for (name, _), d in zip(MOVES, moved):
+        point, axis = name.split(".")
+        new_points.setdefault(point, hp[point].copy())
+        new_points[point]["xyz".index(axis)] += d
     return hp.replace(new_points), moved, bounds
 
 
@@ -78,9 +78,9 @@ def test_ipopt_moves_hardpoints_to_kinematic_targets(minicar, tmp_path):
     assert d["rc_height_mm"] == pytest.approx(75.0, abs=1e-6)
     assert abs(d["bump_steer_deg_per_mm"]) <= 0.002 + 1e-9
     h = 1e-3
-    fd = s.sweep(np.array([-h, h]))
+    fd = s.sweep(np.array([-h, h])).table
     assert (fd["camber_deg"][1] - fd["camber_deg"][0]) / (2 * h) == pytest.approx(-0.050, abs=1e-6)
     assert abs((fd["toe_deg"][1] - fd["toe_deg"][0]) / (2 * h)) <= 0.002 + 1e-6
     # the closure stations: the continuation sweep respects the toe band there
-    df = s.sweep(np.array(STATIONS))
+    df = s.sweep(np.array(STATIONS)).table
     assert (df["toe_deg"].abs() <= TOE_BAND + 1e-7).all()

@@ -14,9 +14,9 @@ For the optimiser, :func:`model_for` gives the symbolic model whose
 CasADi symbols for the hardpoint parameters.
 """
 
-from .metrics import METRICS, VEHICLE_PARAMS, ackermann
+from .metrics import METRICS, SCALAR_PARAMS, ackermann
 from .model import KinematicModel, model_for
 from .solver import CornerSolver, Solution
 
-__all__ = ["METRICS", "VEHICLE_PARAMS", "ackermann", "KinematicModel", "model_for",
+__all__ = ["METRICS", "SCALAR_PARAMS", "ackermann", "KinematicModel", "model_for",
            "CornerSolver", "Solution"]

@@ -63,11 +63,11 @@ METRICS = {
     "tierod_arm_angle_deg": ("deg", "angle between tie rod and steering arm (toggle at 0/180)"),
 }
 
-#: vehicle parameter vector layout (NaN where unknown)
-VEHICLE_PARAMS = ("wheelbase_mm", "cg_height_mm", "brake_front_fraction",
-                  "drive_front_fraction", "brakes_inboard", "axle_front",
-                  "c_factor_mm_per_rev", "spring_rate_N_per_mm", "spring_free_length_mm",
-                  "spring_free_length_known")
+#: scalar parameters of a corner model, after its hardpoint coordinates (NaN where
+#: unknown); structural choices (axle, brakes, spring preload) are model options instead
+SCALAR_PARAMS = ("loaded_radius_mm", "wheelbase_mm", "cg_height_mm", "brake_front_fraction",
+                 "drive_front_fraction", "c_factor_mm_per_rev", "spring_rate_N_per_mm",
+                 "spring_free_length_mm")
 
 
 def contact_point(wc, spin_inboard, loaded_radius):
@@ -95,11 +95,12 @@ def roll_travel(phi, P, loaded_radius, side_sign):
     return -side_sign * half_track0 * ca.tan(phi)
 
 
-def corner_metrics(C: Corner, q, z, phi, loaded_radius, veh):
+def corner_metrics(C: Corner, q, z, phi, V: dict, options):
     """Ordered dict of metric expressions (see :data:`METRICS`) of corner C at pose q
-    (the symbol C was built with), travel z and body roll phi."""
+    (the symbol C was built with), travel z and body roll phi; ``V`` maps
+    :data:`SCALAR_PARAMS` to expressions, ``options`` is the model's :class:`Options`."""
     s, P, rack, kind = C.s, C.P, C.rack, C.kind
-    V = dict(zip(VEHICLE_PARAMS, ca.vertsplit(veh)))
+    loaded_radius = V["loaded_radius_mm"]
     res = C.closure(z)
     Jq = ca.jacobian(res, q)
     qz = -ca.solve(Jq, ca.jacobian(res, z))
@@ -160,14 +161,18 @@ def corner_metrics(C: Corner, q, z, phi, loaded_radius, veh):
     # anti-features (virtual work: longitudinal over vertical velocity of the point the
     # force acts through: CP for outboard brakes, WC for inboard brakes and for drive)
     lh = V["wheelbase_mm"] / V["cg_height_mm"]
-    v_brk = V["brakes_inboard"] * v_wc + (1 - V["brakes_inboard"]) * v_cp
+    v_brk = v_wc if options.brakes == "inboard" else v_cp
     slope_brk = v_brk[0] / v_brk[2]
     slope_drv = v_wc[0] / v_wc[2]
-    fb, fd, front = V["brake_front_fraction"], V["drive_front_fraction"], V["axle_front"]
-    anti_dive = ca.if_else(front > 0.5, 100 * fb * lh * slope_brk, nan)
-    anti_lift = ca.if_else(front > 0.5, 100 * fd * lh * slope_drv,
-                           -100 * (1 - fb) * lh * slope_brk)
-    anti_squat = ca.if_else(front > 0.5, nan, -100 * (1 - fd) * lh * slope_drv)
+    fb, fd = V["brake_front_fraction"], V["drive_front_fraction"]
+    if options.axle == "front":
+        anti_dive = 100 * fb * lh * slope_brk
+        anti_lift = 100 * fd * lh * slope_drv
+        anti_squat = nan
+    else:
+        anti_dive = nan
+        anti_lift = -100 * (1 - fb) * lh * slope_brk
+        anti_squat = -100 * (1 - fd) * lh * slope_drv
 
     # springs and dampers
     su, sl = C.spring_ends()
@@ -178,8 +183,9 @@ def corner_metrics(C: Corner, q, z, phi, loaded_radius, veh):
     mr_d = -d_dz(Ld)
     dmr = d_dz(mr_s)
     k = V["spring_rate_N_per_mm"]
-    F = V["spring_free_length_known"] * k * (V["spring_free_length_mm"] - Ls)
-    wheel_rate = k * mr_s ** 2 + F * dmr
+    wheel_rate = k * mr_s ** 2
+    if options.spring_preload:                  # F dMR/dz, F from the free length
+        wheel_rate += k * (V["spring_free_length_mm"] - Ls) * dmr
 
     # roll: body-relative travel z(phi) = -s * half_track0 * tan(phi)
     dz_dphi = -s * half_track0 / ca.cos(phi) ** 2

@@ -1,13 +1,13 @@
 """The symbolic corner model and its compiled numeric functions.
 
-One :class:`KinematicModel` per (type, side, spring carrier, point set). Its inputs are
+One :class:`KinematicModel` per structure (:class:`Options`: type, side, spring carrier,
+point set, axle, brakes, spring preload). Its inputs are
 
 * ``q`` (6): knuckle pose (see :mod:`.templates`),
 * ``z`` (mm): wheel-centre travel, + bump; ``rack`` (mm): + toward +y (left); ``phi``
   (rad): body roll, + left side up,
-* ``p``: hardpoint coordinates (ISO 8855, mm, in :attr:`point_names` order) then the
-  loaded radius (mm),
-* ``veh``: vehicle data (:data:`.metrics.VEHICLE_PARAMS`).
+* ``p``: the numeric parameters, laid out by :class:`ParamLayout` and addressed by name
+  (``"lca_front.z"``, ``"loaded_radius_mm"``, ``"spring_rate_N_per_mm"``, ...).
 
 The same SX graph gives the closure residual and metrics both as compiled functions
 (for sweeps, vectorised with ``mapaccum``/``map``) and as expressions for the NLP
@@ -16,34 +16,105 @@ The same SX graph gives the closure residual and metrics both as compiled functi
 
 from __future__ import annotations
 
-from functools import lru_cache
+from dataclasses import dataclass
+from functools import cached_property, lru_cache
 
 import casadi as ca
 import numpy as np
 
 from ..geometry import HardpointSet
-from .metrics import METRICS, VEHICLE_PARAMS, corner_metrics, roll_travel
+from .metrics import METRICS, SCALAR_PARAMS, corner_metrics, roll_travel
 from .templates import Corner
 
 NEWTON_ITERATIONS = 2     # per station after the tangent predictor, in the fast path
 CSE = {"cse": True}       # common-subexpression elimination: ~20 % fewer operations
+AXES = ("x", "y", "z")
+
+
+@dataclass(frozen=True)
+class Options:
+    """The structure of a corner model: what is chosen when the model is built."""
+
+    kind: str                      # "double_wishbone" | "macpherson"
+    side_sign: float               # +1 left corner, -1 right
+    point_names: tuple[str, ...]
+    spring_lower_body: str = "lca"
+    axle: str = "front"            # anti-dive/anti-lift (front) or anti-lift/anti-squat (rear)
+    brakes: str = "outboard"       # braking force through the CP, or the WC ("inboard")
+    spring_preload: bool = False   # wheel rate includes F dMR/dz (free length known)
+
+    @classmethod
+    def of(cls, hp: HardpointSet) -> "Options":
+        body = hp.suspension.spring_lower_body if hp.type == "double_wishbone" else "knuckle"
+        return cls(hp.type, hp.side_sign, hp.point_names(), body, hp.suspension.axle,
+                   hp.vehicle.brakes, hp.spring.free_length_mm is not None)
+
+
+@dataclass(frozen=True)
+class ParamLayout:
+    """Names of the entries of ``p``: ``<point>.<x|y|z>`` (ISO 8855 mm), then
+    :data:`~.metrics.SCALAR_PARAMS`. No code outside the model packs ``p`` by position."""
+
+    point_names: tuple[str, ...]
+
+    @cached_property
+    def names(self) -> tuple[str, ...]:
+        return tuple(f"{n}.{a}" for n in self.point_names for a in AXES) + SCALAR_PARAMS
+
+    @cached_property
+    def _index(self) -> dict[str, int]:
+        return {n: i for i, n in enumerate(self.names)}
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def index(self, name: str) -> int:
+        """Position of the named entry (``KeyError`` naming it if the model has none)."""
+        try:
+            return self._index[name]
+        except KeyError:
+            raise KeyError(f"the model has no parameter {name!r}") from None
+
+    def unpack(self, p) -> tuple[dict, dict]:
+        """(points name -> 3-vector, scalars name -> value) of a symbolic or numeric p."""
+        P = {n: p[3 * i:3 * i + 3] for i, n in enumerate(self.point_names)}
+        base = 3 * len(self.point_names)
+        return P, {n: p[base + i] for i, n in enumerate(SCALAR_PARAMS)}
+
+    def pack(self, hp: HardpointSet) -> np.ndarray:
+        """The parameter vector of a hardpoint set (NaN where a value is unknown)."""
+        v, s = hp.vehicle, hp.spring
+        nan = float("nan")
+        scalars = {
+            "loaded_radius_mm": hp.wheel.loaded_radius_mm,
+            "wheelbase_mm": v.wheelbase_mm or nan,
+            "cg_height_mm": v.cg_height_mm or nan,
+            "brake_front_fraction": v.brake_front_fraction,
+            "drive_front_fraction": v.drive_front_fraction,
+            "c_factor_mm_per_rev": v.c_factor_mm_per_rev or nan,
+            "spring_rate_N_per_mm": s.rate_N_per_mm or nan,
+            "spring_free_length_mm": s.free_length_mm or nan,
+        }
+        xyz = [hp.points[n] for n in self.point_names]
+        return np.concatenate(xyz + [np.array([scalars[k] for k in SCALAR_PARAMS])])
+
+    def values(self, p) -> dict[str, float]:
+        """Every entry of a numeric p by name."""
+        return dict(zip(self.names, np.asarray(p, float).ravel().tolist()))
 
 
 class KinematicModel:
-    def __init__(self, kind: str, side_sign: float, point_names: tuple[str, ...],
-                 spring_lower_body: str = "lca"):
-        self.kind = kind
-        self.side_sign = side_sign
-        self.point_names = tuple(point_names)
-        self.spring_lower_body = spring_lower_body
-        self.n_p = 3 * len(self.point_names) + 1
+    def __init__(self, options: Options):
+        self.options = o = options
+        self.kind, self.side_sign = o.kind, o.side_sign
+        self.point_names = o.point_names
+        self.layout = ParamLayout(o.point_names)
 
         q = ca.SX.sym("q", 6)
         z, rack, phi = ca.SX.sym("z"), ca.SX.sym("rack"), ca.SX.sym("phi")
-        p = ca.SX.sym("p", self.n_p)
-        veh = ca.SX.sym("veh", len(VEHICLE_PARAMS))
-        P, radius = self._unpack(p)
-        corner = Corner(kind, P, q, rack, side_sign, spring_lower_body)
+        p = ca.SX.sym("p", len(self.layout))
+        P, V = self.layout.unpack(p)
+        corner = Corner(o.kind, P, q, rack, o.side_sign, o.spring_lower_body)
         res = corner.closure(z)
         Jq = ca.jacobian(res, q)
         self.residual = ca.Function("residual", [q, z, rack, p], [res, Jq],
@@ -51,12 +122,13 @@ class KinematicModel:
         self.input_jacobian = ca.Function("input_jacobian", [q, z, rack, p],
                                           [ca.jacobian(res, ca.vertcat(z, rack))])
         self.branch = ca.Function("branch", [q, rack, p], [corner.branch_indicators()])
-        m = corner_metrics(corner, q, z, phi, radius, veh)
-        self.metrics = ca.Function("metrics", [q, z, rack, phi, p, veh],
+        m = corner_metrics(corner, q, z, phi, V, o)
+        self.metrics = ca.Function("metrics", [q, z, rack, phi, p],
                                    [ca.vertcat(*m.values())],
-                                   ["q", "z", "rack", "phi", "p", "veh"], ["m"], CSE)
+                                   ["q", "z", "rack", "phi", "p"], ["m"], CSE)
         self.roll_travel = ca.Function("roll_travel", [phi, p],
-                                       [roll_travel(phi, P, radius, side_sign)])
+                                       [roll_travel(phi, P, V["loaded_radius_mm"],
+                                                    o.side_sign)])
 
         # one continuation station: tangent predictor from the previous station, then a
         # fixed number of Newton corrections; state = [q, z_prev, rack_prev]
@@ -73,52 +145,32 @@ class KinematicModel:
         out = ca.vertcat(qk, ca.norm_inf(rk), self.branch(qk, u[1], p))
         self.step = ca.Function("step", [state, u, p], [ca.vertcat(qk, u), out], CSE)
 
-    # -- parameters ---------------------------------------------------------------------
-    def _unpack(self, p):
-        P = {n: p[3 * i:3 * i + 3] for i, n in enumerate(self.point_names)}
-        return P, p[-1]
-
     def pack(self, hp: HardpointSet) -> np.ndarray:
         """The parameter vector p of a hardpoint set."""
-        xyz = [hp.points[n] for n in self.point_names]
-        return np.concatenate(xyz + [np.array([hp.wheel.loaded_radius_mm])])
-
-    @staticmethod
-    def vehicle_vector(hp: HardpointSet) -> np.ndarray:
-        v, s = hp.vehicle, hp.spring
-        nan = float("nan")
-        known = s.free_length_mm is not None
-        vals = {
-            "wheelbase_mm": v.wheelbase_mm or nan,
-            "cg_height_mm": v.cg_height_mm or nan,
-            "brake_front_fraction": v.brake_front_fraction,
-            "drive_front_fraction": v.drive_front_fraction,
-            "brakes_inboard": 1.0 if v.brakes == "inboard" else 0.0,
-            "axle_front": 1.0 if hp.suspension.axle == "front" else 0.0,
-            "c_factor_mm_per_rev": v.c_factor_mm_per_rev or nan,
-            "spring_rate_N_per_mm": s.rate_N_per_mm or nan,
-            "spring_free_length_mm": s.free_length_mm if known else 0.0,
-            "spring_free_length_known": 1.0 if known else 0.0,
-        }
-        return np.array([vals[k] for k in VEHICLE_PARAMS])
+        return self.layout.pack(hp)
 
     # -- symbolic use (optimiser) -------------------------------------------------------
     def closure_expr(self, q, z, rack, p):
         """Closure residual (6) as an expression of symbolic or numeric arguments."""
         return self.residual(q, z, rack, p)[0]
 
-    def metrics_expr(self, q, z, rack, phi, p, veh) -> dict:
+    def metrics_expr(self, q, z, rack, phi, p) -> dict:
         """Metric expressions by name (symbolic or numeric arguments)."""
-        m = self.metrics(q, z, rack, phi, p, veh)
+        m = self.metrics(q, z, rack, phi, p)
         return {name: m[i] for i, name in enumerate(METRICS)}
+
+    def moving_points_expr(self, q, rack, p) -> dict:
+        """Positions of the moving points (ISO 8855 mm) at pose q, by name."""
+        P, _ = self.layout.unpack(p)
+        o = self.options
+        return Corner(o.kind, P, q, rack, o.side_sign, o.spring_lower_body).moving_points()
 
 
 @lru_cache(maxsize=32)
-def _cached_model(kind, side_sign, point_names, spring_lower_body):
-    return KinematicModel(kind, side_sign, point_names, spring_lower_body)
+def _cached_model(options: Options) -> KinematicModel:
+    return KinematicModel(options)
 
 
 def model_for(hp: HardpointSet) -> KinematicModel:
-    """The (cached) model matching a hardpoint set's type, side and point set."""
-    body = hp.suspension.spring_lower_body if hp.type == "double_wishbone" else "knuckle"
-    return _cached_model(hp.type, hp.side_sign, hp.point_names(), body)
+    """The (cached) model matching a hardpoint set's structure."""
+    return _cached_model(Options.of(hp))

@@ -16,12 +16,11 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from ..errors import KinematicsError
+from ..errors import InputError, KinematicsError
 from ..geometry import HardpointSet
 from .compiled import compiled
-from .metrics import METRICS, ackermann, axle_roll_centre
+from .metrics import METRICS
 from .model import KinematicModel, model_for
-from .templates import Corner
 
 TOL_MM = 1e-10            # closure residual accepted (link-length error, mm)
 MIN_STEP = 1e-4           # smallest continuation step (mm) before giving up
@@ -29,10 +28,6 @@ INPUT_COLUMNS = ("travel_mm", "rack_mm", "roll_deg", "wheel_travel_mm")
 BRANCH_NAMES = {"double_wishbone": ("lower arm", "upper arm", "tie rod"),
                 "macpherson": ("lower arm", "strut", "tie rod")}
 
-_ack_sym = [ca.SX.sym(n) for n in ("dl", "dr", "t", "L")]
-_ACKERMANN = ca.Function("ackermann", _ack_sym, list(ackermann(*_ack_sym)))
-_rc_sym = [ca.SX.sym(n) for n in ("y1", "z1", "h1", "y2", "z2", "h2")]
-_AXLE_RC = ca.Function("axle_rc", _rc_sym, list(axle_roll_centre(*_rc_sym)))
 
 
 @dataclass
@@ -55,35 +50,50 @@ class CornerSolver:
         self.model: KinematicModel = model_for(hp)
         m = self.model
         self.p = m.pack(hp)
-        self.veh = m.vehicle_vector(hp)
         self._fast = _compiled_parts(m)
         self._tiles = {}
         self._design = None
         self.branch0 = np.sign(np.array(m.branch(np.zeros(6), 0.0, self.p)).ravel())
         if np.any(self.branch0 == 0):
-            raise KinematicsError("the design position sits on a dead point (a link is "
-                                  "tangent to its circle)", file=hp.file)
+            raise InputError("the design position sits on a dead point (a link is "
+                             "tangent to its circle)", file=hp.file, key="hardpoints")
 
     # -- solving --------------------------------------------------------------------------
-    def solve(self, travel_mm, rack_mm=0.0, roll_deg=0.0) -> Solution:
-        """Solve the stations given by broadcasting travel, rack and roll arrays."""
+    def solve(self, travel_mm, rack_mm=0.0, roll_deg=0.0, *, opposite=False) -> Solution:
+        """Solve the stations given by broadcasting travel, rack and roll arrays.
+
+        ``opposite=True`` solves the axle's other corner as this one's mirror image (at
+        negated rack and roll): the poses are this corner's, the messages the other's."""
         t, r, f = np.broadcast_arrays(np.atleast_1d(np.asarray(travel_mm, float)),
                                       np.atleast_1d(np.asarray(rack_mm, float)),
                                       np.atleast_1d(np.asarray(roll_deg, float)))
         t, r, f = t.ravel(), r.ravel(), f.ravel()
-        for name, arr in (("travel", t), ("rack", r), ("roll", f)):
+        sign = -1.0 if opposite else 1.0
+        for key, arr in (("travel_mm", t), ("rack_mm", r), ("roll_deg", f)):
             if not np.all(np.isfinite(arr)):
-                raise KinematicsError(f"{name} values must be finite", file=self.hp.file,
-                                      key=f"--{name}")
+                raise InputError("values must be finite", key=key)
         if np.any(np.abs(f) >= 45):
-            raise KinematicsError("roll angles must be within ±45 deg", file=self.hp.file,
-                                  key="--roll")
+            raise InputError("roll angles must be within ±45 deg", key="roll_deg")
+        r, f = sign * r, sign * f
+        try:
+            return self._solve(t, r, f)
+        except KinematicsError as err:
+            if not hasattr(err, "parts"):
+                raise
+            zt = self._wheel_travel(t, f)
+            raise self._described(err, t, zt, f, sign) from None
+
+    def _wheel_travel(self, t, f):
+        """Body-relative wheel travel of heave t with body roll f (deg)."""
+        if not np.any(f != 0):
+            return t
         n = len(t)
-        zt = t
-        if np.any(f != 0):
-            zt = t + np.array(self._fast["roll_travel"](n)(np.radians(f)[None, :],
-                                                           self._tile(n))).ravel()
-        q = np.zeros((6, n))
+        return t + np.array(self._fast["roll_travel"](n)(np.radians(f)[None, :],
+                                                         self._tile(n))).ravel()
+
+    def _solve(self, t, r, f) -> Solution:
+        zt = self._wheel_travel(t, f)
+        q = np.zeros((6, len(t)))
         racks = np.unique(r)
         if np.any(racks != 0):
             q_rack, worst = self._path(np.zeros(6), 0.0, 0.0, np.zeros_like(racks), racks,
@@ -93,11 +103,8 @@ class CornerSolver:
         for j, rv in enumerate(racks):
             idx = np.nonzero(r == rv)[0] if len(racks) > 1 else slice(None)
             zs, pos = np.unique(zt[idx], return_inverse=True)
-            try:
-                qz, res = self._path(q_rack[:, j], 0.0, rv, zs, np.full_like(zs, rv),
-                                     what="travel")
-            except KinematicsError as err:
-                raise self._with_roll(err, t, f, zt) from None
+            qz, res = self._path(q_rack[:, j], 0.0, rv, zs, np.full_like(zs, rv),
+                                 what="travel")
             worst = max(worst, res)
             q[:, idx] = qz[:, pos]
         return Solution(t, r, f, zt, q, worst)
@@ -185,92 +192,65 @@ class CornerSolver:
     def _unreachable(self, what, zt, rt, z, r, q_fail):
         signs = np.sign(np.array(self.model.branch(q_fail, rt, self.p)).ravel())
         flipped = [BRANCH_NAMES[self.hp.type][i] for i in np.nonzero(signs != self.branch0)[0]]
+        why = (f"the {', '.join(flipped)} would pass its dead point (assembly-branch change)"
+               if flipped else "the linkage cannot close")
+        err = KinematicsError(why, file=self.hp.file, key=f"{what}_mm")
+        err.station = zt if what == "travel" else None
+        err.parts = (what, zt, rt, z, r, why)
+        return err
+
+    def _described(self, err, t, zt, f, sign):
+        """The unreachable-position error in the caller's terms: the requested travel and
+        roll, the rack value, and which corner (``sign`` -1: the opposite corner, solved
+        as this one's mirror image at negated rack and roll)."""
+        what, z_asked, r_asked, z_got, r_got, why = err.parts
         # the reach is printed rounded toward the design position, so it is reachable
         trunc = lambda v: math.trunc(v * 100) / 100  # noqa: E731
         if what == "travel":
-            asked, got = f"wheel travel {zt:+.2f} mm", f"{trunc(z):+.2f} mm"
+            asked, got = f"wheel travel {z_asked:+.2f} mm", f"{trunc(z_got):+.2f} mm"
+            if r_asked != 0:
+                asked += f" at rack {sign * r_asked:+.2f} mm"
         else:
-            asked, got = f"rack travel {rt:+.2f} mm", f"{trunc(r):+.2f} mm"
-        why = (f"the {', '.join(flipped)} would pass its dead point (assembly-branch change)"
-               if flipped else "the linkage cannot close")
-        err = KinematicsError(f"{asked}, out of reach: {why}; the geometry reaches "
-                              f"{got} at most in that direction", file=self.hp.file,
-                              key=f"--{what}")
-        err.station = zt if what == "travel" else None
-        return err
+            asked = f"rack travel {sign * r_asked:+.2f} mm"
+            got = f"{trunc(sign * r_got):+.2f} mm"
+        reason = (f"{asked}, out of reach: {why}; the geometry reaches {got} at most in "
+                  "that direction")
+        key = err.key
+        if what == "travel" and np.any(f != 0):
+            k = int(np.argmin(np.abs(zt - z_asked)))
+            reason = f"travel {t[k]:+.2f} mm at roll {sign * f[k]:+.2f} deg needs {reason}"
+            key = "travel_mm/roll_deg"
+        if sign < 0:
+            other = "right" if self.hp.suspension.side == "left" else "left"
+            reason = f"the {other} corner (mirror image): {reason}"
+        new = KinematicsError(reason, file=err.file, key=key)
+        new.station = err.station
+        return new
 
-    @staticmethod
-    def _with_roll(err, t, f, zt):
-        """Name the travel and roll that asked for an unreachable wheel travel."""
-        if not np.any(f != 0) or err.station is None:
-            return err
-        k = int(np.argmin(np.abs(zt - err.station)))
-        return KinematicsError(f"travel {t[k]:+.2f} mm at roll {f[k]:+.2f} deg needs "
-                               f"{err.reason}", file=err.file, key="--travel/--roll")
-
-    def _tile(self, n, vec=None):
-        vec = self.p if vec is None else vec
-        key = (n, id(vec))
-        if key not in self._tiles:               # converted once: CasADi copies numpy
-            self._tiles[key] = ca.DM(np.tile(vec[:, None], (1, n)))
-        return self._tiles[key]
+    def _tile(self, n):
+        if n not in self._tiles:                 # converted once: CasADi copies numpy
+            self._tiles[n] = ca.DM(np.tile(self.p[:, None], (1, n)))
+        return self._tiles[n]
 
     # -- metrics --------------------------------------------------------------------------
     def metrics(self, sol: Solution) -> pd.DataFrame:
         """Metric table of solved stations (DESIGN.md column names)."""
         n = sol.q.shape[1]
         M = np.array(self._fast["metrics"](n)(sol.q, sol.wheel_travel_mm, sol.rack_mm,
-                                               np.radians(sol.roll_deg), self._tile(n),
-                                               self._tile(n, self.veh)))
+                                               np.radians(sol.roll_deg), self._tile(n)))
         data = np.vstack([sol.travel_mm, sol.rack_mm, sol.roll_deg, sol.wheel_travel_mm, M])
         return pd.DataFrame(data.T, columns=INPUT_COLUMNS + tuple(METRICS))
 
-    def sweep(self, travel_mm=0.0, rack_mm=0.0, roll_deg=0.0) -> pd.DataFrame:
-        """Full-factorial sweep over travel x rack x roll (row order: roll, rack, travel
-        with travel fastest).
+    def sweep(self, travel_mm=0.0, rack_mm=0.0, roll_deg=0.0):
+        """Full-factorial sweep with the axle metrics: see :meth:`.axle.Axle.sweep`."""
+        from .axle import Axle
 
-        Columns: the inputs, :data:`METRICS`, then the axle metrics that need the opposite
-        corner (solved as this corner's mirror image): ``ackermann_pct`` and
-        ``turning_circle_m`` (rows with rack travel), ``axle_rc_height_mm`` and
-        ``axle_rc_lateral_mm`` (roll centre from both corners' force lines).
-        """
-        T, R, F = np.meshgrid(np.atleast_1d(travel_mm), np.atleast_1d(rack_mm),
-                              np.atleast_1d(roll_deg), indexing="ij")
-        t, r, f = (a.transpose(2, 1, 0).ravel() for a in (T, R, F))
-        sol = self.solve(t, r, f)
-        df = self.metrics(sol)
-        worst = sol.max_residual_mm
-        # the opposite wheel at a station is this corner's mirror image at (-rack, -roll)
-        if np.any(r != 0) or np.any(f != 0):
-            mirror_sol = self.solve(t, -r, -f)
-            other = self.metrics(mirror_sol)
-            worst = max(worst, mirror_sol.max_residual_mm)
-        else:
-            other = df
-        pct, circle = self.ackermann(df["road_wheel_angle_deg"].to_numpy(),
-                                     -other["road_wheel_angle_deg"].to_numpy())
-        df["ackermann_pct"] = np.where(r != 0, pct, np.nan)
-        df["turning_circle_m"] = np.where(r != 0, circle, np.nan)
-        y, h = (np.array(a).ravel() for a in _AXLE_RC.map(len(df))(
-            df["contact_point_y_mm"].to_numpy(), df["contact_point_z_mm"].to_numpy(),
-            df["rc_height_mm"].to_numpy(), -other["contact_point_y_mm"].to_numpy(),
-            other["contact_point_z_mm"].to_numpy(), other["rc_height_mm"].to_numpy()))
-        df["axle_rc_height_mm"] = h
-        df["axle_rc_lateral_mm"] = y
-        df.attrs["max_residual_mm"] = worst
-        return df
-
-    def ackermann(self, delta_this, delta_other):
-        n = len(delta_this)
-        track = 2 * float(self.design()["half_track_mm"])
-        L = self.hp.vehicle.wheelbase_mm or float("nan")
-        pct, circle = _ACKERMANN.map(n)(delta_this, delta_other, track, L)
-        return np.array(pct).ravel(), np.array(circle).ravel()
+        return Axle(self).sweep(travel_mm, rack_mm, roll_deg)
 
     def design(self) -> dict[str, float]:
         """Metrics at the design position."""
         if self._design is None:
-            m = np.array(self.model.metrics(np.zeros(6), 0.0, 0.0, 0.0, self.p, self.veh))
+            m = np.array(self.model.metrics(np.zeros(6), 0.0, 0.0, 0.0, self.p))
             self._design = dict(zip(METRICS, m.ravel().tolist()))
         return dict(self._design)
 
@@ -288,9 +268,8 @@ def _compiled_parts(m: KinematicModel) -> dict:
     step = compiled(m.step)
     metrics = compiled(m.metrics)
     q, r = ca.SX.sym("q", 6), ca.SX.sym("r")
-    p = ca.SX.sym("p", m.n_p)
-    P, _ = m._unpack(p)
-    moving = Corner(m.kind, P, q, r, m.side_sign, m.spring_lower_body).moving_points()
+    p = ca.SX.sym("p", len(m.layout))
+    moving = m.moving_points_expr(q, r, p)
     parts = {
         "accumulator": _BySize(lambda n: step.mapaccum("path", n, [0], [0])),
         "metrics": _BySize(metrics.map),

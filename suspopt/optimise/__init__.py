@@ -1,0 +1,1 @@
+"""Decision variables, quantities and targets, the NLP and its IPOPT solve."""

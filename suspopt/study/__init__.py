@@ -1,0 +1,1 @@
+"""Study files: schema and loader, the runner, verification and the result record."""
