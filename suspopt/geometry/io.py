@@ -52,9 +52,11 @@ def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
     return hp
 
 
-def save_hardpoints(hp: HardpointSet, path: str | os.PathLike, frame: str | None = None) -> None:
-    """Write ``hp`` as TOML (atomically: a failed write leaves no half-written file)."""
-    write_text(path, tomli_w.dumps(hp.to_dict(frame)))
+def save_hardpoints(hp: HardpointSet, path: str | os.PathLike, frame: str | None = None,
+                    *, tx=None) -> None:
+    """Write ``hp`` as TOML, atomically, or staged in the output transaction ``tx`` of a
+    run (:mod:`suspopt.atomic`: it appears with the run's other outputs or not at all)."""
+    write_text(path, tomli_w.dumps(hp.to_dict(frame)), tx=tx)
 
 
 def read_points_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from ..atomic import atomic_path  # noqa: E402
+from ..atomic import write_file  # noqa: E402
 
 PANELS = (("camber_deg", "camber [deg]"), ("toe_deg", "toe [deg] (+ in)"),
           ("track_change_mm", "track change [mm]"), ("rc_height_mm", "roll-centre height [mm]"),
@@ -20,8 +20,9 @@ AXES = (("travel_mm", "wheel travel [mm] (+ bump)"), ("rack_mm", "rack travel [m
         ("roll_deg", "body roll [deg] (+ left up)"))
 
 
-def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "") -> None:
-    """Write the sheet (PNG, PDF or SVG by suffix) for a sweep table."""
+def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "", *, tx=None) -> None:
+    """Write the sheet (PNG, PDF or SVG by suffix) for a sweep table: on its own
+    (atomically), or staged in an output transaction ``tx`` (:mod:`suspopt.atomic`)."""
     x, xlabel = next(((c, lab) for c, lab in AXES if df[c].nunique() > 1), AXES[0])
     panels = list(PANELS)
     if df["roll_deg"].nunique() > 1 and "axle_rc_height_mm" in df:
@@ -47,8 +48,11 @@ def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "") -> No
             ax.set_ylim(mid - 1, mid + 1)
     if others and len(groups) <= 8:
         axes.flat[0].legend(fontsize=7)
-    fig.suptitle(title or "suspopt kinematics")
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format=os.path.splitext(str(path))[1][1:] or "png")
-    plt.close(fig)
+    fig.suptitle(title or "suspopt kinematics", parse_math=False)   # a name is text, not TeX
+    fmt = os.path.splitext(str(path))[1][1:].lower() or "png"
+    try:
+        with write_file(path, "wb", tx=tx) as f:
+            fig.savefig(f, dpi=110, format=fmt)
+    finally:
+        plt.close(fig)
 
