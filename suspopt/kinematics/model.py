@@ -119,10 +119,14 @@ class KinematicModel:
         Jq = ca.jacobian(res, q)
         self.residual = ca.Function("residual", [q, z, rack, p], [res, Jq],
                                     ["q", "z", "rack", "p"], ["res", "jac"])
+        self.closure = ca.Function("closure", [q, z, rack, p], [res], ["q", "z", "rack", "p"],
+                                   ["res"])
         self.input_jacobian = ca.Function("input_jacobian", [q, z, rack, p],
                                           [ca.jacobian(res, ca.vertcat(z, rack))])
         self.branch = ca.Function("branch", [q, rack, p], [corner.branch_indicators()])
         m = corner_metrics(corner, q, z, phi, V, o)
+        self._sym = (q, z, p, phi, rack, m)
+        self._metric_fns: dict[str, ca.Function] = {}
         self.metrics = ca.Function("metrics", [q, z, rack, phi, p],
                                    [ca.vertcat(*m.values())],
                                    ["q", "z", "rack", "phi", "p"], ["m"], CSE)
@@ -152,12 +156,22 @@ class KinematicModel:
     # -- symbolic use (optimiser) -------------------------------------------------------
     def closure_expr(self, q, z, rack, p):
         """Closure residual (6) as an expression of symbolic or numeric arguments."""
-        return self.residual(q, z, rack, p)[0]
+        return self.closure(q, z, rack, p)
 
     def metrics_expr(self, q, z, rack, phi, p) -> dict:
         """Metric expressions by name (symbolic or numeric arguments)."""
         m = self.metrics(q, z, rack, phi, p)
         return {name: m[i] for i, name in enumerate(METRICS)}
+
+    def metric_function(self, name: str) -> ca.Function:
+        """One metric at zero rack and roll, ``f(q, z, p)``: a small function the NLP
+        calls at every station (its derivatives are generated once, not per station)."""
+        if name not in self._metric_fns:
+            q, z, p, phi, rack, m = self._sym
+            expr = ca.substitute([m[name]], [phi, rack], [ca.SX(0), ca.SX(0)])[0]
+            self._metric_fns[name] = ca.Function(name, [q, z, p], [expr], ["q", "z", "p"],
+                                                 [name], CSE)
+        return self._metric_fns[name]
 
     def moving_points_expr(self, q, rack, p) -> dict:
         """Positions of the moving points (ISO 8855 mm) at pose q, by name."""

@@ -1,0 +1,140 @@
+"""The study commands: ``suspopt run``, ``suspopt check``, ``suspopt schema``."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+from .console import console, literal
+
+
+def cmd_check(args) -> int:
+    from .study.loader import load_study
+
+    study = load_study(args.study)
+    problem = study.problem()
+    if args.inputs:
+        for i in study.inputs:
+            print(f"{i.path}\t{_g(i.value)}\t{i.unit}\t{i.description}")
+        return 0
+    if args.quantities:
+        from .optimise.quantities import QUANTITIES, names
+        for name in names(tuple(problem.axles)):
+            q = QUANTITIES["{axle}." + name.split(".", 1)[1]] if "." in name else \
+                QUANTITIES[name]
+            print(f"{name}\t{q.unit}\t{q.description}")
+        return 0
+    if not args.quiet:
+        print(f"{study.file}: ok: {study.spec.study.mode}, {len(problem.variables)} "
+              f"variable(s), {len(problem.targets)} target(s), axles "
+              f"{', '.join(problem.axles)}, load state(s) {', '.join(problem.states)}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .study.loader import load_study
+    from .study.runner import evaluate, output_set, write
+
+    study = load_study(args.study)
+    out = Path(args.out) if args.out else Path("reports") / study.name
+    outs, files = output_set(study, out)           # every target checked before solving
+    con = None if args.quiet else console()
+    if con is None:
+        result = evaluate(study)
+    else:
+        with con.status(f"solving {literal(study.name)} ...") as status:
+            def progress(k, f, viol):
+                status.update(f"IPOPT iteration {k}: objective {f:.6g}, "
+                              f"infeasibility {viol:.3g}")
+            result = evaluate(study, progress=progress)
+    write(result, outs, files)
+    if con is not None:
+        _summary(con, result, out)
+    if result.status == "infeasible":
+        print(f"suspopt: infeasible: {result.nlp.message}", file=sys.stderr)
+    elif result.status != "optimal":
+        print(f"suspopt: failed: the solver did not converge ({result.nlp.message})",
+              file=sys.stderr)
+    else:
+        failed = [t.name for t in result.targets.values() if not t.passed]
+        if failed:
+            print(f"suspopt: failed: verification does not confirm {', '.join(failed)}",
+                  file=sys.stderr)
+    return 0 if result.ok else 1
+
+
+def cmd_schema(args) -> int:
+    from .study.schema import StudyFile
+
+    doc = StudyFile.model_json_schema()
+    doc["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    doc["title"] = "suspopt study file"
+    print(json.dumps(doc, indent=2))
+    return 0
+
+
+def _summary(con, result, out: Path) -> None:
+    from rich import box
+    from rich.table import Table
+
+    n = result.nlp
+    t = Table(title=f"{literal(result.study.name)}: {n.status} — {n.iterations} iterations, "
+                    f"{n.time_s:.2f} s", box=box.SIMPLE_HEAD)
+    for col in ("target", "goal", "predicted", "verified", "unit", "pass"):
+        t.add_column(col, justify="left" if col in ("target", "unit") else "right")
+    for r in result.targets.values():
+        over = f" over {r.over_travel_mm[0]:g}..{r.over_travel_mm[1]:g} mm" \
+            if r.over_travel_mm else ""
+        t.add_row(literal(r.name + over), _goal(r), _g(r.predicted), _g(r.verified),
+                  literal(r.unit), "yes" if r.passed else "[bold red]NO[/]")
+    con.print(t)
+    if result.variables:
+        v = Table(title="moves", box=box.SIMPLE_HEAD)
+        for col in ("variable", "baseline", "optimised", "move", "bounds", "active"):
+            v.add_column(col, justify="left" if col == "variable" else "right")
+        for r in result.variables:
+            v.add_row(literal(r.name), _g(r.baseline), _g(r.optimised),
+                      f"{r.optimised - r.baseline:+.4g}", f"[{_g(r.lower)}, {_g(r.upper)}]",
+                      "yes" if r.active else "")
+        con.print(v)
+    con.print(f"written: {literal(out)}/ ({', '.join(literal(f) for f in result.hardpoint_files.values())}, results.json)")
+
+
+def _goal(r) -> str:
+    if r.kind == "equal":
+        return f"{_g(r.goal)} ± {_g(r.tolerance)}"
+    if r.kind == "bounds":
+        lo, hi = r.goal
+        return f"[{_g(lo) if lo is not None else '-inf'}, {_g(hi) if hi is not None else 'inf'}]"
+    if r.kind == "curve":
+        return f"curve, rms ≤ {_g(r.tolerance)}"
+    return r.kind
+
+
+def _g(v) -> str:
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "—"
+    return f"{v:.6g}"
+
+
+def add_parsers(sub) -> None:
+    r = sub.add_parser("run", help="optimise (or analyse) a study, verify, write results",
+                       description="Solve a study file with IPOPT, verify the optimum with "
+                                   "the continuation solver on the written files, and write "
+                                   "the optimised hardpoint files and results.json.")
+    r.add_argument("study", help="study TOML file")
+    r.add_argument("--out", metavar="DIR", help="output folder (default reports/<study name>)")
+    r.add_argument("--quiet", action="store_true", help="print nothing on success")
+    r.set_defaults(func=cmd_run)
+    c = sub.add_parser("check", help="validate a study and its hardpoint files",
+                       description="Validate a study file and its hardpoint files without "
+                                   "solving (exit 0: valid, 2: bad input).")
+    c.add_argument("study", help="study TOML file")
+    c.add_argument("--inputs", action="store_true", help="list every input path")
+    c.add_argument("--quantities", action="store_true", help="list every quantity name")
+    c.add_argument("--quiet", action="store_true", help="print nothing when valid")
+    c.set_defaults(func=cmd_check)
+    s = sub.add_parser("schema", help="print the study file's JSON Schema (for editors)")
+    s.set_defaults(func=cmd_schema)

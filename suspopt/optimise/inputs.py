@@ -1,0 +1,83 @@
+"""The input registry: every numeric study input by its dotted path, and where the
+corner models read it.
+
+A path names one number (``axle.front.hardpoints.uca_front.z``, ISO 8855 mm whatever
+the hardpoint file's frame; ``axle.front.spring_rate_N_per_mm``; ``brakes.front_share``;
+``load_states.laden.cg_height_mm``). :func:`param_source` says which path feeds each
+entry of an axle model's parameter vector, so the optimiser and the numeric evaluation
+build ``p`` the same way; a variable is any input, moved by the optimiser.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass
+
+from ..errors import InputError
+from ..kinematics.model import AXES
+
+AXLES = ("front", "rear")
+
+
+@dataclass(frozen=True)
+class Input:
+    path: str
+    value: float          # the study's (baseline) value
+    unit: str
+    description: str
+
+
+class InputSet:
+    """Every numeric input of a study, by path (ordered as declared)."""
+
+    def __init__(self, inputs: list[Input]):
+        self._by_path = {i.path: i for i in inputs}
+
+    def __contains__(self, path: str) -> bool:
+        return path in self._by_path
+
+    def __iter__(self):
+        return iter(self._by_path.values())
+
+    def __len__(self) -> int:
+        return len(self._by_path)
+
+    def paths(self) -> list[str]:
+        return list(self._by_path)
+
+    def get(self, path: str, *, file: str | None = None, key: str | None = None) -> Input:
+        """The input at ``path``, or an InputError with the nearest known paths."""
+        if path in self._by_path:
+            return self._by_path[path]
+        close = difflib.get_close_matches(path, self._by_path, n=1, cutoff=0.8)
+        if close:
+            hint = f"did you mean {close[0]!r}?"
+        else:
+            head = path.rsplit(".", 1)[0]
+            same = [p for p in self._by_path if p.startswith(head + ".")]
+            hint = f"known under {head}: {', '.join(p.rsplit('.', 1)[1] for p in same[:12])}" \
+                if same else "see `suspopt check --inputs`"
+        raise InputError(f"unknown input path {path!r} ({hint})", file=file, key=key)
+
+
+def point_path(axle: str, point: str, axis: str) -> str:
+    return f"axle.{axle}.hardpoints.{point}.{axis}"
+
+
+def param_source(axle: str, param: str, state: str) -> str:
+    """The input path that feeds entry ``param`` of an axle model's parameter vector at
+    load state ``state`` (see :class:`suspopt.kinematics.model.ParamLayout`)."""
+    if "." in param:                                  # a hardpoint coordinate
+        point, axis = param.split(".")
+        assert axis in AXES
+        return point_path(axle, point, axis)
+    return {
+        "loaded_radius_mm": f"axle.{axle}.loaded_radius_mm",
+        "spring_rate_N_per_mm": f"axle.{axle}.spring_rate_N_per_mm",
+        "spring_free_length_mm": f"axle.{axle}.spring_free_length_mm",
+        "wheelbase_mm": "vehicle.wheelbase_mm",
+        "c_factor_mm_per_rev": "vehicle.c_factor_mm_per_rev",
+        "drive_front_fraction": "vehicle.drive_front_share",
+        "brake_front_fraction": "brakes.front_share",
+        "cg_height_mm": f"load_states.{state}.cg_height_mm",
+    }[param]

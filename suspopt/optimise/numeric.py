@@ -1,0 +1,51 @@
+"""Numeric evaluation of quantities: the counterpart of the NLP's context.
+
+``metric`` answers from the continuation solver run on given hardpoint sets (for the
+verification: the optimised files read back), over any array of wheel travels, so a
+target over travel is checked at dense stations rather than the NLP's.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..geometry import HardpointSet
+from ..kinematics.solver import CornerSolver
+from .problem import Problem
+
+
+class NumericContext:
+    def __init__(self, problem: Problem, values: dict[str, float],
+                 hardpoints: dict[str, HardpointSet]):
+        self.problem = problem
+        self.values = values
+        self.hardpoints = hardpoints
+        self._solvers: dict[tuple[str, str], CornerSolver] = {}
+        self._tables: dict[tuple, dict] = {}
+
+    def input(self, path: str) -> float:
+        return self.values[path]
+
+    def solver(self, axle: str, state: str) -> CornerSolver:
+        state = self.problem.state(state)
+        if (axle, state) not in self._solvers:
+            hp = self.hardpoints[axle]
+            cg = self.values[f"load_states.{state}.cg_height_mm"]
+            if cg == cg and cg != hp.vehicle.cg_height_mm:     # another load state's CG
+                hp = hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": cg}))
+            self._solvers[axle, state] = CornerSolver(hp)
+        return self._solvers[axle, state]
+
+    def metric(self, axle: str, name: str, z, state: str):
+        """The metric at travel(s) z: a float for a scalar z, else an array."""
+        zs = np.atleast_1d(np.asarray(z, float))
+        key = (axle, self.problem.state(state), zs.tobytes())
+        if key not in self._tables:
+            s = self.solver(axle, state)
+            if zs.size == 1 and zs[0] == 0.0:
+                self._tables[key] = {k: np.array([v]) for k, v in s.design().items()}
+            else:
+                table = s.metrics(s.solve(zs))
+                self._tables[key] = {c: table[c].to_numpy() for c in table.columns}
+        col = self._tables[key][name]
+        return float(col[0]) if np.ndim(z) == 0 else col

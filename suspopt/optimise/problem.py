@@ -1,0 +1,155 @@
+"""The optimisation problem described, before it is transcribed: named decision
+variables with bounds and ties, targets on named quantities, the axles' corner models.
+
+The study layer builds a :class:`Problem` from a study file; :mod:`.nlp` transcribes and
+solves it; the result is read back by the same names.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..geometry import HardpointSet
+from ..kinematics.model import AXES, KinematicModel, model_for
+from .inputs import InputSet, param_source
+from .quantities import QuantityRef
+
+
+@dataclass(frozen=True)
+class DesignVariable:
+    path: str
+    baseline: float
+    lower: float
+    upper: float
+    unit: str
+    tie: tuple[str, ...] = ()
+
+    @property
+    def scale(self) -> float:
+        """Half the bound width: the optimiser works on (value - baseline) / scale."""
+        return max(0.5 * (self.upper - self.lower), 1e-6)
+
+
+@dataclass(frozen=True)
+class TargetSpec:
+    """A goal on a quantity, over a set of wheel-travel stations (0 = design).
+
+    ``kind``: "equal" (goal +- tolerance), "bounds" (lower/upper), "minimise",
+    "maximise" (weight), "curve" (goal values at the stations, RMS tolerance).
+    """
+
+    name: str
+    ref: QuantityRef
+    kind: str
+    stations: np.ndarray                   # NLP stations (mm)
+    verify_stations: np.ndarray            # verification stations (mm)
+    goal: float | None = None
+    tolerance: float | None = None
+    lower: float | None = None
+    upper: float | None = None
+    weight: float = 1.0
+    curve: tuple[np.ndarray, np.ndarray] | None = None   # (travel_mm, value)
+    key: str = ""                          # where it is in the study file (messages)
+
+    @property
+    def unit(self) -> str:
+        return self.ref.quantity.unit
+
+    @property
+    def scale(self) -> float:
+        return self.tolerance if self.kind in ("equal", "curve") else self.ref.quantity.scale
+
+    def curve_at(self, z) -> np.ndarray:
+        return np.interp(z, *self.curve)
+
+    def reduce(self, values) -> float:
+        """The one number a target reports from its values over the stations: the value
+        farthest from its goal (equal), the one nearest to (or past) a bound, the
+        extreme that is optimised, or the RMS deviation from a curve."""
+        v = np.atleast_1d(np.asarray(values, float))
+        if v.size == 1 and self.kind != "curve":
+            return float(v[0])
+        if self.kind == "equal":
+            return float(v[np.argmax(np.abs(v - self.goal))])
+        if self.kind == "minimise":
+            return float(v.max())
+        if self.kind == "maximise":
+            return float(v.min())
+        if self.kind == "curve":
+            return float(np.sqrt(np.mean((v - self.curve_at(self._z(v))) ** 2)))
+        margins = []
+        if self.lower is not None:
+            margins.append((v - self.lower, v))
+        if self.upper is not None:
+            margins.append((self.upper - v, v))
+        m, vals = min(margins, key=lambda mv: mv[0].min())
+        return float(vals[np.argmin(m)])
+
+    def _z(self, v):
+        return self.stations if len(v) == len(self.stations) else self.verify_stations
+
+
+@dataclass
+class AxleModel:
+    """One axle of the study: its corner's hardpoints as the study reads them (overrides
+    applied) and the corner model."""
+
+    name: str
+    hardpoints: HardpointSet
+    model: KinematicModel = field(init=False)
+
+    def __post_init__(self):
+        self.model = model_for(self.hardpoints)
+
+    def param_paths(self, state: str) -> list[str]:
+        """The input path of each entry of the model's parameter vector."""
+        return [param_source(self.name, n, state) for n in self.model.layout.names]
+
+    def hardpoints_at(self, values: dict[str, float], state: str) -> HardpointSet:
+        """The corner with every input at ``values`` (points ISO 8855 mm), as a
+        hardpoint set: what the optimised file holds and the verification reads."""
+        hp = self.hardpoints
+        v = dict(zip(self.model.layout.names, (values[p] for p in self.param_paths(state))))
+        points = {n: np.array([v[f"{n}.{a}"] for a in AXES]) for n in self.model.point_names}
+        nan_none = lambda x: None if x != x else x  # noqa: E731  (NaN: not known)
+        spring = hp.spring.model_copy(update={
+            "rate_N_per_mm": nan_none(v["spring_rate_N_per_mm"]),
+            "free_length_mm": nan_none(v["spring_free_length_mm"])})
+        vehicle = hp.vehicle.model_copy(update={
+            "wheelbase_mm": nan_none(v["wheelbase_mm"]),
+            "cg_height_mm": nan_none(v["cg_height_mm"]),
+            "brake_front_fraction": v["brake_front_fraction"],
+            "drive_front_fraction": v["drive_front_fraction"],
+            "c_factor_mm_per_rev": nan_none(v["c_factor_mm_per_rev"])})
+        wheel = hp.wheel.model_copy(update={"loaded_radius_mm": v["loaded_radius_mm"]})
+        return hp.replace(points, spring=spring, vehicle=vehicle, wheel=wheel)
+
+
+@dataclass
+class Problem:
+    inputs: InputSet
+    axles: dict[str, AxleModel]
+    states: tuple[str, ...]                # load states; the first is the design state
+    variables: list[DesignVariable]
+    targets: list[TargetSpec]
+    max_iterations: int = 300
+    tolerance: float = 1e-9
+    multi_start: int = 1
+    seed: int = 0
+
+    def state(self, name: str) -> str:
+        """'' (the design state) or a named one, as a concrete state name."""
+        return name or self.states[0]
+
+    def values(self, moved: dict[str, float] | None = None) -> dict[str, float]:
+        """Every input's value, with the given variables moved (ties follow)."""
+        vals = {i.path: i.value for i in self.inputs}
+        for v in self.variables:
+            if moved and v.path in moved:
+                delta = moved[v.path] - v.baseline
+                vals[v.path] = moved[v.path]
+                for t in v.tie:
+                    vals[t] = self.inputs.get(t).value + delta
+        return vals

@@ -1,0 +1,290 @@
+"""Loading a study file: validation, hardpoint files, the input set, the problem.
+
+Every error is one :class:`~suspopt.errors.InputError` naming the study file (or the
+hardpoint file), the dotted key and the reason. Paths in a study are relative to it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError, KinematicsError
+from ..geometry import HardpointSet, load_hardpoints
+from ..inputs import load_toml, read_text
+from ..kinematics.model import AXES
+from ..kinematics.solver import CornerSolver
+from ..optimise.inputs import Input, InputSet, point_path
+from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
+from ..optimise.quantities import resolve
+from ..schema import parse_model
+from .schema import NOT_YET, StudyFile
+
+IMPLICIT_STATE = "design"        # the load state of a study that declares none
+
+
+@dataclass
+class Study:
+    """A validated study: the file's model, its hardpoint sets and its inputs."""
+
+    file: str
+    sha256: str
+    spec: StudyFile
+    hardpoints: dict[str, HardpointSet]        # per axle, as the files say
+    inputs: InputSet
+    states: tuple[str, ...]
+
+    @property
+    def name(self) -> str:
+        return self.spec.study.name
+
+    @property
+    def base(self) -> Path:
+        return Path(self.file).parent
+
+    def problem(self) -> Problem:
+        """The optimisation problem the study describes (checked against the geometry:
+        every travel a target needs is reachable by the baseline design)."""
+        values = {i.path: i.value for i in self.inputs}
+        axles = {a: AxleModel(a, _with_values(hp, a, values, self.states[0]))
+                 for a, hp in self.hardpoints.items()}
+        variables = [] if self.spec.study.mode == "analyse" else self._variables()
+        targets = self._targets(axles)
+        s = self.spec.solver
+        problem = Problem(self.inputs, axles, self.states, variables, targets,
+                          s.max_iterations, s.tolerance, s.multi_start, s.seed)
+        self._check_reach(problem)
+        return problem
+
+    # -- variables ----------------------------------------------------------------------
+    def _variables(self) -> list[DesignVariable]:
+        out, seen = [], {}
+        boxes = self._boxes()
+        for k, v in enumerate(self.spec.variables):
+            key = f"variables[{k}]"
+            inp = self._finite_input(v.path, f"{key}.path")
+            if v.path in seen:
+                raise InputError(f"{v.path} is already a variable ({seen[v.path]})",
+                                 file=self.file, key=f"{key}.path")
+            if v.range is not None:
+                lo, hi = inp.value + v.range[0], inp.value + v.range[1]
+            else:
+                lo, hi = v.lower, v.upper
+            if v.path in boxes:
+                blo, bhi, bkey = boxes[v.path]
+                lo, hi = max(lo, blo), min(hi, bhi)
+                if lo > hi:
+                    raise InputError(f"its bounds and the packaging box ({bkey}) do not "
+                                     "overlap", file=self.file, key=key)
+            for t in v.tie:
+                self._finite_input(t, f"{key}.tie")
+                if t == v.path or t in seen:
+                    raise InputError(f"{t} is tied twice or to itself", file=self.file,
+                                     key=f"{key}.tie")
+            seen[v.path] = key
+            for t in v.tie:
+                seen[t] = f"tied in {key}"
+            out.append(DesignVariable(v.path, inp.value, lo, hi, inp.unit, tuple(v.tie)))
+        tied = {t for v in out for t in v.tie}
+        clash = tied & {v.path for v in out}
+        if clash:
+            raise InputError(f"{sorted(clash)[0]} is both tied and a variable",
+                             file=self.file, key="variables")
+        free = {v.path for v in out} | tied
+        for path, (lo, hi, bkey) in boxes.items():
+            val = self.inputs.get(path).value
+            if path not in free and not lo <= val <= hi:
+                raise InputError(f"{path} = {val:g} is outside the box and not a variable",
+                                 file=self.file, key=bkey)
+        return out
+
+    def _boxes(self) -> dict[str, tuple[float, float, str]]:
+        out = {}
+        for k, box in enumerate(self.spec.packaging):
+            key = f"packaging[{k}].point"
+            for a, lo, hi in zip(AXES, box.lower, box.upper):
+                path = f"{box.point}.{a}"
+                self.inputs.get(path, file=self.file, key=key)
+                out[path] = (lo, hi, f"packaging[{k}]")
+        return out
+
+    def _finite_input(self, path: str, key: str) -> Input:
+        inp = self.inputs.get(path, file=self.file, key=key)
+        if not math.isfinite(inp.value):
+            raise InputError(f"{path} has no value in the study or its hardpoint file",
+                             file=self.file, key=key)
+        return inp
+
+    # -- targets --------------------------------------------------------------------------
+    def _targets(self, axles) -> list[TargetSpec]:
+        s = self.spec.solver
+        out, names = [], {}
+        for k, t in enumerate(self.spec.targets):
+            key = f"targets[{k}]"
+            ref = resolve(t.quantity, tuple(axles), self.states[1:] if
+                          self.states == (IMPLICIT_STATE,) else self.states,
+                          file=self.file, key=f"{key}.quantity")
+            if (t.over_travel_mm is not None or t.curve is not None) and \
+                    not ref.quantity.over_travel:
+                raise InputError(f"{t.quantity} is not a function of wheel travel",
+                                 file=self.file, key=f"{key}.over_travel_mm")
+            curve = None
+            if t.curve is not None:
+                if t.tolerance is None:
+                    raise InputError("a curve target needs a tolerance (RMS, in "
+                                     f"{ref.quantity.unit})", file=self.file, key=key)
+                curve = self._curve(t.curve, ref, f"{key}.curve")
+                a, b = curve[0][0], curve[0][-1]
+                n = t.stations or min(len(curve[0]), 41)
+                stations = np.linspace(a, b, n) if n != len(curve[0]) else curve[0]
+                verify = _grid(a, b, s.verify_spacing_mm)
+            elif t.over_travel_mm is not None:
+                a, b = t.over_travel_mm
+                n = t.stations or int(math.ceil((b - a) / s.station_spacing_mm - 1e-9)) + 1
+                stations = np.round(np.linspace(a, b, max(n, 2)), 9)
+                verify = _grid(a, b, s.verify_spacing_mm)
+            else:
+                stations = verify = np.array([0.0])
+            name = t.name or t.quantity
+            if name in names:
+                names[name] += 1
+                name = f"{name}#{names[name]}"
+            names.setdefault(name, 1)
+            out.append(TargetSpec(
+                name, ref, t.kind, stations, verify, goal=t.equal, tolerance=t.tolerance,
+                lower=t.min, upper=t.max, weight=t.minimise or t.maximise or 1.0,
+                curve=curve, key=key))
+        return out
+
+    def _curve(self, rel: str, ref, key):
+        import pandas as pd
+
+        path = self.base / rel
+        text = read_text(path, file=self.file, key=key)
+        try:
+            df = pd.read_csv(io.StringIO(text))
+        except Exception as err:              # pandas' parser errors are many types
+            raise InputError(f"cannot read curve file {str(path)!r}: {err}".splitlines()[0],
+                             file=self.file, key=key) from None
+        metric = ref.name.split("@")[0].split(".", 1)[-1]
+        col = next((c for c in (ref.name, metric) if c in df.columns), None)
+        if "travel_mm" not in df.columns or col is None:
+            raise InputError(f"needs columns travel_mm and {metric} (has "
+                             f"{', '.join(map(str, df.columns))})", file=str(path), key=key)
+        z = pd.to_numeric(df["travel_mm"], errors="coerce").to_numpy(float)
+        v = pd.to_numeric(df[col], errors="coerce").to_numpy(float)
+        if len(z) < 2 or not (np.all(np.isfinite(z)) and np.all(np.isfinite(v))):
+            raise InputError("needs at least two rows of finite numbers", file=str(path),
+                             key=key)
+        if np.any(np.diff(z) <= 0):
+            raise InputError("travel_mm must increase row by row", file=str(path), key=key)
+        return z, v
+
+    def _check_reach(self, problem: Problem) -> None:
+        """Every station a target needs must be reachable by the study's own design."""
+        for axle, am in problem.axles.items():
+            solver = CornerSolver(am.hardpoints)
+            for t in problem.targets:
+                if t.ref.axle != axle:
+                    continue
+                zs = np.union1d(t.stations, t.verify_stations)
+                try:
+                    solver.solve(zs)
+                except KinematicsError as err:
+                    raise InputError(f"{t.name}: {err.reason}", file=self.file,
+                                     key=f"{t.key}.over_travel_mm") from None
+
+
+def _grid(a: float, b: float, step: float) -> np.ndarray:
+    n = int(math.floor((b - a) / step + 1e-9))
+    return np.unique(np.round(np.append(a + step * np.arange(n + 1), b), 9))
+
+
+def _with_values(hp: HardpointSet, axle: str, values, state) -> HardpointSet:
+    """The axle's corner with the study's overrides (spring rate, vehicle data)."""
+    return AxleModel(axle, hp).hardpoints_at(values, state)
+
+
+def load_study(path) -> Study:
+    """Read and validate a study file and the hardpoint files it names."""
+    file = str(path)
+    sha = hashlib.sha256(read_text(path).encode("utf-8")).hexdigest()
+    data = load_toml(path)
+    for key, what in NOT_YET.items():
+        if key in data:
+            raise InputError(f"not supported yet (arrives with {what})", file=file, key=key)
+    spec = parse_model(StudyFile, data, "", file)
+    base = Path(file).parent
+    hps = {}
+    for axle, ad in spec.axle.items():
+        hp = load_hardpoints(base / ad.hardpoints)
+        if hp.suspension.axle != axle:
+            raise InputError(f"{ad.hardpoints} is a {hp.suspension.axle} corner, not {axle}",
+                             file=file, key=f"axle.{axle}.hardpoints")
+        hps[axle] = hp
+    states = tuple(spec.load_states) or (IMPLICIT_STATE,)
+    inputs = InputSet(_inputs(spec, hps, file))
+    return Study(file, sha, spec, hps, inputs, states)
+
+
+def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[Input]:
+    nan = float("nan")
+    out: list[Input] = []
+
+    def add(path, value, unit, desc):
+        out.append(Input(path, nan if value is None else float(value), unit, desc))
+
+    def shared(key, attr, given):
+        """A vehicle value: the study's, else the hardpoint files' (which must agree)."""
+        if given is not None:
+            return given
+        vals = {getattr(hp.vehicle, attr) for hp in hps.values()} - {None}
+        if len(vals) > 1:
+            raise InputError(f"the hardpoint files disagree ({', '.join(map(str, vals))}): "
+                             "give it in the study", file=file, key=key)
+        return vals.pop() if vals else None
+
+    for axle, hp in hps.items():
+        ad = spec.axle[axle]
+        for n in hp.point_names():
+            for a, c in zip(AXES, hp.points[n]):
+                add(point_path(axle, n, a), c, "mm", f"{axle} {n} {a} (ISO 8855)")
+        pre = f"axle.{axle}."
+        add(pre + "loaded_radius_mm", hp.wheel.loaded_radius_mm, "mm", "loaded tyre radius")
+        add(pre + "spring_rate_N_per_mm", ad.spring_rate_N_per_mm or hp.spring.rate_N_per_mm,
+            "N/mm", "coil spring rate")
+        add(pre + "spring_free_length_mm", hp.spring.free_length_mm, "mm",
+            "spring free length")
+        add(pre + "unsprung_mass_kg", ad.unsprung_mass_kg, "kg", "unsprung mass per corner")
+        add(pre + "tyre_rate_N_per_mm", ad.tyre_rate_N_per_mm or hp.wheel.tyre_rate_N_per_mm,
+            "N/mm", "tyre vertical rate")
+        add(pre + "damping_N_s_per_m", ad.damping_N_s_per_m, "N s/m", "wheel damping")
+        add(pre + "arb_N_m_per_deg", ad.arb_N_m_per_deg, "N m/deg", "anti-roll bar")
+    add("vehicle.wheelbase_mm", shared("vehicle.wheelbase_mm", "wheelbase_mm",
+                                       spec.vehicle.wheelbase_mm), "mm", "wheelbase")
+    add("vehicle.c_factor_mm_per_rev", shared("vehicle.c_factor_mm_per_rev",
+                                              "c_factor_mm_per_rev",
+                                              spec.vehicle.c_factor_mm_per_rev),
+        "mm/rev", "rack travel per steering-wheel turn")
+    add("vehicle.drive_front_share", shared("vehicle.drive_front_share",
+                                            "drive_front_fraction", None), "-",
+        "share of the drive force on the front axle")
+    add("brakes.front_share", shared("brakes.front_share", "brake_front_fraction",
+                                     spec.brakes.front_share), "-",
+        "share of the braking force on the front axle")
+    if spec.load_states:
+        for s, ls in spec.load_states.items():
+            add(f"load_states.{s}.mass_kg", ls.mass_kg, "kg", f"{s}: vehicle mass")
+            add(f"load_states.{s}.front_fraction", ls.front_fraction, "-",
+                f"{s}: static front weight share")
+            add(f"load_states.{s}.cg_height_mm", ls.cg_height_mm, "mm", f"{s}: CG height")
+    else:
+        add(f"load_states.{IMPLICIT_STATE}.cg_height_mm",
+            shared("load_states", "cg_height_mm", None), "mm",
+            "CG height (from the hardpoint files)")
+    return out

@@ -1,0 +1,162 @@
+"""Running a study: solve, verify, and the result read back by name.
+
+``run_study`` is the whole job of ``suspopt run`` without the command line: it returns
+a :class:`StudyResult` (``result.targets["front.rc_height_mm"].verified``) and writes
+the optimised hardpoint files and ``results.json`` into the output folder together,
+or nothing.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import __version__
+from ..atomic import OutputSet
+from ..optimise.nlp import NlpResult, solve
+from ..optimise.problem import Problem
+from .loader import Study
+from .verify import optimised_hardpoints, verify
+
+RESULTS = "results.json"
+
+
+@dataclass
+class VariableResult:
+    name: str
+    baseline: float
+    optimised: float
+    lower: float
+    upper: float
+    unit: str
+
+    @property
+    def active(self) -> bool:
+        """At (within 1e-6 of its width) one of its bounds."""
+        tol = 1e-6 * max(self.upper - self.lower, 1e-9)
+        return self.optimised <= self.lower + tol or self.optimised >= self.upper - tol
+
+
+@dataclass
+class TargetResult:
+    name: str
+    quantity: str
+    kind: str
+    goal: float | list | None
+    tolerance: float | None
+    predicted: float | None
+    verified: float | None
+    unit: str
+    passed: bool
+    agrees: bool
+    over_travel_mm: list[float] | None = None
+    verified_range: list[float] | None = None
+    message: str = ""
+
+
+@dataclass
+class StudyResult:
+    study: Study
+    problem: Problem
+    nlp: NlpResult
+    variables: list[VariableResult]
+    targets: dict[str, TargetResult]
+    quantities: dict[str, float | None]
+    hardpoint_texts: dict[str, str]
+    hardpoint_files: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def status(self) -> str:
+        return self.nlp.status
+
+    @property
+    def ok(self) -> bool:
+        """Optimal, and every target verified as met."""
+        return self.status == "optimal" and all(t.passed for t in self.targets.values())
+
+    def to_json(self) -> dict:
+        """The ``results.json`` document (DESIGN.md)."""
+        n = self.nlp
+        return {
+            "study": self.study.name,
+            "description": self.study.spec.study.description,
+            "mode": self.study.spec.study.mode,
+            "status": n.status,
+            "variables": [{"name": v.name, "baseline": v.baseline, "optimised": v.optimised,
+                           "lower": v.lower, "upper": v.upper, "unit": v.unit,
+                           "active": v.active} for v in self.variables],
+            "targets": [{"name": t.name, "quantity": t.quantity, "kind": t.kind,
+                         "goal": t.goal, "tolerance": t.tolerance, "predicted": t.predicted,
+                         "verified": t.verified, "unit": t.unit, "pass": t.passed,
+                         "agrees": t.agrees, "over_travel_mm": t.over_travel_mm,
+                         "verified_range": t.verified_range, "message": t.message}
+                        for t in self.targets.values()],
+            "solver": {"iterations": n.iterations, "time_s": n.time_s, "message": n.message,
+                       "starts": n.starts, "objective": _num(n.objective), "kkt": n.kkt,
+                       "history": n.history},
+            "conflicts": n.conflicts,
+            "quantities": self.quantities,
+            "inputs": {p: _num(v) for p, v in n.values.items()},
+            "hardpoint_files": self.hardpoint_files,
+            "suspopt_version": __version__,
+            "study_sha256": self.study.sha256,
+        }
+
+
+def _num(v):
+    return v if v is not None and math.isfinite(v) else None
+
+
+def evaluate(study: Study, progress=None) -> StudyResult:
+    """Solve (or analyse) and verify; nothing is written."""
+    problem = study.problem()
+    nlp = solve(problem, progress=progress)
+    texts = optimised_hardpoints(problem, nlp.values)
+    verified, quantities = verify(problem, nlp.values, texts, nlp.predicted)
+    variables = [VariableResult(v.path, v.baseline, nlp.values[v.path], v.lower, v.upper,
+                                v.unit) for v in problem.variables]
+    targets = {}
+    for t in problem.targets:
+        ver = verified[t.name]
+        goal = {"equal": t.goal, "bounds": [t.lower, t.upper], "curve": "curve",
+                "minimise": "minimise", "maximise": "maximise"}[t.kind]
+        over = [float(t.stations[0]), float(t.stations[-1])] if len(t.stations) > 1 else None
+        targets[t.name] = TargetResult(
+            t.name, t.ref.name, t.kind, goal, t.tolerance, _num(nlp.predicted.get(t.name)),
+            ver.value, t.unit, ver.passed, ver.agrees, over,
+            list(ver.range) if ver.range else None, ver.message)
+    return StudyResult(study, problem, nlp, variables, targets, quantities, texts)
+
+
+def output_set(study: Study, out_dir) -> tuple[OutputSet, dict[str, Path]]:
+    """The run's outputs, checked before any solving: the folder and its files."""
+    outs = OutputSet(inputs=[study.file] + [hp.file for hp in study.hardpoints.values()])
+    folder = outs.add_folder(out_dir, key="out")
+    files = {RESULTS: outs.add(folder / RESULTS, key="out")}
+    for axle, hp in study.hardpoints.items():
+        name = f"{axle}_{Path(hp.file).stem}_optimised.toml"
+        files[axle] = outs.add(folder / name, key="out")
+    return outs, files
+
+
+def write(result: StudyResult, outs: OutputSet, files: dict[str, Path]) -> None:
+    """Write the hardpoint files and results.json together (or nothing)."""
+    result.hardpoint_files = {a: files[a].name for a in result.hardpoint_texts}
+    with outs.transaction() as tx:
+        for axle, text in result.hardpoint_texts.items():
+            tx.write_text(files[axle], text)
+        tx.write_text(files[RESULTS], json.dumps(_finite(result.to_json()), indent=2,
+                                                 allow_nan=False) + "\n")
+
+
+def _finite(node):
+    """JSON has no NaN or infinity: an undefined number is null."""
+    if isinstance(node, dict):
+        return {k: _finite(v) for k, v in node.items()}
+    if isinstance(node, (list, tuple)):
+        return [_finite(v) for v in node]
+    if isinstance(node, float) and not math.isfinite(node):
+        return None
+    return node

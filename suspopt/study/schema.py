@@ -1,0 +1,197 @@
+"""The study file (DESIGN.md, "Study files"): one pydantic model per table.
+
+Unknown keys are refused with a "did you mean" hint, strings are never read as numbers
+and physical values outside their plausible range are refused (:mod:`suspopt.schema`).
+Tables whose models have not arrived yet (``[braking]``, ``[ride]``, ``[sweep]`` ...) are
+refused by name rather than silently ignored.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from ..schema import Strict
+
+Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
+Triple = Annotated[list[float], Field(min_length=3, max_length=3)]
+
+
+class StudyInfo(Strict):
+    """``[study]``"""
+
+    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$",
+                      description="output folder name: reports/<name>/")
+    description: str = ""
+    mode: Literal["optimise", "analyse"] = Field(
+        "optimise", description="optimise the variables, or evaluate and verify as given")
+
+
+class VehicleData(Strict):
+    """``[vehicle]``: overrides the hardpoint files' ``[vehicle]`` values."""
+
+    wheelbase_mm: float | None = Field(None, description="wheelbase, mm")
+    c_factor_mm_per_rev: float | None = Field(
+        None, description="rack travel per steering-wheel turn, mm/rev")
+
+
+class LoadState(Strict):
+    """``[load_states.<name>]``: the first one is the design state."""
+
+    mass_kg: float = Field(description="whole vehicle, unsprung included, kg")
+    front_fraction: float = Field(0.5, gt=0, lt=1,
+                                  description="static share of the weight on the front axle")
+    cg_height_mm: float = Field(description="CG height above the ground, mm")
+
+
+class AxleData(Strict):
+    """``[axle.front]`` / ``[axle.rear]``: one corner's hardpoint file, the other is its
+    mirror image; the rates here override the hardpoint file's."""
+
+    hardpoints: str = Field(min_length=1, description="hardpoint TOML, relative to the study")
+    unsprung_mass_kg: float | None = Field(None, description="per corner, kg")
+    tyre_rate_N_per_mm: float | None = Field(None, description="tyre vertical rate, N/mm")
+    spring_rate_N_per_mm: float | None = Field(None, description="coil spring rate, N/mm")
+    damping_N_s_per_m: float | None = Field(None, description="per corner at the wheel, N s/m")
+    arb_N_m_per_deg: float | None = Field(None, description="anti-roll bar, axle roll "
+                                                            "stiffness, N m/deg")
+
+
+class Brakes(Strict):
+    """``[brakes]``"""
+
+    front_share: float | None = Field(None, ge=0, le=1, description="share of the total "
+                                      "braking force on the front axle")
+
+
+class Variable(Strict):
+    """``[[variables]]``: a study input that the optimiser may move."""
+
+    path: str = Field(description="dotted input path, e.g. axle.front.hardpoints.uca_front.z "
+                                  "(ISO 8855 mm whatever the file's frame)")
+    range: Pair | None = Field(
+        None, description="[below, above] the study's value, in the input's unit")
+    lower: float | None = Field(None, description="absolute lower bound")
+    upper: float | None = Field(None, description="absolute upper bound")
+    tie: list[str] = Field(default_factory=list,
+                           description="paths that move by the same amount")
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        if self.range is not None and (self.lower is not None or self.upper is not None):
+            raise ValueError("give range or lower/upper, not both")
+        if self.range is None and (self.lower is None or self.upper is None):
+            raise ValueError("needs range = [below, above], or both lower and upper")
+        if self.range is not None and not self.range[0] <= 0 <= self.range[1]:
+            raise ValueError(f"range {list(self.range)} must contain 0 (it is relative to "
+                             "the study's value): write [-a, b]")
+        if self.lower is not None and self.upper is not None and self.lower > self.upper:
+            raise ValueError(f"lower {self.lower:g} is above upper {self.upper:g}")
+        return self
+
+
+class Target(Strict):
+    """``[[targets]]``: a quantity's goal: equal (with tolerance), min/max, minimise or
+    maximise (a weight), or a curve over travel (least squares)."""
+
+    quantity: str = Field(description="quantity name, e.g. front.camber_gain_deg_per_mm")
+    name: str | None = Field(None, description="label (default: the quantity name)")
+    equal: float | None = None
+    tolerance: float | None = Field(None, gt=0, description="for equal and curve targets")
+    min: float | None = None
+    max: float | None = None
+    minimise: float | None = Field(None, gt=0, description="weight")
+    maximise: float | None = Field(None, gt=0, description="weight")
+    curve: str | None = Field(None, description="CSV with travel_mm and the quantity's "
+                                                "column, relative to the study")
+    over_travel_mm: Pair | None = Field(
+        None, description="must hold over this wheel travel (default: design position)")
+    stations: int | None = Field(None, ge=2, le=200,
+                                 description="NLP travel stations over over_travel_mm")
+
+    @model_validator(mode="after")
+    def _kind(self):
+        kinds = [k for k in ("equal", "minimise", "maximise", "curve")
+                 if getattr(self, k) is not None]
+        if self.min is not None or self.max is not None:
+            kinds.append("bounds")
+        if len(kinds) != 1:
+            raise ValueError("give exactly one of equal, min/max, minimise, maximise, curve"
+                             + (f" (got {', '.join(kinds)})" if kinds else ""))
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise ValueError(f"min {self.min:g} is above max {self.max:g}")
+        if self.equal is not None and self.tolerance is None:
+            raise ValueError("an equal target needs a tolerance")
+        if self.over_travel_mm is not None:
+            a, b = self.over_travel_mm
+            if not a < b:
+                raise ValueError(f"over_travel_mm {[a, b]} must run from low to high")
+            if max(abs(a), abs(b)) > 500:
+                raise ValueError(f"over_travel_mm {[a, b]} is beyond ±500 mm of wheel "
+                                 "travel (metres?)")
+        if self.stations is not None and self.over_travel_mm is None and self.curve is None:
+            raise ValueError("stations needs over_travel_mm")
+        return self
+
+    @property
+    def kind(self) -> str:
+        for k in ("equal", "minimise", "maximise", "curve"):
+            if getattr(self, k) is not None:
+                return k
+        return "bounds"
+
+
+class SolverOptions(Strict):
+    """``[solver]``"""
+
+    max_iterations: int = Field(300, ge=1, le=100000)
+    tolerance: float = Field(1e-9, gt=0, le=1e-2, description="IPOPT tol")
+    multi_start: int = Field(1, ge=1, le=100, description="IPOPT runs from scattered "
+                                                          "starts; the best is kept")
+    seed: int = Field(0, ge=0, description="for the multi-start scatter")
+    station_spacing_mm: float = Field(5.0, gt=0, le=100, description="default NLP station "
+                                      "spacing over a target's travel")
+    verify_spacing_mm: float = Field(1.0, gt=0, le=20, description="verification station "
+                                     "spacing over a target's travel")
+
+
+class Packaging(Strict):
+    """``[[packaging]]``: a box (ISO 8855 mm, absolute) that a point must stay inside."""
+
+    point: str = Field(description="axle.<axle>.hardpoints.<point>")
+    lower: Triple
+    upper: Triple
+
+    @model_validator(mode="after")
+    def _box(self):
+        for a, lo, hi in zip("xyz", self.lower, self.upper):
+            if lo > hi:
+                raise ValueError(f"lower {a} {lo:g} is above upper {a} {hi:g}")
+        return self
+
+
+class StudyFile(Strict):
+    """The whole study file."""
+
+    study: StudyInfo
+    vehicle: VehicleData = VehicleData()
+    load_states: dict[str, LoadState] = Field(default_factory=dict)
+    axle: dict[Literal["front", "rear"], AxleData]
+    brakes: Brakes = Brakes()
+    variables: list[Variable] = Field(default_factory=list)
+    targets: list[Target] = Field(default_factory=list)
+    packaging: list[Packaging] = Field(default_factory=list)
+    solver: SolverOptions = SolverOptions()
+
+    @model_validator(mode="after")
+    def _some_axle(self):
+        if not self.axle:
+            raise ValueError("needs at least one [axle.front] or [axle.rear]")
+        return self
+
+
+#: tables of DESIGN.md whose models arrive with later issues: refused by name
+NOT_YET = {"braking": "the braking models", "load_cases": "the strut-load models",
+           "ride": "the ride models", "strut": "the strut-load models",
+           "adjuster": "the height-adjuster models", "sweep": "batch sweeps"}

@@ -1,0 +1,95 @@
+"""Verification: the optimised design is written out, read back, and re-solved.
+
+Each axle's optimised hardpoint file is serialised exactly as it will be written, parsed
+back into a fresh hardpoint set, and the continuation solver re-solves it over each
+target's dense verification stations. A target's ``verified`` value and ``pass`` come
+from that, never from the NLP.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+
+import numpy as np
+import tomli_w
+
+from ..errors import KinematicsError
+from ..geometry import HardpointSet
+from ..optimise.numeric import NumericContext
+from ..optimise.problem import Problem, TargetSpec
+from ..optimise.quantities import names, resolve
+
+AGREEMENT = 0.01          # predicted and verified agree within 1 % of the quantity's scale
+BOUND_SLACK = 1e-6        # bounds hold to the solver's tolerance (x the quantity's scale)
+
+
+@dataclass
+class Verified:
+    value: float | None
+    passed: bool
+    agrees: bool
+    message: str = ""
+    range: tuple[float, float] | None = None      # min and max over the stations
+
+
+def hardpoint_text(hp: HardpointSet) -> str:
+    """The optimised hardpoint file: the input's own format and frame."""
+    return tomli_w.dumps(hp.to_dict())
+
+
+def read_back(text: str, file: str) -> HardpointSet:
+    hp = HardpointSet.from_dict(tomllib.loads(text), file=file)
+    hp.file = file
+    return hp
+
+
+def optimised_hardpoints(problem: Problem, values) -> dict[str, str]:
+    """Per axle, the text of its optimised hardpoint file (design load state)."""
+    return {a: hardpoint_text(am.hardpoints_at(values, problem.states[0]))
+            for a, am in problem.axles.items()}
+
+
+def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str, float]
+           ) -> tuple[dict[str, Verified], dict[str, float | None]]:
+    """Verify every target on the read-back files; also every quantity at design."""
+    hps = {a: read_back(t, f"{a}_optimised.toml") for a, t in texts.items()}
+    ctx = NumericContext(problem, values, hps)
+    out = {t.name: _verify_target(t, ctx, predicted.get(t.name)) for t in problem.targets}
+    quantities = {}
+    for name in names(tuple(problem.axles)):
+        ref = resolve(name, tuple(problem.axles), problem.states)
+        try:
+            v = float(ref.verify(ctx, 0.0))
+        except KinematicsError:
+            v = float("nan")
+        quantities[name] = v if math.isfinite(v) else None
+    return out, quantities
+
+
+def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
+    zs = t.verify_stations
+    try:
+        vals = np.atleast_1d(t.ref.verify(ctx, zs if len(zs) > 1 else 0.0))
+    except KinematicsError as err:
+        return Verified(None, False, False, f"verification could not solve: {err.reason}")
+    if not np.all(np.isfinite(vals)):
+        return Verified(None, False, False, "undefined at some verification station")
+    v = t.reduce(vals)
+    scale = t.ref.quantity.scale
+    if t.kind == "equal":
+        passed = abs(v - t.goal) <= t.tolerance * (1 + 1e-9)
+    elif t.kind == "bounds":
+        eps = BOUND_SLACK * scale
+        passed = (t.lower is None or vals.min() >= t.lower - eps) and \
+            (t.upper is None or vals.max() <= t.upper + eps)
+    elif t.kind == "curve":
+        passed = v <= t.tolerance
+    else:
+        passed = predicted is not None and abs(v - predicted) <= AGREEMENT * scale
+    agrees = predicted is not None and abs(v - predicted) <= AGREEMENT * (
+        t.tolerance if t.kind == "curve" else scale)
+    msg = "" if agrees else (f"prediction {predicted:.6g} and verification {v:.6g} "
+                             "disagree" if predicted is not None else "")
+    return Verified(v, bool(passed), bool(agrees), msg, (float(vals.min()), float(vals.max())))
