@@ -18,7 +18,8 @@ from .errors import InputError
 
 #: field name -> (lowest, highest plausible value, what a value outside usually is)
 PLAUSIBLE: dict[str, tuple[float, float, str]] = {
-    "loaded_radius_mm": (150.0, 700.0, "a loaded tyre radius (mm)"),
+    # [wheel], [spring], [vehicle] of hardpoint files; the same names in study files
+    "loaded_radius_mm": (100.0, 800.0, "a loaded tyre radius (mm)"),
     "tyre_rate_N_per_mm": (20.0, 2000.0, "a tyre vertical rate (N/mm)"),
     "rate_N_per_mm": (1.0, 1000.0, "a coil-spring rate (N/mm)"),
     "spring_rate_N_per_mm": (1.0, 1000.0, "a coil-spring rate (N/mm)"),
@@ -26,10 +27,20 @@ PLAUSIBLE: dict[str, tuple[float, float, str]] = {
     "wheelbase_mm": (1000.0, 8000.0, "a wheelbase (mm)"),
     "cg_height_mm": (100.0, 3000.0, "a centre-of-gravity height (mm)"),
     "c_factor_mm_per_rev": (10.0, 200.0, "a rack travel per steering-wheel turn (mm/rev)"),
+    # study files (DESIGN.md, "Study files")
     "mass_kg": (50.0, 60000.0, "a vehicle mass (kg)"),
     "unsprung_mass_kg": (1.0, 500.0, "an unsprung corner mass (kg)"),
     "damping_N_s_per_m": (10.0, 100000.0, "a wheel damping coefficient (N s/m)"),
     "arb_N_m_per_deg": (0.0, 20000.0, "an anti-roll-bar roll stiffness (N m/deg)"),
+    "front_fraction": (0.0, 1.0, "a share of the weight (0 to 1)"),
+    "front_share": (0.0, 1.0, "a share of the braking force (0 to 1)"),
+    "speed_kmh": (1.0, 500.0, "a vehicle speed (km/h)"),
+    "mu": (0.05, 3.0, "a tyre-road friction coefficient"),
+    "reaction_time_s": (0.0, 10.0, "a driver reaction time (s)"),
+    "build_up_time_s": (0.0, 10.0, "a brake build-up time (s)"),
+    "ax_g": (-5.0, 5.0, "a longitudinal acceleration (g)"),
+    "ay_g": (-5.0, 5.0, "a lateral acceleration (g)"),
+    "vertical_factor": (0.0, 10.0, "a vertical load factor"),
 }
 
 
@@ -42,6 +53,9 @@ def check_plausible(name: str, value: float) -> None:
         hint = ""
         if value < lo and lo <= value * 1000 <= hi:
             hint = " (in metres? suspopt reads millimetres)" if name.endswith("_mm") else \
+                " (a unit typo?)"
+        elif value > hi and lo <= value / 1000 <= hi:
+            hint = " (in N/m? suspopt reads N/mm)" if name.endswith("_N_per_mm") else \
                 " (a unit typo?)"
         raise ValueError(f"{value:g} is not plausible for {what}: expected "
                          f"{lo:g} to {hi:g}{hint}")
@@ -86,11 +100,24 @@ def validation_error(err: ValidationError, model, key: str, file: str | None) ->
         msg = "missing key"
     elif e["type"] == "value_error":
         msg = msg.removeprefix("Value error, ")
-    elif e["type"] in ("float_type", "int_type") and isinstance(e.get("input"), str):
-        msg = f"{e['input']!r} is text, not a number"
+    elif e["type"] in ("float_type", "int_type"):
+        msg = _not_a_number(e.get("input"), msg)
     elif e["type"] == "finite_number":
         msg = "must be a finite number"
     return InputError(msg, file=file, key=loc)
+
+
+def _not_a_number(value, msg: str) -> str:
+    """Why ``value`` is not the number a field wants, in the user's terms."""
+    if isinstance(value, str):
+        return f"{value!r} is text, not a number"
+    if isinstance(value, bool):
+        return f"{str(value).lower()} is not a number"
+    if isinstance(value, int):          # strict float refuses ints too large for a float
+        return f"a {len(str(abs(value)))}-digit integer is too large for a number"
+    if isinstance(value, (list, dict)):
+        return f"expected a number, got a {'list' if isinstance(value, list) else 'table'}"
+    return msg
 
 
 def _fields_at(model, loc) -> list[str]:

@@ -18,6 +18,8 @@ from ..schema import Strict, parse_model
 from . import names as N
 from .frames import FRAMES
 
+MAX_COORDINATE_MM = 100_000.0    # 100 m: beyond, a digit or the unit is wrong
+
 
 class SuspensionInfo(Strict):
     """The ``[suspension]`` table."""
@@ -176,8 +178,15 @@ def _parse_xyz(xyz, key, file) -> np.ndarray:
     for c in xyz:
         if isinstance(c, bool) or not isinstance(c, (int, float)):
             raise InputError(f"coordinate {c!r} is not a number", file=file, key=key)
-        if not math.isfinite(c):
+        # compare before any float conversion: a huge integer overflows it
+        if isinstance(c, float) and not math.isfinite(c):
             raise InputError(f"coordinate {c} is not finite", file=file, key=key)
+        if abs(c) > MAX_COORDINATE_MM:
+            text = f"{c:.3g}" if isinstance(c, float) or abs(c) < 1e300 else \
+                f"with {len(str(abs(c)))} digits"
+            raise InputError(f"coordinate {text} is not plausible: a hardpoint lies within "
+                             f"{MAX_COORDINATE_MM / 1e3:g} m of the origin (mm expected)",
+                             file=file, key=key)
     return np.array(xyz, dtype=float)
 
 

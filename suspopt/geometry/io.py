@@ -15,9 +15,9 @@ Points in ``[hardpoints]`` override imported ones of the same name.
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -25,27 +25,19 @@ import tomli_w
 
 from ..atomic import write_text
 from ..errors import InputError
+from ..inputs import load_toml, read_text
 from . import names as N
 from .hardpoints import HardpointSet
 
 
 def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
     """Load and validate a hardpoint TOML file (any frame), returned in ISO 8855."""
-    path = Path(path)
+    data = load_toml(path)
     file = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("file not found", file=file) from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise InputError(f"cannot read: {err}", file=file) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(f"malformed TOML: {err}", file=file) from None
     imp = data.get("import")
-    if isinstance(imp, dict) and isinstance(imp.get("csv"), str):
-        imp = dict(imp, csv=str((path.parent / imp["csv"]).resolve()))
+    if isinstance(imp, dict) and isinstance(imp.get("csv"), str) and imp["csv"]:
+        # relative to the TOML, not resolved (a symlink loop is the reader's to report)
+        imp = dict(imp, csv=os.path.abspath(Path(path).parent / imp["csv"]))
         data = dict(data, **{"import": imp})
     hp = HardpointSet.from_dict(data, file=file)
     hp.file = file
@@ -59,14 +51,17 @@ def save_hardpoints(hp: HardpointSet, path: str | os.PathLike, frame: str | None
     write_text(path, tomli_w.dumps(hp.to_dict(frame)), tx=tx)
 
 
-def read_points_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
-    """Read a ``name,x,y,z`` table (header optional, ``#`` comments allowed)."""
+def read_points_csv(path: str | os.PathLike, *, file: str | None = None,
+                    key: str | None = None) -> dict[str, np.ndarray]:
+    """Read a ``name,x,y,z`` table (header optional, ``#`` comments allowed); ``file``
+    and ``key`` say where its name was given (see :func:`suspopt.inputs.read_text`)."""
+    text = read_text(path, file=file, key=key)
     file = str(path)
     try:
-        with open(path, newline="", encoding="utf-8") as f:
-            rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
-    except FileNotFoundError:
-        raise InputError("file not found", file=file) from None
+        rows = [r for r in csv.reader(io.StringIO(text, newline=""))
+                if r and not r[0].lstrip().startswith("#")]
+    except csv.Error as err:              # e.g. a field longer than the csv module allows
+        raise InputError(f"malformed CSV: {err}", file=file) from None
     if rows and rows[0][0].strip().lower() == "name":
         rows = rows[1:]
     points = {}
@@ -175,5 +170,5 @@ def imported_points(table, explicit: dict[str, np.ndarray], side: str, file: str
                          key="import.mapping")
     points = dict(explicit)
     if "csv" in table:
-        points = {**read_points_csv(table["csv"]), **explicit}
+        points = {**read_points_csv(table["csv"], file=file, key="import.csv"), **explicit}
     return rename_points(points, names, side, mapping, file=file)
