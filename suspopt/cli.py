@@ -50,16 +50,8 @@ def parse_range(text: str, option: str) -> np.ndarray:
     return np.round(a + step * np.arange(n), 9)     # 0.1 steps without 0.30000000000000004
 
 
-def _check_output(path: str | None, option: str) -> None:
-    if path is None:
-        return
-    parent = Path(path).resolve().parent
-    if not parent.is_dir():
-        raise InputError(f"output folder {str(parent)!r} does not exist", key=option)
-
-
 def cmd_kinematics(args) -> int:
-    from .atomic import write_text
+    from .atomic import OutputSet
     from .errors import KinematicsError
     from .geometry import load_hardpoints
     from .kinematics.axle import Axle
@@ -73,12 +65,17 @@ def cmd_kinematics(args) -> int:
     if n > MAX_POSITIONS:
         raise InputError(f"the sweep has {n} positions, more than {MAX_POSITIONS}",
                          key="travel_mm/rack_mm/roll_deg")
-    for path, key in ((args.csv, "csv"), (args.json, "json"), (args.plot, "plot")):
-        _check_output(path, key)
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError("plot file must end in .png, .pdf or .svg", key="plot")
+    # every output is checked before the work, and they are committed together after it
+    outs = OutputSet(inputs=[args.hardpoints])
+    for path, key in ((args.csv, "csv"), (args.json, "json"), (args.plot, "plot")):
+        if path is not None:
+            outs.add(path, key=key)
 
     hp = load_hardpoints(args.hardpoints)
+    for imported in _imported_files(args.hardpoints):
+        outs.add_input(imported)
     try:
         result = Axle(hp).sweep(travel if travel is not None else 0.0,
                                 rack if rack is not None else 0.0,
@@ -86,37 +83,50 @@ def cmd_kinematics(args) -> int:
     except KinematicsError as err:        # the sweep asked for a position out of reach
         raise InputError(err.reason, file=err.file, key=err.key) from None
     df = result.table
-    # everything is computed: only now write outputs (each atomically)
-    if args.csv:
-        table = df + 0.0                       # no "-0" in the file
-        write_text(args.csv, table.to_csv(index=False, float_format="%.9g", na_rep="nan"))
-    if args.json:
-        write_text(args.json, json.dumps(result.to_json(), indent=2) + "\n")
-    if args.plot:
-        from .report.kinematics_plot import plot_sheet
-        plot_sheet(df, args.plot, title=f"{hp.suspension.name} — {hp.suspension.side} corner")
+    with outs.transaction() as tx:
+        if args.csv:
+            table = df + 0.0                       # no "-0" in the file
+            tx.write_text(args.csv, table.to_csv(index=False, float_format="%.9g", na_rep="nan"))
+        if args.json:
+            tx.write_text(args.json, json.dumps(result.to_json(), indent=2) + "\n")
+        if args.plot:
+            from .report.kinematics_plot import plot_sheet
+            plot_sheet(df, args.plot, tx=tx,
+                       title=f"{hp.suspension.name} — {hp.suspension.side} corner")
     if not args.quiet:
         _print_tables(result)
     return 0
 
 
+def _imported_files(toml_path) -> list[Path]:
+    """The CSV an ``[import]`` table pulls in (relative to the TOML): an input as well."""
+    import tomllib
+
+    try:
+        imp = tomllib.loads(Path(toml_path).read_text(encoding="utf-8")).get("import")
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return []
+    if isinstance(imp, dict) and isinstance(imp.get("csv"), str) and imp["csv"]:
+        return [Path(toml_path).parent / imp["csv"]]
+    return []
+
+
 def _print_tables(result) -> None:
     from rich import box
-    from rich.console import Console
-    from rich.markup import escape
     from rich.table import Table
 
+    from .console import console, literal
     from .kinematics.metrics import METRICS
 
     hp, design, df, reasons = result.hardpoints, result.design, result.table, result.undefined
-    con = Console(width=max(Console().width, 120))
-    t = Table(title=f"{hp.suspension.name} ({hp.suspension.side} corner) — design position",
-              box=box.SIMPLE)
+    con = console()
+    name = literal(hp.suspension.name)         # a name is text, not rich markup
+    t = Table(title=f"{name} ({hp.suspension.side} corner) — design position", box=box.SIMPLE)
     t.add_column("metric")
     t.add_column("value", justify="right")
     t.add_column("meaning / why undefined")
     for name, val in design.items():
-        t.add_row(name, _fmt(val, ".4g"), escape(reasons.get(name, METRICS[name][1])))
+        t.add_row(name, _fmt(val, ".4g"), literal(reasons.get(name, METRICS[name][1])))
     con.print(t)
     s = Table(title=f"sweep: {len(df)} positions", box=box.SIMPLE_HEAD)
     for _, head, _f in TABLE_COLUMNS:
@@ -182,10 +192,22 @@ def _join_negative_ranges(argv: list[str]) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from .atomic import Terminated
+    from .console import setup_streams, silence_stdout
+
+    setup_streams()                          # LANG=C / ascii pipes: "?" rather than a crash
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(_join_negative_ranges(argv))
     try:
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()                   # a closed pipe shows here, not at exit
+        return code
+    except BrokenPipeError:                  # the reader stopped early (| head); files are in
+        silence_stdout()
+        return 141                           # as a filter killed by SIGPIPE
+    except Terminated:                       # SIGTERM while writing: temporaries removed
+        print("suspopt: terminated", file=sys.stderr)
+        return 143
     except InputError as err:
         print(f"suspopt: error: {_cli_terms(err)}", file=sys.stderr)
         return 2

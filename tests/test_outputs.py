@@ -1,0 +1,352 @@
+"""Outputs never replace what they must not, and appear all together or not at all.
+
+Each hostile case checks the one-line message, the exit code, that there is no
+traceback, and that the folder is unchanged (names, bytes and link targets: no
+temporaries, no partial set).
+"""
+
+import errno
+import json
+import os
+import signal
+import stat
+import subprocess
+import sys
+import textwrap
+
+import matplotlib.figure
+import pytest
+
+from conftest import HP
+from suspopt.atomic import TEMP_PREFIX, OutputError, OutputSet
+from suspopt.cli import main
+from suspopt.errors import InputError
+
+GOOD = HP / "minicar_front.toml"
+
+
+def snapshot(folder):
+    """Every entry below ``folder``: file bytes, link targets, folders."""
+    out = {}
+    for root, dirs, files in os.walk(folder):
+        for name in dirs + files:
+            p = os.path.join(root, name)
+            rel = os.path.relpath(p, folder)
+            if os.path.islink(p):
+                out[rel] = ("link", os.readlink(p))
+            elif os.path.isdir(p):
+                out[rel] = ("dir",)
+            elif not os.path.isfile(p):                    # a FIFO: opening it would block
+                out[rel] = ("special", stat.S_IFMT(os.lstat(p).st_mode))
+            else:
+                with open(p, "rb") as f:
+                    out[rel] = ("file", f.read())
+    return out
+
+
+def kinematics(capsys, *argv, hardpoints=GOOD):
+    code = main(["kinematics", str(hardpoints), "--travel", "0:10:10", "--quiet",
+                 *map(str, argv)])
+    cap = capsys.readouterr()
+    return code, cap.err
+
+
+def one_line(err, pattern):
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    assert pattern in lines[0], err
+    return lines[0]
+
+
+@pytest.fixture
+def work(tmp_path):
+    """A folder holding a copy of the input and an earlier result."""
+    (tmp_path / "in.toml").write_bytes(GOOD.read_bytes())
+    (tmp_path / "old.csv").write_text("earlier results\n")
+    return tmp_path
+
+
+def refused(capsys, work, pattern, *argv, code=2, hardpoints=None):
+    before = snapshot(work)
+    got, err = kinematics(capsys, *argv, hardpoints=hardpoints or work / "in.toml")
+    assert got == code, err
+    line = one_line(err, pattern)
+    assert snapshot(work) == before
+    return line
+
+
+# -- targets that must not be replaced -----------------------------------------------
+
+def test_output_is_the_input(capsys, work):
+    refused(capsys, work, "in.toml: --csv: is an input of this run", "--csv", work / "in.toml")
+    assert (work / "in.toml").read_bytes() == GOOD.read_bytes()
+
+
+def test_output_is_a_link_to_the_input(capsys, work):
+    os.symlink("in.toml", work / "alias.csv")
+    refused(capsys, work, "alias.csv: --json: is an input of this run",
+            "--json", work / "alias.csv")
+
+
+def test_output_is_the_imported_csv(capsys, work):
+    (work / "points.csv").write_text("name,x,y,z\n")
+    text = GOOD.read_text() + '\n[import]\ncsv = "points.csv"\n'
+    (work / "in.toml").write_text(text)
+    refused(capsys, work, "points.csv: --csv: is an input of this run",
+            "--csv", work / "points.csv")
+
+
+def test_device_is_refused_and_stays_a_device(capsys, work):
+    # as root a private node (same device as /dev/null): were this to regress, the test
+    # must not swap the machine's /dev/null for a file; without root, /dev/null itself
+    if os.geteuid() == 0:
+        device = work / "null"
+        os.mknod(device, stat.S_IFCHR | 0o666, os.makedev(1, 3))
+    else:
+        device = "/dev/null"
+    before = os.stat(device)
+    line = refused(capsys, work, f"{device}: --csv: is a character device, not a regular file",
+                   "--csv", device)
+    assert "leave the option out" in line
+    after = os.stat(device)
+    assert stat.S_ISCHR(after.st_mode) and after.st_rdev == before.st_rdev
+    assert after.st_ino == before.st_ino
+
+
+def test_fifo_is_refused_without_blocking(capsys, work):
+    os.mkfifo(work / "pipe")
+    refused(capsys, work, "pipe: --json: is a FIFO, not a regular file", "--json", work / "pipe")
+
+
+def test_same_file_for_two_outputs(capsys, work):
+    refused(capsys, work, "x.out: --json: is the same file as another output of this run",
+            "--csv", work / "x.out", "--json", work / "x.out")
+
+
+def test_same_file_for_two_outputs_through_a_link(capsys, work):
+    os.symlink("old.csv", work / "link.csv")
+    refused(capsys, work, "old.csv: --json: is the same file as another output of this run",
+            "--csv", work / "link.csv", "--json", work / "old.csv")
+
+
+def test_folder_given_as_the_file(capsys, work):
+    (work / "sub").mkdir()
+    refused(capsys, work, "sub: --csv: is a folder; give a file name", "--csv", work / "sub")
+
+
+def test_parent_is_a_file(capsys, work):
+    # no folder can be written here, whoever runs it (root included)
+    refused(capsys, work, "--plot: output folder", "--plot", work / "old.csv" / "p.png")
+
+
+def test_missing_folder(capsys, work):
+    refused(capsys, work, "does not exist", "--csv", work / "no" / "such" / "k.csv")
+
+
+def test_folder_the_kernel_refuses(capsys, work):
+    # /proc accepts no new files even for root: a real refusal, not a permission bit
+    refused(capsys, work, "/proc/k.csv: --csv: cannot write in folder '/proc'",
+            "--csv", "/proc/k.csv")
+    assert not os.path.exists("/proc/k.csv")
+
+
+def test_read_only_file_system(capsys, work, monkeypatch):
+    # a read-only mount cannot be made here: the kernel's EROFS is simulated
+    real_open = os.open
+
+    def open_(path, flags, *a, **k):
+        if str(path).startswith(str(work)) and flags & os.O_CREAT:
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(path))
+        return real_open(path, flags, *a, **k)
+
+    monkeypatch.setattr(os, "open", open_)
+    line = refused(capsys, work, "--json: cannot write in folder", "--json", work / "k.json")
+    assert line.endswith("Read-only file system")
+
+
+# -- names and links that must work ------------------------------------------------
+
+def test_name_at_the_length_limit_works(capsys, tmp_path):
+    limit = os.pathconf(tmp_path, "PC_NAME_MAX")
+    names = {"csv": "c" * limit, "json": "j" * (limit - 5) + ".json"}
+    code, err = kinematics(capsys, "--csv", tmp_path / names["csv"],
+                           "--json", tmp_path / names["json"])
+    assert code == 0, err
+    assert sorted(os.listdir(tmp_path)) == sorted(names.values())
+    assert json.loads((tmp_path / names["json"]).read_text())["metrics"]["kpi_deg"] > 0
+
+
+def test_name_over_the_length_limit_is_refused(capsys, work):
+    limit = os.pathconf(work, "PC_NAME_MAX")
+    refused(capsys, work, f"file name is {limit + 1} bytes, over the limit of {limit}",
+            "--csv", work / ("c" * (limit + 1)))
+
+
+def test_symlinked_output_is_written_through(capsys, work):
+    os.symlink("old.csv", work / "latest.csv")
+    os.symlink("new.csv", work / "dangling.json")
+    code, err = kinematics(capsys, "--csv", work / "latest.csv", "--json", work / "dangling.json")
+    assert code == 0 and err == ""
+    assert os.readlink(work / "latest.csv") == "old.csv"          # the link stays a link
+    assert (work / "old.csv").read_text().startswith("travel_mm,")
+    assert os.readlink(work / "dangling.json") == "new.csv"
+    assert json.loads((work / "new.csv").read_text())["position"] == "design"
+    assert sorted(os.listdir(work)) == ["dangling.json", "in.toml", "latest.csv", "new.csv",
+                                        "old.csv"]
+
+
+def test_replaced_output_keeps_its_mode(capsys, work):
+    os.chmod(work / "old.csv", 0o640)
+    assert kinematics(capsys, "--csv", work / "old.csv")[0] == 0
+    assert stat.S_IMODE(os.stat(work / "old.csv").st_mode) == 0o640
+    assert (work / "old.csv").read_text().startswith("travel_mm,")
+
+
+# -- failures after the work: nothing appears, nothing changes ----------------------
+
+def _enospc(*a, **k):
+    raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+
+def test_plot_failing_after_csv_and_json_were_staged(capsys, work, monkeypatch):
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", _enospc)
+    line = refused(capsys, work, "k.png: --plot: could not write: No space left on device",
+                   "--csv", work / "old.csv", "--json", work / "k.json",
+                   "--plot", work / "k.png")
+    assert "no output was changed" in line
+
+
+def test_disk_full_at_fsync(capsys, work, monkeypatch):
+    # delayed-allocation file systems report a full disk when the data is flushed
+    monkeypatch.setattr(os, "fsync", _enospc)
+    refused(capsys, work, "k.csv: --csv: could not write: No space left on device",
+            "--csv", work / "k.csv", "--json", work / "old.csv")
+
+
+def test_rename_failing_part_way_puts_everything_back(capsys, work, monkeypatch):
+    real_replace = os.replace
+    calls = []
+
+    def replace(src, dst):
+        calls.append(dst)
+        if len(calls) == 2:
+            raise OSError(errno.EIO, os.strerror(errno.EIO))
+        return real_replace(src, dst)
+
+    monkeypatch.setattr(os, "replace", replace)
+    line = refused(capsys, work, "--json: could not move the output into place",
+                   "--csv", work / "old.csv", "--json", work / "k.json")
+    assert "Input/output error" in line and len(calls) >= 3      # the CSV was put back
+
+
+def test_unexpected_error_while_writing_leaves_nothing(work):
+    outs = OutputSet()
+    outs.add(work / "a.csv")
+    outs.add(work / "old.csv")
+    before = snapshot(work)
+    with pytest.raises(RuntimeError, match="plot bug"):
+        with outs.transaction() as tx:
+            tx.write_text(work / "a.csv", "a")
+            tx.write_text(work / "old.csv", "replaced")
+            raise RuntimeError("plot bug")
+    assert snapshot(work) == before
+
+
+def test_keyboard_interrupt_while_writing_leaves_nothing(work):
+    outs = OutputSet()
+    before = snapshot(work)
+    with pytest.raises(KeyboardInterrupt):
+        with outs.transaction() as tx:
+            with tx.open(work / "big.csv") as f:
+                f.write("partial")
+                raise KeyboardInterrupt
+    assert snapshot(work) == before
+
+
+SIGTERM_CHILD = textwrap.dedent("""
+    import sys, time
+    import matplotlib.figure
+    from suspopt.cli import main
+
+    def savefig(self, f, **kw):        # half a plot written, then stuck until SIGTERM
+        f.write(b"\\x89PNG partial")
+        f.flush()
+        print("staged", flush=True)
+        time.sleep(30)
+
+    matplotlib.figure.Figure.savefig = savefig
+    sys.exit(main(sys.argv[1:]))
+""")
+
+
+def test_sigterm_while_writing(work):
+    before = snapshot(work)
+    argv = ["kinematics", str(work / "in.toml"), "--travel", "0", "--quiet",
+            "--csv", str(work / "old.csv"), "--json", str(work / "k.json"),
+            "--plot", str(work / "k.png")]
+    p = subprocess.Popen([sys.executable, "-c", SIGTERM_CHILD, *argv], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline() == "staged\n"
+        staged = snapshot(work)
+        assert len(staged) == len(before) + 3          # the three temporaries exist now
+        assert all(n.startswith(TEMP_PREFIX) for n in set(staged) - set(before))
+        p.send_signal(signal.SIGTERM)
+        out, err = p.communicate(timeout=20)
+    finally:
+        p.kill()
+    assert p.returncode == 143
+    one_line(err, "suspopt: terminated")
+    assert snapshot(work) == before
+
+
+# -- the output folder of a run ------------------------------------------------------
+
+def test_output_folder_created_and_removed_on_failure(tmp_path):
+    outs = OutputSet()
+    folder = outs.add_folder(tmp_path / "reports" / "study", key="out")
+    outs.add(folder / "results.json", key="out")
+    with pytest.raises(OutputError, match="results.json: out: could not write"):
+        with outs.transaction() as tx:
+            assert folder.is_dir()
+            with tx.open(folder / "results.json") as f:
+                f.write("{")
+                _enospc()
+    assert os.listdir(tmp_path) == []
+
+
+def test_output_folder_keeps_what_was_there(tmp_path):
+    folder = tmp_path / "out"
+    folder.mkdir()
+    (folder / "notes.txt").write_text("mine")
+    (folder / "results.json").write_text("old")
+    outs = OutputSet()
+    outs.add_folder(folder, key="out")
+    with outs.transaction() as tx:
+        tx.write_text(folder / "results.json", "new")
+        tx.write_bytes(folder / "front.toml", b"x = 1\n")
+    assert snapshot(tmp_path) == {"out": ("dir",), "out/notes.txt": ("file", b"mine"),
+                                  "out/results.json": ("file", b"new"),
+                                  "out/front.toml": ("file", b"x = 1\n")}
+    with pytest.raises(RuntimeError):
+        with outs.transaction() as tx:
+            tx.write_text(folder / "results.json", "newer")
+            raise RuntimeError
+    assert (folder / "results.json").read_text() == "new" and folder.is_dir()
+
+
+def test_output_folder_that_is_a_file(tmp_path):
+    (tmp_path / "out").write_text("")
+    with pytest.raises(InputError, match="out: out: is not a folder"):
+        OutputSet().add_folder(tmp_path / "out", key="out")
+    with pytest.raises(InputError, match="is not a folder"):
+        OutputSet().add_folder(tmp_path / "out" / "sub", key="out")
+
+
+def test_output_folder_holding_the_input(tmp_path):
+    (tmp_path / "front.toml").write_text("x")
+    outs = OutputSet(inputs=[tmp_path / "front.toml"])
+    outs.add_folder(tmp_path, key="out")
+    with pytest.raises(InputError, match="front.toml: out: is an input of this run"):
+        outs.add(tmp_path / "front.toml", key="out")
