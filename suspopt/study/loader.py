@@ -222,7 +222,11 @@ def load_study(path) -> Study:
     base = Path(file).parent
     hps = {}
     for axle, ad in spec.axle.items():
-        hp = load_hardpoints(base / ad.hardpoints)
+        path = base / ad.hardpoints
+        if not path.exists():
+            raise InputError(f"hardpoint file {str(path)!r} not found", file=file,
+                             key=f"axle.{axle}.hardpoints")
+        hp = load_hardpoints(path)
         if hp.suspension.axle != axle:
             raise InputError(f"{ad.hardpoints} is a {hp.suspension.axle} corner, not {axle}",
                              file=file, key=f"axle.{axle}.hardpoints")

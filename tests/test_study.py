@@ -1,0 +1,239 @@
+"""Design studies end to end: the example studies meet their targets, verified
+independently; the optimum is a local minimum; contradictory targets are diagnosed."""
+
+import json
+import math
+import shutil
+import tomllib
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, knuckle_np
+from suspopt.cli import main
+from suspopt.geometry import load_hardpoints
+from suspopt.kinematics.solver import CornerSolver
+
+STUDIES = ROOT / "studies"
+EXAMPLES = ["minicar_front_kinematics.toml", "sedan_macpherson_kinematics.toml"]
+RESULT_KEYS = {"study", "status", "variables", "targets", "solver", "quantities",
+               "hardpoint_files", "suspopt_version", "study_sha256"}
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Each example study run once through the command (module-wide)."""
+    out = {}
+    for name in EXAMPLES:
+        d = tmp_path_factory.mktemp(name.split(".")[0])
+        code = main(["run", str(STUDIES / name), "--out", str(d / "out"), "--quiet"])
+        doc = json.loads((d / "out" / "results.json").read_text())
+        out[name] = (code, doc, d / "out")
+    return out
+
+
+def study_spec(name):
+    return tomllib.loads((STUDIES / name).read_text())
+
+
+# -- independent references: numpy geometry and finite differences ------------------------
+def contact_point(hp, q):
+    """Design contact point carried by the knuckle at pose q (numpy, from DESIGN.md)."""
+    wc, sp = hp["wheel_center"], hp["spindle"]
+    a = (sp - wc) / np.linalg.norm(sp - wc)
+    down = -(np.array([0, 0, 1.0]) - a[2] * a)
+    cp0 = wc + hp.wheel.loaded_radius_mm * down / np.linalg.norm(down)
+    return knuckle_np(hp, q, cp0), cp0
+
+
+def fd_reference(hp, h=1e-3):
+    """Camber gain, bump steer and the kinematic RC height by central differences of
+    re-solved poses (no metric derivative code involved)."""
+    s = CornerSolver(hp)
+    sol = s.solve(np.array([-h, h]))
+    def camber_toe(q):
+        wc = knuckle_np(hp, q, hp["wheel_center"])
+        sp = knuckle_np(hp, q, hp["spindle"])
+        a = (sp - wc) / np.linalg.norm(sp - wc)        # inboard spin axis
+        side = hp.side_sign
+        return math.degrees(math.asin(a[2])), math.degrees(math.atan2(-a[0], -side * a[1]))
+    (c0, t0), (c1, t1) = camber_toe(sol.q[:, 0]), camber_toe(sol.q[:, 1])
+    p0, cp0 = contact_point(hp, sol.q[:, 0])
+    p1, _ = contact_point(hp, sol.q[:, 1])
+    v = (p1 - p0) / (2 * h)
+    rc = cp0[1] * v[1] / v[2]
+    return {"camber_gain_deg_per_mm": (c1 - c0) / (2 * h),
+            "bump_steer_deg_per_mm": (t1 - t0) / (2 * h), "rc_height_mm": rc,
+            "toe_deg": None}
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_example_study_meets_its_targets_and_verification_confirms(runs, name):
+    code, doc, out = runs[name]
+    assert code == 0
+    assert RESULT_KEYS <= set(doc)
+    assert doc["status"] == "optimal"
+    assert doc["solver"]["kkt"]["return_status"] == "Solve_Succeeded"
+    assert all(t["pass"] and t["agrees"] for t in doc["targets"]), doc["targets"]
+    assert any(abs(v["optimised"] - v["baseline"]) > 1.0 for v in doc["variables"])
+    # the written file, re-read and checked with references that share no metric code
+    hp = load_hardpoints(out / doc["hardpoint_files"]["front"])
+    ref = fd_reference(hp)
+    spec = study_spec(name)
+    for t in spec["targets"]:
+        metric = t["quantity"].split(".", 1)[1]
+        if "over_travel_mm" in t or ref.get(metric) is None:
+            continue
+        if "equal" in t:
+            assert abs(ref[metric] - t["equal"]) <= t["tolerance"] + 1e-6, metric
+    # bounds over travel, on a grid denser than both the NLP's and the verification's
+    for t in spec["targets"]:
+        if "over_travel_mm" not in t:
+            continue
+        a, b = t["over_travel_mm"]
+        z = np.linspace(a, b, 161)
+        col = CornerSolver(hp).sweep(z).table[t["quantity"].split(".", 1)[1]]
+        assert col.min() >= t["min"] - 1e-3 and col.max() <= t["max"] + 1e-3, t
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_written_hardpoints_load_back_to_the_optimised_numbers(runs, name):
+    code, doc, out = runs[name]
+    hp = load_hardpoints(out / doc["hardpoint_files"]["front"])
+    raw = tomllib.loads((out / doc["hardpoint_files"]["front"]).read_text())
+    src = load_hardpoints(STUDIES / study_spec(name)["axle"]["front"]["hardpoints"])
+    assert raw["suspension"]["frame"] == src.suspension.frame      # the input's own frame
+    inputs = doc["inputs"]
+    for v in doc["variables"]:
+        point, axis = v["name"].split(".")[3:5]
+        assert hp[point]["xyz".index(axis)] == pytest.approx(v["optimised"], abs=1e-6)
+    for path, value in inputs.items():                # ties and fixed points too
+        parts = path.split(".")
+        if len(parts) == 5 and parts[2] == "hardpoints":
+            assert hp[parts[3]]["xyz".index(parts[4])] == pytest.approx(value, abs=1e-6)
+
+
+def objective(doc, spec, values_at):
+    """The documented objective (suspopt.optimise.nlp): sum over equal targets of
+    ((v - goal) / tol)^2 (mean over stations) + 1e-3 sum of the squared scaled moves;
+    None if a bound is violated at the NLP stations (the perturbation is infeasible)."""
+    f = 0.0
+    for v in doc["variables"]:
+        scale = 0.5 * (v["upper"] - v["lower"])
+        f += 1e-3 * ((v["optimised"] - v["baseline"]) / scale) ** 2
+    for t in spec["targets"]:
+        vals = values_at(t)
+        if "equal" in t:
+            f += np.mean(((vals - t["equal"]) / t["tolerance"]) ** 2)
+        else:
+            # the written file keeps 6 decimals: an active bound holds to about 1e-6
+            slack = lambda b: 1e-5 * max(1.0, abs(b))  # noqa: E731
+            if ("min" in t and vals.min() < t["min"] - slack(t["min"])) or \
+                    ("max" in t and vals.max() > t["max"] + slack(t["max"])):
+                return None
+    return f
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_optimum_is_a_local_minimum(runs, name):
+    """IPOPT's KKT report, and no feasible perturbation of a free variable lowers the
+    objective (evaluated by the numeric solver, not the NLP)."""
+    code, doc, out = runs[name]
+    kkt = doc["solver"]["kkt"]
+    assert kkt["primal_infeasibility"] < 1e-8 and kkt["dual_infeasibility"] < 1e-6
+    spec = study_spec(name)
+    hp0 = load_hardpoints(out / doc["hardpoint_files"]["front"])
+    ties = {v["path"]: v.get("tie", []) for v in spec["variables"]}
+    station_step = spec.get("solver", {}).get("station_spacing_mm", 5.0)
+
+    def stations(t):
+        if "over_travel_mm" not in t:
+            return np.array([0.0])
+        a, b = t["over_travel_mm"]
+        return np.linspace(a, b, int(math.ceil((b - a) / station_step)) + 1)
+
+    def evaluate(doc_vars, hp):
+        s = CornerSolver(hp)
+        def values_at(t):
+            z = stations(t)
+            return s.metrics(s.solve(z))[t["quantity"].split(".", 1)[1]].to_numpy()
+        return objective({"variables": doc_vars}, spec, values_at)
+
+    f0 = evaluate(doc["variables"], hp0)
+    assert f0 is not None and f0 == pytest.approx(doc["solver"]["objective"], rel=1e-5)
+    lower_found = []
+    for k, v in enumerate(doc["variables"]):
+        for sign in (-1.0, 1.0):
+            step = sign * 0.01 * 0.5 * (v["upper"] - v["lower"])
+            new = v["optimised"] + step
+            if not v["lower"] <= new <= v["upper"]:
+                continue                                     # not a feasible move
+            moved = {}
+            for path in [v["name"]] + ties[v["name"]]:
+                point, axis = path.split(".")[3:5]
+                moved.setdefault(point, hp0[point].copy())["xyz".index(axis)] += step
+            vars_ = [dict(w, optimised=new) if j == k else w
+                     for j, w in enumerate(doc["variables"])]
+            f = evaluate(vars_, hp0.replace(moved))
+            if f is not None and f < f0 - 1e-9:
+                lower_found.append((v["name"], sign, f0 - f))
+    assert lower_found == []
+
+
+def test_contradictory_targets_are_infeasible_and_named(tmp_path, capsys):
+    spec = (STUDIES / "minicar_front_kinematics.toml").read_text()
+    spec = spec.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    spec += ('\n[[targets]]\nname = "camber gain floor"\n'
+             'quantity = "front.camber_gain_deg_per_mm"\nmin = -0.030\n')
+    study = tmp_path / "contradiction.toml"
+    study.write_text(spec)
+    out = tmp_path / "out"
+    code = main(["run", str(study), "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "infeasible" in err and "camber gain floor" in err
+    assert "front.camber_gain_deg_per_mm" in err
+    doc = json.loads((out / "results.json").read_text())     # still writes what it found
+    assert doc["status"] == "infeasible"
+    assert {"camber gain floor", "front.camber_gain_deg_per_mm"} <= set(doc["conflicts"])
+    assert not all(t["pass"] for t in doc["targets"])
+    assert (out / doc["hardpoint_files"]["front"]).exists()
+
+
+def test_analysis_mode_evaluates_and_verifies_the_design_as_given(tmp_path):
+    spec = (STUDIES / "minicar_front_kinematics.toml").read_text()
+    spec = spec.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    spec = spec.replace('mode = "optimise"', 'mode = "analyse"')
+    study = tmp_path / "analyse.toml"
+    study.write_text(spec)
+    code = main(["run", str(study), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 1                                    # the baseline misses camber gain
+    assert doc["variables"] == [] and doc["status"] == "optimal"
+    t = {t["name"]: t for t in doc["targets"]}
+    ref = fd_reference(load_hardpoints(ROOT / "hardpoints" / "minicar_front.toml"))
+    gain = t["front.camber_gain_deg_per_mm"]
+    assert gain["verified"] == pytest.approx(ref["camber_gain_deg_per_mm"], abs=1e-6)
+    assert gain["pass"] is False
+    assert doc["quantities"]["front.rc_height_mm"] == pytest.approx(ref["rc_height_mm"], abs=1e-4)
+
+
+def test_check_and_schema(capsys):
+    for name in EXAMPLES:
+        assert main(["check", str(STUDIES / name)]) == 0
+        assert "ok" in capsys.readouterr().out
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert {"study", "axle", "variables", "targets"} <= set(schema["properties"])
+    assert main(["check", str(STUDIES / EXAMPLES[0]), "--inputs"]) == 0
+    listed = capsys.readouterr().out
+    assert "axle.front.hardpoints.uca_front.z" in listed and "brakes.front_share" in listed
+
+
+def test_the_same_study_gives_the_same_numbers(runs, tmp_path):
+    code, doc, _ = runs[EXAMPLES[1]]
+    main(["run", str(STUDIES / EXAMPLES[1]), "--out", str(tmp_path / "again"), "--quiet"])
+    again = json.loads((tmp_path / "again" / "results.json").read_text())
+    assert [v["optimised"] for v in again["variables"]] == \
+        [v["optimised"] for v in doc["variables"]]
+    assert again["study_sha256"] == doc["study_sha256"]

@@ -1,0 +1,115 @@
+"""Bad study files: one line naming the file, the key and the reason; exit code 2;
+nothing written. Run through both `suspopt check` and `suspopt run`."""
+
+import re
+
+import pytest
+
+from conftest import ROOT
+from suspopt.cli import main
+
+GOOD = (ROOT / "studies" / "minicar_front_kinematics.toml").read_text().replace(
+    '"../hardpoints/', f'"{ROOT}/hardpoints/')
+
+
+def sub(old, new, count=1):
+    def edit(s):
+        assert old in s, old
+        return s.replace(old, new, count)
+    return edit
+
+
+def append(text):
+    return lambda s: s + "\n" + text + "\n"
+
+
+CASES = [
+    ("malformed", sub("[study]", "[study"), r"malformed TOML"),
+    ("unknown key", sub('mode = "optimise"', 'mode = "optimise"\ncolour = "red"'),
+     r"study\.colour: unknown key \(allowed: name, description, mode\)"),
+    ("unit typo", sub('hardpoints = "', 'spring_rate_N_per_m = 30.0\nhardpoints = "'),
+     r"axle\.front\.spring_rate_N_per_m: unknown key \(did you mean 'spring_rate_N_per_mm'\?\)"),
+    ("target key typo", sub("equal = -0.050", "equals = -0.050"),
+     r"targets\[0\]\.equals: unknown key \(did you mean 'equal'\?\)"),
+    ("min above max", sub("min = 40.0\nmax = 110.0", "min = 110.0\nmax = 40.0"),
+     r"targets\[2\]: min 110 is above max 40"),
+    ("variable lower above upper",
+     append('[[variables]]\npath = "axle.front.hardpoints.uca_outer.z"\nlower = 5.0\n'
+            'upper = -5.0'), r"variables\[9\]: lower 5 is above upper -5"),
+    ("range without zero", sub("range = [-25.0, 25.0]", "range = [5.0, 25.0]"),
+     r"variables\[0\]: range \[5\.0, 25\.0\] must contain 0"),
+    ("text for a number", sub("range = [-25.0, 25.0]", 'range = ["-25", 25.0]'),
+     r"variables\[0\]\.range\[0\]: '-25' is text, not a number"),
+    ("unknown hardpoint", sub("hardpoints.uca_front.z", "hardpoints.uca_frnt.z"),
+     r"variables\[2\]\.path: unknown input path 'axle\.front\.hardpoints\.uca_frnt\.z' "
+     r"\(did you mean 'axle\.front\.hardpoints\.uca_front\.z'\?\)"),
+    ("unknown quantity", sub("front.camber_gain_deg_per_mm", "front.camber_gian_deg_per_mm"),
+     r"targets\[0\]\.quantity: unknown quantity 'front\.camber_gian_deg_per_mm' "
+     r"\(did you mean 'front\.camber_gain_deg_per_mm'\?\)"),
+    ("axle not in study", sub("front.kpi_deg", "rear.kpi_deg"),
+     r"targets\[4\]\.quantity: 'rear\.kpi_deg' names the rear axle"),
+    ("unknown load state", sub("front.kpi_deg", "front.kpi_deg@unladen"),
+     r"targets\[4\]\.quantity: unknown load state 'unladen'"),
+    ("equal without tolerance", sub("equal = 75.0\ntolerance = 3.0", "equal = 75.0"),
+     r"targets\[1\]: an equal target needs a tolerance"),
+    ("two goals", sub("max = 14.0", "max = 14.0\nminimise = 1.0"),
+     r"targets\[4\]: give exactly one of .*\(got minimise, bounds\)"),
+    ("missing hardpoint file", sub("minicar_front.toml", "minicar_frnt.toml"),
+     r"axle\.front\.hardpoints: hardpoint file '.*minicar_frnt\.toml' not found"),
+    ("unreachable over_travel", sub("over_travel_mm = [-40.0, 40.0]",
+                                    "over_travel_mm = [-40.0, 400.0]"),
+     r"targets\[3\]\.over_travel_mm: bump steer over travel: wheel travel \+\d+\.\d+ mm, "
+     r"out of reach: .*reaches \+\d+\.\d+ mm at most"),
+    ("over_travel in metres", sub("over_travel_mm = [-40.0, 40.0]",
+                                  "over_travel_mm = [-0.04, 0.04]"),
+     None),  # valid (tiny but legal): must not be refused
+    ("over_travel reversed", sub("over_travel_mm = [-40.0, 40.0]",
+                                 "over_travel_mm = [40.0, -40.0]"),
+     r"targets\[3\]: over_travel_mm \[40\.0, -40\.0\] must run from low to high"),
+    ("variable without value", append('[[variables]]\npath = "axle.front.unsprung_mass_kg"\n'
+                                      'range = [-5.0, 5.0]'),
+     r"variables\[9\]\.path: axle\.front\.unsprung_mass_kg has no value"),
+    ("variable twice", append('[[variables]]\npath = "axle.front.hardpoints.lca_front.z"\n'
+                              'range = [-5.0, 5.0]'),
+     r"variables\[9\]\.path: axle\.front\.hardpoints\.lca_front\.z is already a variable"),
+    ("tie to a variable", sub('tie = ["axle.front.hardpoints.uca_rear.y"]',
+                              'tie = ["axle.front.hardpoints.lca_rear.z"]'),
+     r"variables\[4\]\.tie: axle\.front\.hardpoints\.lca_rear\.z is tied twice"),
+    ("not yet supported", append("[braking]\nspeed_kmh = 100.0"),
+     r"braking: not supported yet \(arrives with the braking models\)"),
+    ("no axle", lambda s: re.sub(r"\[axle\.front\]\nhardpoints = .*\n", "", s),
+     r"axle: missing key"),
+    ("wrong axle name", sub("[axle.front]", "[axle.middle]"),
+     r"axle\.middle: Input should be 'front' or 'rear'"),
+    ("implausible mass", append("[load_states.laden]\nmass_kg = 0.775\ncg_height_mm = 350.0"),
+     r"load_states\.laden\.mass_kg: 0\.775 is not plausible for a vehicle mass"),
+    ("packaging box misses the point",
+     append('[[packaging]]\npoint = "axle.front.hardpoints.uca_outer"\n'
+            'lower = [0.0, 0.0, 0.0]\nupper = [1.0, 1.0, 1.0]'),
+     r"packaging\[0\]: axle\.front\.hardpoints\.uca_outer\.x = -2972\.7 is outside the box"),
+    ("bad study name", sub('name = "minicar_front_kinematics"', 'name = "../escape"'),
+     r"study\.name: String should match pattern"),
+]
+
+
+@pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
+@pytest.mark.parametrize("command", ["check", "run"])
+def test_bad_study_file(capsys, tmp_path, name, edit, pattern, command):
+    f = tmp_path / "study.toml"
+    f.write_text(edit(GOOD))
+    before = sorted(p.name for p in tmp_path.iterdir())
+    argv = [command, str(f)] + (["--out", str(tmp_path / "out"), "--quiet"]
+                                if command == "run" else ["--quiet"])
+    code = main(argv)
+    err = capsys.readouterr().err
+    if pattern is None:
+        assert code in (0, 1) and "error" not in err, err
+        return
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    assert str(f) in lines[0] or "hardpoints" in lines[0]
+    assert re.search(pattern, lines[0]), lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == before     # nothing written
+    assert f.read_text() == edit(GOOD)                               # the input untouched
