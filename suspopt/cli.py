@@ -14,6 +14,7 @@ from . import __version__
 from .errors import InputError, SuspoptError
 
 MAX_POSITIONS = 1_000_000
+MIN_STEP = 1e-6          # mm or deg
 
 # (column, header, format) of the terminal sweep table
 TABLE_COLUMNS = (("travel_mm", "travel\nmm", ".1f"), ("rack_mm", "rack\nmm", ".1f"),
@@ -27,6 +28,8 @@ TABLE_COLUMNS = (("travel_mm", "travel\nmm", ".1f"), ("rack_mm", "rack\nmm", ".1
 
 def parse_range(text: str, option: str) -> np.ndarray:
     """``A:B:STEP`` (inclusive of B when on the grid) or a single value ``A``."""
+    if not text.strip():
+        raise InputError("expected A:B:STEP or a single number, got nothing", key=option)
     parts = text.split(":")
     try:
         vals = [float(p) for p in parts]
@@ -42,11 +45,15 @@ def parse_range(text: str, option: str) -> np.ndarray:
     a, b, step = vals
     if step <= 0:
         raise InputError(f"STEP must be positive, got {step:g}", key=option)
+    if step < MIN_STEP:            # stations are rounded to 1e-9: finer steps collapse
+        raise InputError(f"STEP {step:g} is finer than {MIN_STEP:g}", key=option)
     if b < a:
         raise InputError(f"B must not be below A, got {a:g}:{b:g}", key=option)
-    n = int(math.floor((b - a) / step + 1e-9)) + 1
-    if n > MAX_POSITIONS:
-        raise InputError(f"{n} stations is too many (at most {MAX_POSITIONS})", key=option)
+    count = (b - a) / step           # inf when B - A overflows (-1e308:1e308:1)
+    if not count < MAX_POSITIONS:
+        raise InputError(f"{a:g}:{b:g}:{step:g} has more than {MAX_POSITIONS} stations",
+                         key=option)
+    n = int(math.floor(count + 1e-9)) + 1
     return np.round(a + step * np.arange(n), 9)     # 0.1 steps without 0.30000000000000004
 
 
@@ -55,10 +62,11 @@ def cmd_kinematics(args) -> int:
     from .errors import KinematicsError
     from .geometry import load_hardpoints
     from .kinematics.axle import Axle
+    from .kinematics.plausibility import design_warnings
 
-    travel = parse_range(args.travel, "travel_mm") if args.travel else None
-    rack = parse_range(args.rack, "rack_mm") if args.rack else None
-    roll = parse_range(args.roll, "roll_deg") if args.roll else None
+    travel = parse_range(args.travel, "travel_mm") if args.travel is not None else None
+    rack = parse_range(args.rack, "rack_mm") if args.rack is not None else None
+    roll = parse_range(args.roll, "roll_deg") if args.roll is not None else None
     if travel is None and rack is None and roll is None:
         travel = parse_range("-50:50:10", "travel_mm")
     n = np.prod([len(a) for a in (travel, rack, roll) if a is not None])
@@ -83,6 +91,8 @@ def cmd_kinematics(args) -> int:
     except KinematicsError as err:        # the sweep asked for a position out of reach
         raise InputError(err.reason, file=err.file, key=err.key) from None
     df = result.table
+    for line in design_warnings(hp, result.design):     # suspicious, not wrong: exit 0
+        print(f"suspopt: warning: {line}", file=sys.stderr)
     with outs.transaction() as tx:
         if args.csv:
             table = df + 0.0                       # no "-0" in the file

@@ -107,19 +107,18 @@ def load_toml(path, *, file: str | None = None, key: str | None = None) -> dict:
                          file=where, key=key) from None
     except ValueError as err:         # an integer with more digits than Python converts
         raise InputError(f"malformed TOML: {err}".split(";")[0], file=where, key=key) from None
-    _check_numbers(data, [], where)
+    _check_numbers(data, "", where)
     return data
 
 
-def _check_numbers(node, loc: list[str], file: str) -> None:
+def _check_numbers(node, loc: str, file: str) -> None:
     """Refuse integers no floating-point number can hold (they are typos, never data)."""
     items = node.items() if isinstance(node, dict) else enumerate(node) \
         if isinstance(node, list) else ()
     for k, v in items:
+        where = f"{loc}[{k}]" if isinstance(node, list) else f"{loc}.{k}" if loc else str(k)
         if isinstance(v, (dict, list)):
-            _check_numbers(v, loc + [str(k)], file)
+            _check_numbers(v, where, file)
         elif isinstance(v, int) and not isinstance(v, bool) and abs(v) > 1e300:
-            where = ".".join(loc + ([str(k)] if isinstance(node, dict) else []))
-            index = f" (item {k + 1})" if isinstance(node, list) else ""
-            raise InputError(f"a {len(str(abs(v)))}-digit integer{index} is not a "
-                             "plausible value", file=file, key=where or None)
+            raise InputError(f"a {len(str(abs(v)))}-digit integer is not a plausible value",
+                             file=file, key=where)
