@@ -124,6 +124,10 @@ class OutputSet:
         given = os.fspath(path)
         if not given:
             raise InputError("empty file name", key=key)
+        if "\0" in given:
+            raise InputError("file name contains a NUL character", file=repr(given), key=key)
+        if given.endswith(("/", os.sep)) or os.path.basename(given) in (".", ".."):
+            raise InputError("names a folder; give a file name", file=given, key=key)
         t = _Target(given, _resolve(given), key)
         other = self._targets.get(t.final)
         if other is not None:
@@ -143,6 +147,8 @@ class OutputSet:
         given = os.fspath(path)
         if not given:
             raise InputError("empty folder name", key=key)
+        if "\0" in given:
+            raise InputError("folder name contains a NUL character", file=repr(given), key=key)
         final = _resolve(given)
         missing = []
         probe = final

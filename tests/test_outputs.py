@@ -18,7 +18,7 @@ import matplotlib.figure
 import pytest
 
 from conftest import HP
-from suspopt.atomic import TEMP_PREFIX, OutputError, OutputSet
+from suspopt.atomic import TEMP_PREFIX, OutputError, OutputSet, Terminated
 from suspopt.cli import main
 from suspopt.errors import InputError
 
@@ -130,9 +130,21 @@ def test_same_file_for_two_outputs_through_a_link(capsys, work):
             "--csv", work / "link.csv", "--json", work / "old.csv")
 
 
+def test_same_file_for_two_outputs_through_a_hard_link(capsys, work):
+    os.link(work / "old.csv", work / "twin.csv")
+    refused(capsys, work, "twin.csv: --json: is the same file as another output of this run",
+            "--csv", work / "old.csv", "--json", work / "twin.csv")
+
+
 def test_folder_given_as_the_file(capsys, work):
     (work / "sub").mkdir()
     refused(capsys, work, "sub: --csv: is a folder; give a file name", "--csv", work / "sub")
+
+
+def test_trailing_slash_names_a_folder(capsys, work):
+    # realpath would drop the slash and write a file called "new"
+    refused(capsys, work, "new/: --csv: names a folder; give a file name",
+            "--csv", f"{work}/new/")
 
 
 def test_parent_is_a_file(capsys, work):
@@ -196,10 +208,15 @@ def test_symlinked_output_is_written_through(capsys, work):
                                         "old.csv"]
 
 
-def test_replaced_output_keeps_its_mode(capsys, work):
+def test_modes_replaced_keeps_its_own_new_gets_the_umask(capsys, work):
     os.chmod(work / "old.csv", 0o640)
-    assert kinematics(capsys, "--csv", work / "old.csv")[0] == 0
+    umask = os.umask(0o027)
+    try:
+        assert kinematics(capsys, "--csv", work / "old.csv", "--json", work / "k.json")[0] == 0
+    finally:
+        os.umask(umask)
     assert stat.S_IMODE(os.stat(work / "old.csv").st_mode) == 0o640
+    assert stat.S_IMODE(os.stat(work / "k.json").st_mode) == 0o640       # 0666 & ~027
     assert (work / "old.csv").read_text().startswith("travel_mm,")
 
 
@@ -251,6 +268,36 @@ def test_unexpected_error_while_writing_leaves_nothing(work):
             tx.write_text(work / "old.csv", "replaced")
             raise RuntimeError("plot bug")
     assert snapshot(work) == before
+
+
+def test_sigterm_during_the_renames_waits_for_them(work, monkeypatch):
+    real_replace = os.replace
+
+    def replace(src, dst):                 # the signal lands between two renames
+        os.kill(os.getpid(), signal.SIGTERM)
+        return real_replace(src, dst)
+
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL     # else the kill is not ours
+    outs = OutputSet()
+    monkeypatch.setattr(os, "replace", replace)
+    with pytest.raises(Terminated):
+        with outs.transaction() as tx:
+            tx.write_text(work / "a.csv", "a")
+            tx.write_text(work / "old.csv", "b")
+    assert (work / "a.csv").read_text() == "a" and (work / "old.csv").read_text() == "b"
+    assert sorted(os.listdir(work)) == ["a.csv", "in.toml", "old.csv"]
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL      # handler given back
+
+
+def test_target_turned_into_a_fifo_during_the_work(work):
+    outs = OutputSet()
+    outs.add(work / "k.csv", key="csv")
+    with pytest.raises(InputError, match="k.csv: csv: is a FIFO"):
+        with outs.transaction() as tx:
+            tx.write_text(work / "k.csv", "x")
+            os.mkfifo(work / "k.csv")            # appeared while the solve ran
+    assert stat.S_ISFIFO(os.lstat(work / "k.csv").st_mode)
+    assert sorted(os.listdir(work)) == ["in.toml", "k.csv", "old.csv"]
 
 
 def test_keyboard_interrupt_while_writing_leaves_nothing(work):
