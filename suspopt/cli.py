@@ -170,6 +170,8 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("--plot", metavar="FILE", help="write the plot sheet (.png/.pdf/.svg)")
     k.add_argument("--quiet", action="store_true", help="print nothing on success")
     k.set_defaults(func=cmd_kinematics)
+    from .cli_study import add_parsers
+    add_parsers(sub)
     return ap
 
 

@@ -89,7 +89,7 @@ def validation_error(err: ValidationError, model, key: str, file: str | None) ->
     # an unknown key explains a "missing" one next to it (a unit typo): report it first
     errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
     e = errors[0]
-    loc = ".".join(([key] if key else []) + [str(p) for p in e["loc"]])
+    loc = dotted(([key] if key else []) + list(e["loc"]))
     msg = e["msg"]
     if e["type"] == "extra_forbidden":
         fields = _fields_at(model, e["loc"][:-1])
@@ -118,6 +118,16 @@ def _not_a_number(value, msg: str) -> str:
     if isinstance(value, (list, dict)):
         return f"expected a number, got a {'list' if isinstance(value, list) else 'table'}"
     return msg
+
+
+def dotted(parts) -> str:
+    """A location as the user writes it: ``targets[2].min``, ``axle.front.hardpoints``."""
+    out = ""
+    for p in parts:
+        if p == "[key]":                    # pydantic's marker for a bad dict key
+            continue
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out
 
 
 def _fields_at(model, loc) -> list[str]:

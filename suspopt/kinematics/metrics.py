@@ -95,19 +95,45 @@ def roll_travel(phi, P, loaded_radius, side_sign):
     return -side_sign * half_track0 * ca.tan(phi)
 
 
-def corner_metrics(C: Corner, q, z, phi, V: dict, options):
-    """Ordered dict of metric expressions (see :data:`METRICS`) of corner C at pose q
-    (the symbol C was built with), travel z and body roll phi; ``V`` maps
-    :data:`SCALAR_PARAMS` to expressions, ``options`` is the model's :class:`Options`."""
-    s, P, rack, kind = C.s, C.P, C.rack, C.kind
-    loaded_radius = V["loaded_radius_mm"]
+def total_dz(f, q, z, qz, qzz):
+    """d f / dz along the travel path of f(q, qz, z): q' = qz, qz' = qzz."""
+    return ca.jacobian(f, q) @ qz + ca.jacobian(f, qz) @ qzz + ca.jacobian(f, z)
+
+
+def sensitivity_residuals(C: Corner, q, z, sens):
+    """Equations the pose sensitivities satisfy (implicit function theorem): dq/dz,
+    d2q/dz2 and dq/drack. Zero residual <=> ``sens`` are the exact derivatives."""
     res = C.closure(z)
     Jq = ca.jacobian(res, q)
-    qz = -ca.solve(Jq, ca.jacobian(res, z))
-    qr = -ca.solve(Jq, ca.jacobian(res, rack))
+    qz, qr, qzz = sens["qz"], sens["qr"], sens["qzz"]
+    r_z = Jq @ qz + ca.jacobian(res, z)
+    return {"qz": r_z, "qzz": total_dz(r_z, q, z, qz, qzz),
+            "qr": Jq @ qr + ca.jacobian(res, C.rack)}
+
+
+def sensitivity_solution(C: Corner, q, z, sens):
+    """The sensitivities as explicit expressions of q (linear solves of the residuals)."""
+    r = sensitivity_residuals(C, q, z, sens)
+    Jq = ca.jacobian(C.closure(z), q)
+    zero = {k: ca.SX.zeros(6) for k in sens}
+    qz = -ca.solve(Jq, ca.substitute(r["qz"], sens["qz"], zero["qz"]))
+    qr = -ca.solve(Jq, ca.substitute(r["qr"], sens["qr"], zero["qr"]))
+    rzz = ca.substitute(ca.substitute(r["qzz"], sens["qzz"], zero["qzz"]), sens["qz"], qz)
+    return {"qz": qz, "qr": qr, "qzz": -ca.solve(Jq, rzz)}
+
+
+def corner_metrics(C: Corner, q, z, phi, V: dict, options, sens: dict):
+    """Ordered dict of metric expressions (see :data:`METRICS`) of corner C at pose q
+    (the symbol C was built with), travel z and body roll phi; ``V`` maps
+    :data:`SCALAR_PARAMS` to expressions, ``options`` is the model's :class:`Options`,
+    ``sens`` the pose sensitivities dq/dz ("qz"), d2q/dz2 ("qzz") and dq/drack ("qr"):
+    symbols, which :func:`sensitivity_solution` or the optimiser's constraints bind."""
+    s, P, rack, kind = C.s, C.P, C.rack, C.kind
+    loaded_radius = V["loaded_radius_mm"]
+    qz, qr, qzz = sens["qz"], sens["qr"], sens["qzz"]
 
     def d_dz(f):
-        return ca.jacobian(f, q) @ qz + ca.jacobian(f, z)
+        return total_dz(f, q, z, qz, qzz)
 
     def d_dr(f):
         return ca.jacobian(f, q) @ qr + ca.jacobian(f, rack)

@@ -23,12 +23,14 @@ import casadi as ca
 import numpy as np
 
 from ..geometry import HardpointSet
-from .metrics import METRICS, SCALAR_PARAMS, corner_metrics, roll_travel
+from .metrics import (METRICS, SCALAR_PARAMS, corner_metrics, roll_travel,
+                      sensitivity_residuals, sensitivity_solution)
 from .templates import Corner
 
 NEWTON_ITERATIONS = 2     # per station after the tangent predictor, in the fast path
 CSE = {"cse": True}       # common-subexpression elimination: ~20 % fewer operations
 AXES = ("x", "y", "z")
+SENSITIVITIES = ("qz", "qzz", "qr")    # dq/dz, d2q/dz2, dq/drack (see .metrics)
 
 
 @dataclass(frozen=True)
@@ -124,9 +126,20 @@ class KinematicModel:
         self.input_jacobian = ca.Function("input_jacobian", [q, z, rack, p],
                                           [ca.jacobian(res, ca.vertcat(z, rack))])
         self.branch = ca.Function("branch", [q, rack, p], [corner.branch_indicators()])
-        m = corner_metrics(corner, q, z, phi, V, o)
-        self._sym = (q, z, p, phi, rack, m)
-        self._metric_fns: dict[str, ca.Function] = {}
+        sens = {k: ca.SX.sym(k, 6) for k in SENSITIVITIES}
+        lifted = corner_metrics(corner, q, z, phi, V, o, sens)
+        exact = sensitivity_solution(corner, q, z, sens)
+        m = dict(zip(lifted, ca.substitute(list(lifted.values()), [sens[k] for k in sens],
+                                           [exact[k] for k in sens])))
+        self._lifted = (q, z, p, phi, rack, sens, lifted)
+        self._lifted_fns: dict[str, tuple] = {}
+        self.sensitivity = ca.Function(
+            "sensitivity", [q, z, p] + [sens[k] for k in SENSITIVITIES],
+            [ca.substitute(r, rack, ca.SX(0)) for r in
+             sensitivity_residuals(corner, q, z, sens).values()])
+        self.sensitivity_values = ca.Function(
+            "sensitivity_values", [q, z, p],
+            [ca.substitute(exact[k], rack, ca.SX(0)) for k in SENSITIVITIES])
         self.metrics = ca.Function("metrics", [q, z, rack, phi, p],
                                    [ca.vertcat(*m.values())],
                                    ["q", "z", "rack", "phi", "p"], ["m"], CSE)
@@ -163,15 +176,18 @@ class KinematicModel:
         m = self.metrics(q, z, rack, phi, p)
         return {name: m[i] for i, name in enumerate(METRICS)}
 
-    def metric_function(self, name: str) -> ca.Function:
-        """One metric at zero rack and roll, ``f(q, z, p)``: a small function the NLP
-        calls at every station (its derivatives are generated once, not per station)."""
-        if name not in self._metric_fns:
-            q, z, p, phi, rack, m = self._sym
-            expr = ca.substitute([m[name]], [phi, rack], [ca.SX(0), ca.SX(0)])[0]
-            self._metric_fns[name] = ca.Function(name, [q, z, p], [expr], ["q", "z", "p"],
-                                                 [name], CSE)
-        return self._metric_fns[name]
+    def lifted_metric(self, name: str) -> tuple[ca.Function, tuple[str, ...]]:
+        """One metric at zero rack and roll as ``f(q, z, p, *sens)`` with the pose
+        sensitivities it needs as inputs (names in :data:`SENSITIVITIES` order), for the
+        optimiser, which holds them by :attr:`sensitivity` constraints rather than
+        differentiating through linear solves."""
+        if name not in self._lifted_fns:
+            q, z, p, phi, rack, sens, lifted = self._lifted
+            expr = ca.substitute([lifted[name]], [phi, rack], [ca.SX(0), ca.SX(0)])[0]
+            needs = tuple(k for k in SENSITIVITIES if ca.depends_on(expr, sens[k]))
+            f = ca.Function(name, [q, z, p] + [sens[k] for k in needs], [expr], CSE)
+            self._lifted_fns[name] = (f, needs)
+        return self._lifted_fns[name]
 
     def moving_points_expr(self, q, rack, p) -> dict:
         """Positions of the moving points (ISO 8855 mm) at pose q, by name."""

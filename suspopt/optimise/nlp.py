@@ -21,13 +21,18 @@ import casadi as ca
 import numpy as np
 
 from ..errors import KinematicsError
+from ..kinematics.model import SENSITIVITIES
 from ..kinematics.solver import CornerSolver
 from .problem import Problem, TargetSpec
 
 MOVE_WEIGHT = 1e-3        # objective weight of the squared scaled moves
 BRANCH_MARGIN = 0.02      # a branch indicator keeps >= 2 % of its design magnitude
 FEASIBLE = 1e-6           # largest scaled violation of a feasible point
+PHYSICS_ROWS = ("closure", "sensitivity", "branch")   # never relaxed by the diagnosis
 POSE_SCALE = np.array([1.0, 1.0, 1.0, 0.01, 0.01, 0.01])   # mm and Cayley parameters
+SENS_SCALE = {"qz": np.array([1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3]),
+              "qzz": np.array([1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-5]),
+              "qr": np.array([0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-3])}
 
 
 @dataclass
@@ -59,6 +64,7 @@ class NlpContext:
             for t in v.tie:
                 self.expr[t] = problem.inputs.get(t).value + delta
         self.poses: dict[tuple[str, float], ca.MX] = {}      # scaled pose symbols
+        self.sens: dict[tuple[str, float, str], ca.MX] = {}  # scaled sensitivity symbols
         self._p: dict[tuple[str, str], ca.MX] = {}
 
     def input(self, path: str):
@@ -81,9 +87,20 @@ class NlpContext:
             self.poses[axle, z] = ca.MX.sym(f"q_{axle}_{z:g}", 6)
         return self.poses[axle, z] * POSE_SCALE
 
+    def sensitivity(self, axle: str, z: float, kind: str):
+        """A pose sensitivity at travel z (see :data:`SENSITIVITIES`): a decision
+        variable held by the model's sensitivity equations."""
+        key = (axle, float(z), kind)
+        if key not in self.sens:
+            self.sens[key] = ca.MX.sym(f"{kind}_{axle}_{z:g}", 6)
+        return self.sens[key] * SENS_SCALE[kind]
+
     def metric(self, axle: str, name: str, z: float, state: str):
-        f = self.problem.axles[axle].model.metric_function(name)
-        return f(self.pose(axle, z), float(z), self.p(axle, state))
+        f, needs = self.problem.axles[axle].model.lifted_metric(name)
+        if "qzz" in needs:                       # its equation involves dq/dz too
+            self.sensitivity(axle, z, "qz")
+        sens = [self.sensitivity(axle, z, k) for k in needs]
+        return f(self.pose(axle, z), float(z), self.p(axle, state), *sens)
 
 
 @dataclass
@@ -100,6 +117,7 @@ class _Transcription:
     predicted: ca.Function                        # x -> every target's station values
     n_moves: int
     pose_keys: list[tuple[str, float]]            # (axle, travel) of each pose block
+    sens_keys: list[tuple[str, float, str]]       # (axle, travel, kind) of each sensitivity
 
 
 def transcribe(problem: Problem) -> _Transcription:
@@ -154,19 +172,28 @@ def transcribe(problem: Problem) -> _Transcription:
                 add("closure", am.model.closure_expr(q, z, 0.0, p), 0.0, 0.0)
             add("branch", np.sign(b0) * am.model.branch(q, 0.0, p) / np.abs(b0),
                 BRANCH_MARGIN, np.inf)
+        for z in sorted({z for (a, z, _) in ctx.sens if a == axle_name}):
+            have = {k: ctx.sensitivity(axle_name, z, k) if (axle_name, z, k) in ctx.sens
+                    else ca.MX.zeros(6) for k in SENSITIVITIES}
+            res = am.model.sensitivity(ctx.pose(axle_name, z), z, p,
+                                       *(have[k] for k in SENSITIVITIES))
+            for k, r in zip(SENSITIVITIES, res):
+                if (axle_name, z, k) in ctx.sens:
+                    add("sensitivity", r, 0.0, 0.0)
 
     pose_keys = list(ctx.poses)
-    x = ca.vertcat(xs, *(ctx.poses[k] for k in pose_keys), *epi)
-    q0 = initial_poses(problem, pose_keys, problem.values())
-    x0 = np.concatenate([np.zeros(nv)] + [q0[k] / POSE_SCALE for k in pose_keys] +
-                        [np.zeros(len(epi))])
+    sens_keys = list(ctx.sens)
+    x = ca.vertcat(xs, *(ctx.poses[k] for k in pose_keys), *(ctx.sens[k] for k in sens_keys),
+                   *epi)
+    blocks = initial_blocks(problem, pose_keys, sens_keys, problem.values())
+    x0 = np.concatenate([np.zeros(nv)] + blocks + [np.zeros(len(epi))])
     lbx = np.concatenate([[(v.lower - v.baseline) / v.scale for v in problem.variables],
                           np.full(x.numel() - nv, -np.inf)])
     ubx = np.concatenate([[(v.upper - v.baseline) / v.scale for v in problem.variables],
                           np.full(x.numel() - nv, np.inf)])
     predicted = ca.Function("predicted", [x], values or [ca.MX(0)])
     tr = _Transcription(x, f, ca.vertcat(*g), np.array(lbg, float), np.array(ubg, float),
-                        lbx, ubx, x0, rows, predicted, nv, pose_keys)
+                        lbx, ubx, x0, rows, predicted, nv, pose_keys, sens_keys)
     if epi:                                       # start each epigraph at its extreme
         vals = predicted(x0)
         vals = vals if isinstance(vals, (list, tuple)) else [vals]
@@ -179,15 +206,24 @@ def transcribe(problem: Problem) -> _Transcription:
     return tr
 
 
-def initial_poses(problem: Problem, keys, values) -> dict:
-    """Poses at the stations for the design at ``values``, by the continuation solver."""
-    out = {}
-    for axle in {a for a, _ in keys}:
+def initial_blocks(problem: Problem, pose_keys, sens_keys, values) -> list[np.ndarray]:
+    """Scaled initial poses and sensitivities at the stations for the design at
+    ``values``, by the continuation solver (so the start satisfies the closure)."""
+    q0 = {}
+    for axle in {a for a, _ in pose_keys} | {a for a, _, _ in sens_keys}:
         am = problem.axles[axle]
-        zs = np.array([z for a, z in keys if a == axle])
-        sol = CornerSolver(am.hardpoints_at(values, problem.states[0])).solve(zs)
-        out.update({(axle, float(z)): sol.q[:, j] for j, z in enumerate(zs)})
-    return out
+        zs = sorted({z for a, z in pose_keys if a == axle} |
+                    {z for a, z, _ in sens_keys if a == axle})
+        hp = am.hardpoints_at(values, problem.states[0])
+        sol = CornerSolver(hp).solve(np.array(zs))
+        p = am.model.pack(hp)
+        for j, z in enumerate(zs):
+            q0[axle, z] = sol.q[:, j]
+            sv = am.model.sensitivity_values(sol.q[:, j], z, p)
+            for k, v in zip(SENSITIVITIES, sv):
+                q0[axle, z, k] = np.array(v).ravel()
+    return [q0[k] / POSE_SCALE for k in pose_keys] + \
+        [q0[k] / SENS_SCALE[k[2]] for k in sens_keys]
 
 
 class _Progress(ca.Callback):
@@ -238,7 +274,9 @@ def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=No
            x=None, lbx=None, ubx=None, lbg=None, ubg=None):
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
             "ipopt.max_iter": problem.max_iterations, "ipopt.tol": problem.tolerance,
-            "ipopt.constr_viol_tol": 1e-9, "ipopt.acceptable_iter": 0}
+            "ipopt.constr_viol_tol": 1e-9, "ipopt.acceptable_iter": 0,
+            # inline the per-station functions: the SX Hessian evaluates ~10x faster
+            "expand": True}
     x = tr.x if x is None else x
     g = tr.g if g is None else g
     lbg = tr.lbg if lbg is None else lbg
@@ -309,16 +347,17 @@ def _scattered_starts(problem: Problem, tr: _Transcription) -> list[np.ndarray]:
     rng = np.random.default_rng(problem.seed)
     out = []
     nv = tr.n_moves
-    keys = tr.pose_keys
     for _ in range(problem.multi_start - 1):
         xs = 0.5 * rng.uniform(tr.lbx[:nv], tr.ubx[:nv])
         try:
-            q0 = initial_poses(problem, keys, _values(problem, xs))
+            blocks = initial_blocks(problem, tr.pose_keys, tr.sens_keys,
+                                    _values(problem, xs))
         except KinematicsError:
             continue
         x0 = tr.x0.copy()
         x0[:nv] = xs
-        x0[nv:nv + 6 * len(keys)] = np.concatenate([q0[k] / POSE_SCALE for k in keys])
+        n = 6 * (len(tr.pose_keys) + len(tr.sens_keys))
+        x0[nv:nv + n] = np.concatenate(blocks) if blocks else []
         out.append(x0)
     return out
 
@@ -326,7 +365,7 @@ def _scattered_starts(problem: Problem, tr: _Transcription) -> list[np.ndarray]:
 def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> None:
     """Elastic re-solve: every target row gets slacks; what needs slack is in conflict,
     with the satisfied targets that hold it back (largest multipliers)."""
-    target_rows = [(n, sl) for n, sl in tr.rows if n not in ("closure", "branch")]
+    target_rows = [(n, sl) for n, sl in tr.rows if n not in PHYSICS_ROWS]
     idx = np.concatenate([np.arange(sl.start, sl.stop) for _, sl in target_rows]) \
         if target_rows else np.array([], int)
     m = len(idx)
@@ -348,7 +387,7 @@ def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> 
     g_el = np.array(sol["g"]).ravel()
     phys = _violation(tr, g_el)
     closure_ok = all(phys[sl].max(initial=0) <= 1e-6 for n, sl in tr.rows
-                     if n in ("closure", "branch"))
+                     if n in PHYSICS_ROWS)
     violated, holding = [], []
     pos = 0
     for name, sl in target_rows:

@@ -1,0 +1,154 @@
+"""Each example study's solve: suspopt (one CasADi NLP, IPOPT, exact derivatives) against
+scipy SLSQP on the same problem in the same run.
+
+Baselines: the same scaled variables, objective and constraints (targets as inequality
+bands at the same travel stations), every gradient by finite differences, and every
+evaluation re-solving the kinematics numerically at the stations:
+
+* "SLSQP + fsolve": scipy ``fsolve`` per station on the same closure equations with
+  their exact Jacobian, warm-started along the travel (the black-box loop an engineer
+  builds without suspopt; the baseline of the issue's floor);
+* "SLSQP + suspopt solver": suspopt's own compiled continuation solver inside the loop
+  (the strongest baseline, shown for transparency).
+
+suspopt's time is the whole solve: transcription, IPOPT set-up (symbolic Hessian) and
+iterations; study loading is excluded from all three.
+
+Floors (issue 5): each study <= 1 s of solve and >= 20x faster than the baseline.
+Run: python benchmarks/bench_optimise.py
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import fsolve, minimize
+
+from suspopt.errors import KinematicsError
+from suspopt.kinematics.metrics import METRICS
+from suspopt.kinematics.compiled import native_enabled
+from suspopt.optimise.nlp import MOVE_WEIGHT, solve
+from suspopt.optimise.numeric import NumericContext
+from suspopt.study.loader import load_study
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDIES = ["minicar_front_kinematics.toml", "sedan_macpherson_kinematics.toml"]
+
+
+class FsolveContext:
+    """Quantities by per-station scipy fsolve (exact Jacobian, warm-started outward from
+    the design position) and the model's metric function."""
+
+    def __init__(self, problem, values):
+        self.problem, self.values, self.poses = problem, values, {}
+
+    def metric(self, axle, name, z, state):
+        zs = np.atleast_1d(np.asarray(z, float))
+        am = self.problem.axles[axle]
+        hp = am.hardpoints_at(self.values, self.problem.states[0])
+        m, p = am.model, am.model.pack(hp)
+        out = []
+        for zi in zs:
+            if (axle, zi) not in self.poses:
+                q = np.zeros(6)
+                path = np.arange(0.0, zi, np.sign(zi) * 5.0)[1:] if zi else []
+                for zk in list(path) + [zi]:
+                    fun = lambda q, zk=zk: np.array(m.residual(q, zk, 0.0, p)[0]).ravel()
+                    jac = lambda q, zk=zk: np.array(m.residual(q, zk, 0.0, p)[1])
+                    q, info, ok, _ = fsolve(fun, q, fprime=jac, full_output=True, xtol=1e-12)
+                    if ok != 1:
+                        raise KinematicsError("fsolve did not converge")
+                self.poses[axle, zi] = q
+            vals = np.array(m.metrics(self.poses[axle, zi], zi, 0.0, 0.0, p)).ravel()
+            out.append(vals[list(METRICS).index(name)])
+        return float(out[0]) if np.ndim(z) == 0 else np.array(out)
+
+
+def suspopt_context(problem, values):
+    hps = {a: am.hardpoints_at(values, problem.states[0]) for a, am in problem.axles.items()}
+    return NumericContext(problem, values, hps)
+
+
+def baseline(problem, make_context):
+    """SLSQP with finite differences; the kinematics re-solved in every evaluation."""
+    vs = problem.variables
+    cache = {}
+
+    def evaluate(xs):
+        key = xs.tobytes()
+        if key not in cache:
+            values = problem.values({v.path: v.baseline + v.scale * x for v, x in zip(vs, xs)})
+            ctx = make_context(problem, values)
+            try:
+                vals = [np.atleast_1d(t.ref.verify(ctx, t.stations if len(t.stations) > 1
+                                                   else 0.0)) for t in problem.targets]
+            except KinematicsError:          # a trial point the linkage cannot assemble
+                vals = None
+            cache[key] = vals
+        return cache[key]
+
+    def objective(xs):
+        vals = evaluate(xs)
+        f = MOVE_WEIGHT * float(xs @ xs)
+        if vals is None:
+            return 1e6
+        for t, v in zip(problem.targets, vals):
+            if t.kind == "equal":
+                f += float(np.mean(((v - t.goal) / t.scale) ** 2))
+        return f
+
+    def constraints(xs):                     # >= 0 when met
+        vals = evaluate(xs)
+        out = []
+        for t, v in zip(problem.targets, vals or [None] * len(problem.targets)):
+            if v is None:
+                return -np.ones(1000)[:sum(len(t.stations) * 2 for t in problem.targets)]
+            s = t.scale
+            if t.kind == "equal":
+                out += list(1 - (v - t.goal) / s) + list(1 + (v - t.goal) / s)
+            elif t.kind == "bounds":
+                lo = -np.inf if t.lower is None else t.lower
+                hi = np.inf if t.upper is None else t.upper
+                out += list(np.where(np.isfinite(lo), (v - lo) / s, 1.0))
+                out += list(np.where(np.isfinite(hi), (hi - v) / s, 1.0))
+        return np.array(out)
+
+    bounds = [((v.lower - v.baseline) / v.scale, (v.upper - v.baseline) / v.scale) for v in vs]
+    t0 = time.perf_counter()
+    res = minimize(objective, np.zeros(len(vs)), method="SLSQP", bounds=bounds,
+                   constraints=[{"type": "ineq", "fun": constraints}],
+                   options={"maxiter": 300, "ftol": 1e-9})
+    elapsed = time.perf_counter() - t0
+    feasible = constraints(res.x).min() >= -1e-6
+    return elapsed, res.nit, res.fun, bool(res.success and feasible), res.nfev
+
+
+def main():
+    head = (f"{'study':30s} {'suspopt s':>9s} {'iter':>4s} {'objective':>10s} | "
+            f"{'baseline':24s} {'s':>7s} {'iter':>4s} {'evals':>5s} {'objective':>10s} "
+            f"{'ratio':>7s}")
+    print(head)
+    for name in STUDIES:
+        study = load_study(ROOT / "studies" / name)
+        problem = study.problem()
+        solve(problem)                                    # warm the model caches
+        best, res = np.inf, None
+        for _ in range(3):
+            t = time.perf_counter()
+            res = solve(problem)
+            best = min(best, time.perf_counter() - t)
+        flag = "" if res.status == "optimal" else f"  suspopt: {res.status}"
+        for label, ctx in (("SLSQP + fsolve", FsolveContext),
+                           ("SLSQP + suspopt solver", suspopt_context)):
+            t_base, it_base, f_base, ok_base, nfev = baseline(problem, ctx)
+            print(f"{study.name:30s} {best:9.3f} {res.iterations:4d} {res.objective:10.4g} | "
+                  f"{label:24s} {t_base:7.2f} {it_base:4d} {nfev:5d} {f_base:10.4g} "
+                  f"{t_base / best:6.1f}x" + flag +
+                  ("" if ok_base else "  (SLSQP: no feasible optimum)"))
+    print(f"native code: {'yes' if native_enabled() else 'no (CasADi virtual machine)'}")
+
+
+if __name__ == "__main__":
+    main()
