@@ -126,3 +126,61 @@ def test_a_pivot_axis_through_the_ball_joint_warns_and_still_succeeds(capsys, tm
         "suspopt: warning: wheel_rate_N_per_mm"]
     d = CornerSolver(bad).design()
     assert d["spring_mr"] < -20 and f"spring_mr = {d['spring_mr']:.4g} " in lines[0]
+
+
+# -- unreachable positions: the message names what was asked, for which corner -----------
+
+def _failure(hp, *args):
+    from suspopt.errors import KinematicsError
+    from suspopt.kinematics.axle import Axle
+    with pytest.raises(KinematicsError) as info:
+        Axle(hp).sweep(*args)
+    return info.value
+
+
+def _reach(message):
+    return float(message.split("reaches ")[1].split(" mm")[0])
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_rack_out_of_reach_of_the_opposite_corner(minicar, side):
+    hp = minicar if side == "left" else minicar.mirrored()
+    other = "right" if side == "left" else "left"
+    sign = 1.0 if side == "left" else -1.0
+    err = _failure(hp, 0.0, sign * np.arange(0.0, 151.0, 10.0))
+    assert err.key == "rack_mm" and err.station is None
+    assert err.reason == (f"the {other} corner (mirror image): rack travel {sign * 70:+.2f} mm, "
+                          "out of reach: the linkage cannot close; the geometry reaches "
+                          f"{sign * 62.70:+.2f} mm at most in that direction")
+    # the claim holds: the opposite corner (this one's mirror at -rack) reaches the
+    # named rack travel and not 0.5 mm beyond; this corner itself reaches all of them
+    mirror = CornerSolver(hp.mirrored())
+    mirror.solve(0.0, _reach(err.reason))
+    with pytest.raises(Exception):
+        mirror.solve(0.0, _reach(err.reason) + sign * 0.5)
+    CornerSolver(hp).solve(0.0, sign * 150.0)
+
+
+def test_travel_out_of_reach_names_the_rack_value(minicar):
+    err = _failure(minicar, np.arange(0.0, 301.0, 50.0), np.array([-30.0, 0.0, 30.0]))
+    assert err.key == "travel_mm" and err.station == 300.0
+    assert err.reason.startswith("wheel travel +300.00 mm at rack -30.00 mm, out of reach: "
+                                 "the upper arm would pass its dead point (assembly-branch "
+                                 "change); the geometry reaches +")
+    s = CornerSolver(minicar)
+    s.solve(_reach(err.reason), -30.0)
+    with pytest.raises(Exception):
+        s.solve(_reach(err.reason) + 0.5, -30.0)
+    # without rack travel the rack is not mentioned
+    assert "rack" not in _failure(minicar, np.array([0.0, 300.0])).reason
+
+
+def test_rolled_travel_out_of_reach_of_the_opposite_corner(minicar):
+    # +3 deg of roll lifts the left side: the right corner (the mirror) bumps by 650 tan 3
+    err = _failure(minicar, 240.0, 0.0, 3.0)
+    need = 240.0 + 650.0 * math.tan(math.radians(3.0))
+    assert err.key == "travel_mm/roll_deg" and err.station == pytest.approx(need, abs=1e-9)
+    assert err.reason.startswith(f"the right corner (mirror image): travel +240.00 mm at roll "
+                                 f"+3.00 deg needs wheel travel {need:+.2f} mm, out of reach")
+    # the left corner alone reaches its own (drooped) travel
+    CornerSolver(minicar).solve(240.0, 0.0, 3.0)
