@@ -11,8 +11,10 @@ evaluation re-solving the kinematics numerically at the stations:
 * "SLSQP + suspopt solver": suspopt's own compiled continuation solver inside the loop
   (the strongest baseline, shown for transparency).
 
-suspopt's time is the whole solve: transcription, IPOPT set-up (symbolic Hessian) and
-iterations; study loading is excluded from all three.
+suspopt's time is the whole solve: transcription and IPOPT's iterations, with the IPOPT
+solver (its symbolic Hessian) built anew ("cold", a fresh process) or reused from an
+earlier solve of the same structure ("warm", as multi-start and sweeps do); study
+loading is excluded from all.
 
 Floors (issue 5): each study <= 1 s of solve and >= 20x faster than the baseline.
 Run: python benchmarks/bench_optimise.py
@@ -29,6 +31,7 @@ from scipy.optimize import fsolve, minimize
 from suspopt.errors import KinematicsError
 from suspopt.kinematics.metrics import METRICS
 from suspopt.kinematics.compiled import native_enabled
+from suspopt.optimise import nlp
 from suspopt.optimise.nlp import MOVE_WEIGHT, solve
 from suspopt.optimise.numeric import NumericContext
 from suspopt.study.loader import load_study
@@ -58,7 +61,7 @@ class FsolveContext:
                     fun = lambda q, zk=zk: np.array(m.residual(q, zk, 0.0, p)[0]).ravel()
                     jac = lambda q, zk=zk: np.array(m.residual(q, zk, 0.0, p)[1])
                     q, info, ok, _ = fsolve(fun, q, fprime=jac, full_output=True, xtol=1e-12)
-                    if ok != 1:
+                    if np.max(np.abs(info["fvec"])) > 1e-8:    # "ok" flags mere stalls
                         raise KinematicsError("fsolve did not converge")
                 self.poses[axle, zi] = q
             vals = np.array(m.metrics(self.poses[axle, zi], zi, 0.0, 0.0, p)).ravel()
@@ -125,29 +128,39 @@ def baseline(problem, make_context):
     return elapsed, res.nit, res.fun, bool(res.success and feasible), res.nfev
 
 
+def timed(problem, cold: bool):
+    """Best of three solves; cold: the IPOPT solver (its symbolic Hessian) built anew
+    each time, as in a fresh process; warm: reused, as in multi-start and sweeps."""
+    best, res = np.inf, None
+    for _ in range(3):
+        if cold:
+            nlp._SOLVERS.clear()
+        t = time.perf_counter()
+        res = solve(problem)
+        best = min(best, time.perf_counter() - t)
+    return best, res
+
+
 def main():
-    head = (f"{'study':30s} {'suspopt s':>9s} {'iter':>4s} {'objective':>10s} | "
-            f"{'baseline':24s} {'s':>7s} {'iter':>4s} {'evals':>5s} {'objective':>10s} "
-            f"{'ratio':>7s}")
-    print(head)
+    print(f"{'study':28s} {'cold s':>7s} {'warm s':>7s} {'iter':>4s} {'objective':>10s} | "
+          f"{'baseline':22s} {'s':>6s} {'iter':>4s} {'evals':>5s} {'objective':>10s} "
+          f"{'cold':>7s} {'warm':>7s}")
     for name in STUDIES:
         study = load_study(ROOT / "studies" / name)
         problem = study.problem()
-        solve(problem)                                    # warm the model caches
-        best, res = np.inf, None
-        for _ in range(3):
-            t = time.perf_counter()
-            res = solve(problem)
-            best = min(best, time.perf_counter() - t)
+        solve(problem)                                    # load the compiled kinematics
+        cold, res = timed(problem, cold=True)
+        warm, _ = timed(problem, cold=False)
         flag = "" if res.status == "optimal" else f"  suspopt: {res.status}"
         for label, ctx in (("SLSQP + fsolve", FsolveContext),
                            ("SLSQP + suspopt solver", suspopt_context)):
             t_base, it_base, f_base, ok_base, nfev = baseline(problem, ctx)
-            print(f"{study.name:30s} {best:9.3f} {res.iterations:4d} {res.objective:10.4g} | "
-                  f"{label:24s} {t_base:7.2f} {it_base:4d} {nfev:5d} {f_base:10.4g} "
-                  f"{t_base / best:6.1f}x" + flag +
-                  ("" if ok_base else "  (SLSQP: no feasible optimum)"))
-    print(f"native code: {'yes' if native_enabled() else 'no (CasADi virtual machine)'}")
+            print(f"{study.name:28s} {cold:7.3f} {warm:7.3f} {res.iterations:4d} "
+                  f"{res.objective:10.4g} | {label:22s} {t_base:6.2f} {it_base:4d} "
+                  f"{nfev:5d} {f_base:10.4g} {t_base / cold:6.1f}x {t_base / warm:6.1f}x"
+                  + flag + ("" if ok_base else "  (SLSQP: no feasible optimum)"))
+    print(f"native code: {'yes' if native_enabled() else 'no (CasADi virtual machine)'}; "
+          "ratios: baseline time / suspopt time")
 
 
 if __name__ == "__main__":

@@ -176,6 +176,19 @@ class KinematicModel:
         m = self.metrics(q, z, rack, phi, p)
         return {name: m[i] for i, name in enumerate(METRICS)}
 
+    def station_metrics(self, names: tuple[str, ...]) -> ca.Function:
+        """Metrics at zero rack and roll as ``f(q, z, p, qz, qzz, qr)``, the pose
+        sensitivities as inputs (see :meth:`lifted_metric`); one column per call."""
+        key = ("station",) + tuple(names)
+        if key not in self._lifted_fns:
+            q, z, p, phi, rack, sens, lifted = self._lifted
+            exprs = ca.substitute([lifted[n] for n in names], [phi, rack],
+                                  [ca.SX(0), ca.SX(0)])
+            self._lifted_fns[key] = ca.Function(
+                "station_metrics", [q, z, p] + [sens[k] for k in SENSITIVITIES],
+                [ca.vertcat(*exprs)], CSE)
+        return self._lifted_fns[key]
+
     def lifted_metric(self, name: str) -> tuple[ca.Function, tuple[str, ...]]:
         """One metric at zero rack and roll as ``f(q, z, p, *sens)`` with the pose
         sensitivities it needs as inputs (names in :data:`SENSITIVITIES` order), for the

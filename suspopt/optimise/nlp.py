@@ -14,7 +14,9 @@ slacks, closure and bounds kept) to name the targets in conflict.
 
 from __future__ import annotations
 
+import hashlib
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -53,7 +55,12 @@ class NlpResult:
 
 
 class NlpContext:
-    """Evaluation context of the quantities inside the NLP (see :mod:`.quantities`)."""
+    """Evaluation context of the quantities inside the NLP (see :mod:`.quantities`).
+
+    A metric asked for at (axle, state, travel) is a placeholder first; once every
+    target has asked, :meth:`assemble` evaluates all of an axle's stations in one
+    mapped call of the model's station function, so the derivatives of that function
+    are generated once, not once per station."""
 
     def __init__(self, problem: Problem, xs):
         self.problem = problem
@@ -63,8 +70,7 @@ class NlpContext:
             self.expr[v.path] = v.baseline + delta
             for t in v.tie:
                 self.expr[t] = problem.inputs.get(t).value + delta
-        self.poses: dict[tuple[str, float], ca.MX] = {}      # scaled pose symbols
-        self.sens: dict[tuple[str, float, str], ca.MX] = {}  # scaled sensitivity symbols
+        self.requests: dict[tuple[str, str, float, str], ca.MX] = {}
         self._p: dict[tuple[str, str], ca.MX] = {}
 
     def input(self, path: str):
@@ -77,30 +83,56 @@ class NlpContext:
             self._p[axle, state] = ca.vertcat(*(self.expr[p] for p in paths))
         return self._p[axle, state]
 
-    def pose(self, axle: str, z: float):
-        """The knuckle pose at travel z: exactly zero at the design position, else a
-        decision variable held by the closure constraints."""
-        z = float(z)
-        if z == 0.0:
-            return ca.MX.zeros(6)
-        if (axle, z) not in self.poses:
-            self.poses[axle, z] = ca.MX.sym(f"q_{axle}_{z:g}", 6)
-        return self.poses[axle, z] * POSE_SCALE
-
-    def sensitivity(self, axle: str, z: float, kind: str):
-        """A pose sensitivity at travel z (see :data:`SENSITIVITIES`): a decision
-        variable held by the model's sensitivity equations."""
-        key = (axle, float(z), kind)
-        if key not in self.sens:
-            self.sens[key] = ca.MX.sym(f"{kind}_{axle}_{z:g}", 6)
-        return self.sens[key] * SENS_SCALE[kind]
-
     def metric(self, axle: str, name: str, z: float, state: str):
-        f, needs = self.problem.axles[axle].model.lifted_metric(name)
-        if "qzz" in needs:                       # its equation involves dq/dz too
-            self.sensitivity(axle, z, "qz")
-        sens = [self.sensitivity(axle, z, k) for k in needs]
-        return f(self.pose(axle, z), float(z), self.p(axle, state), *sens)
+        key = (axle, self.problem.state(state), float(z), name)
+        if key not in self.requests:
+            self.requests[key] = ca.MX.sym(f"m{len(self.requests)}")
+        return self.requests[key]
+
+    def assemble(self, add):
+        """Station variables, their constraints (through ``add``) and the value of every
+        requested metric: (blocks, placeholders, values)."""
+        blocks, holders, values = [], [], []
+        for axle, am in self.problem.axles.items():
+            m = am.model
+            reqs = {k: v for k, v in self.requests.items() if k[0] == axle}
+            zs = sorted({0.0} | {k[2] for k in reqs})
+            n, zrow = len(zs), ca.DM(zs).T
+            needs = set()
+            for k in reqs:
+                needs |= set(m.lifted_metric(k[3])[1])
+            if "qzz" in needs:                   # its equation involves dq/dz too
+                needs.add("qz")
+            Q = ca.MX.sym(f"q_{axle}", 6, n)
+            q = ca.diag(POSE_SCALE) @ Q
+            blocks.append((axle, "q", zs, Q))
+            sens = {}
+            for kind in SENSITIVITIES:
+                if kind in needs:
+                    S = ca.MX.sym(f"{kind}_{axle}", 6, n)
+                    blocks.append((axle, kind, zs, S))
+                    sens[kind] = ca.diag(SENS_SCALE[kind]) @ S
+                else:
+                    sens[kind] = ca.MX.zeros(6, n)
+            p = self.p(axle, "")
+            add("closure", ca.vec(m.closure.map(n)(q, zrow, 0.0, p)), 0.0, 0.0)
+            b0 = np.array(m.branch(np.zeros(6), 0.0, m.pack(am.hardpoints))).ravel()
+            branch = m.branch.map(n)(q, 0.0, p)
+            add("branch", ca.vec(ca.diag(np.sign(b0) / np.abs(b0)) @ branch),
+                BRANCH_MARGIN, np.inf)
+            res = m.sensitivity.map(n)(q, zrow, p, *(sens[k] for k in SENSITIVITIES))
+            for kind, r in zip(SENSITIVITIES, res):
+                if kind in needs:
+                    add("sensitivity", ca.vec(r), 0.0, 0.0)
+            for state in sorted({k[1] for k in reqs}):
+                names = tuple(sorted({k[3] for k in reqs if k[1] == state}))
+                M = m.station_metrics(names).map(n)(q, zrow, self.p(axle, state),
+                                                    *(sens[k] for k in SENSITIVITIES))
+                for k, holder in reqs.items():
+                    if k[1] == state:
+                        holders.append(holder)
+                        values.append(M[names.index(k[3]), zs.index(k[2])])
+        return blocks, holders, values
 
 
 @dataclass
@@ -113,11 +145,10 @@ class _Transcription:
     lbx: np.ndarray
     ubx: np.ndarray
     x0: np.ndarray
-    rows: list[tuple[str, slice]]                 # (target name or "closure"/"branch", g rows)
+    rows: list[tuple[str, slice]]                 # (target name or a physics row, g rows)
     predicted: ca.Function                        # x -> every target's station values
     n_moves: int
-    pose_keys: list[tuple[str, float]]            # (axle, travel) of each pose block
-    sens_keys: list[tuple[str, float, str]]       # (axle, travel, kind) of each sensitivity
+    blocks: list[tuple[str, str, list, ca.MX]]    # (axle, "q" or a sensitivity, stations, sym)
 
 
 def transcribe(problem: Problem) -> _Transcription:
@@ -126,7 +157,7 @@ def transcribe(problem: Problem) -> _Transcription:
     ctx = NlpContext(problem, xs)
     g, lbg, ubg, rows = [], [], [], []
     f = MOVE_WEIGHT * ca.sumsqr(xs) if nv else ca.MX(0)
-    epi, epi0 = [], []
+    epi = []
     values = []
 
     def add(name, expr, lo, hi):
@@ -157,43 +188,24 @@ def transcribe(problem: Problem) -> _Transcription:
             else:                                  # minimax: an epigraph variable
                 e = ca.MX.sym(f"epi{len(epi)}")
                 epi.append(e)
-                epi0.append(np.nan)                # filled from the initial poses
                 add(t.name, sign * v / s - e, -np.inf, 0.0)
                 f += t.weight * e
 
-    # closure and branch guards at every station any target uses, design included
-    for axle_name, am in problem.axles.items():
-        p = ctx.p(axle_name, "")
-        zs = sorted({z for (a, z) in ctx.poses if a == axle_name})
-        b0 = np.array(am.model.branch(np.zeros(6), 0.0, am.model.pack(am.hardpoints))).ravel()
-        for z in [0.0] + zs:
-            q = ctx.pose(axle_name, z)
-            if z != 0.0:
-                add("closure", am.model.closure_expr(q, z, 0.0, p), 0.0, 0.0)
-            add("branch", np.sign(b0) * am.model.branch(q, 0.0, p) / np.abs(b0),
-                BRANCH_MARGIN, np.inf)
-        for z in sorted({z for (a, z, _) in ctx.sens if a == axle_name}):
-            have = {k: ctx.sensitivity(axle_name, z, k) if (axle_name, z, k) in ctx.sens
-                    else ca.MX.zeros(6) for k in SENSITIVITIES}
-            res = am.model.sensitivity(ctx.pose(axle_name, z), z, p,
-                                       *(have[k] for k in SENSITIVITIES))
-            for k, r in zip(SENSITIVITIES, res):
-                if (axle_name, z, k) in ctx.sens:
-                    add("sensitivity", r, 0.0, 0.0)
-
-    pose_keys = list(ctx.poses)
-    sens_keys = list(ctx.sens)
-    x = ca.vertcat(xs, *(ctx.poses[k] for k in pose_keys), *(ctx.sens[k] for k in sens_keys),
-                   *epi)
-    blocks = initial_blocks(problem, pose_keys, sens_keys, problem.values())
-    x0 = np.concatenate([np.zeros(nv)] + blocks + [np.zeros(len(epi))])
+    # the stations: poses, sensitivities, closure and branch guards; then the metrics
+    blocks, holders, vals = ctx.assemble(add)
+    if holders:
+        out = ca.graph_substitute([f] + g + values, holders, vals)
+        f, g, values = out[0], out[1:1 + len(g)], out[1 + len(g):]
+    x = ca.vertcat(xs, *(ca.vec(b[3]) for b in blocks), *epi)
+    x0 = np.concatenate([np.zeros(nv)] + initial_blocks(problem, blocks, problem.values())
+                        + [np.zeros(len(epi))])
     lbx = np.concatenate([[(v.lower - v.baseline) / v.scale for v in problem.variables],
                           np.full(x.numel() - nv, -np.inf)])
     ubx = np.concatenate([[(v.upper - v.baseline) / v.scale for v in problem.variables],
                           np.full(x.numel() - nv, np.inf)])
     predicted = ca.Function("predicted", [x], values or [ca.MX(0)])
     tr = _Transcription(x, f, ca.vertcat(*g), np.array(lbg, float), np.array(ubg, float),
-                        lbx, ubx, x0, rows, predicted, nv, pose_keys, sens_keys)
+                        lbx, ubx, x0, rows, predicted, nv, blocks)
     if epi:                                       # start each epigraph at its extreme
         vals = predicted(x0)
         vals = vals if isinstance(vals, (list, tuple)) else [vals]
@@ -206,34 +218,33 @@ def transcribe(problem: Problem) -> _Transcription:
     return tr
 
 
-def initial_blocks(problem: Problem, pose_keys, sens_keys, values) -> list[np.ndarray]:
+def initial_blocks(problem: Problem, blocks, values) -> list[np.ndarray]:
     """Scaled initial poses and sensitivities at the stations for the design at
     ``values``, by the continuation solver (so the start satisfies the closure)."""
-    q0 = {}
-    for axle in {a for a, _ in pose_keys} | {a for a, _, _ in sens_keys}:
-        am = problem.axles[axle]
-        zs = sorted({z for a, z in pose_keys if a == axle} |
-                    {z for a, z, _ in sens_keys if a == axle})
-        hp = am.hardpoints_at(values, problem.states[0])
-        sol = CornerSolver(hp).solve(np.array(zs))
-        p = am.model.pack(hp)
-        for j, z in enumerate(zs):
-            q0[axle, z] = sol.q[:, j]
-            sv = am.model.sensitivity_values(sol.q[:, j], z, p)
-            for k, v in zip(SENSITIVITIES, sv):
-                q0[axle, z, k] = np.array(v).ravel()
-    return [q0[k] / POSE_SCALE for k in pose_keys] + \
-        [q0[k] / SENS_SCALE[k[2]] for k in sens_keys]
+    out, solved = [], {}
+    for axle, kind, zs, _ in blocks:
+        if axle not in solved:
+            am = problem.axles[axle]
+            hp = am.hardpoints_at(values, problem.states[0])
+            q = CornerSolver(hp).solve(np.array(zs)).q
+            sv = am.model.sensitivity_values.map(len(zs))(q, ca.DM(zs).T, am.model.pack(hp))
+            solved[axle] = {"q": q, **{k: np.array(v) for k, v in zip(SENSITIVITIES, sv)}}
+        scale = POSE_SCALE if kind == "q" else SENS_SCALE[kind]
+        out.append((solved[axle][kind] / scale[:, None]).ravel(order="F"))
+    return out
 
 
 class _Progress(ca.Callback):
     """IPOPT iteration callback: objective and constraint violation to a reporter."""
 
-    def __init__(self, nx, ng, lbg, ubg, report):
+    def __init__(self, nx, ng):
         ca.Callback.__init__(self)
-        self.nx, self.ng, self.lbg, self.ubg, self.report = nx, ng, lbg, ubg, report
-        self.k = 0
+        self.nx, self.ng = nx, ng
+        self.reset(None, None, None)
         self.construct("progress", {})
+
+    def reset(self, lbg, ubg, report):
+        self.lbg, self.ubg, self.report, self.k = lbg, ubg, report, 0
 
     def get_n_in(self):
         return ca.nlpsol_n_out()
@@ -258,6 +269,8 @@ class _Progress(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, arg):
+        if self.report is None:
+            return [0]
         g = np.array(arg[2]).ravel()
         viol = float(np.max(np.maximum(self.lbg - g, g - self.ubg), initial=0.0))
         self.report(self.k, float(arg[1]), max(viol, 0.0))
@@ -270,22 +283,40 @@ def _violation(tr: _Transcription, g) -> np.ndarray:
     return np.maximum(np.maximum(tr.lbg - g, g - tr.ubg), 0.0)
 
 
-def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=None,
-           x=None, lbx=None, ubx=None, lbg=None, ubg=None):
+_SOLVERS: OrderedDict = OrderedDict()        # NLP structure -> (solver, progress hook)
+SOLVER_CACHE = 16
+
+
+def _solver(x, f, g, problem: Problem):
+    """The IPOPT solver of an NLP, built once per structure in this process: building it
+    (the symbolic Hessian) costs more than solving, and multi-start, the elastic
+    diagnosis and sweeps solve the same structure again."""
+    fn = ca.Function("nlp", [x], [f, g])
+    key = (hashlib.sha256(fn.serialize().encode()).hexdigest(), problem.max_iterations,
+           problem.tolerance)
+    if key in _SOLVERS:
+        _SOLVERS.move_to_end(key)
+        return _SOLVERS[key]
+    hook = _Progress(x.numel(), g.numel())
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
             "ipopt.max_iter": problem.max_iterations, "ipopt.tol": problem.tolerance,
             "ipopt.constr_viol_tol": 1e-9, "ipopt.acceptable_iter": 0,
             # inline the per-station functions: the SX Hessian evaluates ~10x faster
-            "expand": True}
+            "expand": True, "iteration_callback": hook}
+    _SOLVERS[key] = (ca.nlpsol("suspopt", "ipopt", {"x": x, "f": f, "g": g}, opts), hook)
+    while len(_SOLVERS) > SOLVER_CACHE:
+        _SOLVERS.popitem(last=False)
+    return _SOLVERS[key]
+
+
+def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=None,
+           x=None, lbx=None, ubx=None, lbg=None, ubg=None):
     x = tr.x if x is None else x
     g = tr.g if g is None else g
     lbg = tr.lbg if lbg is None else lbg
     ubg = tr.ubg if ubg is None else ubg
-    if progress is not None:
-        cb = _Progress(x.numel(), g.numel(), lbg, ubg, progress)
-        opts["iteration_callback"] = cb
-    solver = ca.nlpsol("suspopt", "ipopt", {"x": x, "f": tr.f if f is None else f, "g": g},
-                       opts)
+    solver, hook = _solver(x, tr.f if f is None else f, g, problem)
+    hook.reset(lbg, ubg, progress)
     sol = solver(x0=x0, lbx=tr.lbx if lbx is None else lbx, ubx=tr.ubx if ubx is None else ubx,
                  lbg=lbg, ubg=ubg)
     return sol, solver.stats()
@@ -350,14 +381,12 @@ def _scattered_starts(problem: Problem, tr: _Transcription) -> list[np.ndarray]:
     for _ in range(problem.multi_start - 1):
         xs = 0.5 * rng.uniform(tr.lbx[:nv], tr.ubx[:nv])
         try:
-            blocks = initial_blocks(problem, tr.pose_keys, tr.sens_keys,
-                                    _values(problem, xs))
+            blocks = initial_blocks(problem, tr.blocks, _values(problem, xs))
         except KinematicsError:
             continue
         x0 = tr.x0.copy()
         x0[:nv] = xs
-        n = 6 * (len(tr.pose_keys) + len(tr.sens_keys))
-        x0[nv:nv + n] = np.concatenate(blocks) if blocks else []
+        x0[nv:nv + sum(b.size for b in blocks)] = np.concatenate(blocks)
         out.append(x0)
     return out
 
