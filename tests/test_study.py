@@ -237,3 +237,65 @@ def test_the_same_study_gives_the_same_numbers(runs, tmp_path):
     assert [v["optimised"] for v in again["variables"]] == \
         [v["optimised"] for v in doc["variables"]]
     assert again["study_sha256"] == doc["study_sha256"]
+
+
+def test_packaging_box_narrows_the_variable_bounds(runs):
+    doc = runs["sedan_macpherson_kinematics.toml"][1]
+    v = {v["name"]: v for v in doc["variables"]}["axle.front.hardpoints.lca_front.z"]
+    # range [-30, 30] about 190 mm, box z in [170, 215]: the intersection
+    assert (v["lower"], v["upper"]) == (170.0, 215.0)
+    assert v["lower"] <= v["optimised"] <= v["upper"]
+
+
+def curve_study(tmp_path, extra=""):
+    """The minicar study with its toe band replaced by a toe curve (a linear bump steer
+    of 0.0015 deg/mm), RMS tolerance 0.01 deg."""
+    z = np.linspace(-40.0, 40.0, 17)
+    (tmp_path / "toe.csv").write_text("travel_mm,toe_deg\n" + "".join(
+        f"{a:g},{0.0015 * a:.6f}\n" for a in z))
+    spec = (STUDIES / "minicar_front_kinematics.toml").read_text()
+    spec = spec.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    spec = spec.replace('over_travel_mm = [-40.0, 40.0]\nmin = -0.10\nmax = 0.10',
+                        'curve = "toe.csv"\ntolerance = 0.01')
+    study = tmp_path / "curve.toml"
+    study.write_text(spec + extra)
+    return study
+
+
+def test_curve_target_least_squares(tmp_path):
+    study = curve_study(tmp_path)
+    code = main(["run", str(study), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 0, doc["targets"]
+    t = {t["name"]: t for t in doc["targets"]}["bump steer over travel"]
+    assert t["kind"] == "curve"
+    # the RMS error over 1 mm stations, recomputed here from the written file
+    hp = load_hardpoints(tmp_path / "out" / doc["hardpoint_files"]["front"])
+    z = np.arange(-40.0, 40.01, 1.0)
+    toe = CornerSolver(hp).sweep(z).table["toe_deg"].to_numpy()
+    rms = float(np.sqrt(np.mean((toe - 0.0015 * z) ** 2)))
+    assert t["verified"] == pytest.approx(rms, abs=1e-9)
+    assert rms <= 0.01
+    base = CornerSolver(load_hardpoints(ROOT / "hardpoints" / "minicar_front.toml"))
+    before = base.sweep(z).table["toe_deg"].to_numpy()
+    assert rms < 0.5 * np.sqrt(np.mean((before - 0.0015 * z) ** 2))   # it did fit
+
+
+def test_multi_start_keeps_the_best_and_progress_is_reported(tmp_path):
+    from suspopt.study.loader import load_study
+    from suspopt.study.runner import evaluate
+
+    spec = (STUDIES / "sedan_macpherson_kinematics.toml").read_text()
+    spec = spec.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    single = tmp_path / "single.toml"
+    single.write_text(spec)
+    multi = tmp_path / "multi.toml"
+    multi.write_text(spec + "\n[solver]\nmulti_start = 3\nseed = 7\n")
+    seen = []
+    one = evaluate(load_study(single), progress=lambda k, f, v: seen.append((k, f, v)))
+    three = evaluate(load_study(multi))
+    assert three.ok and three.nlp.starts == 3
+    assert three.nlp.objective <= one.nlp.objective + 1e-9
+    assert [k for k, _, _ in seen] == list(range(len(one.nlp.history)))
+    assert seen[-1][1] == pytest.approx(one.nlp.objective, rel=1e-12)
+    assert seen[-1][2] < 1e-8 < max(v for _, _, v in seen)     # started infeasible
