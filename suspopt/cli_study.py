@@ -10,10 +10,17 @@ from pathlib import Path
 from .console import console, literal
 
 
-def cmd_check(args) -> int:
+def _load(path):
     from .study.loader import load_study
 
-    study = load_study(args.study)
+    study = load_study(path)
+    for note in study.notes:
+        print(f"suspopt: note: {note}", file=sys.stderr)
+    return study
+
+
+def cmd_check(args) -> int:
+    study = _load(args.study)
     problem = study.problem()
     if args.inputs:
         for i in study.inputs:
@@ -34,10 +41,9 @@ def cmd_check(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from .study.loader import load_study
     from .study.runner import evaluate, output_set, write
 
-    study = load_study(args.study)
+    study = _load(args.study)
     out = Path(args.out) if args.out else Path("reports") / study.name
     outs, files = output_set(study, out)           # every target checked before solving
     con = None if args.quiet else console()

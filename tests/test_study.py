@@ -299,3 +299,101 @@ def test_multi_start_keeps_the_best_and_progress_is_reported(tmp_path):
     assert [k for k, _, _ in seen] == list(range(len(one.nlp.history)))
     assert seen[-1][1] == pytest.approx(one.nlp.objective, rel=1e-12)
     assert seen[-1][2] < 1e-8 < max(v for _, _, v in seen)     # started infeasible
+
+
+DESIGN_EXAMPLE = f'''
+[study]
+name = "minicar_full_vehicle"
+description = "Seed 001 minicar: geometry, rates and brakes together"
+mode = "optimise"
+[vehicle]
+wheelbase_mm = 2350.0
+[load_states.laden]
+mass_kg = 775.0
+front_fraction = 0.50
+cg_height_mm = 350.0
+[load_states.unladen]
+mass_kg = 625.0
+front_fraction = 0.52
+cg_height_mm = 330.0
+[axle.front]
+hardpoints = "{ROOT}/hardpoints/minicar_front.toml"
+unsprung_mass_kg = 30.0
+tyre_rate_N_per_mm = 200.0
+spring_rate_N_per_mm = 32.9
+damping_N_s_per_m = 1500.0
+arb_N_m_per_deg = 75.0
+[brakes]
+front_share = 0.65
+[braking]
+speed_kmh = 100.0
+mu = 1.0
+mu_range = [0.3, 1.0]
+reaction_time_s = 0.0
+build_up_time_s = 0.2
+[[load_cases]]
+name = "braking"
+ax_g = -0.8
+ay_g = 0.0
+vertical_factor = 1.0
+[[variables]]
+path = "axle.front.hardpoints.uca_front.z"
+range = [-25.0, 25.0]
+[[variables]]
+path = "axle.front.hardpoints.tierod_inner.z"
+range = [-20.0, 20.0]
+[[variables]]
+path = "axle.front.hardpoints.tierod_inner.y"
+range = [-20.0, 20.0]
+[[variables]]
+path = "axle.front.spring_rate_N_per_mm"
+lower = 15.0
+upper = 60.0
+[[targets]]
+quantity = "front.camber_gain_deg_per_mm"
+equal = -0.050
+tolerance = 0.002
+[[targets]]
+quantity = "front.toe_deg"
+over_travel_mm = [-40.0, 40.0]
+min = -0.25
+max = 0.25
+[[targets]]
+quantity = "front.anti_dive_pct@unladen"
+max = 100.0
+[solver]
+max_iterations = 300
+'''
+
+
+def test_the_design_page_example_study_runs(tmp_path, capsys):
+    """DESIGN.md's study example (with the inner tie-rod point free in y and z as well:
+    with the upper pivot alone the toe band cannot hold, which the study reports as
+    infeasible):
+    the tables whose models arrive later are read, checked and noted; the kinematic
+    targets, one at another load state, are met."""
+    study = tmp_path / "example.toml"
+    study.write_text(DESIGN_EXAMPLE)
+    code = main(["run", str(study), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 0, (err, doc["targets"])
+    assert "[braking] is read and checked" in err and "[load_cases]" in err
+    assert doc["inputs"]["braking.speed_kmh"] == 100.0
+    assert doc["inputs"]["load_states.unladen.cg_height_mm"] == 330.0
+    # anti-dive at the unladen CG: the written file's geometry with h = 330 mm, and the
+    # side-view slope from central differences of the contact point (outboard brakes)
+    hp = load_hardpoints(tmp_path / "out" / doc["hardpoint_files"]["front"])
+    s = CornerSolver(hp)
+    sol = s.solve(np.array([-1e-3, 1e-3]))
+    p0, _ = contact_point(hp, sol.q[:, 0])
+    p1, _ = contact_point(hp, sol.q[:, 1])
+    v = (p1 - p0) / 2e-3
+    anti_dive = 100 * 0.65 * (2350.0 / 330.0) * v[0] / v[2]
+    t = {t["name"]: t for t in doc["targets"]}["front.anti_dive_pct@unladen"]
+    assert t["verified"] == pytest.approx(anti_dive, abs=1e-4)
+    # the spring rate is an input the kinematic targets do not see: it stays put
+    rate = {v["name"]: v for v in doc["variables"]}["axle.front.spring_rate_N_per_mm"]
+    assert rate["optimised"] == pytest.approx(32.9, abs=1e-4)   # the barrier nudges it
+    raw = tomllib.loads((tmp_path / "out" / doc["hardpoint_files"]["front"]).read_text())
+    assert raw["spring"]["rate_N_per_mm"] == pytest.approx(32.9)

@@ -23,7 +23,7 @@ from ..optimise.inputs import Input, InputSet, point_path
 from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
 from ..schema import parse_model
-from .schema import NOT_YET, StudyFile
+from .schema import NOT_YET, READ_ONLY, StudyFile
 
 IMPLICIT_STATE = "design"        # the load state of a study that declares none
 
@@ -38,6 +38,7 @@ class Study:
     hardpoints: dict[str, HardpointSet]        # per axle, as the files say
     inputs: InputSet
     states: tuple[str, ...]
+    notes: tuple[str, ...] = ()                  # tables read whose models arrive later
 
     @property
     def name(self) -> str:
@@ -233,7 +234,9 @@ def load_study(path) -> Study:
         hps[axle] = hp
     states = tuple(spec.load_states) or (IMPLICIT_STATE,)
     inputs = InputSet(_inputs(spec, hps, file))
-    return Study(file, sha, spec, hps, inputs, states)
+    notes = tuple(f"{file}: [{k}] is read and checked; it is used by {what}"
+                  for k, what in READ_ONLY.items() if k in data)
+    return Study(file, sha, spec, hps, inputs, states, notes)
 
 
 def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[Input]:
@@ -281,6 +284,17 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
     add("brakes.front_share", shared("brakes.front_share", "brake_front_fraction",
                                      spec.brakes.front_share), "-",
         "share of the braking force on the front axle")
+    if spec.braking is not None:
+        b = spec.braking
+        add("braking.speed_kmh", b.speed_kmh, "km/h", "initial speed of the stop")
+        add("braking.mu", b.mu, "-", "tyre-road friction coefficient")
+        add("braking.reaction_time_s", b.reaction_time_s, "s", "driver reaction time")
+        add("braking.build_up_time_s", b.build_up_time_s, "s", "brake build-up time")
+    for c in spec.load_cases:
+        for key, unit, what in (("ax_g", "g", "longitudinal acceleration"),
+                                ("ay_g", "g", "lateral acceleration"),
+                                ("vertical_factor", "-", "vertical load factor")):
+            add(f"load_cases.{c.name}.{key}", getattr(c, key), unit, f"{c.name}: {what}")
     if spec.load_states:
         for s, ls in spec.load_states.items():
             add(f"load_states.{s}.mass_kg", ls.mass_kg, "kg", f"{s}: vehicle mass")

@@ -65,6 +65,59 @@ class Brakes(Strict):
                                       "braking force on the front axle")
 
 
+class Braking(Strict):
+    """``[braking]``: the stop that the ``braking.*`` quantities describe (its models
+    arrive with the braking issue; the inputs are read and checked now)."""
+
+    speed_kmh: float = Field(100.0, gt=0, le=400, description="initial speed, km/h")
+    mu: float = Field(1.0, gt=0, le=2, description="tyre-road friction coefficient")
+    mu_range: Pair | None = Field(None, description="front-locks-first is checked over it")
+    reaction_time_s: float = Field(0.0, ge=0, le=5, description="driver reaction, s")
+    build_up_time_s: float = Field(0.2, ge=0, le=5, description="linear ramp to full "
+                                                                "deceleration, s")
+
+    @model_validator(mode="after")
+    def _range(self):
+        if self.mu_range is not None and not 0 < self.mu_range[0] <= self.mu_range[1]:
+            raise ValueError(f"mu_range {self.mu_range} must be [low, high], low > 0")
+        return self
+
+
+class LoadCase(Strict):
+    """``[[load_cases]]``: accelerations in g for the strut forces (models arrive with
+    the strut-load issue; read and checked now)."""
+
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
+    ax_g: float = Field(0.0, ge=-3, le=3)
+    ay_g: float = Field(0.0, ge=-3, le=3)
+    vertical_factor: float = Field(1.0, ge=0, le=5)
+
+
+class SweepParameter(Strict):
+    path: str
+    values: list[float] | None = None
+    range: Pair | None = None
+    steps: int | None = Field(None, ge=2, le=100000)
+
+    @model_validator(mode="after")
+    def _given(self):
+        if (self.values is None) == (self.range is None):
+            raise ValueError("give values = [...] or range = [a, b] with steps")
+        if self.range is not None and self.steps is None:
+            raise ValueError("range needs steps")
+        return self
+
+
+class Sweep(Strict):
+    """``[sweep]``: read by ``suspopt sweep`` (batch sweeps arrive with their issue)."""
+
+    mode: Literal["analyse", "optimise"] = "analyse"
+    method: Literal["grid", "lhs", "list"] = "grid"
+    samples: int | None = Field(None, ge=1, le=1000000)
+    seed: int = Field(0, ge=0)
+    parameters: list[SweepParameter] = Field(default_factory=list)
+
+
 class Variable(Strict):
     """``[[variables]]``: a study input that the optimiser may move."""
 
@@ -179,6 +232,9 @@ class StudyFile(Strict):
     load_states: dict[str, LoadState] = Field(default_factory=dict)
     axle: dict[Literal["front", "rear"], AxleData]
     brakes: Brakes = Brakes()
+    braking: Braking | None = None
+    load_cases: list[LoadCase] = Field(default_factory=list)
+    sweep: Sweep | None = None
     variables: list[Variable] = Field(default_factory=list)
     targets: list[Target] = Field(default_factory=list)
     packaging: list[Packaging] = Field(default_factory=list)
@@ -191,7 +247,18 @@ class StudyFile(Strict):
         return self
 
 
-#: tables of DESIGN.md whose models arrive with later issues: refused by name
-NOT_YET = {"braking": "the braking models", "load_cases": "the strut-load models",
-           "ride": "the ride models", "strut": "the strut-load models",
-           "adjuster": "the height-adjuster models", "sweep": "batch sweeps"}
+    @model_validator(mode="after")
+    def _unique_cases(self):
+        names = [c.name for c in self.load_cases]
+        if len(set(names)) != len(names):
+            raise ValueError(f"load case names must be unique (got {names})")
+        return self
+
+
+#: tables whose keys arrive with later issues: refused by name
+NOT_YET = {"ride": "the ride models", "strut": "the strut-load models",
+           "adjuster": "the height-adjuster models"}
+#: tables read and checked now whose models arrive later: what uses them
+READ_ONLY = {"braking": "the braking models (no braking.* quantities yet)",
+             "load_cases": "the strut-load models (no strut_side_load_N yet)",
+             "sweep": "`suspopt sweep` (batch sweeps)"}
