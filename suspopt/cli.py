@@ -82,8 +82,8 @@ def cmd_kinematics(args) -> int:
             outs.add(path, key=key)
 
     hp = load_hardpoints(args.hardpoints)
-    for imported in _imported_files(args.hardpoints):
-        outs.add_input(imported)
+    for source in hp.sources:                 # an imported CSV is an input too
+        outs.add_input(source)
     try:
         result = Axle(hp).sweep(travel if travel is not None else 0.0,
                                 rack if rack is not None else 0.0,
@@ -106,19 +106,6 @@ def cmd_kinematics(args) -> int:
     if not args.quiet:
         _print_tables(result)
     return 0
-
-
-def _imported_files(toml_path) -> list[Path]:
-    """The CSV an ``[import]`` table pulls in (relative to the TOML): an input as well."""
-    import tomllib
-
-    try:
-        imp = tomllib.loads(Path(toml_path).read_text(encoding="utf-8")).get("import")
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-        return []
-    if isinstance(imp, dict) and isinstance(imp.get("csv"), str) and imp["csv"]:
-        return [Path(toml_path).parent / imp["csv"]]
-    return []
 
 
 def _print_tables(result) -> None:

@@ -74,6 +74,7 @@ class HardpointSet:
         self.spring = spring or SpringInfo()
         self.vehicle = vehicle or VehicleInfo()
         self.file: str | None = None        # where it was read from, for error messages
+        self.imported: str | None = None    # the CSV an [import] table pulled in
         self.points = {k: np.asarray(v, dtype=float).copy() for k, v in points.items()}
         for v in self.points.values():
             v.flags.writeable = False
@@ -88,6 +89,11 @@ class HardpointSet:
     def side_sign(self) -> float:
         """+1 for a left corner (outboard is +y in ISO 8855), -1 for a right one."""
         return 1.0 if self.suspension.side == "left" else -1.0
+
+    @property
+    def sources(self) -> tuple[str, ...]:
+        """The files it was read from (the TOML, and an imported CSV): a run's inputs."""
+        return tuple(f for f in (self.file, self.imported) if f)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.points[name]

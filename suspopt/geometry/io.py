@@ -18,6 +18,7 @@ import csv
 import io
 import math
 import os
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +42,20 @@ def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
         data = dict(data, **{"import": imp})
     hp = HardpointSet.from_dict(data, file=file)
     hp.file = file
+    if isinstance(imp, dict) and isinstance(imp.get("csv"), str):
+        hp.imported = imp["csv"]
+    return hp
+
+
+def hardpoints_toml(hp: HardpointSet, frame: str | None = None) -> str:
+    """The TOML text of ``hp`` (points in ``frame``, default the frame it was read in)."""
+    return tomli_w.dumps(hp.to_dict(frame))
+
+
+def hardpoints_from_toml(text: str, file: str) -> HardpointSet:
+    """Parse and validate hardpoint TOML text (as :func:`load_hardpoints` a file)."""
+    hp = HardpointSet.from_dict(tomllib.loads(text), file=file)
+    hp.file = file
     return hp
 
 
@@ -48,7 +63,7 @@ def save_hardpoints(hp: HardpointSet, path: str | os.PathLike, frame: str | None
                     *, tx=None) -> None:
     """Write ``hp`` as TOML, atomically, or staged in the output transaction ``tx`` of a
     run (:mod:`suspopt.atomic`: it appears with the run's other outputs or not at all)."""
-    write_text(path, tomli_w.dumps(hp.to_dict(frame)), tx=tx)
+    write_text(path, hardpoints_toml(hp, frame), tx=tx)
 
 
 def read_points_csv(path: str | os.PathLike, *, file: str | None = None,

@@ -132,7 +132,8 @@ def evaluate(study: Study, progress=None) -> StudyResult:
 
 def output_set(study: Study, out_dir) -> tuple[OutputSet, dict[str, Path]]:
     """The run's outputs, checked before any solving: the folder and its files."""
-    outs = OutputSet(inputs=[study.file] + [hp.file for hp in study.hardpoints.values()])
+    outs = OutputSet(inputs=[study.file] + [f for hp in study.hardpoints.values()
+                                            for f in hp.sources])
     folder = outs.add_folder(out_dir, key="out")
     files = {RESULTS: outs.add(folder / RESULTS, key="out")}
     for axle, hp in study.hardpoints.items():

@@ -9,14 +9,12 @@ from that, never from the NLP.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 
 import numpy as np
-import tomli_w
 
 from ..errors import KinematicsError
-from ..geometry import HardpointSet
+from ..geometry.io import hardpoints_from_toml, hardpoints_toml
 from ..optimise.numeric import NumericContext
 from ..optimise.problem import Problem, TargetSpec
 from ..optimise.quantities import names, resolve
@@ -34,27 +32,16 @@ class Verified:
     range: tuple[float, float] | None = None      # min and max over the stations
 
 
-def hardpoint_text(hp: HardpointSet) -> str:
-    """The optimised hardpoint file: the input's own format and frame."""
-    return tomli_w.dumps(hp.to_dict())
-
-
-def read_back(text: str, file: str) -> HardpointSet:
-    hp = HardpointSet.from_dict(tomllib.loads(text), file=file)
-    hp.file = file
-    return hp
-
-
 def optimised_hardpoints(problem: Problem, values) -> dict[str, str]:
     """Per axle, the text of its optimised hardpoint file (design load state)."""
-    return {a: hardpoint_text(am.hardpoints_at(values, problem.states[0]))
+    return {a: hardpoints_toml(am.hardpoints_at(values, problem.states[0]))
             for a, am in problem.axles.items()}
 
 
 def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str, float]
            ) -> tuple[dict[str, Verified], dict[str, float | None]]:
     """Verify every target on the read-back files; also every quantity at design."""
-    hps = {a: read_back(t, f"{a}_optimised.toml") for a, t in texts.items()}
+    hps = {a: hardpoints_from_toml(t, f"{a}_optimised.toml") for a, t in texts.items()}
     ctx = NumericContext(problem, values, hps)
     out = {t.name: _verify_target(t, ctx, predicted.get(t.name)) for t in problem.targets}
     quantities = {}
