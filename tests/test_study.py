@@ -397,3 +397,31 @@ def test_the_design_page_example_study_runs(tmp_path, capsys):
     assert rate["optimised"] == pytest.approx(32.9, abs=1e-4)   # the barrier nudges it
     raw = tomllib.loads((tmp_path / "out" / doc["hardpoint_files"]["front"]).read_text())
     assert raw["spring"]["rate_N_per_mm"] == pytest.approx(32.9)
+
+
+@pytest.mark.parametrize("name", EXAMPLES + ["design example"])
+def test_structured_hessian_equals_casadis_own(name, tmp_path):
+    """The chain-rule Hessian of the Lagrangian (per-station SX Hessians, mapped) against
+    CasADi's automatic Hessian of the same NLP, at a perturbed point with random
+    multipliers."""
+    import casadi as ca
+
+    from suspopt.optimise.nlp import transcribe
+    from suspopt.study.loader import load_study
+
+    if name == "design example":
+        path = tmp_path / "example.toml"
+        path.write_text(DESIGN_EXAMPLE)             # two load states, an epigraph-free mix
+    else:
+        path = STUDIES / name
+    tr = transcribe(load_study(path).problem())
+    rng = np.random.default_rng(3)
+    x = tr.x0 + 1e-2 * rng.normal(size=tr.x0.size)
+    lam_f, lam_g = 0.7, rng.normal(size=tr.g.numel())
+    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", tr.g.numel())
+    auto = ca.Function("H", [tr.x, lf, lg],
+                       [ca.triu(ca.hessian(lf * tr.f + ca.dot(lg, tr.g), tr.x)[0])])
+    ref = np.array(auto(x, lam_f, lam_g))
+    got = np.array(tr.hess_lag(x, [], lam_f, lam_g))
+    assert np.abs(ref).max() > 1.0
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9 * np.abs(ref).max())

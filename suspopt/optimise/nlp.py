@@ -64,6 +64,7 @@ class NlpContext:
 
     def __init__(self, problem: Problem, xs):
         self.problem = problem
+        self.xs = xs
         self.expr = {i.path: ca.MX(i.value) for i in problem.inputs}
         for k, v in enumerate(problem.variables):
             delta = v.scale * xs[k]
@@ -90,49 +91,100 @@ class NlpContext:
         return self.requests[key]
 
     def assemble(self, add):
-        """Station variables, their constraints (through ``add``) and the value of every
-        requested metric: (blocks, placeholders, values)."""
-        blocks, holders, values = [], [], []
+        """Every axle's stations (see :class:`_Stations`), their constraints through
+        ``add``, and the value of every requested metric: (stations, placeholders,
+        values), the values in terms of the stations' output symbols."""
+        stations, holders, values = [], [], []
         for axle, am in self.problem.axles.items():
-            m = am.model
             reqs = {k: v for k, v in self.requests.items() if k[0] == axle}
-            zs = sorted({0.0} | {k[2] for k in reqs})
-            n, zrow = len(zs), ca.DM(zs).T
-            needs = set()
-            for k in reqs:
-                needs |= set(m.lifted_metric(k[3])[1])
-            if "qzz" in needs:                   # its equation involves dq/dz too
-                needs.add("qz")
-            Q = ca.MX.sym(f"q_{axle}", 6, n)
-            q = ca.diag(POSE_SCALE) @ Q
-            blocks.append((axle, "q", zs, Q))
-            sens = {}
-            for kind in SENSITIVITIES:
-                if kind in needs:
-                    S = ca.MX.sym(f"{kind}_{axle}", 6, n)
-                    blocks.append((axle, kind, zs, S))
-                    sens[kind] = ca.diag(SENS_SCALE[kind]) @ S
-                else:
-                    sens[kind] = ca.MX.zeros(6, n)
-            p = self.p(axle, "")
-            add("closure", ca.vec(m.closure.map(n)(q, zrow, 0.0, p)), 0.0, 0.0)
-            b0 = np.array(m.branch(np.zeros(6), 0.0, m.pack(am.hardpoints))).ravel()
-            branch = m.branch.map(n)(q, 0.0, p)
-            add("branch", ca.vec(ca.diag(np.sign(b0) / np.abs(b0)) @ branch),
-                BRANCH_MARGIN, np.inf)
-            res = m.sensitivity.map(n)(q, zrow, p, *(sens[k] for k in SENSITIVITIES))
-            for kind, r in zip(SENSITIVITIES, res):
-                if kind in needs:
-                    add("sensitivity", ca.vec(r), 0.0, 0.0)
-            for state in sorted({k[1] for k in reqs}):
-                names = tuple(sorted({k[3] for k in reqs if k[1] == state}))
-                M = m.station_metrics(names).map(n)(q, zrow, self.p(axle, state),
-                                                    *(sens[k] for k in SENSITIVITIES))
-                for k, holder in reqs.items():
-                    if k[1] == state:
-                        holders.append(holder)
-                        values.append(M[names.index(k[3]), zs.index(k[2])])
-        return blocks, holders, values
+            st = _Stations(self, axle, am, reqs)
+            stations.append(st)
+            st.constrain(add)
+            for k, holder in reqs.items():
+                holders.append(holder)
+                values.append(st.value(k[1], k[3], k[2]))
+        return stations, holders, values
+
+
+class _Stations:
+    """One axle's travel stations as one mapped SX function ``phi = Phi(w, z, pc)``.
+
+    ``w`` holds a station's decision variables: the scaled pose, the scaled pose
+    sensitivities the metrics need, and the model parameters that the design variables
+    move (``pv``, affine in the moves); ``pc`` the parameters that stay constant.
+    ``phi`` stacks the closure residual, the branch indicators, the sensitivity
+    residuals and the requested metrics of every load state. Being one small function
+    of ``w``, its Hessian is generated once symbolically (:func:`_hess_lag`), not once
+    per station."""
+
+    def __init__(self, ctx: NlpContext, axle: str, am, reqs):
+        m = am.model
+        self.axle = axle
+        self.zs = sorted({0.0} | {k[2] for k in reqs})
+        n = self.n = len(self.zs)
+        needs = set()
+        for k in reqs:
+            needs |= set(m.lifted_metric(k[3])[1])
+        if "qzz" in needs:                       # its equation involves dq/dz too
+            needs.add("qz")
+        self.kinds = [k for k in SENSITIVITIES if k in needs]
+        self.states = [ctx.problem.state("")] + sorted(
+            {k[1] for k in reqs} - {ctx.problem.state("")})
+        self.names = {s: tuple(sorted({k[3] for k in reqs if k[1] == s})) for s in self.states}
+        # parameters: the ones the moves reach are decision inputs, the rest constants
+        P = ca.vertcat(*(ctx.p(axle, s) for s in self.states))
+        moved = [i for i in range(P.numel()) if ca.depends_on(P[i], ctx.xs)] \
+            if ctx.xs.numel() else []
+        fixed = [i for i in range(P.numel()) if i not in set(moved)]
+        pc = ca.Function("pc", [ctx.xs], [P[fixed]])(np.zeros(ctx.xs.numel()))
+        # the SX station function
+        qs = ca.SX.sym("q", 6)
+        ss = {k: ca.SX.sym(k, 6) for k in self.kinds}
+        pvs, pcs, zs_ = ca.SX.sym("pv", len(moved)), ca.SX.sym("pc", len(fixed)), ca.SX.sym("z")
+        Ps = ca.SX.zeros(P.numel())
+        for j, i in enumerate(moved):
+            Ps[i] = pvs[j]
+        for j, i in enumerate(fixed):
+            Ps[i] = pcs[j]
+        q = POSE_SCALE * qs
+        sens = {k: SENS_SCALE[k] * ss[k] if k in ss else ca.SX.zeros(6) for k in SENSITIVITIES}
+        np_ = len(m.layout)
+        p0 = Ps[:np_]
+        b0 = np.array(m.branch(np.zeros(6), 0.0, m.pack(am.hardpoints))).ravel()
+        parts = [("closure", m.closure(q, zs_, 0.0, p0)),
+                 ("branch", (np.sign(b0) / np.abs(b0)) * m.branch(q, 0.0, p0))]
+        res = m.sensitivity(q, zs_, p0, *(sens[k] for k in SENSITIVITIES))
+        parts += [(k, r) for k, r in zip(SENSITIVITIES, res) if k in self.kinds]
+        for j, s in enumerate(self.states):
+            if self.names[s]:
+                f = m.station_metrics(self.names[s])
+                parts.append((s, f(q, zs_, Ps[j * np_:(j + 1) * np_],
+                                   *(sens[k] for k in SENSITIVITIES))))
+        self.rows, r0 = {}, 0
+        for name, e in parts:
+            self.rows[name] = slice(r0, r0 + e.numel())
+            r0 += e.numel()
+        self.w = ca.vertcat(qs, *(ss[k] for k in self.kinds), pvs)
+        self.sx = (self.w, zs_, pcs, ca.vertcat(*(e for _, e in parts)))
+        self.phi_fn = ca.Function("stations", [self.w, zs_, pcs], [self.sx[3]])
+        # the NLP's side: decision blocks, the station inputs and the output symbol
+        self.blocks = [(axle, "q", self.zs, ca.MX.sym(f"q_{axle}", 6, n))]
+        self.blocks += [(axle, k, self.zs, ca.MX.sym(f"{k}_{axle}", 6, n)) for k in self.kinds]
+        pv = P[moved] if moved else ca.MX(0, 1)
+        self.W = ca.vertcat(*(b[3] for b in self.blocks), ca.repmat(pv, 1, n))
+        self.zrow, self.pc = ca.DM(self.zs).T, pc
+        self.PHI = ca.MX.sym(f"phi_{axle}", r0, n)
+        self.phi_value = self.phi_fn.map(n)(self.W, self.zrow, self.pc)
+
+    def constrain(self, add):
+        add("closure", ca.vec(self.PHI[self.rows["closure"], :]), 0.0, 0.0)
+        add("branch", ca.vec(self.PHI[self.rows["branch"], :]), BRANCH_MARGIN, np.inf)
+        for k in self.kinds:
+            add("sensitivity", ca.vec(self.PHI[self.rows[k], :]), 0.0, 0.0)
+
+    def value(self, state: str, name: str, z: float):
+        rows = self.rows[state]
+        return self.PHI[rows.start + self.names[state].index(name), self.zs.index(z)]
 
 
 @dataclass
@@ -149,6 +201,7 @@ class _Transcription:
     predicted: ca.Function                        # x -> every target's station values
     n_moves: int
     blocks: list[tuple[str, str, list, ca.MX]]    # (axle, "q" or a sensitivity, stations, sym)
+    hess_lag: ca.Function | None = None           # structured Hessian of the Lagrangian
 
 
 def transcribe(problem: Problem) -> _Transcription:
@@ -192,11 +245,18 @@ def transcribe(problem: Problem) -> _Transcription:
                 f += t.weight * e
 
     # the stations: poses, sensitivities, closure and branch guards; then the metrics
-    blocks, holders, vals = ctx.assemble(add)
+    stations, holders, vals = ctx.assemble(add)
     if holders:
         out = ca.graph_substitute([f] + g + values, holders, vals)
         f, g, values = out[0], out[1:1 + len(g)], out[1 + len(g):]
+    g = ca.vertcat(*g)
+    blocks = [b for st in stations for b in st.blocks]
     x = ca.vertcat(xs, *(ca.vec(b[3]) for b in blocks), *epi)
+    hess_lag = _hess_lag(x, f, g, stations)
+    # f, g and the values in x alone: the station outputs are the mapped function
+    phis, phi_values = [st.PHI for st in stations], [st.phi_value for st in stations]
+    out = ca.graph_substitute([f, g] + values, phis, phi_values) if phis else [f, g] + values
+    f, g, values = out[0], out[1], out[2:]
     x0 = np.concatenate([np.zeros(nv)] + initial_blocks(problem, blocks, problem.values())
                         + [np.zeros(len(epi))])
     lbx = np.concatenate([[(v.lower - v.baseline) / v.scale for v in problem.variables],
@@ -204,8 +264,8 @@ def transcribe(problem: Problem) -> _Transcription:
     ubx = np.concatenate([[(v.upper - v.baseline) / v.scale for v in problem.variables],
                           np.full(x.numel() - nv, np.inf)])
     predicted = ca.Function("predicted", [x], values or [ca.MX(0)])
-    tr = _Transcription(x, f, ca.vertcat(*g), np.array(lbg, float), np.array(ubg, float),
-                        lbx, ubx, x0, rows, predicted, nv, blocks)
+    tr = _Transcription(x, f, g, np.array(lbg, float), np.array(ubg, float),
+                        lbx, ubx, x0, rows, predicted, nv, blocks, hess_lag)
     if epi:                                       # start each epigraph at its extreme
         vals = predicted(x0)
         vals = vals if isinstance(vals, (list, tuple)) else [vals]
@@ -216,6 +276,58 @@ def transcribe(problem: Problem) -> _Transcription:
                 tr.x0[x.numel() - len(epi) + k] = np.max(sign * np.array(val).ravel() / t.scale)
                 k += 1
     return tr
+
+
+def _hess_lag(x, f, g, stations) -> ca.Function:
+    """The Hessian of the Lagrangian, by the chain rule through the stations.
+
+    With phi_j = Phi(w_j) the outputs of station j and w_j = E_j x + c_j affine in x,
+    L(x) = L~(x, phi): the second derivatives of the station function enter once per
+    station through the multipliers mu = dL~/dphi (one symbolic Hessian of the small SX
+    function, mapped), and L~'s own (the objective's squares) through the Jacobians:
+
+        H = L~_xx + L~_xP J + J' L~_Px + J' L~_PP J + sum_j E_j' (mu_j . Phi'')(w_j) E_j,
+
+    J = dphi/dx = blockdiag(dPhi/dw) E. Checked against CasADi's own Hessian in the
+    tests."""
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
+    Lt = lam_f * f + ca.dot(lam_g, g)
+    phis = [ca.vec(st.PHI) for st in stations]
+    v = ca.vertcat(x, *phis)
+    Hv = ca.hessian(Lt, v)[0]
+    nx = x.numel()
+    H = Hv[:nx, :nx]
+    Js, second = [], []
+    off = nx
+    for st, phi in zip(stations, phis):
+        wv = ca.vec(st.W)
+        E = ca.Function("E", [x], [ca.jacobian(wv, x)])(np.zeros(nx))     # affine: constant
+        w_s, z_s, pc_s, phi_s = st.sx
+        mu_s = ca.SX.sym("mu", phi_s.numel())
+        jac = ca.Function("stations_jac", [w_s, z_s, pc_s], [ca.jacobian(phi_s, w_s)])
+        hes = ca.Function("stations_hess", [w_s, z_s, pc_s, mu_s],
+                          [ca.hessian(ca.dot(mu_s, phi_s), w_s)[0]])
+        nw = w_s.numel()
+        cuts = list(range(0, nw * st.n + 1, nw))
+        Jw = ca.diagcat(*ca.horzsplit(jac.map(st.n)(st.W, st.zrow, st.pc), cuts))
+        J = ca.mtimes(Jw, E)
+        mu = ca.reshape(ca.gradient(Lt, phi), phi_s.numel(), st.n)
+        Hw = ca.diagcat(*ca.horzsplit(hes.map(st.n)(st.W, st.zrow, st.pc, mu), cuts))
+        second.append(ca.mtimes([E.T, Hw, E]))
+        Js.append((off, J))
+        off += phi.numel()
+    for a, Ja in Js:
+        cross = Hv[:nx, a:a + Ja.size1()]
+        H += ca.mtimes(cross, Ja) + ca.mtimes(Ja.T, cross.T)
+        for b, Jb in Js:
+            H += ca.mtimes([Ja.T, Hv[a:a + Ja.size1(), b:b + Jb.size1()], Jb])
+    for term in second:
+        H += term
+    phi_values = [st.phi_value for st in stations]
+    H = ca.graph_substitute([H], [st.PHI for st in stations], phi_values)[0] \
+        if stations else H
+    return ca.Function("hess_lag", [x, ca.MX.sym("p", 0), lam_f, lam_g], [ca.triu(H)],
+                       ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
 
 
 def initial_blocks(problem: Problem, blocks, values) -> list[np.ndarray]:
@@ -287,13 +399,12 @@ _SOLVERS: OrderedDict = OrderedDict()        # NLP structure -> (solver, progres
 SOLVER_CACHE = 16
 
 
-def _solver(x, f, g, problem: Problem):
-    """The IPOPT solver of an NLP, built once per structure in this process: building it
-    (the symbolic Hessian) costs more than solving, and multi-start, the elastic
-    diagnosis and sweeps solve the same structure again."""
+def _solver(x, f, g, problem: Problem, hess_lag=None):
+    """The IPOPT solver of an NLP, built once per structure in this process (multi-start,
+    the elastic diagnosis and sweeps solve the same structure again)."""
     fn = ca.Function("nlp", [x], [f, g])
     key = (hashlib.sha256(fn.serialize().encode()).hexdigest(), problem.max_iterations,
-           problem.tolerance)
+           problem.tolerance, hess_lag is not None)
     if key in _SOLVERS:
         _SOLVERS.move_to_end(key)
         return _SOLVERS[key]
@@ -301,8 +412,11 @@ def _solver(x, f, g, problem: Problem):
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
             "ipopt.max_iter": problem.max_iterations, "ipopt.tol": problem.tolerance,
             "ipopt.constr_viol_tol": 1e-9, "ipopt.acceptable_iter": 0,
-            # inline the per-station functions: the SX Hessian evaluates ~10x faster
-            "expand": True, "iteration_callback": hook}
+            "iteration_callback": hook}
+    if hess_lag is not None:         # the structured Hessian: built in milliseconds
+        opts["hess_lag"] = hess_lag
+    else:                            # inlined SX: slower to build, ~10x faster to run
+        opts["expand"] = True
     _SOLVERS[key] = (ca.nlpsol("suspopt", "ipopt", {"x": x, "f": f, "g": g}, opts), hook)
     while len(_SOLVERS) > SOLVER_CACHE:
         _SOLVERS.popitem(last=False)
@@ -311,11 +425,13 @@ def _solver(x, f, g, problem: Problem):
 
 def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=None,
            x=None, lbx=None, ubx=None, lbg=None, ubg=None):
+    own = f is None and x is None and g is None      # the transcription's own NLP
     x = tr.x if x is None else x
     g = tr.g if g is None else g
     lbg = tr.lbg if lbg is None else lbg
     ubg = tr.ubg if ubg is None else ubg
-    solver, hook = _solver(x, tr.f if f is None else f, g, problem)
+    solver, hook = _solver(x, tr.f if f is None else f, g, problem,
+                           tr.hess_lag if own else None)
     hook.reset(lbg, ubg, progress)
     sol = solver(x0=x0, lbx=tr.lbx if lbx is None else lbx, ubx=tr.ubx if ubx is None else ubx,
                  lbg=lbg, ubg=ubg)
