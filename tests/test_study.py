@@ -3,7 +3,6 @@ independently; the optimum is a local minimum; contradictory targets are diagnos
 
 import json
 import math
-import shutil
 import tomllib
 
 import numpy as np

@@ -23,18 +23,12 @@ import casadi as ca
 import numpy as np
 
 from ..errors import KinematicsError
-from ..kinematics.model import SENSITIVITIES
-from ..kinematics.solver import CornerSolver
-from .problem import Problem, TargetSpec
+from .problem import Problem
+from .stations import NlpContext, hessian_of_lagrangian, initial_blocks
 
 MOVE_WEIGHT = 1e-3        # objective weight of the squared scaled moves
-BRANCH_MARGIN = 0.02      # a branch indicator keeps >= 2 % of its design magnitude
 FEASIBLE = 1e-6           # largest scaled violation of a feasible point
 PHYSICS_ROWS = ("closure", "sensitivity", "branch")   # never relaxed by the diagnosis
-POSE_SCALE = np.array([1.0, 1.0, 1.0, 0.01, 0.01, 0.01])   # mm and Cayley parameters
-SENS_SCALE = {"qz": np.array([1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3]),
-              "qzz": np.array([1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-5]),
-              "qr": np.array([0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-3])}
 
 
 @dataclass
@@ -52,139 +46,6 @@ class NlpResult:
     conflicts: list[str] = field(default_factory=list)
     objective: float = float("nan")
     starts: int = 1
-
-
-class NlpContext:
-    """Evaluation context of the quantities inside the NLP (see :mod:`.quantities`).
-
-    A metric asked for at (axle, state, travel) is a placeholder first; once every
-    target has asked, :meth:`assemble` evaluates all of an axle's stations in one
-    mapped call of the model's station function, so the derivatives of that function
-    are generated once, not once per station."""
-
-    def __init__(self, problem: Problem, xs):
-        self.problem = problem
-        self.xs = xs
-        self.expr = {i.path: ca.MX(i.value) for i in problem.inputs}
-        for k, v in enumerate(problem.variables):
-            delta = v.scale * xs[k]
-            self.expr[v.path] = v.baseline + delta
-            for t in v.tie:
-                self.expr[t] = problem.inputs.get(t).value + delta
-        self.requests: dict[tuple[str, str, float, str], ca.MX] = {}
-        self._p: dict[tuple[str, str], ca.MX] = {}
-
-    def input(self, path: str):
-        return self.expr[path]
-
-    def p(self, axle: str, state: str):
-        state = self.problem.state(state)
-        if (axle, state) not in self._p:
-            paths = self.problem.axles[axle].param_paths(state)
-            self._p[axle, state] = ca.vertcat(*(self.expr[p] for p in paths))
-        return self._p[axle, state]
-
-    def metric(self, axle: str, name: str, z: float, state: str):
-        key = (axle, self.problem.state(state), float(z), name)
-        if key not in self.requests:
-            self.requests[key] = ca.MX.sym(f"m{len(self.requests)}")
-        return self.requests[key]
-
-    def assemble(self, add):
-        """Every axle's stations (see :class:`_Stations`), their constraints through
-        ``add``, and the value of every requested metric: (stations, placeholders,
-        values), the values in terms of the stations' output symbols."""
-        stations, holders, values = [], [], []
-        for axle, am in self.problem.axles.items():
-            reqs = {k: v for k, v in self.requests.items() if k[0] == axle}
-            st = _Stations(self, axle, am, reqs)
-            stations.append(st)
-            st.constrain(add)
-            for k, holder in reqs.items():
-                holders.append(holder)
-                values.append(st.value(k[1], k[3], k[2]))
-        return stations, holders, values
-
-
-class _Stations:
-    """One axle's travel stations as one mapped SX function ``phi = Phi(w, z, pc)``.
-
-    ``w`` holds a station's decision variables: the scaled pose, the scaled pose
-    sensitivities the metrics need, and the model parameters that the design variables
-    move (``pv``, affine in the moves); ``pc`` the parameters that stay constant.
-    ``phi`` stacks the closure residual, the branch indicators, the sensitivity
-    residuals and the requested metrics of every load state. Being one small function
-    of ``w``, its Hessian is generated once symbolically (:func:`_hess_lag`), not once
-    per station."""
-
-    def __init__(self, ctx: NlpContext, axle: str, am, reqs):
-        m = am.model
-        self.axle = axle
-        self.zs = sorted({0.0} | {k[2] for k in reqs})
-        n = self.n = len(self.zs)
-        needs = set()
-        for k in reqs:
-            needs |= set(m.lifted_metric(k[3])[1])
-        if "qzz" in needs:                       # its equation involves dq/dz too
-            needs.add("qz")
-        self.kinds = [k for k in SENSITIVITIES if k in needs]
-        self.states = [ctx.problem.state("")] + sorted(
-            {k[1] for k in reqs} - {ctx.problem.state("")})
-        self.names = {s: tuple(sorted({k[3] for k in reqs if k[1] == s})) for s in self.states}
-        # parameters: the ones the moves reach are decision inputs, the rest constants
-        P = ca.vertcat(*(ctx.p(axle, s) for s in self.states))
-        moved = [i for i in range(P.numel()) if ca.depends_on(P[i], ctx.xs)] \
-            if ctx.xs.numel() else []
-        fixed = [i for i in range(P.numel()) if i not in set(moved)]
-        pc = ca.Function("pc", [ctx.xs], [P[fixed]])(np.zeros(ctx.xs.numel()))
-        # the SX station function
-        qs = ca.SX.sym("q", 6)
-        ss = {k: ca.SX.sym(k, 6) for k in self.kinds}
-        pvs, pcs, zs_ = ca.SX.sym("pv", len(moved)), ca.SX.sym("pc", len(fixed)), ca.SX.sym("z")
-        Ps = ca.SX.zeros(P.numel())
-        for j, i in enumerate(moved):
-            Ps[i] = pvs[j]
-        for j, i in enumerate(fixed):
-            Ps[i] = pcs[j]
-        q = POSE_SCALE * qs
-        sens = {k: SENS_SCALE[k] * ss[k] if k in ss else ca.SX.zeros(6) for k in SENSITIVITIES}
-        np_ = len(m.layout)
-        p0 = Ps[:np_]
-        b0 = np.array(m.branch(np.zeros(6), 0.0, m.pack(am.hardpoints))).ravel()
-        parts = [("closure", m.closure(q, zs_, 0.0, p0)),
-                 ("branch", (np.sign(b0) / np.abs(b0)) * m.branch(q, 0.0, p0))]
-        res = m.sensitivity(q, zs_, p0, *(sens[k] for k in SENSITIVITIES))
-        parts += [(k, r) for k, r in zip(SENSITIVITIES, res) if k in self.kinds]
-        for j, s in enumerate(self.states):
-            if self.names[s]:
-                f = m.station_metrics(self.names[s])
-                parts.append((s, f(q, zs_, Ps[j * np_:(j + 1) * np_],
-                                   *(sens[k] for k in SENSITIVITIES))))
-        self.rows, r0 = {}, 0
-        for name, e in parts:
-            self.rows[name] = slice(r0, r0 + e.numel())
-            r0 += e.numel()
-        self.w = ca.vertcat(qs, *(ss[k] for k in self.kinds), pvs)
-        self.sx = (self.w, zs_, pcs, ca.vertcat(*(e for _, e in parts)))
-        self.phi_fn = ca.Function("stations", [self.w, zs_, pcs], [self.sx[3]])
-        # the NLP's side: decision blocks, the station inputs and the output symbol
-        self.blocks = [(axle, "q", self.zs, ca.MX.sym(f"q_{axle}", 6, n))]
-        self.blocks += [(axle, k, self.zs, ca.MX.sym(f"{k}_{axle}", 6, n)) for k in self.kinds]
-        pv = P[moved] if moved else ca.MX(0, 1)
-        self.W = ca.vertcat(*(b[3] for b in self.blocks), ca.repmat(pv, 1, n))
-        self.zrow, self.pc = ca.DM(self.zs).T, pc
-        self.PHI = ca.MX.sym(f"phi_{axle}", r0, n)
-        self.phi_value = self.phi_fn.map(n)(self.W, self.zrow, self.pc)
-
-    def constrain(self, add):
-        add("closure", ca.vec(self.PHI[self.rows["closure"], :]), 0.0, 0.0)
-        add("branch", ca.vec(self.PHI[self.rows["branch"], :]), BRANCH_MARGIN, np.inf)
-        for k in self.kinds:
-            add("sensitivity", ca.vec(self.PHI[self.rows[k], :]), 0.0, 0.0)
-
-    def value(self, state: str, name: str, z: float):
-        rows = self.rows[state]
-        return self.PHI[rows.start + self.names[state].index(name), self.zs.index(z)]
 
 
 @dataclass
@@ -252,7 +113,7 @@ def transcribe(problem: Problem) -> _Transcription:
     g = ca.vertcat(*g)
     blocks = [b for st in stations for b in st.blocks]
     x = ca.vertcat(xs, *(ca.vec(b[3]) for b in blocks), *epi)
-    hess_lag = _hess_lag(x, f, g, stations)
+    hess_lag = hessian_of_lagrangian(x, f, g, stations)
     # f, g and the values in x alone: the station outputs are the mapped function
     phis, phi_values = [st.PHI for st in stations], [st.phi_value for st in stations]
     out = ca.graph_substitute([f, g] + values, phis, phi_values) if phis else [f, g] + values
@@ -276,74 +137,6 @@ def transcribe(problem: Problem) -> _Transcription:
                 tr.x0[x.numel() - len(epi) + k] = np.max(sign * np.array(val).ravel() / t.scale)
                 k += 1
     return tr
-
-
-def _hess_lag(x, f, g, stations) -> ca.Function:
-    """The Hessian of the Lagrangian, by the chain rule through the stations.
-
-    With phi_j = Phi(w_j) the outputs of station j and w_j = E_j x + c_j affine in x,
-    L(x) = L~(x, phi): the second derivatives of the station function enter once per
-    station through the multipliers mu = dL~/dphi (one symbolic Hessian of the small SX
-    function, mapped), and L~'s own (the objective's squares) through the Jacobians:
-
-        H = L~_xx + L~_xP J + J' L~_Px + J' L~_PP J + sum_j E_j' (mu_j . Phi'')(w_j) E_j,
-
-    J = dphi/dx = blockdiag(dPhi/dw) E. Checked against CasADi's own Hessian in the
-    tests."""
-    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
-    Lt = lam_f * f + ca.dot(lam_g, g)
-    phis = [ca.vec(st.PHI) for st in stations]
-    v = ca.vertcat(x, *phis)
-    Hv = ca.hessian(Lt, v)[0]
-    nx = x.numel()
-    H = Hv[:nx, :nx]
-    Js, second = [], []
-    off = nx
-    for st, phi in zip(stations, phis):
-        wv = ca.vec(st.W)
-        E = ca.Function("E", [x], [ca.jacobian(wv, x)])(np.zeros(nx))     # affine: constant
-        w_s, z_s, pc_s, phi_s = st.sx
-        mu_s = ca.SX.sym("mu", phi_s.numel())
-        jac = ca.Function("stations_jac", [w_s, z_s, pc_s], [ca.jacobian(phi_s, w_s)])
-        hes = ca.Function("stations_hess", [w_s, z_s, pc_s, mu_s],
-                          [ca.hessian(ca.dot(mu_s, phi_s), w_s)[0]])
-        nw = w_s.numel()
-        cuts = list(range(0, nw * st.n + 1, nw))
-        Jw = ca.diagcat(*ca.horzsplit(jac.map(st.n)(st.W, st.zrow, st.pc), cuts))
-        J = ca.mtimes(Jw, E)
-        mu = ca.reshape(ca.gradient(Lt, phi), phi_s.numel(), st.n)
-        Hw = ca.diagcat(*ca.horzsplit(hes.map(st.n)(st.W, st.zrow, st.pc, mu), cuts))
-        second.append(ca.mtimes([E.T, Hw, E]))
-        Js.append((off, J))
-        off += phi.numel()
-    for a, Ja in Js:
-        cross = Hv[:nx, a:a + Ja.size1()]
-        H += ca.mtimes(cross, Ja) + ca.mtimes(Ja.T, cross.T)
-        for b, Jb in Js:
-            H += ca.mtimes([Ja.T, Hv[a:a + Ja.size1(), b:b + Jb.size1()], Jb])
-    for term in second:
-        H += term
-    phi_values = [st.phi_value for st in stations]
-    H = ca.graph_substitute([H], [st.PHI for st in stations], phi_values)[0] \
-        if stations else H
-    return ca.Function("hess_lag", [x, ca.MX.sym("p", 0), lam_f, lam_g], [ca.triu(H)],
-                       ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
-
-
-def initial_blocks(problem: Problem, blocks, values) -> list[np.ndarray]:
-    """Scaled initial poses and sensitivities at the stations for the design at
-    ``values``, by the continuation solver (so the start satisfies the closure)."""
-    out, solved = [], {}
-    for axle, kind, zs, _ in blocks:
-        if axle not in solved:
-            am = problem.axles[axle]
-            hp = am.hardpoints_at(values, problem.states[0])
-            q = CornerSolver(hp).solve(np.array(zs)).q
-            sv = am.model.sensitivity_values.map(len(zs))(q, ca.DM(zs).T, am.model.pack(hp))
-            solved[axle] = {"q": q, **{k: np.array(v) for k, v in zip(SENSITIVITIES, sv)}}
-        scale = POSE_SCALE if kind == "q" else SENS_SCALE[kind]
-        out.append((solved[axle][kind] / scale[:, None]).ravel(order="F"))
-    return out
 
 
 class _Progress(ca.Callback):
