@@ -113,7 +113,8 @@ def evaluate(study: Study, progress=None) -> StudyResult:
     """Solve (or analyse) and verify; nothing is written."""
     problem = study.problem()
     nlp = solve(problem, progress=progress)
-    texts = optimised_hardpoints(problem, nlp.values)
+    texts = {a: _provenance(study, a, nlp.status) + t
+             for a, t in optimised_hardpoints(problem, nlp.values).items()}
     verified, quantities = verify(problem, nlp.values, texts, nlp.predicted)
     variables = [VariableResult(v.path, v.baseline, nlp.values[v.path], v.lower, v.upper,
                                 v.unit) for v in problem.variables]
@@ -128,6 +129,13 @@ def evaluate(study: Study, progress=None) -> StudyResult:
             ver.value, t.unit, ver.passed, ver.agrees, over,
             list(ver.range) if ver.range else None, ver.message)
     return StudyResult(study, problem, nlp, variables, targets, quantities, texts)
+
+
+def _provenance(study: Study, axle: str, status: str) -> str:
+    """The optimised file's header: where it came from (TOML comments)."""
+    return (f"# {axle} corner written by suspopt {__version__} ({status}) from "
+            f"{study.hardpoints[axle].file}\n# study {study.name}: {study.file} "
+            f"(sha256 {study.sha256[:16]})\n")
 
 
 def output_set(study: Study, out_dir) -> tuple[OutputSet, dict[str, Path]]:
