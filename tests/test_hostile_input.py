@@ -210,6 +210,12 @@ EDITS = [
      r"hardpoints\.lca_front: coordinate 1e\+300 is not plausible"),
     ("radius 1e400 (inf)", lambda s: s.replace("343.0", "1e400"),
      r"wheel\.loaded_radius_mm: must be a finite number"),
+    ("radius 1e308", lambda s: s.replace("343.0", "1e308"),
+     r"wheel\.loaded_radius_mm: 1e\+308 is not plausible for a loaded tyre radius"),
+    ("spring rate 1e308", lambda s: s + "\n[spring]\nrate_N_per_mm = 1e308\n",
+     r"spring\.rate_N_per_mm: 1e\+308 is not plausible for a coil-spring rate"),
+    ("tyre rate as text", lambda s: s.replace("200.0", '"200"'),
+     r"wheel\.tyre_rate_N_per_mm: '200' is text, not a number"),
     ("radius 1000 mm", lambda s: s.replace("343.0", "1000.0"),
      r"wheel\.loaded_radius_mm: 1000 is not plausible for a loaded tyre radius \(mm\): "
      r"expected 100 to 800"),

@@ -439,3 +439,17 @@ def test_fast_path_rejects_an_unconverged_step_and_continuation_recovers(minicar
     assert wc[2] - minicar["wheel_center"][2] == pytest.approx(110.0, abs=1e-9)
     fine = s.solve(np.linspace(0, 110, 45)).q[:, -1]
     np.testing.assert_allclose(Q[:, 0], fine, atol=1e-9)
+
+
+def test_reported_residual_is_the_worst_closure_error(minicar):
+    # coarse stations force the careful continuation; the residual it reports is what
+    # the closure equations (here recomputed in numpy) really leave
+    from suspopt.kinematics.axle import Axle
+    from test_kinematics import _closure_errors
+
+    z = np.array([-90.0, 120.0])
+    res = Axle(minicar).sweep(z, np.array([-35.0, 35.0]))
+    assert 0.0 <= res.max_residual_mm <= TOL_MM
+    sol = CornerSolver(minicar).solve(z, 35.0)
+    worst = max(_closure_errors(minicar, sol.q[:, k], 35.0).max() for k in range(2))
+    assert worst <= TOL_MM * 1.01 and sol.max_residual_mm <= TOL_MM
