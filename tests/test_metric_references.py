@@ -453,3 +453,51 @@ def test_reported_residual_is_the_worst_closure_error(minicar):
     sol = CornerSolver(minicar).solve(z, 35.0)
     worst = max(_closure_errors(minicar, sol.q[:, k], 35.0).max() for k in range(2))
     assert worst <= TOL_MM * 1.01 and sol.max_residual_mm <= TOL_MM
+
+
+def test_travel_only_sweep_reports_its_residual(minicar):
+    from suspopt.kinematics.axle import Axle
+    res = Axle(minicar).sweep(np.array([-90.0, 0.0, 120.0]))
+    assert 0.0 <= res.max_residual_mm <= TOL_MM
+
+
+def test_integer_travel_with_a_fractional_rack(minicar):
+    # integer stations must not truncate the rack travel they are solved at
+    s = CornerSolver(minicar)
+    a, b = s.solve(np.array([0, 10, 20]), 2.5), s.solve(np.array([0.0, 10.0, 20.0]), 2.5)
+    np.testing.assert_array_equal(a.q, b.q)
+    assert np.all(a.rack_mm == 2.5)
+
+
+@pytest.mark.parametrize("args,key", [((0.0, np.nan), "rack_mm"), ((0.0, 0.0, np.inf), "roll_deg"),
+                                      ((np.nan,), "travel_mm"), ((0.0, 0.0, 45.0), "roll_deg"),
+                                      ((0.0, 0.0, -45.0), "roll_deg")])
+def test_solver_refuses_non_finite_and_extreme_inputs(minicar, args, key):
+    from suspopt.errors import InputError
+    with pytest.raises(InputError) as info:
+        CornerSolver(minicar).solve(*args)
+    assert info.value.key == key
+
+
+def test_design_on_a_dead_point_is_refused(capsys, tmp_path):
+    # lower ball joint straight below the lower arm's pivot axis: the arm is vertical,
+    # at its dead point, so the design position fixes no assembly branch
+    from suspopt.cli import main
+    from suspopt.errors import InputError
+    from suspopt.geometry import save_hardpoints
+    from geometries import parallel_equal_arms
+
+    hp = parallel_equal_arms()
+    bad = hp.replace({"lca_front": np.array([200.0, 700.0, 300.0]),
+                      "lca_rear": np.array([-200.0, 700.0, 300.0])})
+    with pytest.raises(InputError) as info:
+        CornerSolver(bad)
+    assert info.value.key == "hardpoints"
+    f = tmp_path / "dead.toml"
+    save_hardpoints(bad, f)
+    before = f.read_bytes()
+    assert main(["kinematics", str(f), "--quiet", "--csv", str(tmp_path / "o.csv")]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line == (f"suspopt: error: {f}: hardpoints: the design position sits on a dead "
+                    "point (a link is tangent to its circle)")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["dead.toml"] and f.read_bytes() == before

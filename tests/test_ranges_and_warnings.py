@@ -184,3 +184,9 @@ def test_rolled_travel_out_of_reach_of_the_opposite_corner(minicar):
                                  f"+3.00 deg needs wheel travel {need:+.2f} mm, out of reach")
     # the left corner alone reaches its own (drooped) travel
     CornerSolver(minicar).solve(240.0, 0.0, 3.0)
+
+
+def test_rolled_failure_names_the_failing_station(minicar):
+    # several roll angles: the message names the one that fails, not the first
+    err = _failure(minicar, 240.0, 0.0, np.array([0.0, 1.0, 3.0]))
+    assert "travel +240.00 mm at roll +3.00 deg needs wheel travel" in err.reason
