@@ -117,3 +117,32 @@ def test_bad_study_file(capsys, tmp_path, name, edit, pattern, command):
     assert re.search(pattern, lines[0]), lines[0]
     assert sorted(p.name for p in tmp_path.iterdir()) == before     # nothing written
     assert f.read_text() == edit(GOOD)                               # the input untouched
+
+
+def test_run_output_folder_checked_before_solving(capsys, tmp_path):
+    f = tmp_path / "study.toml"
+    f.write_text(GOOD)
+    blocker = tmp_path / "out"
+    blocker.write_text("not a folder")
+    code = main(["run", str(f), "--out", str(blocker), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "--out" in err[0] and "not a folder" in err[0]
+    assert blocker.read_text() == "not a folder"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out", "study.toml"]
+
+
+def test_run_rewrites_a_previous_result_whole(capsys, tmp_path):
+    """A second run into the same folder replaces its files together; a file of the
+    user's in that folder is left alone."""
+    f = tmp_path / "study.toml"
+    f.write_text(GOOD)
+    out = tmp_path / "out"
+    assert main(["run", str(f), "--out", str(out), "--quiet"]) == 0
+    (out / "notes.txt").write_text("mine")
+    first = (out / "results.json").read_text()
+    f.write_text(GOOD.replace("equal = 75.0", "equal = 80.0"))
+    assert main(["run", str(f), "--out", str(out), "--quiet"]) == 0
+    second = (out / "results.json").read_text()
+    assert first != second and '"goal": 80.0' in second
+    assert (out / "notes.txt").read_text() == "mine"
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]
