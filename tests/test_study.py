@@ -424,3 +424,54 @@ def test_structured_hessian_equals_casadis_own(name, tmp_path):
     got = np.array(tr.hess_lag(x, [], lam_f, lam_g))
     assert np.abs(ref).max() > 1.0
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+
+
+def test_minimax_target_over_travel(tmp_path):
+    """maximise over travel = raise the worst (lowest) station: the dense verification
+    agrees with the NLP's stations, and moving any variable within its bounds does not
+    raise the minimum of the metric over a fine grid."""
+    spec = f'''
+[study]
+name = "minimax"
+[axle.front]
+hardpoints = "{ROOT}/hardpoints/sedan_macpherson_front.toml"
+[[variables]]
+path = "axle.front.hardpoints.lca_front.z"
+range = [-15.0, 15.0]
+[[variables]]
+path = "axle.front.hardpoints.lca_rear.z"
+range = [-15.0, 15.0]
+[[targets]]
+name = "worst roll centre"
+quantity = "front.rc_height_mm"
+over_travel_mm = [-20.0, 20.0]
+maximise = 1.0
+[[targets]]
+quantity = "front.rc_height_mm"
+max = 120.0
+'''
+    study = tmp_path / "minimax.toml"
+    study.write_text(spec)
+    code = main(["run", str(study), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 0, doc["targets"]
+    t = {t["name"]: t for t in doc["targets"]}["worst roll centre"]
+    assert t["agrees"] and t["verified"] == pytest.approx(t["predicted"], abs=0.1)
+    hp = load_hardpoints(tmp_path / "out" / doc["hardpoint_files"]["front"])
+    z = np.linspace(-20.0, 20.0, 81)
+    def worst(h):
+        return CornerSolver(h).sweep(z).table["rc_height_mm"].min()
+    best = worst(hp)
+    assert best == pytest.approx(t["verified"], abs=0.05)
+    base = worst(load_hardpoints(ROOT / "hardpoints" / "sedan_macpherson_front.toml"))
+    assert best > base + 1.0                           # it did raise the worst station
+    for v in doc["variables"]:
+        point, axis = v["name"].split(".")[3:5]
+        for step in (-0.3, 0.3):
+            if not v["lower"] <= v["optimised"] + step <= v["upper"]:
+                continue
+            moved = {point: hp[point] + step * np.eye(3)["xyz".index(axis)]}
+            h = hp.replace(moved)
+            rc0 = CornerSolver(h).design()["rc_height_mm"]
+            if rc0 <= 120.0:                          # still feasible
+                assert worst(h) <= best + 0.05, (v["name"], step)

@@ -1,12 +1,14 @@
 """Transcription of a :class:`~.problem.Problem` into one CasADi NLP, and its IPOPT solve.
 
-Decision vector: the scaled moves of the design variables, the knuckle pose at every
-(axle, travel station) a target needs, and one epigraph variable per minimax target.
-Constraints: kinematic closure at every station (equalities, mm), the assembly-branch
-guards (every station keeps the baseline's branch), and the targets (bands scaled by
-their tolerance or their unit's nominal size). Objective: the targets' goal terms plus a
-small penalty on the moves, so that among equally good designs the one nearest the
-baseline is chosen. Exact first and second derivatives come from CasADi.
+Decision vector: the scaled moves of the design variables; at every (axle, travel
+station) a target needs, the knuckle pose and the pose sensitivities its metrics need
+(:mod:`.stations`); one epigraph variable per minimax target. Constraints: kinematic
+closure and the sensitivity equations at every station (equalities), the
+assembly-branch guards (every station keeps the baseline's branch), and the targets
+(bands scaled by their tolerance or their unit's nominal size). Objective: the targets'
+goal terms plus a small penalty on the moves, so that among equally good designs the one
+nearest the baseline is chosen. Exact first and second derivatives: the Hessian by the
+chain rule through the stations.
 
 A problem with no feasible point is re-solved elastically (targets relaxed with
 slacks, closure and bounds kept) to name the targets in conflict.
