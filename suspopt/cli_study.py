@@ -97,7 +97,8 @@ def _summary(con, result, out: Path) -> None:
                   literal(r.unit), "yes" if r.passed else "[bold red]NO[/]")
     con.print(t)
     if result.variables:
-        v = Table(title="moves", box=box.SIMPLE_HEAD)
+        v = Table(title="moves (hardpoints in ISO 8855 mm: x forward, y left, z up)",
+                  box=box.SIMPLE_HEAD)
         for col in ("variable", "baseline", "optimised", "move", "bounds", "active"):
             v.add_column(col, justify="left" if col == "variable" else "right")
         for r in result.variables:
