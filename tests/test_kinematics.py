@@ -439,3 +439,27 @@ def test_tierod_arm_angle_closed_form(minicar):
     # seed 001 design rule: between 20 and 160 deg over the steering range
     df = s.sweep(0.0, np.linspace(-47.1, 47.1, 9)).table
     assert df["tierod_arm_angle_deg"].between(20, 160).all()
+
+
+class _Degenerate:
+    """A model whose closure Jacobian is singular (or nearly) everywhere: a linkage at
+    a dead point. The careful path must refuse to step, never accept a pose."""
+
+    def __init__(self, model, scale):
+        self._m, self.scale = model, scale
+
+    def __getattr__(self, name):
+        return getattr(self._m, name)
+
+    def residual(self, q, z, r, p):
+        res, J = (np.array(a) for a in self._m.residual(q, z, r, p))
+        J[:, 5] = J[:, 4] * (1 + self.scale)      # two columns (nearly) the same
+        return res, J
+
+
+@pytest.mark.parametrize("scale", [0.0, 1e-14])
+def test_newton_refuses_a_singular_or_ill_conditioned_step(minicar, scale):
+    s = CornerSolver(minicar)
+    s.model = _Degenerate(s.model, scale)
+    q, ok, res = s._newton(np.zeros(6), 0.0, 0.0, 5.0, 0.0)
+    assert ok is False
