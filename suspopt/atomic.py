@@ -27,7 +27,7 @@ Rules, and why:
 - The folder must exist (or be one this set creates, :meth:`OutputSet.add_folder`) and
   must really accept a new file: a probe file is created and removed at once, which also
   catches read-only mounts and root on /proc, where permission bits say nothing.
-- Temporaries have short fixed-length names (``.suspopt-XXXXXXXX``), so any final name
+- Temporaries have short fixed-length names (``.suspopt-`` and 8 random letters), so any final name
   within the file system's limit works; a final name over the limit is refused.
 - Commit: an existing target is hard-linked to a backup, then every temporary is renamed
   over its target; a rename failing part-way puts the backups back. SIGINT and SIGTERM

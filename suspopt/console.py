@@ -17,7 +17,7 @@ import sys
 
 
 def setup_streams() -> None:
-    """Unencodable characters become ``?`` on stdout (``\\uXXXX`` on stderr)."""
+    """Unencodable characters become ``?`` on stdout (a backslash escape on stderr)."""
     for stream, errors in ((sys.stdout, "replace"), (sys.stderr, "backslashreplace")):
         if isinstance(stream, io.TextIOWrapper):
             try:

@@ -1,7 +1,7 @@
 """The NLP's travel stations: where the quantities meet the kinematics.
 
 :class:`NlpContext` answers a quantity's ``metric(axle, name, z, state)`` with a
-placeholder; once every target has asked, each axle's stations become one mapped SX
+stand-in symbol; once every target has asked, each axle's stations become one mapped SX
 function of the station's decision variables (pose, pose sensitivities, the moved
 parameters), and :func:`hessian_of_lagrangian` builds the NLP's exact Hessian by the
 chain rule through it.
@@ -26,7 +26,7 @@ SENS_SCALE = {"qz": np.array([1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3]),
 class NlpContext:
     """Evaluation context of the quantities inside the NLP (see :mod:`.quantities`).
 
-    A metric asked for at (axle, state, travel) is a placeholder first; once every
+    A metric asked for at (axle, state, travel) is a stand-in symbol first; once every
     target has asked, :meth:`assemble` evaluates all of an axle's stations in one
     mapped call of the model's station function, so the derivatives of that function
     are generated once, not once per station."""
@@ -61,7 +61,7 @@ class NlpContext:
 
     def assemble(self, add):
         """Every axle's stations (see :class:`Stations`), their constraints through
-        ``add``, and the value of every requested metric: (stations, placeholders,
+        ``add``, and the value of every requested metric: (stations, stand-ins,
         values), the values in terms of the stations' output symbols."""
         stations, holders, values = [], [], []
         for axle, am in self.problem.axles.items():
