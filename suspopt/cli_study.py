@@ -106,7 +106,8 @@ def _summary(con, result, out: Path) -> None:
                       f"{r.optimised - r.baseline:+.4g}", f"[{_g(r.lower)}, {_g(r.upper)}]",
                       "yes" if r.active else "")
         con.print(v)
-    con.print(f"written: {literal(out)}/ ({', '.join(literal(f) for f in result.hardpoint_files.values())}, results.json)")
+    files = ", ".join(literal(f) for f in result.hardpoint_files.values())
+    con.print(f"written: {literal(out)}/ ({files}, results.json)")
 
 
 def _goal(r) -> str:

@@ -343,15 +343,14 @@ def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> 
         result.status = "infeasible"
         result.values = _values(problem, xe)
         result.predicted = _predicted(problem, tr, xe)
-        result.conflicts = [n for _, n in sorted(violated, reverse=True)] + \
-            [n for _, n in sorted(holding, reverse=True)[:3] if n not in
-             {v for _, v in violated}]
+        missed = sorted(violated, reverse=True)
+        held = [n for _, n in sorted(holding, reverse=True)[:3]]   # largest multipliers
+        result.conflicts = [n for _, n in missed] + held
         spec = {t.name: t for t in problem.targets}
         worst = ", ".join(f"{n} (misses by {s * spec[n].scale:.3g} {spec[n].unit})"
-                          for s, n in sorted(violated, reverse=True))
-        result.message = (f"cannot meet {worst}"
-                          + (f"; in conflict with {', '.join(n for _, n in sorted(holding, reverse=True)[:3])}"
-                             if holding else ""))
+                          for s, n in missed)
+        result.message = f"cannot meet {worst}" + (
+            f"; in conflict with {', '.join(held)}" if held else "")
     elif not violated and closure_ok and stats["success"]:
         # the targets can all be met: the first solve stalled; restart from here
         sol2, stats2 = _ipopt(tr, problem, xe)
