@@ -134,7 +134,7 @@ def timed(problem, cold: bool):
     best, res = np.inf, None
     for _ in range(3):
         if cold:
-            nlp._SOLVERS.clear()
+            nlp._CACHE.clear()
         t = time.perf_counter()
         res = solve(problem)
         best = min(best, time.perf_counter() - t)

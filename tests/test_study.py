@@ -399,10 +399,10 @@ def test_the_design_page_example_study_runs(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("name", EXAMPLES + ["design example"])
-def test_structured_hessian_equals_casadis_own(name, tmp_path):
-    """The chain-rule Hessian of the Lagrangian (per-station SX Hessians, mapped) against
-    CasADi's automatic Hessian of the same NLP, at a perturbed point with random
-    multipliers."""
+def test_structured_derivatives_equal_casadis_own(name, tmp_path):
+    """The chain-rule gradient, constraint Jacobian and Hessian of the Lagrangian
+    (per-station SX derivatives, mapped) against CasADi's automatic derivatives of the
+    assembled NLP, at a perturbed point with random multipliers."""
     import casadi as ca
 
     from suspopt.optimise.nlp import transcribe
@@ -410,7 +410,7 @@ def test_structured_hessian_equals_casadis_own(name, tmp_path):
 
     if name == "design example":
         path = tmp_path / "example.toml"
-        path.write_text(DESIGN_EXAMPLE)             # two load states, an epigraph-free mix
+        path.write_text(DESIGN_EXAMPLE)             # two load states in one axle
     else:
         path = STUDIES / name
     tr = transcribe(load_study(path).problem())
@@ -418,12 +418,16 @@ def test_structured_hessian_equals_casadis_own(name, tmp_path):
     x = tr.x0 + 1e-2 * rng.normal(size=tr.x0.size)
     lam_f, lam_g = 0.7, rng.normal(size=tr.g.numel())
     lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", tr.g.numel())
-    auto = ca.Function("H", [tr.x, lf, lg],
-                       [ca.triu(ca.hessian(lf * tr.f + ca.dot(lg, tr.g), tr.x)[0])])
-    ref = np.array(auto(x, lam_f, lam_g))
-    got = np.array(tr.hess_lag(x, [], lam_f, lam_g))
-    assert np.abs(ref).max() > 1.0
-    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+    auto = ca.Function("auto", [tr.x, lf, lg],
+                       [ca.gradient(tr.f, tr.x), ca.jacobian(tr.g, tr.x),
+                        ca.triu(ca.hessian(lf * tr.f + ca.dot(lg, tr.g), tr.x)[0])])
+    ref = [np.array(a) for a in auto(x, lam_f, lam_g)]
+    d = tr.derivatives
+    got = [np.array(d["grad_f"](x, [])[1]), np.array(d["jac_g"](x, [])[1]),
+           np.array(d["hess_lag"](x, [], lam_f, lam_g))]
+    for r, g_ in zip(ref, got):
+        assert np.abs(r).max() > 1e-3
+        np.testing.assert_allclose(g_, r, rtol=0, atol=1e-9 * np.abs(r).max())
 
 
 def test_minimax_target_over_travel(tmp_path):

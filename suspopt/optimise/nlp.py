@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import KinematicsError
 from .problem import Problem
-from .stations import NlpContext, hessian_of_lagrangian, initial_blocks
+from .stations import NlpContext, derivatives, initial_blocks
 
 MOVE_WEIGHT = 1e-3        # objective weight of the squared scaled moves
 FEASIBLE = 1e-6           # largest scaled violation of a feasible point
@@ -64,7 +64,7 @@ class _Transcription:
     predicted: ca.Function                        # x -> every target's station values
     n_moves: int
     blocks: list[tuple[str, str, list, ca.MX]]    # (axle, "q" or a sensitivity, stations, sym)
-    hess_lag: ca.Function | None = None           # structured Hessian of the Lagrangian
+    derivatives: dict = field(default_factory=dict)   # grad_f, jac_g, hess_lag (structured)
 
 
 def transcribe(problem: Problem) -> _Transcription:
@@ -115,7 +115,7 @@ def transcribe(problem: Problem) -> _Transcription:
     g = ca.vertcat(*g)
     blocks = [b for st in stations for b in st.blocks]
     x = ca.vertcat(xs, *(ca.vec(b[3]) for b in blocks), *epi)
-    hess_lag = hessian_of_lagrangian(x, f, g, stations)
+    derivs = derivatives(x, f, g, stations)
     # f, g and the values in x alone: the station outputs are the mapped function
     phis, phi_values = [st.PHI for st in stations], [st.phi_value for st in stations]
     out = ca.graph_substitute([f, g] + values, phis, phi_values) if phis else [f, g] + values
@@ -128,7 +128,7 @@ def transcribe(problem: Problem) -> _Transcription:
                           np.full(x.numel() - nv, np.inf)])
     predicted = ca.Function("predicted", [x], values or [ca.MX(0)])
     tr = _Transcription(x, f, g, np.array(lbg, float), np.array(ubg, float),
-                        lbx, ubx, x0, rows, predicted, nv, blocks, hess_lag)
+                        lbx, ubx, x0, rows, predicted, nv, blocks, derivs)
     if epi:                                       # start each epigraph at its extreme
         vals = predicted(x0)
         vals = vals if isinstance(vals, (list, tuple)) else [vals]
@@ -190,32 +190,52 @@ def _violation(tr: _Transcription, g) -> np.ndarray:
     return np.maximum(np.maximum(tr.lbg - g, g - tr.ubg), 0.0)
 
 
-_SOLVERS: OrderedDict = OrderedDict()        # NLP structure -> (solver, progress hook)
-SOLVER_CACHE = 16
+def problem_key(problem: Problem) -> str:
+    """A digest of everything the NLP is made from: equal digests, equal NLPs."""
+    parts = [
+        [(i.path, i.value) for i in problem.inputs],
+        [(v.path, v.baseline, v.lower, v.upper, v.tie) for v in problem.variables],
+        [(t.name, t.ref.name, t.kind, t.stations.tolist(), t.goal, t.tolerance, t.lower,
+          t.upper, t.weight, None if t.curve is None else [c.tolist() for c in t.curve])
+         for t in problem.targets],
+        [(a, repr(am.model.options), am.model.pack(am.hardpoints).tolist())
+         for a, am in problem.axles.items()],
+        problem.states, problem.max_iterations, problem.tolerance]
+    return hashlib.sha256(repr(parts).encode()).hexdigest()
 
 
-def _solver(x, f, g, problem: Problem, hess_lag=None):
-    """The IPOPT solver of an NLP, built once per structure in this process (multi-start,
-    the elastic diagnosis and sweeps solve the same structure again)."""
-    fn = ca.Function("nlp", [x], [f, g])
-    key = (hashlib.sha256(fn.serialize().encode()).hexdigest(), problem.max_iterations,
-           problem.tolerance, hess_lag is not None)
-    if key in _SOLVERS:
-        _SOLVERS.move_to_end(key)
-        return _SOLVERS[key]
-    hook = _Progress(x.numel(), g.numel())
-    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-            "ipopt.max_iter": problem.max_iterations, "ipopt.tol": problem.tolerance,
-            "ipopt.constr_viol_tol": 1e-9, "ipopt.acceptable_iter": 0,
-            "iteration_callback": hook}
-    if hess_lag is not None:         # the structured Hessian: built in milliseconds
-        opts["hess_lag"] = hess_lag
-    else:                            # inlined SX: slower to build, ~10x faster to run
-        opts["expand"] = True
-    _SOLVERS[key] = (ca.nlpsol("suspopt", "ipopt", {"x": x, "f": f, "g": g}, opts), hook)
-    while len(_SOLVERS) > SOLVER_CACHE:
-        _SOLVERS.popitem(last=False)
-    return _SOLVERS[key]
+_CACHE: OrderedDict = OrderedDict()       # (problem key, what) -> transcription or solver
+CACHE_SIZE = 32
+
+
+def _cached(key, build):
+    """Built once per problem in this process: multi-start, the elastic diagnosis and
+    sweeps solve the same NLP again, and building it costs as much as solving it."""
+    if key not in _CACHE:
+        _CACHE[key] = build()
+        while len(_CACHE) > CACHE_SIZE:
+            _CACHE.popitem(last=False)
+    _CACHE.move_to_end(key)
+    return _CACHE[key]
+
+
+def transcription(problem: Problem) -> _Transcription:
+    return _cached((problem_key(problem), "transcription"), lambda: transcribe(problem))
+
+
+def _solver(key, x, f, g, problem: Problem, derivs=None):
+    def build():
+        hook = _Progress(x.numel(), g.numel())
+        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                "ipopt.max_iter": problem.max_iterations, "ipopt.tol": problem.tolerance,
+                "ipopt.constr_viol_tol": 1e-9, "ipopt.acceptable_iter": 0,
+                "iteration_callback": hook}
+        if derivs:                     # the structured derivatives: built in milliseconds
+            opts.update(derivs)
+        else:                          # inlined SX: slower to build, ~10x faster to run
+            opts["expand"] = True
+        return ca.nlpsol("suspopt", "ipopt", {"x": x, "f": f, "g": g}, opts), hook
+    return _cached(key, build)
 
 
 def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=None,
@@ -225,8 +245,9 @@ def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=No
     g = tr.g if g is None else g
     lbg = tr.lbg if lbg is None else lbg
     ubg = tr.ubg if ubg is None else ubg
-    solver, hook = _solver(x, tr.f if f is None else f, g, problem,
-                           tr.hess_lag if own else None)
+    key = (problem_key(problem), "solver" if own else "elastic")
+    solver, hook = _solver(key, x, tr.f if f is None else f, g, problem,
+                           tr.derivatives if own else None)
     hook.reset(lbg, ubg, progress)
     sol = solver(x0=x0, lbx=tr.lbx if lbx is None else lbx, ubx=tr.ubx if ubx is None else ubx,
                  lbg=lbg, ubg=ubg)
@@ -236,7 +257,7 @@ def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=No
 def solve(problem: Problem, progress=None) -> NlpResult:
     """Transcribe and solve; the best of ``problem.multi_start`` starts is kept."""
     t0 = time.perf_counter()
-    tr = transcribe(problem)
+    tr = transcription(problem)
     if tr.n_moves == 0:                           # nothing free: an analysis
         return NlpResult("optimal", problem.values(), _predicted(problem, tr, tr.x0),
                          message="no free variables: analysis", time_s=0.0)

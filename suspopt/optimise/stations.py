@@ -3,8 +3,8 @@
 :class:`NlpContext` answers a quantity's ``metric(axle, name, z, state)`` with a
 stand-in symbol; once every target has asked, each axle's stations become one mapped SX
 function of the station's decision variables (pose, pose sensitivities, the moved
-parameters), and :func:`hessian_of_lagrangian` builds the NLP's exact Hessian by the
-chain rule through it.
+parameters), and :func:`derivatives` builds the NLP's exact derivatives by the chain
+rule through it (:func:`derivatives`).
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ class Stations:
     move (``pv``, affine in the moves); ``pc`` the parameters that stay constant.
     ``phi`` stacks the closure residual, the branch indicators, the sensitivity
     residuals and the requested metrics of every load state. Being one small function
-    of ``w``, its Hessian is generated once symbolically (:func:`hessian_of_lagrangian`), not once
+    of ``w``, its Hessian is generated once symbolically (:func:`derivatives`), not once
     per station."""
 
     def __init__(self, ctx: NlpContext, axle: str, am, reqs):
@@ -156,18 +156,19 @@ class Stations:
         return self.PHI[rows.start + self.names[state].index(name), self.zs.index(z)]
 
 
-def hessian_of_lagrangian(x, f, g, stations) -> ca.Function:
-    """The Hessian of the Lagrangian, by the chain rule through the stations.
+def derivatives(x, f, g, stations) -> dict[str, ca.Function]:
+    """IPOPT's derivative functions (``grad_f``, ``jac_g``, ``hess_lag``), by the chain
+    rule through the stations.
 
     With phi_j = Phi(w_j) the outputs of station j and w_j = E_j x + c_j affine in x,
-    L(x) = L~(x, phi): the second derivatives of the station function enter once per
-    station through the multipliers mu = dL~/dphi (one symbolic Hessian of the small SX
-    function, mapped), and L~'s own (the objective's squares) through the Jacobians:
+    f(x) = f~(x, phi) and g likewise; J = dphi/dx = blockdiag(dPhi/dw) E. The station
+    function's own derivatives are generated once symbolically and mapped:
 
+        grad f = f~_x + J' f~_P,       jac g = g~_x + g~_P J,
         H = L~_xx + L~_xP J + J' L~_Px + J' L~_PP J + sum_j E_j' (mu_j . Phi'')(w_j) E_j,
 
-    J = dphi/dx = blockdiag(dPhi/dw) E. Checked against CasADi's own Hessian in the
-    tests."""
+    with L~ = lam_f f~ + lam_g' g~ and mu = dL~/dphi. Checked against CasADi's own
+    derivatives of the assembled NLP in the tests."""
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
     Lt = lam_f * f + ca.dot(lam_g, g)
     phis = [ca.vec(st.PHI) for st in stations]
@@ -175,22 +176,25 @@ def hessian_of_lagrangian(x, f, g, stations) -> ca.Function:
     Hv = ca.hessian(Lt, v)[0]
     nx = x.numel()
     H = Hv[:nx, :nx]
+    grad = ca.gradient(f, x)
+    jac = ca.jacobian(g, x)
     Js, second = [], []
     off = nx
     for st, phi in zip(stations, phis):
-        wv = ca.vec(st.W)
-        E = ca.Function("E", [x], [ca.jacobian(wv, x)])(np.zeros(nx))     # affine: constant
+        E = ca.Function("E", [x], [ca.jacobian(ca.vec(st.W), x)])(np.zeros(nx))  # constant
         w_s, z_s, pc_s, phi_s = st.sx
         mu_s = ca.SX.sym("mu", phi_s.numel())
-        jac = ca.Function("stations_jac", [w_s, z_s, pc_s], [ca.jacobian(phi_s, w_s)])
-        hes = ca.Function("stations_hess", [w_s, z_s, pc_s, mu_s],
-                          [ca.hessian(ca.dot(mu_s, phi_s), w_s)[0]])
+        jac_s = ca.Function("stations_jac", [w_s, z_s, pc_s], [ca.jacobian(phi_s, w_s)])
+        hes_s = ca.Function("stations_hess", [w_s, z_s, pc_s, mu_s],
+                            [ca.hessian(ca.dot(mu_s, phi_s), w_s)[0]])
         nw = w_s.numel()
         cuts = list(range(0, nw * st.n + 1, nw))
-        Jw = ca.diagcat(*ca.horzsplit(jac.map(st.n)(st.W, st.zrow, st.pc), cuts))
+        Jw = ca.diagcat(*ca.horzsplit(jac_s.map(st.n)(st.W, st.zrow, st.pc), cuts))
         J = ca.mtimes(Jw, E)
+        grad += ca.mtimes(J.T, ca.gradient(f, phi))
+        jac += ca.mtimes(ca.jacobian(g, phi), J)
         mu = ca.reshape(ca.gradient(Lt, phi), phi_s.numel(), st.n)
-        Hw = ca.diagcat(*ca.horzsplit(hes.map(st.n)(st.W, st.zrow, st.pc, mu), cuts))
+        Hw = ca.diagcat(*ca.horzsplit(hes_s.map(st.n)(st.W, st.zrow, st.pc, mu), cuts))
         second.append(ca.mtimes([E.T, Hw, E]))
         Js.append((off, J))
         off += phi.numel()
@@ -201,11 +205,15 @@ def hessian_of_lagrangian(x, f, g, stations) -> ca.Function:
             H += ca.mtimes([Ja.T, Hv[a:a + Ja.size1(), b:b + Jb.size1()], Jb])
     for term in second:
         H += term
-    phi_values = [st.phi_value for st in stations]
-    H = ca.graph_substitute([H], [st.PHI for st in stations], phi_values)[0] \
-        if stations else H
-    return ca.Function("hess_lag", [x, ca.MX.sym("p", 0), lam_f, lam_g], [ca.triu(H)],
-                       ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+    out = [f, grad, g, jac, ca.triu(H)]
+    if stations:                       # the station outputs are the mapped function
+        out = ca.graph_substitute(out, [st.PHI for st in stations],
+                                  [st.phi_value for st in stations])
+    p = ca.MX.sym("p", 0)
+    return {"grad_f": ca.Function("grad_f", [x, p], out[:2], ["x", "p"], ["f", "grad_f_x"]),
+            "jac_g": ca.Function("jac_g", [x, p], out[2:4], ["x", "p"], ["g", "jac_g_x"]),
+            "hess_lag": ca.Function("hess_lag", [x, p, lam_f, lam_g], [out[4]],
+                                    ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])}
 
 
 def initial_blocks(problem: Problem, blocks, values) -> list[np.ndarray]:
