@@ -102,12 +102,14 @@ def baseline(problem, make_context):
                 f += float(np.mean(((v - t.goal) / t.scale) ** 2))
         return f
 
+    n_rows = sum(2 * len(t.stations) for t in problem.targets if t.kind in ("equal", "bounds"))
+
     def constraints(xs):                     # >= 0 when met
         vals = evaluate(xs)
+        if vals is None:                     # a trial point that cannot assemble
+            return -np.ones(n_rows)
         out = []
-        for t, v in zip(problem.targets, vals or [None] * len(problem.targets)):
-            if v is None:
-                return -np.ones(1000)[:sum(len(t.stations) * 2 for t in problem.targets)]
+        for t, v in zip(problem.targets, vals):
             s = t.scale
             if t.kind == "equal":
                 out += list(1 - (v - t.goal) / s) + list(1 + (v - t.goal) / s)

@@ -27,10 +27,9 @@ def cmd_check(args) -> int:
             print(f"{i.path}\t{_g(i.value)}\t{i.unit}\t{i.description}")
         return 0
     if args.quantities:
-        from .optimise.quantities import QUANTITIES, names
+        from .optimise.quantities import names, resolve
         for name in names(tuple(problem.axles)):
-            q = QUANTITIES["{axle}." + name.split(".", 1)[1]] if "." in name else \
-                QUANTITIES[name]
+            q = resolve(name, tuple(problem.axles), problem.states).quantity
             print(f"{name}\t{q.unit}\t{q.description}")
         return 0
     if not args.quiet:

@@ -128,7 +128,7 @@ def test_unreachable_rack(capsys, tmp_path):
                                           ("0:inf:1", "finite")])
 def test_bad_range(capsys, tmp_path, spec, pattern):
     code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--travel", spec)
-    assert code == 2 and written == [] and f"--travel: " in err and pattern in err
+    assert code == 2 and written == [] and "--travel: " in err and pattern in err
 
 
 def test_roll_beyond_45_deg(capsys, tmp_path):

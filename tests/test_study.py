@@ -35,6 +35,11 @@ def study_spec(name):
     return tomllib.loads((STUDIES / name).read_text())
 
 
+def example_text(name):
+    """An example study's text with its hardpoint paths absolute (to copy elsewhere)."""
+    return (STUDIES / name).read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+
+
 # -- independent references: numpy geometry and finite differences ------------------------
 def contact_point(hp, q):
     """Design contact point carried by the knuckle at pose q (numpy, from DESIGN.md)."""
@@ -180,8 +185,7 @@ def test_optimum_is_a_local_minimum(runs, name):
 
 
 def test_contradictory_targets_are_infeasible_and_named(tmp_path, capsys):
-    spec = (STUDIES / "minicar_front_kinematics.toml").read_text()
-    spec = spec.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    spec = example_text("minicar_front_kinematics.toml")
     spec += ('\n[[targets]]\nname = "camber gain floor"\n'
              'quantity = "front.camber_gain_deg_per_mm"\nmin = -0.030\n')
     study = tmp_path / "contradiction.toml"
@@ -200,8 +204,7 @@ def test_contradictory_targets_are_infeasible_and_named(tmp_path, capsys):
 
 
 def test_analysis_mode_evaluates_and_verifies_the_design_as_given(tmp_path):
-    spec = (STUDIES / "minicar_front_kinematics.toml").read_text()
-    spec = spec.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    spec = example_text("minicar_front_kinematics.toml")
     spec = spec.replace('mode = "optimise"', 'mode = "analyse"')
     study = tmp_path / "analyse.toml"
     study.write_text(spec)
@@ -252,8 +255,7 @@ def curve_study(tmp_path, extra=""):
     z = np.linspace(-40.0, 40.0, 17)
     (tmp_path / "toe.csv").write_text("travel_mm,toe_deg\n" + "".join(
         f"{a:g},{0.0015 * a:.6f}\n" for a in z))
-    spec = (STUDIES / "minicar_front_kinematics.toml").read_text()
-    spec = spec.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    spec = example_text("minicar_front_kinematics.toml")
     spec = spec.replace('over_travel_mm = [-40.0, 40.0]\nmin = -0.10\nmax = 0.10',
                         'curve = "toe.csv"\ntolerance = 0.01')
     study = tmp_path / "curve.toml"
@@ -284,8 +286,7 @@ def test_multi_start_keeps_the_best_and_progress_is_reported(tmp_path):
     from suspopt.study.loader import load_study
     from suspopt.study.runner import evaluate
 
-    spec = (STUDIES / "sedan_macpherson_kinematics.toml").read_text()
-    spec = spec.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    spec = example_text("sedan_macpherson_kinematics.toml")
     single = tmp_path / "single.toml"
     single.write_text(spec)
     multi = tmp_path / "multi.toml"

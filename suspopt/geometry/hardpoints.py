@@ -16,7 +16,6 @@ from pydantic import Field
 from ..errors import InputError
 from ..schema import Strict, parse_model
 from . import names as N
-from .frames import FRAMES
 
 MAX_COORDINATE_MM = 100_000.0    # 100 m: beyond, a digit or the unit is wrong
 

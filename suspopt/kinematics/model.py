@@ -132,7 +132,7 @@ class KinematicModel:
         m = dict(zip(lifted, ca.substitute(list(lifted.values()), [sens[k] for k in sens],
                                            [exact[k] for k in sens])))
         self._lifted = (q, z, p, phi, rack, sens, lifted)
-        self._lifted_fns: dict[str, tuple] = {}
+        self._station_fns: dict[tuple[str, ...], ca.Function] = {}
         self.sensitivity = ca.Function(
             "sensitivity", [q, z, p] + [sens[k] for k in SENSITIVITIES],
             [ca.substitute(r, rack, ca.SX(0)) for r in
@@ -178,29 +178,24 @@ class KinematicModel:
 
     def station_metrics(self, names: tuple[str, ...]) -> ca.Function:
         """Metrics at zero rack and roll as ``f(q, z, p, qz, qzz, qr)``, the pose
-        sensitivities as inputs (see :meth:`lifted_metric`); one column per call."""
-        key = ("station",) + tuple(names)
-        if key not in self._lifted_fns:
+        sensitivities as inputs (see :meth:`sensitivities_needed`); one column per call."""
+        key = tuple(names)
+        if key not in self._station_fns:
             q, z, p, phi, rack, sens, lifted = self._lifted
             exprs = ca.substitute([lifted[n] for n in names], [phi, rack],
                                   [ca.SX(0), ca.SX(0)])
-            self._lifted_fns[key] = ca.Function(
+            self._station_fns[key] = ca.Function(
                 "station_metrics", [q, z, p] + [sens[k] for k in SENSITIVITIES],
                 [ca.vertcat(*exprs)], CSE)
-        return self._lifted_fns[key]
+        return self._station_fns[key]
 
-    def lifted_metric(self, name: str) -> tuple[ca.Function, tuple[str, ...]]:
-        """One metric at zero rack and roll as ``f(q, z, p, *sens)`` with the pose
-        sensitivities it needs as inputs (names in :data:`SENSITIVITIES` order), for the
-        optimiser, which holds them by :attr:`sensitivity` constraints rather than
-        differentiating through linear solves."""
-        if name not in self._lifted_fns:
-            q, z, p, phi, rack, sens, lifted = self._lifted
-            expr = ca.substitute([lifted[name]], [phi, rack], [ca.SX(0), ca.SX(0)])[0]
-            needs = tuple(k for k in SENSITIVITIES if ca.depends_on(expr, sens[k]))
-            f = ca.Function(name, [q, z, p] + [sens[k] for k in needs], [expr], CSE)
-            self._lifted_fns[name] = (f, needs)
-        return self._lifted_fns[name]
+    def sensitivities_needed(self, name: str) -> tuple[str, ...]:
+        """The pose sensitivities (:data:`SENSITIVITIES`) metric ``name`` depends on at
+        zero rack and roll; the optimiser holds them by :attr:`sensitivity` constraints
+        rather than differentiating through linear solves."""
+        q, z, p, phi, rack, sens, lifted = self._lifted
+        expr = ca.substitute([lifted[name]], [phi, rack], [ca.SX(0), ca.SX(0)])[0]
+        return tuple(k for k in SENSITIVITIES if ca.depends_on(expr, sens[k]))
 
     def moving_points_expr(self, q, rack, p) -> dict:
         """Positions of the moving points (ISO 8855 mm) at pose q, by name."""

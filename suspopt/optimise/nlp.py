@@ -130,13 +130,11 @@ def transcribe(problem: Problem) -> _Transcription:
     tr = _Transcription(x, f, g, np.array(lbg, float), np.array(ubg, float),
                         lbx, ubx, x0, rows, predicted, nv, blocks, derivs)
     if epi:                                       # start each epigraph at its extreme
-        vals = predicted(x0)
-        vals = vals if isinstance(vals, (list, tuple)) else [vals]
         k = 0
-        for t, val in zip(problem.targets, vals):
+        for t, val in zip(problem.targets, _station_values(tr, x0)):
             if t.kind in ("minimise", "maximise") and len(t.stations) > 1:
                 sign = 1.0 if t.kind == "minimise" else -1.0
-                tr.x0[x.numel() - len(epi) + k] = np.max(sign * np.array(val).ravel() / t.scale)
+                tr.x0[x.numel() - len(epi) + k] = np.max(sign * val / t.scale)
                 k += 1
     return tr
 
@@ -299,9 +297,14 @@ def _values(problem: Problem, xopt) -> dict[str, float]:
 
 
 def _predicted(problem: Problem, tr: _Transcription, x) -> dict[str, float]:
+    return {t.name: t.reduce(v, t.stations)
+            for t, v in zip(problem.targets, _station_values(tr, x))}
+
+
+def _station_values(tr: _Transcription, x) -> list[np.ndarray]:
+    """Every target's values at its NLP stations, at x."""
     vals = tr.predicted(x)
-    vals = vals if isinstance(vals, (list, tuple)) else [vals]
-    return {t.name: t.reduce(np.array(v).ravel()) for t, v in zip(problem.targets, vals)}
+    return [np.array(v).ravel() for v in (vals if isinstance(vals, (list, tuple)) else [vals])]
 
 
 def _scattered_starts(problem: Problem, tr: _Transcription) -> list[np.ndarray]:

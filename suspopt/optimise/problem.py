@@ -64,8 +64,8 @@ class TargetSpec:
     def curve_at(self, z) -> np.ndarray:
         return np.interp(z, *self.curve)
 
-    def reduce(self, values) -> float:
-        """The one number a target reports from its values over the stations: the value
+    def reduce(self, values, z) -> float:
+        """The one number a target reports from its values at travels ``z``: the value
         farthest from its goal (equal), the one nearest to (or past) a bound, the
         extreme that is optimised, or the RMS deviation from a curve."""
         v = np.atleast_1d(np.asarray(values, float))
@@ -78,7 +78,7 @@ class TargetSpec:
         if self.kind == "maximise":
             return float(v.min())
         if self.kind == "curve":
-            return float(np.sqrt(np.mean((v - self.curve_at(self._z(v))) ** 2)))
+            return float(np.sqrt(np.mean((v - self.curve_at(z)) ** 2)))
         margins = []
         if self.lower is not None:
             margins.append((v - self.lower, v))
@@ -86,9 +86,6 @@ class TargetSpec:
             margins.append((self.upper - v, v))
         m, vals = min(margins, key=lambda mv: mv[0].min())
         return float(vals[np.argmin(m)])
-
-    def _z(self, v):
-        return self.stations if len(v) == len(self.stations) else self.verify_stations
 
 
 @dataclass

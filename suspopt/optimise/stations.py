@@ -93,7 +93,7 @@ class Stations:
         n = self.n = len(self.zs)
         needs = set()
         for k in reqs:
-            needs |= set(m.lifted_metric(k[3])[1])
+            needs |= set(m.sensitivities_needed(k[3]))
         if "qzz" in needs:                       # its equation involves dq/dz too
             needs.add("qz")
         self.kinds = [k for k in SENSITIVITIES if k in needs]

@@ -52,7 +52,8 @@ class Study:
         """The optimisation problem the study describes (checked against the geometry:
         every travel a target needs is reachable by the baseline design)."""
         values = {i.path: i.value for i in self.inputs}
-        axles = {a: AxleModel(a, _with_values(hp, a, values, self.states[0]))
+        # each axle's corner with the study's overrides (spring rate, vehicle data)
+        axles = {a: AxleModel(a, AxleModel(a, hp).hardpoints_at(values, self.states[0]))
                  for a, hp in self.hardpoints.items()}
         variables = [] if self.spec.study.mode == "analyse" else self._variables()
         targets = self._targets(axles)
@@ -127,9 +128,9 @@ class Study:
         out, names = [], {}
         for k, t in enumerate(self.spec.targets):
             key = f"targets[{k}]"
-            ref = resolve(t.quantity, tuple(axles), self.states[1:] if
-                          self.states == (IMPLICIT_STATE,) else self.states,
-                          file=self.file, key=f"{key}.quantity")
+            named = () if self.states == (IMPLICIT_STATE,) else self.states
+            ref = resolve(t.quantity, tuple(axles), named, file=self.file,
+                          key=f"{key}.quantity")
             if (t.over_travel_mm is not None or t.curve is not None) and \
                     not ref.quantity.over_travel:
                 raise InputError(f"{t.quantity} is not a function of wheel travel",
@@ -204,11 +205,6 @@ class Study:
 def _grid(a: float, b: float, step: float) -> np.ndarray:
     n = int(math.floor((b - a) / step + 1e-9))
     return np.unique(np.round(np.append(a + step * np.arange(n + 1), b), 9))
-
-
-def _with_values(hp: HardpointSet, axle: str, values, state) -> HardpointSet:
-    """The axle's corner with the study's overrides (spring rate, vehicle data)."""
-    return AxleModel(axle, hp).hardpoints_at(values, state)
 
 
 def load_study(path) -> Study:

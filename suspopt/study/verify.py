@@ -63,7 +63,7 @@ def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
         return Verified(None, False, False, f"verification could not solve: {err.reason}")
     if not np.all(np.isfinite(vals)):
         return Verified(None, False, False, "undefined at some verification station")
-    v = t.reduce(vals)
+    v = t.reduce(vals, zs)
     scale = t.ref.quantity.scale
     if t.kind == "equal":
         passed = abs(v - t.goal) <= t.tolerance * (1 + 1e-9)
