@@ -55,6 +55,8 @@ def cmd_run(args) -> int:
                               f"infeasibility {viol:.3g}")
             result = evaluate(study, progress=progress)
     write(result, outs, files)
+    for line in result.warnings:                   # suspicious, not wrong: exit unchanged
+        print(f"suspopt: warning: {line}", file=sys.stderr)
     if con is not None:
         _summary(con, result, out)
     if result.status == "infeasible":

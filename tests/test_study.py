@@ -480,3 +480,28 @@ max = 120.0
             rc0 = CornerSolver(h).design()["rc_height_mm"]
             if rc0 <= 120.0:                          # still feasible
                 assert worst(h) <= best + 0.05, (v["name"], step)
+
+
+def test_a_suspicious_final_design_warns_in_the_run_and_the_results(tmp_path, capsys):
+    """A lower-arm pivot axis 5 mm from its ball joint (motion ratio about -22): the
+    study still runs and passes its target, and says the design is suspicious."""
+    from suspopt.geometry import save_hardpoints
+
+    hp = load_hardpoints(ROOT / "hardpoints" / "generic_double_wishbone_front.toml")
+    bad = hp.replace({"lca_front": np.array([220.0, 740.0, 150.0]),
+                      "lca_rear": np.array([-200.0, 740.0, 150.0])})
+    save_hardpoints(bad, tmp_path / "bad.toml")
+    mr = CornerSolver(bad).design()["spring_mr"]
+    (tmp_path / "study.toml").write_text(
+        '[study]\nname = "suspicious"\nmode = "analyse"\n[axle.front]\n'
+        'hardpoints = "bad.toml"\n[[targets]]\nquantity = "front.kpi_deg"\nmax = 25.0\n')
+    code = main(["run", str(tmp_path / "study.toml"), "--out", str(tmp_path / "out"),
+                 "--quiet"])
+    err = capsys.readouterr().err
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 0 and mr < -20
+    assert f"suspopt: warning: front: spring_mr = {mr:.4g} " in err
+    assert any(w.startswith(f"front: spring_mr = {mr:.4g} ") for w in doc["warnings"])
+    assert main(["run", str(STUDIES / EXAMPLES[0]), "--out", str(tmp_path / "ok"),
+                 "--quiet"]) == 0
+    assert "warning" not in capsys.readouterr().err      # the examples are plausible

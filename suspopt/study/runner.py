@@ -15,6 +15,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..atomic import OutputSet
+from ..kinematics.plausibility import design_warnings
 from ..optimise.nlp import NlpResult, solve
 from ..optimise.problem import Problem
 from .loader import Study
@@ -65,6 +66,7 @@ class StudyResult:
     targets: dict[str, TargetResult]
     quantities: dict[str, float | None]
     hardpoint_texts: dict[str, str]
+    warnings: list[str] = field(default_factory=list)      # suspicious, not wrong
     hardpoint_files: dict[str, str] = field(default_factory=dict)
 
     @property
@@ -97,6 +99,7 @@ class StudyResult:
                        "starts": n.starts, "objective": _num(n.objective), "kkt": n.kkt,
                        "history": n.history},
             "conflicts": n.conflicts,
+            "warnings": self.warnings,
             "quantities": self.quantities,
             "inputs": {p: _num(v) for p, v in n.values.items()},
             "hardpoint_files": self.hardpoint_files,
@@ -128,7 +131,13 @@ def evaluate(study: Study, progress=None) -> StudyResult:
             t.name, t.ref.name, t.kind, goal, t.tolerance, _num(nlp.predicted.get(t.name)),
             ver.value, t.unit, ver.passed, ver.agrees, over,
             list(ver.range) if ver.range else None, ver.message)
-    return StudyResult(study, problem, nlp, variables, targets, quantities, texts)
+    warnings = []
+    for a, am in problem.axles.items():                # the final design, as verified
+        design = {k.split(".", 1)[1]: (float("nan") if v is None else v)
+                  for k, v in quantities.items() if k.startswith(a + ".")}
+        hp = am.hardpoints_at(nlp.values, problem.states[0])
+        warnings += [f"{a}: {w}" for w in design_warnings(hp, design)]
+    return StudyResult(study, problem, nlp, variables, targets, quantities, texts, warnings)
 
 
 def _provenance(study: Study, axle: str, status: str) -> str:
