@@ -28,7 +28,8 @@ def cmd_check(args) -> int:
         return 0
     if args.quantities:
         from .optimise.quantities import names, resolve
-        for name in names(tuple(problem.axles)):
+        given = {i.path: i.value for i in study.inputs}
+        for name in names(tuple(problem.axles), given, problem.states):
             q = resolve(name, tuple(problem.axles), problem.states).quantity
             print(f"{name}\t{q.unit}\t{q.description}")
         return 0

@@ -9,12 +9,19 @@ optimised hardpoint files read back. So a quantity is written once and serves bo
 and a quantity whose verification must be a different computation (a simulation
 against a condensed formula) gives its own ``verify``.
 
-Adding a quantity is one :func:`register` call next to its model.
+Adding a quantity is one :func:`register` call in a module of
+:mod:`suspopt.optimise.quantity_sets` (one module per model family: ride, braking,
+strut, adjuster ...); every module there is loaded before the registry is read. A
+quantity declares the study inputs it ``needs`` so that a target naming it without
+them is refused at load time, and the "every quantity" listings leave it out.
 """
 
 from __future__ import annotations
 
 import difflib
+import importlib
+import math
+import pkgutil
 from dataclasses import dataclass
 from typing import Callable
 
@@ -38,6 +45,7 @@ class Quantity:
     fn: Callable                      # fn(ctx, axle, state, z) -> value (z: travel, mm)
     over_travel: bool = False         # meaningful at wheel-travel stations
     verify: Callable | None = None    # independent evaluation, when not fn itself
+    needs: Callable | None = None     # needs(axle, state) -> input paths that must be given
 
     @property
     def scale(self) -> float:
@@ -64,6 +72,14 @@ class QuantityRef:
         f = self.quantity.verify or self.quantity.fn
         return f(ctx, self.axle, self.state, z)
 
+    def missing(self, values, states) -> list[str]:
+        """The input paths it needs that ``values`` (path -> number) lacks or has as
+        NaN; ``states`` the study's load states (the first is the design state)."""
+        if self.quantity.needs is None:
+            return []
+        paths = self.quantity.needs(self.axle, self.state or states[0])
+        return [p for p in paths if not math.isfinite(values.get(p, math.nan))]
+
 
 QUANTITIES: dict[str, Quantity] = {}
 
@@ -85,11 +101,35 @@ for _name, (_unit, _desc) in METRICS.items():
     register(_metric_quantity(_name, _unit, _desc))
 
 
-def names(axles=AXLES) -> list[str]:
-    """Every concrete quantity name for the given axles (design state)."""
+_LOADED = False
+
+
+def _load_sets() -> None:
+    """Import every module of :mod:`suspopt.optimise.quantity_sets` (they register)."""
+    global _LOADED
+    if not _LOADED:
+        _LOADED = True
+        from . import quantity_sets
+        for mod in pkgutil.iter_modules(quantity_sets.__path__):
+            importlib.import_module(f"{quantity_sets.__name__}.{mod.name}")
+
+
+def registry() -> dict[str, Quantity]:
+    _load_sets()
+    return QUANTITIES
+
+
+def names(axles=AXLES, values=None, states=("",)) -> list[str]:
+    """Every concrete quantity name for the given axles (design state); with
+    ``values`` (input path -> number) only those whose needs are met."""
     out = []
-    for pattern, q in QUANTITIES.items():
-        out += [pattern.format(axle=a) for a in axles] if q.per_axle else [pattern]
+    for pattern, q in registry().items():
+        for name in [pattern.format(axle=a) for a in axles] if q.per_axle else [pattern]:
+            if values is not None and q.needs is not None:
+                axle = name.split(".")[0] if q.per_axle else None
+                if QuantityRef(name, q, axle, "").missing(values, states):
+                    continue
+            out.append(name)
     return out
 
 
@@ -101,13 +141,14 @@ def resolve(name: str, axles, states, *, file: str | None = None,
         raise InputError(f"unknown load state {state!r} in {name!r} (the study has "
                          f"{', '.join(states) or 'no load states'})", file=file, key=key)
     head, _, rest = base.partition(".")
-    if head in AXLES and "{axle}." + rest in QUANTITIES:
+    reg = registry()
+    if head in AXLES and "{axle}." + rest in reg:
         if head not in axles:
             raise InputError(f"{name!r} names the {head} axle, which the study does not "
                              "have", file=file, key=key)
-        return QuantityRef(name, QUANTITIES["{axle}." + rest], head, state)
-    if base in QUANTITIES and not QUANTITIES[base].per_axle:
-        return QuantityRef(name, QUANTITIES[base], None, state)
+        return QuantityRef(name, reg["{axle}." + rest], head, state)
+    if base in reg and not reg[base].per_axle:
+        return QuantityRef(name, reg[base], None, state)
     close = difflib.get_close_matches(base, names(axles), n=1, cutoff=0.7)
     hint = f"did you mean {close[0]!r}?" if close else "see `suspopt check --quantities`"
     raise InputError(f"unknown quantity {name!r} ({hint})", file=file, key=key)

@@ -131,6 +131,11 @@ class Study:
             named = () if self.states == (IMPLICIT_STATE,) else self.states
             ref = resolve(t.quantity, tuple(axles), named, file=self.file,
                           key=f"{key}.quantity")
+            missing = ref.missing({i.path: i.value for i in self.inputs}, self.states)
+            if missing:
+                raise InputError(f"{t.quantity} needs {', '.join(missing)}, which the "
+                                 "study does not give", file=self.file,
+                                 key=f"{key}.quantity")
             if (t.over_travel_mm is not None or t.curve is not None) and \
                     not ref.quantity.over_travel:
                 raise InputError(f"{t.quantity} is not a function of wheel travel",

@@ -45,7 +45,8 @@ def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str,
     ctx = NumericContext(problem, values, hps)
     out = {t.name: _verify_target(t, ctx, predicted.get(t.name)) for t in problem.targets}
     quantities = {}
-    for name in names(tuple(problem.axles)):
+    given = {i.path: i.value for i in problem.inputs}
+    for name in names(tuple(problem.axles), given, problem.states):
         ref = resolve(name, tuple(problem.axles), problem.states)
         try:
             v = float(ref.verify(ctx, 0.0))
