@@ -25,7 +25,7 @@ so the side load is differentiable in the hardpoints, the spring seats and the p
 The rod is then a beam loaded by ``F_D`` at the top mount and held at the rod guide
 (distance ``l1`` below the top mount) and at the piston (``l2`` below the guide):
 ``R_A = -F_D (l1 + l2) / l2`` at the guide, ``R_B = F_D l1 / l2`` at the piston, and the
-sliding friction they cause is ``mu (|R_A| + |R_B|)``.
+sliding friction they cause is ``mu (|R_A| + |R_B|)`` (:func:`rod_reactions`).
 
 The axial load of the lower arm's pivot axis is shared by its two pivots in a ratio
 that rigid pivots leave undetermined (the bushings' axial rates decide it); it is
@@ -113,16 +113,20 @@ def strut_balance(pts: dict, F_cp, F_wc, side_sign) -> dict:
     return out
 
 
-def rod_reactions(F_D, l1, l2, mu):
-    """Rod guide and piston reactions on the rod (N) and the friction they cause.
+def rod_reactions(F_D, l1, l2):
+    """Rod guide and piston reactions on the rod (N): ``(R_A, R_B)``.
 
-    ``F_D`` (N, normal to the rod) acts at the top mount; the guide is ``l1`` (mm) below
-    it, the piston ``l2`` (mm) below the guide. Returns ``(R_A, R_B, friction_N)`` with
-    ``R_A = -F_D (l1 + l2) / l2`` (guide), ``R_B = F_D l1 / l2`` (piston) and
-    ``friction = mu (|R_A| + |R_B|) = mu |F_D| (2 l1 + l2) / l2``."""
-    R_A = -F_D * (l1 + l2) / l2
-    R_B = F_D * l1 / l2
-    return R_A, R_B, mu * (ca.norm_2(R_A) + ca.norm_2(R_B))
+    ``F_D`` (N, normal to the rod: a vector, or its magnitude) acts at the top mount;
+    the guide is ``l1`` (mm) below it, the piston ``l2`` (mm) below the guide. Force and
+    moment balance of the rod: ``R_A = -F_D (l1 + l2) / l2``, ``R_B = F_D l1 / l2``."""
+    return -F_D * (l1 + l2) / l2, F_D * l1 / l2
+
+
+def rod_friction(side_load, l1, l2, mu):
+    """Sliding friction (N) of guide and piston, ``mu (|R_A| + |R_B|)``, for a side load
+    magnitude (N) and spacings ``0 < l1, l2`` (mm): ``mu F (2 l1 + l2) / l2``."""
+    R_A, R_B = rod_reactions(side_load, l1, l2)
+    return mu * (R_B - R_A)
 
 
 def guide_piston_spacing(damper_length, damper_length_design, guide_below_top_design,

@@ -198,7 +198,8 @@ def problem_key(problem: Problem) -> str:
          for t in problem.targets],
         [(a, repr(am.model.options), am.model.pack(am.hardpoints).tolist())
          for a, am in problem.axles.items()],
-        problem.states, problem.max_iterations, problem.tolerance]
+        problem.states, problem.max_iterations, problem.tolerance,
+        [d.outputs for d in problem.derived]]
     return hashlib.sha256(repr(parts).encode()).hexdigest()
 
 

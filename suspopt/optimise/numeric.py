@@ -1,12 +1,13 @@
 """Numeric evaluation of quantities: the counterpart of the NLP's context.
 
-``metric`` answers from the continuation solver run on given hardpoint sets (for the
-verification: the optimised files read back), over any array of wheel travels, so a
-target over travel is checked at dense stations rather than the NLP's.
+``metric`` and ``station`` answer from the continuation solver run on given hardpoint
+sets (for the verification: the optimised files read back), over any array of wheel
+travels, so a target over travel is checked at dense stations rather than the NLP's.
 """
 
 from __future__ import annotations
 
+import casadi as ca
 import numpy as np
 
 from ..geometry import HardpointSet
@@ -22,6 +23,7 @@ class NumericContext:
         self.hardpoints = hardpoints
         self._solvers: dict[tuple[str, str], CornerSolver] = {}
         self._tables: dict[tuple, dict] = {}
+        self._poses: dict[tuple, np.ndarray] = {}
 
     def input(self, path: str) -> float:
         return self.values[path]
@@ -49,3 +51,23 @@ class NumericContext:
                 self._tables[key] = {c: table[c].to_numpy() for c in table.columns}
         col = self._tables[key][name]
         return float(col[0]) if np.ndim(z) == 0 else col
+
+    def poses(self, axle: str, z, state: str) -> np.ndarray:
+        """Knuckle poses (6 x n) at travels z, by the continuation solver."""
+        zs = np.atleast_1d(np.asarray(z, float))
+        key = (axle, self.problem.state(state), zs.tobytes())
+        if key not in self._poses:
+            self._poses[key] = self.solver(axle, state).solve(zs).q
+        return self._poses[key]
+
+    def station(self, axle: str, fn, z, state: str, paths):
+        """A :class:`~.stations.StationFunction`'s output at travel(s) z on the solved
+        poses: an n_out vector for a scalar z, else n_out x len(z)."""
+        zs = np.atleast_1d(np.asarray(z, float))
+        s = self.solver(axle, state)
+        n = zs.size
+        a = np.array([self.values[p] for p in paths], float)
+        out = np.array(fn.function(s.model).map(n)(
+            self.poses(axle, zs, state), zs[None, :], np.tile(s.p[:, None], (1, n)),
+            ca.DM(np.tile(a[:, None], (1, n)))))
+        return out[:, 0] if np.ndim(z) == 0 else out

@@ -8,6 +8,7 @@ solves it; the result is read back by the same names.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -30,6 +31,20 @@ class DesignVariable:
     def scale(self) -> float:
         """Half the bound width: the optimiser works on (value - baseline) / scale."""
         return max(0.5 * (self.upper - self.lower), 1e-6)
+
+
+@dataclass(frozen=True)
+class Derived:
+    """Inputs computed from other inputs: ``outputs`` (paths) = ``fn(get)``, with
+    ``get(path)`` another input's value -- a number, or in the NLP an expression of the
+    decision variables -- so that moving a design input (a spring inclination) moves the
+    inputs made from it (the spring seats) in the NLP, the results and the files alike."""
+
+    outputs: tuple[str, ...]
+    fn: Callable
+
+    def apply(self, get) -> dict:
+        return dict(zip(self.outputs, self.fn(get)))
 
 
 @dataclass(frozen=True)
@@ -135,6 +150,7 @@ class Problem:
     tolerance: float = 1e-9
     multi_start: int = 1
     seed: int = 0
+    derived: tuple[Derived, ...] = ()
 
     def state(self, name: str) -> str:
         """'' (the design state) or a named one, as a concrete state name."""
@@ -149,4 +165,6 @@ class Problem:
                 vals[v.path] = moved[v.path]
                 for t in v.tie:
                     vals[t] = self.inputs.get(t).value + delta
+        for d in self.derived:
+            vals.update({k: float(v) for k, v in d.apply(vals.__getitem__).items()})
         return vals

@@ -19,11 +19,14 @@ them is refused at load time, and the "every quantity" listings leave it out.
 from __future__ import annotations
 
 import difflib
+import fnmatch
 import importlib
 import math
 import pkgutil
 from dataclasses import dataclass
 from typing import Callable
+
+import numpy as np
 
 from ..errors import InputError
 from ..kinematics.metrics import METRICS
@@ -37,7 +40,15 @@ UNIT_SCALE = {"mm": 10.0, "deg": 1.0, "deg/mm": 0.01, "deg/deg": 0.1, "%": 10.0,
 
 @dataclass(frozen=True)
 class Quantity:
-    """An output: ``pattern`` uses ``{axle}`` for per-axle quantities."""
+    """An output: ``pattern`` uses ``{axle}`` for per-axle quantities and ``{case}`` for
+    one per name that ``cases(values)`` finds in the study's inputs (a load case, say);
+    such a quantity's ``fn``, ``verify`` and ``needs`` take the name as a last argument.
+
+    ``parts`` = "largest" (or "smallest"): the quantity is the largest (smallest) of
+    several values, and ``fn`` returns them all (a column in the NLP, an array whose
+    first axis runs over them numerically). The NLP holds every part to a target (an
+    epigraph for minimise, a bound on each for max), which is exact and smooth where a
+    max() is not; the reported value is the largest (smallest) part."""
 
     pattern: str
     unit: str
@@ -46,6 +57,8 @@ class Quantity:
     over_travel: bool = False         # meaningful at wheel-travel stations
     verify: Callable | None = None    # independent evaluation, when not fn itself
     needs: Callable | None = None     # needs(axle, state) -> input paths that must be given
+    parts: str | None = None          # "largest" | "smallest": see above
+    cases: Callable | None = None     # cases(values) -> the names that fill {case}
 
     @property
     def scale(self) -> float:
@@ -54,6 +67,15 @@ class Quantity:
     @property
     def per_axle(self) -> bool:
         return "{axle}" in self.pattern
+
+    def allows(self, kind: str, lower, upper) -> bool:
+        """Whether a target of this kind can hold it (a largest part may be minimised
+        or bounded above, a smallest maximised or bounded below)."""
+        if self.parts == "largest":
+            return kind == "minimise" or (kind == "bounds" and lower is None)
+        if self.parts == "smallest":
+            return kind == "maximise" or (kind == "bounds" and upper is None)
+        return True
 
 
 @dataclass(frozen=True)
@@ -64,21 +86,40 @@ class QuantityRef:
     quantity: Quantity
     axle: str | None
     state: str                        # load state ("" = the design state)
+    case: str | None = None           # what fills the pattern's {case}
+
+    @property
+    def _extra(self) -> tuple:
+        return () if self.case is None else (self.case,)
 
     def evaluate(self, ctx, z=0.0):
-        return self.quantity.fn(ctx, self.axle, self.state, z)
+        """The value in the NLP (every part, for a quantity of parts)."""
+        return self.quantity.fn(ctx, self.axle, self.state, z, *self._extra)
 
     def verify(self, ctx, z=0.0):
         f = self.quantity.verify or self.quantity.fn
-        return f(ctx, self.axle, self.state, z)
+        v = f(ctx, self.axle, self.state, z, *self._extra)
+        if self.quantity.parts == "largest":
+            return np.max(np.asarray(v, float), axis=0)
+        if self.quantity.parts == "smallest":
+            return np.min(np.asarray(v, float), axis=0)
+        return v
 
     def missing(self, values, states) -> list[str]:
         """The input paths it needs that ``values`` (path -> number) lacks or has as
         NaN; ``states`` the study's load states (the first is the design state)."""
         if self.quantity.needs is None:
             return []
-        paths = self.quantity.needs(self.axle, self.state or states[0])
-        return [p for p in paths if not math.isfinite(values.get(p, math.nan))]
+        paths = self.quantity.needs(self.axle, self.state or states[0], *self._extra)
+        return [p for p in paths if not _given(p, values)]
+
+
+def _given(path: str, values) -> bool:
+    """A needed path is finite in ``values``; a pattern (``load_cases.*.ax_g``) needs
+    at least one finite match."""
+    if "*" in path:
+        return any(fnmatch.fnmatchcase(p, path) and math.isfinite(v) for p, v in values.items())
+    return math.isfinite(values.get(path, math.nan))
 
 
 QUANTITIES: dict[str, Quantity] = {}
@@ -124,12 +165,15 @@ def names(axles=AXLES, values=None, states=("",)) -> list[str]:
     ``values`` (input path -> number) only those whose needs are met."""
     out = []
     for pattern, q in registry().items():
-        for name in [pattern.format(axle=a) for a in axles] if q.per_axle else [pattern]:
-            if values is not None and q.needs is not None:
-                axle = name.split(".")[0] if q.per_axle else None
-                if QuantityRef(name, q, axle, "").missing(values, states):
+        cases = [None] if q.cases is None else \
+            (q.cases(values) if values is not None else ["<case>"])
+        for case in cases:
+            for axle in axles if q.per_axle else [None]:
+                name = pattern.format(axle=axle, case=case)
+                if values is not None and q.needs is not None and \
+                        QuantityRef(name, q, axle, "", case).missing(values, states):
                     continue
-            out.append(name)
+                out.append(name)
     return out
 
 
@@ -149,6 +193,19 @@ def resolve(name: str, axles, states, *, file: str | None = None,
         return QuantityRef(name, reg["{axle}." + rest], head, state)
     if base in reg and not reg[base].per_axle:
         return QuantityRef(name, reg[base], None, state)
+    for pattern, q in reg.items():                  # one per case: <prefix>{case}
+        if q.cases is None or not pattern.endswith("{case}"):
+            continue
+        prefix = pattern[:-len("{case}")]
+        axle = head if q.per_axle else None
+        if q.per_axle and (head not in AXLES or not prefix.startswith("{axle}.")):
+            continue
+        pre = prefix.format(axle=axle)
+        if base.startswith(pre) and len(base) > len(pre):
+            if q.per_axle and head not in axles:
+                raise InputError(f"{name!r} names the {head} axle, which the study does "
+                                 "not have", file=file, key=key)
+            return QuantityRef(name, q, axle, state, base[len(pre):])
     close = difflib.get_close_matches(base, names(axles), n=1, cutoff=0.7)
     hint = f"did you mean {close[0]!r}?" if close else "see `suspopt check --quantities`"
     raise InputError(f"unknown quantity {name!r} ({hint})", file=file, key=key)

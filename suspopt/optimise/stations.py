@@ -1,13 +1,17 @@
 """The NLP's travel stations: where the quantities meet the kinematics.
 
-:class:`NlpContext` answers a quantity's ``metric(axle, name, z, state)`` with a
-stand-in symbol; once every target has asked, each axle's stations become one mapped SX
-function of the station's decision variables (pose, pose sensitivities, the moved
-parameters), and :func:`derivatives` builds the NLP's exact derivatives by the chain
-rule through it (:func:`derivatives`).
+:class:`NlpContext` answers a quantity's ``metric(axle, name, z, state)`` -- and its
+``station(axle, fn, z, state, paths)``, the output of a :class:`StationFunction` of the
+station's pose (a force balance at that position, say) -- with a stand-in symbol; once
+every target has asked, each axle's stations become one mapped SX function of the
+station's decision variables (pose, pose sensitivities, the moved parameters), and
+:func:`derivatives` builds the NLP's exact derivatives by the chain rule through it.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -21,6 +25,30 @@ POSE_SCALE = np.array([1.0, 1.0, 1.0, 0.01, 0.01, 0.01])   # mm and Cayley param
 SENS_SCALE = {"qz": np.array([1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3]),
               "qzz": np.array([1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-5]),
               "qr": np.array([0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-3])}
+
+
+@dataclass(frozen=True, eq=False)
+class StationFunction:
+    """A function of one station's knuckle pose that a quantity evaluates like a metric.
+
+    ``build(model)`` returns a CasADi function ``f(q, z, p, a)`` of the pose q at wheel
+    travel z (zero rack and roll), the axle model's parameter vector p at the load
+    state, and ``a``: the values of the input paths the quantity passes (in order); its
+    output is a column of ``n_out``. The NLP evaluates it on the station's pose
+    variables (exact derivatives through it), the numeric context on the continuation
+    solver's poses (:mod:`.numeric`)."""
+
+    name: str
+    n_out: int
+    build: Callable
+    _built: dict = field(default_factory=dict, repr=False)
+
+    def function(self, model) -> ca.Function:
+        """The function for a kinematic model (built once per model structure)."""
+        key = model.options
+        if key not in self._built:
+            self._built[key] = self.build(model)
+        return self._built[key]
 
 
 class NlpContext:
@@ -40,7 +68,10 @@ class NlpContext:
             self.expr[v.path] = v.baseline + delta
             for t in v.tie:
                 self.expr[t] = problem.inputs.get(t).value + delta
+        for d in problem.derived:
+            self.expr.update(d.apply(self.expr.__getitem__))
         self.requests: dict[tuple[str, str, float, str], ca.MX] = {}
+        self.calls: dict[tuple, ca.MX] = {}
         self._p: dict[tuple[str, str], ca.MX] = {}
 
     def input(self, path: str):
@@ -59,6 +90,14 @@ class NlpContext:
             self.requests[key] = ca.MX.sym(f"m{len(self.requests)}")
         return self.requests[key]
 
+    def station(self, axle: str, fn: StationFunction, z: float, state: str, paths):
+        """The output (n_out column) of station function ``fn`` at travel z, its ``a``
+        the inputs at ``paths``."""
+        key = (axle, self.problem.state(state), float(z), fn, tuple(paths))
+        if key not in self.calls:
+            self.calls[key] = ca.MX.sym(f"c{len(self.calls)}", fn.n_out)
+        return self.calls[key]
+
     def assemble(self, add):
         """Every axle's stations (see :class:`Stations`), their constraints through
         ``add``, and the value of every requested metric: (stations, stand-ins,
@@ -66,12 +105,16 @@ class NlpContext:
         stations, holders, values = [], [], []
         for axle, am in self.problem.axles.items():
             reqs = {k: v for k, v in self.requests.items() if k[0] == axle}
-            st = Stations(self, axle, am, reqs)
+            calls = {k: v for k, v in self.calls.items() if k[0] == axle}
+            st = Stations(self, axle, am, reqs, calls)
             stations.append(st)
             st.constrain(add)
             for k, holder in reqs.items():
                 holders.append(holder)
                 values.append(st.value(k[1], k[3], k[2]))
+            for k, holder in calls.items():
+                holders.append(holder)
+                values.append(st.call_value(k))
         return stations, holders, values
 
 
@@ -82,14 +125,16 @@ class Stations:
     sensitivities the metrics need, and the model parameters that the design variables
     move (``pv``, affine in the moves); ``pc`` the parameters that stay constant.
     ``phi`` stacks the closure residual, the branch indicators, the sensitivity
-    residuals and the requested metrics of every load state. Being one small function
+    residuals, the requested metrics of every load state and the requested station
+    functions (their inputs ``a`` join the parameters). Being one small function
     of ``w``, its Hessian is generated once symbolically (:func:`derivatives`), not once
     per station."""
 
-    def __init__(self, ctx: NlpContext, axle: str, am, reqs):
+    def __init__(self, ctx: NlpContext, axle: str, am, reqs, calls=None):
         m = am.model
+        calls = calls or {}
         self.axle = axle
-        self.zs = sorted({0.0} | {k[2] for k in reqs})
+        self.zs = sorted({0.0} | {k[2] for k in reqs} | {k[2] for k in calls})
         n = self.n = len(self.zs)
         needs = set()
         for k in reqs:
@@ -98,10 +143,13 @@ class Stations:
             needs.add("qz")
         self.kinds = [k for k in SENSITIVITIES if k in needs]
         self.states = [ctx.problem.state("")] + sorted(
-            {k[1] for k in reqs} - {ctx.problem.state("")})
+            ({k[1] for k in reqs} | {k[1] for k in calls}) - {ctx.problem.state("")})
         self.names = {s: tuple(sorted({k[3] for k in reqs if k[1] == s})) for s in self.states}
+        # station-function calls, grouped by (state, function, input paths)
+        self.groups = list(dict.fromkeys(k[1:2] + k[3:5] for k in calls))
         # parameters: the ones the moves reach are decision inputs, the rest constants
-        P = ca.vertcat(*(ctx.p(axle, s) for s in self.states))
+        P = ca.vertcat(*(ctx.p(axle, s) for s in self.states),
+                       *(ca.vertcat(*(ctx.input(p) for p in g[2])) for g in self.groups))
         moved = [i for i in range(P.numel()) if ca.depends_on(P[i], ctx.xs)] \
             if ctx.xs.numel() else []
         fixed = [i for i in range(P.numel()) if i not in set(moved)]
@@ -129,6 +177,12 @@ class Stations:
                 f = m.station_metrics(self.names[s])
                 parts.append((s, f(q, zs_, Ps[j * np_:(j + 1) * np_],
                                    *(sens[k] for k in SENSITIVITIES))))
+        a0 = len(self.states) * np_
+        for g in self.groups:
+            j, na = self.states.index(g[0]), len(g[2])
+            f = g[1].function(m)
+            parts.append((g, f(q, zs_, Ps[j * np_:(j + 1) * np_], Ps[a0:a0 + na])))
+            a0 += na
         self.rows, r0 = {}, 0
         for name, e in parts:
             self.rows[name] = slice(r0, r0 + e.numel())
@@ -154,6 +208,10 @@ class Stations:
     def value(self, state: str, name: str, z: float):
         rows = self.rows[state]
         return self.PHI[rows.start + self.names[state].index(name), self.zs.index(z)]
+
+    def call_value(self, key):
+        """A station-function call's output column (key as in :attr:`NlpContext.calls`)."""
+        return self.PHI[self.rows[key[1:2] + key[3:5]], self.zs.index(key[2])]
 
 
 def derivatives(x, f, g, stations) -> dict[str, ca.Function]:

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 
 from ..errors import InputError, KinematicsError
@@ -20,7 +21,7 @@ from ..inputs import load_toml, read_text
 from ..kinematics.model import AXES
 from ..kinematics.solver import CornerSolver
 from ..optimise.inputs import Input, InputSet, point_path
-from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
+from ..optimise.problem import AxleModel, Derived, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
 from ..schema import parse_model
 from .schema import NOT_YET, READ_ONLY, StudyFile
@@ -39,6 +40,7 @@ class Study:
     inputs: InputSet
     states: tuple[str, ...]
     notes: tuple[str, ...] = ()                  # tables read whose models arrive later
+    derived: tuple[Derived, ...] = ()            # inputs made from other inputs
 
     @property
     def name(self) -> str:
@@ -59,7 +61,8 @@ class Study:
         targets = self._targets(axles)
         s = self.spec.solver
         problem = Problem(self.inputs, axles, self.states, variables, targets,
-                          s.max_iterations, s.tolerance, s.multi_start, s.seed)
+                          s.max_iterations, s.tolerance, s.multi_start, s.seed,
+                          self.derived)
         self._check_reach(problem)
         return problem
 
@@ -67,9 +70,15 @@ class Study:
     def _variables(self) -> list[DesignVariable]:
         out, seen = [], {}
         boxes = self._boxes()
+        made = {p: d for d in self.derived for p in d.outputs}
         for k, v in enumerate(self.spec.variables):
             key = f"variables[{k}]"
             inp = self._finite_input(v.path, f"{key}.path")
+            for path in [v.path] + list(v.tie):
+                if path in made:
+                    raise InputError(f"{path} is generated from [strut] "
+                                     "spring_inclination_deg and spring_offset_mm: make "
+                                     "those the variables", file=self.file, key=key)
             if v.path in seen:
                 raise InputError(f"{v.path} is already a variable ({seen[v.path]})",
                                  file=self.file, key=f"{key}.path")
@@ -131,6 +140,12 @@ class Study:
             named = () if self.states == (IMPLICIT_STATE,) else self.states
             ref = resolve(t.quantity, tuple(axles), named, file=self.file,
                           key=f"{key}.quantity")
+            if not ref.quantity.allows(t.kind, t.min, t.max):
+                what = "largest" if ref.quantity.parts == "largest" else "smallest"
+                goal = "minimise it or give it a max" if what == "largest" else \
+                    "maximise it or give it a min"
+                raise InputError(f"{t.quantity} is the {what} of several values: a target "
+                                 f"can {goal}", file=self.file, key=key)
             missing = ref.missing({i.path: i.value for i in self.inputs}, self.states)
             if missing:
                 raise InputError(f"{t.quantity} needs {', '.join(missing)}, which the "
@@ -234,10 +249,52 @@ def load_study(path) -> Study:
                              file=file, key=f"axle.{axle}.hardpoints")
         hps[axle] = hp
     states = tuple(spec.load_states) or (IMPLICIT_STATE,)
-    inputs = InputSet(_inputs(spec, hps, file))
+    derived = _strut_seats(spec, hps, file)
+    inputs = _inputs(spec, hps, file)
+    given = {i.path: i.value for i in inputs}
+    for d in derived:                         # the baseline holds the generated values
+        given.update({k: float(v) for k, v in d.apply(given.__getitem__).items()})
+    inputs = InputSet([Input(i.path, given[i.path], i.unit, i.description) for i in inputs])
     notes = tuple(f"{file}: [{k}] is read and checked; it is used by {what}"
                   for k, what in READ_ONLY.items() if k in data)
-    return Study(file, sha, spec, hps, inputs, states, notes)
+    return Study(file, sha, spec, hps, inputs, states, notes, derived)
+
+
+def _strut_seats(spec: StudyFile, hps: dict[str, HardpointSet], file: str
+                 ) -> tuple[Derived, ...]:
+    """The [strut] table checked against its axle; the spring seats it generates (from
+    an inclination and an offset) as derived inputs."""
+    st = spec.strut
+    if st is None:
+        return ()
+    hp = hps.get(st.axle)
+    if hp is None or hp.type != "macpherson":
+        why = "the study has no such axle" if hp is None else f"it is a {hp.type} corner"
+        raise InputError(f"[strut] describes the {st.axle} axle's MacPherson strut, but "
+                         f"{why}", file=file, key="strut.axle")
+    length = float(np.linalg.norm(hp["strut_top"] - hp["strut_lower"]))
+    if st.guide_below_top_mm is not None and st.guide_below_top_mm >= length:
+        raise InputError(f"{st.guide_below_top_mm:g} mm puts the rod guide below the "
+                         f"strut's lower point ({length:.1f} mm from the top mount)",
+                         file=file, key="strut.guide_below_top_mm")
+    if st.spring_inclination_deg is None:
+        return ()
+    from ..dynamics.spring_axis import inclined_spring_seats
+
+    a, s = st.axle, hp.side_sign
+    pre = f"axle.{a}.strut."
+
+    def seats(get):
+        top = ca.vertcat(*(get(point_path(a, "strut_top", c)) for c in AXES))
+        low = ca.vertcat(*(get(point_path(a, "strut_lower", c)) for c in AXES))
+        up, lo = inclined_spring_seats(top, low, s, get(pre + "spring_inclination_deg"),
+                                       get(pre + "spring_offset_mm"),
+                                       get(pre + "spring_seat_distance_mm"))
+        return [up[i] for i in range(3)] + [lo[i] for i in range(3)]
+
+    outputs = tuple(point_path(a, n, c) for n in ("spring_upper", "spring_lower")
+                    for c in AXES)
+    return (Derived(outputs, seats),)
 
 
 def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[Input]:
@@ -291,6 +348,24 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
         add("braking.mu", b.mu, "-", "tyre-road friction coefficient")
         add("braking.reaction_time_s", b.reaction_time_s, "s", "driver reaction time")
         add("braking.build_up_time_s", b.build_up_time_s, "s", "brake build-up time")
+    if spec.strut is not None and spec.strut.axle in hps:
+        st, hp = spec.strut, hps[spec.strut.axle]
+        pre = f"axle.{st.axle}.strut."
+        for key, unit, what in (
+                ("guide_below_top_mm", "mm", "rod guide below the top mount at design"),
+                ("guide_spacing_mm", "mm", "rod guide to piston at design"),
+                ("friction_coefficient", "-", "rod guide and piston friction coefficient"),
+                ("spring_inner_diameter_mm", "mm", "coil inner diameter"),
+                ("damper_body_diameter_mm", "mm", "damper tube outer diameter")):
+            add(pre + key, getattr(st, key), unit, what)
+        if st.spring_inclination_deg is not None:
+            add(pre + "spring_inclination_deg", st.spring_inclination_deg, "deg",
+                "spring axis inclination about the top mount (+ lower seat outboard)")
+            add(pre + "spring_offset_mm", st.spring_offset_mm or 0.0, "mm",
+                "spring upper seat offset from the top mount (+ outboard)")
+            add(pre + "spring_seat_distance_mm",
+                np.linalg.norm(hp["spring_lower"] - hp["spring_upper"]), "mm",
+                "spring seat to seat (the hardpoint file's)")
     for c in spec.load_cases:
         for key, unit, what in (("ax_g", "g", "longitudinal acceleration"),
                                 ("ay_g", "g", "lateral acceleration"),

@@ -84,13 +84,55 @@ class Braking(Strict):
 
 
 class LoadCase(Strict):
-    """``[[load_cases]]``: accelerations in g for the strut forces (models arrive with
-    the strut-load issue; read and checked now)."""
+    """``[[load_cases]]``: a quasi-static state of the vehicle for the strut forces
+    (``<axle>.strut_side_load_N``): accelerations in g, steady load transfer."""
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
-    ax_g: float = Field(0.0, ge=-3, le=3)
-    ay_g: float = Field(0.0, ge=-3, le=3)
-    vertical_factor: float = Field(1.0, ge=0, le=5)
+    ax_g: float = Field(0.0, ge=-3, le=3, description="longitudinal acceleration, g "
+                        "(+ forward; braking is negative)")
+    ay_g: float = Field(0.0, ge=-3, le=3, description="lateral acceleration, g (+ toward "
+                        "+y: a left-hand turn)")
+    vertical_factor: float = Field(1.0, ge=0, le=5, description="factor on every weight "
+                                   "(1 at rest, above 1 over a bump)")
+
+
+class Strut(Strict):
+    """``[strut]``: the MacPherson strut of one axle: the spring axis (generated from an
+    inclination and an offset, replacing the hardpoint file's spring seats), the rod
+    guide and piston for the rod reactions and friction, and the coil/damper packaging.
+    Its numbers are inputs ``axle.<axle>.strut.<key>``."""
+
+    axle: Literal["front", "rear"] = Field("front", description="the MacPherson axle")
+    spring_inclination_deg: float | None = Field(
+        None, ge=-45, le=45, description="spring axis about the top mount in the strut's "
+        "front view, deg: + swings the lower seat outboard (the axis leans inward at its "
+        "top), - inboard; the seats are generated from it")
+    spring_offset_mm: float | None = Field(
+        None, ge=-150, le=150, description="spring upper seat from the top-mount pivot "
+        "along the strut's outboard front-view normal, mm (with spring_inclination_deg)")
+    guide_below_top_mm: float | None = Field(
+        None, gt=0, le=1500, description="rod guide below the top-mount pivot along the "
+        "strut axis at design, mm")
+    guide_spacing_mm: float | None = Field(
+        None, gt=0, le=1500, description="rod guide to piston at design, mm")
+    friction_coefficient: float | None = Field(
+        None, ge=0, le=1, description="sliding friction of the rod guide and the piston")
+    spring_inner_diameter_mm: float | None = Field(
+        None, gt=0, le=600, description="coil inner diameter, mm")
+    damper_body_diameter_mm: float | None = Field(
+        None, gt=0, le=300, description="damper tube outer diameter, mm")
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if self.spring_offset_mm is not None and self.spring_inclination_deg is None:
+            raise ValueError("spring_offset_mm needs spring_inclination_deg (the seats are "
+                             "generated from both)")
+        d, b = self.spring_inner_diameter_mm, self.damper_body_diameter_mm
+        if d is not None and b is not None and d <= b:
+            raise ValueError(f"spring_inner_diameter_mm {d:g} must exceed "
+                             f"damper_body_diameter_mm {b:g} (the coil goes round the "
+                             "damper)")
+        return self
 
 
 class SweepParameter(Strict):
@@ -234,6 +276,7 @@ class StudyFile(Strict):
     brakes: Brakes = Brakes()
     braking: Braking | None = None
     load_cases: list[LoadCase] = Field(default_factory=list)
+    strut: Strut | None = None
     sweep: Sweep | None = None
     variables: list[Variable] = Field(default_factory=list)
     targets: list[Target] = Field(default_factory=list)
@@ -256,9 +299,7 @@ class StudyFile(Strict):
 
 
 #: tables whose keys arrive with later issues: refused by name
-NOT_YET = {"ride": "the ride models", "strut": "the strut-load models",
-           "adjuster": "the height-adjuster models"}
+NOT_YET = {"ride": "the ride models", "adjuster": "the height-adjuster models"}
 #: tables read and checked now whose models arrive later: what uses them
 READ_ONLY = {"braking": "the braking models (no braking.* quantities yet)",
-             "load_cases": "the strut-load models (no strut_side_load_N yet)",
              "sweep": "`suspopt sweep` (batch sweeps)"}

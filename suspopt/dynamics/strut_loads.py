@@ -1,0 +1,124 @@
+"""Strut loads of a corner over wheel travel and load cases: one compiled function.
+
+:func:`strut_function` builds ``f(q, z, p, a)``: the strut balance of
+:mod:`.strut` at knuckle pose ``q`` (wheel travel ``z``, zero rack) of a kinematic
+model with parameters ``p``, for the load case and vehicle data ``a``
+(:data:`CASE_INPUTS`, then :data:`ROD_INPUTS` when rod outputs are asked for). The
+optimiser evaluates it on its pose variables, :func:`side_load_table` (and the
+verification) on the continuation solver's poses, vectorised with ``map`` over
+stations x load cases.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+
+from ..kinematics.metrics import design_values
+from ..kinematics.solver import CornerSolver
+from .corner_loads import corner_forces
+from .strut import (corner_positions, guide_piston_spacing, rod_friction, rod_reactions,
+                    strut_balance)
+
+#: the load case and vehicle entries of ``a``, in order
+CASE_INPUTS = ("ax_g", "ay_g", "vertical_factor", "mass_kg", "front_fraction",
+               "unsprung_mass_kg")
+#: then, for the rod-guide and piston outputs
+ROD_INPUTS = ("guide_below_top_mm", "guide_spacing_mm", "friction_coefficient")
+#: the side load's magnitude is smoothed at zero, sqrt(|F|^2 + eps^2) - eps, so that its
+#: derivatives exist everywhere (an optimum may drive it to zero); it differs from |F|
+#: by less than eps
+SIDE_LOAD_EPS_N = 0.01
+
+OUTPUTS = {
+    "side_load_N": ("N", "damper-rod side load at the top mount, |F_D| (normal to the strut)"),
+    "side_load_lateral_N": ("N", "side load along the front-view normal, + outboard"),
+    "side_load_longitudinal_N": ("N", "side load along u x e1 (about rearward on a left corner)"),
+    "spring_force_N": ("N", "spring compression force along its axis"),
+    "tierod_force_N": ("N", "tie-rod tension"),
+    "ball_joint_force_N": ("N", "lower ball-joint force magnitude"),
+    "top_mount_x_N": ("N", "top-mount force on the strut and spring, x"),
+    "top_mount_y_N": ("N", "top-mount force on the strut and spring, y"),
+    "top_mount_z_N": ("N", "top-mount force on the strut and spring, z"),
+    "tyre_load_N": ("N", "tyre vertical load"),
+    "balance_residual_N": ("N", "largest force/moment imbalance (moments per 1000 mm)"),
+    "guide_reaction_N": ("N", "rod-guide reaction on the rod, magnitude"),
+    "piston_reaction_N": ("N", "piston reaction on the rod, magnitude"),
+    "friction_N": ("N", "sliding friction of guide and piston, mu (|R_A| + |R_B|)"),
+}
+ROD_OUTPUTS = ("guide_reaction_N", "piston_reaction_N", "friction_N")
+
+
+def smooth_norm(v, eps=SIDE_LOAD_EPS_N):
+    return ca.sqrt(ca.sumsqr(v) + eps ** 2) - eps
+
+
+def strut_function(model, outputs=tuple(OUTPUTS)) -> ca.Function:
+    """``f(q, z, p, a)`` -> the named :data:`OUTPUTS` (a column), for kinematic model
+    ``model`` (a MacPherson corner). ``a`` holds :data:`CASE_INPUTS` (accelerations in
+    g, vehicle mass kg, static front share, unsprung corner mass kg), then
+    :data:`ROD_INPUTS` (mm, mm, -) if a rod output is asked for."""
+    if model.kind != "macpherson":
+        raise ValueError("the strut balance needs a MacPherson corner")
+    rod = any(o in ROD_OUTPUTS for o in outputs)
+    na = len(CASE_INPUTS) + (len(ROD_INPUTS) if rod else 0)
+    q, z = ca.SX.sym("q", 6), ca.SX.sym("z")
+    p, a = ca.SX.sym("p", len(model.layout)), ca.SX.sym("a", na)
+    P, V = model.layout.unpack(p)
+    s = model.side_sign
+    pts = corner_positions(model, q, p)
+    _, half_track = design_values(P, V["loaded_radius_mm"], s)
+    o = model.options
+    F_cp, F_wc, Fz = corner_forces(
+        a[0], a[1], a[2], a[3], a[4], V["cg_height_mm"], V["wheelbase_mm"],
+        2 * half_track, V["brake_front_fraction"], V["drive_front_fraction"], a[5], s,
+        front=o.axle == "front", brakes_inboard=o.brakes == "inboard")
+    b = strut_balance(pts, F_cp, F_wc, s)
+    side = smooth_norm(b["rod_top"])
+    val = {"side_load_N": side,
+           "side_load_lateral_N": b["side_load_lateral_N"],
+           "side_load_longitudinal_N": b["side_load_longitudinal_N"],
+           "spring_force_N": b["spring_compression_N"],
+           "tierod_force_N": b["tierod_tension_N"],
+           "ball_joint_force_N": ca.norm_2(b["ball_joint"]),
+           "top_mount_x_N": b["top_mount"][0], "top_mount_y_N": b["top_mount"][1],
+           "top_mount_z_N": b["top_mount"][2], "tyre_load_N": Fz,
+           "balance_residual_N": ca.norm_inf(b["residual"])}
+    if rod:
+        L = ca.norm_2(P["strut_top"] - pts["strut_lower"])
+        L0 = ca.norm_2(P["strut_top"] - P["strut_lower"])
+        l1, l2 = guide_piston_spacing(L, L0, a[6], a[7])
+        R_A, R_B = rod_reactions(side, l1, l2)
+        val["guide_reaction_N"] = -R_A
+        val["piston_reaction_N"] = R_B
+        val["friction_N"] = rod_friction(side, l1, l2, a[8])
+    return ca.Function("strut_loads", [q, z, p, a], [ca.vertcat(*(val[k] for k in outputs))],
+                       ["q", "z", "p", "a"], ["out"], {"cse": True})
+
+
+def side_load_table(hp, cases: dict, vehicle: dict, travel_mm, rod: dict | None = None,
+                    outputs=None) -> pd.DataFrame:
+    """Strut loads per load case over wheel travel: one row per (case, travel).
+
+    ``cases``: name -> {"ax_g", "ay_g", "vertical_factor"}; ``vehicle``: {"mass_kg",
+    "front_fraction", "unsprung_mass_kg"} (the CG height and wheelbase are the hardpoint
+    set's); ``rod``: {"guide_below_top_mm", "guide_spacing_mm", "friction_coefficient"}
+    for the guide/piston reactions and friction. Poses from the continuation solver;
+    every (case, travel) pair in one mapped call."""
+    outputs = tuple(outputs or (o for o in OUTPUTS if rod is not None or o not in ROD_OUTPUTS))
+    solver = CornerSolver(hp)
+    z = np.asarray(travel_mm, float).ravel()
+    q = solver.solve(z).q
+    f = strut_function(solver.model, outputs)
+    names = list(cases)
+    rows = [[cases[c][k] for k in CASE_INPUTS[:3]] + [vehicle[k] for k in CASE_INPUTS[3:]]
+            + ([rod[k] for k in ROD_INPUTS] if rod is not None else []) for c in names]
+    A = np.repeat(np.array(rows, float).T, z.size, axis=1)
+    n = A.shape[1]
+    out = np.array(f.map(n)(np.tile(q, len(names)), np.tile(z, len(names))[None, :],
+                            np.tile(solver.p[:, None], (1, n)), A))
+    df = pd.DataFrame(out.T, columns=outputs)
+    df.insert(0, "travel_mm", np.tile(z, len(names)))
+    df.insert(0, "case", np.repeat(names, z.size))
+    return df
