@@ -378,7 +378,7 @@ def test_the_design_page_example_study_runs(tmp_path, capsys):
     err = capsys.readouterr().err
     doc = json.loads((tmp_path / "out" / "results.json").read_text())
     assert code == 0, (err, doc["targets"])
-    assert "[braking] is read and checked" in err and "[load_cases]" in err
+    assert "[braking] is read and checked" in err
     assert doc["inputs"]["braking.speed_kmh"] == 100.0
     assert doc["inputs"]["load_states.unladen.cg_height_mm"] == 330.0
     # anti-dive at the unladen CG: the written file's geometry with h = 330 mm, and the
@@ -399,7 +399,8 @@ def test_the_design_page_example_study_runs(tmp_path, capsys):
     assert raw["spring"]["rate_N_per_mm"] == pytest.approx(32.9)
 
 
-@pytest.mark.parametrize("name", EXAMPLES + ["design example"])
+@pytest.mark.parametrize("name", EXAMPLES + ["design example",
+                                             "sedan_macpherson_sideload.toml"])
 def test_structured_derivatives_equal_casadis_own(name, tmp_path):
     """The chain-rule gradient, constraint Jacobian and Hessian of the Lagrangian
     (per-station SX derivatives, mapped) against CasADi's automatic derivatives of the

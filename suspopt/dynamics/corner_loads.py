@@ -12,8 +12,8 @@ steady load transfer, written here in its minimal form (the braking issue's
 * lateral transfer ``lltd M g ay h / t`` from the inner to the outer corner, with the
   axle's share ``lltd`` of the total transfer (the caller's choice; the strut module
   takes the static weight share, i.e. a roll-stiffness split equal to the weight split);
-* cornering force ``Fy = ay Fz`` on every tyre (each tyre works at the same share of
-  its load, so the axles' side forces sum to ``M g ay``);
+* cornering force ``Fy = ay Fz1`` on every tyre, ``Fz1`` its load at ``n = 1`` (each
+  tyre works at the same share of its load, so the side forces sum to ``M g ay``);
 * braking force ``ax M g b / 2`` per corner (b the axle's brake share, equal left and
   right), drive force the same with the drive share, each only when its sign applies.
 
@@ -54,8 +54,9 @@ def corner_forces(ax_g, ay_g, vertical_factor, mass_kg, front_fraction, cg_heigh
                                cg_height_mm, wheelbase_mm, track_mm,
                                front_fraction if front else 1 - front_fraction, front)
     Fz = 0.5 * Fz_axle - side_sign * dlat      # ay > 0 (left turn) unloads the left side
-    Fy = ay_g * Fz
     W = mass_kg * G
+    share = front_fraction if front else 1 - front_fraction
+    Fy = ay_g * (Fz - 0.5 * (vertical_factor - 1) * W * share)
     b = brake_share if front else 1 - brake_share
     d = drive_share if front else 1 - drive_share
     Fx = 0.5 * W * ax_g * ca.if_else(ax_g < 0, b, d)

@@ -122,8 +122,9 @@ class Stations:
     """One axle's travel stations as one mapped SX function ``phi = Phi(w, z, pc)``.
 
     ``w`` holds a station's decision variables: the scaled pose, the scaled pose
-    sensitivities the metrics need, and the model parameters that the design variables
-    move (``pv``, affine in the moves); ``pc`` the parameters that stay constant.
+    sensitivities the metrics need, and the scaled moves ``xv`` when they reach the
+    model's parameters (which are SX functions of them: affine for plain variables and
+    ties, nonlinear for derived inputs); ``pc`` the parameters that stay constant.
     ``phi`` stacks the closure residual, the branch indicators, the sensitivity
     residuals, the requested metrics of every load state and the requested station
     functions (their inputs ``a`` join the parameters). Being one small function
@@ -157,7 +158,12 @@ class Stations:
         # the SX station function
         qs = ca.SX.sym("q", 6)
         ss = {k: ca.SX.sym(k, 6) for k in self.kinds}
-        pvs, pcs, zs_ = ca.SX.sym("pv", len(moved)), ca.SX.sym("pc", len(fixed)), ca.SX.sym("z")
+        # the moved parameters as SX functions of the moves themselves: affine for plain
+        # variables and ties, nonlinear for derived inputs (spring seats from an
+        # inclination), so the station inputs stay affine in the decision vector
+        xvs = ca.SX.sym("xv", ctx.xs.numel() if moved else 0)
+        pcs, zs_ = ca.SX.sym("pc", len(fixed)), ca.SX.sym("z")
+        pvs = ca.Function("pv", [ctx.xs], [P[moved]]).expand()(xvs) if moved else ca.SX(0, 1)
         Ps = ca.SX.zeros(P.numel())
         for j, i in enumerate(moved):
             Ps[i] = pvs[j]
@@ -187,14 +193,14 @@ class Stations:
         for name, e in parts:
             self.rows[name] = slice(r0, r0 + e.numel())
             r0 += e.numel()
-        self.w = ca.vertcat(qs, *(ss[k] for k in self.kinds), pvs)
+        self.w = ca.vertcat(qs, *(ss[k] for k in self.kinds), xvs)
         self.sx = (self.w, zs_, pcs, ca.vertcat(*(e for _, e in parts)))
         self.phi_fn = ca.Function("stations", [self.w, zs_, pcs], [self.sx[3]])
         # the NLP's side: decision blocks, the station inputs and the output symbol
         self.blocks = [(axle, "q", self.zs, ca.MX.sym(f"q_{axle}", 6, n))]
         self.blocks += [(axle, k, self.zs, ca.MX.sym(f"{k}_{axle}", 6, n)) for k in self.kinds]
-        pv = P[moved] if moved else ca.MX(0, 1)
-        self.W = ca.vertcat(*(b[3] for b in self.blocks), ca.repmat(pv, 1, n))
+        xv = ctx.xs if moved else ca.MX(0, 1)
+        self.W = ca.vertcat(*(b[3] for b in self.blocks), ca.repmat(xv, 1, n))
         self.zrow, self.pc = ca.DM(self.zs).T, pc
         self.PHI = ca.MX.sym(f"phi_{axle}", r0, n)
         self.phi_value = self.phi_fn.map(n)(self.W, self.zrow, self.pc)

@@ -1,0 +1,166 @@
+"""The strut side-load study end to end: seed 003's front strut, its side load minimised
+by the spring axis; the verification re-checked with an independent numpy balance on
+the written file; bad [strut] inputs refused in one line."""
+
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from suspopt.cli import main
+from suspopt.dynamics.corner_loads import corner_forces
+from suspopt.geometry import load_hardpoints
+from suspopt.kinematics.solver import CornerSolver
+from test_strut import _points_np, _reference_balance
+
+STUDY = ROOT / "studies" / "sedan_macpherson_sideload.toml"
+TEXT = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+CASES = {"static": (0.0, 0.0, 1.0), "braking": (-0.8, 0.0, 1.0), "cornering": (0.0, 0.7, 1.0),
+         "brake_in_turn": (-0.5, 0.5, 1.0), "bump": (0.0, 0.0, 2.0)}
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("sideload")
+    code = main(["run", str(STUDY), "--out", str(d / "out"), "--quiet"])
+    doc = json.loads((d / "out" / "results.json").read_text())
+    return code, doc, load_hardpoints(d / "out" / doc["hardpoint_files"]["front"])
+
+
+def side_loads(hp, z):
+    """|F_D| per load case (rows) and travel (columns): numpy balance, solver poses."""
+    hp = hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": 550.0}))
+    s = CornerSolver(hp)
+    sol = s.solve(z)
+    half_track = abs(_points_np(hp, s, np.zeros(6))["contact_point"][1])
+    out = np.zeros((len(CASES), len(z)))
+    for i, (ax, ay, n) in enumerate(CASES.values()):
+        Fc, Fw, _ = (np.array(v).ravel() for v in corner_forces(
+            ax, ay, n, 1849.22, 0.55, 550.0, 2720.43, 2 * half_track, 0.70, 1.0, 49.5,
+            1.0, True))
+        for k in range(len(z)):
+            ref = _reference_balance(_points_np(hp, s, sol.q[:, k]), Fc, Fw, 1.0)
+            out[i, k] = np.linalg.norm(ref["rod_top"])
+    return out
+
+
+def test_side_load_study_meets_its_targets_and_the_balance_confirms(run):
+    code, doc, hp = run
+    assert code == 0
+    assert doc["status"] == "optimal"
+    assert all(t["pass"] and t["agrees"] for t in doc["targets"]), doc["targets"]
+    t = {t["name"]: t for t in doc["targets"]}
+    z = np.linspace(-30.0, 30.0, 61)                        # the verification's stations
+    opt = side_loads(hp, z)
+    assert t["front.strut_side_load_N"]["verified"] == pytest.approx(opt.max(), abs=0.02)
+    for i, c in enumerate(CASES):
+        assert doc["quantities"][f"front.strut_side_load_N.{c}"] == pytest.approx(
+            opt[i, 30], abs=0.02)
+    # the coaxial spring of the start: the largest side load falls by several hundred N
+    src = load_hardpoints(ROOT / "hardpoints" / "sedan_macpherson_front.toml")
+    P = src.points
+    u = (P["strut_top"] - P["strut_lower"]) / np.linalg.norm(P["strut_top"] - P["strut_lower"])
+    L = np.linalg.norm(P["spring_lower"] - P["spring_upper"])
+    base = side_loads(src.replace({"spring_upper": P["strut_top"],
+                                   "spring_lower": P["strut_top"] - L * u}), z)
+    assert 300.0 < base.max() - opt.max() < 2000.0
+    assert 300.0 < base[0, 30] - opt[0, 30]                 # static, design position
+
+
+def test_written_spring_seats_are_the_optimised_inclination_and_offset(run):
+    code, doc, hp = run
+    var = {v["name"]: v["optimised"] for v in doc["variables"]}
+    beta, e = var["axle.front.strut.spring_inclination_deg"], var["axle.front.strut.spring_offset_mm"]
+    P = hp.points
+    u = (P["strut_top"] - P["strut_lower"]) / np.linalg.norm(P["strut_top"] - P["strut_lower"])
+    d = P["spring_lower"] - P["spring_upper"]
+    assert np.linalg.norm(d) == pytest.approx(290.6996, abs=1e-3)    # Table 1's seat distance
+    assert math.degrees(math.acos(-d @ u / np.linalg.norm(d))) == pytest.approx(abs(beta), abs=1e-4)
+    assert np.linalg.norm(P["spring_upper"] - P["strut_top"]) == pytest.approx(abs(e), abs=1e-4)
+    assert np.sign(P["spring_lower"][1] - P["strut_top"][1]) == np.sign(beta) or beta == 0
+    # the coil (inner diameter 150 mm) clears the 50 mm damper tube at the lower seat
+    r = P["spring_lower"] - P["strut_top"]
+    assert np.linalg.norm(r - (r @ u) * u) <= 50.0 + 1e-5
+    assert doc["quantities"]["front.spring_inclination_deg"] == pytest.approx(beta, abs=1e-9)
+
+
+def test_the_strut_quantities_are_listed_per_case(capsys):
+    assert main(["check", str(STUDY), "--quantities"]) == 0
+    out = capsys.readouterr().out
+    for c in CASES:
+        assert f"front.strut_side_load_N.{c}" in out
+    assert "front.strut_friction_N" in out and "front.spring_clearance_mm" in out
+
+
+def sub(old, new):
+    def edit(s):
+        assert old in s, old
+        return s.replace(old, new, 1)
+    return edit
+
+
+BAD = [
+    ("strut key typo", sub("guide_spacing_mm = 120.0", "guide_spacing = 120.0"),
+     r"strut\.guide_spacing: unknown key \(did you mean 'guide_spacing_mm'\?\)"),
+    ("coil inside the damper", sub("spring_inner_diameter_mm = 150.0",
+                                   "spring_inner_diameter_mm = 45.0"),
+     r"strut: spring_inner_diameter_mm 45 must exceed damper_body_diameter_mm 50"),
+    ("offset alone", sub("spring_inclination_deg = 0.0", ""),
+     r"strut: spring_offset_mm needs spring_inclination_deg"),
+    ("guide below the strut", sub("guide_below_top_mm = 150.0", "guide_below_top_mm = 600.0"),
+     r"strut\.guide_below_top_mm: 600 mm puts the rod guide below the strut's lower point"),
+    ("strut on the rear", sub('axle = "front"', 'axle = "rear"'),
+     r"strut\.axle: \[strut\] describes the rear axle's MacPherson strut, but the study has "
+     r"no such axle"),
+    ("equal on a largest", sub("minimise = 1.0", "equal = 500.0\ntolerance = 10.0"),
+     r"targets\[0\]: front\.strut_side_load_N is the largest of several values: a target "
+     r"can minimise it or give it a max"),
+    ("unknown case", sub('quantity = "front.strut_side_load_N"',
+                         'quantity = "front.strut_side_load_N.brakng"'),
+     r"targets\[0\]\.quantity: front\.strut_side_load_N\.brakng needs "
+     r"load_cases\.brakng\.ax_g, which the study does not give"),
+    ("no load cases", lambda s: s[:s.index("[[load_cases]]")] + s[s.index("[[variables]]"):],
+     r"targets\[0\]\.quantity: front\.strut_side_load_N needs load_cases\.\*\.ax_g"),
+    ("no vehicle mass", lambda s: re.sub(r"\[load_states\.laden\]\n(.*\n){3}", "", s),
+     r"front\.strut_side_load_N needs load_states\.design\.cg_height_mm, "
+     r"load_states\.design\.mass_kg"),
+    ("variable on a generated seat",
+     lambda s: s + '\n[[variables]]\npath = "axle.front.hardpoints.spring_lower.y"\n'
+                   'range = [-5.0, 5.0]\n',
+     r"variables\[3\]: axle\.front\.hardpoints\.spring_lower\.y is generated from \[strut\]"),
+    ("inclination out of range", sub("spring_inclination_deg = 0.0", "spring_inclination_deg = 60.0"),
+     r"strut\.spring_inclination_deg: Input should be less than or equal to 45"),
+    ("clearance maximised is fine but min target on a smallest with max",
+     sub('quantity = "front.spring_clearance_mm"\nmin = 0.0',
+         'quantity = "front.spring_clearance_mm"\nmax = 10.0'),
+     r"front\.spring_clearance_mm is the smallest of several values: a target can "
+     r"maximise it or give it a min"),
+]
+
+
+@pytest.mark.parametrize("name,edit,pattern", BAD, ids=[b[0] for b in BAD])
+def test_bad_strut_input(capsys, tmp_path, name, edit, pattern):
+    f = tmp_path / "study.toml"
+    f.write_text(edit(TEXT))
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert str(f) in lines[0]
+    assert re.search(pattern, lines[0]), lines[0]
+    assert not (tmp_path / "out").exists()
+
+
+def test_strut_table_on_a_double_wishbone_axle_is_refused(capsys, tmp_path):
+    text = (ROOT / "studies" / "minicar_front_kinematics.toml").read_text().replace(
+        '"../hardpoints/', f'"{ROOT}/hardpoints/') + '\n[strut]\nguide_spacing_mm = 100.0\n'
+    f = tmp_path / "study.toml"
+    f.write_text(text)
+    assert main(["check", str(f)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert re.search(r"strut\.axle: \[strut\] describes the front axle's MacPherson strut, "
+                     r"but it is a double_wishbone corner", err), err
