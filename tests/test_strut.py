@@ -22,7 +22,7 @@ from suspopt.dynamics.spring_axis import (inclined_spring_seats, spring_axis_ang
                                           spring_clearance)
 from suspopt.dynamics.strut import (corner_positions, guide_piston_spacing, rod_friction,
                                     rod_reactions, strut_balance)
-from suspopt.dynamics.strut_loads import side_load_table, strut_function
+from suspopt.dynamics.strut_loads import inclination_sweep, side_load_table, strut_function
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics import CornerSolver
 
@@ -231,36 +231,29 @@ def test_seed003_side_load_falls_as_the_spring_leans_inward(sedan):
     an inclination of about 16-17 deg cancels; the thesis reports about 800 N less with
     the spring leaning inward. The side load's lateral part must fall strictly with the
     inclination, its magnitude until the cancelling angle."""
-    s = CornerSolver(sedan)
-    m = s.model
-    f = _balance(m)
-    W = np.array([0.0, 0.0, 4500.0])
-    P = sedan.points
-    L = np.linalg.norm(P["spring_lower"] - P["spring_upper"])
-    names = m.layout.names
-    lateral, side = [], []
-    for beta in range(-20, 21):
-        up, lo = inclined_spring_seats(ca.DM(P["strut_top"]), ca.DM(P["strut_lower"]),
-                                       1.0, float(beta), 0.0, L)
-        p = s.p.copy()
-        for i, a in enumerate("xyz"):
-            p[names.index(f"spring_upper.{a}")] = float(up[i])
-            p[names.index(f"spring_lower.{a}")] = float(lo[i])
-        FD = np.array(f(np.zeros(6), p, W, np.zeros(3))[3]).ravel()
-        # the outboard front-view normal of the strut axis
-        u = (P["strut_top"] - P["strut_lower"]) / np.linalg.norm(P["strut_top"] - P["strut_lower"])
-        e1 = np.array([0, 1.0, 0]) - u[1] * u
-        lateral.append(FD @ e1 / np.linalg.norm(e1))
-        side.append(np.linalg.norm(FD))
-    lateral, side = np.array(lateral), np.array(side)
+    W = 4500.0
+    hp = sedan.replace(vehicle=sedan.vehicle.model_copy(update={"cg_height_mm": 550.0}))
+    df = inclination_sweep(hp, {"static": dict(ax_g=0.0, ay_g=0.0, vertical_factor=1.0)},
+                           dict(mass_kg=2 * W / (G * 0.5), front_fraction=0.5,
+                                unsprung_mass_kg=0.0),
+                           clearance=dict(spring_inner_diameter_mm=150.0,
+                                          damper_body_diameter_mm=50.0,
+                                          guide_below_top_mm=120.0))
+    assert list(df.inclination_deg) == list(range(-20, 21))
+    lateral, side = df.side_load_lateral_N.to_numpy(), df.side_load_N.to_numpy()
     assert np.all(np.diff(lateral) < 0)
-    assert 0.25 * 4500 < lateral[20] < 0.40 * 4500            # coaxial: ~0.3 W
-    null = np.interp(0.0, -lateral, np.arange(-20, 21))        # where the lateral part is 0
+    assert 0.25 * W < lateral[20] < 0.40 * W                # coaxial: ~0.3 W
+    null = np.interp(0.0, -lateral, np.arange(-20, 21))     # where the lateral part is 0
     assert 14.0 < null < 19.0
     k = int(math.floor(null)) + 20
-    assert np.all(np.diff(side[:k + 1]) < 0)                   # falls up to the null
-    drop = side[20] - side[40]                                  # 0 deg -> +20 deg
-    assert 400.0 < drop < 1500.0                                # several hundred N
+    assert np.all(np.diff(side[:k + 1]) < 0)                # falls up to the null
+    drop = side[20] - side[40]                               # 0 deg -> +20 deg
+    assert 400.0 < drop < 1500.0                             # several hundred N
+    # the coil clears the damper only while 290.7 sin(beta) <= 50 mm (about 9.9 deg)
+    ok = df.inclination_deg[df.clearance_mm >= 0]
+    limit = math.degrees(math.asin(50.0 / np.linalg.norm(sedan["spring_lower"]
+                                                         - sedan["spring_upper"])))
+    assert ok.min() == -math.floor(limit) and ok.max() == math.floor(limit)
 
 
 # -- the spring seats and the rod ----------------------------------------------------------
@@ -274,7 +267,7 @@ def test_spring_seats_from_inclination_and_offset(sedan):
     assert np.linalg.norm(lo - up) == pytest.approx(280.0, abs=1e-9)
     cosb = (up - lo) @ u / 280.0
     assert math.degrees(math.acos(cosb)) == pytest.approx(12.0, abs=1e-9)
-    assert lo[1] > up[1] + 7.5 * 0 + 280 * math.sin(math.radians(12)) * 0.99   # outboard
+    assert lo[1] - up[1] > 0.99 * 280 * math.sin(math.radians(12))   # seat outboard (+y)
     assert np.linalg.norm(up - P["strut_top"]) == pytest.approx(7.5, abs=1e-9)
     assert up[1] < P["strut_top"][1]                      # -7.5 mm: inboard (left corner)
     b, e, lean = (float(v) for v in spring_axis_angles(top, low, ca.DM(up), ca.DM(lo), 1.0))

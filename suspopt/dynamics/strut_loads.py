@@ -15,6 +15,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
+from ..kinematics.compiled import compiled
 from ..kinematics.metrics import design_values
 from ..kinematics.solver import CornerSolver
 from .corner_loads import corner_forces
@@ -26,9 +27,9 @@ CASE_INPUTS = ("ax_g", "ay_g", "vertical_factor", "mass_kg", "front_fraction",
                "unsprung_mass_kg")
 #: then, for the rod-guide and piston outputs
 ROD_INPUTS = ("guide_below_top_mm", "guide_spacing_mm", "friction_coefficient")
-#: the side load's magnitude is smoothed at zero, sqrt(|F|^2 + eps^2) - eps, so that its
-#: derivatives exist everywhere (an optimum may drive it to zero); it differs from |F|
-#: by less than eps
+#: the side load's magnitude is smoothed at zero, sqrt(|F|^2 + eps^2), so that its
+#: derivatives exist everywhere (an optimum may drive it to zero); it exceeds |F| by
+#: eps at zero and by eps^2 / (2 |F|) elsewhere
 SIDE_LOAD_EPS_N = 0.01
 
 OUTPUTS = {
@@ -51,7 +52,7 @@ ROD_OUTPUTS = ("guide_reaction_N", "piston_reaction_N", "friction_N")
 
 
 def smooth_norm(v, eps=SIDE_LOAD_EPS_N):
-    return ca.sqrt(ca.sumsqr(v) + eps ** 2) - eps
+    return ca.sqrt(ca.sumsqr(v) + eps ** 2)
 
 
 def strut_function(model, outputs=tuple(OUTPUTS)) -> ca.Function:
@@ -97,6 +98,9 @@ def strut_function(model, outputs=tuple(OUTPUTS)) -> ca.Function:
                        ["q", "z", "p", "a"], ["out"], {"cse": True})
 
 
+_COMPILED: dict = {}      # (model options, outputs)[, n] -> compiled strut function[, mapped]
+
+
 def side_load_table(hp, cases: dict, vehicle: dict, travel_mm, rod: dict | None = None,
                     outputs=None) -> pd.DataFrame:
     """Strut loads per load case over wheel travel: one row per (case, travel).
@@ -110,15 +114,53 @@ def side_load_table(hp, cases: dict, vehicle: dict, travel_mm, rod: dict | None 
     solver = CornerSolver(hp)
     z = np.asarray(travel_mm, float).ravel()
     q = solver.solve(z).q
-    f = strut_function(solver.model, outputs)
+    key = (solver.model.options, outputs)
+    if key not in _COMPILED:
+        _COMPILED[key] = compiled(strut_function(solver.model, outputs))
+    f = _COMPILED[key]
+    n = z.size * len(cases)
+    if (key, n) not in _COMPILED:
+        _COMPILED[key, n] = f.map(n)
     names = list(cases)
     rows = [[cases[c][k] for k in CASE_INPUTS[:3]] + [vehicle[k] for k in CASE_INPUTS[3:]]
             + ([rod[k] for k in ROD_INPUTS] if rod is not None else []) for c in names]
     A = np.repeat(np.array(rows, float).T, z.size, axis=1)
-    n = A.shape[1]
-    out = np.array(f.map(n)(np.tile(q, len(names)), np.tile(z, len(names))[None, :],
+    out = np.array(_COMPILED[key, n](np.tile(q, len(names)), np.tile(z, len(names))[None, :],
                             np.tile(solver.p[:, None], (1, n)), A))
     df = pd.DataFrame(out.T, columns=outputs)
     df.insert(0, "travel_mm", np.tile(z, len(names)))
     df.insert(0, "case", np.repeat(names, z.size))
     return df
+
+
+def inclination_sweep(hp, cases: dict, vehicle: dict, betas_deg=range(-20, 21),
+                      offset_mm: float = 0.0, travel_mm=0.0, clearance: dict | None = None
+                      ) -> pd.DataFrame:
+    """Side load against the spring-axis inclination (seed 003's sweep: -20 to +20 deg in
+    1 deg steps by default): the seats generated about the top mount
+    (:func:`.spring_axis.inclined_spring_seats`, the hardpoint set's seat-to-seat
+    distance), the strut loads per load case at the given travel(s); with ``clearance``
+    ({"spring_inner_diameter_mm", "damper_body_diameter_mm", "guide_below_top_mm"}) the
+    coil/damper clearance too. One row per (inclination, case, travel)."""
+    from .spring_axis import inclined_spring_seats, spring_clearance
+
+    P = hp.points
+    top, low = ca.DM(P["strut_top"]), ca.DM(P["strut_lower"])
+    length = float(np.linalg.norm(P["spring_lower"] - P["spring_upper"]))
+    frames = []
+    for beta in betas_deg:
+        up, lo = inclined_spring_seats(top, low, hp.side_sign, float(beta), offset_mm, length)
+        h = hp.replace({"spring_upper": np.array(up).ravel(),
+                        "spring_lower": np.array(lo).ravel()})
+        df = side_load_table(h, cases, vehicle, np.atleast_1d(travel_mm),
+                             outputs=("side_load_N", "side_load_lateral_N",
+                                      "side_load_longitudinal_N", "spring_force_N"))
+        if clearance is not None:
+            c = spring_clearance(top, low, up, lo, hp.side_sign,
+                                 clearance["spring_inner_diameter_mm"],
+                                 clearance["damper_body_diameter_mm"],
+                                 clearance["guide_below_top_mm"])
+            df["clearance_mm"] = min(float(v) for v in c)
+        df.insert(0, "inclination_deg", float(beta))
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)
