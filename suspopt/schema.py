@@ -41,6 +41,15 @@ PLAUSIBLE: dict[str, tuple[float, float, str]] = {
     "ax_g": (-5.0, 5.0, "a longitudinal acceleration (g)"),
     "ay_g": (-5.0, 5.0, "a lateral acceleration (g)"),
     "vertical_factor": (0.0, 10.0, "a vertical load factor"),
+    "length_mm": (1000.0, 25000.0, "a vehicle length (mm)"),
+    "height_mm": (500.0, 5000.0, "a vehicle (roof) height (mm)"),
+    "lever_mm": (20.0, 1000.0, "an anti-roll-bar lever arm (mm)"),
+    "diameter_mm": (1.0, 200.0, "a diameter (mm)"),
+    "active_length_mm": (50.0, 3000.0, "an anti-roll-bar active length (mm)"),
+    "piston_radius_mm": (5.0, 150.0, "a cylinder bore radius (mm)"),
+    "rod_radius_mm": (1.0, 100.0, "a piston-rod radius (mm)"),
+    "accumulator_volume_l": (0.01, 50.0, "an accumulator volume (litres)"),
+    "precharge_bar": (0.5, 500.0, "a gas precharge pressure (bar)"),
 }
 
 

@@ -90,11 +90,12 @@ def transcribe(problem: Problem) -> _Transcription:
         s = t.scale
         n = v.numel()
         if t.kind == "equal":
-            add(t.name, (v - t.goal) / s, -1.0, 1.0)
+            band = 1.0 - t.margin / s
+            add(t.name, (v - t.goal) / s, -band, band)
             f += ca.sumsqr((v - t.goal) / s) / n
         elif t.kind == "bounds":
-            add(t.name, v / s, -np.inf if t.lower is None else t.lower / s,
-                np.inf if t.upper is None else t.upper / s)
+            add(t.name, v / s, -np.inf if t.lower is None else (t.lower + t.margin) / s,
+                np.inf if t.upper is None else (t.upper - t.margin) / s)
         elif t.kind == "curve":
             f += ca.sumsqr((v - t.curve_at(t.stations)) / s) / n
         else:
@@ -194,7 +195,7 @@ def problem_key(problem: Problem) -> str:
         [(i.path, i.value) for i in problem.inputs],
         [(v.path, v.baseline, v.lower, v.upper, v.tie) for v in problem.variables],
         [(t.name, t.ref.name, t.kind, t.stations.tolist(), t.goal, t.tolerance, t.lower,
-          t.upper, t.weight, None if t.curve is None else [c.tolist() for c in t.curve])
+          t.upper, t.margin, t.weight, None if t.curve is None else [c.tolist() for c in t.curve])
          for t in problem.targets],
         [(a, repr(am.model.options), am.model.pack(am.hardpoints).tolist())
          for a, am in problem.axles.items()],

@@ -22,6 +22,14 @@ class NumericContext:
         self.hardpoints = hardpoints
         self._solvers: dict[tuple[str, str], CornerSolver] = {}
         self._tables: dict[tuple, dict] = {}
+        self._memo: dict = {}
+
+    def memo(self, key, build):
+        """A verification computation shared by the quantities that read it (a ramp,
+        a simulation): built once per context."""
+        if key not in self._memo:
+            self._memo[key] = build()
+        return self._memo[key]
 
     def input(self, path: str) -> float:
         return self.values[path]

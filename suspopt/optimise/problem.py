@@ -52,6 +52,7 @@ class TargetSpec:
     weight: float = 1.0
     curve: tuple[np.ndarray, np.ndarray] | None = None   # (travel_mm, value)
     key: str = ""                          # where it is in the study file (messages)
+    margin: float = 0.0                    # the NLP keeps this far inside bounds/tolerance
 
     @property
     def unit(self) -> str:

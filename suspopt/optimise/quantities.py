@@ -98,7 +98,8 @@ def _metric_quantity(metric: str, unit: str, description: str) -> Quantity:
 
 
 for _name, (_unit, _desc) in METRICS.items():
-    register(_metric_quantity(_name, _unit, _desc))
+    if _name != "wheel_rate_N_per_mm":       # the ride set's, at the load state
+        register(_metric_quantity(_name, _unit, _desc))
 
 
 _LOADED = False

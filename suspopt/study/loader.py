@@ -165,7 +165,7 @@ class Study:
             out.append(TargetSpec(
                 name, ref, t.kind, stations, verify, goal=t.equal, tolerance=t.tolerance,
                 lower=t.min, upper=t.max, weight=t.minimise or t.maximise or 1.0,
-                curve=curve, key=key))
+                curve=curve, key=key, margin=t.margin or 0.0))
         return out
 
     def _curve(self, rel: str, ref, key):
@@ -273,12 +273,29 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
             "N/mm", "tyre vertical rate")
         add(pre + "damping_N_s_per_m", ad.damping_N_s_per_m, "N s/m", "wheel damping")
         add(pre + "arb_N_m_per_deg", ad.arb_N_m_per_deg, "N m/deg", "anti-roll bar")
+        if ad.bar is not None:
+            b = ad.bar
+            for key, unit, what in (("torsional_rate_N_m_per_rad", "N m/rad", "twist rate"),
+                                    ("diameter_mm", "mm", "diameter"),
+                                    ("active_length_mm", "mm", "active length"),
+                                    ("shear_modulus_MPa", "MPa", "shear modulus"),
+                                    ("lever_mm", "mm", "lever arm"),
+                                    ("installation_ratio", "-", "installation ratio")):
+                add(pre + "bar." + key, getattr(b, key), unit, f"anti-roll bar {what}")
+        if ad.his is not None:
+            for key, unit in (("piston_radius_mm", "mm"), ("rod_radius_mm", "mm"),
+                              ("accumulator_volume_l", "l"), ("precharge_bar", "bar"),
+                              ("liquid_volume_l", "l"), ("polytropic_index", "-"),
+                              ("motion_ratio", "-")):
+                add(pre + "his." + key, getattr(ad.his, key), unit, f"HIS {key}")
     add("vehicle.wheelbase_mm", shared("vehicle.wheelbase_mm", "wheelbase_mm",
                                        spec.vehicle.wheelbase_mm), "mm", "wheelbase")
     add("vehicle.c_factor_mm_per_rev", shared("vehicle.c_factor_mm_per_rev",
                                               "c_factor_mm_per_rev",
                                               spec.vehicle.c_factor_mm_per_rev),
         "mm/rev", "rack travel per steering-wheel turn")
+    add("vehicle.length_mm", spec.vehicle.length_mm, "mm", "overall length")
+    add("vehicle.height_mm", spec.vehicle.height_mm, "mm", "roof height")
     add("vehicle.drive_front_share", shared("vehicle.drive_front_share",
                                             "drive_front_fraction", None), "-",
         "share of the drive force on the front axle")

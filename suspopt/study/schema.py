@@ -34,6 +34,10 @@ class VehicleData(Strict):
     wheelbase_mm: float | None = Field(None, description="wheelbase, mm")
     c_factor_mm_per_rev: float | None = Field(
         None, description="rack travel per steering-wheel turn, mm/rev")
+    length_mm: float | None = Field(None, description="overall length, mm (empirical "
+                                    "pitch and yaw inertias, seed 001 Eqs. 25-26)")
+    height_mm: float | None = Field(None, description="roof height, mm (empirical roll "
+                                    "inertia, seed 001 Eq. 24)")
 
 
 class LoadState(Strict):
@@ -43,6 +47,57 @@ class LoadState(Strict):
     front_fraction: float = Field(0.5, gt=0, lt=1,
                                   description="static share of the weight on the front axle")
     cg_height_mm: float = Field(description="CG height above the ground, mm")
+
+
+class Bar(Strict):
+    """``[axle.<axle>.bar]``: an anti-roll bar by its geometry (instead of
+    ``arb_N_m_per_deg``): roll stiffness k_bar·(IR·t/lever)² at the axle."""
+
+    torsional_rate_N_m_per_rad: float | None = Field(None, gt=0, description="bar twist "
+                                                     "rate; or give diameter_mm and "
+                                                     "active_length_mm")
+    diameter_mm: float | None = Field(None, description="solid round bar")
+    active_length_mm: float | None = Field(None, description="twisted length between "
+                                           "the levers")
+    shear_modulus_MPa: float = Field(79300.0, gt=1000, le=500000, description="steel "
+                                     "79300")
+    lever_mm: float = Field(description="lever arm length")
+    installation_ratio: float = Field(1.0, gt=0, le=3, description="bar-end travel / "
+                                      "wheel travel")
+
+    @model_validator(mode="after")
+    def _rate(self):
+        geometric = self.diameter_mm is not None or self.active_length_mm is not None
+        if (self.torsional_rate_N_m_per_rad is None) == (not geometric) or \
+                (geometric and (self.diameter_mm is None or self.active_length_mm is None)):
+            raise ValueError("give torsional_rate_N_m_per_rad, or diameter_mm and "
+                             "active_length_mm")
+        return self
+
+
+class His(Strict):
+    """``[axle.<axle>.his]``: a hydraulic interconnection across the axle (seed 002):
+    cross-connected double-acting cylinders, one gas accumulator per line."""
+
+    piston_radius_mm: float
+    rod_radius_mm: float
+    accumulator_volume_l: float = Field(description="total, per line")
+    precharge_bar: float = Field(description="gauge, fluid chamber empty")
+    liquid_volume_l: float = Field(ge=0, description="liquid in the accumulator at the "
+                                   "static state")
+    polytropic_index: float = Field(1.4, ge=1.0, le=1.67)
+    motion_ratio: float | None = Field(None, gt=0, le=3, description="cylinder stroke / "
+                                       "wheel travel (default: the damper's)")
+
+    @model_validator(mode="after")
+    def _sizes(self):
+        if self.rod_radius_mm >= self.piston_radius_mm:
+            raise ValueError(f"rod_radius_mm {self.rod_radius_mm:g} must be below "
+                             f"piston_radius_mm {self.piston_radius_mm:g}")
+        if self.liquid_volume_l >= self.accumulator_volume_l:
+            raise ValueError(f"liquid_volume_l {self.liquid_volume_l:g} leaves no gas in "
+                             f"accumulator_volume_l {self.accumulator_volume_l:g}")
+        return self
 
 
 class AxleData(Strict):
@@ -56,6 +111,14 @@ class AxleData(Strict):
     damping_N_s_per_m: float | None = Field(None, description="per corner at the wheel, N s/m")
     arb_N_m_per_deg: float | None = Field(None, description="anti-roll bar, axle roll "
                                                             "stiffness, N m/deg")
+    bar: Bar | None = Field(None, description="the bar by its geometry instead")
+    his: His | None = Field(None, description="hydraulic interconnection")
+
+    @model_validator(mode="after")
+    def _one_bar(self):
+        if self.bar is not None and self.arb_N_m_per_deg is not None:
+            raise ValueError("give arb_N_m_per_deg or [bar], not both")
+        return self
 
 
 class Brakes(Strict):
@@ -162,6 +225,10 @@ class Target(Strict):
         None, description="must hold over this wheel travel (default: design position)")
     stations: int | None = Field(None, ge=2, le=200,
                                  description="NLP travel stations over over_travel_mm")
+    margin: float | None = Field(None, gt=0, description="the optimiser keeps this far "
+                                 "inside min/max (or the tolerance), in the quantity's "
+                                 "unit, so that a verification by a fuller model than the "
+                                 "NLP's can confirm the target")
 
     @model_validator(mode="after")
     def _kind(self):
@@ -183,6 +250,16 @@ class Target(Strict):
             if max(abs(a), abs(b)) > 500:
                 raise ValueError(f"over_travel_mm {[a, b]} is beyond ±500 mm of wheel "
                                  "travel (metres?)")
+        if self.margin is not None:
+            if self.kind not in ("bounds", "equal"):
+                raise ValueError("margin applies to min/max and equal targets")
+            if self.kind == "equal" and self.margin >= self.tolerance:
+                raise ValueError(f"margin {self.margin:g} leaves nothing of tolerance "
+                                 f"{self.tolerance:g}")
+            if self.min is not None and self.max is not None and \
+                    self.min + 2 * self.margin > self.max:
+                raise ValueError(f"margin {self.margin:g} closes the band [{self.min:g}, "
+                                 f"{self.max:g}]")
         if self.stations is not None and self.over_travel_mm is None and self.curve is None:
             raise ValueError("stations needs over_travel_mm")
         return self
