@@ -95,9 +95,17 @@ def test_csv_reader_rejects_bad_rows(tmp_path):
         read_points_csv(f)
 
 
-def test_shipped_rear_table_is_not_among_the_hardpoint_sets():
-    assert not (HP / "minicar_rear.toml").exists()
-    assert (DATA / "minicar_rear_as_printed.toml").exists()
+def test_shipped_rear_table_is_the_printed_one_shifted_by_the_wheelbase():
+    """Table 10 as printed does not load (tests/data); the shipped rear corner is it with
+    +2350 mm in x on every point but the wheel centre (seed 001 digest, section 0.1)."""
+    import tomllib
+
+    printed = tomllib.loads((DATA / "minicar_rear_as_printed.toml").read_text())["hardpoints"]
+    shipped = tomllib.loads((HP / "minicar_rear.toml").read_text())["hardpoints"]
+    assert set(printed) == set(shipped)
+    for name, (x, y, z) in printed.items():
+        dx = 0.0 if name == "wheel_center" else 2350.0
+        assert shipped[name] == [x + dx, y, z], name
 
 
 @pytest.mark.parametrize("path", all_hardpoint_files(), ids=lambda p: p.name)

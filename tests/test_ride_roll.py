@@ -1,0 +1,278 @@
+"""Springs, roll, pitch and HIS relations against the seeds' tables and closed forms;
+the lateral-acceleration ramp against conservation laws; CasADi derivatives against
+finite differences; the minicar rates study end to end."""
+
+import json
+import math
+import re
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from suspopt.cli import main
+from suspopt.dynamics import his, roll, springs
+from suspopt.dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
+from suspopt.geometry import load_hardpoints
+from suspopt.kinematics.solver import CornerSolver
+
+g = 9.80665
+STUDY = ROOT / "studies" / "minicar_rates.toml"
+
+
+# -- seed 001, Tables 18 and 19 ----------------------------------------------------------
+@pytest.mark.parametrize("k_wheel,k_ride,defl,mr,preload", [
+    (13.46, 12.61, 13.7, 0.540, 2511.0),     # front
+    (18.57, 16.99, 9.9, 0.639, 2122.0),      # rear
+])
+def test_seed001_table18(k_wheel, k_ride, defl, mr, preload):
+    assert springs.series_rate(k_wheel, 200.0) == pytest.approx(k_ride, abs=0.006)
+    # Eq. 7 with the passenger's 75 kg over four corners
+    assert springs.static_deflection_mm(75 / 4, k_wheel) == pytest.approx(defl, abs=0.05)
+    # the preload carries the driver-only sprung corner mass 157 - 18.75 kg
+    assert springs.spring_force_N(157 - 18.75, mr) == pytest.approx(preload, abs=1.0)
+
+
+def test_seed001_eq10_rear_spring_rate():
+    # (18.57 - 6.5e-4 * 2122) / 0.639² - 19.31 = 22.79; the thesis prints 22.65 (0.6 %)
+    k = springs.spring_rate_for_wheel_rate(18.57, 0.639, 2122.0, 6.5e-4, 19.31)
+    assert k == pytest.approx(22.65, rel=0.01)
+    back = springs.wheel_rate(k, 0.639, 2122.0, 6.5e-4, 19.31)
+    assert back == pytest.approx(18.57, rel=1e-12)
+
+
+@pytest.mark.parametrize("k_wheel,expected", [(13.46, 198.0), (18.57, 273.0)])
+def test_seed001_table19(k_wheel, expected):
+    assert roll.wheel_pair_roll_stiffness(k_wheel, 1300.0) == pytest.approx(expected, rel=0.005)
+
+
+def test_seed001_pitch_gradient():
+    # Eqs. 11-13: laden 700 kg, h 350 mm, L 2350 mm, K_ride from Table 18, no anti-dive;
+    # 1.72 deg/g by hand (511.4 N per corner over 12.61 and 16.99 N/mm), printed 1.78
+    pg = roll.pitch_gradient_deg_per_g(700.0, 350.0, 2350.0, (13.46, 18.57), (200.0, 200.0),
+                                       (0.0, 0.0))
+    by_hand = math.degrees((700 * g * 0.35 / 2.35 / 2) * (1 / 12.61 + 1 / 16.99) / 2350)
+    assert pg == pytest.approx(by_hand, rel=2e-3)
+    assert pg == pytest.approx(1.78, rel=0.05)
+    # a 100 % anti-dive front and anti-lift rear leave only the tyres
+    only_tyres = roll.pitch_gradient_deg_per_g(700.0, 350.0, 2350.0, (13.46, 18.57),
+                                               (200.0, 200.0), (100.0, 100.0))
+    assert only_tyres == pytest.approx(math.degrees(2 * 700 * g * 0.35 / 2.35 / 2 / 200
+                                                    / 2350), rel=1e-12)
+
+
+# -- seed 002 ---------------------------------------------------------------------------
+def test_seed002_roll_gradient_and_spring_sizing():
+    # K_roll 5015 N m/deg, M_s 1000 kg, h 0.722 m: 1.45 deg/g with the gravity term
+    assert roll.roll_gradient_deg_per_g(1000.0, 722.0, 5015.0) == pytest.approx(1.45, abs=0.005)
+    # 1.5 Hz on 500 kg: K_w = 44413 N/m; and back
+    assert springs.rate_for_frequency(1.5, 500.0) == pytest.approx(44.413, abs=0.001)
+    assert springs.natural_frequency_hz(44.413, 500.0) == pytest.approx(1.5, abs=1e-4)
+
+
+def test_his_gas_state_model2():
+    # Model 2: V 0.2 l, precharge 50 bar with the fluid chamber empty, 0.1 l of liquid,
+    # k = 1.4: p = (50e5 + 101325) * 2^1.4 = 134.62 bar absolute (by hand)
+    p, v_gas = his.gas_state(0.2, 50.0, 0.1, 1.4)
+    assert p == pytest.approx(5101325.0 * 2 ** 1.4, rel=1e-12)
+    assert p / 1e5 == pytest.approx(134.6, abs=0.05)
+    assert v_gas == pytest.approx(1e-4)
+
+
+def test_his_modes_against_the_chamber_volume_matrix():
+    """Second formulation: line volume changes dV = B x for the cylinder strokes
+    x = (x_L, x_R), pressures dp = -beta dV, cylinder forces F = -B^T dp: K = beta B^T B;
+    its eigenvectors are heave (1, 1) and roll (1, -1)."""
+    R, r, beta = 28.0, 7.5, 3e11
+    a_p, a_r = math.pi * (R / 1000) ** 2, math.pi * (r / 1000) ** 2
+    a_u, a_d = a_p, a_p - a_r
+    # line 1: upper chamber left, lower chamber right; line 2 the others
+    B = np.array([[-a_u, a_d], [a_d, -a_u]])
+    K = beta * B.T @ B
+    heave, roll_ = his.mode_stiffness(R, r, beta)
+    assert K @ [1, 1] == pytest.approx(heave * np.array([1, 1]), rel=1e-12)
+    assert K @ [1, -1] == pytest.approx(roll_ * np.array([1, -1]), rel=1e-12)
+    assert roll_ / heave == pytest.approx(((2 * a_p - a_r) / a_r) ** 2, rel=1e-12)
+
+
+def test_his_decouples_heave_and_roll_seed002():
+    """Seed 002 validation 10 (Model 2 on the 126114 N/m spring axle, MR 1.685 wheel to
+    spring): the parallel-travel rate close to 41847 N/m and the opposite-travel rate
+    well above 4x it, tyres (300 kN/m) in series as in the thesis' wheel-input tests."""
+    mr_cyl = 1 / 1.685
+    heave, roll_m = his.mode_stiffness(28.0, 7.5, his.line_stiffness(0.2, 50.0, 0.1))
+    k_spring = 126114.0 * mr_cyl ** 2
+    k_p = springs.series_rate(k_spring + heave * mr_cyl ** 2, 300000.0)
+    k_o = springs.series_rate(k_spring + roll_m * mr_cyl ** 2, 300000.0)
+    assert k_p == pytest.approx(41847.0, rel=0.10)
+    assert k_o >= 4 * k_p
+
+
+# -- load transfer: the moment balance --------------------------------------------------
+def test_load_transfer_balances_the_overturning_moment():
+    """Sum of (transfer x track) = m g h_cg + m_s g h phi per g (the rolled CG's shift),
+    whatever the split; and a stiffer front takes a larger share."""
+    axles = {"front": dict(track_mm=1500, unsprung_mass_kg=40, roll_stiffness=900,
+                           rc_height_mm=80, loaded_radius_mm=320),
+             "rear": dict(track_mm=1480, unsprung_mass_kg=45, roll_stiffness=500,
+                          rc_height_mm=120, loaded_radius_mm=330)}
+    lt = roll.LoadTransfer(1500.0, 0.58, 550.0, 2700.0, axles)
+    total = sum(lt.transfer_N[a] * axles[a]["track_mm"] / 1000 for a in axles)
+    phi = math.radians(lt.roll_deg_per_g)
+    assert total == pytest.approx(1500 * g * 0.55 + lt.m_s * g * lt.arm_mm / 1000 * phi,
+                                  rel=1e-12)
+    stiffer = dict(axles, front=dict(axles["front"], roll_stiffness=1500))
+    assert roll.LoadTransfer(1500.0, 0.58, 550.0, 2700.0, stiffer).lltd_front > lt.lltd_front
+
+
+def test_bar_roll_stiffness_by_virtual_work():
+    """A bar twisted by IR t phi / lever stores k theta²/2: its roll stiffness is the
+    second derivative of that energy in phi, by finite differences."""
+    k_bar, lever, ir, t = 3000.0, 250.0, 0.8, 1500.0
+    energy = lambda phi: 0.5 * k_bar * (ir * t * phi / lever) ** 2          # noqa: E731
+    h = 1e-4
+    k_fd = (energy(h) - 2 * energy(0.0) + energy(-h)) / h ** 2              # N m/rad
+    assert roll.bar_roll_stiffness(k_bar, lever, ir, t) == pytest.approx(
+        k_fd * math.pi / 180, rel=1e-6)
+    # a 20 mm solid steel bar, 1 m active: G J / L = 79300 * pi 20^4/32 / 1000 N mm
+    assert roll.bar_torsional_rate(20.0, 1000.0) == pytest.approx(
+        79300 * math.pi * 20 ** 4 / 32 / 1000 / 1000, rel=1e-12)
+
+
+# -- the ramp -----------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def minicar_ramp():
+    axles = {}
+    for a, f in (("front", "minicar_front.toml"), ("rear", "minicar_rear.toml")):
+        s = CornerSolver(load_hardpoints(ROOT / "hardpoints" / f))
+        zs = np.arange(-50.0, 50.5, 1.0)
+        table = s.metrics(s.solve(zs))
+        axles[a] = (CornerCurves.from_table(table, s.design()["contact_point_x_mm"], 343.0),
+                    s.design())
+    return axles
+
+
+def test_ramp_conserves_forces_and_moments(minicar_ramp):
+    ax = {a: RampAxle(c, 30.0, 18.0, 100.0 if a == "front" else 0.0)
+          for a, (c, _) in minicar_ramp.items()}
+    ramp = RollRamp(ax, 700.0, 0.5, 350.0)
+    res = ramp.run(np.linspace(0.0, 0.3, 4))
+    fz = sum(res.fz_N.values())
+    fy = res.fy_N["front"] + res.fy_N["rear"]
+    assert fz == pytest.approx(np.full(4, 700 * g), rel=1e-8)
+    assert fy == pytest.approx(700 * g * res.ay_g, rel=1e-8, abs=1e-6)
+    # the lateral forces split as the static axle loads (yaw equilibrium about the CG)
+    assert res.fy_N["front"][1:] / fy[1:] == pytest.approx(0.5, abs=2e-3)
+    # the outer (right) wheels carry more; camber to ground of the outer wheel follows roll
+    assert np.all(np.diff(res.fz_N["front", "right"]) > 0)
+    assert res.roll_gradient_deg_per_g > 0
+
+
+def test_ramp_matches_the_condensed_formula_where_both_are_exact(minicar_ramp):
+    """With no unsprung mass and a near-rigid front bar the body barely rolls, the roll
+    centres stay put and the condensed relation holds exactly: the two agree."""
+    ax = {a: RampAxle(c, 30.0, 0.0, 1e5 if a == "front" else 0.0)
+          for a, (c, _) in minicar_ramp.items()}
+    res = RollRamp(ax, 700.0, 0.5, 350.0).run(np.linspace(0.0, 0.2, 3))
+    lt = roll.LoadTransfer(700.0, 0.5, 350.0, 2350.0, {
+        a: dict(track_mm=2 * d["half_track_mm"], unsprung_mass_kg=0.0, loaded_radius_mm=343,
+                roll_stiffness=roll.wheel_pair_roll_stiffness(
+                    springs.wheel_rate(30.0, d["spring_mr"], springs.spring_force_N(
+                        175.0, d["spring_mr"]), d["spring_mr_gradient_per_mm"]),
+                    2 * d["half_track_mm"]) + (1e5 if a == "front" else 0.0),
+                rc_height_mm=d["rc_height_mm"]) for a, (_, d) in minicar_ramp.items()})
+    assert res.roll_gradient_deg_per_g == pytest.approx(lt.roll_deg_per_g, rel=1e-3)
+    assert res.lltd_front == pytest.approx(lt.lltd_front, rel=1e-3)
+
+
+# -- exact derivatives of the relations the NLP uses -------------------------------------
+def _fd_check(fn, x0, rel=1e-5):
+    x = ca.SX.sym("x", len(x0))
+    e = fn(*[x[i] for i in range(len(x0))])
+    J = np.array(ca.Function("J", [x], [ca.jacobian(e, x)])(x0)).ravel()
+    for i in range(len(x0)):
+        h = 1e-6 * max(1.0, abs(x0[i]))
+        up, dn = list(x0), list(x0)
+        up[i] += h
+        dn[i] -= h
+        fd = (fn(*up) - fn(*dn)) / (2 * h)
+        assert J[i] == pytest.approx(fd, rel=rel, abs=1e-9), i
+
+
+def test_derivatives_against_finite_differences():
+    _fd_check(lambda k, mr, m, dmr, kt: springs.natural_frequency_hz(springs.series_rate(
+        springs.wheel_rate(k, mr, springs.spring_force_N(m, mr), dmr), kt), m),
+        [30.0, 0.55, 150.0, 2e-4, 200.0])
+
+    def lltd(kf, kr, rcf, rcr, m):
+        axles = {"front": dict(track_mm=1300, unsprung_mass_kg=18, roll_stiffness=kf,
+                               rc_height_mm=rcf, loaded_radius_mm=343),
+                 "rear": dict(track_mm=1300, unsprung_mass_kg=18, roll_stiffness=kr,
+                              rc_height_mm=rcr, loaded_radius_mm=343)}
+        lt = roll.LoadTransfer(m, 0.5, 350.0, 2350.0, axles)
+        return lt.lltd_front + lt.roll_deg_per_g
+    _fd_check(lltd, [300.0, 250.0, 99.0, 25.0, 700.0])
+    _fd_check(lambda rp, rr, v, p, vl: sum(his.his_rates(rp, rr, v, p, vl, 0.6, 1800.0)),
+              [28.0, 7.5, 0.2, 50.0, 0.1])
+    _fd_check(lambda m, h, kwf, kwr, ad: roll.pitch_gradient_deg_per_g(
+        m, h, 2350.0, (kwf, kwr), (200.0, 200.0), (ad, 10.0)), [700.0, 350.0, 13.0, 18.0, 30.0])
+
+
+# -- the example study ----------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def rates_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rates") / "out"
+    code = main(["run", str(STUDY), "--out", str(out), "--quiet"])
+    return code, json.loads((out / "results.json").read_text())
+
+
+def test_minicar_rates_meets_its_targets_verified(rates_run):
+    code, doc = rates_run
+    assert code == 0 and doc["status"] == "optimal"
+    assert all(t["pass"] for t in doc["targets"]), doc["targets"]
+    roll_t = [t for t in doc["targets"] if t["name"].startswith("roll_gradient")]
+    assert all(t["verified"] <= 3.0 for t in roll_t)
+
+
+def test_minicar_rates_optimum_by_closed_form(rates_run):
+    """The softest front spring that keeps the laden added deflection at 15 mm: the wheel
+    rate is 18.75 kg g / 15 mm; Eq. 10 turns it into the spring rate with the
+    kinematics' motion ratio and the laden spring force."""
+    _, doc = rates_run
+    d = CornerSolver(load_hardpoints(ROOT / "hardpoints" / "minicar_front.toml")).design()
+    mr, dmr = d["spring_mr"], d["spring_mr_gradient_per_mm"]
+    k_wheel = 18.75 * g / 15.0
+    laden_corner = 700 / 4 - 18.0
+    k = (k_wheel - dmr * laden_corner * g / mr) / mr ** 2
+    front = next(v for v in doc["variables"] if v["name"] == "axle.front.spring_rate_N_per_mm")
+    assert front["optimised"] == pytest.approx(k, rel=1e-6)
+    ratio = next(t for t in doc["targets"] if t["name"] == "ride_frequency_ratio@laden")
+    assert ratio["verified"] == pytest.approx(1.15, abs=1e-6)
+
+
+BAD = [
+    ("mass needed", lambda s: s.replace("unsprung_mass_kg = 18.0\n", "", 1),
+     r"front\.added_deflection_mm@laden needs axle\.front\.unsprung_mass_kg"),
+    ("rod above piston", lambda s: s + "\n[axle.rear.his]\npiston_radius_mm = 10.0\n"
+     "rod_radius_mm = 12.0\naccumulator_volume_l = 0.2\nprecharge_bar = 50.0\n"
+     "liquid_volume_l = 0.1\n", r"axle\.rear\.his: rod_radius_mm 12 must be below"),
+    ("bar twice", lambda s: s.replace("arb_N_m_per_deg = 75.0", "arb_N_m_per_deg = 75.0\n"
+                                      "bar = { lever_mm = 200.0, diameter_mm = 20.0, "
+                                      "active_length_mm = 900.0 }"),
+     r"axle\.front: give arb_N_m_per_deg or \[bar\], not both"),
+    ("margin closes band", lambda s: s.replace("max = 15.0\n", "max = 15.0\nmin = 14.0\n"
+                                               "margin = 1.0\n", 1),
+     r"targets\[0\]: margin 1 closes the band"),
+]
+
+
+@pytest.mark.parametrize("name,edit,pattern", BAD, ids=[b[0] for b in BAD])
+def test_bad_rates_study(capsys, tmp_path, name, edit, pattern):
+    text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    f = tmp_path / "s.toml"
+    f.write_text(edit(text))
+    code = main(["check", str(f), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert re.search(pattern, err[0]), err[0]
