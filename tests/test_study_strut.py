@@ -130,7 +130,7 @@ BAD = [
     ("variable on a generated seat",
      lambda s: s + '\n[[variables]]\npath = "axle.front.hardpoints.spring_lower.y"\n'
                    'range = [-5.0, 5.0]\n',
-     r"variables\[3\]: axle\.front\.hardpoints\.spring_lower\.y is generated from \[strut\]"),
+     r"variables\[4\]: axle\.front\.hardpoints\.spring_lower\.y is generated from \[strut\]"),
     ("inclination out of range", sub("spring_inclination_deg = 0.0", "spring_inclination_deg = 60.0"),
      r"strut\.spring_inclination_deg: Input should be less than or equal to 45"),
     ("clearance maximised is fine but min target on a smallest with max",

@@ -25,7 +25,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-G = 9.80665     # m/s^2
+from .springs import G
+from .vehicle import axle_mass_kg
 
 
 def axle_loads(ax_g, ay_g, vertical_factor, mass_kg, front_fraction, cg_height_mm,
@@ -33,9 +34,9 @@ def axle_loads(ax_g, ay_g, vertical_factor, mass_kg, front_fraction, cg_height_m
     """(Fz_axle, dFz_lateral) in N: the axle's vertical load with the longitudinal
     transfer, and the lateral transfer (the outer corner gains it, the inner loses it)."""
     W = mass_kg * G
-    share = front_fraction if front else 1 - front_fraction
     long_transfer = -W * ax_g * cg_height_mm / wheelbase_mm
-    Fz = vertical_factor * W * share + (long_transfer if front else -long_transfer)
+    static = G * axle_mass_kg(mass_kg, front_fraction, "front" if front else "rear")
+    Fz = vertical_factor * static + (long_transfer if front else -long_transfer)
     return Fz, lltd * W * ay_g * cg_height_mm / track_mm
 
 
@@ -55,8 +56,9 @@ def corner_forces(ax_g, ay_g, vertical_factor, mass_kg, front_fraction, cg_heigh
                                front_fraction if front else 1 - front_fraction, front)
     Fz = 0.5 * Fz_axle - side_sign * dlat      # ay > 0 (left turn) unloads the left side
     W = mass_kg * G
-    share = front_fraction if front else 1 - front_fraction
-    Fy = ay_g * (Fz - 0.5 * (vertical_factor - 1) * W * share)
+    Fz1, _ = axle_loads(ax_g, ay_g, 1.0, mass_kg, front_fraction, cg_height_mm,
+                        wheelbase_mm, track_mm, 0.0, front)
+    Fy = ay_g * (Fz - 0.5 * (Fz_axle - Fz1))       # the cornering force of the n = 1 load
     b = brake_share if front else 1 - brake_share
     d = drive_share if front else 1 - drive_share
     Fx = 0.5 * W * ax_g * ca.if_else(ax_g < 0, b, d)
