@@ -402,3 +402,25 @@ def test_side_load_table_rows_are_the_balance_at_each_case(sedan):
             assert row.side_load_N == pytest.approx(np.linalg.norm(ref["rod_top"]), abs=0.011)
             assert row.spring_force_N == pytest.approx(ref["spring_compression_N"], rel=1e-9)
             assert row.balance_residual_N < 1e-8
+
+
+def test_rod_friction_over_travel_and_beyond_the_stroke(sedan):
+    """Friction mu F (2 l1 + l2) / l2 with l1, l2 following the damper length of the
+    kinematic sweep; undefined (NaN) once the piston would pass the guide."""
+    hp = sedan.replace(vehicle=sedan.vehicle.model_copy(update={"cg_height_mm": 550.0}))
+    z = np.array([-80.0, -40.0, 0.0, 40.0])
+    rod = dict(guide_below_top_mm=50.0, guide_spacing_mm=60.0, friction_coefficient=0.1)
+    df = side_load_table(hp, {"static": dict(ax_g=0.0, ay_g=0.0, vertical_factor=1.0)},
+                         dict(mass_kg=1849.22, front_fraction=0.55, unsprung_mass_kg=49.5),
+                         z, rod=rod)
+    s = CornerSolver(hp)
+    Ld = s.metrics(s.solve(z))["damper_length_mm"].to_numpy()
+    c = Ld[2] - Ld                                          # compression from design
+    l1, l2 = 50.0 - c, 60.0 + c
+    F = df.side_load_N.to_numpy()
+    ok = (l1 > 0) & (l2 > 0)
+    assert list(ok) == [False, True, True, True]
+    assert np.isnan(df.friction_N[0]) and np.isnan(df.guide_reaction_N[0])
+    np.testing.assert_allclose(df.friction_N[ok], 0.1 * F[ok] * (2 * l1[ok] + l2[ok]) / l2[ok],
+                               rtol=1e-9)
+    np.testing.assert_allclose(df.piston_reaction_N[ok], F[ok] * l1[ok] / l2[ok], rtol=1e-9)

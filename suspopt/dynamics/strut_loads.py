@@ -91,9 +91,13 @@ def strut_function(model, outputs=tuple(OUTPUTS)) -> ca.Function:
         L0 = ca.norm_2(P["strut_top"] - P["strut_lower"])
         l1, l2 = guide_piston_spacing(L, L0, a[6], a[7])
         R_A, R_B = rod_reactions(side, l1, l2)
-        val["guide_reaction_N"] = -R_A
-        val["piston_reaction_N"] = R_B
-        val["friction_N"] = rod_friction(side, l1, l2, a[8])
+        # undefined (NaN) where the guide would pass the top mount or the piston the
+        # guide: the strut is beyond its stroke
+        ok = ca.logic_and(l1 > 0, l2 > 0)
+        nan = ca.DM(float("nan"))
+        val["guide_reaction_N"] = ca.if_else(ok, -R_A, nan)
+        val["piston_reaction_N"] = ca.if_else(ok, R_B, nan)
+        val["friction_N"] = ca.if_else(ok, rod_friction(side, l1, l2, a[8]), nan)
     return ca.Function("strut_loads", [q, z, p, a], [ca.vertcat(*(val[k] for k in outputs))],
                        ["q", "z", "p", "a"], ["out"], {"cse": True})
 
