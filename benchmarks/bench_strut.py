@@ -117,7 +117,7 @@ def main():
     print(f"  numpy baseline (point by point):          {1e3 * t_np:8.2f} ms")
     print(f"  ratio baseline / suspopt:                 {t_np / t_ours:8.1f}x")
     print(f"  largest difference: {np.abs(ours - ref).max():.2e} N "
-          f"(suspopt smooths |F| by sqrt(|F|^2 + 0.01^2))")
+          f"(suspopt smooths |F| by sqrt(|F|^2 + 0.1^2))")
 
 
 if __name__ == "__main__":

@@ -164,3 +164,39 @@ def test_strut_table_on_a_double_wishbone_axle_is_refused(capsys, tmp_path):
     err = capsys.readouterr().err.strip()
     assert re.search(r"strut\.axle: \[strut\] describes the front axle's MacPherson strut, "
                      r"but it is a double_wishbone corner", err), err
+
+
+def test_a_free_lower_seat_cancels_the_side_load(tmp_path):
+    """The lower seat free in x and y, the static case alone: a spring line through the
+    point where the other forces' resultant allows it leaves the rod no side load (six
+    equations, four reactions and the spring's two directions), so the optimum's side
+    load is zero; the numpy balance on the written file confirms it."""
+    hp_file = ROOT / "hardpoints" / "sedan_macpherson_front.toml"
+    f = tmp_path / "seat.toml"
+    f.write_text(f'''[study]
+name = "seat"
+[load_states.laden]
+mass_kg = 1849.22
+front_fraction = 0.55
+cg_height_mm = 550.0
+[axle.front]
+hardpoints = "{hp_file}"
+unsprung_mass_kg = 49.5
+[[load_cases]]
+name = "static"
+[[variables]]
+path = "axle.front.hardpoints.spring_lower.x"
+range = [-150.0, 150.0]
+[[variables]]
+path = "axle.front.hardpoints.spring_lower.y"
+range = [-150.0, 150.0]
+[[targets]]
+quantity = "front.strut_side_load_N.static"
+minimise = 1.0
+''')
+    assert main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    hp = load_hardpoints(tmp_path / "out" / doc["hardpoint_files"]["front"])
+    assert abs(hp["spring_lower"][1] - 590.0) > 50.0           # it had to move
+    assert side_loads(hp, np.array([0.0]))[0, 0] < 0.05          # numpy: |F_D| ~ 0
+    assert doc["targets"][0]["verified"] == pytest.approx(0.1, abs=0.01)   # sqrt(0 + eps^2)

@@ -30,7 +30,7 @@ ROD_INPUTS = ("guide_below_top_mm", "guide_spacing_mm", "friction_coefficient")
 #: the side load's magnitude is smoothed at zero, sqrt(|F|^2 + eps^2), so that its
 #: derivatives exist everywhere (an optimum may drive it to zero); it exceeds |F| by
 #: eps at zero and by eps^2 / (2 |F|) elsewhere
-SIDE_LOAD_EPS_N = 0.01
+SIDE_LOAD_EPS_N = 0.1
 
 OUTPUTS = {
     "side_load_N": ("N", "damper-rod side load at the top mount, |F_D| (normal to the strut)"),
