@@ -424,3 +424,21 @@ def test_rod_friction_over_travel_and_beyond_the_stroke(sedan):
     np.testing.assert_allclose(df.friction_N[ok], 0.1 * F[ok] * (2 * l1[ok] + l2[ok]) / l2[ok],
                                rtol=1e-9)
     np.testing.assert_allclose(df.piston_reaction_N[ok], F[ok] * l1[ok] / l2[ok], rtol=1e-9)
+
+
+def test_the_right_corner_is_the_mirror_image(sedan):
+    """The right corner (mirrored points) in the mirrored load case (ay -> -ay): the same
+    side load, spring force and outboard lateral component; the longitudinal component
+    along u x e1 changes sign with the mirrored frame."""
+    hp = sedan.replace(vehicle=sedan.vehicle.model_copy(update={"cg_height_mm": 550.0}))
+    veh = dict(mass_kg=1849.22, front_fraction=0.55, unsprung_mass_kg=49.5)
+    z = np.array([-30.0, 0.0, 30.0])
+    left = side_load_table(hp, {"c": dict(ax_g=-0.4, ay_g=0.5, vertical_factor=1.0)}, veh, z)
+    right = side_load_table(hp.mirrored(), {"c": dict(ax_g=-0.4, ay_g=-0.5,
+                                                      vertical_factor=1.0)}, veh, z)
+    for col in ("side_load_N", "spring_force_N", "side_load_lateral_N", "tierod_force_N",
+                "tyre_load_N", "top_mount_x_N", "top_mount_z_N"):
+        np.testing.assert_allclose(right[col], left[col], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(right.side_load_longitudinal_N, -left.side_load_longitudinal_N,
+                               rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(right.top_mount_y_N, -left.top_mount_y_N, rtol=1e-9, atol=1e-9)
