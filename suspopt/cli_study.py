@@ -88,8 +88,9 @@ def _summary(con, result, out: Path) -> None:
     from rich.table import Table
 
     n = result.nlp
-    t = Table(title=f"{literal(result.study.name)}: {n.status} — {n.iterations} iterations, "
-                    f"{n.time_s:.2f} s", box=box.SIMPLE_HEAD)
+    how = "convex rate layer, " if n.message.startswith("convex") else ""
+    t = Table(title=f"{literal(result.study.name)}: {n.status} — {how}{n.iterations} "
+                    f"iterations, {n.time_s:.2f} s", box=box.SIMPLE_HEAD)
     for col in ("target", "goal", "predicted", "verified", "unit", "pass"):
         t.add_column(col, justify="left" if col in ("target", "unit") else "right")
     for r in result.targets.values():

@@ -276,3 +276,78 @@ def test_bad_rates_study(capsys, tmp_path, name, edit, pattern):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1, err
     assert re.search(pattern, err[0]), err[0]
+
+
+# -- the convex rate layer -------------------------------------------------------------------
+def _study(tmp_path, text):
+    f = tmp_path / "s.toml"
+    f.write_text(text.replace('"../hardpoints/', f'"{ROOT}/hardpoints/'))
+    from suspopt.study.loader import load_study
+    return load_study(f)
+
+
+def test_convex_layer_and_ipopt_agree(tmp_path):
+    """The same study by cvxpy (Clarabel: the frequency ratio is conic) and by IPOPT."""
+    from suspopt.optimise.nlp import solve
+    from suspopt.optimise.rates import RateLayer
+
+    problem = _study(tmp_path, STUDY.read_text()).problem()
+    convex, ipopt = RateLayer(problem).solve(), solve(problem)
+    assert convex.status == ipopt.status == "optimal"
+    assert "Clarabel" in convex.message
+    for v in problem.variables:
+        assert convex.values[v.path] == pytest.approx(ipopt.values[v.path], rel=1e-6), v.path
+    assert convex.objective == pytest.approx(ipopt.objective, rel=1e-7)
+
+
+def test_convex_layer_qp_by_osqp_agrees_with_ipopt(tmp_path):
+    """Without the ratio targets the layer is a QP (OSQP); an LLTD band joins in."""
+    from suspopt.optimise.nlp import solve
+    from suspopt.optimise.rates import RateLayer
+
+    text = re.sub(r'\[\[targets\]\]\nquantity = "ride_frequency_ratio@\w+"\nmin = 1.15\n', "",
+                  STUDY.read_text())
+    text += '\n[[targets]]\nquantity = "lltd_front@laden"\nmin = 0.60\nmax = 0.62\n'
+    problem = _study(tmp_path, text).problem()
+    convex, ipopt = RateLayer(problem).solve(), solve(problem)
+    assert "OSQP" in convex.message
+    for v in problem.variables:
+        assert convex.values[v.path] == pytest.approx(ipopt.values[v.path], rel=1e-5,
+                                                      abs=1e-5), v.path
+    assert 0.60 - 1e-6 <= ipopt.predicted["lltd_front@laden"] <= 0.62 + 1e-6
+
+
+def test_mixed_study_is_warm_started_and_lands_on_the_same_optimum(tmp_path):
+    """A hardpoint moves too: IPOPT from the rate layer's springs and bar, and from the
+    baselines, find the same design; the warm start meets the rate targets at the
+    baseline geometry."""
+    from suspopt.optimise.nlp import solve
+    from suspopt.optimise.rates import warm_start
+
+    text = STUDY.read_text() + (
+        '\n[[variables]]\npath = "axle.front.hardpoints.uca_front.z"\nrange = [-15.0, 15.0]\n'
+        '[[variables]]\npath = "axle.front.hardpoints.uca_rear.z"\nrange = [-15.0, 15.0]\n'
+        '[[targets]]\nquantity = "front.camber_gain_deg_per_mm"\nequal = -0.055\n'
+        'tolerance = 0.002\n')
+    problem = _study(tmp_path, text).problem()
+    start = warm_start(problem)
+    assert set(start) == {v.path for v in problem.variables if "hardpoints" not in v.path}
+    warm, cold = solve(problem, start=start), solve(problem)
+    assert warm.status == cold.status == "optimal"
+    for v in problem.variables:
+        assert warm.values[v.path] == pytest.approx(cold.values[v.path], rel=1e-5,
+                                                    abs=1e-5), v.path
+
+
+def test_convex_method_refuses_a_hardpoint_study(capsys, tmp_path):
+    text = (ROOT / "studies" / "minicar_front_kinematics.toml").read_text().replace(
+        '"../hardpoints/', f'"{ROOT}/hardpoints/').replace("[solver]\n",
+                                                          '[solver]\nmethod = "convex"\n')
+    f = tmp_path / "s.toml"
+    f.write_text(text)
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert re.search(r"solver\.method: not a convex rate problem: axle\.front\.hardpoints\.",
+                     err[0]), err[0]
+    assert not (tmp_path / "out").exists()

@@ -253,18 +253,27 @@ def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=No
     return sol, solver.stats()
 
 
-def solve(problem: Problem, progress=None) -> NlpResult:
-    """Transcribe and solve; the best of ``problem.multi_start`` starts is kept."""
+def solve(problem: Problem, progress=None, start: dict[str, float] | None = None
+          ) -> NlpResult:
+    """Transcribe and solve; the best of ``problem.multi_start`` starts is kept.
+    ``start``: values for some variables to start from (a warm start) instead of their
+    baselines; the poses start from the baseline's."""
     t0 = time.perf_counter()
     tr = transcription(problem)
     if tr.n_moves == 0:                           # nothing free: an analysis
         return NlpResult("optimal", problem.values(), _predicted(problem, tr, tr.x0),
                          message="no free variables: analysis", time_s=0.0)
-    starts = [tr.x0] + _scattered_starts(problem, tr)
+    first = tr.x0
+    if start:
+        first = tr.x0.copy()
+        for k, v in enumerate(problem.variables):
+            if v.path in start:
+                first[k] = (start[v.path] - v.baseline) / v.scale
+    starts = [first] + _scattered_starts(problem, tr)
     best = None
     iterations = 0
     for x0 in starts:
-        sol, stats = _ipopt(tr, problem, x0, progress if x0 is tr.x0 else None)
+        sol, stats = _ipopt(tr, problem, x0, progress if x0 is first else None)
         iterations += stats["iter_count"]
         xopt = np.array(sol["x"]).ravel()
         viol = _violation(tr, sol["g"]).max(initial=0.0)

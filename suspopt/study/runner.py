@@ -16,7 +16,9 @@ from pathlib import Path
 from .. import __version__
 from ..atomic import OutputSet
 from ..kinematics.plausibility import design_warnings
+from ..errors import InputError
 from ..optimise.nlp import NlpResult, solve
+from ..optimise.rates import NotConvex, RateLayer, warm_start
 from ..optimise.problem import Problem
 from .loader import Study
 from .verify import optimised_hardpoints, verify
@@ -112,10 +114,25 @@ def _num(v):
     return v if v is not None and math.isfinite(v) else None
 
 
+def _solve(study: Study, problem: Problem, progress) -> NlpResult:
+    """The convex rate layer when it can (or must) solve the study, else IPOPT, started
+    from the rate layer's springs and bars when hardpoints move too."""
+    method = study.spec.solver.method
+    if method != "ipopt" and problem.variables:
+        try:
+            return RateLayer(problem).solve()
+        except NotConvex as err:
+            if method == "convex":
+                raise InputError(f"not a convex rate problem: {err}", file=study.file,
+                                 key="solver.method") from None
+    start = warm_start(problem) if method != "ipopt" and problem.variables else None
+    return solve(problem, progress=progress, start=start)
+
+
 def evaluate(study: Study, progress=None) -> StudyResult:
     """Solve (or analyse) and verify; nothing is written."""
     problem = study.problem()
-    nlp = solve(problem, progress=progress)
+    nlp = _solve(study, problem, progress)
     texts = {a: _provenance(study, a, nlp.status) + t
              for a, t in optimised_hardpoints(problem, nlp.values).items()}
     verified, quantities = verify(problem, nlp.values, texts, nlp.predicted)

@@ -275,6 +275,10 @@ class Target(Strict):
 class SolverOptions(Strict):
     """``[solver]``"""
 
+    method: Literal["auto", "ipopt", "convex"] = Field(
+        "auto", description="auto: the convex rate layer (cvxpy) when only spring rates "
+        "and bars are free and every target is a rate target, else IPOPT warm-started "
+        "from it; ipopt; convex (refused when the study is not a rate problem)")
     max_iterations: int = Field(300, ge=1, le=100000)
     tolerance: float = Field(1e-9, gt=0, le=1e-2, description="IPOPT tol")
     multi_start: int = Field(1, ge=1, le=100, description="IPOPT runs from scattered "
