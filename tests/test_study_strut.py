@@ -59,6 +59,9 @@ def test_side_load_study_meets_its_targets_and_the_balance_confirms(run):
     for i, c in enumerate(CASES):
         assert doc["quantities"][f"front.strut_side_load_N.{c}"] == pytest.approx(
             opt[i, 30], abs=0.02)
+        # rod guide 150 mm below the top mount, piston 120 mm below it, mu = 0.1
+        assert doc["quantities"][f"front.strut_friction_N.{c}"] == pytest.approx(
+            0.1 * opt[i, 30] * (2 * 150.0 + 120.0) / 120.0, rel=1e-6)
     # the coaxial spring of the start: the largest side load falls by several hundred N
     src = load_hardpoints(ROOT / "hardpoints" / "sedan_macpherson_front.toml")
     P = src.points
@@ -91,7 +94,7 @@ def test_the_strut_quantities_are_listed_per_case(capsys):
     assert main(["check", str(STUDY), "--quantities"]) == 0
     out = capsys.readouterr().out
     for c in CASES:
-        assert f"front.strut_side_load_N.{c}" in out
+        assert f"front.strut_side_load_N.{c}" in out and f"front.strut_friction_N.{c}" in out
     assert "front.strut_friction_N" in out and "front.spring_clearance_mm" in out
 
 

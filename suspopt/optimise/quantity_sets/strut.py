@@ -119,6 +119,10 @@ register(Quantity(
     "rod guide and piston sliding friction, largest over the load cases",
     _per_case(FRICTION, True), over_travel=True, parts="largest", needs=_needs_cases(True)))
 register(Quantity(
+    "{axle}.strut_friction_N.{case}", "N",
+    "rod guide and piston sliding friction in one load case", _per_case(FRICTION, True),
+    over_travel=True, needs=_needs_cases(True), cases=load_cases))
+register(Quantity(
     "{axle}.spring_inclination_deg", "deg",
     "spring axis to strut axis in the strut's front view, + lower seat outboard",
     lambda ctx, axle, state, z: _numeric(_angles(ctx, axle)[0]),
