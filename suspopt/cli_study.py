@@ -108,8 +108,8 @@ def _summary(con, result, out: Path) -> None:
                       f"{r.optimised - r.baseline:+.4g}", f"[{_g(r.lower)}, {_g(r.upper)}]",
                       "yes" if r.active else "")
         con.print(v)
-    files = ", ".join(literal(f) for f in result.hardpoint_files.values())
-    con.print(f"written: {literal(out)}/ ({files}, results.json)")
+    files = [literal(f) for f in result.hardpoint_files.values()] + ["results.json"]
+    con.print(f"written: {literal(out)}/ ({', '.join(files)})")
 
 
 def _goal(r) -> str:

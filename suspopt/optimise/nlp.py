@@ -198,7 +198,8 @@ def problem_key(problem: Problem) -> str:
          for t in problem.targets],
         [(a, repr(am.model.options), am.model.pack(am.hardpoints).tolist())
          for a, am in problem.axles.items()],
-        problem.states, problem.max_iterations, problem.tolerance]
+        problem.states, problem.max_iterations, problem.tolerance,
+        sorted((k, repr(v)) for k, v in problem.settings.items())]
     return hashlib.sha256(repr(parts).encode()).hexdigest()
 
 

@@ -135,6 +135,9 @@ class Problem:
     tolerance: float = 1e-9
     multi_start: int = 1
     seed: int = 0
+    #: non-numeric study settings the quantity sets read, by family (e.g. "adjuster":
+    #: the screw type and the corner that loads it)
+    settings: dict = field(default_factory=dict)
 
     def state(self, name: str) -> str:
         """'' (the design state) or a named one, as a concrete state name."""

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..dynamics.adjuster import PARAMETERS
 from ..errors import InputError, KinematicsError
 from ..geometry import HardpointSet, load_hardpoints
 from ..inputs import load_toml, read_text
@@ -59,9 +60,18 @@ class Study:
         targets = self._targets(axles)
         s = self.spec.solver
         problem = Problem(self.inputs, axles, self.states, variables, targets,
-                          s.max_iterations, s.tolerance, s.multi_start, s.seed)
+                          s.max_iterations, s.tolerance, s.multi_start, s.seed,
+                          self.settings())
         self._check_reach(problem)
         return problem
+
+    def settings(self) -> dict:
+        """The non-numeric settings the quantity sets read (:attr:`Problem.settings`)."""
+        a = self.spec.adjuster
+        if a is None:
+            return {}
+        return {"adjuster": {"kind": a.screw.type, "axle": a.axle,
+                             "motor": a.motor if isinstance(a.motor, str) else None}}
 
     # -- variables ----------------------------------------------------------------------
     def _variables(self) -> list[DesignVariable]:
@@ -70,6 +80,12 @@ class Study:
         for k, v in enumerate(self.spec.variables):
             key = f"variables[{k}]"
             inp = self._finite_input(v.path, f"{key}.path")
+            if v.path in INTEGER_INPUTS or set(v.tie) & set(INTEGER_INPUTS):
+                p = v.path if v.path in INTEGER_INPUTS else sorted(set(v.tie)
+                                                                   & set(INTEGER_INPUTS))[0]
+                raise InputError(f"{p} is {INTEGER_INPUTS[p]}, an integer: enumerate it "
+                                 f"with [[choose]] key = \"{p}\", values = [...]",
+                                 file=self.file, key=f"{key}.path")
             if v.path in seen:
                 raise InputError(f"{v.path} is already a variable ({seen[v.path]})",
                                  file=self.file, key=f"{key}.path")
@@ -166,6 +182,35 @@ class Study:
                 name, ref, t.kind, stations, verify, goal=t.equal, tolerance=t.tolerance,
                 lower=t.min, upper=t.max, weight=t.minimise or t.maximise or 1.0,
                 curve=curve, key=key))
+        return out + self._adjuster_limits(names)
+
+    def _adjuster_limits(self, names) -> list[TargetSpec]:
+        """``[adjuster.limits]``: seed 000's constraints as bound targets."""
+        a = self.spec.adjuster
+        if a is None:
+            return []
+        lim = a.limits
+        rows = [(q, None, getattr(lim, q)) for q in
+                ("lift_time_s", "mean_power_W", "peak_current_A", "mean_current_A")
+                if getattr(lim, q) is not None]
+        if lim.reduction is not None:
+            rows.append(("reduction_ratio", None, lim.reduction))
+        if lim.irreversible:
+            rows.append(("self_locking_margin_deg", lim.self_locking_margin_deg, None))
+        if lim.efficiency_below_half:
+            rows.append(("efficiency_raise", None, 0.5))
+        if a.damper_tube_diameter_mm is not None:
+            rows.append(("bore_clearance_mm", lim.bore_clearance_mm, None))
+        out, zero = [], np.array([0.0])
+        for q, lo, hi in rows:
+            name = f"adjuster.{q}"
+            ref = resolve(name, tuple(self.hardpoints), ())
+            if name in names:
+                names[name] += 1
+                name = f"{name}#{names[name]}"
+            names.setdefault(name, 1)
+            out.append(TargetSpec(name, ref, "bounds", zero, zero, lower=lo, upper=hi,
+                                  key=f"adjuster.limits.{q}"))
         return out
 
     def _curve(self, rel: str, ref, key):
@@ -296,6 +341,8 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
                                 ("ay_g", "g", "lateral acceleration"),
                                 ("vertical_factor", "-", "vertical load factor")):
             add(f"load_cases.{c.name}.{key}", getattr(c, key), unit, f"{c.name}: {what}")
+    if spec.adjuster is not None:
+        _adjuster_inputs(spec.adjuster, add)
     if spec.load_states:
         for s, ls in spec.load_states.items():
             add(f"load_states.{s}.mass_kg", ls.mass_kg, "kg", f"{s}: vehicle mass")
@@ -307,3 +354,36 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
             shared("load_states", "cg_height_mm", None), "mm",
             "CG height (from the hardpoint files)")
     return out
+
+
+#: inputs that are integers: a variable cannot move them (enumerate with [[choose]])
+INTEGER_INPUTS = {"adjuster.screw.starts": "the number of thread starts"}
+
+
+def _adjuster_inputs(a, add) -> None:
+    """The ``[adjuster]`` numbers as inputs (``adjuster.screw.pitch_mm`` ...); the motor's
+    constants from the catalogue when it is named."""
+    s = a.screw
+    add("adjuster.load_N", a.load_N, "N", "screw axial load (NaN: from the corner)")
+    add("adjuster.lift_mm", a.lift_mm, "mm", "seat lift")
+    add("adjuster.supply_voltage_V", a.supply_voltage_V, "V", "supply voltage")
+    add("adjuster.damper_tube_diameter_mm", a.damper_tube_diameter_mm, "mm",
+        "damper tube outer diameter")
+    add("adjuster.reduction", a.reduction, "-", "reduction ratio, motor to screw")
+    add("adjuster.reduction_efficiency", a.reduction_efficiency, "-",
+        "belt and gear train efficiency")
+    for key, value, unit, what in (
+            ("diameter_mm", s.diameter_mm, "mm", "screw nominal diameter"),
+            ("pitch_mm", s.pitch_mm, "mm", "screw pitch"),
+            ("starts", s.starts, "-", "thread starts (an integer)"),
+            ("friction", s.mu, "-", "thread friction coefficient"),
+            ("wall_mm", s.wall_mm, "mm", "screw wall under the thread root"),
+            ("ball_diameter_mm", s.ball_mm, "mm", "ball diameter (ball screws)"),
+            ("collar_friction", s.collar_friction, "-", "thrust collar friction"),
+            ("collar_diameter_mm", s.collar_diameter_mm, "mm", "thrust collar diameter"),
+            ("inertia_kg_cm2", s.inertia_kg_cm2, "kg cm2", "screw-side inertia")):
+        add(f"adjuster.screw.{key}", value, unit, what)
+    m = a.motor_constants
+    for key, field in type(m).model_fields.items():
+        add(f"adjuster.motor.{key}", getattr(m, key), PARAMETERS[key],
+            f"motor: {field.description}")

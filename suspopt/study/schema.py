@@ -8,10 +8,13 @@ refused by name rather than silently ignored.
 
 from __future__ import annotations
 
+import difflib
+import math
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
+from ..dynamics.motor import CATALOGUE
 from ..schema import Strict
 
 Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
@@ -224,13 +227,151 @@ class Packaging(Strict):
         return self
 
 
+class Screw(Strict):
+    """``[adjuster.screw]``: the power screw that raises the spring seat (it turns about
+    the damper tube: a hollow screw whose bore must clear the tube)."""
+
+    type: Literal["trapezoidal", "ball"] = Field(
+        "trapezoidal", description="ISO metric trapezoidal (30° thread) or ball screw")
+    diameter_mm: float = Field(gt=0, le=400, description="nominal diameter (trapezoidal) "
+                               "or ball-circle diameter (ball), mm")
+    pitch_mm: float = Field(gt=0, le=60, description="thread pitch, mm")
+    starts: int = Field(1, ge=1, le=8, description="thread starts: lead = starts x pitch")
+    friction: float | None = Field(None, gt=0, lt=1, description="thread friction "
+                                   "coefficient (default 0.10 trapezoidal, 0.005 ball)")
+    wall_mm: float = Field(0.0, ge=0, le=50, description="wall under the thread root: the "
+                           "bore is the minor diameter less twice the wall, mm")
+    ball_diameter_mm: float | None = Field(None, gt=0, le=40, description="ball screws: "
+                                           "ball diameter, mm (default 0.6 x pitch)")
+    collar_friction: float = Field(0.0, ge=0, lt=1, description="thrust collar/bearing "
+                                   "friction coefficient")
+    collar_diameter_mm: float = Field(0.0, ge=0, le=500, description="thrust collar mean "
+                                      "diameter, mm")
+    inertia_kg_cm2: float = Field(0.0, ge=0, le=1000, description="screw and driven pulley "
+                                  "inertia about the screw axis, kg cm2")
+
+    @model_validator(mode="after")
+    def _thread(self):
+        if self.pitch_mm * self.starts >= math.pi * self.diameter_mm:
+            raise ValueError(f"a lead of {self.pitch_mm * self.starts:g} mm on a "
+                             f"{self.diameter_mm:g} mm screw is a lead angle above 45°")
+        if self.pitch_mm >= 0.5 * self.diameter_mm:
+            raise ValueError(f"pitch_mm {self.pitch_mm:g} is not below half the diameter "
+                             f"{self.diameter_mm:g} mm")
+        if self.type == "trapezoidal" and self.ball_diameter_mm is not None:
+            raise ValueError("ball_diameter_mm is for ball screws")
+        return self
+
+    @property
+    def mu(self) -> float:
+        return self.friction if self.friction is not None else \
+            (0.10 if self.type == "trapezoidal" else 0.005)
+
+    @property
+    def ball_mm(self) -> float:
+        if self.type != "ball":
+            return 0.0
+        return self.ball_diameter_mm if self.ball_diameter_mm is not None else \
+            0.6 * self.pitch_mm
+
+
+class MotorConstants(Strict):
+    """``[adjuster.motor]`` given by its constants instead of a catalogue name."""
+
+    k_t_N_m_per_A: float = Field(gt=0, le=10, description="torque constant, N m/A")
+    k_e_V_s_per_rad: float = Field(gt=0, le=10, description="back-emf constant, V s/rad")
+    resistance_ohm: float = Field(gt=0, le=100, description="terminal resistance, ohm")
+    inductance_mH: float = Field(gt=0, le=1000, description="armature inductance, mH")
+    inertia_kg_cm2: float = Field(gt=0, le=1000, description="rotor inertia, kg cm2")
+    no_load_current_A: float = Field(0.0, ge=0, le=100, description="no-load current "
+                                     "(its friction torque k_t I0), A")
+    rated_current_A: float = Field(gt=0, le=1000, description="continuous current, A")
+    rated_power_W: float = Field(gt=0, le=100000, description="rated mechanical power, W")
+
+
+class AdjusterLimits(Strict):
+    """``[adjuster.limits]``: seed 000's constraints, each one target on an
+    ``adjuster.*`` quantity (``[[targets]]`` can add more)."""
+
+    lift_time_s: float | None = Field(None, gt=0, le=1000, description="t_max for the lift")
+    mean_power_W: float | None = Field(None, gt=0, le=100000, description="P_max, mean "
+                                       "electrical power over the lift")
+    peak_current_A: float | None = Field(None, gt=0, le=10000, description="start-up peak")
+    mean_current_A: float | None = Field(None, gt=0, le=10000, description="mean over "
+                                         "the lift")
+    reduction: float | None = Field(None, gt=0, le=10000, description="i_th, the largest "
+                                    "reduction ratio")
+    irreversible: bool = Field(True, description="self-locking: friction angle - lead "
+                               "angle >= self_locking_margin_deg (the exact condition)")
+    self_locking_margin_deg: float = Field(0.0, ge=0, le=30)
+    efficiency_below_half: bool = Field(True, description="seed 000's proxy: raising "
+                                        "efficiency < 50 %")
+    bore_clearance_mm: float = Field(0.0, ge=0, le=100, description="screw bore minus "
+                                     "damper tube diameter, at least (needs "
+                                     "damper_tube_diameter_mm)")
+
+
+class Adjuster(Strict):
+    """``[adjuster]``: the electromechanical ride-height adjuster (seed 000): a DC motor,
+    a belt/gear reduction and a power screw under the spring seat."""
+
+    axle: Literal["front", "rear"] | None = Field(
+        None, description="the corner whose spring the screw carries: the load is its "
+        "sprung corner weight / spring motion ratio at the load state")
+    load_N: float | None = Field(None, gt=0, le=100000, description="or the screw's axial "
+                                 "load given, N")
+    lift_mm: float = Field(50.0, gt=0, le=500, description="seat lift, mm")
+    supply_voltage_V: float = Field(12.0, gt=0, le=1000, description="supply voltage, V")
+    damper_tube_diameter_mm: float | None = Field(None, gt=0, le=300, description="damper "
+                                                  "tube outer diameter, mm")
+    reduction: float = Field(gt=0, le=10000, description="motor turns per screw turn")
+    reduction_efficiency: float = Field(0.9, gt=0, le=1, description="belt and gear train")
+    motor: str | MotorConstants = Field(description="a catalogue name (suspopt.dynamics."
+                                        "motor.CATALOGUE) or the constants")
+    screw: Screw
+    limits: AdjusterLimits = AdjusterLimits()
+
+    @model_validator(mode="after")
+    def _given(self):
+        if (self.axle is None) == (self.load_N is None):
+            raise ValueError("give axle (the load from its corner) or load_N, not both")
+        return self
+
+    @field_validator("motor")
+    @classmethod
+    def _catalogued(cls, v):
+        if isinstance(v, str) and v not in CATALOGUE:
+            close = difflib.get_close_matches(v, CATALOGUE, n=1)
+            hint = f"did you mean {close[0]!r}?" if close else \
+                f"catalogue: {', '.join(CATALOGUE)}"
+            raise ValueError(f"unknown motor {v!r} ({hint})")
+        return v
+
+    @property
+    def motor_constants(self) -> MotorConstants:
+        if not isinstance(self.motor, str):
+            return self.motor
+        m = CATALOGUE[self.motor]
+        return MotorConstants(**{k: getattr(m, k) for k in MotorConstants.model_fields})
+
+
+class Choice(Strict):
+    """``[[choose]]``: a study-file key that takes each of several values in turn (a
+    catalogue motor, a number of thread starts): one solve each, the best verified
+    design is kept and the others are tabulated in results.json."""
+
+    key: str = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$",
+                     description="dotted key of a table value, e.g. adjuster.motor")
+    values: list[str | int | float] = Field(min_length=1, max_length=100)
+
+
 class StudyFile(Strict):
     """The whole study file."""
 
     study: StudyInfo
     vehicle: VehicleData = VehicleData()
     load_states: dict[str, LoadState] = Field(default_factory=dict)
-    axle: dict[Literal["front", "rear"], AxleData]
+    axle: dict[Literal["front", "rear"], AxleData] = Field(default_factory=dict)
     brakes: Brakes = Brakes()
     braking: Braking | None = None
     load_cases: list[LoadCase] = Field(default_factory=list)
@@ -238,12 +379,35 @@ class StudyFile(Strict):
     variables: list[Variable] = Field(default_factory=list)
     targets: list[Target] = Field(default_factory=list)
     packaging: list[Packaging] = Field(default_factory=list)
+    adjuster: Adjuster | None = None
+    choose: list[Choice] = Field(default_factory=list)
     solver: SolverOptions = SolverOptions()
 
     @model_validator(mode="after")
     def _some_axle(self):
-        if not self.axle:
-            raise ValueError("needs at least one [axle.front] or [axle.rear]")
+        # a height-adjuster study with its load given needs no corner
+        if not self.axle and (self.adjuster is None or self.adjuster.load_N is None):
+            raise ValueError("needs at least one [axle.front] or [axle.rear] (or an "
+                             "[adjuster] with load_N)")
+        if self.adjuster is not None and self.adjuster.axle is not None:
+            if self.adjuster.axle not in self.axle:
+                raise ValueError(f"adjuster.axle: the study has no [axle."
+                                 f"{self.adjuster.axle}]")
+            if not self.load_states:
+                raise ValueError("adjuster.axle: the corner load needs [load_states]")
+            if self.axle[self.adjuster.axle].unsprung_mass_kg is None:
+                raise ValueError(f"adjuster.axle: the corner load needs axle."
+                                 f"{self.adjuster.axle}.unsprung_mass_kg")
+        return self
+
+    @model_validator(mode="after")
+    def _choices(self):
+        keys = [c.key for c in self.choose]
+        if len(set(keys)) != len(keys):
+            raise ValueError(f"choose keys must be unique (got {keys})")
+        for k in keys:
+            if k.split(".")[0] in ("study", "choose", "sweep") or k.endswith("hardpoints"):
+                raise ValueError(f"choose key {k!r}: only input values can be chosen")
         return self
 
 
@@ -256,8 +420,7 @@ class StudyFile(Strict):
 
 
 #: tables whose keys arrive with later issues: refused by name
-NOT_YET = {"ride": "the ride models", "strut": "the strut-load models",
-           "adjuster": "the height-adjuster models"}
+NOT_YET = {"ride": "the ride models", "strut": "the strut-load models"}
 #: tables read and checked now whose models arrive later: what uses them
 READ_ONLY = {"braking": "the braking models (no braking.* quantities yet)",
              "load_cases": "the strut-load models (no strut_side_load_N yet)",
