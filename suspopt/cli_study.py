@@ -108,6 +108,17 @@ def _summary(con, result, out: Path) -> None:
                       f"{r.optimised - r.baseline:+.4g}", f"[{_g(r.lower)}, {_g(r.upper)}]",
                       "yes" if r.active else "")
         con.print(v)
+    if result.choices:
+        c = Table(title=literal("alternatives ([[choose]]): one solve each"),
+                  box=box.SIMPLE_HEAD)
+        for col in [*result.choices["keys"], "status", "targets met", "objective", "chosen"]:
+            c.add_column(literal(col), justify="right")
+        for k, o in enumerate(result.choices["options"]):
+            met = sum(t["pass"] for t in o["targets"].values())
+            c.add_row(*(literal(str(v)) for v in o["values"].values()), o["status"],
+                      f"{met}/{len(o['targets'])}", _g(o["objective"]),
+                      "yes" if k == result.choices["chosen"] else "")
+        con.print(c)
     files = [literal(f) for f in result.hardpoint_files.values()] + ["results.json"]
     con.print(f"written: {literal(out)}/ ({', '.join(files)})")
 

@@ -82,7 +82,7 @@ CASES = [
     ("duplicate load case", append('[[load_cases]]\nname = "a"\n[[load_cases]]\nname = "a"'),
      r"load case names must be unique"),
     ("no axle", lambda s: re.sub(r"\[axle\.front\]\nhardpoints = .*\n", "", s),
-     r"axle: missing key"),
+     r"needs at least one \[axle\.front\] or \[axle\.rear\] \(or an \[adjuster\] with load_N\)"),
     ("wrong axle name", sub("[axle.front]", "[axle.middle]"),
      r"axle\.middle: Input should be 'front' or 'rear'"),
     ("implausible mass", append("[load_states.laden]\nmass_kg = 0.775\ncg_height_mm = 350.0"),

@@ -127,7 +127,7 @@ def required_power_W(load_N, efficiency_total, lift_mm, time_s):
 
 
 # -- the verification: the state space in time ------------------------------------------
-_SIM_PARAMS = ("V", "T_r", "k_t", "k_e", "R", "L", "J", "gear", "T")
+_SIM_PARAMS = ("V", "T_r", "k_t", "k_e", "R", "L", "J", "gear", "moving", "T")
 
 
 @lru_cache(maxsize=None)
@@ -136,11 +136,11 @@ def _integrators():
     over a normalised time (the duration ``T`` a parameter): ``step`` for one interval,
     and ``grid(n)`` for ``n`` equal intervals in one call."""
     w, i, x, q = (ca.SX.sym(n) for n in ("w", "i", "x", "q"))
-    v, tr, kt, ke, r, ind, j, gear, dur = (ca.SX.sym(n) for n in _SIM_PARAMS)
-    dw, di = dc.rhs(w, i, v, tr, kt, ke, r, ind, j)
+    v, tr, kt, ke, r, ind, j, gear, moving, dur = (ca.SX.sym(n) for n in _SIM_PARAMS)
+    dw, di = dc.rhs(w, i, v, tr, kt, ke, r, ind, j, moving)
     ode = dur * ca.vertcat(dw, di, gear * w, i)
-    dae = {"x": ca.vertcat(w, i, x, q), "p": ca.vertcat(v, tr, kt, ke, r, ind, j, gear, dur),
-           "ode": ode}
+    dae = {"x": ca.vertcat(w, i, x, q),
+           "p": ca.vertcat(v, tr, kt, ke, r, ind, j, gear, moving, dur), "ode": ode}
     opts = {"abstol": 1e-11, "reltol": 1e-11, "max_num_steps": 200000}
     step = ca.integrator("adjuster_step", "cvodes", dae, 0.0, 1.0, opts)
     return step, dae, opts
@@ -169,7 +169,7 @@ def simulation_parameters(kind: str, p) -> np.ndarray:
     t_r = t_screw / (p["reduction"] * p["reduction_efficiency"]) + k_t * p["no_load_current_A"]
     gear = lead / (2 * math.pi * p["reduction"])
     return np.array([p["supply_voltage_V"], t_r, k_t, k_e, r, ind,
-                     float(inertia_kg_m2(p, lead)), gear, 0.0])
+                     float(inertia_kg_m2(p, lead)), gear, 1.0, 0.0])
 
 
 def simulate(kind: str, p) -> dict:
@@ -191,12 +191,19 @@ def simulate(kind: str, p) -> dict:
         par[-1] = dt
         return np.array(step(x0=x0, p=par)["xf"]).ravel()
 
+    # the start-up: the rotor held until the motor torque reaches the resisting torque
+    # (an event located on the integrated current), then free
+    par[8] = 0.0
+    t_hold = brentq(lambda dt: advance(np.zeros(4), dt)[1] - t_r / k_t, 0.0,
+                    60.0 * par[5] / r, xtol=1e-15, rtol=1e-14)
+    start = advance(np.zeros(4), t_hold)
+    par[8] = 1.0
     # a first horizon from the steady speed; doubled until the lift is reached
     horizon = 2.0 * lift / (par[7] * (v - r * t_r / k_t) / k_e)
     while True:
         par[-1] = horizon
-        xs = np.vstack([np.zeros(4), np.array(_grid_integrator()(x0=np.zeros(4), p=par)["xf"]).T])
-        ts = horizon * GRID
+        xs = np.vstack([start, np.array(_grid_integrator()(x0=start, p=par)["xf"]).T])
+        ts = t_hold + horizon * GRID
         if xs[-1, 2] >= lift:
             break
         horizon *= 2.0

@@ -62,14 +62,12 @@ def steady_state(voltage_V, torque_N_m, k_t, k_e, resistance_ohm):
 
 
 def rhs(omega, current, voltage_V, torque_N_m, k_t, k_e, resistance_ohm, inductance_H,
-        inertia_kg_m2, hold=True):
-    """(ω̇, İ) of the state space. With ``hold`` the drive at rest does not turn
-    backwards while the motor torque is below the resisting torque (a self-locking
-    screw, or a reversible one held by its brake): the start-up waits for the current."""
-    net = k_t * current - torque_N_m
-    if hold:
-        net = ca.if_else(ca.logic_or(omega > 0, net > 0), net, 0.0)
-    return (net / inertia_kg_m2,
+        inertia_kg_m2, moving=1.0):
+    """(ω̇, İ) of the state space. ``moving`` is 1 while the rotor turns and 0 while it is
+    held at rest: at start-up the motor torque is below the resisting torque and the
+    drive does not turn backwards (a self-locking screw holds it, or a brake), so the
+    current rises with the rotor still until ``k_t I`` reaches ``T_r``."""
+    return (moving * (k_t * current - torque_N_m) / inertia_kg_m2,
             (voltage_V - resistance_ohm * current - k_e * omega) / inductance_H)
 
 

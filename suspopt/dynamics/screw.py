@@ -44,6 +44,15 @@ def nearest_trapezoidal(diameter_mm: float, pitch_mm: float) -> tuple[float, flo
                + ((dp[1] - pitch_mm) / pitch_mm) ** 2)
 
 
+def size_warning(diameter_mm: float, pitch_mm: float) -> str | None:
+    """A note when ``Tr d×P`` is not an ISO 2902 size (an optimiser's continuous answer)."""
+    if is_standard_trapezoidal(diameter_mm, pitch_mm):
+        return None
+    d, p = nearest_trapezoidal(diameter_mm, pitch_mm)
+    return (f"Tr {diameter_mm:.4g}x{pitch_mm:.4g} is not an ISO 2902 trapezoidal size "
+            f"(nearest Tr {d:g}x{p:g}): round it and re-check the design in analyse mode")
+
+
 def _clip01(x):
     return ca.fmin(ca.fmax(x, 0.0), 1.0)
 

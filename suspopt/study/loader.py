@@ -6,10 +6,12 @@ hardpoint file), the dotted key and the reason. Paths in a study are relative to
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import io
+import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +26,7 @@ from ..optimise.inputs import Input, InputSet, point_path
 from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
 from ..schema import parse_model
-from .schema import NOT_YET, READ_ONLY, StudyFile
+from .schema import NOT_YET, READ_ONLY, Choices, StudyFile
 
 IMPLICIT_STATE = "design"        # the load state of a study that declares none
 
@@ -40,6 +42,8 @@ class Study:
     inputs: InputSet
     states: tuple[str, ...]
     notes: tuple[str, ...] = ()                  # tables read whose models arrive later
+    #: [[choose]]: every alternative, (the values set, its study); empty without it
+    choices: list[tuple[dict, "Study"]] = field(default_factory=list)
 
     @property
     def name(self) -> str:
@@ -191,7 +195,8 @@ class Study:
             return []
         lim = a.limits
         rows = [(q, None, getattr(lim, q)) for q in
-                ("lift_time_s", "mean_power_W", "peak_current_A", "mean_current_A")
+                ("lift_time_s", "mean_power_W", "peak_current_A", "mean_current_A",
+                 "rated_current_ratio")
                 if getattr(lim, q) is not None]
         if lim.reduction is not None:
             rows.append(("reduction_ratio", None, lim.reduction))
@@ -258,10 +263,65 @@ def _grid(a: float, b: float, step: float) -> np.ndarray:
 
 
 def load_study(path) -> Study:
-    """Read and validate a study file and the hardpoint files it names."""
+    """Read and validate a study file and the hardpoint files it names. With
+    ``[[choose]]``, the study is its first alternative and ``choices`` holds every
+    alternative (each one validated, its problem built)."""
     file = str(path)
     sha = hashlib.sha256(read_text(path).encode("utf-8")).hexdigest()
     data = load_toml(path)
+    choose = data.get("choose") if isinstance(data, dict) else None
+    if not choose:
+        return _study(file, sha, data)
+    spec = parse_model(Choices, {"choose": choose}, "", file)   # the key may be unset
+    for k, c in enumerate(spec.choose):
+        if not _settable(data, c.key):
+            raise InputError(f"{c.key!r} is not a value of a table the study has",
+                             file=file, key=f"choose[{k}].key")
+    for i, c in enumerate(spec.choose):              # each value alone first: exact keys
+        for j, v in enumerate(c.values):
+            try:
+                _study(file, sha, _with(data, {c.key: v})).problem()
+            except InputError as err:
+                raise InputError(f"with {c.key} = {v!r}: {err.key + ': ' if err.key else ''}"
+                                 f"{err.reason}", file=file,
+                                 key=f"choose[{i}].values[{j}]") from None
+    alts = []
+    for combo in itertools.product(*(c.values for c in spec.choose)):
+        over = dict(zip((c.key for c in spec.choose), combo))
+        try:
+            alt = _study(file, sha, _with(data, over))
+            alt.problem()
+        except InputError as err:
+            what = ", ".join(f"{k} = {v!r}" for k, v in over.items())
+            raise InputError(f"with {what}: {err.key + ': ' if err.key else ''}{err.reason}",
+                             file=file, key="choose") from None
+        alts.append((over, alt))
+    first = alts[0][1]
+    first.choices = alts
+    return first
+
+
+def _settable(data: dict, key) -> bool:
+    """Whether a dotted key names a value in a table of ``data`` (existing or not)."""
+    node = data
+    for part in key.split(".")[:-1]:
+        node = node.get(part) if isinstance(node, dict) else None
+    return isinstance(node, dict)
+
+
+def _with(data: dict, over: dict) -> dict:
+    """A copy of the study data with dotted keys set."""
+    out = copy.deepcopy(data)
+    for key, value in over.items():
+        node = out
+        *head, leaf = key.split(".")
+        for part in head:
+            node = node[part]
+        node[leaf] = value
+    return out
+
+
+def _study(file: str, sha: str, data) -> Study:
     for key, what in NOT_YET.items():
         if key in data:
             raise InputError(f"not supported yet (arrives with {what})", file=file, key=key)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..atomic import OutputSet
+from ..dynamics.screw import size_warning
 from ..kinematics.plausibility import design_warnings
 from ..optimise.nlp import NlpResult, solve
 from ..optimise.problem import Problem
@@ -68,6 +69,7 @@ class StudyResult:
     hardpoint_texts: dict[str, str]
     warnings: list[str] = field(default_factory=list)      # suspicious, not wrong
     hardpoint_files: dict[str, str] = field(default_factory=dict)
+    choices: dict | None = None         # [[choose]]: every alternative, and the chosen
 
     @property
     def status(self) -> str:
@@ -103,6 +105,7 @@ class StudyResult:
             "quantities": self.quantities,
             "inputs": {p: _num(v) for p, v in n.values.items()},
             "hardpoint_files": self.hardpoint_files,
+            **({"choices": self.choices} if self.choices is not None else {}),
             "suspopt_version": __version__,
             "study_sha256": self.study.sha256,
         }
@@ -113,7 +116,35 @@ def _num(v):
 
 
 def evaluate(study: Study, progress=None) -> StudyResult:
-    """Solve (or analyse) and verify; nothing is written."""
+    """Solve (or analyse) and verify; nothing is written. With ``[[choose]]``, every
+    alternative is solved and verified, and the best is the result: verified as meeting
+    every target first, then the lowest objective, then the first listed; the table of
+    all of them is ``result.choices``."""
+    if not study.choices:
+        return _evaluate(study, progress)
+    runs = [(over, _evaluate(alt, progress)) for over, alt in study.choices]
+
+    def rank(k):
+        r = runs[k][1]
+        obj = r.nlp.objective
+        return (not r.ok, obj if math.isfinite(obj) else math.inf, k)
+    best = min(range(len(runs)), key=rank)
+    result = runs[best][1]
+    result.choices = {
+        "keys": list(runs[0][0]),
+        "chosen": best,
+        "rule": "every target verified first, then the lowest objective, then the first",
+        "options": [{
+            "values": over, "status": r.status, "ok": r.ok, "objective": _num(r.nlp.objective),
+            "iterations": r.nlp.iterations, "message": r.nlp.message,
+            "variables": {v.name: v.optimised for v in r.variables},
+            "targets": {t.name: {"predicted": t.predicted, "verified": t.verified,
+                                 "pass": t.passed} for t in r.targets.values()}}
+            for over, r in runs]}
+    return result
+
+
+def _evaluate(study: Study, progress=None) -> StudyResult:
     problem = study.problem()
     nlp = solve(problem, progress=progress)
     texts = {a: _provenance(study, a, nlp.status) + t
@@ -137,6 +168,11 @@ def evaluate(study: Study, progress=None) -> StudyResult:
                   for k, v in quantities.items() if k.startswith(a + ".")}
         hp = am.hardpoints_at(nlp.values, problem.states[0])
         warnings += [f"{a}: {w}" for w in design_warnings(hp, design)]
+    adj = problem.settings.get("adjuster")
+    if adj and adj["kind"] == "trapezoidal":
+        w = size_warning(nlp.values["adjuster.screw.diameter_mm"],
+                         nlp.values["adjuster.screw.pitch_mm"])
+        warnings += [f"adjuster: {w}"] if w else []
     return StudyResult(study, problem, nlp, variables, targets, quantities, texts, warnings)
 
 

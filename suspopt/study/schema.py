@@ -301,6 +301,8 @@ class AdjusterLimits(Strict):
                                          "the lift")
     reduction: float | None = Field(None, gt=0, le=10000, description="i_th, the largest "
                                     "reduction ratio")
+    rated_current_ratio: float | None = Field(None, gt=0, le=100, description="running "
+                                              "current / the motor's rated current, at most")
     irreversible: bool = Field(True, description="self-locking: friction angle - lead "
                                "angle >= self_locking_margin_deg (the exact condition)")
     self_locking_margin_deg: float = Field(0.0, ge=0, le=30)
@@ -363,6 +365,12 @@ class Choice(Strict):
     key: str = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$",
                      description="dotted key of a table value, e.g. adjuster.motor")
     values: list[str | int | float] = Field(min_length=1, max_length=100)
+
+
+class Choices(Strict):
+    """The ``[[choose]]`` list alone (read before the alternatives it makes)."""
+
+    choose: list[Choice]
 
 
 class StudyFile(Strict):
