@@ -89,7 +89,8 @@ def start_up(voltage_V, torque_N_m, k_t, k_e, resistance_ohm, inductance_H, iner
     """
     i_ss, w_ss = steady_state(voltage_V, torque_N_m, k_t, k_e, resistance_ohm)
     tau_e = inductance_H / resistance_ohm
-    hold = -tau_e * ca.log(1.0 - resistance_ohm * i_ss / voltage_V)
+    # (stalled, R I_ss >= V, it never starts: kept finite for the optimiser's sake)
+    hold = -tau_e * ca.log(ca.fmax(1.0 - resistance_ohm * i_ss / voltage_V, 1e-9))
     sigma = -0.5 / tau_e
     disc = sigma ** 2 - k_t * k_e / (inertia_kg_m2 * inductance_H)
     root = ca.sqrt(ca.fabs(disc) + 1e-12 * sigma ** 2)

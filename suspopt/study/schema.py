@@ -366,11 +366,25 @@ class Choice(Strict):
                      description="dotted key of a table value, e.g. adjuster.motor")
     values: list[str | int | float] = Field(min_length=1, max_length=100)
 
+    @model_validator(mode="after")
+    def _input(self):
+        k = self.key
+        if k.split(".")[0] in ("study", "choose", "sweep") or k.endswith("hardpoints"):
+            raise ValueError(f"{k!r}: only input values can be chosen")
+        return self
+
 
 class Choices(Strict):
     """The ``[[choose]]`` list alone (read before the alternatives it makes)."""
 
     choose: list[Choice]
+
+    @model_validator(mode="after")
+    def _unique(self):
+        keys = [c.key for c in self.choose]
+        if len(set(keys)) != len(keys):
+            raise ValueError(f"choose keys must be unique (got {keys})")
+        return self
 
 
 class StudyFile(Strict):
@@ -410,13 +424,7 @@ class StudyFile(Strict):
 
     @model_validator(mode="after")
     def _choices(self):
-        keys = [c.key for c in self.choose]
-        if len(set(keys)) != len(keys):
-            raise ValueError(f"choose keys must be unique (got {keys})")
-        for k in keys:
-            if k.split(".")[0] in ("study", "choose", "sweep") or k.endswith("hardpoints"):
-                raise ValueError(f"choose key {k!r}: only input values can be chosen")
-        return self
+        return Choices._unique(self)
 
 
     @model_validator(mode="after")

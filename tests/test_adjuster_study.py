@@ -1,0 +1,185 @@
+"""The height adjuster in studies: [adjuster], [[choose]] over the motor catalogue and the
+thread starts, the seed's limits as verified targets, and bad input."""
+
+import json
+import re
+
+import pytest
+
+from conftest import ROOT
+from suspopt.cli import main
+from suspopt.dynamics.motor import CATALOGUE
+from suspopt.dynamics.screw import is_standard_trapezoidal
+
+STUDY = ROOT / "studies" / "height_adjuster.toml"
+TEXT = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("adjuster") / "out"
+    code = main(["run", str(STUDY), "--out", str(out), "--quiet"])
+    return code, json.loads((out / "results.json").read_text())
+
+
+def test_example_meets_the_seed_constraints_verified(run):
+    code, doc = run
+    assert code == 0 and doc["status"] == "optimal"
+    t = {r["name"]: r for r in doc["targets"]}
+    assert all(r["pass"] and r["agrees"] for r in t.values())
+    q = doc["quantities"]
+    # the seed's constraints, on the verified (simulated) numbers
+    assert q["adjuster.lift_time_s"] <= 4.0 + 1e-6
+    assert q["adjuster.mean_power_W"] <= 250.0 + 1e-4
+    assert q["adjuster.efficiency_raise"] < 0.5
+    assert q["adjuster.self_locking_margin_deg"] >= 0.5 - 1e-6
+    assert q["adjuster.bore_clearance_mm"] >= 2.0 - 1e-6
+    assert q["adjuster.reduction_ratio"] <= 50.0 + 1e-6
+    assert q["adjuster.running_current_A"] <= CATALOGUE[
+        doc["choices"]["options"][doc["choices"]["chosen"]]["values"]["adjuster.motor"]
+    ].rated_current_A * (1 + 1e-6)
+    # the screw's load: the corner's sprung weight over the spring motion ratio
+    mr = q["front.spring_mr"]
+    assert q["adjuster.load_N"] == pytest.approx((1100 * 0.62 / 2 - 35) * 9.80665 / mr,
+                                                 rel=1e-12)
+    # P_req = F_n / η_tot · s / t on the simulated lift time
+    assert q["adjuster.required_power_W"] == pytest.approx(
+        q["adjuster.load_N"] / q["adjuster.efficiency_total"] * 0.050
+        / q["adjuster.lift_time_s"], rel=1e-12)
+    # a continuous screw size that is not an ISO 2902 one is flagged with the nearest
+    d, p = (next(v["optimised"] for v in doc["variables"] if v["name"] == f"adjuster.screw.{k}")
+            for k in ("diameter_mm", "pitch_mm"))
+    assert any("ISO 2902" in w for w in doc["warnings"]) == (not is_standard_trapezoidal(d, p))
+
+
+def test_example_tabulates_every_alternative(run):
+    """One solve per catalogue motor and number of starts; the chosen one meets every
+    target and has the least objective among those that do."""
+    _, doc = run
+    c = doc["choices"]
+    assert c["keys"] == ["adjuster.motor", "adjuster.screw.starts"]
+    assert len(c["options"]) == len(CATALOGUE) * 2
+    assert {o["values"]["adjuster.motor"] for o in c["options"]} == set(CATALOGUE)
+    ok = [k for k, o in enumerate(c["options"]) if o["ok"]]
+    assert c["chosen"] in ok
+    assert all(c["options"][c["chosen"]]["objective"] <= c["options"][k]["objective"]
+               for k in ok)
+    # the smallest motor cannot lift it in time within its current rating
+    small = [o for o in c["options"] if o["values"]["adjuster.motor"] == "pm12-085"]
+    assert all(not o["ok"] for o in small)
+    best = c["options"][c["chosen"]]
+    assert best["variables"]["adjuster.reduction"] == pytest.approx(
+        doc["quantities"]["adjuster.reduction_ratio"])
+
+
+def test_an_adjuster_study_needs_no_axle_when_its_load_is_given(tmp_path):
+    f = tmp_path / "a.toml"
+    f.write_text('''[study]
+name = "adjuster_only"
+mode = "analyse"
+[adjuster]
+load_N = 3120.0
+reduction = 40.0
+motor = "pm12-190"
+damper_tube_diameter_mm = 50.0
+[adjuster.screw]
+diameter_mm = 70.0
+pitch_mm = 10.0
+wall_mm = 2.0
+collar_friction = 0.003
+collar_diameter_mm = 80.0
+inertia_kg_cm2 = 6.0
+[adjuster.limits]
+lift_time_s = 4.0
+mean_power_W = 250.0
+''')
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 0 and doc["hardpoint_files"] == {}
+    q = doc["quantities"]
+    # the tests' seed 000 design (test_adjuster.test_seed000_prototype_range)
+    assert 17.0 <= q["adjuster.mean_current_A"] <= 21.0
+    assert 200.0 <= q["adjuster.mean_power_W"] <= 250.0
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["results.json"]
+
+
+GOOD = TEXT
+
+
+def sub(old, new):
+    def edit(s):
+        assert old in s, old
+        return s.replace(old, new, 1)
+    return edit
+
+
+CASES = [
+    ("unknown motor", sub('motor = "pm12-190"', 'motor = "pm12-999"'),
+     r"adjuster\.motor: unknown motor 'pm12-999' \(did you mean"),
+    ("pitch not positive", sub("pitch_mm = 10.0", "pitch_mm = 0.0"),
+     r"adjuster\.screw\.pitch_mm: Input should be greater than 0"),
+    ("negative pitch", sub("pitch_mm = 10.0", "pitch_mm = -2.0"),
+     r"adjuster\.screw\.pitch_mm: Input should be greater than 0"),
+    ("starts not an integer", sub("starts = 1\n", "starts = 1.5\n"),
+     r"adjuster\.screw\.starts: Input should be a valid integer"),
+    ("pitch too coarse", sub("pitch_mm = 10.0", "pitch_mm = 36.0"),
+     r"adjuster\.screw: pitch_mm 36 is not below half the diameter"),
+    ("screw type", sub('type = "trapezoidal"', 'type = "acme"'),
+     r"adjuster\.screw\.type: Input should be 'trapezoidal' or 'ball'"),
+    ("efficiency above 1", sub("reduction_efficiency = 0.90", "reduction_efficiency = 1.2"),
+     r"adjuster\.reduction_efficiency: Input should be less than or equal to 1"),
+    ("axle and load both", sub('axle = "front"', 'axle = "front"\nload_N = 3000.0'),
+     r"adjuster: give axle \(the load from its corner\) or load_N, not both"),
+    ("axle not in the study", sub('axle = "front"  ', 'axle = "rear"  '),
+     r"adjuster\.axle: the study has no \[axle\.rear\]"),
+    ("no unsprung mass", sub("unsprung_mass_kg = 35.0\n", ""),
+     r"adjuster\.axle: the corner load needs axle\.front\.unsprung_mass_kg"),
+    ("starts as a variable", sub('path = "adjuster.reduction"', 'path = "adjuster.screw.starts"'),
+     r"variables\[2\]\.path: adjuster\.screw\.starts is the number of thread starts, an "
+     r"integer: enumerate it with \[\[choose\]\]"),
+    ("unknown motor in choose", sub('"pm12-160", "pm12-190"', '"pm12-160", "pm12-19"'),
+     r"choose\[0\]\.values\[2\]: with adjuster\.motor = 'pm12-19': adjuster\.motor: "
+     r"unknown motor 'pm12-19'"),
+    ("choose a missing table", sub('key = "adjuster.screw.starts"',
+                                   'key = "adjuster.gearbox.starts"'),
+     r"choose\[1\]\.key: 'adjuster\.gearbox\.starts' is not a value of a table"),
+    ("choose the study name", sub('key = "adjuster.screw.starts"\nvalues = [1, 2]',
+                                  'key = "study.name"\nvalues = ["a"]'),
+     r"choose\[1\]: 'study\.name': only input values can be chosen"),
+    ("unknown limit", sub("lift_time_s = 4.0 ", "lift_time_sec = 4.0 "),
+     r"adjuster\.limits\.lift_time_sec: unknown key \(did you mean 'lift_time_s'\?\)"),
+    ("unknown motor constant", sub('motor = "pm12-190"',
+                                   'motor = {k_t_N_m_per_A = 0.02, k_e = 0.02}'),
+     r"adjuster\.motor"),
+]
+
+
+@pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
+def test_bad_adjuster_input(capsys, tmp_path, name, edit, pattern):
+    f = tmp_path / "study.toml"
+    f.write_text(edit(GOOD))
+    before = sorted(p.name for p in tmp_path.iterdir())
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert str(f) in lines[0]
+    assert re.search(pattern, lines[0]), lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_adjuster_quantities_are_listed_only_with_an_adjuster(capsys):
+    assert main(["check", str(STUDY), "--quantities"]) == 0
+    names = {line.split("\t")[0] for line in capsys.readouterr().out.splitlines()}
+    for q in ("efficiency_raise", "self_locking_margin_deg", "lift_time_s", "peak_current_A",
+              "mean_power_W", "energy_J"):
+        assert f"adjuster.{q}" in names
+    assert main(["check", str(ROOT / "studies" / "minicar_front_kinematics.toml"),
+                 "--quantities"]) == 0
+    assert not [n for n in capsys.readouterr().out.splitlines() if n.startswith("adjuster.")]
+    assert main(["check", str(STUDY), "--inputs"]) == 0
+    paths = {line.split("\t")[0] for line in capsys.readouterr().out.splitlines()}
+    assert {"adjuster.screw.pitch_mm", "adjuster.screw.diameter_mm",
+            "adjuster.screw.starts", "adjuster.reduction",
+            "adjuster.motor.k_t_N_m_per_A"} <= paths
