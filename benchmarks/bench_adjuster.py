@@ -1,0 +1,120 @@
+"""The height adjuster's lift simulation (the verification of every ``adjuster.*`` lift
+quantity): suspopt's compiled CVODES integration of the CasADi state space against the
+baseline an engineer writes without suspopt, scipy ``solve_ivp`` (Radau: the start-up is
+stiff) on the same state space written in numpy, with a terminal event at
+the lift's end, in the same run and to the same tolerance.
+
+Designs: every catalogue motor x three screws (Tr 60x9, Tr 70x10, Tr 70x10 two-start)
+x three reductions, seed 000's 50 mm lift against a 3.12 kN corner load at 12 V.
+Also shown: the condensed closed form the NLP uses, compiled and mapped over the same
+designs (what IPOPT evaluates at each iteration).
+
+Run: python benchmarks/bench_adjuster.py
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import casadi as ca
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from suspopt.dynamics import adjuster as ad
+from suspopt.dynamics.motor import CATALOGUE
+
+KEYS = ("k_t_N_m_per_A", "k_e_V_s_per_rad", "resistance_ohm", "inductance_mH",
+        "inertia_kg_cm2", "no_load_current_A", "rated_current_A", "rated_power_W")
+
+
+def designs():
+    base = dict(load_N=3120.0, lift_mm=50.0, supply_voltage_V=12.0, friction=0.10,
+                wall_mm=2.0, ball_diameter_mm=0.0, collar_friction=0.003,
+                collar_diameter_mm=80.0, reduction_efficiency=0.90,
+                screw_inertia_kg_cm2=6.0, damper_tube_diameter_mm=50.0)
+    out = []
+    for m in CATALOGUE.values():
+        for d, p, n in ((60.0, 9.0, 1), (70.0, 10.0, 1), (70.0, 10.0, 2)):
+            for tau in (25.0, 40.0, 55.0):
+                q = base | {k: getattr(m, k) for k in KEYS}
+                q |= dict(diameter_mm=d, pitch_mm=p, starts=n, reduction=tau)
+                if ad.simulation_parameters("trapezoidal", q)[1] * q["resistance_ohm"] \
+                        / q["k_t_N_m_per_A"] < 0.9 * q["supply_voltage_V"]:   # it moves
+                    out.append(q)
+    return out
+
+
+def scipy_lift(p):
+    """Baseline: the same state space in numpy, solve_ivp with events (hold phase, then
+    the free motion until the lift)."""
+    v, t_r, k_t, k_e, r, ind, j, gear, _, _ = ad.simulation_parameters("trapezoidal", p)
+    lift = p["lift_mm"]
+
+    def held(t, y):
+        return [0.0, (v - r * y[1]) / ind, 0.0, y[1]]
+
+    def free(t, y):
+        return [(k_t * y[1] - t_r) / j, (v - r * y[1] - k_e * y[0]) / ind, gear * y[0], y[1]]
+
+    def starts(t, y):
+        return k_t * y[1] - t_r
+    starts.terminal = True
+
+    def lifted(t, y):
+        return y[2] - lift
+    lifted.terminal = True
+    a = solve_ivp(held, (0, 1.0), [0, 0, 0, 0], method="Radau", events=starts,
+                  rtol=1e-10, atol=1e-12)
+    t0, y0 = a.t_events[0][0], a.y_events[0][0]
+    b = solve_ivp(free, (t0, t0 + 100.0), y0, method="Radau", events=lifted, rtol=1e-10,
+                  atol=1e-12, dense_output=True)
+    t1, y1 = b.t_events[0][0], b.y_events[0][0]
+    # the peak current: the largest over the solver's steps, refined on its dense output
+    k = int(np.argmax(b.y[1]))
+    lo, hi = b.t[max(k - 1, 0)], b.t[min(k + 1, len(b.t) - 1)]
+    ts = np.linspace(lo, hi, 2001)
+    peak = float(b.sol(ts)[1].max())
+    return {"lift_time_s": t1, "energy_J": v * y1[3], "peak_current_A": peak}
+
+
+def main():
+    ds = designs()
+    print(f"{len(ds)} designs (catalogue motors x screws x reductions), 50 mm lift, 12 V")
+    ad.simulate("trapezoidal", ds[0])                     # build the integrators once
+    t = time.perf_counter()
+    ours = [ad.simulate("trapezoidal", p) for p in ds]
+    t_ours = time.perf_counter() - t
+    t = time.perf_counter()
+    base = [scipy_lift(p) for p in ds]
+    t_base = time.perf_counter() - t
+    dev = {k: max(abs(a[k] / b[k] - 1) for a, b in zip(ours, base))
+           for k in ("lift_time_s", "energy_J", "peak_current_A")}
+    # the NLP's closed form, compiled and mapped over the designs
+    x = ca.SX.sym("x", 4)
+    sym = dict(ds[0]) | {"diameter_mm": x[0], "pitch_mm": x[1], "reduction": x[2],
+                         "k_t_N_m_per_A": x[3]}
+    f = ca.Function("lift", [x], [ad.closed_form("trapezoidal", sym)["lift_time_s"]])
+    fm = f.map(len(ds))
+    xs = np.array([[p["diameter_mm"], p["pitch_mm"], p["reduction"], p["k_t_N_m_per_A"]]
+                   for p in ds]).T
+    fm(xs)
+    t = time.perf_counter()
+    for _ in range(100):
+        fm(xs)
+    t_cf = (time.perf_counter() - t) / 100
+    print(f"{'method':48s} {'time':>10s} {'per lift':>10s}")
+    print(f"{'suspopt: CasADi state space, CVODES, events':48s} {t_ours:9.3f}s "
+          f"{1e3 * t_ours / len(ds):8.2f}ms")
+    print(f"{'baseline: scipy solve_ivp Radau + events':48s} {t_base:9.3f}s "
+          f"{1e3 * t_base / len(ds):8.2f}ms")
+    print(f"{'(NLP closed form, compiled, mapped)':48s} {t_cf:9.6f}s "
+          f"{1e6 * t_cf / len(ds):7.2f}µs")
+    print(f"ratio baseline / suspopt simulation: {t_base / t_ours:.1f}x")
+    print("largest relative difference suspopt vs baseline: " +
+          ", ".join(f"{k} {v:.1e}" for k, v in dev.items()))
+    assert all(math.isfinite(v) for v in dev.values())
+
+
+if __name__ == "__main__":
+    main()
