@@ -103,6 +103,86 @@ mean_power_W = 250.0
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["results.json"]
 
 
+CUSTOM = """[study]
+name = "adj_custom"
+[load_states.laden]
+mass_kg = 1100.0
+front_fraction = 0.62
+cg_height_mm = 540.0
+[load_states.unladen]
+mass_kg = 950.0
+front_fraction = 0.64
+cg_height_mm = 520.0
+[axle.front]
+hardpoints = "{ROOT}/hardpoints/generic_macpherson_front.toml"
+unsprung_mass_kg = 35.0
+[adjuster]
+axle = "front"
+reduction = 40.0
+damper_tube_diameter_mm = 50.0
+motor = {k_t_N_m_per_A = 0.025, k_e_V_s_per_rad = 0.025, resistance_ohm = 0.10, inductance_mH = 0.08, inertia_kg_cm2 = 0.6, no_load_current_A = 2.5, rated_current_A = 22.0, rated_power_W = 191.0}
+[adjuster.screw]
+diameter_mm = 70.0
+pitch_mm = 10.0
+wall_mm = 2.0
+[adjuster.limits]
+lift_time_s = 3.3
+mean_power_W = 250.0
+[[variables]]
+path = "adjuster.motor.k_t_N_m_per_A"
+lower = 0.015
+upper = 0.04
+tie = ["adjuster.motor.k_e_V_s_per_rad"]
+[[variables]]
+path = "axle.front.hardpoints.spring_lower.y"
+range = [-15.0, 15.0]
+[[targets]]
+quantity = "adjuster.energy_J"
+minimise = 1.0
+[[targets]]
+quantity = "adjuster.load_N@unladen"
+max = 2741.0
+"""
+
+
+def test_motor_constants_and_hardpoints_as_variables_and_another_load_state(tmp_path):
+    """A motor given by its constants, k_t a variable with k_e tied; the spring's lower
+    seat a variable (it changes the motion ratio, so the screw's load, through the
+    kinematics in the NLP); a target on the load at the unladen state."""
+    f = tmp_path / "s.toml"
+    f.write_text(CUSTOM.replace("{ROOT}", str(ROOT)))
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 0
+    inp, q = doc["inputs"], doc["quantities"]
+    assert inp["adjuster.motor.k_e_V_s_per_rad"] == inp["adjuster.motor.k_t_N_m_per_A"]
+    mr = q["front.spring_mr"]                  # verified on the written hardpoint file
+    assert q["adjuster.load_N"] == pytest.approx((1100 * 0.62 / 2 - 35) * 9.80665 / mr,
+                                                 rel=1e-12)
+    t = {r["name"]: r for r in doc["targets"]}
+    unladen = t["adjuster.load_N@unladen"]
+    assert unladen["verified"] == pytest.approx((950 * 0.64 / 2 - 35) * 9.80665 / mr,
+                                                rel=1e-9)
+    assert unladen["verified"] <= 2741.0 + 1e-3 and all(r["pass"] for r in t.values())
+    seat = next(v for v in doc["variables"] if v["name"].endswith("spring_lower.y"))
+    assert seat["optimised"] != seat["baseline"]
+
+
+def test_a_ball_screw_cannot_be_irreversible(tmp_path, capsys):
+    """A ball screw (rolling friction 0.005) is never self-locking: the irreversibility
+    limit and the seed's η < 50 % proxy are the conflicts named, exit 1."""
+    f = tmp_path / "s.toml"
+    f.write_text(CUSTOM.replace("{ROOT}", str(ROOT)).replace(
+        "diameter_mm = 70.0", 'type = "ball"\ndiameter_mm = 70.0'))
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 1 and doc["status"] == "infeasible"
+    assert {"adjuster.self_locking_margin_deg", "adjuster.efficiency_raise"} <= \
+        set(doc["conflicts"][:2])
+    assert "adjuster.self_locking_margin_deg" in capsys.readouterr().err
+    assert doc["quantities"]["adjuster.efficiency_raise"] > 0.9
+
+
 GOOD = TEXT
 
 

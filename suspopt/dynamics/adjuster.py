@@ -133,8 +133,8 @@ _SIM_PARAMS = ("V", "T_r", "k_t", "k_e", "R", "L", "J", "gear", "moving", "T")
 @lru_cache(maxsize=None)
 def _integrators():
     """The state space ``(ω, I, x, q)`` (x the lift, mm; q = ∫I dt) integrated by CVODES
-    over a normalised time (the duration ``T`` a parameter): ``step`` for one interval,
-    and ``grid(n)`` for ``n`` equal intervals in one call."""
+    over a normalised time (the duration ``T`` a parameter, ``moving`` 0 while the rotor
+    is held): ``step`` over one interval; :func:`_grid_integrator` outputs on ``GRID``."""
     w, i, x, q = (ca.SX.sym(n) for n in ("w", "i", "x", "q"))
     v, tr, kt, ke, r, ind, j, gear, moving, dur = (ca.SX.sym(n) for n in _SIM_PARAMS)
     dw, di = dc.rhs(w, i, v, tr, kt, ke, r, ind, j, moving)
@@ -176,9 +176,11 @@ def simulate(kind: str, p) -> dict:
     """Integrate the lift from rest until the seat has risen ``lift_mm``; a dict of
     ``lift_time_s``, ``peak_current_A``, ``mean_current_A``, ``mean_power_W``,
     ``energy_J`` (supply), ``running_current_A`` (at the end), and the time series
-    (``t``, ``current_A``, ``speed_rad_s``, ``lift_mm``). The lift's end and the current
-    peak (where ``L İ = 0``) are located by root-finding on the integrated solution."""
-    par = simulation_parameters(kind, p)
+    (``t``, ``current_A``, ``speed_rad_s``, ``lift_mm``) from the end of the hold (the
+    rotor at rest while the current rises) to the end of the lift. The start of motion,
+    the lift's end and the current peak (where ``L İ = 0``) are located by root-finding
+    on the integrated solution."""
+    par = simulation_parameters(kind, p)            # [..., moving (8), duration (9)]
     v, t_r, k_t, k_e, r = par[:5]
     lift = float(p["lift_mm"])
     if v - r * t_r / k_t <= 0:                          # cannot overcome the load
@@ -228,5 +230,5 @@ def simulate(kind: str, p) -> dict:
     return {"lift_time_s": float(t_lift), "peak_current_A": float(peak),
             "mean_current_A": charge / t_lift, "energy_J": float(v) * charge,
             "mean_power_W": float(v) * charge / t_lift, "running_current_A": float(end[1]),
-            "t": ts[:k], "current_A": xs[:k, 1], "speed_rad_s": xs[:k, 0],
-            "lift_mm": xs[:k, 2]}
+            "t": np.append(ts[:k], t_lift), "current_A": np.append(xs[:k, 1], end[1]),
+            "speed_rad_s": np.append(xs[:k, 0], end[0]), "lift_mm": np.append(xs[:k, 2], lift)}
