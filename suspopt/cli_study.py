@@ -36,7 +36,9 @@ def cmd_check(args) -> int:
     if not args.quiet:
         print(f"{study.file}: ok: {study.spec.study.mode}, {len(problem.variables)} "
               f"variable(s), {len(problem.targets)} target(s), axles "
-              f"{', '.join(problem.axles)}, load state(s) {', '.join(problem.states)}")
+              f"{', '.join(problem.axles) or 'none'}, load state(s) "
+              f"{', '.join(problem.states)}"
+              + (f", {len(study.choices)} alternatives ([[choose]])" if study.choices else ""))
     return 0
 
 

@@ -220,6 +220,7 @@ CASES = [
     ("unknown motor in choose", sub('"pm12-160", "pm12-190"', '"pm12-160", "pm12-19"'),
      r"choose\[0\]\.values\[2\]: with adjuster\.motor = 'pm12-19': adjuster\.motor: "
      r"unknown motor 'pm12-19'"),
+    ("a chosen key left out", sub('motor = "pm12-190"\n', ''), None),
     ("choose a missing table", sub('key = "adjuster.screw.starts"',
                                    'key = "adjuster.gearbox.starts"'),
      r"choose\[1\]\.key: 'adjuster\.gearbox\.starts' is not a value of a table"),
@@ -228,9 +229,16 @@ CASES = [
      r"choose\[1\]: 'study\.name': only input values can be chosen"),
     ("unknown limit", sub("lift_time_s = 4.0 ", "lift_time_sec = 4.0 "),
      r"adjuster\.limits\.lift_time_sec: unknown key \(did you mean 'lift_time_s'\?\)"),
+    ("a bad value outside the choices", sub("friction = 0.10 ", "friction = 1.10 "),
+     r"^suspopt: error: \S+: adjuster\.screw\.friction: Input should be less than 1"),
     ("unknown motor constant", sub('motor = "pm12-190"',
                                    'motor = {k_t_N_m_per_A = 0.02, k_e = 0.02}'),
-     r"adjuster\.motor"),
+     r"^suspopt: error: \S+: adjuster\.motor: k_e: unknown key \(allowed: k_t_N_m_per_A, "
+     r"k_e_V_s_per_rad"),
+    ("missing motor constant", sub('motor = "pm12-190"', 'motor = {k_t_N_m_per_A = 0.02}'),
+     r"adjuster\.motor: k_e_V_s_per_rad: missing key"),
+    ("motor a number", sub('motor = "pm12-190"', 'motor = 3'),
+     r"adjuster\.motor: expected a catalogue motor name or a table of its constants"),
 ]
 
 
@@ -239,6 +247,9 @@ def test_bad_adjuster_input(capsys, tmp_path, name, edit, pattern):
     f = tmp_path / "study.toml"
     f.write_text(edit(GOOD))
     before = sorted(p.name for p in tmp_path.iterdir())
+    if pattern is None:                        # valid after all
+        assert main(["check", str(f), "--quiet"]) == 0, capsys.readouterr().err
+        return
     code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
     err = capsys.readouterr().err
     assert code == 2, err

@@ -277,10 +277,16 @@ def load_study(path) -> Study:
         if not _settable(data, c.key):
             raise InputError(f"{c.key!r} is not a value of a table the study has",
                              file=file, key=f"choose[{k}].key")
+    try:                     # the file as written (a chosen key may be left out of it)
+        _study(file, sha, data).problem()
+    except InputError as err:
+        if not (err.reason == "missing key" and err.key in {c.key for c in spec.choose}):
+            raise
+    first = {c.key: c.values[0] for c in spec.choose}
     for i, c in enumerate(spec.choose):              # each value alone first: exact keys
         for j, v in enumerate(c.values):
             try:
-                _study(file, sha, _with(data, {c.key: v})).problem()
+                _study(file, sha, _with(data, first | {c.key: v})).problem()
             except InputError as err:
                 raise InputError(f"with {c.key} = {v!r}: {err.key + ': ' if err.key else ''}"
                                  f"{err.reason}", file=file,

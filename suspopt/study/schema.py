@@ -12,10 +12,10 @@ import difflib
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
 from ..dynamics.motor import CATALOGUE
-from ..schema import Strict
+from ..schema import Strict, validation_error
 
 Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
 Triple = Annotated[list[float], Field(min_length=3, max_length=3)]
@@ -338,6 +338,20 @@ class Adjuster(Strict):
         if (self.axle is None) == (self.load_N is None):
             raise ValueError("give axle (the load from its corner) or load_N, not both")
         return self
+
+    @field_validator("motor", mode="before")
+    @classmethod
+    def _constants(cls, v):
+        """A table is the motor's constants: its own errors, located inside it."""
+        if isinstance(v, dict):
+            try:
+                return MotorConstants(**v)
+            except ValidationError as err:
+                e = validation_error(err, MotorConstants, "", None)
+                raise ValueError(f"{e.key}: {e.reason}") from None
+        if not isinstance(v, str):
+            raise ValueError("expected a catalogue motor name or a table of its constants")
+        return v
 
     @field_validator("motor")
     @classmethod
