@@ -268,12 +268,6 @@ def test_seed000_prototype_range():
     assert q["bore_clearance_mm"] == pytest.approx(70 - 10 - 1 - 4 - 50)
 
 
-def test_corner_load():
-    """(corner mass − unsprung) g / MR."""
-    assert ad.static_spring_force_N(341.0, 35.0, 0.9614592) == pytest.approx(
-        306.0 * 9.80665 / 0.9614592, rel=1e-12)
-
-
 # -- exact derivatives ----------------------------------------------------------------------
 VARS = ("diameter_mm", "pitch_mm", "reduction", "k_t_N_m_per_A", "resistance_ohm",
         "friction", "inertia_kg_cm2", "load_N")

@@ -27,8 +27,7 @@ from scipy.optimize import brentq
 
 from . import motor as dc
 from . import screw as sc
-
-G = 9.80665
+from .springs import G
 
 #: every parameter the model reads, with its unit
 PARAMETERS = {
@@ -42,13 +41,6 @@ PARAMETERS = {
     "rated_current_A": "A", "rated_power_W": "W",
 }
 KINDS = ("trapezoidal", "ball")
-
-
-def static_spring_force_N(corner_mass_kg, unsprung_mass_kg, spring_mr):
-    """The spring force of a standing corner: the sprung corner weight over the spring's
-    motion ratio (virtual work: ``W_s dz = F_s dL``), N. ``corner_mass_kg`` is the axle's
-    static mass share per corner (vehicle mass × axle fraction / 2)."""
-    return (corner_mass_kg - unsprung_mass_kg) * G / spring_mr
 
 
 def screw_geometry(kind: str, p):

@@ -17,6 +17,8 @@ import casadi as ca
 
 from ...dynamics import adjuster as ad
 from ...dynamics import screw as sc
+from ...dynamics.springs import spring_force_N
+from ...dynamics.vehicle import sprung_corner_mass_kg
 from ..quantities import Quantity, register
 
 #: model parameter -> study input path
@@ -45,12 +47,10 @@ def load_N(ctx, state: str):
     if axle is None:
         return given
     s = ctx.problem.state(state)
-    share = ctx.input(f"load_states.{s}.front_fraction")
-    if axle == "rear":
-        share = 1 - share
-    corner = 0.5 * ctx.input(f"load_states.{s}.mass_kg") * share
-    return ad.static_spring_force_N(corner, ctx.input(f"axle.{axle}.unsprung_mass_kg"),
-                                    ctx.metric(axle, "spring_mr", 0.0, state))
+    corner = sprung_corner_mass_kg(ctx.input(f"load_states.{s}.mass_kg"),
+                                   ctx.input(f"load_states.{s}.front_fraction"), axle,
+                                   ctx.input(f"axle.{axle}.unsprung_mass_kg"))
+    return spring_force_N(corner, ctx.metric(axle, "spring_mr", 0.0, state))
 
 
 def parameters(ctx, state: str) -> dict:
