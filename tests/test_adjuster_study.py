@@ -9,7 +9,7 @@ import pytest
 from conftest import ROOT
 from suspopt.cli import main
 from suspopt.dynamics.motor import CATALOGUE
-from suspopt.dynamics.screw import is_standard_trapezoidal
+from suspopt.dynamics.screw import is_standard_trapezoidal, nearest_trapezoidal
 
 STUDY = ROOT / "studies" / "height_adjuster.toml"
 TEXT = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
@@ -70,6 +70,30 @@ def test_example_tabulates_every_alternative(run):
     best = c["options"][c["chosen"]]
     assert best["variables"]["adjuster.reduction"] == pytest.approx(
         doc["quantities"]["adjuster.reduction_ratio"])
+
+
+def test_the_nearest_iso_size_of_the_optimum_verifies_in_analysis(run, tmp_path):
+    """The warned follow-up: the optimum rounded to its nearest ISO 2902 size (chosen
+    motor and starts, the optimised reduction) analysed as given meets every limit."""
+    _, doc = run
+    best = doc["choices"]["options"][doc["choices"]["chosen"]]
+    v = best["variables"]
+    d, p = nearest_trapezoidal(v["adjuster.screw.diameter_mm"], v["adjuster.screw.pitch_mm"])
+    text = TEXT[:TEXT.index("[[choose]]")] + TEXT[TEXT.index("[[targets]]"):]
+    text = (text.replace('mode = "optimise"', 'mode = "analyse"')
+            .replace("diameter_mm = 70.0 ", f"diameter_mm = {d} ")
+            .replace("pitch_mm = 10.0", f"pitch_mm = {p}")
+            .replace("starts = 1\n", f"starts = {best['values']['adjuster.screw.starts']}\n")
+            .replace('motor = "pm12-190"', f'motor = "{best["values"]["adjuster.motor"]}"')
+            .replace("reduction = 40.0 ", f"reduction = {v['adjuster.reduction']} ")
+            .replace("collar_diameter_mm = 80.0", f"collar_diameter_mm = {d + 10.0}"))
+    f = tmp_path / "rounded.toml"
+    f.write_text(text)
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    res = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 0 and all(t["pass"] for t in res["targets"])
+    assert not [w for w in res["warnings"] if "ISO 2902" in w]
+    assert res["inputs"]["adjuster.screw.diameter_mm"] == d
 
 
 def test_an_adjuster_study_needs_no_axle_when_its_load_is_given(tmp_path):
