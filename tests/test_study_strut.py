@@ -203,3 +203,64 @@ minimise = 1.0
     assert abs(hp["spring_lower"][1] - 590.0) > 50.0           # it had to move
     assert side_loads(hp, np.array([0.0]))[0, 0] < 0.05          # numpy: |F_D| ~ 0
     assert doc["targets"][0]["verified"] == pytest.approx(0.1, abs=0.01)   # sqrt(0 + eps^2)
+
+
+def test_another_load_state_in_the_nlp_and_the_verification(tmp_path):
+    """Side loads at two load states (their masses, shares and CG heights) in one NLP:
+    the NLP's values at its start (the baseline) equal the verification's, and both the
+    numpy balance with that state's data, at the design position and at 20 mm bump."""
+    hp_file = ROOT / "hardpoints" / "sedan_macpherson_front.toml"
+    f = tmp_path / "states.toml"
+    f.write_text(f'''[study]
+name = "states"
+mode = "analyse"
+[load_states.laden]
+mass_kg = 1849.22
+front_fraction = 0.55
+cg_height_mm = 550.0
+[load_states.unladen]
+mass_kg = 1600.0
+front_fraction = 0.60
+cg_height_mm = 520.0
+[axle.front]
+hardpoints = "{hp_file}"
+unsprung_mass_kg = 49.5
+[brakes]
+front_share = 0.70
+[[load_cases]]
+name = "braking"
+ax_g = -0.8
+[[load_cases]]
+name = "cornering"
+ay_g = 0.7
+[[targets]]
+quantity = "front.strut_side_load_N@unladen"
+over_travel_mm = [0.0, 20.0]
+stations = 2
+max = 1e5
+[[targets]]
+quantity = "front.strut_side_load_N.braking"
+max = 1e5
+''')
+    assert main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    t = {t["name"]: t for t in doc["targets"]}
+    hp = load_hardpoints(hp_file)
+    for name, (mass, ff, cg), zs, cases in (
+            ("front.strut_side_load_N@unladen", (1600.0, 0.60, 520.0), [0.0, 20.0],
+             [(-0.8, 0.0), (0.0, 0.7)]),
+            ("front.strut_side_load_N.braking", (1849.22, 0.55, 550.0), [0.0],
+             [(-0.8, 0.0)])):
+        h = hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": cg}))
+        s = CornerSolver(h)
+        sol = s.solve(np.array(zs))
+        half_track = abs(_points_np(h, s, np.zeros(6))["contact_point"][1])
+        ref = []
+        for ax, ay in cases:
+            Fc, Fw, _ = (np.array(v).ravel() for v in corner_forces(
+                ax, ay, 1.0, mass, ff, cg, 2720.43, 2 * half_track, 0.70, 1.0, 49.5, 1.0,
+                True))
+            ref += [np.linalg.norm(_reference_balance(_points_np(h, s, sol.q[:, k]), Fc, Fw,
+                                                      1.0)["rod_top"]) for k in range(len(zs))]
+        assert t[name]["predicted"] == pytest.approx(max(ref), abs=1e-4)   # eps^2 / 2F
+        assert t[name]["verified"] == pytest.approx(max(ref), abs=1e-4)
