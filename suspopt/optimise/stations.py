@@ -4,7 +4,8 @@
 ``station(axle, fn, z, state, paths)``, the output of a :class:`StationFunction` of the
 station's pose (a force balance at that position, say) -- with a stand-in symbol; once
 every target has asked, each axle's stations become one mapped SX function of the
-station's decision variables (pose, pose sensitivities, the moved parameters), and
+station's decision variables (pose, pose sensitivities, the moves that reach the
+model's parameters), and
 :func:`derivatives` builds the NLP's exact derivatives by the chain rule through it.
 """
 
