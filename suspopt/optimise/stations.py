@@ -5,8 +5,8 @@
 station's pose (a force balance at that position, say) -- with a stand-in symbol; once
 every target has asked, each axle's stations become one mapped SX function of the
 station's decision variables (pose, pose sensitivities, the moves that reach the
-model's parameters), and
-:func:`derivatives` builds the NLP's exact derivatives by the chain rule through it.
+model's parameters), and :func:`derivatives` builds the NLP's exact derivatives by the
+chain rule through it.
 """
 
 from __future__ import annotations
