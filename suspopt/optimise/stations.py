@@ -42,6 +42,13 @@ class NlpContext:
                 self.expr[t] = problem.inputs.get(t).value + delta
         self.requests: dict[tuple[str, str, float, str], ca.MX] = {}
         self._p: dict[tuple[str, str], ca.MX] = {}
+        self._memo: dict = {}
+
+    def memo(self, key, build):
+        """An expression shared by the quantities that read it, built once per NLP."""
+        if key not in self._memo:
+            self._memo[key] = build()
+        return self._memo[key]
 
     def input(self, path: str):
         return self.expr[path]

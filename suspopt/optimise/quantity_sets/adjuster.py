@@ -59,13 +59,6 @@ def parameters(ctx, state: str) -> dict:
     return p
 
 
-def _memo(ctx, key, build):
-    cache = ctx.__dict__.setdefault("_adjuster_cache", {})
-    if key not in cache:
-        cache[key] = build()
-    return cache[key]
-
-
 def model(ctx, state: str) -> dict:
     """The condensed model's outputs (expressions in the NLP, numbers in verification)."""
     kind = _settings(ctx)["kind"]
@@ -73,12 +66,12 @@ def model(ctx, state: str) -> dict:
     def build():
         out = ad.closed_form(kind, parameters(ctx, state))
         return {k: float(v) if isinstance(v, ca.DM) else v for k, v in out.items()}
-    return _memo(ctx, ("model", ctx.problem.state(state)), build)
+    return ctx.memo(("model", ctx.problem.state(state)), build)
 
 
 def simulation(ctx, state: str) -> dict:
     kind = _settings(ctx)["kind"]
-    return _memo(ctx, ("simulation", ctx.problem.state(state)),
+    return ctx.memo(("simulation", ctx.problem.state(state)),
                  lambda: ad.simulate(kind, {k: float(v) for k, v in
                                             parameters(ctx, state).items()}))
 
