@@ -11,11 +11,12 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from ..errors import InputError
 from ..schema import Strict, parse_model
 from . import names as N
+from .layouts import LAYOUTS, PointLayout, unknown_type_message
 
 MAX_COORDINATE_MM = 100_000.0    # 100 m: beyond, a digit or the unit is wrong
 
@@ -24,13 +25,23 @@ class SuspensionInfo(Strict):
     """The ``[suspension]`` table."""
 
     name: str
-    type: Literal["double_wishbone", "macpherson"]
+    type: str = Field(description="suspension type: a name of "
+                                  ":data:`suspopt.geometry.layouts.LAYOUTS`")
     frame: Literal["iso8855", "adams"] = "iso8855"
     side: Literal["left", "right"] = "left"
     axle: Literal["front", "rear"] = "front"
-    spring_lower_body: Literal["lca", "uca", "knuckle"] = "lca"
+    spring_lower_body: str = Field("lca", description="the part carrying spring_lower "
+                                   "(and damper_lower): one of the type's carriers; the "
+                                   "default means the type's own default")
     source: str = ""
     notes: str = ""
+
+    @field_validator("type")
+    @classmethod
+    def _known_type(cls, v):
+        if v not in LAYOUTS:
+            raise ValueError(unknown_type_message(v))
+        return v
 
 
 class WheelInfo(Strict):
@@ -83,6 +94,17 @@ class HardpointSet:
     @property
     def type(self) -> str:
         return self.suspension.type
+
+    @property
+    def layout(self) -> PointLayout:
+        """The point layout of its suspension type."""
+        return LAYOUTS[self.type]
+
+    @property
+    def spring_carrier(self) -> str:
+        """The part carrying ``spring_lower`` (``[suspension] spring_lower_body``
+        resolved against the type: MacPherson always the knuckle)."""
+        return self.layout.carrier(self.suspension.spring_lower_body)
 
     @property
     def side_sign(self) -> float:
@@ -232,23 +254,25 @@ def _validate_points(hp: HardpointSet) -> None:
                 f"knuckle point is {d:.0f} mm from wheel_center, farther than a plausible "
                 f"upright ({N.UPRIGHT_REACH_MM:.0f} mm): the table is inconsistent "
                 "(points in different frames or a wrong digit?)", key=f"hardpoints.{name}")
-    lower, upper = ("lca_outer", "uca_outer") if t == "double_wishbone" else ("lca_outer", "strut_top")
-    if hp.points[upper][2] <= hp.points[lower][2]:
-        raise InputError(f"must be above {lower}: the steering axis runs upward from the lower "
-                         "ball joint (check the frame's z direction)", key=f"hardpoints.{upper}")
-    if t == "macpherson" and hp.points["strut_top"][2] <= hp.points["strut_lower"][2]:
-        raise InputError("must be above strut_lower (the strut axis points up to the top "
-                         "mount)", key="hardpoints.strut_top")
-    if wc[2] - hp.wheel.loaded_radius_mm >= hp.points["lca_outer"][2]:
+    lay = hp.layout
+    for upper, lower, why in lay.above:
+        if hp.points[upper][2] <= hp.points[lower][2]:
+            raise InputError(f"must be above {lower}: {why}", key=f"hardpoints.{upper}")
+    if lay.ground_above and wc[2] - hp.wheel.loaded_radius_mm >= hp.points[lay.ground_above][2]:
         raise InputError(f"{hp.wheel.loaded_radius_mm:g} mm puts the ground above the lower "
                          "ball joint (is it in metres?)", key="wheel.loaded_radius_mm")
     inboard = -hp.side_sign * (hp.points["spindle"][1] - wc[1])
     if inboard <= 0:
         raise InputError(f"spindle must be inboard of wheel_center on a {hp.suspension.side} "
                          "corner (check side and frame)", key="hardpoints.spindle")
-    for name in ("lca_front", "lca_rear", "tierod_inner") + (
-            ("uca_front", "uca_rear") if t == "double_wishbone" else ("strut_top",)):
+    for name in lay.body:
         if -hp.side_sign * (hp.points[name][1] - wc[1]) <= 0:
             raise InputError(f"body-side point is outboard of wheel_center on a "
                              f"{hp.suspension.side} corner (check side and frame)",
                              key=f"hardpoints.{name}")
+    if hp.suspension.axle not in lay.axles:
+        raise InputError(f"a {t} is a {' or '.join(lay.axles)} axle (it is not steered)",
+                         key="suspension.axle")
+    lay.carrier(hp.suspension.spring_lower_body)
+    for check in lay.checks:
+        check(hp.points, hp.side_sign)

@@ -1,40 +1,18 @@
 """Hardpoint names: the suspopt set per suspension type, and the Adams/Car-style aliases."""
 
-# Points every corner needs, then the type-specific ones.
-COMMON = ("lca_front", "lca_rear", "lca_outer", "tierod_inner", "tierod_outer",
-          "wheel_center", "spindle")
-REQUIRED = {
-    "double_wishbone": COMMON + ("uca_front", "uca_rear", "uca_outer",
-                                 "spring_upper", "spring_lower"),
-    "macpherson": COMMON + ("strut_top", "strut_lower", "spring_upper", "spring_lower"),
-}
-OPTIONAL = {
-    "double_wishbone": ("damper_upper", "damper_lower", "arb_link_lower", "arb_link_upper"),
-    "macpherson": ("arb_link_lower", "arb_link_upper"),
-}
+from . import layouts as _L
 
+# Per type, from the layouts (:mod:`.layouts`, the one place the point lists live).
+COMMON = _L.COMMON
+REQUIRED = {n: lay.required for n, lay in _L.LAYOUTS.items()}
+OPTIONAL = {n: lay.optional for n, lay in _L.LAYOUTS.items()}
 # Points rigidly attached to the knuckle (upright), per type: they must lie within a
 # plausible upright size of the wheel centre.
-KNUCKLE = {
-    "double_wishbone": ("lca_outer", "uca_outer", "tierod_outer", "spindle"),
-    "macpherson": ("lca_outer", "tierod_outer", "spindle", "strut_lower", "spring_lower"),
-}
+KNUCKLE = {n: lay.knuckle for n, lay in _L.LAYOUTS.items()}
 UPRIGHT_REACH_MM = 500.0
-
 # Pairs of points that define an axis or a link: they must not coincide.
-DISTINCT_PAIRS = {
-    "double_wishbone": (("lca_front", "lca_rear"), ("uca_front", "uca_rear"),
-                        ("lca_front", "lca_outer"), ("lca_rear", "lca_outer"),
-                        ("uca_front", "uca_outer"), ("uca_rear", "uca_outer"),
-                        ("lca_outer", "uca_outer"), ("tierod_inner", "tierod_outer"),
-                        ("wheel_center", "spindle"), ("spring_upper", "spring_lower"),
-                        ("damper_upper", "damper_lower")),
-    "macpherson": (("lca_front", "lca_rear"), ("lca_front", "lca_outer"),
-                   ("lca_rear", "lca_outer"), ("lca_outer", "strut_top"),
-                   ("strut_top", "strut_lower"), ("tierod_inner", "tierod_outer"),
-                   ("wheel_center", "spindle"), ("spring_upper", "spring_lower")),
-}
-COINCIDENT_MM = 1e-3
+DISTINCT_PAIRS = {n: lay.distinct for n, lay in _L.LAYOUTS.items()}
+COINCIDENT_MM = _L.COINCIDENT_MM
 MIN_SPAN_MM = 50.0        # a corner smaller than this was written in metres
 
 # Adams/Car template names (without the hpl_/hpr_ side prefix) -> suspopt names.

@@ -122,15 +122,26 @@ def sensitivity_solution(C: Corner, q, z, sens):
     return {"qz": qz, "qr": qr, "qzz": -ca.solve(Jq, rzz)}
 
 
+def roll_sensitivity(C: Corner, q, z):
+    """dq/dw of a coupled corner: the pose's rate with the other wheel's travel (an
+    explicit linear solve; zero on an independent corner)."""
+    res = C.closure(z)
+    return -ca.solve(ca.jacobian(res, q), ca.jacobian(res, C.w))
+
+
 def corner_metrics(C: Corner, q, z, phi, V: dict, options, sens: dict):
     """Ordered dict of metric expressions (see :data:`METRICS`) of corner C at pose q
     (the symbol C was built with), travel z and body roll phi; ``V`` maps
     :data:`SCALAR_PARAMS` to expressions, ``options`` is the model's :class:`Options`,
     ``sens`` the pose sensitivities dq/dz ("qz"), d2q/dz2 ("qzz") and dq/drack ("qr"):
     symbols, which :func:`sensitivity_solution` or the optimiser's constraints bind."""
-    s, P, rack, kind = C.s, C.P, C.rack, C.kind
+    s, P, rack, typ = C.s, C.P, C.rack, C.type
     loaded_radius = V["loaded_radius_mm"]
     qz, qr, qzz = sens["qz"], sens["qr"], sens["qzz"]
+    inf, nan = ca.DM(float("inf")), ca.DM(float("nan"))
+    # the roll (opposite-travel) motion: this wheel +1, the other -1 (w = -2); the same
+    # as bump on an independent suspension, its own on a coupled axle (twist beam)
+    q_roll = qz - 2 * roll_sensitivity(C, q, z) if typ.coupled else qz
 
     def d_dz(f):
         return total_dz(f, q, z, qz, qzz)
@@ -152,33 +163,41 @@ def corner_metrics(C: Corner, q, z, phi, V: dict, options, sens: dict):
     camber = ca.asin(a[2])
     toe = ca.atan2(-a[0], -s * a[1])
 
-    lo_b, up_b = C.steering_axis()
-    lo, up = G(lo_b), G(up_b)
-    u = unit(up - lo)
-    caster = ca.atan2(-u[0], u[2])
-    kpi = ca.atan2(-s * u[1], u[2])
-    gi = lo + u * (cp[2] - lo[2]) / u[2]        # axis intercept with the ground plane
-    ak = lo + u * (wc[2] - lo[2]) / u[2]        # axis point at wheel-centre height
     # wheel axes in the ground plane (SAE J670): inboard along the spin axis, heading
     inboard = unit(ca.vertcat(a[0], a[1], 0))
     heading = s * ca.cross(EZ, inboard)
+    axis = C.steering_axis()
+    if axis is not None:
+        lo, up = G(axis[0]), G(axis[1])
+        u = unit(up - lo)
+        caster = ca.atan2(-u[0], u[2])
+        kpi = ca.atan2(-s * u[1], u[2])
+        gi = lo + u * (cp[2] - lo[2]) / u[2]    # axis intercept with the ground plane
+        ak = lo + u * (wc[2] - lo[2]) / u[2]    # axis point at wheel-centre height
+        scrub, trail = ca.dot(gi - cp, inboard), ca.dot(gi - cp, heading)
+        kingpin_offset = ca.dot(ak - wc, inboard)
+    else:                                       # no steering axis: reasons.py says why
+        caster = kpi = scrub = trail = kingpin_offset = nan
     half_track = s * cp[1]
 
     # velocities per unit bump travel (body motion, expressed in the ground frame)
-    t_dot = qz[0:3]
-    R_dot = ca.reshape(ca.jacobian(ca.vec(C.R), q) @ qz, 3, 3)
-    W = R_dot @ C.R.T
-    omega = Rphi @ ca.vertcat(W[2, 1], W[0, 2], W[1, 0])
-    cp_b = origin + Rphi.T @ (cp - origin)
-    v_cp = Rphi @ (t_dot + W @ (cp_b - wc_b))   # knuckle point at the contact point
-    v_wc = Rphi @ t_dot
+    def velocities(dq):
+        """Knuckle angular velocity and the velocities of the knuckle points at the
+        contact point and the wheel centre for pose rate dq (ground frame)."""
+        R_dot = ca.reshape(ca.jacobian(ca.vec(C.R), q) @ dq, 3, 3)
+        W = R_dot @ C.R.T
+        cp_b = origin + Rphi.T @ (cp - origin)
+        return (Rphi @ ca.vertcat(W[2, 1], W[0, 2], W[1, 0]),
+                Rphi @ (dq[0:3] + W @ (cp_b - wc_b)), Rphi @ dq[0:3])
 
-    rc = cp[1] * v_cp[1] / v_cp[2]
+    omega, v_cp, v_wc = velocities(qz)
+    v_cp_roll = velocities(q_roll)[1] if typ.coupled else v_cp
+
+    rc = cp[1] * v_cp_roll[1] / v_cp_roll[2]
     # an instant centre farther than 1e12 mm is at infinity (parallel links): say so
     # with inf / NaN rather than a huge number made of round-off
     fv_inf = ca.fabs(omega[0]) < OMEGA_AT_INFINITY
     sv_inf = ca.fabs(omega[1]) < OMEGA_AT_INFINITY
-    inf, nan = ca.DM(float("inf")), ca.DM(float("nan"))
     fvic_h = ca.if_else(fv_inf, nan, v_cp[1] / omega[0])
     fvsa = ca.if_else(fv_inf, inf, ca.sqrt(v_cp[1] ** 2 + v_cp[2] ** 2) / ca.fabs(omega[0]))
     svic_h = ca.if_else(sv_inf, nan, -v_cp[0] / omega[1])
@@ -214,40 +233,40 @@ def corner_metrics(C: Corner, q, z, phi, V: dict, options, sens: dict):
         wheel_rate += k * (V["spring_free_length_mm"] - Ls) * dmr
 
     # roll: body-relative travel z(phi) = -s * half_track0 * tan(phi)
+    # (the other wheel's travel w = -2 z on a coupled axle: along the roll motion)
     dz_dphi = -s * half_track0 / ca.cos(phi) ** 2
-    roll_camber = ca.jacobian(camber, phi) + d_dz(camber) * dz_dphi
-
-    # steering arm: from the steering axis, perpendicular, to the outer tie-rod joint
-    to = G(C.knuckle(P["tierod_outer"]))
-    foot = lo + u * ca.dot(to - lo, u)
-    tierod = G(C.tierod_inner()) - to
-    tierod_arm = ca.acos(ca.dot(unit(to - foot), unit(tierod)))
+    roll_camber = ca.jacobian(camber, phi) + (ca.jacobian(camber, q) @ q_roll
+                                              + ca.jacobian(camber, z)) * dz_dphi
 
     yaw = -s * toe
-    steer_gain = d_dr(yaw) * DEG
-    ratio = (360.0 / V["c_factor_mm_per_rev"]) / ca.fabs(steer_gain)
-
-    # geometric roll centre: link lines in the plane x = x_wc, homogeneous coordinates
-    x_w = wc[0]
-    lca_line = _plane_line(G(P["lca_front"]), G(P["lca_rear"]), lo, x_w)
-    if kind == "double_wishbone":
-        upper_line = _plane_line(G(P["uca_front"]), G(P["uca_rear"]), up, x_w)
+    if typ.steered:
+        # steering arm: from the steering axis, perpendicular, to the outer tie-rod joint
+        to = G(C.knuckle(P["tierod_outer"]))
+        foot = lo + u * ca.dot(to - lo, u)
+        tierod = G(C.tierod_inner()) - to
+        tierod_arm = ca.acos(ca.dot(unit(to - foot), unit(tierod)))
+        steer_gain = d_dr(yaw) * DEG
+        ratio = (360.0 / V["c_factor_mm_per_rev"]) / ca.fabs(steer_gain)
     else:
-        top = G(P["strut_top"])
-        d = Rphi @ (P["strut_top"] - C.knuckle(P["strut_lower"]))
-        upper_line = ca.vertcat(d[1], d[2], -(d[1] * top[1] + d[2] * top[2]))
-    ic_h = ca.cross(lca_line, upper_line)
-    line = ca.cross(ca.vertcat(cp[1], cp[2], 1.0), ic_h)
-    rc_geo = -line[2] / line[1] - cp[2]
+        tierod_arm = steer_gain = ratio = nan
+
+    # geometric roll centre: the line from the CP through the type's front-view pole
+    # (homogeneous (y, z, w) in the plane x = x_wc)
+    ic_h = typ.front_view_pole(C, G, Rphi, wc[0])
+    if ic_h is not None:
+        line = ca.cross(ca.vertcat(cp[1], cp[2], 1.0), ic_h)
+        rc_geo = -line[2] / line[1] - cp[2]
+    else:
+        rc_geo = nan
 
     out = {
         "camber_deg": camber * DEG,
         "toe_deg": toe * DEG,
         "caster_deg": caster * DEG,
         "kpi_deg": kpi * DEG,
-        "scrub_radius_mm": ca.dot(gi - cp, inboard),
-        "mechanical_trail_mm": ca.dot(gi - cp, heading),
-        "kingpin_offset_wc_mm": ca.dot(ak - wc, inboard),
+        "scrub_radius_mm": scrub,
+        "mechanical_trail_mm": trail,
+        "kingpin_offset_wc_mm": kingpin_offset,
         "contact_point_x_mm": cp[0],
         "contact_point_y_mm": cp[1],
         "contact_point_z_mm": cp[2],
@@ -279,12 +298,6 @@ def corner_metrics(C: Corner, q, z, phi, V: dict, options, sens: dict):
     }
     assert list(out) == list(METRICS)
     return out
-
-
-def _plane_line(a, b, c, x):
-    """Homogeneous (y, z) line where the plane through a, b, c meets the plane X = x."""
-    n = ca.cross(b - a, c - a)
-    return ca.vertcat(n[1], n[2], n[0] * x - ca.dot(n, a))
 
 
 def axle_roll_centre(y1, z1, h1, y2, z2, h2):

@@ -37,7 +37,7 @@ SENSITIVITIES = ("qz", "qzz", "qr")    # dq/dz, d2q/dz2, dq/drack (see .metrics)
 class Options:
     """The structure of a corner model: what is chosen when the model is built."""
 
-    kind: str                      # "double_wishbone" | "macpherson"
+    kind: str                      # a registered type (:mod:`.types`)
     side_sign: float               # +1 left corner, -1 right
     point_names: tuple[str, ...]
     spring_lower_body: str = "lca"
@@ -47,8 +47,7 @@ class Options:
 
     @classmethod
     def of(cls, hp: HardpointSet) -> "Options":
-        body = hp.suspension.spring_lower_body if hp.type == "double_wishbone" else "knuckle"
-        return cls(hp.type, hp.side_sign, hp.point_names(), body, hp.suspension.axle,
+        return cls(hp.type, hp.side_sign, hp.point_names(), hp.spring_carrier, hp.suspension.axle,
                    hp.vehicle.brakes, hp.spring.free_length_mm is not None)
 
 
@@ -114,28 +113,45 @@ class KinematicModel:
 
         q = ca.SX.sym("q", 6)
         z, rack, phi = ca.SX.sym("z"), ca.SX.sym("rack"), ca.SX.sym("phi")
+        w = ca.SX.sym("w")         # other wheel's travel - this one's (coupled types)
         p = ca.SX.sym("p", len(self.layout))
         P, V = self.layout.unpack(p)
-        corner = Corner(o.kind, P, q, rack, o.side_sign, o.spring_lower_body)
-        res = corner.closure(z)
-        Jq = ca.jacobian(res, q)
+        corner = Corner(o.kind, P, q, rack, o.side_sign, o.spring_lower_body, w)
+        self.type = corner.type
+
+        def heave(e):              # both wheels together: w = 0
+            return ca.substitute(e, w, ca.SX(0))
+
+        res_w = corner.closure(z)
+        Jq_w = ca.jacobian(res_w, q)
+        res, Jq = heave(res_w), heave(Jq_w)
         self.residual = ca.Function("residual", [q, z, rack, p], [res, Jq],
                                     ["q", "z", "rack", "p"], ["res", "jac"])
         self.closure = ca.Function("closure", [q, z, rack, p], [res], ["q", "z", "rack", "p"],
                                    ["res"])
         self.input_jacobian = ca.Function("input_jacobian", [q, z, rack, p],
                                           [ca.jacobian(res, ca.vertcat(z, rack))])
-        self.branch = ca.Function("branch", [q, rack, p], [corner.branch_indicators()])
+        # the solver's: inputs u = (z, rack, w)
+        u3 = ca.vertcat(z, rack, w)
+        self.residual_u = ca.Function("residual_u", [q, u3, p], [res_w, Jq_w])
+        self.input_jacobian_u = ca.Function("input_jacobian_u", [q, u3, p],
+                                            [ca.jacobian(res_w, u3)])
+        self.branch = ca.Function("branch", [q, rack, p], [heave(corner.branch_indicators())])
         sens = {k: ca.SX.sym(k, 6) for k in SENSITIVITIES}
         lifted = corner_metrics(corner, q, z, phi, V, o, sens)
         exact = sensitivity_solution(corner, q, z, sens)
         m = dict(zip(lifted, ca.substitute(list(lifted.values()), [sens[k] for k in sens],
                                            [exact[k] for k in sens])))
+        # in roll the other wheel moves the opposite way: w = -2 (this wheel's roll travel)
+        w_roll = -2 * roll_travel(phi, P, V["loaded_radius_mm"], o.side_sign)
+        m = dict(zip(m, ca.substitute(list(m.values()), [w], [w_roll])))
+        lifted = dict(zip(lifted, ca.substitute(list(lifted.values()), [w], [w_roll])))
+        exact = {k: heave(v) for k, v in exact.items()}
         self._lifted = (q, z, p, phi, rack, sens, lifted)
         self._station_fns: dict[tuple[str, ...], ca.Function] = {}
         self.sensitivity = ca.Function(
             "sensitivity", [q, z, p] + [sens[k] for k in SENSITIVITIES],
-            [ca.substitute(r, rack, ca.SX(0)) for r in
+            [ca.substitute(heave(r), rack, ca.SX(0)) for r in
              sensitivity_residuals(corner, q, z, sens).values()])
         self.sensitivity_values = ca.Function(
             "sensitivity_values", [q, z, p],
@@ -148,17 +164,20 @@ class KinematicModel:
                                                     o.side_sign)])
 
         # one continuation station: tangent predictor from the previous station, then a
-        # fixed number of Newton corrections; state = [q, z_prev, rack_prev]
-        state = ca.SX.sym("state", 8)
-        u = ca.SX.sym("u", 2)
-        q_prev, z_prev, r_prev = state[0:6], state[6], state[7]
-        res_p, Jq_p = self.residual(q_prev, z_prev, r_prev, p)
-        Ju_p = self.input_jacobian(q_prev, z_prev, r_prev, p)
-        qk = q_prev - ca.solve(Jq_p, res_p + Ju_p @ (u - ca.vertcat(z_prev, r_prev)))
-        newton = ca.Function("newton", [q, z, rack, p], [q - ca.solve(Jq, res)])
+        # fixed number of Newton corrections; state = [q, z_prev, rack_prev(, w_prev)],
+        # the inputs (z, rack) and, on a coupled type only, w
+        nu = 3 if self.type.coupled else 2
+        state = ca.SX.sym("state", 6 + nu)
+        u = ca.SX.sym("u", nu)
+        full = (lambda v: v) if nu == 3 else (lambda v: ca.vertcat(v, 0))
+        q_prev, u_prev = state[0:6], full(state[6:])
+        res_p, Jq_p = self.residual_u(q_prev, u_prev, p)
+        Ju_p = self.input_jacobian_u(q_prev, u_prev, p)
+        qk = q_prev - ca.solve(Jq_p, res_p + Ju_p @ (full(u) - u_prev))
+        newton = ca.Function("newton", [q, u3, p], [q - ca.solve(Jq_w, res_w)])
         for _ in range(NEWTON_ITERATIONS):
-            qk = newton(qk, u[0], u[1], p)
-        rk, _ = self.residual(qk, u[0], u[1], p)
+            qk = newton(qk, full(u), p)
+        rk, _ = self.residual_u(qk, full(u), p)
         out = ca.vertcat(qk, ca.norm_inf(rk), self.branch(qk, u[1], p))
         self.step = ca.Function("step", [state, u, p], [ca.vertcat(qk, u), out], CSE)
 

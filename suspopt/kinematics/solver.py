@@ -25,9 +25,8 @@ from .model import KinematicModel, model_for
 TOL_MM = 1e-10            # closure residual accepted (link-length error, mm)
 MIN_STEP = 1e-4           # smallest continuation step (mm) before giving up
 INPUT_COLUMNS = ("travel_mm", "rack_mm", "roll_deg", "wheel_travel_mm")
-BRANCH_NAMES = {"double_wishbone": ("lower arm", "upper arm", "tie rod"),
-                "macpherson": ("lower arm", "strut", "tie rod")}
-
+SINGULAR_COND = 1e12      # design Jacobian condition number of a linkage that does not
+                          # fix the knuckle
 
 
 @dataclass
@@ -54,6 +53,11 @@ class CornerSolver:
         self._tiles = {}
         self._design = None
         self.branch0 = np.sign(np.array(m.branch(np.zeros(6), 0.0, self.p)).ravel())
+        J0 = np.array(m.residual(np.zeros(6), 0.0, 0.0, self.p)[1])
+        if not np.all(np.isfinite(J0)) or np.linalg.cond(J0) > SINGULAR_COND:
+            raise InputError(f"the {hp.type} linkage does not fix the wheel at the design "
+                             "position (its constraints are dependent: links or axes "
+                             "aligned?)", file=hp.file, key="hardpoints")
         if np.any(self.branch0 == 0):
             raise InputError("the design position sits on a dead point (a link is "
                              "tangent to its circle)", file=hp.file, key="hardpoints")
@@ -93,6 +97,9 @@ class CornerSolver:
 
     def _solve(self, t, r, f) -> Solution:
         zt = self._wheel_travel(t, f)
+        coupled = self.model.type.coupled
+        # the other wheel's travel - this one's: a coupled axle (twist beam) needs it
+        w = -2.0 * (zt - t) if coupled else np.zeros_like(t)
         q = np.zeros((6, len(t)))
         racks = np.unique(r)
         if np.any(racks != 0):
@@ -101,37 +108,54 @@ class CornerSolver:
         else:
             q_rack, worst = np.zeros((6, 1)), 0.0
         for j, rv in enumerate(racks):
-            idx = np.nonzero(r == rv)[0] if len(racks) > 1 else slice(None)
-            zs, pos = np.unique(zt[idx], return_inverse=True)
-            qz, res = self._path(q_rack[:, j], 0.0, rv, zs, np.full_like(zs, rv),
-                                 what="travel")
-            worst = max(worst, res)
-            q[:, idx] = qz[:, pos]
+            at_rack = np.nonzero(r == rv)[0]
+            ws = np.unique(w[at_rack])
+            if np.any(ws != 0):            # first open the beam's twist at zero travel
+                q_w, res = self._path(q_rack[:, j], 0.0, rv, np.zeros_like(ws),
+                                      np.full_like(ws, rv), what="twist", ws=ws)
+                worst = max(worst, res)
+            else:
+                q_w = q_rack[:, [j]]
+            for k, wv in enumerate(ws):
+                idx = at_rack[w[at_rack] == wv]
+                zs, pos = np.unique(zt[idx], return_inverse=True)
+                qz, res = self._path(q_w[:, k], 0.0, rv, zs, np.full_like(zs, rv),
+                                     what="travel", w0=wv, ws=np.full_like(zs, wv))
+                worst = max(worst, res)
+                q[:, idx] = qz[:, pos]
         return Solution(t, r, f, zt, q, worst)
 
-    def _path(self, q0, z0, r0, zs, rs, what):
-        """Solve stations (zs, rs) by continuation from the solved point (q0, z0, r0).
-        Stations are visited outward from the start in both directions."""
+    def _path(self, q0, z0, r0, zs, rs, what, w0=0.0, ws=None):
+        """Solve stations (zs, rs[, ws]) by continuation from the solved point
+        (q0, z0, r0[, w0]); ``what`` ("travel", "rack" or "twist") is the input that
+        moves. Stations are visited outward from the start in both directions."""
         n = len(zs)
         out = np.zeros((6, n))
-        key = zs - z0 if what == "travel" else rs - r0
+        rows = [zs, rs] + ([np.zeros(n) + w0 if ws is None else ws]
+                           if self.model.type.coupled else [])
+        U_all = np.vstack(rows)
+        key = {"travel": zs - z0, "rack": rs - r0, "twist": U_all[-1] - w0}[what]
         worst = 0.0
         for sel in (np.nonzero(key >= 0)[0], np.nonzero(key < 0)[0][::-1]):
             if len(sel) == 0:
                 continue
             sel = sel[np.argsort(np.abs(key[sel]), kind="stable")]
-            U = np.vstack([zs[sel], rs[sel]])
-            Q, res = self._fast_path(q0, z0, r0, U)
+            U = U_all[:, sel]
+            Q, res = self._fast_path(q0, z0, r0, U, w0)
             if Q is None:
-                Q, res = self._careful_path(q0, z0, r0, U, what)
+                Q, res = self._careful_path(q0, z0, r0, U, what, w0)
             out[:, sel] = Q
             worst = max(worst, res)
         return out, worst
 
-    def _fast_path(self, q0, z0, r0, U):
+    def _fast_path(self, q0, z0, r0, U, w0=0.0):
+        """The compiled continuation through stations U (rows travel, rack and, on a
+        coupled type, w); (None, None) unless every station closes on the design
+        branch."""
         n = U.shape[1]
         acc = self._fast["accumulator"](n)
-        _, Y = acc(np.concatenate([q0, [z0, r0]]), U, self._tile(n))
+        start = [z0, r0, w0] if self.model.type.coupled else [z0, r0]
+        _, Y = acc(np.concatenate([q0, start]), U, self._tile(n))
         Y = np.array(Y)
         res = Y[6]
         signs = np.sign(Y[7:])
@@ -140,45 +164,51 @@ class CornerSolver:
             return None, None
         return Y[:6], float(res.max())
 
-    def _careful_path(self, q0, z0, r0, U, what):
+    def _careful_path(self, q0, z0, r0, U, what, w0=0.0):
         """Python continuation with step halving; raises where the geometry fails."""
-        q, z, r = np.array(q0, float), float(z0), float(r0)
+        q = np.array(q0, float)
+        u = np.array([z0, r0, w0], float)
         out = np.zeros((6, U.shape[1]))
         worst = 0.0
         for k in range(U.shape[1]):
-            zt, rt = U[:, k]
+            ut = np.array([U[0, k], U[1, k], U[2, k] if U.shape[0] > 2 else w0])
             h = 1.0
-            while (z, r) != (zt, rt):
-                zn, rn = z + h * (zt - z), r + h * (rt - r)
-                qn, ok, res = self._newton(q, z, r, zn, rn)
+            while np.any(u != ut):
+                un = u + h * (ut - u)
+                qn, ok, res = self._newton(q, u[0], u[1], un[0], un[1], u[2], un[2])
                 if ok:
-                    q, z, r = qn, zn, rn
+                    q, u = qn, un
                     worst = max(worst, res)
                     h = min(1.0, 2 * h)
                     continue
                 h *= 0.5
-                if h * max(abs(zt - z), abs(rt - r)) < MIN_STEP:
-                    raise self._unreachable(what, zt, rt, z, r, qn)
+                if h * np.max(np.abs(ut - u)) < MIN_STEP:
+                    raise self._unreachable(what, ut, u, qn)
             out[:, k] = q
         return out, worst
 
-    def _newton(self, q, z, r, zn, rn):
-        """Predictor-corrector from (q, z, r) to (zn, rn)."""
-        fn = self.model.residual
-        res, J = (np.array(a) for a in fn(q, z, r, self.p))
-        Ju = self.model.input_jacobian(q, z, r, self.p)
+    def _newton(self, q, z, r, zn, rn, w=0.0, wn=0.0):
+        """Predictor-corrector from (q, z, r, w) to (zn, rn, wn)."""
+        u, un = np.array([z, r, w], float), np.array([zn, rn, wn], float)
+        m = self.model
+        if m.type.coupled:
+            fn, Ju = m.residual_u, m.input_jacobian_u(q, u, self.p)
+        else:                                  # w does not enter: the public functions
+            fn = lambda q_, u_, p_: m.residual(q_, u_[0], u_[1], p_)  # noqa: E731
+            Ju = np.hstack([np.array(m.input_jacobian(q, z, r, self.p)), np.zeros((6, 1))])
+        res, J = (np.array(a) for a in fn(q, u, self.p))
         try:
-            qn = q - np.linalg.solve(J, res.ravel() + np.array(Ju) @ np.array([zn - z, rn - r]))
+            qn = q - np.linalg.solve(J, res.ravel() + np.array(Ju) @ (un - u))
         except np.linalg.LinAlgError:
             return q, False, np.inf
         for _ in range(30):
-            res, J = (np.array(a) for a in fn(qn, zn, rn, self.p))
+            res, J = (np.array(a) for a in fn(qn, un, self.p))
             res = res.ravel()
             nr = float(np.max(np.abs(res)))
             if not np.isfinite(nr) or nr > 1e3:
                 return qn, False, nr
             if nr <= TOL_MM:
-                signs = np.sign(np.array(self.model.branch(qn, rn, self.p)).ravel())
+                signs = np.sign(np.array(self.model.branch(qn, un[1], self.p)).ravel())
                 return qn, bool(np.all(signs == self.branch0)), nr
             try:
                 dq = np.linalg.solve(J, res)
@@ -189,27 +219,33 @@ class CornerSolver:
             qn = qn - dq
         return qn, False, nr
 
-    def _unreachable(self, what, zt, rt, z, r, q_fail):
-        signs = np.sign(np.array(self.model.branch(q_fail, rt, self.p)).ravel())
-        flipped = [BRANCH_NAMES[self.hp.type][i] for i in np.nonzero(signs != self.branch0)[0]]
+    def _unreachable(self, what, ut, u, q_fail):
+        signs = np.sign(np.array(self.model.branch(q_fail, ut[1], self.p)).ravel())
+        names = self.model.type.branch_names
+        flipped = [names[i] for i in np.nonzero(signs != self.branch0)[0]]
         why = (f"the {', '.join(flipped)} would pass its dead point (assembly-branch change)"
                if flipped else "the linkage cannot close")
-        err = KinematicsError(why, file=self.hp.file, key=f"{what}_mm")
-        err.station = zt if what == "travel" else None
-        err.parts = (what, zt, rt, z, r, why)
+        err = KinematicsError(why, file=self.hp.file,
+                              key="roll_deg" if what == "twist" else f"{what}_mm")
+        err.station = ut[0] if what == "travel" else None
+        err.parts = (what, ut, u, why)
         return err
 
     def _described(self, err, t, zt, f, sign):
         """The unreachable-position error in the caller's terms: the requested travel and
         roll, the rack value, and which corner (``sign`` -1: the opposite corner, solved
         as this one's mirror image at negated rack and roll)."""
-        what, z_asked, r_asked, z_got, r_got, why = err.parts
+        what, u_asked, u_got, why = err.parts
+        (z_asked, r_asked, w_asked), (z_got, r_got, w_got) = u_asked, u_got
         # the reach is printed rounded toward the design position, so it is reachable
         trunc = lambda v: math.trunc(v * 100) / 100  # noqa: E731
         if what == "travel":
             asked, got = f"wheel travel {z_asked:+.2f} mm", f"{trunc(z_got):+.2f} mm"
             if r_asked != 0:
                 asked += f" at rack {sign * r_asked:+.2f} mm"
+        elif what == "twist":
+            asked = f"opposite travel of the two wheels {-w_asked:+.2f} mm"
+            got = f"{trunc(-w_got):+.2f} mm"
         else:
             asked = f"rack travel {sign * r_asked:+.2f} mm"
             got = f"{trunc(sign * r_got):+.2f} mm"
@@ -292,3 +328,4 @@ class _BySize:
         if n not in self.cache:
             self.cache[n] = self.make(n)
         return self.cache[n]
+

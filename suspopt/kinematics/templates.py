@@ -70,11 +70,16 @@ def perpendicular_pair(k):
 
 class Corner:
     """Positions of every moving point of one corner, for pose q, rack travel and
-    hardpoints P (a dict name -> SX 3-vector, ISO 8855, design position)."""
+    hardpoints P (a dict name -> SX 3-vector, ISO 8855, design position). What differs
+    by type is asked of the registered type (:mod:`.types`); ``w`` is the other wheel's
+    travel minus this one's (mm), which only a coupled type (twist beam) uses."""
 
     def __init__(self, kind: str, P: dict, q, rack, side_sign: float,
-                 spring_lower_body: str = "lca"):
+                 spring_lower_body: str = "lca", w=0.0):
+        from .types import suspension_type
+
         self.kind = kind
+        self.type = suspension_type(kind)
         self.P = P
         self.s = side_sign
         self.t = q[0:3]
@@ -82,7 +87,8 @@ class Corner:
         self.R = cayley(self.g)
         self.c = P["wheel_center"]
         self.rack = rack
-        self.spring_lower_body = "knuckle" if kind == "macpherson" else spring_lower_body
+        self.w = w
+        self.spring_lower_body = self.type.layout.carrier(spring_lower_body)
 
     def knuckle(self, X):
         return self.c + self.t + self.R @ (X - self.c)
@@ -95,90 +101,39 @@ class Corner:
         return self.P["tierod_inner"] + self.rack * EY
 
     def steering_axis(self):
-        """(lower point, upper point) of the steering axis, current position."""
-        if self.kind == "double_wishbone":
-            return self.lca_outer(), self.knuckle(self.P["uca_outer"])
-        return self.lca_outer(), self.P["strut_top"]
+        """(lower point, upper point) of the steering axis, current position (None on
+        a type without one)."""
+        return self.type.steering_axis(self)
 
     def carried(self, X, body: str):
         """Current position of design point X carried by ``body``."""
-        P = self.P
-        if body == "knuckle":
-            return self.knuckle(X)
-        arm = {"lca": ("lca_front", "lca_rear", "lca_outer"),
-               "uca": ("uca_front", "uca_rear", "uca_outer")}[body]
-        Ra = arm_rotation(P[arm[0]], P[arm[1]], P[arm[2]], self.knuckle(P[arm[2]]))
-        return P[arm[0]] + Ra @ (X - P[arm[0]])
+        return self.type.carried(self, X, body)
 
     def moving_points(self) -> dict:
         """Current positions of the points that move (for drawings and checks)."""
         P = self.P
         out = {"wheel_center": self.knuckle(P["wheel_center"]),
-               "spindle": self.knuckle(P["spindle"]),
-               "lca_outer": self.lca_outer(),
-               "tierod_outer": self.knuckle(P["tierod_outer"]),
-               "tierod_inner": self.tierod_inner(),
-               "spring_lower": self.spring_ends()[1],
-               "damper_lower": self.damper_ends()[1]}
-        if self.kind == "double_wishbone":
-            out["uca_outer"] = self.knuckle(P["uca_outer"])
-        else:
-            out["strut_lower"] = self.knuckle(P["strut_lower"])
+               "spindle": self.knuckle(P["spindle"])}
+        if self.type.steered:
+            out["tierod_outer"] = self.knuckle(P["tierod_outer"])
+            out["tierod_inner"] = self.tierod_inner()
+        out["spring_lower"] = self.spring_ends()[1]
+        out["damper_lower"] = self.damper_ends()[1]
+        out.update(self.type.moving_points(self))
         return out
 
     def spring_ends(self):
         return self.P["spring_upper"], self.carried(self.P["spring_lower"], self.spring_lower_body)
 
     def damper_ends(self):
-        P = self.P
-        if self.kind == "macpherson":
-            return P["strut_top"], self.knuckle(P["strut_lower"])
-        if "damper_upper" in P:
-            return P["damper_upper"], self.carried(P["damper_lower"], self.spring_lower_body)
-        return self.spring_ends()
+        return self.type.damper_ends(self)
 
     # closure ---------------------------------------------------------------------------
     def closure(self, travel):
         """Six residuals (mm): five linkage closures and the wheel-centre travel."""
-        P = self.P
-        lo = self.lca_outer()
-        res = [link(lo, P["lca_front"], P["lca_outer"], P["lca_front"]),
-               link(lo, P["lca_rear"], P["lca_outer"], P["lca_rear"])]
-        if self.kind == "double_wishbone":
-            uo = self.knuckle(P["uca_outer"])
-            res += [link(uo, P["uca_front"], P["uca_outer"], P["uca_front"]),
-                    link(uo, P["uca_rear"], P["uca_outer"], P["uca_rear"])]
-        else:
-            # strut axis (fixed in the knuckle) passes through the top mount
-            k0 = unit(P["strut_top"] - P["strut_lower"])
-            e1, e2 = perpendicular_pair(k0)
-            d = P["strut_top"] - self.knuckle(P["strut_lower"])
-            res += [ca.dot(d, self.R @ e1), ca.dot(d, self.R @ e2)]
-        res.append(link(self.knuckle(P["tierod_outer"]), self.tierod_inner(),
-                        P["tierod_outer"], P["tierod_inner"]))
-        res.append(self.t[2] - travel)
-        return ca.vertcat(*res)
+        return ca.vertcat(*self.type.closure(self), self.t[2] - travel)
 
     def branch_indicators(self):
         """Quantities whose signs fix the assembly mode; a sign change along a sweep
         means the solver would have jumped to another branch (or passed a dead point)."""
-        P = self.P
-        lo = self.lca_outer()
-        ind = [_arm_side(P["lca_front"], P["lca_rear"], lo)]
-        if self.kind == "double_wishbone":
-            ind.append(_arm_side(P["uca_front"], P["uca_rear"], self.knuckle(P["uca_outer"])))
-        else:
-            axis = self.R @ unit(P["strut_top"] - P["strut_lower"])
-            ind.append(ca.dot(P["strut_top"] - self.knuckle(P["strut_lower"]), axis))
-        lo_, up_ = self.steering_axis()
-        u = unit(up_ - lo_)
-        to = self.knuckle(P["tierod_outer"])
-        ind.append(ca.dot(ca.cross(u, to - lo_), to - self.tierod_inner()))
-        return ca.vertcat(*ind)
-
-
-def _arm_side(fa, fb, outer):
-    """Signed distance of the outer joint across the vertical plane through the arm axis."""
-    a = unit(fb - fa)
-    n = unit(ca.cross(a, EZ))
-    return ca.dot(outer - fa, n)
+        return ca.vertcat(*self.type.branch_indicators(self))

@@ -1,0 +1,122 @@
+"""What every suspension type declares (see :mod:`suspopt.kinematics.types`).
+
+A type's methods receive the :class:`~suspopt.kinematics.templates.Corner` being
+built (pose, hardpoints ``C.P``, rack and side) and return CasADi expressions, so one
+definition serves the numeric solver and the optimiser.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from ...geometry.layouts import LAYOUTS, PointLayout
+from ..templates import EZ, link, unit
+
+#: metrics of the steering axis (NaN on a type without one)
+STEERING_AXIS_METRICS = ("caster_deg", "kpi_deg", "scrub_radius_mm", "mechanical_trail_mm",
+                         "kingpin_offset_wc_mm")
+#: metrics of the rack and tie rod (NaN on a type that is not steered)
+STEERING_METRICS = ("steer_gain_deg_per_mm", "steering_ratio", "tierod_arm_angle_deg",
+                    "ackermann_pct", "turning_circle_m")
+
+
+class SuspensionType:
+    """Base of the registered types: the kinematics of one layout of points."""
+
+    name: str = ""
+    branch_names: tuple[str, ...] = ()
+    steered: bool = True       # a tie rod whose inner end the rack moves
+    coupled: bool = False      # the closure involves the other corner's travel (``C.w``)
+
+    @property
+    def layout(self) -> PointLayout:
+        return LAYOUTS[self.name]
+
+    @property
+    def undefined(self) -> dict[str, str]:
+        """Metric -> why this type cannot have it (reported with the NaN)."""
+        out = {}
+        if not self.has_steering_axis:
+            out.update({m: f"a {self.name} has no steering axis (not steered)"
+                        for m in STEERING_AXIS_METRICS})
+        if not self.steered:
+            out.update({m: f"a {self.name} is not steered (no tie rod or rack)"
+                        for m in STEERING_METRICS})
+        return out
+
+    has_steering_axis = True
+
+    # -- kinematics ----------------------------------------------------------------------
+    def closure(self, C) -> list:
+        """The five linkage residuals (mm) of corner C; the travel row is the corner's."""
+        raise NotImplementedError
+
+    def steering_axis(self, C):
+        """(lower point, upper point) of the steering axis at C's pose, or None."""
+        return None
+
+    def carried(self, C, X, body: str):
+        """Current position of design point X carried by ``body`` (a layout carrier)."""
+        return C.knuckle(X)
+
+    def damper_ends(self, C):
+        """(upper, lower) ends of the damper: its own points, else the spring's."""
+        P = C.P
+        if "damper_upper" in P:
+            return P["damper_upper"], self.carried(C, P["damper_lower"], C.spring_lower_body)
+        return C.spring_ends()
+
+    def moving_points(self, C) -> dict:
+        """Current positions of the type's own moving points (beyond the wheel's)."""
+        return {}
+
+    def branch_indicators(self, C) -> list:
+        """Quantities whose signs fix the assembly mode (names: :attr:`branch_names`)."""
+        raise NotImplementedError
+
+    def front_view_pole(self, C, G, Rphi, x_w):
+        """Homogeneous front-view (y, z, w) point of the instant centre that the
+        geometric roll centre construction uses, at the plane x = x_w (ground frame;
+        ``G`` maps body to ground positions), or None where the type has none."""
+        return None
+
+
+# -- shared pieces -------------------------------------------------------------------------
+def tie_rod_closure(C):
+    P = C.P
+    return link(C.knuckle(P["tierod_outer"]), C.tierod_inner(), P["tierod_outer"],
+                P["tierod_inner"])
+
+
+def tie_rod_indicator(C, lo, up):
+    """Side of the tie rod relative to the steering arm (toggle at its dead point)."""
+    u = unit(up - lo)
+    to = C.knuckle(C.P["tierod_outer"])
+    return ca.dot(ca.cross(u, to - lo), to - C.tierod_inner())
+
+
+def arm_side(fa, fb, outer):
+    """Signed distance of the outer joint across the vertical plane through the arm axis."""
+    a = unit(fb - fa)
+    n = unit(ca.cross(a, EZ))
+    return ca.dot(outer - fa, n)
+
+
+def plane_line(a, b, c, x):
+    """Homogeneous (y, z) line where the plane through a, b, c meets the plane X = x."""
+    n = ca.cross(b - a, c - a)
+    return ca.vertcat(n[1], n[2], n[0] * x - ca.dot(n, a))
+
+
+def axis_pierce(a, b, x):
+    """Homogeneous (y, z, w) point where the line a-b meets the plane X = x (at
+    infinity, w = 0, when the line is parallel to that plane)."""
+    d = b - a
+    s = x - a[0]
+    return ca.vertcat(a[1] * d[0] + s * d[1], a[2] * d[0] + s * d[2], d[0])
+
+
+def arm_angle_indicator(C, pivot):
+    """Positive while the arm has turned less than a quarter turn from the design."""
+    r0 = C.c - pivot
+    return ca.dot(C.R @ r0, r0) / ca.sqrt(ca.sumsqr(r0))

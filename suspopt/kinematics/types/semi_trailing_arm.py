@@ -1,0 +1,19 @@
+"""Semi-trailing arm: a trailing arm whose pivot axis is swept in plan view (and may
+slope in rear view), so bump turns the wheel about an inclined axis: some camber gain
+and toe change. Same points and model as :mod:`.trailing_arm`."""
+
+from __future__ import annotations
+
+from .trailing_arm import TrailingArm
+
+
+class SemiTrailingArm(TrailingArm):
+    name = "semi_trailing_arm"
+    branch_names = ("semi-trailing arm",)
+
+    @property
+    def undefined(self):
+        out = super().undefined
+        out["rc_height_geometric_mm"] = ("the pivot axis is parallel to the wheel-centre "
+                                         "plane (front-view pole at infinity)")
+        return out

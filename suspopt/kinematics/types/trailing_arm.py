@@ -1,0 +1,46 @@
+"""Trailing arm: the wheel carrier is one arm turning on a revolute pivot axis through
+two body bushings, ``arm_pivot_inner`` and ``arm_pivot_outer``; the axis' inclination
+(plan-view sweep, rear-view slope) is whatever those points give. A pure trailing arm
+has it transverse: the wheel then keeps its camber and toe to the body in bump, and its
+camber to the ground follows body roll.
+
+Assumptions: rigid arm, ideal revolute joint (no bushing compliance); the spring,
+damper and anti-roll-bar seats are on the arm. Not steered: no steering axis.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from ..templates import perpendicular_pair, unit
+from .base import SuspensionType, arm_angle_indicator, axis_pierce
+
+
+class TrailingArm(SuspensionType):
+    name = "trailing_arm"
+    branch_names = ("trailing arm",)
+    steered = False
+    has_steering_axis = False
+
+    @property
+    def undefined(self):
+        return {**super().undefined,
+                "rc_height_geometric_mm": "the pivot axis is parallel to the wheel-centre "
+                                          "plane (front-view pole at infinity)"}
+
+    def closure(self, C):
+        P = C.P
+        a, b = P["arm_pivot_inner"], P["arm_pivot_outer"]
+        e1, e2 = perpendicular_pair(unit(b - a))
+        fixed = C.knuckle(a) - a                 # the inner bushing stays put ...
+        slide = C.knuckle(b) - b                 # ... and the outer one on the axis
+        return [fixed[0], fixed[1], fixed[2], ca.dot(slide, e1), ca.dot(slide, e2)]
+
+    def moving_points(self, C):
+        return {}
+
+    def branch_indicators(self, C):
+        return [arm_angle_indicator(C, C.P["arm_pivot_inner"])]
+
+    def front_view_pole(self, C, G, Rphi, x_w):
+        return axis_pierce(G(C.P["arm_pivot_inner"]), G(C.P["arm_pivot_outer"]), x_w)
