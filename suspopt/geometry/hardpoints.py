@@ -270,9 +270,6 @@ def _validate_points(hp: HardpointSet) -> None:
             raise InputError(f"body-side point is outboard of wheel_center on a "
                              f"{hp.suspension.side} corner (check side and frame)",
                              key=f"hardpoints.{name}")
-    if hp.suspension.axle not in lay.axles:
-        raise InputError(f"a {t} is a {' or '.join(lay.axles)} axle (it is not steered)",
-                         key="suspension.axle")
     lay.carrier(hp.suspension.spring_lower_body)
     for check in lay.checks:
         check(hp.points, hp.side_sign)

@@ -39,7 +39,6 @@ class PointLayout:
     body: tuple[str, ...]               # on the body: inboard of wheel_center
     distinct: tuple[tuple[str, str], ...]
     carriers: tuple[str, ...]           # values of spring_lower_body; first = default
-    axles: tuple[str, ...] = ("front", "rear")
     #: (upper, lower, why): ``upper`` must be above ``lower``
     above: tuple[tuple[str, str, str], ...] = ()
     ground_above: str | None = None     # the ground must lie below this point
@@ -149,7 +148,7 @@ def _arm_layout(name: str, summary: str) -> PointLayout:
         body=_ARM,
         distinct=((_ARM[0], _ARM[1]), ("wheel_center", "spindle"),
                   ("spring_upper", "spring_lower"), DAMPER),
-        carriers=("arm",), axles=("rear",), summary=summary)
+        carriers=("arm",), summary=summary)
 
 
 TRAILING_ARM = _arm_layout(
@@ -181,7 +180,7 @@ TWIST_BEAM = PointLayout(
     body=("arm_pivot",),
     distinct=(("arm_pivot", "beam_outer"), ("arm_pivot", "twist_center"),
               ("wheel_center", "spindle"), ("spring_upper", "spring_lower"), DAMPER),
-    carriers=("arm",), axles=("rear",),
+    carriers=("arm",),
     checks=(_twist_centre_within_beam,),
     summary="two trailing arms on one bushing each, joined by a crossbeam that twists "
             "about its shear-centre axis through twist_center")

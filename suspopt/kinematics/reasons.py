@@ -5,16 +5,20 @@ from __future__ import annotations
 import math
 
 from ..geometry import HardpointSet
+from .types import suspension_type
 
 
 def undefined_reasons(hp: HardpointSet, values: dict[str, float]) -> dict[str, str]:
     """Reason for each non-finite metric value in ``values`` (a design-position dict)."""
     v, front = hp.vehicle, hp.suspension.axle == "front"
+    by_type = suspension_type(hp.type).undefined
     out = {}
     for name, val in values.items():
         if val is None or math.isfinite(val):
             continue
-        if name.startswith("anti_"):
+        if name in by_type:
+            why = by_type[name]
+        elif name.startswith("anti_"):
             if name == "anti_dive_pct" and not front:
                 why = "anti-dive is a front-axle metric (rear: anti_lift_pct under braking)"
             elif name == "anti_squat_pct" and front:

@@ -17,7 +17,7 @@ import casadi as ca
 
 from ...geometry.layouts import FIVE_LINKS
 from ..templates import link, skew, unit
-from .base import SuspensionType, arm_side, tie_rod_closure, tie_rod_indicator
+from .base import STEERING_AXIS_METRICS, SuspensionType, arm_side, tie_rod_closure, tie_rod_indicator
 
 
 def crossing_point(a0, a1, b0, b1):
@@ -33,6 +33,14 @@ def crossing_point(a0, a1, b0, b1):
 class FiveLink(SuspensionType):
     name = "five_link"
     branch_names = ("lower links", "upper links", "toe link")
+
+    @property
+    def undefined(self):
+        out = {m: "the lower or upper link pair is parallel: no virtual steering axis"
+               for m in STEERING_AXIS_METRICS + ("tierod_arm_angle_deg",)}
+        out["rc_height_geometric_mm"] = ("a five-link has no link-plane construction "
+                                         "(rc_height_mm is its kinematic roll centre)")
+        return out
 
     def _ends(self, C, pair):
         inner, outer = FIVE_LINKS[pair]

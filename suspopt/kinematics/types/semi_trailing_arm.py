@@ -10,10 +10,3 @@ from .trailing_arm import TrailingArm
 class SemiTrailingArm(TrailingArm):
     name = "semi_trailing_arm"
     branch_names = ("semi-trailing arm",)
-
-    @property
-    def undefined(self):
-        out = super().undefined
-        out["rc_height_geometric_mm"] = ("the pivot axis is parallel to the wheel-centre "
-                                         "plane (front-view pole at infinity)")
-        return out

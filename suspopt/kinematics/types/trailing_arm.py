@@ -24,9 +24,9 @@ class TrailingArm(SuspensionType):
 
     @property
     def undefined(self):
-        return {**super().undefined,
-                "rc_height_geometric_mm": "the pivot axis is parallel to the wheel-centre "
-                                          "plane (front-view pole at infinity)"}
+        why = ("the pivot axis is transverse: bump turns the arm without front-view "
+               "rotation (instant centre at infinity)")
+        return {**super().undefined, "fvsa_mm": why, "fvic_height_mm": why}
 
     def closure(self, C):
         P = C.P

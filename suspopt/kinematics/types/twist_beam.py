@@ -43,6 +43,12 @@ class TwistBeam(SuspensionType):
     coupled = True
     has_steering_axis = False
 
+    @property
+    def undefined(self):
+        why = ("symmetric travel turns the arm about the transverse bushing line: no "
+               "front-view rotation (instant centre at infinity)")
+        return {**super().undefined, "fvsa_mm": why, "fvic_height_mm": why}
+
     def axes(self, P):
         """(bushing-line direction, twist-line direction, their common normal)."""
         e_s = EY
