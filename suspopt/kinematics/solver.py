@@ -109,20 +109,28 @@ class CornerSolver:
             q_rack, worst = np.zeros((6, 1)), 0.0
         for j, rv in enumerate(racks):
             at_rack = np.nonzero(r == rv)[0]
-            ws = np.unique(w[at_rack])
-            if np.any(ws != 0):            # first open the beam's twist at zero travel
-                q_w, res = self._path(q_rack[:, j], 0.0, rv, np.zeros_like(ws),
-                                      np.full_like(ws, rv), what="twist", ws=ws)
+            if not np.any(w[at_rack] != 0):
+                zs, pos = np.unique(zt[at_rack], return_inverse=True)
+                qz, res = self._path(q_rack[:, j], 0.0, rv, zs, np.full_like(zs, rv),
+                                     what="travel")
                 worst = max(worst, res)
-            else:
-                q_w = q_rack[:, [j]]
-            for k, wv in enumerate(ws):
-                idx = at_rack[w[at_rack] == wv]
-                zs, pos = np.unique(zt[idx], return_inverse=True)
-                qz, res = self._path(q_w[:, k], 0.0, rv, zs, np.full_like(zs, rv),
-                                     what="travel", w0=wv, ws=np.full_like(zs, wv))
+                q[:, at_rack] = qz[:, pos]
+                continue
+            # a coupled axle in roll: heave both wheels first, then from each heave twist
+            # the beam (this wheel t - w/2, the other t + w/2) along one path
+            ts, pos_t = np.unique(t[at_rack], return_inverse=True)
+            q_t, res = self._path(q_rack[:, j], 0.0, rv, ts, np.full_like(ts, rv),
+                                  what="travel")
+            worst = max(worst, res)
+            for k, tv in enumerate(ts):
+                idx = at_rack[pos_t == k]
+                ws, pos = np.unique(w[idx], return_inverse=True)
+                zs = np.empty_like(ws)
+                zs[pos] = zt[idx]                     # = tv - ws / 2
+                qw, res = self._path(q_t[:, k], tv, rv, zs, np.full_like(ws, rv),
+                                     what="twist", ws=ws)
                 worst = max(worst, res)
-                q[:, idx] = qz[:, pos]
+                q[:, idx] = qw[:, pos]
         return Solution(t, r, f, zt, q, worst)
 
     def _path(self, q0, z0, r0, zs, rs, what, w0=0.0, ws=None):
