@@ -123,6 +123,18 @@ def test_link_lengths_held_to_1e_9_mm_for_every_type(path):
     assert _held(hp, q, pairs) < 1e-9
 
 
+@pytest.mark.parametrize("hp", [trailing_arm(), trailing_arm((330, 260, 290), (410, 507, 270),
+                                                             "semi_trailing_arm"), twist_beam()],
+                         ids=["trailing_arm", "semi_trailing_arm", "twist_beam"])
+def test_arm_lengths_held_in_bump_and_roll(hp):
+    s = CornerSolver(hp)
+    T, F = (a.ravel() for a in np.meshgrid(np.linspace(-80, 80, 9), [-4.0, 0.0, 4.0]))
+    q = s.solve(T, 0.0, F).q
+    pivots = ("arm_pivot",) if hp.type == "twist_beam" else ("arm_pivot_inner", "arm_pivot_outer")
+    pairs = [(a, b) for a in pivots for b in ("wheel_center", "spindle", "spring_lower")]
+    assert _held(hp, q, pairs) < 1e-9
+
+
 # -- trailing arm ------------------------------------------------------------------------
 def test_transverse_trailing_arm_keeps_camber_and_toe_and_follows_body_roll():
     hp = trailing_arm()

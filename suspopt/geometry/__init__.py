@@ -4,8 +4,9 @@ from .frames import FRAMES, from_iso, to_iso
 from .hardpoints import HardpointSet, SpringInfo, SuspensionInfo, VehicleInfo, WheelInfo
 from .io import (load_hardpoints, read_points_csv, rename_points, save_hardpoints,
                  write_points_csv)
+from .layouts import LAYOUTS, PointLayout
 from .names import ADAMS, REQUIRED
 
 __all__ = ["FRAMES", "from_iso", "to_iso", "HardpointSet", "SpringInfo", "SuspensionInfo",
            "VehicleInfo", "WheelInfo", "load_hardpoints", "read_points_csv", "rename_points",
-           "save_hardpoints", "write_points_csv", "ADAMS", "REQUIRED"]
+           "save_hardpoints", "write_points_csv", "ADAMS", "REQUIRED", "LAYOUTS", "PointLayout"]

@@ -1,4 +1,5 @@
-"""Constraint templates, one per suspension type.
+"""The corner template: the knuckle pose and the pieces every type's constraints use
+(the per-type parts are in :mod:`.types`).
 
 The knuckle is a rigid body with pose q = (t, g): translation t of the wheel centre (mm)
 and Cayley (Gibbs) rotation parameters g, so that a knuckle point X (design position)
@@ -94,9 +95,6 @@ class Corner:
         return self.c + self.t + self.R @ (X - self.c)
 
     # moving points -------------------------------------------------------------------
-    def lca_outer(self):
-        return self.knuckle(self.P["lca_outer"])
-
     def tierod_inner(self):
         return self.P["tierod_inner"] + self.rack * EY
 

@@ -42,6 +42,9 @@ def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "", *, tx
         ax.set_ylabel(ylabel)
         ax.grid(True, alpha=0.3)
         ax.axvline(0, color="0.6", lw=0.8)
+        if df[col].isna().all():                # e.g. caster of a non-steered trailing arm
+            ax.text(0.5, 0.5, "undefined for this corner\n(the reason: --json \"undefined\")",
+                    transform=ax.transAxes, ha="center", va="center", color="0.4")
         lo, hi = ax.get_ylim()
         if hi - lo < 1e-6:                      # a flat curve: show a sensible band
             mid = 0.5 * (hi + lo)
