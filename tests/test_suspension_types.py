@@ -319,3 +319,20 @@ def test_twist_beam_real_roll_is_the_twist_to_second_order():
         cam = camber_toe(roll_x(phi) @ _twist_rotation(hp, th)[0] @ a0)[0]
         got = s.sweep(0.0, 0.0, phi_deg).table["camber_deg"].iloc[0]
         assert got == pytest.approx(cam, abs=0.01)
+
+
+def test_twist_beam_corners_solved_apart_agree_on_the_beam():
+    # each corner's closure carries the other arm as its mirror image with the twist
+    # reversed; solving the other corner on its own must find exactly that arm
+    hp = twist_beam(spindle=(-0.3, 645, 298.0))
+    s = CornerSolver(hp)
+    T, F = (a.ravel() for a in np.meshgrid([-30.0, 0.0, 30.0], [-3.0, 3.0]))
+    this, other = s.solve(T, 0.0, F).q, s.solve(T, 0.0, F, opposite=True).q
+    B, tc = hp["arm_pivot"], hp["twist_center"]
+    e_s, e_a = np.array([0.0, 1.0, 0.0]), np.array([tc[0], 0.0, tc[2]]) - B
+    e_a /= np.linalg.norm(e_a)
+    basis = np.column_stack([e_s, e_a])
+    for j in range(this.shape[1]):
+        beta, *_ = np.linalg.lstsq(basis, this[3:, j], rcond=None)
+        np.testing.assert_allclose(basis @ beta, this[3:, j], atol=1e-12)   # in the span
+        np.testing.assert_allclose(other[3:, j], basis @ (beta * [1.0, -1.0]), atol=1e-10)

@@ -9,6 +9,12 @@ point set, axle, brakes, spring preload). Its inputs are
 * ``p``: the numeric parameters, laid out by :class:`ParamLayout` and addressed by name
   (``"lca_front.z"``, ``"loaded_radius_mm"``, ``"spring_rate_N_per_mm"``, ...).
 
+A coupled type (twist beam) has one more input, ``w`` (mm): the other wheel's travel
+minus this one's. The public functions are for both wheels together (``w = 0``; the
+optimiser's stations are heave stations), :attr:`~KinematicModel.metrics` sets it from
+the body roll (``w = -2 * roll_travel(phi)``: opposite travel), and the solver's
+:attr:`~KinematicModel.residual_u` / :attr:`~KinematicModel.step` take it explicitly.
+
 The same SX graph gives the closure residual and metrics both as compiled functions
 (for sweeps, vectorised with ``mapaccum``/``map``) and as expressions for the NLP
 (:meth:`closure_expr`, :meth:`metrics_expr`).
