@@ -63,6 +63,7 @@ def cmd_kinematics(args) -> int:
     from .geometry import load_hardpoints
     from .kinematics.axle import Axle
     from .kinematics.plausibility import design_warnings
+    from .kinematics.types import suspension_type
 
     travel = parse_range(args.travel, "travel_mm") if args.travel is not None else None
     rack = parse_range(args.rack, "rack_mm") if args.rack is not None else None
@@ -84,6 +85,9 @@ def cmd_kinematics(args) -> int:
     hp = load_hardpoints(args.hardpoints)
     for source in hp.sources:                 # an imported CSV is an input too
         outs.add_input(source)
+    if rack is not None and np.any(rack != 0) and not suspension_type(hp.type).steered:
+        raise InputError(f"a {hp.type} is not steered: it has no rack to sweep",
+                         file=hp.file, key="rack_mm")
     try:
         result = Axle(hp).sweep(travel if travel is not None else 0.0,
                                 rack if rack is not None else 0.0,

@@ -134,3 +134,16 @@ def test_bad_new_type_input(capsys, tmp_path, name, make, pattern, command):
     assert str(hp_file) in lines[0]
     assert re.search(pattern, lines[0]), lines[0]
     assert not any(p.exists() for p in outs)
+
+
+def test_rack_sweep_of_a_type_without_steering_is_refused(capsys, tmp_path):
+    out = tmp_path / "o.csv"
+    f = HP / "generic_twist_beam_rear.toml"
+    code = main(["kinematics", str(f), "--rack", "-10:10:5", "--csv", str(out), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2 and not out.exists()
+    (line,) = err.strip().splitlines()
+    assert re.search(r"generic_twist_beam_rear\.toml: --rack: a twist_beam is not steered", line)
+    # the five-link's toe link is its tie rod: a rack sweep is a rear-steer actuator
+    assert main(["kinematics", str(HP / "generic_multilink_rear.toml"), "--rack", "-5:5:5",
+                 "--csv", str(out), "--quiet"]) == 0
