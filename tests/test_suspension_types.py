@@ -336,3 +336,21 @@ def test_twist_beam_corners_solved_apart_agree_on_the_beam():
         beta, *_ = np.linalg.lstsq(basis, this[3:, j], rcond=None)
         np.testing.assert_allclose(basis @ beta, this[3:, j], atol=1e-12)   # in the span
         np.testing.assert_allclose(other[3:, j], basis @ (beta * [1.0, -1.0]), atol=1e-10)
+
+
+def test_semi_trailing_roll_centre_two_constructions_agree():
+    # about a fixed axis, the contact point's velocity is perpendicular to the line from
+    # it to where the axis pierces its front-view plane: the kinematic (velocity) and
+    # geometric (pole) roll centres coincide when the CP is below the wheel centre
+    hp = trailing_arm((330, 260, 290), (410, 507, 270), "semi_trailing_arm")
+    df = CornerSolver(hp).sweep(np.linspace(-60, 60, 7)).table
+    assert df["rc_height_mm"].iloc[3] == pytest.approx(df["rc_height_geometric_mm"].iloc[3],
+                                                       abs=1e-9)
+    assert 50 < df["rc_height_mm"].iloc[3] < 300
+    # a closed form at the design position: the line from the CP through the pole
+    P = hp.points
+    a, b = P["arm_pivot_inner"], P["arm_pivot_outer"]
+    pole = a + (b - a) * (0.0 - a[0]) / (b[0] - a[0])
+    cp = np.array([0.0, 750.0, 0.0])
+    assert df["rc_height_mm"].iloc[3] == pytest.approx(pole[2] * cp[1] / (cp[1] - pole[1]),
+                                                       abs=1e-9)
