@@ -163,7 +163,8 @@ def _about_axis(hp, a, b, z):
     axis = P[b] - P[a]
 
     def rise(th):
-        return (P[a] + rodrigues_np(axis, th) @ (P["wheel_center"] - P[a]))[2] - P["wheel_center"][2]
+        wc = P[a] + rodrigues_np(axis, th) @ (P["wheel_center"] - P[a])
+        return wc[2] - P["wheel_center"][2]
 
     th = brentq(lambda t: rise(t) - z, -0.8, 0.8, xtol=1e-15)
     return th, rodrigues_np(axis, th)

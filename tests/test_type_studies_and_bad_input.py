@@ -3,12 +3,10 @@ variables, `suspopt run` end to end, the optimum checked by a second formulation
 their bad input: one line, exit 2, nothing written (`suspopt kinematics` and `check`)."""
 
 import json
-import math
 import re
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
 
 from conftest import DATA, HP, ROOT
 from suspopt.cli import main
@@ -75,18 +73,24 @@ def _edit(name, old, new):
 BAD = [
     ("coincident links",
      lambda: _edit("generic_multilink_rear.toml",
-                   "upper_rear_inner = [-170.0, 460.0, 420.0]\nupper_rear_outer = [-60.0, 700.0, 440.0]",
-                   "upper_rear_inner = [120.0, 450.0, 440.0]\nupper_rear_outer = [40.0, 700.0, 450.0]"),
+                   "upper_rear_inner = [-170.0, 460.0, 420.0]\n"
+                   "upper_rear_outer = [-60.0, 700.0, 440.0]",
+                   "upper_rear_inner = [120.0, 450.0, 440.0]\n"
+                   "upper_rear_outer = [40.0, 700.0, 450.0]"),
      r"hardpoints\.upper_rear_inner: the upper_rear link coincides with the upper_front link"),
     ("coincident links reversed",
      lambda: _edit("generic_multilink_rear.toml",
-                   "lower_rear_inner = [-110.0, 380.0, 200.0]\nlower_rear_outer = [-40.0, 750.0, 180.0]",
-                   "lower_rear_inner = [70.0, 740.0, 190.0]\nlower_rear_outer = [260.0, 400.0, 210.0]"),
+                   "lower_rear_inner = [-110.0, 380.0, 200.0]\n"
+                   "lower_rear_outer = [-40.0, 750.0, 180.0]",
+                   "lower_rear_inner = [70.0, 740.0, 190.0]\n"
+                   "lower_rear_outer = [260.0, 400.0, 210.0]"),
      r"hardpoints\.lower_rear_inner: .*coincides with the lower_front link"),
     ("zero-length revolute axis",
-     lambda: _edit("generic_semi_trailing_rear.toml", "arm_pivot_outer = [410.3, 507.3, 285.0]",
+     lambda: _edit("generic_semi_trailing_rear.toml",
+                   "arm_pivot_outer = [410.3, 507.3, 285.0]",
                    "arm_pivot_outer = [330.0, 260.0, 290.0]"),
-     r"hardpoints\.arm_pivot_inner: coincides with arm_pivot_outer .*must define a link or an axis"),
+     r"hardpoints\.arm_pivot_inner: coincides with arm_pivot_outer .*must define a link or "
+     r"an axis"),
     ("twist centre outside the beam",
      lambda: _edit("generic_twist_beam_rear.toml", "twist_center = [180.0, 0.0, 290.0]",
                    "twist_center = [180.0, 650.0, 290.0]"),

@@ -57,7 +57,8 @@ class PointLayout:
                          key="suspension.spring_lower_body")
 
 
-_STEER_UP = "the steering axis runs upward from the lower ball joint (check the frame's z direction)"
+_STEER_UP = ("the steering axis runs upward from the lower ball joint (check the frame's z "
+             "direction)")
 
 COMMON = ("lca_front", "lca_rear", "lca_outer", "tierod_inner", "tierod_outer",
           "wheel_center", "spindle")

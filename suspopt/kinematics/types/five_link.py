@@ -17,7 +17,8 @@ import casadi as ca
 
 from ...geometry.layouts import FIVE_LINKS
 from ..templates import link, skew, unit
-from .base import STEERING_AXIS_METRICS, SuspensionType, arm_side, tie_rod_closure, tie_rod_indicator
+from .base import (STEERING_AXIS_METRICS, SuspensionType, arm_side, tie_rod_closure,
+                   tie_rod_indicator)
 
 
 def crossing_point(a0, a1, b0, b1):
