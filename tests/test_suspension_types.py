@@ -355,3 +355,24 @@ def test_semi_trailing_roll_centre_two_constructions_agree():
     cp = np.array([0.0, 750.0, 0.0])
     assert df["rc_height_mm"].iloc[3] == pytest.approx(pole[2] * cp[1] / (cp[1] - pole[1]),
                                                        abs=1e-9)
+
+
+def test_five_link_spring_seat_on_a_link_moves_with_the_link():
+    # a seat on the link's own line stays there, at its distance from the body end
+    hp = load_hardpoints(HP / "generic_multilink_rear.toml")
+    a, b = hp["lower_rear_inner"], hp["lower_rear_outer"]
+    seat = a + 0.6 * (b - a)
+    hp = hp.replace({"spring_lower": seat})
+    assert hp.spring_carrier == "lower_rear"
+    s = CornerSolver(hp)
+    travel = np.linspace(-60, 60, 13)
+    sol = s.solve(travel)
+    df = s.metrics(sol)
+    for j in range(len(travel)):
+        b_now = knuckle_np(hp, sol.q[:, j], b)
+        seat_now = a + 0.6 * np.linalg.norm(b - a) * (b_now - a) / np.linalg.norm(b_now - a)
+        assert df["spring_length_mm"].iloc[j] == pytest.approx(
+            np.linalg.norm(hp["spring_upper"] - seat_now), abs=1e-9)
+    # the motion ratio is the exact derivative of that length
+    fd = -(df["spring_length_mm"].iloc[7] - df["spring_length_mm"].iloc[5]) / 20.0
+    assert df["spring_mr"].iloc[6] == pytest.approx(fd, abs=2e-4)

@@ -99,6 +99,14 @@ BAD = [
      lambda: _edit("generic_twist_beam_rear.toml", "twist_center = [180.0, 0.0, 290.0]",
                    "twist_center = [180.0, -600.0, 290.0]"),
      r"hardpoints\.twist_center: y = -600 mm lies outside the beam's span"),
+    ("upper links below the lower ones",
+     lambda: _edit("generic_multilink_rear.toml", "upper_front_outer = [40.0, 700.0, 450.0]\n"
+                   "upper_rear_inner = [-170.0, 460.0, 420.0]\n"
+                   "upper_rear_outer = [-60.0, 700.0, 440.0]",
+                   "upper_front_outer = [40.0, 700.0, 150.0]\n"
+                   "upper_rear_inner = [-170.0, 460.0, 420.0]\n"
+                   "upper_rear_outer = [-60.0, 700.0, 140.0]"),
+     r"hardpoints\.upper_front_outer: the upper links' knuckle ends must be above"),
     ("multilink type name",
      lambda: _edit("generic_multilink_rear.toml", 'type = "five_link"', 'type = "multilink"'),
      r"suspension\.type: Input should be 'double_wishbone' or 'macpherson', or 'five_link'.*"

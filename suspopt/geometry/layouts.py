@@ -124,6 +124,14 @@ def _distinct_links(points: dict, side_sign: float) -> None:
                         key=f"hardpoints.{b0}")
 
 
+def _upper_links_above(points: dict, side_sign: float) -> None:
+    up = 0.5 * (points["upper_front_outer"][2] + points["upper_rear_outer"][2])
+    lo = 0.5 * (points["lower_front_outer"][2] + points["lower_rear_outer"][2])
+    if up <= lo:
+        raise InputError("the upper links' knuckle ends must be above the lower links' on "
+                         f"average: {_STEER_UP}", key="hardpoints.upper_front_outer")
+
+
 FIVE_LINK = PointLayout(
     "five_link",
     tuple(p for ends in FIVE_LINKS.values() for p in ends) + WHEEL
@@ -135,7 +143,7 @@ FIVE_LINK = PointLayout(
                                             ("spring_upper", "spring_lower"), DAMPER),
     carriers=("knuckle", "lower_front", "lower_rear", "upper_front", "upper_rear"),
     ground_above="lower_front_outer",
-    checks=(_distinct_links,),
+    checks=(_distinct_links, _upper_links_above),
     summary="five two-force links body to knuckle (the fifth the toe link); virtual "
             "steering axis through the lower and upper link pairs' crossing points")
 
