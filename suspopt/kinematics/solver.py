@@ -21,10 +21,13 @@ from ..geometry import HardpointSet
 from .compiled import compiled
 from .metrics import METRICS
 from .model import KinematicModel, model_for
+from .types import TYPES
 
 TOL_MM = 1e-10            # closure residual accepted (link-length error, mm)
 MIN_STEP = 1e-4           # smallest continuation step (mm) before giving up
 INPUT_COLUMNS = ("travel_mm", "rack_mm", "roll_deg", "wheel_travel_mm")
+#: assembly-branch indicator names by type (from the registry)
+BRANCH_NAMES = {name: t.branch_names for name, t in TYPES.items()}
 SINGULAR_COND = 1e12      # design Jacobian condition number of a linkage that does not
                           # fix the knuckle
 

@@ -95,6 +95,10 @@ class Corner:
         return self.c + self.t + self.R @ (X - self.c)
 
     # moving points -------------------------------------------------------------------
+    def lca_outer(self):
+        """The lower ball joint (types with a lower arm: double wishbone, MacPherson)."""
+        return self.knuckle(self.P["lca_outer"])
+
     def tierod_inner(self):
         return self.P["tierod_inner"] + self.rack * EY
 
