@@ -159,3 +159,20 @@ def test_rack_sweep_of_a_type_without_steering_is_refused(capsys, tmp_path):
     # the five-link's toe link is its tie rod: a rack sweep is a rear-steer actuator
     assert main(["kinematics", str(HP / "generic_multilink_rear.toml"), "--rack", "-5:5:5",
                  "--csv", str(out), "--quiet"]) == 0
+
+
+@pytest.mark.parametrize("quantity,why", [
+    ("rear.kpi_deg", "a twist_beam has no steering axis"),
+    ("rear.steer_gain_deg_per_mm", "a twist_beam is not steered")])
+@pytest.mark.parametrize("command", ["check", "run"])
+def test_target_on_a_metric_the_type_never_has_is_refused(capsys, tmp_path, quantity, why,
+                                                         command):
+    text = STUDIES["twist_beam"].read_text().replace('"../hardpoints/', f'"{HP}/')
+    f = tmp_path / "study.toml"
+    f.write_text(text.replace('quantity = "rear.rc_height_mm"', f'quantity = "{quantity}"'))
+    argv = [command, str(f), "--quiet"] + (["--out", str(tmp_path / "out")]
+                                           if command == "run" else [])
+    assert main(argv) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert f"targets[0].quantity: {quantity} is undefined: {why}" in line
+    assert not (tmp_path / "out").exists()

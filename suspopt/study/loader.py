@@ -19,6 +19,7 @@ from ..geometry import HardpointSet, load_hardpoints
 from ..inputs import load_toml, read_text
 from ..kinematics.model import AXES
 from ..kinematics.solver import CornerSolver
+from ..kinematics.types import suspension_type
 from ..optimise.inputs import Input, InputSet, point_path
 from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
@@ -136,6 +137,10 @@ class Study:
                 raise InputError(f"{t.quantity} needs {', '.join(missing)}, which the "
                                  "study does not give", file=self.file,
                                  key=f"{key}.quantity")
+            never = _never_defined(ref, self.hardpoints)
+            if never:
+                raise InputError(f"{t.quantity} is undefined: {never}", file=self.file,
+                                 key=f"{key}.quantity")
             if (t.over_travel_mm is not None or t.curve is not None) and \
                     not ref.quantity.over_travel:
                 raise InputError(f"{t.quantity} is not a function of wheel travel",
@@ -210,6 +215,15 @@ class Study:
 def _grid(a: float, b: float, step: float) -> np.ndarray:
     n = int(math.floor((b - a) / step + 1e-9))
     return np.unique(np.round(np.append(a + step * np.arange(n + 1), b), 9))
+
+
+def _never_defined(ref, hardpoints) -> str | None:
+    """Why a corner-metric target names a metric its axle's suspension type never has
+    (the type registry says: a steering axis on a trailing arm, ...), else None."""
+    head, _, metric = ref.quantity.pattern.partition(".")
+    if head != "{axle}" or ref.axle not in hardpoints:
+        return None
+    return suspension_type(hardpoints[ref.axle].type).never.get(metric)
 
 
 def load_study(path) -> Study:

@@ -33,8 +33,8 @@ class SuspensionType:
         return LAYOUTS[self.name]
 
     @property
-    def undefined(self) -> dict[str, str]:
-        """Metric -> why this type cannot have it (reported with the NaN)."""
+    def never(self) -> dict[str, str]:
+        """Metric -> why this type never has it (NaN at every position)."""
         out = {}
         if not self.has_steering_axis:
             out.update({m: f"a {self.name} has no steering axis (not steered)"
@@ -43,6 +43,12 @@ class SuspensionType:
             out.update({m: f"a {self.name} is not steered (no tie rod or rack)"
                         for m in STEERING_METRICS})
         return out
+
+    @property
+    def undefined(self) -> dict[str, str]:
+        """Metric -> why it is undefined where it is NaN (reported with the NaN): the
+        :attr:`never` ones and those the type's geometry can make undefined."""
+        return dict(self.never)
 
     has_steering_axis = True
 

@@ -36,12 +36,15 @@ class FiveLink(SuspensionType):
     branch_names = ("lower links", "upper links", "toe link")
 
     @property
+    def never(self):
+        return {"rc_height_geometric_mm": "a five-link has no link-plane construction "
+                                          "(rc_height_mm is its kinematic roll centre)"}
+
+    @property
     def undefined(self):
         out = {m: "the lower or upper link pair is parallel: no virtual steering axis"
                for m in STEERING_AXIS_METRICS + ("tierod_arm_angle_deg",)}
-        out["rc_height_geometric_mm"] = ("a five-link has no link-plane construction "
-                                         "(rc_height_mm is its kinematic roll centre)")
-        return out
+        return {**out, **self.never}
 
     def _ends(self, C, pair):
         inner, outer = FIVE_LINKS[pair]
