@@ -176,3 +176,13 @@ def test_target_on_a_metric_the_type_never_has_is_refused(capsys, tmp_path, quan
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert f"targets[0].quantity: {quantity} is undefined: {why}" in line
     assert not (tmp_path / "out").exists()
+
+
+def test_target_on_a_metric_of_the_other_axle_is_refused(capsys, tmp_path):
+    text = (ROOT / "studies" / "minicar_front_kinematics.toml").read_text()
+    f = tmp_path / "study.toml"
+    f.write_text(text.replace('"../hardpoints/', f'"{HP}/').replace(
+        'quantity = "front.kpi_deg"', 'quantity = "front.anti_squat_pct"'))
+    assert main(["check", str(f), "--quiet"]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "front.anti_squat_pct is undefined: anti-squat is a rear-axle metric" in line

@@ -8,10 +8,23 @@ from ..geometry import HardpointSet
 from .types import suspension_type
 
 
+def never_defined(hp: HardpointSet) -> dict[str, str]:
+    """Metric -> why this corner never has it, at any position or geometry: its type's
+    (a steering axis on a trailing arm, ...) and its axle's (anti-dive on a rear axle)."""
+    out = dict(suspension_type(hp.type).never)
+    if hp.suspension.axle == "front":
+        out["anti_squat_pct"] = ("anti-squat is a rear-axle metric (front: anti_lift_pct "
+                                 "under traction)")
+    else:
+        out["anti_dive_pct"] = ("anti-dive is a front-axle metric (rear: anti_lift_pct "
+                                "under braking)")
+    return out
+
+
 def undefined_reasons(hp: HardpointSet, values: dict[str, float]) -> dict[str, str]:
     """Reason for each non-finite metric value in ``values`` (a design-position dict)."""
-    v, front = hp.vehicle, hp.suspension.axle == "front"
-    by_type = suspension_type(hp.type).undefined
+    v = hp.vehicle
+    by_type = {**suspension_type(hp.type).undefined, **never_defined(hp)}
     out = {}
     for name, val in values.items():
         if val is None or math.isfinite(val):
@@ -19,11 +32,7 @@ def undefined_reasons(hp: HardpointSet, values: dict[str, float]) -> dict[str, s
         if name in by_type:
             why = by_type[name]
         elif name.startswith("anti_"):
-            if name == "anti_dive_pct" and not front:
-                why = "anti-dive is a front-axle metric (rear: anti_lift_pct under braking)"
-            elif name == "anti_squat_pct" and front:
-                why = "anti-squat is a rear-axle metric (front: anti_lift_pct under traction)"
-            elif v.wheelbase_mm is None or v.cg_height_mm is None:
+            if v.wheelbase_mm is None or v.cg_height_mm is None:
                 why = "needs [vehicle] wheelbase_mm and cg_height_mm"
             else:
                 why = "side-view instant centre at infinity"

@@ -19,7 +19,7 @@ from ..geometry import HardpointSet, load_hardpoints
 from ..inputs import load_toml, read_text
 from ..kinematics.model import AXES
 from ..kinematics.solver import CornerSolver
-from ..kinematics.types import suspension_type
+from ..kinematics.reasons import never_defined
 from ..optimise.inputs import Input, InputSet, point_path
 from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
@@ -218,12 +218,12 @@ def _grid(a: float, b: float, step: float) -> np.ndarray:
 
 
 def _never_defined(ref, hardpoints) -> str | None:
-    """Why a corner-metric target names a metric its axle's suspension type never has
-    (the type registry says: a steering axis on a trailing arm, ...), else None."""
+    """Why a corner-metric target names a metric its axle's corner never has (a
+    steering axis on a trailing arm, anti-dive on a rear axle, ...), else None."""
     head, _, metric = ref.quantity.pattern.partition(".")
     if head != "{axle}" or ref.axle not in hardpoints:
         return None
-    return suspension_type(hardpoints[ref.axle].type).never.get(metric)
+    return never_defined(hardpoints[ref.axle]).get(metric)
 
 
 def load_study(path) -> Study:
