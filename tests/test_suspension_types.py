@@ -213,15 +213,12 @@ def test_five_link_placed_as_a_double_wishbone_reproduces_its_curves():
     a, b = Axle(dw).sweep(**sweep).table, Axle(ml).sweep(**sweep).table
     compared = 0
     for col in a.columns:
-        if col == "rc_height_geometric_mm":          # the link planes: a wishbone's own
-            assert b[col].isna().all()
-            continue
         x, y = a[col].to_numpy(), b[col].to_numpy()
         assert np.array_equal(np.isfinite(x), np.isfinite(y)), col
         f = np.isfinite(x)
         np.testing.assert_allclose(y[f], x[f], rtol=1e-9, atol=1e-9, err_msg=col)
         compared += f.any()
-    assert compared >= len(METRICS) - 4
+    assert compared >= len(METRICS) - 3         # all but anti-squat, ratio, ...
 
 
 # -- twist beam --------------------------------------------------------------------------

@@ -6,7 +6,8 @@ Assumptions: the links are rigid and their joints spherical (no bushing complian
 a link's spin about its own axis does not matter to the knuckle. The virtual steering
 axis runs from the lower to the upper link pair's crossing point (the points of
 closest approach of the two links' lines, their midpoint where the lines are skew): with
-two links meeting at a ball joint this is that joint, as on a double wishbone. A spring
+two links meeting at a ball joint this is that joint, as on a double wishbone, and the
+geometric roll centre uses each pair's plane through its body ends and that point. A spring
 seat on a link moves with the link's smallest rotation about its body end that carries
 its design direction to the current one (a two-force link's spin is not defined).
 """
@@ -17,8 +18,8 @@ import casadi as ca
 
 from ...geometry.layouts import FIVE_LINKS
 from ..templates import link, skew, unit
-from .base import (STEERING_AXIS_METRICS, SuspensionType, arm_side, tie_rod_closure,
-                   tie_rod_indicator)
+from .base import (STEERING_AXIS_METRICS, SuspensionType, arm_side, plane_line,
+                   tie_rod_closure, tie_rod_indicator)
 
 
 def crossing_point(a0, a1, b0, b1):
@@ -36,15 +37,10 @@ class FiveLink(SuspensionType):
     branch_names = ("lower links", "upper links", "toe link")
 
     @property
-    def never(self):
-        return {"rc_height_geometric_mm": "a five-link has no link-plane construction "
-                                          "(rc_height_mm is its kinematic roll centre)"}
-
-    @property
     def undefined(self):
-        out = {m: "the lower or upper link pair is parallel: no virtual steering axis"
-               for m in STEERING_AXIS_METRICS + ("tierod_arm_angle_deg",)}
-        return {**out, **self.never}
+        why = "the lower or upper link pair is parallel: no virtual steering axis"
+        return {m: why for m in STEERING_AXIS_METRICS + ("tierod_arm_angle_deg",
+                                                         "rc_height_geometric_mm")}
 
     def _ends(self, C, pair):
         inner, outer = FIVE_LINKS[pair]
@@ -80,6 +76,17 @@ class FiveLink(SuspensionType):
 
     def moving_points(self, C):
         return {outer: C.knuckle(C.P[outer]) for pair, (_, outer) in FIVE_LINKS.items()}
+
+    def front_view_pole(self, C, G, Rphi, x_w):
+        # each link pair's plane through its body ends and its crossing point (a
+        # wishbone's plane when the pair meets at a ball joint)
+        P = C.P
+        lo, up = (G(p) for p in self.steering_axis(C))
+        lines = []
+        for level, joint in (("lower", lo), ("upper", up)):
+            f, r = FIVE_LINKS[f"{level}_front"][0], FIVE_LINKS[f"{level}_rear"][0]
+            lines.append(plane_line(G(P[f]), G(P[r]), joint, x_w))
+        return ca.cross(*lines)
 
     def branch_indicators(self, C):
         # the side of each link pair's mean outer joint across the vertical plane through
