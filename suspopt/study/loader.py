@@ -6,14 +6,17 @@ hardpoint file), the dotted key and the reason. Paths in a study are relative to
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import io
+import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from ..dynamics.adjuster import PARAMETERS
 from ..errors import InputError, KinematicsError
 from ..geometry import HardpointSet, load_hardpoints
 from ..inputs import load_toml, read_text
@@ -24,7 +27,7 @@ from ..optimise.inputs import Input, InputSet, point_path
 from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
 from ..schema import parse_model
-from .schema import NOT_YET, READ_ONLY, StudyFile
+from .schema import NOT_YET, READ_ONLY, Choices, StudyFile
 
 IMPLICIT_STATE = "design"        # the load state of a study that declares none
 
@@ -40,6 +43,8 @@ class Study:
     inputs: InputSet
     states: tuple[str, ...]
     notes: tuple[str, ...] = ()                  # tables read whose models arrive later
+    #: [[choose]]: every alternative, (the values set, its study); empty without it
+    choices: list[tuple[dict, "Study"]] = field(default_factory=list)
 
     @property
     def name(self) -> str:
@@ -60,9 +65,18 @@ class Study:
         targets = self._targets(axles)
         s = self.spec.solver
         problem = Problem(self.inputs, axles, self.states, variables, targets,
-                          s.max_iterations, s.tolerance, s.multi_start, s.seed)
+                          s.max_iterations, s.tolerance, s.multi_start, s.seed,
+                          self.settings())
         self._check_reach(problem)
         return problem
+
+    def settings(self) -> dict:
+        """The non-numeric settings the quantity sets read (:attr:`Problem.settings`)."""
+        a = self.spec.adjuster
+        if a is None:
+            return {}
+        return {"adjuster": {"kind": a.screw.type, "axle": a.axle,
+                             "motor": a.motor if isinstance(a.motor, str) else None}}
 
     # -- variables ----------------------------------------------------------------------
     def _variables(self) -> list[DesignVariable]:
@@ -71,6 +85,12 @@ class Study:
         for k, v in enumerate(self.spec.variables):
             key = f"variables[{k}]"
             inp = self._finite_input(v.path, f"{key}.path")
+            if v.path in INTEGER_INPUTS or set(v.tie) & set(INTEGER_INPUTS):
+                p = v.path if v.path in INTEGER_INPUTS else sorted(set(v.tie)
+                                                                   & set(INTEGER_INPUTS))[0]
+                raise InputError(f"{p} is {INTEGER_INPUTS[p]}, an integer: enumerate it "
+                                 f"with [[choose]] key = \"{p}\", values = [...]",
+                                 file=self.file, key=f"{key}.path")
             if v.path in seen:
                 raise InputError(f"{v.path} is already a variable ({seen[v.path]})",
                                  file=self.file, key=f"{key}.path")
@@ -171,6 +191,36 @@ class Study:
                 name, ref, t.kind, stations, verify, goal=t.equal, tolerance=t.tolerance,
                 lower=t.min, upper=t.max, weight=t.minimise or t.maximise or 1.0,
                 curve=curve, key=key, margin=t.margin or 0.0))
+        return out + self._adjuster_limits(names)
+
+    def _adjuster_limits(self, names) -> list[TargetSpec]:
+        """``[adjuster.limits]``: seed 000's constraints as bound targets."""
+        a = self.spec.adjuster
+        if a is None:
+            return []
+        lim = a.limits
+        rows = [(q, None, getattr(lim, q)) for q in
+                ("lift_time_s", "mean_power_W", "peak_current_A", "mean_current_A",
+                 "rated_current_ratio")
+                if getattr(lim, q) is not None]
+        if lim.reduction is not None:
+            rows.append(("reduction_ratio", None, lim.reduction))
+        if lim.irreversible:
+            rows.append(("self_locking_margin_deg", lim.self_locking_margin_deg, None))
+        if lim.efficiency_below_half:
+            rows.append(("efficiency_raise", None, 0.5))
+        if a.damper_tube_diameter_mm is not None:
+            rows.append(("bore_clearance_mm", lim.bore_clearance_mm, None))
+        out, zero = [], np.array([0.0])
+        for q, lo, hi in rows:
+            name = f"adjuster.{q}"
+            ref = resolve(name, tuple(self.hardpoints), ())
+            if name in names:
+                names[name] += 1
+                name = f"{name}#{names[name]}"
+            names.setdefault(name, 1)
+            out.append(TargetSpec(name, ref, "bounds", zero, zero, lower=lo, upper=hi,
+                                  key=f"adjuster.limits.{q}"))
         return out
 
     def _curve(self, rel: str, ref, key):
@@ -227,10 +277,71 @@ def _never_defined(ref, hardpoints) -> str | None:
 
 
 def load_study(path) -> Study:
-    """Read and validate a study file and the hardpoint files it names."""
+    """Read and validate a study file and the hardpoint files it names. With
+    ``[[choose]]``, the study is its first alternative and ``choices`` holds every
+    alternative (each one validated, its problem built)."""
     file = str(path)
     sha = hashlib.sha256(read_text(path).encode("utf-8")).hexdigest()
     data = load_toml(path)
+    choose = data.get("choose") if isinstance(data, dict) else None
+    if not choose:
+        return _study(file, sha, data)
+    spec = parse_model(Choices, {"choose": choose}, "", file)   # the key may be unset
+    for k, c in enumerate(spec.choose):
+        if not _settable(data, c.key):
+            raise InputError(f"{c.key!r} is not a value of a table the study has",
+                             file=file, key=f"choose[{k}].key")
+    try:                     # the file as written (a chosen key may be left out of it)
+        _study(file, sha, data).problem()
+    except InputError as err:
+        if not (err.reason == "missing key" and err.key in {c.key for c in spec.choose}):
+            raise
+    first = {c.key: c.values[0] for c in spec.choose}
+    for i, c in enumerate(spec.choose):              # each value alone first: exact keys
+        for j, v in enumerate(c.values):
+            try:
+                _study(file, sha, _with(data, first | {c.key: v})).problem()
+            except InputError as err:
+                raise InputError(f"with {c.key} = {v!r}: {err.key + ': ' if err.key else ''}"
+                                 f"{err.reason}", file=file,
+                                 key=f"choose[{i}].values[{j}]") from None
+    alts = []
+    for combo in itertools.product(*(c.values for c in spec.choose)):
+        over = dict(zip((c.key for c in spec.choose), combo))
+        try:
+            alt = _study(file, sha, _with(data, over))
+            alt.problem()
+        except InputError as err:
+            what = ", ".join(f"{k} = {v!r}" for k, v in over.items())
+            raise InputError(f"with {what}: {err.key + ': ' if err.key else ''}{err.reason}",
+                             file=file, key="choose") from None
+        alts.append((over, alt))
+    first = alts[0][1]
+    first.choices = alts
+    return first
+
+
+def _settable(data: dict, key) -> bool:
+    """Whether a dotted key names a value in a table of ``data`` (existing or not)."""
+    node = data
+    for part in key.split(".")[:-1]:
+        node = node.get(part) if isinstance(node, dict) else None
+    return isinstance(node, dict)
+
+
+def _with(data: dict, over: dict) -> dict:
+    """A copy of the study data with dotted keys set."""
+    out = copy.deepcopy(data)
+    for key, value in over.items():
+        node = out
+        *head, leaf = key.split(".")
+        for part in head:
+            node = node[part]
+        node[leaf] = value
+    return out
+
+
+def _study(file: str, sha: str, data) -> Study:
     for key, what in NOT_YET.items():
         if key in data:
             raise InputError(f"not supported yet (arrives with {what})", file=file, key=key)
@@ -327,6 +438,8 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
                                 ("ay_g", "g", "lateral acceleration"),
                                 ("vertical_factor", "-", "vertical load factor")):
             add(f"load_cases.{c.name}.{key}", getattr(c, key), unit, f"{c.name}: {what}")
+    if spec.adjuster is not None:
+        _adjuster_inputs(spec.adjuster, add)
     if spec.load_states:
         for s, ls in spec.load_states.items():
             add(f"load_states.{s}.mass_kg", ls.mass_kg, "kg", f"{s}: vehicle mass")
@@ -338,3 +451,36 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
             shared("load_states", "cg_height_mm", None), "mm",
             "CG height (from the hardpoint files)")
     return out
+
+
+#: inputs that are integers: a variable cannot move them (enumerate with [[choose]])
+INTEGER_INPUTS = {"adjuster.screw.starts": "the number of thread starts"}
+
+
+def _adjuster_inputs(a, add) -> None:
+    """The ``[adjuster]`` numbers as inputs (``adjuster.screw.pitch_mm`` ...); the motor's
+    constants from the catalogue when it is named."""
+    s = a.screw
+    add("adjuster.load_N", a.load_N, "N", "screw axial load (NaN: from the corner)")
+    add("adjuster.lift_mm", a.lift_mm, "mm", "seat lift")
+    add("adjuster.supply_voltage_V", a.supply_voltage_V, "V", "supply voltage")
+    add("adjuster.damper_tube_diameter_mm", a.damper_tube_diameter_mm, "mm",
+        "damper tube outer diameter")
+    add("adjuster.reduction", a.reduction, "-", "reduction ratio, motor to screw")
+    add("adjuster.reduction_efficiency", a.reduction_efficiency, "-",
+        "belt and gear train efficiency")
+    for key, value, unit, what in (
+            ("diameter_mm", s.diameter_mm, "mm", "screw nominal diameter"),
+            ("pitch_mm", s.pitch_mm, "mm", "screw pitch"),
+            ("starts", s.starts, "-", "thread starts (an integer)"),
+            ("friction", s.mu, "-", "thread friction coefficient"),
+            ("wall_mm", s.wall_mm, "mm", "screw wall under the thread root"),
+            ("ball_diameter_mm", s.ball_mm, "mm", "ball diameter (ball screws)"),
+            ("collar_friction", s.collar_friction, "-", "thrust collar friction"),
+            ("collar_diameter_mm", s.collar_diameter_mm, "mm", "thrust collar diameter"),
+            ("inertia_kg_cm2", s.inertia_kg_cm2, "kg cm2", "screw-side inertia")):
+        add(f"adjuster.screw.{key}", value, unit, what)
+    m = a.motor_constants
+    for key, field in type(m).model_fields.items():
+        add(f"adjuster.motor.{key}", getattr(m, key), PARAMETERS[key],
+            f"motor: {field.description}")

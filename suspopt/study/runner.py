@@ -15,8 +15,11 @@ from pathlib import Path
 
 from .. import __version__
 from ..atomic import OutputSet
+from ..dynamics.screw import size_warning
 from ..kinematics.plausibility import design_warnings
+from ..errors import InputError
 from ..optimise.nlp import NlpResult, solve
+from ..optimise.rates import NotConvex, RateLayer, warm_start
 from ..optimise.problem import Problem
 from .loader import Study
 from .verify import optimised_hardpoints, verify
@@ -68,6 +71,7 @@ class StudyResult:
     hardpoint_texts: dict[str, str]
     warnings: list[str] = field(default_factory=list)      # suspicious, not wrong
     hardpoint_files: dict[str, str] = field(default_factory=dict)
+    choices: dict | None = None         # [[choose]]: every alternative, and the chosen
 
     @property
     def status(self) -> str:
@@ -103,6 +107,7 @@ class StudyResult:
             "quantities": self.quantities,
             "inputs": {p: _num(v) for p, v in n.values.items()},
             "hardpoint_files": self.hardpoint_files,
+            **({"choices": self.choices} if self.choices is not None else {}),
             "suspopt_version": __version__,
             "study_sha256": self.study.sha256,
         }
@@ -112,10 +117,53 @@ def _num(v):
     return v if v is not None and math.isfinite(v) else None
 
 
+def _solve(study: Study, problem: Problem, progress) -> NlpResult:
+    """The convex rate layer when it can (or must) solve the study, else IPOPT, started
+    from the rate layer's springs and bars when hardpoints move too."""
+    method = study.spec.solver.method
+    if method != "ipopt" and problem.variables:
+        try:
+            return RateLayer(problem).solve()
+        except NotConvex as err:
+            if method == "convex":
+                raise InputError(f"not a convex rate problem: {err}", file=study.file,
+                                 key="solver.method") from None
+    start = warm_start(problem) if method != "ipopt" and problem.variables else None
+    return solve(problem, progress=progress, start=start)
+
+
 def evaluate(study: Study, progress=None) -> StudyResult:
-    """Solve (or analyse) and verify; nothing is written."""
+    """Solve (or analyse) and verify; nothing is written. With ``[[choose]]``, every
+    alternative is solved and verified, and the best is the result: verified as meeting
+    every target first, then the lowest objective, then the first listed; the table of
+    all of them is ``result.choices``."""
+    if not study.choices:
+        return _evaluate(study, progress)
+    runs = [(over, _evaluate(alt, progress)) for over, alt in study.choices]
+
+    def rank(k):
+        r = runs[k][1]
+        obj = r.nlp.objective
+        return (not r.ok, obj if math.isfinite(obj) else math.inf, k)
+    best = min(range(len(runs)), key=rank)
+    result = runs[best][1]
+    result.choices = {
+        "keys": list(runs[0][0]),
+        "chosen": best,
+        "rule": "every target verified first, then the lowest objective, then the first",
+        "options": [{
+            "values": over, "status": r.status, "ok": r.ok, "objective": _num(r.nlp.objective),
+            "iterations": r.nlp.iterations, "message": r.nlp.message,
+            "variables": {v.name: v.optimised for v in r.variables},
+            "targets": {t.name: {"predicted": t.predicted, "verified": t.verified,
+                                 "pass": t.passed} for t in r.targets.values()}}
+            for over, r in runs]}
+    return result
+
+
+def _evaluate(study: Study, progress=None) -> StudyResult:
     problem = study.problem()
-    nlp = solve(problem, progress=progress)
+    nlp = _solve(study, problem, progress)
     texts = {a: _provenance(study, a, nlp.status) + t
              for a, t in optimised_hardpoints(problem, nlp.values).items()}
     verified, quantities = verify(problem, nlp.values, texts, nlp.predicted)
@@ -137,6 +185,11 @@ def evaluate(study: Study, progress=None) -> StudyResult:
                   for k, v in quantities.items() if k.startswith(a + ".")}
         hp = am.hardpoints_at(nlp.values, problem.states[0])
         warnings += [f"{a}: {w}" for w in design_warnings(hp, design)]
+    adj = problem.settings.get("adjuster")
+    if adj and adj["kind"] == "trapezoidal":
+        w = size_warning(nlp.values["adjuster.screw.diameter_mm"],
+                         nlp.values["adjuster.screw.pitch_mm"])
+        warnings += [f"adjuster: {w}"] if w else []
     return StudyResult(study, problem, nlp, variables, targets, quantities, texts, warnings)
 
 
