@@ -1,0 +1,151 @@
+"""Linear time-invariant mechanics shared by the ride models.
+
+A ride model is ``M q'' + C q' + K q = Bk r + Bc r'`` (``r`` the road heights under the
+tyres). From its matrices this module builds the state space, the frequency response
+and an exact discretisation for time-domain runs, so the quarter car and the full car
+share one implementation of each.
+
+Complex numbers in CasADi expressions are carried as ``(re, im)`` pairs (CasADi has no
+complex type); the helpers below work elementwise on floats, numpy arrays and CasADi
+SX/MX/DM alike.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+from scipy.linalg import expm
+
+
+# -- complex arithmetic on (re, im) pairs, elementwise ---------------------------------
+
+def c_mul(a, b):
+    """(a_re + i a_im)(b_re + i b_im)."""
+    return a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]
+
+
+def c_div(a, b):
+    """(a_re + i a_im)/(b_re + i b_im)."""
+    den = b[0] * b[0] + b[1] * b[1]
+    return (a[0] * b[0] + a[1] * b[1]) / den, (a[1] * b[0] - a[0] * b[1]) / den
+
+
+def c_abs2(a):
+    """|a|²."""
+    return a[0] * a[0] + a[1] * a[1]
+
+
+def numeric(x):
+    """A CasADi DM as a float (1×1) or a flat numpy array; anything else unchanged."""
+    if isinstance(x, ca.DM):
+        a = np.array(x, dtype=float)
+        return float(a.ravel()[0]) if a.size == 1 else a.ravel()
+    return x
+
+
+def is_symbolic(*xs) -> bool:
+    return any(isinstance(x, (ca.SX, ca.MX)) for x in xs)
+
+
+# -- state space -----------------------------------------------------------------------
+
+def state_space(M, C, K, Bk, Bc):
+    """State matrices of ``M q'' + C q' + K q = Bk r + Bc r'`` with x = [q; q'],
+    u = [r; r']: returns (A, B). Works on DM and on CasADi symbols."""
+    n = M.shape[0]
+    m = Bk.shape[1]
+    Minv_K, Minv_C = ca.solve(M, K), ca.solve(M, C)
+    Minv_Bk, Minv_Bc = ca.solve(M, Bk), ca.solve(M, Bc)
+    A = ca.vertcat(ca.horzcat(ca.DM.zeros(n, n), ca.DM.eye(n)),
+                   ca.horzcat(-Minv_K, -Minv_C))
+    B = ca.vertcat(ca.DM.zeros(n, 2 * m), ca.horzcat(Minv_Bk, Minv_Bc))
+    return A, B
+
+
+def acceleration_output(M, C, K, Bk, Bc):
+    """(Cy, Dy) with q'' = Cy x + Dy u (x, u as in :func:`state_space`)."""
+    A, B = state_space(M, C, K, Bk, Bc)
+    n = M.shape[0]
+    return A[n:, :], B[n:, :]
+
+
+# -- frequency response ----------------------------------------------------------------
+
+@lru_cache(maxsize=None)
+def _frf_solver(n: int, m: int) -> ca.Function:
+    """One frequency: the complex solve (K − ω²M + iωC) X = Bk + iω Bc as a real
+    2n×2n system. Inputs M, C, K (n×n), Bk, Bc (n×m), ω; outputs X_re, X_im (n×m)."""
+    M, C, K = (ca.SX.sym(s, n, n) for s in "MCK")
+    Bk, Bc = ca.SX.sym("Bk", n, m), ca.SX.sym("Bc", n, m)
+    w = ca.SX.sym("w")
+    Dre, Dim = K - w ** 2 * M, w * C
+    big = ca.vertcat(ca.horzcat(Dre, -Dim), ca.horzcat(Dim, Dre))
+    X = ca.solve(big, ca.vertcat(Bk, w * Bc))
+    return ca.Function("frf", [M, C, K, Bk, Bc, w], [X[:n, :], X[n:, :]])
+
+
+def frf(M, C, K, Bk, Bc, omega):
+    """Receptances X(ω) = (K − ω²M + iωC)⁻¹ (Bk + iω Bc): displacement of every DOF
+    per unit road height at each input (ω in rad/s, a 1-D grid of N values).
+
+    Returns (X_re, X_im) as n×(m·N) matrices, the block for ω_k in columns
+    k·m … k·m + m − 1. Symbolic matrices give CasADi expressions (the solve is mapped
+    over the grid), numeric ones DM.
+    """
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    n, m = M.shape[0], Bk.shape[1]
+    fn = _frf_solver(n, m).map(len(omega))
+    rep = lambda X: ca.repmat(X, 1, len(omega))
+    return fn(rep(M), rep(C), rep(K), rep(Bk), rep(Bc), ca.DM(omega).T)
+
+
+# -- exact discretisation and simulation -----------------------------------------------
+
+def discretise_foh(A, B, dt: float):
+    """Exact discretisation for inputs linear between samples (first-order hold).
+
+    x(t_{k+1}) = Φ x(t_k) + G0 u_k + G1 u_{k+1}, exact when u is piecewise linear on
+    the grid (the matrix exponential of the system augmented with u and its slope).
+    A, B numeric (numpy or DM), dt in s.
+    """
+    A, B = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
+    nx, nu = B.shape
+    F = np.zeros((nx + 2 * nu, nx + 2 * nu))
+    F[:nx, :nx], F[:nx, nx:nx + nu] = A, B
+    F[nx:nx + nu, nx + nu:] = np.eye(nu)
+    E = expm(F * dt)
+    Phi, E12, E13 = E[:nx, :nx], E[:nx, nx:nx + nu], E[:nx, nx + nu:]
+    return Phi, E12 - E13 / dt, E13 / dt
+
+
+def simulate(A, B, Cy, Dy, u, dt: float, x0=None):
+    """Response of x' = A x + B u, y = Cy x + Dy u to samples u (N×nu) on a uniform
+    grid of step dt, the input linear between samples (exact for such inputs).
+
+    Returns (x, y): states N×nx and outputs N×ny at the samples.
+    """
+    u = np.asarray(u, dtype=float)
+    Phi, G0, G1 = discretise_foh(A, B, dt)
+    N = u.shape[0]
+    forced = u[:-1] @ G0.T + u[1:] @ G1.T         # input contribution, vectorised
+    x = np.empty((N, Phi.shape[0]))
+    x[0] = 0.0 if x0 is None else x0
+    PhiT = Phi.T
+    for k in range(N - 1):                        # the only sequential part
+        x[k + 1] = x[k] @ PhiT + forced[k]
+    y = x @ np.asarray(Cy, dtype=float).T + u @ np.asarray(Dy, dtype=float).T
+    return x, y
+
+
+def trapezoid_weights(grid) -> np.ndarray:
+    """Weights w with Σ w_k f(x_k) the trapezoidal integral over the (sorted) grid."""
+    x = np.asarray(grid, dtype=float)
+    if x.ndim != 1 or len(x) < 2 or np.any(np.diff(x) <= 0):
+        raise ValueError("the integration grid must be strictly increasing, ≥ 2 points")
+    w = np.zeros_like(x)
+    d = np.diff(x)
+    w[:-1] += d / 2
+    w[1:] += d / 2
+    return w
