@@ -17,6 +17,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 from scipy.linalg import expm
+from scipy.signal import lfilter
 
 
 # -- complex arithmetic on (re, im) pairs, elementwise ---------------------------------
@@ -130,13 +131,31 @@ def simulate(A, B, Cy, Dy, u, dt: float, x0=None):
     Phi, G0, G1 = discretise_foh(A, B, dt)
     N = u.shape[0]
     forced = u[:-1] @ G0.T + u[1:] @ G1.T         # input contribution, vectorised
-    x = np.empty((N, Phi.shape[0]))
-    x[0] = 0.0 if x0 is None else x0
-    PhiT = Phi.T
-    for k in range(N - 1):                        # the only sequential part
-        x[k + 1] = x[k] @ PhiT + forced[k]
+    start = np.zeros(Phi.shape[0]) if x0 is None else np.asarray(x0, dtype=float)
+    x = _recursion_modal(Phi, forced, start)
+    if x is None:
+        x = np.empty((N, Phi.shape[0]))
+        x[0] = start
+        PhiT = Phi.T
+        for k in range(N - 1):
+            x[k + 1] = x[k] @ PhiT + forced[k]
     y = x @ np.asarray(Cy, dtype=float).T + u @ np.asarray(Dy, dtype=float).T
     return x, y
+
+
+def _recursion_modal(Phi, forced, x0, max_condition: float = 1e6):
+    """x_{k+1} = Φ x_k + g_k in the eigenbasis of Φ: one first-order recursion per mode,
+    z_{k+1} = λ z_k + (V⁻¹g)_k, run by scipy's compiled ``lfilter``. None when Φ's
+    eigenvectors are ill-conditioned (near-defective), for the plain loop instead."""
+    lam, V = np.linalg.eig(Phi)
+    if not np.isfinite(lam).all() or np.linalg.cond(V) > max_condition:
+        return None
+    Vinv = np.linalg.inv(V)
+    seq = np.vstack([Vinv @ x0, forced @ Vinv.T])     # z_0, then the modal forcing
+    z = np.empty_like(seq)
+    for j, lj in enumerate(lam):
+        z[:, j] = lfilter([1.0], [1.0, -lj], seq[:, j])
+    return np.real(z @ V.T)
 
 
 def trapezoid_weights(grid) -> np.ndarray:

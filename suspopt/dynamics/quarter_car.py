@@ -106,6 +106,13 @@ def matrices_2dof(m_s, m_u, k, c, k_t, c_t=0.0):
 
 # -- frequency responses ---------------------------------------------------------------
 
+def _grid(omega):
+    """A numeric frequency grid as a DM column (so every result is a DM or a symbol)."""
+    if isinstance(omega, (ca.SX, ca.MX, ca.DM)):
+        return omega
+    return ca.DM(np.asarray(omega, dtype=float).reshape(-1, 1))
+
+
 def _per(H, w, per):
     if per == "displacement":
         return H
@@ -119,7 +126,7 @@ def frf_1dof(omega, m, k, c, per="displacement"):
     at ω [rad/s] as {output: (re, im)}: body_displacement z/h, body_acceleration z''/h,
     suspension_travel (h − z)/h (the wheel follows the road) and tyre_load, the force
     through the suspension into the ground, K(h − z) + c(ḣ − ż) = m z''."""
-    w = omega
+    w = _grid(omega)
     M, C, K, Bk, Bc = matrices_1dof(m, k, c)
     D = (K[0, 0] - w ** 2 * M[0, 0], w * C[0, 0])
     z = c_div((Bk[0, 0] + 0 * w, w * Bc[0, 0]), D)
@@ -137,7 +144,7 @@ def frf_2dof(omega, m_s, m_u, k, c, k_t, c_t=0.0, per="displacement"):
     Solved by Cramer's rule on the dynamic stiffness D(ω) = K − ω²M + iωC of
     :func:`matrices_2dof`.
     """
-    w = omega
+    w = _grid(omega)
     M, C, K, Bk, Bc = matrices_2dof(m_s, m_u, k, c, k_t, c_t)
     d = lambda i, j: (K[i, j] - w ** 2 * M[i, j], w * C[i, j])
     d11, d12, d22 = d(0, 0), d(0, 1), d(1, 1)
@@ -160,7 +167,7 @@ def frf_2dof_complex(f_hz, m_s, m_u, k, c, k_t, c_t=0.0, per="displacement"):
     parameters)."""
     w = ca.DM(2 * math.pi * np.asarray(f_hz, dtype=float))
     out = frf_2dof(w, m_s, m_u, k, c, k_t, c_t, per)
-    return {key: np.asarray(numeric(re)) + 1j * np.asarray(numeric(im))
+    return {key: np.atleast_1d(numeric(re)) + 1j * np.atleast_1d(numeric(im))
             for key, (re, im) in out.items()}
 
 
@@ -185,10 +192,8 @@ def quarter_car_spectral_rms(m_s, m_u, k, c, k_t, speed_m_s, gd_n0_m3, f_grid_hz
     expression for the optimiser); numeric inputs give floats.
     """
     f = np.asarray(f_grid_hz, dtype=float)
-    w = ca.DM(2 * math.pi * f) if is_symbolic(m_s, m_u, k, c, k_t, c_t, speed_m_s,
-                                              gd_n0_m3) else 2 * math.pi * f
-    H = frf_2dof(w, m_s, m_u, k, c, k_t, c_t)
-    G = road.psd_temporal(ca.DM(f) if isinstance(w, ca.DM) else f, speed_m_s, gd_n0_m3)
+    H = frf_2dof(ca.DM(2 * math.pi * f), m_s, m_u, k, c, k_t, c_t)
+    G = road.psd_temporal(ca.DM(f), speed_m_s, gd_n0_m3)
     res = {}
     for name, key in (("body_acceleration", "body_acceleration"),
                       ("suspension_travel", "suspension_travel"),
