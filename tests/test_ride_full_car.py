@@ -205,6 +205,25 @@ def test_raised_road_is_a_rigid_translation():
     np.testing.assert_allclose(res.tyre_load_N[-1], 0.0, atol=1e-2)
 
 
+def test_undamped_free_vibration_conserves_energy():
+    """With no damping, the exact discretisation keeps ½q̇ᵀMq̇ + ½qᵀKq constant over a
+    free vibration from a displaced start (a discretisation that is not exact drifts)."""
+    from suspopt.dynamics import lti
+    p = _sedan(damping_front_N_s_per_m=0.0, damping_rear_N_s_per_m=0.0,
+               tyre_damping_front_N_s_per_m=0.0, tyre_damping_rear_N_s_per_m=0.0,
+               seat=fc.Seat(80.0, 60e3, 0.0, 0.25, 0.37))
+    A, B, Cy, Dy = fc.state_space(p)
+    M, _, K, _, _ = (np.array(X) for X in fc.matrices(p))
+    n = p.n_dof
+    x0 = np.zeros(2 * n)
+    x0[:n] = [0.03, 0.01, -0.02, 0.005, -0.004, 0.002, 0.001, 0.02]
+    x, _ = lti.simulate(A, B, Cy, Dy, np.zeros((5001, 8)), 2e-3, x0=x0)
+    E = 0.5 * np.einsum("ki,ij,kj->k", x[:, n:], M, x[:, n:]) + \
+        0.5 * np.einsum("ki,ij,kj->k", x[:, :n], K, x[:, :n])
+    assert np.ptp(E) < 1e-9 * E[0]
+    assert E[0] == pytest.approx(0.5 * x0[:n] @ K @ x0[:n])
+
+
 def test_spectral_rms_matches_a_random_road_run():
     """The frequency-domain RMS (rear input e^{−iωτ} of the front, independent left and
     right tracks) against a time-domain run over seeded ISO 8608 class-C tracks

@@ -100,6 +100,24 @@ def test_seed002_eigenfrequencies():
     np.testing.assert_allclose([fb, fh], ref, rtol=1e-12)
 
 
+def test_damped_modes_against_limits():
+    """Body mode of the 2-DOF car with a rigid tyre is the 1-DOF oscillator:
+    f = √(k/m_s)/2π, ζ = c/(2√(k m_s)); the wheel hop of a body held still is
+    √((k + k_t)/m_u)/2π with ζ = c/(2√((k + k_t) m_u))."""
+    c = 900.0
+    (fb, zb), _ = qc.two_dof_modes(MS, MU, K, c, 1e13)
+    assert fb == pytest.approx(math.sqrt(K / MS) / (2 * math.pi), rel=1e-5)
+    assert zb == pytest.approx(c / (2 * math.sqrt(K * MS)), rel=1e-5)
+    _, (fh, zh) = qc.two_dof_modes(1e10, MU, K, c, KT)
+    assert fh == pytest.approx(math.sqrt((K + KT) / MU) / (2 * math.pi), rel=1e-6)
+    assert zh == pytest.approx(c / (2 * math.sqrt((K + KT) * MU)), rel=1e-6)
+    # undamped: the closed-form frequencies
+    (f1, z1), (f2, z2) = qc.two_dof_modes(475.0, 70.0, 80e3, 0.0, 300e3)
+    assert (f1, f2) == pytest.approx(qc.two_dof_natural_frequencies_hz(475.0, 70.0, 80e3,
+                                                                       300e3), rel=1e-10)
+    assert z1 == pytest.approx(0.0, abs=1e-12) and z2 == pytest.approx(0.0, abs=1e-12)
+
+
 def test_optimal_damping_seed_values():
     """Seed 001 Eq. 19 with K_wheel 13.46 N/mm, m_s 157 kg, K_tire 200 N/mm: 1094.9 N·s/m
     (digest, recomputed by hand: √(13460·157/2)·√(226920/200000)); seed 000's 1-DOF

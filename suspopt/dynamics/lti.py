@@ -128,34 +128,58 @@ def simulate(A, B, Cy, Dy, u, dt: float, x0=None):
     Returns (x, y): states N×nx and outputs N×ny at the samples.
     """
     u = np.asarray(u, dtype=float)
+    Cy, Dy = np.asarray(Cy, dtype=float), np.asarray(Dy, dtype=float)
     Phi, G0, G1 = discretise_foh(A, B, dt)
-    N = u.shape[0]
-    forced = u[:-1] @ G0.T + u[1:] @ G1.T         # input contribution, vectorised
-    start = np.zeros(Phi.shape[0]) if x0 is None else np.asarray(x0, dtype=float)
-    x = _recursion_modal(Phi, forced, start)
-    if x is None:
-        x = np.empty((N, Phi.shape[0]))
+    nx = Phi.shape[0]
+    start = np.zeros(nx) if x0 is None else np.asarray(x0, dtype=float)
+    uu = np.hstack([u[:-1], u[1:]])                  # x_{k+1} = Φ x_k + [G0 G1][u_k; u_{k+1}]
+    G = np.hstack([G0, G1])
+    out = _recursion_modal(Phi, G, uu, start, np.vstack([np.eye(nx), Cy]))
+    if out is None:                                  # near-defective Φ: the plain loop
+        forced = _mm(uu, G.T)
+        x = np.empty((u.shape[0], nx))
         x[0] = start
         PhiT = Phi.T
-        for k in range(N - 1):
+        for k in range(u.shape[0] - 1):
             x[k + 1] = x[k] @ PhiT + forced[k]
-    y = x @ np.asarray(Cy, dtype=float).T + u @ np.asarray(Dy, dtype=float).T
-    return x, y
+        out = np.hstack([x, _mm(x, Cy.T)])
+    x, y = out[:, :nx], out[:, nx:]
+    return x, y + _mm(u, Dy.T)
 
 
-def _recursion_modal(Phi, forced, x0, max_condition: float = 1e6):
-    """x_{k+1} = Φ x_k + g_k in the eigenbasis of Φ: one first-order recursion per mode,
-    z_{k+1} = λ z_k + (V⁻¹g)_k, run by scipy's compiled ``lfilter``. None when Φ's
-    eigenvectors are ill-conditioned (near-defective), for the plain loop instead."""
+def _mm(a, b):
+    """a @ b for a tall a and a small b without BLAS: multithreaded BLAS on products
+    this thin costs more in thread start-up (and on a busy machine, in waiting) than
+    the arithmetic; einsum's loop is single-threaded and predictable."""
+    return np.einsum("ij,jk->ik", a, b)
+
+
+def _recursion_modal(Phi, G, uu, x0, out_matrix, max_condition: float = 1e6):
+    """out_matrix·x_k for x_{k+1} = Φ x_k + G uu_k, in the eigenbasis of Φ: one
+    first-order recursion z_{k+1} = λ z_k + (V⁻¹G uu)_k per mode, run by scipy's
+    compiled ``lfilter``; of a complex-conjugate pair only one is run (the state is
+    real: the pair adds up to twice the real part). None when Φ's eigenvectors are
+    ill-conditioned (near-defective), for the plain loop instead."""
     lam, V = np.linalg.eig(Phi)
     if not np.isfinite(lam).all() or np.linalg.cond(V) > max_condition:
         return None
-    Vinv = np.linalg.inv(V)
-    seq = np.vstack([Vinv @ x0, forced @ Vinv.T])     # z_0, then the modal forcing
-    z = np.empty_like(seq)
-    for j, lj in enumerate(lam):
-        z[:, j] = lfilter([1.0], [1.0, -lj], seq[:, j])
-    return np.real(z @ V.T)
+    tol = 1e-12 * max(1.0, np.abs(lam).max())
+    upper, real = lam.imag > tol, np.abs(lam.imag) <= tol
+    if 2 * upper.sum() + real.sum() != len(lam):
+        return None
+    keep = upper | real
+    weight = np.where(upper[keep], 2.0, 1.0)
+    Vinv = np.linalg.inv(V)[keep]
+    m = len(weight)
+    VG = Vinv @ G                          # real products only: complex as [re | im]
+    f = _mm(uu, np.vstack([VG.real, VG.imag]).T)
+    seq = np.vstack([Vinv @ x0, f[:, :m] + 1j * f[:, m:]])  # z_0, then the forcing
+    z = np.empty((seq.shape[0], 2 * m))
+    for j, lj in enumerate(lam[keep]):
+        zj = lfilter([1.0], [1.0, -lj], seq[:, j])
+        z[:, j], z[:, m + j] = zj.real, zj.imag
+    W = out_matrix @ V[:, keep] * weight   # Re(z Wᵀ) = Re z Re Wᵀ − Im z Im Wᵀ
+    return _mm(z, np.vstack([W.real.T, -W.imag.T]))
 
 
 def trapezoid_weights(grid) -> np.ndarray:

@@ -24,7 +24,7 @@ import numpy as np
 
 from suspopt.dynamics import road
 from suspopt.dynamics.comfort import weighted_rms_spectral
-from suspopt.dynamics.lti import c_abs2, c_div, c_mul, is_symbolic, numeric
+from suspopt.dynamics.lti import c_abs2, c_div, c_mul, is_symbolic, numeric, state_space
 from suspopt.errors import InputError
 
 OUTPUTS = ("body_displacement", "wheel_displacement", "body_acceleration",
@@ -83,6 +83,26 @@ def two_dof_natural_frequencies_hz(m_s, m_u, k, k_t):
     w2_body = (b - disc) / (2 * a)
     w2_hop = (b + disc) / (2 * a)
     return _sqrt(w2_body) / (2 * math.pi), _sqrt(w2_hop) / (2 * math.pi)
+
+
+def two_dof_modes(m_s, m_u, k, c, k_t, c_t=0.0):
+    """Damped modes of the 2-DOF quarter car (numeric parameters): [(natural frequency
+    |λ|/2π [Hz], damping ratio −Re λ/|λ|)] for the body and the wheel-hop mode, from
+    the eigenvalues of the state matrix of :func:`matrices_2dof` (the mode whose shape
+    is mostly the body first). An overdamped mode gives ζ ≥ 1 from its slower root."""
+    mats = [ca.DM(X) for X in matrices_2dof(m_s, m_u, k, c, k_t, c_t)]
+    A = np.array(state_space(*mats)[0], dtype=float)
+    lam, vec = np.linalg.eig(A)
+    M = np.diag([float(m_s), float(m_u)])
+    out = {}
+    for j in np.argsort(np.abs(lam)):
+        if lam[j].imag < 0:
+            continue
+        v = vec[:2, j]
+        body = np.abs(v[0]) ** 2 * M[0, 0] >= np.abs(v[1]) ** 2 * M[1, 1]
+        key = "body" if body else "wheel_hop"
+        out.setdefault(key, (abs(lam[j]) / (2 * math.pi), -lam[j].real / abs(lam[j])))
+    return [out["body"], out["wheel_hop"]]
 
 
 # -- model matrices --------------------------------------------------------------------
