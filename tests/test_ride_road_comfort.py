@@ -49,6 +49,18 @@ def test_band_variance_in_all_three_domains():
                 limit=200)[0] == pytest.approx(closed, rel=1e-9)
 
 
+def test_seed001_psd_is_the_temporal_psd_in_hz():
+    """Seed 001 Eq. 16: S = c_r V^(n−1) ω^(−n), c_r = 1.024e-5 (class D), n = 2, at
+    90 km/h; with ω read in Hz it is G(f) = G_d(f/V)/V, and its integral in Hz over the
+    temporal band is the spatial band variance."""
+    V = 90 / 3.6
+    f = np.array([0.5, 1.4, 6.0, 20.0])
+    np.testing.assert_allclose(road.psd_temporal(f, V, road.road_class_gd_n0("D")),
+                               1.024e-5 * V / f ** 2, rtol=1e-12)
+    var = quad(lambda x: 1.024e-5 * V / x ** 2, 0.05 * V, 2.0 * V)[0]
+    assert var == pytest.approx(road.band_variance_closed_form(1024e-6, 0.05, 2.0), rel=1e-9)
+
+
 def test_random_road_variance_matches_closed_form():
     """A seeded realisation's mean-square height over 20 km against the closed-form band
     integral (its components resolve the spectrum to 1/200 decade, and its low

@@ -164,7 +164,7 @@ def vibration_total_value(a_wx, a_wy, a_wz, factors=AXIS_FACTORS):
     """Point vibration total value √((kx a_wx)² + (ky a_wy)² + (kz a_wz)²) [m/s²]."""
     kx, ky, kz = factors
     s = (kx * a_wx) ** 2 + (ky * a_wy) ** 2 + (kz * a_wz) ** 2
-    return ca.sqrt(s) if isinstance(s, (ca.SX, ca.MX, ca.DM)) else math.sqrt(s)
+    return ca.sqrt(s) if isinstance(s, (ca.SX, ca.MX, ca.DM)) else np.sqrt(s)
 
 
 def comfort_labels(a_w_m_s2: float) -> list[str]:

@@ -464,7 +464,6 @@ def spectral_rms(p: RideParams, speed_m_s, gd_n0_m3, f_grid_hz, *,
     "tyre_load" (4) [N]}: CasADi expressions for symbolic parameters, else numbers."""
     f = np.asarray(f_grid_hz, dtype=float)
     w = 2 * math.pi * f
-    Nf = len(f)
     M, C, K, Bk, Bc = matrices(p)
     Xre, Xim = lti.frf(M, C, K, Bk, Bc, w)          # n × (4·Nf)
     tau = p.wheelbase_m / speed_m_s

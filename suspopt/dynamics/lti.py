@@ -46,10 +46,6 @@ def numeric(x):
     return x
 
 
-def is_symbolic(*xs) -> bool:
-    return any(isinstance(x, (ca.SX, ca.MX)) for x in xs)
-
-
 # -- state space -----------------------------------------------------------------------
 
 def state_space(M, C, K, Bk, Bc):

@@ -24,18 +24,18 @@ import numpy as np
 
 from suspopt.dynamics import road
 from suspopt.dynamics.comfort import weighted_rms_spectral
-from suspopt.dynamics.lti import c_abs2, c_div, c_mul, is_symbolic, numeric, state_space
+from suspopt.dynamics.lti import c_abs2, c_div, c_mul, numeric, state_space
 from suspopt.errors import InputError
 
 OUTPUTS = ("body_displacement", "wheel_displacement", "body_acceleration",
            "suspension_travel", "tyre_load")
 
-# ISO 8608 band at the default spectral grid (see quarter_car_spectral_rms)
+# points of the default spectral grid (spectral_grid_hz)
 DEFAULT_GRID_POINTS = 400
 
 
 def _sqrt(x):
-    return ca.sqrt(x) if is_symbolic(x) else np.sqrt(x)
+    return ca.sqrt(x) if isinstance(x, (ca.SX, ca.MX, ca.DM)) else np.sqrt(x)
 
 
 # -- closed forms ----------------------------------------------------------------------

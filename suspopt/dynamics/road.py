@@ -7,6 +7,10 @@ G_d(Ω0) = G_d(n0)·2π·n0² (both give the same variance). At a speed V [m/s] 
 temporal frequency is f = nV [Hz] and G(f) = G_d(n)/V [m²/Hz]; per rad/s,
 G(ω) = G(f)/(2π).
 
+Seed 001's Eq. 16, S = c_r·V^(n−1)·ω^(−n) [m²/Hz] with c_r = G_d(n0)·n0², is G(f) when
+its ω is read as the frequency f in Hz (n = w = 2); read as rad/s it would not
+integrate to the road's variance in either unit.
+
 The class values are the **geometric means** of each class (not its upper bound). The
 spectral functions take floats, numpy arrays or CasADi symbols for the roughness, the
 speed and the frequency.
