@@ -320,6 +320,29 @@ def test_flat_ride_check():
         math.sqrt(w2) / (2 * math.pi), rel=1e-12)
 
 
+def test_from_vehicle_converts_study_units():
+    """A Vehicle (mm, N/mm, N·m/deg) to SI; the sprung CG from the sprung axle loads
+    (775 kg, 50 % front, unsprung 30 / 25 kg per corner: sprung 665 kg, front sprung
+    axle 327.5 kg, so a = 2.35·337.5/665 m)."""
+    from suspopt.dynamics.vehicle import Axle, Vehicle
+    v = Vehicle(mass_kg=775.0, front_fraction=0.5, cg_height_mm=350.0, wheelbase_mm=2350.0,
+                front=Axle(1300.0, 30.0, 13.46, 200.0, 820.0, 75.0),
+                rear=Axle(1300.0, 25.0, 18.57, 200.0, 1076.0, 0.0),
+                roll_inertia_kg_m2=250.0, pitch_inertia_kg_m2=900.0)
+    p = fc.RideParams.from_vehicle(v)
+    assert p.sprung_mass_kg == pytest.approx(665.0)
+    assert p.a_m == pytest.approx(2.35 * 337.5 / 665.0)
+    assert p.a_m + p.b_m == pytest.approx(2.35)
+    assert p.wheel_rate_front_N_per_m == pytest.approx(13460.0)
+    assert p.arb_front_N_m_per_rad == pytest.approx(75.0 * 180 / math.pi)
+    # the model's roll stiffness with the wheels held is the study's per-degree figure
+    K = np.array(fc.matrices(p)[2])
+    Kphi_deg = (13460.0 + 18570.0) * 1.3 ** 2 / 2 * math.pi / 180 + 75.0
+    assert K[2, 2] * math.pi / 180 == pytest.approx(Kphi_deg, rel=1e-12)
+    with pytest.raises(InputError, match="inertia"):
+        fc.RideParams.from_vehicle(dataclasses.replace(v, roll_inertia_kg_m2=None))
+
+
 def test_bad_parameters_are_refused():
     with pytest.raises(InputError, match="sprung_mass_kg"):
         fc.modes(_sedan(sprung_mass_kg=-1.0))

@@ -131,7 +131,6 @@ def test_optimal_damping_seed_values():
     # the 2-DOF optimum tends to the 1-DOF one for a rigid tyre
     assert qc.optimal_damping_2dof(K, MS, 1e12) == pytest.approx(
         qc.optimal_damping_1dof(K, MS), rel=1e-6)
-    assert qc.damping_ratio(2 * math.sqrt(K * MS), K, MS) == pytest.approx(1.0)
 
 
 def test_spectral_rms_matches_time_domain_on_the_same_road():

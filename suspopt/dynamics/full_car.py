@@ -86,6 +86,44 @@ class RideParams:
     driver_x_m: float = 0.0
     driver_y_m: float = 0.0
 
+    @classmethod
+    def from_vehicle(cls, vehicle, *, seat: Seat | None = None, driver_x_m: float = 0.0,
+                     driver_y_m: float = 0.0, tyre_damping_front_N_s_per_m: float = 0.0,
+                     tyre_damping_rear_N_s_per_m: float = 0.0) -> "RideParams":
+        """The ride model of a :class:`suspopt.dynamics.vehicle.Vehicle` (study units:
+        mm, N/mm, N·m/deg) in SI. The body is the sprung mass, its CG station from the
+        sprung corner masses (the whole vehicle's CG moved by the unsprung masses); the
+        inertias are the vehicle's (they must be given or filled by the empirical
+        formulas, which estimate the whole vehicle's). A seat's mass is taken from the
+        sprung mass."""
+        if vehicle.roll_inertia_kg_m2 is None or vehicle.pitch_inertia_kg_m2 is None:
+            raise InputError("the ride model needs the roll and pitch inertias",
+                             key="vehicle.roll_inertia_kg_m2")
+        L = vehicle.wheelbase_mm / 1000
+        ms_f = 2 * vehicle.sprung_corner_mass_kg("front")
+        ms_r = 2 * vehicle.sprung_corner_mass_kg("rear")
+        body = ms_f + ms_r - (0.0 if seat is None else seat.mass_kg)
+        f, r = vehicle.front, vehicle.rear
+        per_rad = 180 / math.pi
+        return cls(
+            sprung_mass_kg=body, pitch_inertia_kg_m2=vehicle.pitch_inertia_kg_m2,
+            roll_inertia_kg_m2=vehicle.roll_inertia_kg_m2,
+            a_m=L * ms_r / (ms_f + ms_r), b_m=L * ms_f / (ms_f + ms_r),
+            track_front_m=f.track_mm / 1000, track_rear_m=r.track_mm / 1000,
+            wheel_rate_front_N_per_m=1000 * f.wheel_rate_N_per_mm,
+            wheel_rate_rear_N_per_m=1000 * r.wheel_rate_N_per_mm,
+            damping_front_N_s_per_m=f.damping_N_s_per_m,
+            damping_rear_N_s_per_m=r.damping_N_s_per_m,
+            tyre_rate_front_N_per_m=1000 * f.tyre_rate_N_per_mm,
+            tyre_rate_rear_N_per_m=1000 * r.tyre_rate_N_per_mm,
+            unsprung_mass_front_kg=f.unsprung_mass_kg,
+            unsprung_mass_rear_kg=r.unsprung_mass_kg,
+            arb_front_N_m_per_rad=f.bar_N_m_per_deg * per_rad,
+            arb_rear_N_m_per_rad=r.bar_N_m_per_deg * per_rad,
+            tyre_damping_front_N_s_per_m=tyre_damping_front_N_s_per_m,
+            tyre_damping_rear_N_s_per_m=tyre_damping_rear_N_s_per_m,
+            seat=seat, driver_x_m=driver_x_m, driver_y_m=driver_y_m)
+
     @property
     def wheelbase_m(self):
         return self.a_m + self.b_m

@@ -1,6 +1,9 @@
 """Quarter car: 1-DOF and 2-DOF ride models, their frequency responses, natural
 frequencies, damping and the optimum damping of seeds 000 and 001.
 
+The single-DOF ride frequency, damping ratio and static deflection in study units are
+in :mod:`suspopt.dynamics.springs`.
+
 Symbols (SI throughout: kg, N/m, N·s/m, rad/s): ``m_s`` sprung (corner) mass, ``m_u``
 unsprung mass, ``k`` the wheel rate (suspension stiffness at the wheel; seed 000's K),
 ``c`` the wheel damping (seed 000's c), ``k_t`` the tyre vertical rate (seed 000's P),
@@ -40,19 +43,9 @@ def _sqrt(x):
 
 # -- closed forms ----------------------------------------------------------------------
 
-def natural_frequency_hz(k, m):
-    """Undamped natural frequency √(k/m)/2π [Hz] of a mass m [kg] on a rate k [N/m]."""
-    return _sqrt(k / m) / (2 * math.pi)
-
-
 def critical_damping(k, m):
     """c_cr = 2√(k m) [N·s/m]."""
     return 2 * _sqrt(k * m)
-
-
-def damping_ratio(c, k, m):
-    """ζ = c / (2√(k m)) of a single-DOF oscillator."""
-    return c / critical_damping(k, m)
 
 
 def optimal_damping_1dof(k, m):
