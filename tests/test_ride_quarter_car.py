@@ -10,7 +10,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from suspopt.dynamics import comfort, lti, quarter_car as qc, road
+from suspopt.dynamics import lti, quarter_car as qc, road
 
 # seed 001 front corner (Table 20): wheel rate 13.46 N/mm, sprung 157 kg, unsprung 18 kg,
 # tyre 200 N/mm
@@ -147,22 +147,39 @@ def test_spectral_rms_matches_time_domain_on_the_same_road():
     spec = qc.quarter_car_spectral_rms(MS, MU, K, c, KT, V, gd, f)
 
     rr = road.RandomRoad.iso8608(gd, seed=7, band=band, per_decade=150)
-    dt, T = 2e-3, 120.0
-    t = np.arange(0.0, T, dt)
-    h = rr(V * t)
-    M, C, Km, Bk, Bc = (np.array(X, dtype=float) for X in qc.matrices_2dof(MS, MU, K, c, KT))
-    A, B = (np.array(X) for X in lti.state_space(*(ca.DM(X) for X in (M, C, Km, Bk, Bc))))
-    u = np.column_stack([h, np.gradient(h, dt)])
-    Cy = np.vstack([A[2:3], [[-1.0, 1.0, 0, 0]], [[0, -KT, 0, 0]]])
-    Dy = np.vstack([B[2:3], [[0, 0]], [[KT, 0]]])
-    x, y = lti.simulate(A, B, Cy, Dy, u, dt)
-    skip = int(10 / dt)
+    run = qc.time_response(MS, MU, K, c, KT, rr, V, 120.0, dt_s=2e-3, skip_s=10.0)
+    skip = int(10 / 2e-3)
     rms = lambda v: float(np.sqrt(np.mean(v[skip:] ** 2)))
-    assert rms(y[:, 0]) == pytest.approx(spec["body_acceleration"], rel=0.03)
-    assert rms(y[:, 1]) == pytest.approx(spec["suspension_travel"], rel=0.03)
-    assert rms(y[:, 2]) == pytest.approx(spec["tyre_load"], rel=0.03)
-    aw = comfort.weighted_rms(y[:, 0], dt, "Wk", skip_s=10)
-    assert aw == pytest.approx(spec["weighted_body_acceleration"], rel=0.03)
+    assert rms(run["body_acceleration"]) == pytest.approx(spec["body_acceleration"], rel=0.03)
+    assert rms(run["suspension_travel"]) == pytest.approx(spec["suspension_travel"], rel=0.03)
+    assert rms(run["tyre_load"]) == pytest.approx(spec["tyre_load"], rel=0.03)
+    assert run["weighted_rms"] == pytest.approx(spec["weighted_body_acceleration"], rel=0.03)
+
+
+def test_time_response_against_a_direct_integration():
+    """The quarter car's run over seed 003's bump (haversine) against scipy solve_ivp
+    of the seed-002 equations (2.1) written out here, with a tyre damper too."""
+    from scipy.integrate import solve_ivp
+    c, ct, V = 1100.0, 120.0, 30 / 3.6
+    bump = road.SpeedBump(shape="haversine", start_m=0.5)
+    run = qc.time_response(MS, MU, K, c, KT, bump, V, 1.2, dt_s=5e-4, c_t=ct)
+    eps = 1e-7
+
+    def rhs(t, y):
+        zs, zu, vs, vu = y
+        h = float(bump(V * t))
+        hd = float(bump(V * t + V * eps) - bump(V * t - V * eps)) / (2 * eps)
+        fs = K * (zs - zu) + c * (vs - vu)
+        return [vs, vu, -fs / MS, (fs - KT * (zu - h) - ct * (vu - hd)) / MU]
+
+    sol = solve_ivp(rhs, (0.0, run["t_s"][-1]), [0, 0, 0, 0], t_eval=run["t_s"],
+                    rtol=1e-10, atol=1e-13, max_step=1e-3, method="DOP853")
+    zs, zu, vs, vu = sol.y
+    acc = np.array([rhs(t, y)[2] for t, y in zip(sol.t, sol.y.T)])
+    peak = np.abs(acc).max()
+    np.testing.assert_allclose(run["body_acceleration"], acc, atol=1e-3 * peak)
+    np.testing.assert_allclose(run["suspension_travel"], zu - zs,
+                               atol=1e-3 * np.abs(zu - zs).max())
 
 
 def test_spectral_rms_function_derivatives_match_finite_differences():

@@ -499,7 +499,10 @@ def spectral_rms(p: RideParams, speed_m_s, gd_n0_m3, f_grid_hz, *,
 
     Returns {"driver_acceleration", "driver_aw" (weighted), "heave_acceleration"
     [m/s²], "pitch_acceleration", "roll_acceleration" [rad/s²], "travel" (4) [m],
-    "tyre_load" (4) [N]}: CasADi expressions for symbolic parameters, else numbers."""
+    "tyre_load" (4) [N]}: CasADi expressions for symbolic parameters, else numbers.
+    In an NLP use MX symbols: the per-frequency solve then stays one mapped call
+    (300 frequencies: built in ~0.05 s, value and gradient in ~20 ms) where SX would
+    inline every solve."""
     f = np.asarray(f_grid_hz, dtype=float)
     w = 2 * math.pi * f
     M, C, K, Bk, Bc = matrices(p)

@@ -26,8 +26,8 @@ import casadi as ca
 import numpy as np
 
 from suspopt.dynamics import road
-from suspopt.dynamics.comfort import weighted_rms_spectral
-from suspopt.dynamics.lti import c_abs2, c_div, c_mul, numeric, state_space
+from suspopt.dynamics.comfort import weighted_rms, weighted_rms_spectral
+from suspopt.dynamics.lti import c_abs2, c_div, c_mul, numeric, simulate, state_space
 from suspopt.errors import InputError
 
 OUTPUTS = ("body_displacement", "wheel_displacement", "body_acceleration",
@@ -230,3 +230,34 @@ def spectral_rms_function(f_grid: tuple[float, ...], weighting: str = "Wk") -> c
                         r["suspension_travel"], r["tyre_load"]],
                        ["m_s", "m_u", "k", "c", "k_t", "c_t", "V", "gd_n0"],
                        ["a_rms", "a_w", "travel_rms", "tyre_load_rms"])
+
+
+# -- time domain -----------------------------------------------------------------------
+
+def time_response(m_s, m_u, k, c, k_t, road_fn, speed_m_s: float, t_end_s: float,
+                  dt_s: float = 1e-3, c_t: float = 0.0, weighting: str = "Wk",
+                  skip_s: float = 0.0) -> dict:
+    """The 2-DOF quarter car from rest over a road ``road_fn`` (x [m] → height [m],
+    numpy-vectorised) at speed V [m/s]: exact discretisation of the state space of
+    :func:`matrices_2dof`, the road sampled at V·t and linear between samples.
+
+    Returns {"t_s", "body_acceleration" [m/s²], "suspension_travel" [m, + = bump],
+    "tyre_load" [N, dynamic part], "weighted_rms" [m/s², of the body acceleration
+    after ``skip_s``]} (numeric parameters).
+    """
+    if not (speed_m_s > 0 and t_end_s > 0 and dt_s > 0):
+        raise InputError("speed, duration and time step must be positive", key="speed_m_s")
+    t = dt_s * np.arange(int(math.floor(t_end_s / dt_s + 1e-9)) + 1)
+    h = np.asarray(road_fn(speed_m_s * t), dtype=float)
+    mats = [ca.DM(X) for X in matrices_2dof(m_s, m_u, k, c, k_t, c_t)]
+    A, B = (np.array(X, dtype=float) for X in state_space(*mats))
+    kt, ct = float(k_t), float(c_t)
+    # outputs: z_s'' (a row of A, B), z_u − z_s, k_t(h − z_u) + c_t(ḣ − ż_u)
+    Cy = np.vstack([A[2], [-1.0, 1.0, 0.0, 0.0], [0.0, -kt, 0.0, -ct]])
+    Dy = np.vstack([B[2], [0.0, 0.0], [kt, ct]])
+    u = np.column_stack([h, np.gradient(h, dt_s)])
+    _, y = simulate(A, B, Cy, Dy, u, dt_s)
+    return {"t_s": t, "body_acceleration": y[:, 0], "suspension_travel": y[:, 1],
+            "tyre_load": y[:, 2],
+            "weighted_rms": weighted_rms(y[:, 0], dt_s, weighting, skip_s=skip_s)}
+
