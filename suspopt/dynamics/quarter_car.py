@@ -49,15 +49,19 @@ def critical_damping(k, m):
 
 
 def optimal_damping_1dof(k, m):
-    """Seed 000: c_opt = √(K m/2) = c_cr/(2√2) [N·s/m], the damping that minimises the
-    peak of the 1-DOF body transmissibility (K the wheel rate, m the sprung mass)."""
+    """Seed 000: c_opt = √(K m/2) = c_cr/(2√2) [N·s/m] (K the wheel rate, m the sprung
+    mass), ζ = 0.354. The seed's comfort rule as given: it names no criterion, and no
+    peak of this module's 1-DOF responses (displacement or acceleration, per unit road
+    displacement or velocity) is smallest at it."""
     return _sqrt(k * m / 2)
 
 
 def optimal_damping_2dof(k, m_s, k_t):
-    """Seed 000 / seed 001 Eq. 19: c_opt = √(K m_s/2)·√((P + 2K)/P) [N·s/m], the wheel
-    damping minimising the peak body acceleration of the 2-DOF quarter car (K the wheel
-    rate, m_s the sprung corner mass, P = k_t the tyre rate)."""
+    """Seed 000 / seed 001 Eq. 19: c_opt = √(K m_s/2)·√((P + 2K)/P) [N·s/m] (K the wheel
+    rate, m_s the sprung corner mass, P = k_t the tyre rate). Seed 001 says it
+    "minimises the maximum acceleration"; as a rule of thumb only: for seed 001's front
+    corner (1095 N·s/m) the peak of |z_s''/h| of :func:`frf_2dof` is smallest near
+    1450 N·s/m, that of |z_s''/ḣ| near 1730 N·s/m."""
     return _sqrt(k * m_s / 2) * _sqrt((k_t + 2 * k) / k_t)
 
 
