@@ -264,7 +264,7 @@ def test_identical_tracks_do_not_roll_a_symmetric_car():
 def test_spectral_rms_derivatives_match_finite_differences():
     """The full-car spectral RMS is a CasADi expression of the parameters: exact
     derivatives in the front wheel rate and the rear bar against central differences."""
-    kf, kb = ca.SX.sym("kf"), ca.SX.sym("kb")
+    kf, kb = ca.MX.sym("kf"), ca.MX.sym("kb")         # MX: the NLP usage (one mapped call)
     V = 20.0
     f = np.geomspace(0.5, 30.0, 40)
     ps = _sedan(wheel_rate_front_N_per_m=kf, arb_rear_N_m_per_rad=kb)
