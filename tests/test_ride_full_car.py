@@ -224,6 +224,36 @@ def test_undamped_free_vibration_conserves_energy():
     assert E[0] == pytest.approx(0.5 * x0[:n] @ K @ x0[:n])
 
 
+@pytest.mark.parametrize("f0", [1.7, 9.0])
+def test_track_frf_is_the_steady_state_response_to_a_sine_road(f0):
+    """A sinusoidal left track (right flat): after the transient every output is
+    Re(H·A e^{iωt}) with H of track_frf, the rear tyre seeing the front's road L/V later
+    (a delay of the wrong sign, or none, changes amplitude and phase)."""
+    p = _sedan(seat=fc.Seat(80.0, 60e3, 800.0, 0.25, 0.37))
+    V, A = 15.0, 0.01
+    sine = road.RandomRoad(np.array([f0 / V]), np.array([A]), np.array([0.0]))
+    flat = lambda x: np.zeros_like(np.asarray(x, dtype=float))
+    res = fc.ride_response(p, V, sine, flat, t_end_s=14.0, dt_max_s=5e-4)
+    H = fc.track_frf(p, V, [f0], "left")
+    t = res.t_s
+    keep = t >= t[-1] - math.floor(6.0 * f0) / f0          # whole periods after 8 s
+    w = 2 * np.pi * f0
+    basis = np.column_stack([np.cos(w * t[keep]), -np.sin(w * t[keep])])
+
+    def amplitude(y):                                       # y ≈ Re(Y e^{iωt})
+        a, b = np.linalg.lstsq(basis, y[keep], rcond=None)[0]
+        return complex(a, b)
+
+    runs = {"heave_acceleration": res.heave_acc_m_s2, "pitch_acceleration": res.pitch_acc_rad_s2,
+            "roll_acceleration": res.roll_acc_rad_s2, "driver_acceleration": res.driver_acc_m_s2,
+            "travel_fl": res.travel_m[:, 0], "travel_rl": res.travel_m[:, 2],
+            "travel_rr": res.travel_m[:, 3], "tyre_load_rl": res.tyre_load_N[:, 2],
+            "tyre_load_fr": res.tyre_load_N[:, 1]}
+    for key, y in runs.items():
+        h = complex(float(H[key][0]), float(H[key][1])) * A
+        assert abs(amplitude(y) - h) < 5e-4 * abs(h), key   # FOH: (ω dt)²/12 ≈ 7e-5 at 9 Hz
+
+
 def test_spectral_rms_matches_a_random_road_run():
     """The frequency-domain RMS (rear input e^{−iωτ} of the front, independent left and
     right tracks) against a time-domain run over seeded ISO 8608 class-C tracks
