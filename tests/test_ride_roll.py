@@ -248,7 +248,8 @@ def test_minicar_rates_optimum_by_closed_form(rates_run):
     front = next(v for v in doc["variables"] if v["name"] == "axle.front.spring_rate_N_per_mm")
     assert front["optimised"] == pytest.approx(k, rel=1e-6)
     ratio = next(t for t in doc["targets"] if t["name"] == "ride_frequency_ratio@laden")
-    assert ratio["verified"] == pytest.approx(1.15, abs=1e-6)
+    assert ratio["predicted"] == pytest.approx(1.151, abs=1e-6)      # 1.15 + the margin
+    assert 1.15 <= ratio["verified"] < ratio["predicted"]           # the 2-DOF body modes
 
 
 BAD = [
@@ -305,8 +306,9 @@ def test_convex_layer_qp_by_osqp_agrees_with_ipopt(tmp_path):
     from suspopt.optimise.nlp import solve
     from suspopt.optimise.rates import RateLayer
 
-    text = re.sub(r'\[\[targets\]\]\nquantity = "ride_frequency_ratio@\w+"\nmin = 1.15\n', "",
-                  STUDY.read_text())
+    text = re.sub(r'\[\[targets\]\]\nquantity = "ride_frequency_ratio@\w+"\nmin = 1.15\n'
+                  r'(margin = [\d.]+\n)?', "", STUDY.read_text())
+    assert "ride_frequency_ratio" not in text
     text += '\n[[targets]]\nquantity = "lltd_front@laden"\nmin = 0.60\nmax = 0.62\n'
     problem = _study(tmp_path, text).problem()
     convex, ipopt = RateLayer(problem).solve(), solve(problem)

@@ -35,7 +35,7 @@ from .inputs import AXLES
 #: nominal magnitude per unit: targets are scaled by it so that mm, deg and N compare
 UNIT_SCALE = {"mm": 10.0, "deg": 1.0, "deg/mm": 0.01, "deg/deg": 0.1, "%": 10.0, "-": 0.1,
               "1/mm": 1e-4, "N/mm": 10.0, "N": 100.0, "m": 1.0, "Hz": 0.1, "s": 0.1,
-              "deg/g": 0.5, "N m/deg": 100.0, "A": 1.0, "W": 10.0, "J": 10.0,
+              "deg/g": 0.5, "N m/deg": 100.0, "A": 1.0, "W": 10.0, "J": 10.0, "m/s2": 0.1,
               "N m": 1.0, "mm/s": 1.0}
 
 
@@ -60,6 +60,10 @@ class Quantity:
     needs: Callable | None = None     # needs(axle, state) -> input paths that must be given
     parts: str | None = None          # "largest" | "smallest": see above
     cases: Callable | None = None     # cases(values) -> the names that fill {case}
+    target: bool = True               # False: an analysis output (a time-domain peak,
+                                      # say) that no NLP expression stands for
+    verify_rel_tol: float = 0.0       # a statistical verification's relative spread:
+                                      # bounds and agreement are judged within it
 
     @property
     def scale(self) -> float:

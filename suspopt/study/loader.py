@@ -74,11 +74,15 @@ class Study:
 
     def settings(self) -> dict:
         """The non-numeric settings the quantity sets read (:attr:`Problem.settings`)."""
+        out = {}
         a = self.spec.adjuster
-        if a is None:
-            return {}
-        return {"adjuster": {"kind": a.screw.type, "axle": a.axle,
-                             "motor": a.motor if isinstance(a.motor, str) else None}}
+        if a is not None:
+            out["adjuster"] = {"kind": a.screw.type, "axle": a.axle,
+                               "motor": a.motor if isinstance(a.motor, str) else None}
+        r = self.spec.ride
+        if r is not None:
+            out["ride"] = {"frequencies": r.frequencies, "seed": r.seed}
+        return out
 
     # -- variables ----------------------------------------------------------------------
     def _variables(self) -> list[DesignVariable]:
@@ -166,6 +170,10 @@ class Study:
                     "maximise it or give it a min"
                 raise InputError(f"{t.quantity} is the {what} of several values: a target "
                                  f"can {goal}", file=self.file, key=key)
+            if not ref.quantity.target:
+                raise InputError(f"{t.quantity} is an analysis output (a simulation's), "
+                                 "not something a target can hold", file=self.file,
+                                 key=f"{key}.quantity")
             missing = ref.missing({i.path: i.value for i in self.inputs}, self.states)
             if missing:
                 raise InputError(f"{t.quantity} needs {', '.join(missing)}, which the "
@@ -475,8 +483,8 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
                                               "c_factor_mm_per_rev",
                                               spec.vehicle.c_factor_mm_per_rev),
         "mm/rev", "rack travel per steering-wheel turn")
-    add("vehicle.length_mm", spec.vehicle.length_mm, "mm", "overall length")
-    add("vehicle.height_mm", spec.vehicle.height_mm, "mm", "roof height")
+    add("vehicle.overall_length_mm", spec.vehicle.overall_length_mm, "mm", "overall length")
+    add("vehicle.roof_height_mm", spec.vehicle.roof_height_mm, "mm", "roof height")
     add("vehicle.drive_front_share", shared("vehicle.drive_front_share",
                                             "drive_front_fraction", None), "-",
         "share of the drive force on the front axle")
@@ -489,6 +497,23 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
         add("braking.mu", b.mu, "-", "tyre-road friction coefficient")
         add("braking.reaction_time_s", b.reaction_time_s, "s", "driver reaction time")
         add("braking.build_up_time_s", b.build_up_time_s, "s", "brake build-up time")
+    if spec.ride is not None:
+        from ..dynamics.road import road_class_gd_n0
+
+        r = spec.ride
+        add("ride.road_gd_n0_m3", road_class_gd_n0(r.road_class), "m3",
+            f"ISO 8608 class {r.road_class} roughness G_d(n0)")
+        add("ride.speed_kmh", r.speed_kmh, "km/h", "speed of the comfort quantities")
+        add("ride.driver_x_mm", r.driver_x_mm, "mm", "driver ahead of the CG")
+        add("ride.driver_y_mm", r.driver_y_mm, "mm", "driver left of the centre plane")
+        add("ride.duration_s", r.duration_s, "s", "random-road verification run")
+        for key in ("height_mm", "length_mm", "speed_kmh"):
+            add(f"ride.bump.{key}", getattr(r.bump, key), key.rsplit("_", 1)[-1],
+                f"speed bump {key}")
+        if r.seat is not None:
+            for key, unit in (("mass_kg", "kg"), ("stiffness_N_per_m", "N/m"),
+                              ("damping_N_s_per_m", "N s/m")):
+                add(f"ride.seat.{key}", getattr(r.seat, key), unit, f"seat {key}")
     if spec.strut is not None and spec.strut.axle in hps:
         st, hp = spec.strut, hps[spec.strut.axle]
         pre = f"axle.{st.axle}.strut."
@@ -520,6 +545,10 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
             add(f"load_states.{s}.front_fraction", ls.front_fraction, "-",
                 f"{s}: static front weight share")
             add(f"load_states.{s}.cg_height_mm", ls.cg_height_mm, "mm", f"{s}: CG height")
+            add(f"load_states.{s}.roll_inertia_kg_m2", ls.roll_inertia_kg_m2, "kg m2",
+                f"{s}: roll inertia")
+            add(f"load_states.{s}.pitch_inertia_kg_m2", ls.pitch_inertia_kg_m2, "kg m2",
+                f"{s}: pitch inertia")
     else:
         add(f"load_states.{IMPLICIT_STATE}.cg_height_mm",
             shared("load_states", "cg_height_mm", None), "mm",

@@ -37,9 +37,9 @@ class VehicleData(Strict):
     wheelbase_mm: float | None = Field(None, description="wheelbase, mm")
     c_factor_mm_per_rev: float | None = Field(
         None, description="rack travel per steering-wheel turn, mm/rev")
-    length_mm: float | None = Field(None, description="overall length, mm (empirical "
+    overall_length_mm: float | None = Field(None, description="overall length, mm (empirical "
                                     "pitch and yaw inertias, seed 001 Eqs. 25-26)")
-    height_mm: float | None = Field(None, description="roof height, mm (empirical roll "
+    roof_height_mm: float | None = Field(None, description="roof height, mm (empirical roll "
                                     "inertia, seed 001 Eq. 24)")
 
 
@@ -50,6 +50,12 @@ class LoadState(Strict):
     front_fraction: float = Field(0.5, gt=0, lt=1,
                                   description="static share of the weight on the front axle")
     cg_height_mm: float = Field(description="CG height above the ground, mm")
+    roll_inertia_kg_m2: float | None = Field(None, gt=0, description="about the CG "
+                                             "(default: seed 001 Eq. 24 from [vehicle] "
+                                             "roof_height_mm)")
+    pitch_inertia_kg_m2: float | None = Field(None, gt=0, description="about the CG "
+                                              "(default: seed 001 Eq. 25 from [vehicle] "
+                                              "overall_length_mm)")
 
 
 class Bar(Strict):
@@ -199,6 +205,42 @@ class Strut(Strict):
                              f"damper_body_diameter_mm {b:g} (the coil goes round the "
                              "damper)")
         return self
+
+
+class RideSeat(Strict):
+    """``[ride.seat]``: seed 003's eighth degree of freedom at the driver's place."""
+
+    mass_kg: float = Field(gt=0, le=500, description="seat and driver")
+    stiffness_N_per_m: float = Field(gt=0, le=1e7)
+    damping_N_s_per_m: float = Field(ge=0, le=1e6)
+
+
+class RideBump(Strict):
+    """``[ride.bump]``: the parametric speed bump of the time-domain check (seed 003)."""
+
+    height_mm: float = Field(70.0, gt=0, le=500)
+    length_mm: float = Field(1200.0, gt=0, le=20000)
+    speed_kmh: float = Field(30.0, gt=0, le=200)
+
+
+class Ride(Strict):
+    """``[ride]``: the road and speed of the ISO 2631 comfort quantities, and the
+    time-domain runs that verify them."""
+
+    road_class: Literal["A", "B", "C", "D", "E", "F", "G", "H"] = Field(
+        "C", description="ISO 8608 class (its geometric-mean roughness)")
+    speed_kmh: float = Field(80.0, description="vehicle speed, km/h")
+    driver_x_mm: float = Field(0.0, ge=-5000, le=5000, description="driver ahead of the "
+                               "CG (ISO 8855), mm")
+    driver_y_mm: float = Field(0.0, ge=-2000, le=2000, description="driver left of the "
+                               "centre plane, mm")
+    duration_s: float = Field(60.0, ge=5, le=3600, description="the random-road run of "
+                              "the verification")
+    seed: int = Field(0, ge=0, description="its road realisation")
+    frequencies: int = Field(240, ge=40, le=2000, description="spectral grid points, "
+                             "0.3-40 Hz log-spaced")
+    seat: RideSeat | None = None
+    bump: RideBump = RideBump()
 
 
 class SweepParameter(Strict):
@@ -533,6 +575,7 @@ class StudyFile(Strict):
     axle: dict[Literal["front", "rear"], AxleData] = Field(default_factory=dict)
     brakes: Brakes = Brakes()
     braking: Braking | None = None
+    ride: Ride | None = None
     load_cases: list[LoadCase] = Field(default_factory=list)
     strut: Strut | None = None
     sweep: Sweep | None = None
@@ -574,7 +617,7 @@ class StudyFile(Strict):
 
 
 #: tables whose keys arrive with later issues: refused by name
-NOT_YET = {"ride": "the ride models"}
+NOT_YET: dict[str, str] = {}
 #: tables read and checked now whose models arrive later: what uses them
 READ_ONLY = {"braking": "the braking models (no braking.* quantities yet)",
              "sweep": "`suspopt sweep` (batch sweeps)"}

@@ -66,18 +66,22 @@ def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
         return Verified(None, False, False, "undefined at some verification station")
     v = t.reduce(vals, zs)
     scale = t.ref.quantity.scale
+    stat = t.ref.quantity.verify_rel_tol      # a statistical verification's own spread
     if t.kind == "equal":
-        passed = abs(v - t.goal) <= t.tolerance * (1 + 1e-9)
+        passed = abs(v - t.goal) <= t.tolerance * (1 + 1e-9) + stat * abs(t.goal)
     elif t.kind == "bounds":
         eps = BOUND_SLACK * scale
-        passed = (t.lower is None or vals.min() >= t.lower - eps) and \
-            (t.upper is None or vals.max() <= t.upper + eps)
+        passed = (t.lower is None or vals.min() >= t.lower - eps - stat * abs(t.lower)) and \
+            (t.upper is None or vals.max() <= t.upper + eps + stat * abs(t.upper))
     elif t.kind == "curve":
         passed = v <= t.tolerance
     else:
-        passed = predicted is not None and abs(v - predicted) <= AGREEMENT * scale
-    agrees = predicted is not None and abs(v - predicted) <= AGREEMENT * (
-        t.tolerance if t.kind == "curve" else scale)
+        passed = predicted is not None and abs(v - predicted) <= max(
+            AGREEMENT * scale, stat * abs(predicted))
+    agrees = predicted is not None and abs(v - predicted) <= max(AGREEMENT * (
+        t.tolerance if t.kind == "curve" else scale), stat * abs(predicted))
     msg = "" if agrees else (f"prediction {predicted:.6g} and verification {v:.6g} "
                              "disagree" if predicted is not None else "")
+    if stat and agrees:
+        msg = f"statistical verification (a random road): within {100 * stat:g} %"
     return Verified(v, bool(passed), bool(agrees), msg, (float(vals.min()), float(vals.max())))

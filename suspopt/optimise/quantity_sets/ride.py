@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ...dynamics import his as his_
-from ...dynamics import roll, springs
+from ...dynamics import quarter_car, roll, springs
 from ...dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
 from ...dynamics.vehicle import sprung_corner_mass_kg
 from ..quantities import Quantity, register
@@ -81,6 +81,16 @@ def ride_rate(ctx, axle, state, z=0.0):
 def ride_frequency(ctx, axle, state, z=0.0):
     return springs.natural_frequency_hz(ride_rate(ctx, axle, state),
                                         _corner_mass(ctx, axle, state))
+
+
+def quarter_car_frequency(ctx, axle, state, z=0.0):
+    """The verification's ride frequency: the body mode of the corner's 2-DOF quarter car
+    (sprung and unsprung masses, wheel and tyre rates: an eigenproblem, not the series
+    formula)."""
+    return quarter_car.two_dof_natural_frequencies_hz(
+        _corner_mass(ctx, axle, state), ctx.input(f"axle.{axle}.unsprung_mass_kg"),
+        1000 * wheel_rate(ctx, axle, state),
+        1000 * ctx.input(f"axle.{axle}.tyre_rate_N_per_mm"))[0]
 
 
 def bar_stiffness(ctx, axle):
@@ -171,11 +181,15 @@ register(Quantity("{axle}.wheel_rate_N_per_mm", "N/mm",
                   "spring force (the kinematic metric without load-state masses)", wheel_rate))
 register(Quantity("{axle}.ride_rate_N_per_mm", "N/mm", "wheel rate and tyre rate in series",
                   ride_rate, needs=_needs_axle(*_RIDE)))
-register(Quantity("{axle}.ride_frequency_hz", "Hz", "sqrt(ride rate / sprung corner mass)/2π",
-                  ride_frequency, needs=_needs_axle(*_RIDE)))
-register(Quantity("ride_frequency_ratio", "-", "rear / front ride frequency",
+register(Quantity("{axle}.ride_frequency_hz", "Hz", "sqrt(ride rate / sprung corner mass)/2π "
+                  "(verified: the body mode of the corner's 2-DOF quarter car)",
+                  ride_frequency, verify=quarter_car_frequency, needs=_needs_axle(*_RIDE)))
+register(Quantity("ride_frequency_ratio", "-", "rear / front ride frequency (verified by "
+                  "the quarter cars' body modes)",
                   lambda ctx, axle, state, z: ride_frequency(ctx, "rear", state)
-                  / ride_frequency(ctx, "front", state), needs=_needs_both(*_RIDE)))
+                  / ride_frequency(ctx, "front", state),
+                  verify=lambda ctx, axle, state, z: quarter_car_frequency(ctx, "rear", state)
+                  / quarter_car_frequency(ctx, "front", state), needs=_needs_both(*_RIDE)))
 register(Quantity("{axle}.static_deflection_mm", "mm", "sprung corner weight / wheel rate",
                   lambda ctx, axle, state, z: springs.static_deflection_mm(
                       _corner_mass(ctx, axle, state), wheel_rate(ctx, axle, state)),

@@ -1,0 +1,167 @@
+"""Ride comfort on a road (``[ride]``): ISO 2631-1 weighted acceleration at the driver,
+suspension travel and dynamic tyre load RMS on an ISO 8608 road at a speed, per load
+state; the full vehicle's modes and its run over the speed bump.
+
+In the NLP the RMS values are the 7-DOF (8 with a seat) model's spectral integrals
+(:func:`suspopt.dynamics.full_car.spectral_rms`, CasADi expressions of the rates, masses
+and kinematics); the verification runs the same vehicle in the time domain over a seeded
+random realisation of the road (statistical: the two agree to a few per cent for the
+default minute of road), and the bump run and the modes are analysis outputs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...dynamics import full_car, vehicle
+from ...errors import InputError
+from ..quantities import Quantity, register
+from . import ride
+
+SKIP_S = 2.0           # the random-road run's start-up, left out of its statistics
+#: the random-road run's sampling spread against the spectral value: a minute of road
+#: keeps RMS estimates within about 5 % (tests: 0.3-4.7 % over seeds)
+STATISTICAL = 0.05
+CORNER = {"front": 0, "rear": 2}                # the left corner of each axle
+
+
+def _frequencies(ctx) -> int:
+    return ctx.problem.settings.get("ride", {}).get("frequencies", 240)
+
+
+def _inertias(ctx, s, track_mm):
+    """Given, or seed 001's empirical formulas (whole vehicle) from the roof height and
+    the overall length."""
+    pre = f"load_states.{s}."
+    m = ctx.input(pre + "mass_kg")
+    for name, needs in (("roll", "vehicle.roof_height_mm"),
+                        ("pitch", "vehicle.overall_length_mm")):
+        if not (ride._given(ctx, f"{pre}{name}_inertia_kg_m2") or ride._given(ctx, needs)):
+            raise InputError(f"the ride model needs {pre}{name}_inertia_kg_m2 or {needs} "
+                             "(seed 001's empirical inertia)", key=f"{pre}{name}_inertia_kg_m2")
+    if ride._given(ctx, pre + "roll_inertia_kg_m2"):
+        ixx = ctx.input(pre + "roll_inertia_kg_m2")
+    else:
+        ixx = vehicle.roll_inertia_kg_m2(m, ctx.input("vehicle.roof_height_mm"),
+                                         ctx.input(pre + "cg_height_mm"), track_mm)
+    if ride._given(ctx, pre + "pitch_inertia_kg_m2"):
+        iyy = ctx.input(pre + "pitch_inertia_kg_m2")
+    else:
+        iyy = vehicle.pitch_inertia_kg_m2(m, ctx.input("vehicle.wheelbase_mm"),
+                                          ctx.input("vehicle.overall_length_mm"))
+    return ixx, iyy
+
+
+def ride_params(ctx, state) -> full_car.RideParams:
+    """The study's vehicle at a load state as the full-car ride model."""
+    s = ctx.problem.state(state)
+
+    def axle(a):
+        his_roll = ride._his_rates(ctx, a)[1]
+        return vehicle.Axle(
+            track_mm=ride._track(ctx, a),
+            unsprung_mass_kg=ctx.input(f"axle.{a}.unsprung_mass_kg"),
+            wheel_rate_N_per_mm=ride.wheel_rate(ctx, a, state),
+            tyre_rate_N_per_mm=ctx.input(f"axle.{a}.tyre_rate_N_per_mm"),
+            damping_N_s_per_m=ctx.input(f"axle.{a}.damping_N_s_per_m"),
+            bar_N_m_per_deg=ride.bar_stiffness(ctx, a) + his_roll)
+    front, rear = axle("front"), axle("rear")
+    ixx, iyy = _inertias(ctx, s, front.track_mm)
+    v = vehicle.Vehicle(ctx.input(f"load_states.{s}.mass_kg"),
+                        ctx.input(f"load_states.{s}.front_fraction"),
+                        ctx.input(f"load_states.{s}.cg_height_mm"),
+                        ctx.input("vehicle.wheelbase_mm"), front, rear,
+                        roll_inertia_kg_m2=ixx, pitch_inertia_kg_m2=iyy)
+    x, y = ctx.input("ride.driver_x_mm") / 1000, ctx.input("ride.driver_y_mm") / 1000
+    seat = None
+    if ride._given(ctx, "ride.seat.mass_kg"):
+        seat = full_car.Seat(ctx.input("ride.seat.mass_kg"),
+                             ctx.input("ride.seat.stiffness_N_per_m"),
+                             ctx.input("ride.seat.damping_N_s_per_m"), x, y)
+    return full_car.RideParams.from_vehicle(v, seat=seat, driver_x_m=x, driver_y_m=y)
+
+
+def _spectral(ctx, state):
+    s = ctx.problem.state(state)
+    return ctx.memo(("ride_spectral", s), lambda: full_car.spectral_rms(
+        ride_params(ctx, state), ctx.input("ride.speed_kmh") / 3.6,
+        ctx.input("ride.road_gd_n0_m3"), np.geomspace(0.3, 40.0, _frequencies(ctx))))
+
+
+def _random_run(ctx, state):
+    s = ctx.problem.state(state)
+    return ctx.memo(("ride_random_road", s), lambda: full_car.random_road_response(
+        ride_params(ctx, state), ctx.input("ride.speed_kmh"),
+        ctx.input("ride.road_gd_n0_m3"), seed=int(_seed(ctx)),
+        t_end_s=ctx.input("ride.duration_s"), comfort_skip_s=SKIP_S))
+
+
+def _seed(ctx) -> int:
+    return ctx.problem.settings.get("ride", {}).get("seed", 0)
+
+
+def _run_std(run, column, k):
+    keep = run.t_s >= SKIP_S
+    return float(np.std(getattr(run, column)[keep, k]))
+
+
+def _bump_run(ctx, state):
+    from ...dynamics.road import SpeedBump
+
+    s = ctx.problem.state(state)
+    bump = SpeedBump(length_m=ctx.input("ride.bump.length_mm") / 1000,
+                     height_m=ctx.input("ride.bump.height_mm") / 1000)
+    speed = ctx.input("ride.bump.speed_kmh")
+    t_end = max(4.0, (ctx.input("vehicle.wheelbase_mm") / 1000 + bump.length_m) / (
+        speed / 3.6) + 3.0)
+    return ctx.memo(("ride_bump", s), lambda: full_car.bump_response(
+        ride_params(ctx, state), speed, bump, t_end_s=t_end))
+
+
+def _mode(ctx, state, kind):
+    s = ctx.problem.state(state)
+    ms = ctx.memo(("ride_modes", s), lambda: full_car.modes(ride_params(ctx, state)))
+    return full_car.mode_of_kind(ms, kind).natural_frequency_hz
+
+
+_VEHICLE = ("unsprung_mass_kg", "spring_rate_N_per_mm", "tyre_rate_N_per_mm",
+            "damping_N_s_per_m")
+
+
+def _needs(axle, state):
+    paths = [f"axle.{a}.{k}" for a in ("front", "rear") for k in _VEHICLE]
+    paths += [f"load_states.{state}.mass_kg", "vehicle.wheelbase_mm", "ride.speed_kmh"]
+    return paths
+
+
+register(Quantity(
+    "ride.weighted_rms_m_s2", "m/s2",
+    "ISO 2631-1 Wk-weighted RMS vertical acceleration at the driver on the [ride] road "
+    "(full-car spectral integral; verified by the time-domain run on a random road)",
+    lambda ctx, axle, state, z: _spectral(ctx, state)["driver_aw"],
+    verify=lambda ctx, axle, state, z: _random_run(ctx, state).driver_aw_m_s2,
+    needs=_needs, verify_rel_tol=STATISTICAL))
+register(Quantity(
+    "{axle}.suspension_travel_rms_mm", "mm",
+    "RMS suspension travel of a corner on the [ride] road (verified in the time domain)",
+    lambda ctx, axle, state, z: 1000 * _spectral(ctx, state)["travel"][CORNER[axle]],
+    verify=lambda ctx, axle, state, z: 1000 * _run_std(_random_run(ctx, state), "travel_m",
+                                                      CORNER[axle]),
+    needs=_needs, verify_rel_tol=STATISTICAL))
+register(Quantity(
+    "{axle}.tyre_load_rms_N", "N",
+    "RMS dynamic tyre load of a corner on the [ride] road (verified in the time domain)",
+    lambda ctx, axle, state, z: _spectral(ctx, state)["tyre_load"][CORNER[axle]],
+    verify=lambda ctx, axle, state, z: _run_std(_random_run(ctx, state), "tyre_load_N",
+                                                CORNER[axle]),
+    needs=_needs, verify_rel_tol=STATISTICAL))
+register(Quantity(
+    "ride.bump_peak_accel_m_s2", "m/s2",
+    "largest driver vertical acceleration over the [ride.bump] speed bump (7-DOF time "
+    "domain)", lambda ctx, axle, state, z: _bump_run(ctx, state).peak("driver_acc_m_s2"),
+    target=False, needs=_needs))
+for _kind in ("heave", "pitch", "roll"):
+    register(Quantity(
+        f"ride.{_kind}_frequency_hz", "Hz", f"the full vehicle's {_kind} mode (7-DOF modal "
+        "analysis)", lambda ctx, axle, state, z, k=_kind: _mode(ctx, state, k),
+        target=False, needs=_needs))
