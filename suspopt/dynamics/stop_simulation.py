@@ -1,0 +1,390 @@
+"""Straight-line stop in the time domain: longitudinal, heave/pitch and wheel-spin
+dynamics with load transfer, anti-dive/anti-lift, Magic Formula tyres, hydraulic brakes
+with a first-order lag and an optional slip-threshold ABS.
+
+Model (one wheel model per axle carrying both wheels, straight line, symmetric):
+
+- vehicle: m·dv/dt = -(F_x1 + F_x2) - ½ρ·CxS·v² - f·m·g·cos α - m·g·sin α;
+- body heave z (up) and pitch θ (nose down, ISO 8855) on the axle ride rates k_i and
+  dampers c_i (whole vehicle mass, the unsprung masses' own vertical motion neglected):
+  suspension compressions δ1 = -z + a·θ, δ2 = -z - b·θ; the braking forces reach the
+  body through the linkage with vertical components F_x1·tan θ1 (anti-dive) and
+  -F_x2·tan θ2 (anti-lift, rear), so U1 = k1·δ1 + c1·δ1' + F_x1·tan θ1,
+  U2 = k2·δ2 + c2·δ2' - F_x2·tan θ2, m·z'' = U1 + U2 and
+  I_y·θ'' = (F_x1 + F_x2)·h - a·U1 + b·U2; normal loads F_zi = static_i + U_i. In the
+  steady state U1 = (F_x1 + F_x2)·h/L: the load transfer of the closed forms, whatever
+  the anti-dive (which changes how the body pitches, not the loads);
+- wheels: 2·I_w·dω/dt = F_x·R - 2·T·tanh(ω/ω_ε) (the brake cannot drive the wheel
+  backwards); tyre force from the relaxed slip (:mod:`.tyre_longitudinal`);
+- brakes: the master-cylinder pressure command (reaction, linear build-up, hold, an
+  optional further ramp) reaches the front callipers at ratio 1 and the rear at
+  ``rear_ratio`` through first-order lags τ; torque per wheel T = K·p (Eq. 29 of seed
+  001 or seed 000's CarSim coefficients 650/320 N·m/MPa);
+- ABS (optional, seed 000): per axle, reduce (dump, dp/dt = -p/τ_dump) above
+  ``abs_slip_high``, hold between, increase (normal lag) below ``abs_slip_low``.
+
+The right-hand side is written once (:func:`rhs_function`, CasADi SX) and integrated by a
+fixed-step RK4 built as a CasADi Function and repeated with ``mapaccum``, so the whole
+stop is one compiled call; the ABS modes are updated once per step from the slips at
+its start. The stop ends at ``V_STOP``; the remaining v²/(2a) is added to the distance.
+
+SI units throughout (m, s, N, Pa, rad) unless a name says otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from .brake_balance import G
+from .tyre_longitudinal import DRY, MagicFormula, shape
+
+DT = 1e-3               # s, RK4 step
+V_STOP = 0.3            # m/s: below this the vehicle is taken as stopped
+LOCK_SLIP = 0.5         # a wheel with more slip than this is locked
+OMEGA_EPS = 2.0         # rad/s, smoothing of the brake torque's sign
+MIN_LAG = 2e-3          # s, floor of the hydraulic lag (an ideal step is not integrable)
+N_STATE = 12            # s, v, z, z', θ, θ', ω1, ω2, u1, u2, p1, p2
+STATE_NAMES = ("s", "v", "z", "zd", "pitch", "pitch_rate", "omega_f", "omega_r", "u_f",
+               "u_r", "p_f", "p_r")
+
+
+@dataclass(frozen=True)
+class StopVehicle:
+    """The vehicle of a stop: mass (kg), static front weight share, CG height (m),
+    wheelbase (m), pitch inertia (kg m²), axle ride rates (N/m, both wheels, tyre in
+    series) and dampers (N s/m, both wheels), anti-dive/anti-lift slopes tan θ of the
+    side-view force lines (from the kinematics' anti_dive_pct / anti_lift_pct), rolling
+    radius (m), wheel + brake rotating inertia per wheel (kg m²; seed 000's ABS example
+    uses 1 kg m²), drag area CxS (m²), air density (kg/m³), rolling resistance f, grade
+    (rad, + uphill)."""
+
+    mass: float
+    front_fraction: float
+    cg_height: float
+    wheelbase: float
+    pitch_inertia: float
+    ride_rate_front: float
+    ride_rate_rear: float
+    damping_front: float
+    damping_rear: float
+    anti_dive_slope: float = 0.0
+    anti_lift_slope: float = 0.0
+    wheel_radius: float = 0.3
+    wheel_inertia: float = 1.0
+    drag_area: float = 0.0
+    air_density: float = 1.2
+    rolling: float = 0.0
+    grade: float = 0.0
+
+
+@dataclass(frozen=True)
+class BrakeHardware:
+    """Torque per line pressure per wheel (N·m/Pa), the rear delivery/line pressure
+    ratio (a proportioning valve; 1 = none) and the fluid lag (s)."""
+
+    torque_per_pa_front: float = 650e-6       # seed 000 CarSim: 650 N·m/MPa
+    torque_per_pa_rear: float = 320e-6        # 320 N·m/MPa
+    rear_ratio: float = 1.0
+    time_constant: float = 0.06               # seed 000 CarSim: 0.06 s
+
+
+@dataclass(frozen=True)
+class BrakeCommand:
+    """Master-cylinder pressure command: 0 for ``reaction_time``, a linear build-up to
+    ``pressure`` (Pa) over ``build_up_time``, held for ``hold_time``, then rising at
+    ``rate`` (Pa/s; 0 = a plain stop). ABS thresholds are slips."""
+
+    pressure: float
+    reaction_time: float = 0.0
+    build_up_time: float = 0.2
+    hold_time: float = 0.0
+    rate: float = 0.0
+    abs: bool = False
+    abs_slip_high: float = 0.25
+    abs_slip_low: float = 0.14
+    abs_dump_time: float = 0.03
+
+
+def rear_ratio_for_share(share, vehicle: StopVehicle, brakes: BrakeHardware):
+    """Rear delivery ratio that makes the front share of the *tyre* braking force β in a
+    steady stop: per wheel T = R·(F_axle/2) + I_w·a/R, so T1/T2 = (β·m + 2·I_w/R²) /
+    ((1-β)·m + 2·I_w/R²) at any deceleration."""
+    e = 2 * vehicle.wheel_inertia / vehicle.wheel_radius ** 2
+    t_ratio = (share * vehicle.mass + e) / ((1 - share) * vehicle.mass + e)
+    return brakes.torque_per_pa_front / (brakes.torque_per_pa_rear * t_ratio)
+
+
+def line_pressure_for_decel(decel_g, share, vehicle: StopVehicle, brakes: BrakeHardware):
+    """Front line pressure (Pa) for a steady deceleration (g) from the tyres with front
+    force share β: T1 = R·β·m·j·g/2 + I_w·j·g/R per wheel."""
+    a = decel_g * G
+    t1 = vehicle.wheel_radius * share * vehicle.mass * a / 2 + \
+        vehicle.wheel_inertia * a / vehicle.wheel_radius
+    return t1 / brakes.torque_per_pa_front
+
+
+# -- the equations ----------------------------------------------------------------------
+_P_NAMES = ("m", "ff", "h", "L", "Iy", "k1", "k2", "c1", "c2", "tan1", "tan2", "R", "Iw",
+            "cxs", "rho", "f", "grade", "mu", "B", "C", "E", "sigma", "K1", "K2", "ratio",
+            "tau", "t_r", "t_b", "p1", "t_hold", "rate", "tau_dump")
+
+
+def _params(vehicle: StopVehicle, brakes: BrakeHardware, tyre: MagicFormula, mu: float,
+            cmd: BrakeCommand) -> np.ndarray:
+    v, b = vehicle, brakes
+    vals = dict(m=v.mass, ff=v.front_fraction, h=v.cg_height, L=v.wheelbase,
+                Iy=v.pitch_inertia, k1=v.ride_rate_front, k2=v.ride_rate_rear,
+                c1=v.damping_front, c2=v.damping_rear, tan1=v.anti_dive_slope,
+                tan2=v.anti_lift_slope, R=v.wheel_radius, Iw=v.wheel_inertia,
+                cxs=v.drag_area, rho=v.air_density, f=v.rolling, grade=v.grade, mu=mu,
+                B=tyre.B, C=tyre.C, E=tyre.E, sigma=tyre.relaxation_length_m,
+                K1=b.torque_per_pa_front, K2=b.torque_per_pa_rear, ratio=b.rear_ratio,
+                tau=max(b.time_constant, MIN_LAG), t_r=cmd.reaction_time,
+                t_b=cmd.build_up_time, p1=cmd.pressure, t_hold=cmd.hold_time,
+                rate=cmd.rate, tau_dump=cmd.abs_dump_time)
+    return np.array([vals[k] for k in _P_NAMES], float)
+
+
+def _equations(t, x, mode, P):
+    """dx/dt and the outputs (normal loads, tyre forces, slips, command)."""
+    p = dict(zip(_P_NAMES, ca.vertsplit(P)))
+    s, v, z, zd, th, thd, w1, w2, u1, u2, p1, p2 = ca.vertsplit(x)
+    m, h, L, R = p["m"], p["h"], p["L"], p["R"]
+    a, b = (1 - p["ff"]) * L, p["ff"] * L
+    cg, sg = ca.cos(p["grade"]), ca.sin(p["grade"])
+    # suspension and loads
+    d1, d2 = -z + a * th, -z - b * th
+    d1d, d2d = -zd + a * thd, -zd - b * thd
+    g1 = p["mu"] * shape(u1 / p["sigma"], p["B"], p["C"], p["E"])    # F_x / F_z
+    g2 = p["mu"] * shape(u2 / p["sigma"], p["B"], p["C"], p["E"])
+    w0 = m * G / L
+    s1 = w0 * (b * cg - h * sg) + p["k1"] * d1 + p["c1"] * d1d     # static + spring
+    s2 = w0 * (a * cg + h * sg) + p["k2"] * d2 + p["c2"] * d2d
+    # F_z1 = s1 + tan θ1·g1·F_z1 (the linkage carries part of the load): solved exactly,
+    # the Magic Formula being linear in the load
+    fz1 = ca.fmax(s1, 0) / (1 - p["tan1"] * g1)
+    fz2 = ca.fmax(s2, 0) / (1 + p["tan2"] * g2)
+    fx1, fx2 = g1 * fz1, g2 * fz2
+    U1 = fz1 - w0 * (b * cg - h * sg)
+    U2 = fz2 - w0 * (a * cg + h * sg)
+    moving = ca.if_else(v > 0, 1.0, 0.0)
+    resist = 0.5 * p["rho"] * p["cxs"] * v ** 2 / m + p["f"] * G * cg + G * sg
+    vd = -(fx1 + fx2) / m - resist * moving
+    zdd = (U1 + U2) / m
+    thdd = ((fx1 + fx2) * h - a * U1 + b * U2) / p["Iy"]
+    # brakes
+    tt = t - p["t_r"]
+    ramp = ca.if_else(p["t_b"] > 0, ca.fmin(ca.fmax(tt / ca.fmax(p["t_b"], 1e-9), 0), 1),
+                      ca.if_else(tt >= 0, 1.0, 0.0))
+    cmd = p["p1"] * ramp + p["rate"] * ca.fmax(tt - p["t_b"] - p["t_hold"], 0)
+    m1, m2 = mode[0], mode[1]
+
+    def pdot(target, pr, md):
+        normal = (target - pr) / p["tau"]
+        return ca.if_else(md < 0.5, normal, ca.if_else(md < 1.5, 0.0, -pr / p["tau_dump"]))
+
+    p1d = pdot(cmd, p1, m1)
+    p2d = pdot(p["ratio"] * cmd, p2, m2)
+    T1 = p["K1"] * ca.fmax(p1, 0) * ca.tanh(w1 / OMEGA_EPS)
+    T2 = p["K2"] * ca.fmax(p2, 0) * ca.tanh(w2 / OMEGA_EPS)
+    w1d = (fx1 * R - 2 * T1) / (2 * p["Iw"])
+    w2d = (fx2 * R - 2 * T2) / (2 * p["Iw"])
+    u1d = (v - w1 * R) - ca.fabs(v) * u1 / p["sigma"]
+    u2d = (v - w2 * R) - ca.fabs(v) * u2 / p["sigma"]
+    xd = ca.vertcat(v, vd, zd, zdd, thd, thdd, w1d, w2d, u1d, u2d, p1d, p2d)
+    slip1 = (v - w1 * R) / ca.fmax(v, V_STOP)
+    slip2 = (v - w2 * R) / ca.fmax(v, V_STOP)
+    y = ca.vertcat(fz1, fz2, fx1, fx2, slip1, slip2, cmd)
+    return xd, y
+
+
+Y_NAMES = ("fz_f", "fz_r", "fx_f", "fx_r", "slip_f", "slip_r", "p_cmd")
+
+
+@lru_cache(maxsize=1)
+def rhs_function() -> ca.Function:
+    """rhs(t, x, mode, P) -> (dx/dt, outputs): the equations, once."""
+    t, x, mode = ca.SX.sym("t"), ca.SX.sym("x", N_STATE), ca.SX.sym("mode", 2)
+    P = ca.SX.sym("P", len(_P_NAMES))
+    xd, y = _equations(t, x, mode, P)
+    return ca.Function("stop_rhs", [t, x, mode, P], [xd, y], ["t", "x", "mode", "P"],
+                       ["xdot", "y"])
+
+
+@lru_cache(maxsize=1)
+def step_function() -> ca.Function:
+    """One RK4 step of DT with the ABS update: X = [x; mode; t; abs_on; high; low]."""
+    f = rhs_function()
+    X = ca.SX.sym("X", N_STATE + 6)
+    P = ca.SX.sym("P", len(_P_NAMES))
+    x, mode, t = X[:N_STATE], X[N_STATE:N_STATE + 2], X[N_STATE + 2]
+    abs_on, high, low = X[N_STATE + 3], X[N_STATE + 4], X[N_STATE + 5]
+    h = DT
+    k1, y = f(t, x, mode, P)
+    k2, _ = f(t + h / 2, x + h / 2 * k1, mode, P)
+    k3, _ = f(t + h / 2, x + h / 2 * k2, mode, P)
+    k4, _ = f(t + h, x + h * k3, mode, P)
+    xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    moving = x[1] > V_STOP
+    xn = ca.if_else(moving, xn, x)                    # stopped: frozen
+    new_modes = []
+    for i, slip in enumerate((y[4], y[5])):
+        md = mode[i]
+        nxt = ca.if_else(slip > high, 2.0, ca.if_else(slip < low, 0.0,
+                                                      ca.if_else(md > 1.5, 1.0, md)))
+        new_modes.append(ca.if_else(abs_on > 0.5, nxt, 0.0))
+    Xn = ca.vertcat(xn, *new_modes, t + h, abs_on, high, low)
+    return ca.Function("stop_step", [X, P], [Xn, y])
+
+
+CHUNK = 512             # steps per compiled call (the stop is checked between calls)
+
+
+@lru_cache(maxsize=4)
+def _integrator(n: int) -> ca.Function:
+    return step_function().mapaccum("stop_run", n)
+
+
+@dataclass
+class StopResult:
+    """A simulated stop: traces over time and the events."""
+
+    t: np.ndarray
+    states: dict[str, np.ndarray]
+    outputs: dict[str, np.ndarray]
+    distance: float                  # m, to rest (nan when it did not stop)
+    stop_time: float                 # s
+    locks: dict[str, float] = field(default_factory=dict)   # axle -> first lock time (s)
+
+    @property
+    def speed(self):
+        return self.states["v"]
+
+    @property
+    def decel_g(self) -> np.ndarray:
+        """Deceleration from the tyres alone (g): (F_x1 + F_x2)/(m·g)."""
+        return (self.outputs["fx_f"] + self.outputs["fx_r"]) / (self.mass * G)
+
+    @property
+    def pitch_deg(self) -> np.ndarray:
+        return np.degrees(self.states["pitch"])
+
+    @property
+    def first_lock(self) -> str | None:
+        """"front", "rear" (or None): the axle that locked first."""
+        if not self.locks:
+            return None
+        return min(self.locks, key=self.locks.get)
+
+    mass: float = 1.0
+
+
+def simulate_stop(vehicle: StopVehicle, brakes: BrakeHardware, cmd: BrakeCommand,
+                  speed: float, mu: float, tyre: MagicFormula = DRY,
+                  t_end: float | None = None, stop_at_lock: bool = False) -> StopResult:
+    """Simulate a stop from ``speed`` (m/s) on friction ``mu``; ``t_end`` defaults to a
+    horizon long enough to stop at a third of the friction. ``stop_at_lock``: end the
+    run once a wheel has locked."""
+    if t_end is None:
+        t_end = cmd.reaction_time + cmd.build_up_time + cmd.hold_time + \
+            5 * brakes.time_constant + speed / (max(mu, 0.05) * G / 3) + 0.5
+    P = _params(vehicle, brakes, tyre, mu, cmd)
+    Pt = np.tile(P[:, None], (1, CHUNK))
+    X = initial_state(vehicle, speed, cmd)
+    xs, ys = [X[:, None]], []
+    run = _integrator(CHUNK)
+    for _ in range(int(math.ceil(t_end / (DT * CHUNK)))):    # chunks until it stops
+        Xc, Yc = run(X, Pt)
+        xs.append(Xc.full())
+        ys.append(Yc.full())
+        X = xs[-1][:, -1]
+        if X[1] <= V_STOP or (stop_at_lock and ys[-1][4:6].max() > LOCK_SLIP):
+            break
+    Xs = np.hstack(xs)[:, :-1]                   # the state at the start of each step
+    return _result(Xs, np.hstack(ys), vehicle)
+
+
+def initial_state(vehicle: StopVehicle, speed: float, cmd: BrakeCommand) -> np.ndarray:
+    x0 = np.zeros(N_STATE + 6)
+    x0[1] = speed
+    x0[6] = x0[7] = speed / vehicle.wheel_radius
+    x0[N_STATE + 3] = 1.0 if cmd.abs else 0.0
+    x0[N_STATE + 4], x0[N_STATE + 5] = cmd.abs_slip_high, cmd.abs_slip_low
+    return x0
+
+
+def _result(Xs: np.ndarray, Ys: np.ndarray, vehicle: StopVehicle) -> StopResult:
+    states = {k: Xs[i] for i, k in enumerate(STATE_NAMES)}
+    t = Xs[N_STATE + 2]
+    outputs = {k: Ys[i] for i, k in enumerate(Y_NAMES)}
+    v = states["v"]
+    stopped = np.nonzero(v <= V_STOP)[0]
+    if stopped.size:
+        k = stopped[0]
+        fx = outputs["fx_f"][max(k - 1, 0)] + outputs["fx_r"][max(k - 1, 0)]
+        a = max(fx / vehicle.mass, 0.05 * G)
+        distance = float(states["s"][k] + max(v[k], 0.0) ** 2 / (2 * a))
+        stop_time = float(t[k] + max(v[k], 0.0) / a)
+        keep = slice(0, k + 1)
+    else:
+        distance = stop_time = math.nan
+        keep = slice(None)
+    states = {k_: s_[keep] for k_, s_ in states.items()}
+    outputs = {k_: o_[keep] for k_, o_ in outputs.items()}
+    t = t[keep]
+    locks = {}
+    for axle in ("front", "rear"):
+        slip = outputs[f"slip_{axle[0]}"]
+        hit = np.nonzero((slip > LOCK_SLIP) & (states["v"] > 1.0))[0]
+        if hit.size:
+            locks[axle] = float(t[hit[0]])
+    return StopResult(t, states, outputs, distance, stop_time, locks, mass=vehicle.mass)
+
+
+@dataclass(frozen=True)
+class LockTest:
+    """Where the first wheel locks in a slowly rising pressure: the axle (None: none
+    locked), and at the peak of its tyre force on the way to the lock: the deceleration
+    (g) that force means at the design's force split (F_x,axle / (share·m·g), the
+    closed forms' measure), the tyre deceleration actually reached (g; the callipers
+    split torque, and near its peak the locking wheel spends torque on spinning down, so
+    the other axle's share rises) and the front line pressure (Pa)."""
+
+    axle: str | None
+    decel_g: float
+    tyre_decel_g: float
+    pressure: float
+    result: StopResult | None = None
+
+
+def lock_test(vehicle: StopVehicle, brakes: BrakeHardware, share: float, speed: float,
+              mu: float, expected_pressure: float, tyre: MagicFormula = DRY,
+              start: float = 0.85, rate: float = 0.15) -> LockTest:
+    """Ramp the pressure to ``start`` × the expected lock pressure in 0.3 s, hold 0.4 s
+    (the pitch settles), then raise it by ``rate`` × that pressure per second until a
+    wheel locks. ``expected_pressure`` only paces the test: the lock is found, not
+    assumed. ``brakes`` should realise ``share`` (:func:`with_share`)."""
+    cmd = BrakeCommand(pressure=start * expected_pressure, build_up_time=0.3,
+                       hold_time=0.4, rate=rate * expected_pressure)
+    t_end = 0.7 + (2.0 - start) / rate
+    r = simulate_stop(vehicle, brakes, cmd, speed, mu, tyre, t_end=t_end,
+                      stop_at_lock=True)
+    axle = r.first_lock
+    if axle is None:
+        return LockTest(None, math.nan, math.nan, math.nan, r)
+    k_lock = int(np.searchsorted(r.t, r.locks[axle]))
+    fx = r.outputs[f"fx_{axle[0]}"][:k_lock + 1]
+    k = int(np.argmax(fx))
+    part = share if axle == "front" else 1 - share
+    return LockTest(axle, float(fx[k] / (part * vehicle.mass * G)), float(r.decel_g[k]),
+                    float(r.states["p_f"][k]), r)
+
+
+def with_share(vehicle: StopVehicle, brakes: BrakeHardware, share: float) -> BrakeHardware:
+    """The hardware with the rear delivery ratio that realises front force share β."""
+    return replace(brakes, rear_ratio=rear_ratio_for_share(share, vehicle, brakes))
