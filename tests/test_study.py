@@ -378,7 +378,11 @@ def test_the_design_page_example_study_runs(tmp_path, capsys):
     err = capsys.readouterr().err
     doc = json.loads((tmp_path / "out" / "results.json").read_text())
     assert code == 0, (err, doc["targets"])
-    assert "[braking] is read and checked" in err and "[load_cases]" in err
+    assert "[load_cases] is read and checked" in err and "[braking]" not in err
+    # [braking] is used: the stop simulation's lock test (laden: front first, at the
+    # front-lock line mu*b/(beta*L - mu*h) = 1.175/(0.65*2.35 - 0.35) g)
+    assert doc["quantities"]["braking.max_decel_g"] == pytest.approx(
+        1.175 / (0.65 * 2.35 - 0.35), rel=0.01)
     assert doc["inputs"]["braking.speed_kmh"] == 100.0
     assert doc["inputs"]["load_states.unladen.cg_height_mm"] == 330.0
     # anti-dive at the unladen CG: the written file's geometry with h = 330 mm, and the

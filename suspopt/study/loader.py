@@ -235,9 +235,25 @@ def load_study(path) -> Study:
         hps[axle] = hp
     states = tuple(spec.load_states) or (IMPLICIT_STATE,)
     inputs = InputSet(_inputs(spec, hps, file))
+    if spec.braking is not None:
+        _check_stop(spec, inputs, file)
     notes = tuple(f"{file}: [{k}] is read and checked; it is used by {what}"
                   for k, what in READ_ONLY.items() if k in data)
     return Study(file, sha, spec, hps, inputs, states, notes)
+
+
+def _check_stop(spec: StudyFile, inputs: InputSet, file: str) -> None:
+    """The stop simulation that verifies ``braking.*`` pitches on the axles' ride rates:
+    one must be given in [braking] or follow from an axle's spring rate."""
+    for axle in ("front", "rear"):
+        if getattr(spec.braking, f"{axle}_ride_rate_N_per_mm") is not None:
+            return
+        path = f"axle.{axle}.spring_rate_N_per_mm"
+        if path in inputs and math.isfinite(inputs.get(path).value):
+            return
+    raise InputError("the stop simulation needs a ride rate: give an axle's "
+                     "spring_rate_N_per_mm or [braking] front_ride_rate_N_per_mm",
+                     file=file, key="braking")
 
 
 def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[Input]:
@@ -285,12 +301,57 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
     add("brakes.front_share", shared("brakes.front_share", "brake_front_fraction",
                                      spec.brakes.front_share), "-",
         "share of the braking force on the front axle")
+    bk = spec.brakes
+    for key, unit, what in (
+            ("time_constant_s", "s", "line pressure lag"),
+            ("front_torque_N_m_per_MPa", "N m/MPa", "front brake torque per pressure"),
+            ("rear_torque_N_m_per_MPa", "N m/MPa", "rear brake torque per pressure"),
+            ("pads_per_caliper", "-", "pads per calliper"),
+            ("pad_mu", "-", "pad friction"),
+            ("front_piston_area_mm2", "mm2", "front calliper piston area"),
+            ("front_pistons", "-", "pistons per front calliper"),
+            ("rear_piston_area_mm2", "mm2", "rear calliper piston area"),
+            ("rear_pistons", "-", "pistons per rear calliper"),
+            ("front_effective_radius_mm", "mm", "front disc effective radius"),
+            ("rear_effective_radius_mm", "mm", "rear disc effective radius"),
+            ("pedal_force_N", "N", "pedal force"),
+            ("pedal_ratio", "-", "pedal leverage"),
+            ("booster_gain", "-", "brake servo gain"),
+            ("master_cylinder_bore_mm", "mm", "master-cylinder bore"),
+            ("caliper_clearance_mm", "mm", "calliper running clearance"),
+            ("pedal_travel_mm", "mm", "pedal travel")):
+        add(f"brakes.{key}", getattr(bk, key), unit, what)
     if spec.braking is not None:
         b = spec.braking
+        lo, hi = b.mu_range if b.mu_range is not None else (b.mu, b.mu)
+        radius = b.rolling_radius_mm
+        if radius is None:
+            radius = next(iter(hps.values())).wheel.loaded_radius_mm
         add("braking.speed_kmh", b.speed_kmh, "km/h", "initial speed of the stop")
         add("braking.mu", b.mu, "-", "tyre-road friction coefficient")
+        add("braking.mu_min", lo, "-", "lowest friction of the front-locks-first range")
+        add("braking.mu_max", hi, "-", "highest friction of the front-locks-first range")
         add("braking.reaction_time_s", b.reaction_time_s, "s", "driver reaction time")
         add("braking.build_up_time_s", b.build_up_time_s, "s", "brake build-up time")
+        add("braking.rolling_radius_mm", radius, "mm", "tyre rolling radius")
+        add("braking.abs", 1.0 if b.abs else 0.0, "-", "ABS in the stop simulation (1 = on)")
+        for key, unit, what in (
+                ("grade_pct", "%", "road grade, + uphill"),
+                ("drag_area_m2", "m2", "aerodynamic drag area"),
+                ("air_density_kg_per_m3", "kg/m3", "air density"),
+                ("rolling_resistance", "-", "rolling resistance coefficient"),
+                ("wheel_inertia_kg_m2", "kg m2", "rotating inertia per wheel"),
+                ("pitch_inertia_kg_m2", "kg m2", "pitch inertia"),
+                ("front_ride_rate_N_per_mm", "N/mm", "front ride rate per wheel"),
+                ("rear_ride_rate_N_per_mm", "N/mm", "rear ride rate per wheel"),
+                ("front_damping_N_s_per_m", "N s/m", "front damping per wheel"),
+                ("rear_damping_N_s_per_m", "N s/m", "rear damping per wheel"),
+                ("anti_dive_pct", "%", "front anti-dive"),
+                ("anti_lift_pct", "%", "rear anti-lift in braking"),
+                ("tyre_B", "-", "Magic Formula B"), ("tyre_C", "-", "Magic Formula C"),
+                ("tyre_E", "-", "Magic Formula E"),
+                ("relaxation_length_mm", "mm", "tyre relaxation length")):
+            add(f"braking.{key}", getattr(b, key), unit, what)
     for c in spec.load_cases:
         for key, unit, what in (("ax_g", "g", "longitudinal acceleration"),
                                 ("ay_g", "g", "lateral acceleration"),

@@ -2,7 +2,7 @@
 
 Unknown keys are refused with a "did you mean" hint, strings are never read as numbers
 and physical values outside their plausible range are refused (:mod:`suspopt.schema`).
-Tables whose models have not arrived yet (``[braking]``, ``[ride]``, ``[sweep]`` ...) are
+Tables whose models have not arrived yet (``[ride]``, ``[sweep]`` ...) are
 refused by name rather than silently ignored.
 """
 
@@ -59,27 +59,93 @@ class AxleData(Strict):
 
 
 class Brakes(Strict):
-    """``[brakes]``"""
+    """``[brakes]``: the split and the hydraulics (seed 001 ch. 6: T = n·μ_b·p·A·r_e per
+    wheel; master cylinder from pedal force and leverage; fluid volume)."""
 
     front_share: float | None = Field(None, ge=0, le=1, description="share of the total "
                                       "braking force on the front axle")
+    time_constant_s: float = Field(0.0, ge=0, le=1, description="first-order lag of the "
+                                   "line pressure at the callipers, s (seed 000 CarSim: 0.06)")
+    front_torque_N_m_per_MPa: float | None = Field(
+        None, gt=0, le=1e5, description="brake torque per line pressure, one front wheel "
+        "(used when the calliper sizing is not given; seed 000 CarSim: 650)")
+    rear_torque_N_m_per_MPa: float | None = Field(
+        None, gt=0, le=1e5, description="the same, one rear wheel (seed 000 CarSim: 320)")
+    pads_per_caliper: float = Field(2.0, ge=1, le=4, description="pads clamping the disc")
+    pad_mu: float | None = Field(None, gt=0, le=1, description="pad-disc friction μ_b")
+    front_piston_area_mm2: float | None = Field(None, gt=0, le=1e5,
+                                                description="one front calliper piston, mm²")
+    front_pistons: float = Field(1.0, ge=1, le=8, description="pistons pressing one pad "
+                                 "per front calliper")
+    rear_piston_area_mm2: float | None = Field(None, gt=0, le=1e5,
+                                               description="one rear calliper piston, mm²")
+    rear_pistons: float = Field(1.0, ge=1, le=8, description="pistons per rear calliper")
+    front_effective_radius_mm: float | None = Field(None, gt=0, le=1000,
+                                                    description="mean front disc radius, mm")
+    rear_effective_radius_mm: float | None = Field(None, gt=0, le=1000,
+                                                   description="mean rear disc radius, mm")
+    pedal_force_N: float | None = Field(None, gt=0, le=5000, description="driver's pedal "
+                                        "force at the design stop, N")
+    pedal_ratio: float | None = Field(None, gt=0, le=20, description="pedal leverage")
+    booster_gain: float = Field(1.0, ge=1, le=20, description="servo assistance (1 = none)")
+    master_cylinder_bore_mm: float | None = Field(None, gt=0, le=100,
+                                                  description="master-cylinder bore, mm")
+    caliper_clearance_mm: float | None = Field(None, gt=0, le=10, description="piston "
+                                               "travel to close the running clearance, mm")
+    pedal_travel_mm: float | None = Field(None, gt=0, le=500, description="usable pedal "
+                                          "travel, mm")
 
 
 class Braking(Strict):
-    """``[braking]``: the stop that the ``braking.*`` quantities describe (its models
-    arrive with the braking issue; the inputs are read and checked now)."""
+    """``[braking]``: the stop that the ``braking.*`` quantities describe, and what the
+    stop simulation that verifies them needs beyond the study's other tables."""
 
     speed_kmh: float = Field(100.0, gt=0, le=400, description="initial speed, km/h")
     mu: float = Field(1.0, gt=0, le=2, description="tyre-road friction coefficient")
-    mu_range: Pair | None = Field(None, description="front-locks-first is checked over it")
+    mu_range: Pair | None = Field(None, description="front-locks-first is checked over it "
+                                  "(default: [mu, mu])")
     reaction_time_s: float = Field(0.0, ge=0, le=5, description="driver reaction, s")
     build_up_time_s: float = Field(0.2, ge=0, le=5, description="linear ramp to full "
                                                                 "deceleration, s")
+    grade_pct: float = Field(0.0, ge=-30, le=30, description="road grade, %, + uphill")
+    drag_area_m2: float = Field(0.0, ge=0, le=20, description="aerodynamic Cx·S, m² "
+                                "(stop simulation)")
+    air_density_kg_per_m3: float = Field(1.2, gt=0, le=2, description="air density")
+    rolling_resistance: float = Field(0.0, ge=0, le=0.1, description="rolling resistance "
+                                      "coefficient f (stop simulation)")
+    abs: bool = Field(False, description="slip-threshold ABS in the stop simulation")
+    wheel_inertia_kg_m2: float = Field(1.0, gt=0, le=50, description="wheel, tyre and "
+                                       "brake rotating inertia per wheel (seed 000: 1)")
+    rolling_radius_mm: float | None = Field(None, gt=100, le=800, description="default: "
+                                            "the first axle's loaded radius")
+    pitch_inertia_kg_m2: float | None = Field(
+        None, gt=0, le=1e6, description="default: seed 001 Eq. 25, 0.1425·m·l·L with the "
+        "vehicle length L taken as 1.36 wheelbases (the seed's 3.2 m / 2.35 m)")
+    front_ride_rate_N_per_mm: float | None = Field(
+        None, gt=0, le=2000, description="per wheel, tyre in series (default: the front "
+        "axle's wheel rate from its kinematics in series with its tyre rate)")
+    rear_ride_rate_N_per_mm: float | None = Field(None, gt=0, le=2000,
+                                                  description="per wheel, as the front")
+    front_damping_N_s_per_m: float | None = Field(
+        None, gt=0, le=1e5, description="per wheel (default: axle.front.damping_N_s_per_m)")
+    rear_damping_N_s_per_m: float | None = Field(None, gt=0, le=1e5,
+                                                 description="per wheel, as the front")
+    anti_dive_pct: float | None = Field(None, ge=-200, le=200, description="default: the "
+                                        "front axle's kinematic anti_dive_pct (0 without)")
+    anti_lift_pct: float | None = Field(None, ge=-200, le=200, description="rear, braking; "
+                                        "default: the rear axle's anti_lift_pct (0 without)")
+    tyre_B: float = Field(10.0, gt=0, le=50, description="Magic Formula stiffness factor")
+    tyre_C: float = Field(1.9, gt=1, le=3, description="Magic Formula shape factor")
+    tyre_E: float = Field(0.97, ge=-5, le=1, description="Magic Formula curvature factor")
+    relaxation_length_mm: float = Field(300.0, gt=0, le=2000, description="tyre "
+                                        "longitudinal relaxation length, mm")
 
     @model_validator(mode="after")
     def _range(self):
         if self.mu_range is not None and not 0 < self.mu_range[0] <= self.mu_range[1]:
             raise ValueError(f"mu_range {self.mu_range} must be [low, high], low > 0")
+        if self.mu_range is not None and self.mu_range[1] > 2:
+            raise ValueError(f"mu_range {self.mu_range} reaches above a friction of 2")
         return self
 
 
@@ -259,6 +325,5 @@ class StudyFile(Strict):
 NOT_YET = {"ride": "the ride models", "strut": "the strut-load models",
            "adjuster": "the height-adjuster models"}
 #: tables read and checked now whose models arrive later: what uses them
-READ_ONLY = {"braking": "the braking models (no braking.* quantities yet)",
-             "load_cases": "the strut-load models (no strut_side_load_N yet)",
+READ_ONLY = {"load_cases": "the strut-load models (no strut_side_load_N yet)",
              "sweep": "`suspopt sweep` (batch sweeps)"}

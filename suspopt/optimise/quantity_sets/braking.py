@@ -1,0 +1,394 @@
+"""Braking quantities (DESIGN.md ``braking.*``), per load state (``@state``).
+
+Predicted by the closed forms of :mod:`suspopt.dynamics.brake_balance`,
+:mod:`~suspopt.dynamics.braking_distance` and :mod:`~suspopt.dynamics.brake_sizing`
+(CasADi expressions of the inputs in the NLP, so ``brakes.front_share`` and the sizing
+inputs can be decision variables), verified by the time-domain stop of
+:mod:`~suspopt.dynamics.stop_simulation` (load transfer through the suspension's pitch
+and heave, anti-dive from the kinematics, Magic Formula slip, brake lag):
+
+- ``max_decel_g``, ``efficiency``: a slow pressure ramp until a wheel locks; the
+  deceleration its axle's peak force means at the design's force split;
+- ``front_lock_margin``: β - (b + h·μ_max)/L, smooth and exact (the ideal share grows
+  with μ, so μ_max binds; one constraint row per load state when no state is named).
+  Verified by lock tests at μ_min, mid-range and μ_max in every load state: the margin
+  when each shows the predicted locking order, minus its magnitude (a negative number)
+  when one does not;
+- ``distance_m``, ``mfdd_m_per_s2``: the stop itself, the driver braking to the
+  predicted limit over the build-up (with ABS when ``[braking] abs``);
+- ``line_pressure_bar`` and the hydraulics: a stop at 80 % of the limit, the pressure
+  scaled by the deceleration it actually gave.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ...dynamics import brake_balance as bb
+from ...dynamics import brake_sizing as bs
+from ...dynamics import braking_distance as bd
+from ...dynamics import stop_simulation as sim
+from ...dynamics.tyre_longitudinal import MagicFormula
+from ..quantities import Quantity, register
+
+KMH = 1 / 3.6
+LENGTH_PER_WHEELBASE = 3.2 / 2.35      # seed 001: vehicle length over wheelbase (Eq. 25)
+DEFAULT_DAMPING_RATIO = 0.3            # only when no damping is given anywhere
+VERIFY_MU_SAMPLES = 3                  # lock tests across mu_range per load state
+
+
+# -- the inputs ---------------------------------------------------------------------------
+def _state(ctx, state):
+    s = ctx.problem.state(state)
+    return (ctx.input(f"load_states.{s}.mass_kg"), ctx.input(f"load_states.{s}.front_fraction"),
+            ctx.input(f"load_states.{s}.cg_height_mm") / 1000,
+            ctx.input("vehicle.wheelbase_mm") / 1000)
+
+
+def _grade(ctx):
+    return ca.atan(ctx.input("braking.grade_pct") / 100)
+
+
+def _balance(ctx, state, mu=None):
+    """(share, μ, front fraction, h, L, grade) for the brake-balance functions."""
+    _, ff, h, L = _state(ctx, state)
+    mu = ctx.input("braking.mu") if mu is None else mu
+    return ctx.input("brakes.front_share"), mu, ff, h, L, _grade(ctx)
+
+
+def _max_decel(ctx, state):
+    return bb.max_decel_g(*_balance(ctx, state))
+
+
+def _torque_per_pa(ctx, axle):
+    """Brake torque per line pressure, one wheel (N·m/Pa), from the calliper sizing."""
+    b = "brakes."
+    return bs.torque_per_pressure(ctx.input(b + "pads_per_caliper"), ctx.input(b + "pad_mu"),
+                                  ctx.input(f"{b}{axle}_pistons")
+                                  * ctx.input(f"{b}{axle}_piston_area_mm2") * 1e-6,
+                                  ctx.input(f"{b}{axle}_effective_radius_mm") / 1000)
+
+
+def _wheel_torque(ctx, state, axle, decel_g):
+    """Brake torque per wheel (N·m) for a steady stop at ``decel_g``: R·F_axle/2 plus
+    the wheel's spin-down I_w·a/R."""
+    m = _state(ctx, state)[0]
+    share = ctx.input("brakes.front_share")
+    part = share if axle == "front" else 1 - share
+    R = ctx.input("braking.rolling_radius_mm") / 1000
+    a = decel_g * bb.G
+    return R * part * m * a / 2 + ctx.input("braking.wheel_inertia_kg_m2") * a / R
+
+
+def _line_pressure(ctx, state, axle="front"):
+    """Pressure (bar) at the callipers of ``axle`` at the predicted limit."""
+    return _wheel_torque(ctx, state, axle, _max_decel(ctx, state)) \
+        / _torque_per_pa(ctx, axle) / 1e5
+
+
+def _stop_args(ctx):
+    return (ctx.input("braking.speed_kmh") * KMH, ctx.input("braking.reaction_time_s"),
+            ctx.input("braking.build_up_time_s"), ctx.input("brakes.time_constant_s"))
+
+
+def _distance(ctx, state):
+    v, tr, tb, lag = _stop_args(ctx)
+    return bd.stopping_distance(v, _max_decel(ctx, state) * bb.G, tr, tb, lag)
+
+
+def _mfdd(ctx, state):
+    v, tr, tb, lag = _stop_args(ctx)
+    return bd.mfdd(v, _max_decel(ctx, state) * bb.G, tr, tb, lag)
+
+
+def _margins(ctx, state):
+    def one(s):
+        share, _, ff, h, L, _ = _balance(ctx, s)
+        return bb.front_lock_margin(share, ctx.input("braking.mu_max"), ff, h, L)
+    states = [state] if state else list(ctx.problem.states)
+    return ca.vertcat(*(one(s) for s in states))
+
+
+# -- the stop simulation's vehicle, from the study ---------------------------------------
+def _finite(x) -> bool:
+    return x is not None and math.isfinite(x)
+
+
+def _ride_rate(ctx, state, axle):
+    """Per wheel (N/mm): given, or the axle's kinematic wheel rate in series with its
+    tyre rate, or None."""
+    r = ctx.input(f"braking.{axle}_ride_rate_N_per_mm")
+    if _finite(r):
+        return r
+    if axle in ctx.problem.axles and _finite(ctx.input(f"axle.{axle}.spring_rate_N_per_mm")):
+        kw = float(ctx.metric(axle, "wheel_rate_N_per_mm", 0.0, state))
+        kt = ctx.input(f"axle.{axle}.tyre_rate_N_per_mm")
+        return kw * kt / (kw + kt) if _finite(kt) else kw
+    return None
+
+
+def _damping(ctx, axle):
+    d = ctx.input(f"braking.{axle}_damping_N_s_per_m")
+    if _finite(d):
+        return d
+    if axle in ctx.problem.axles and _finite(ctx.input(f"axle.{axle}.damping_N_s_per_m")):
+        return ctx.input(f"axle.{axle}.damping_N_s_per_m")
+    return None
+
+
+def _anti(ctx, state, axle, key, metric):
+    v = ctx.input(f"braking.{key}")
+    if _finite(v):
+        return v
+    if axle in ctx.problem.axles:
+        v = float(ctx.metric(axle, metric, 0.0, state))
+        return v if _finite(v) else 0.0
+    return 0.0
+
+
+def stop_vehicle(ctx, state) -> sim.StopVehicle:
+    """The stop simulation's vehicle at a load state, from the study's inputs (numeric
+    context). An axle without ride rate takes the other's (the steady loads, which
+    decide the locking, do not depend on them); without any damping, a damping ratio
+    of 0.3 of each axle's bounce."""
+    m, ff, h, L = _state(ctx, state)
+    share = ctx.input("brakes.front_share")
+    rates = {a: _ride_rate(ctx, state, a) for a in ("front", "rear")}
+    damp = {a: _damping(ctx, a) for a in ("front", "rear")}
+    for a, o in (("front", "rear"), ("rear", "front")):
+        rates[a] = rates[a] if rates[a] is not None else rates[o]
+        damp[a] = damp[a] if damp[a] is not None else damp[o]
+    if rates["front"] is None:
+        raise ValueError("no ride rate for the stop simulation")    # refused at load
+    corner = {"front": m * ff / 2, "rear": m * (1 - ff) / 2}
+    k = {a: rates[a] * 1000 for a in rates}                          # N/m per wheel
+    c = {a: damp[a] if damp[a] is not None else
+         2 * DEFAULT_DAMPING_RATIO * math.sqrt(k[a] * corner[a]) for a in k}
+    iy = ctx.input("braking.pitch_inertia_kg_m2")
+    if not _finite(iy):
+        iy = 0.1425 * m * L * LENGTH_PER_WHEELBASE * L
+    ad = _anti(ctx, state, "front", "anti_dive_pct", "anti_dive_pct")
+    al = _anti(ctx, state, "rear", "anti_lift_pct", "anti_lift_pct")
+    return sim.StopVehicle(
+        mass=m, front_fraction=ff, cg_height=h, wheelbase=L, pitch_inertia=iy,
+        ride_rate_front=2 * k["front"], ride_rate_rear=2 * k["rear"],
+        damping_front=2 * c["front"], damping_rear=2 * c["rear"],
+        anti_dive_slope=ad / 100 * h / (L * max(share, 1e-6)),
+        anti_lift_slope=al / 100 * h / (L * max(1 - share, 1e-6)),
+        wheel_radius=ctx.input("braking.rolling_radius_mm") / 1000,
+        wheel_inertia=ctx.input("braking.wheel_inertia_kg_m2"),
+        drag_area=ctx.input("braking.drag_area_m2"),
+        air_density=ctx.input("braking.air_density_kg_per_m3"),
+        rolling=ctx.input("braking.rolling_resistance"), grade=float(_grade(ctx)))
+
+
+def stop_hardware(ctx, vehicle) -> sim.BrakeHardware:
+    """Torque per pressure from the sizing (else the given coefficients, else seed 000's
+    CarSim 650/320 N·m/MPa), the rear delivery ratio realising the front share."""
+    k = {}
+    for axle, default in (("front", 650.0), ("rear", 320.0)):
+        coeff = ctx.input(f"brakes.{axle}_torque_N_m_per_MPa")
+        try:
+            sized = float(_torque_per_pa(ctx, axle))
+        except (KeyError, TypeError):
+            sized = math.nan
+        k[axle] = sized if _finite(sized) else (coeff if _finite(coeff) else default) * 1e-6
+    hw = sim.BrakeHardware(k["front"], k["rear"], 1.0, ctx.input("brakes.time_constant_s"))
+    return sim.with_share(vehicle, hw, ctx.input("brakes.front_share"))
+
+
+def _tyre(ctx) -> MagicFormula:
+    return MagicFormula(ctx.input("braking.tyre_B"), ctx.input("braking.tyre_C"),
+                        ctx.input("braking.tyre_E"),
+                        ctx.input("braking.relaxation_length_mm") / 1000)
+
+
+@lru_cache(maxsize=256)
+def _lock(vehicle, hw, tyre, share, speed, mu, grade) -> sim.LockTest:
+    args = (share, mu, vehicle.front_fraction, vehicle.cg_height, vehicle.wheelbase, grade)
+    p = sim.line_pressure_for_decel(float(bb.max_decel_g(*args)), share, vehicle, hw)
+    return sim.lock_test(vehicle, hw, share, speed, mu, p, tyre)
+
+
+@lru_cache(maxsize=64)
+def _stop(vehicle, hw, tyre, share, speed, mu, decel_g, t_r, t_b, use_abs) -> sim.StopResult:
+    p = sim.line_pressure_for_decel(decel_g, share, vehicle, hw)
+    cmd = sim.BrakeCommand(pressure=p, reaction_time=t_r, build_up_time=t_b, abs=use_abs)
+    return sim.simulate_stop(vehicle, hw, cmd, speed, mu, tyre)
+
+
+def _setup(ctx, state):
+    v = stop_vehicle(ctx, state)
+    return v, stop_hardware(ctx, v), _tyre(ctx), ctx.input("brakes.front_share")
+
+
+def lock_test_at(ctx, state, mu) -> sim.LockTest:
+    v, hw, tyre, share = _setup(ctx, state)
+    return _lock(v, hw, tyre, share, ctx.input("braking.speed_kmh") * KMH, float(mu),
+                 v.grade)
+
+
+def stop_at(ctx, state, fraction=1.0) -> sim.StopResult:
+    """The study's stop, the driver asking for ``fraction`` of the predicted limit."""
+    v, hw, tyre, share = _setup(ctx, state)
+    speed, t_r, t_b, _ = _stop_args(ctx)
+    j = float(_max_decel(ctx, state)) * fraction
+    return _stop(v, hw, tyre, share, speed, ctx.input("braking.mu"), j, t_r, t_b,
+                 ctx.input("braking.abs") > 0.5)
+
+
+# -- verifications ------------------------------------------------------------------------
+def _verify_max_decel(ctx, axle, state, z):
+    return lock_test_at(ctx, state, ctx.input("braking.mu")).decel_g
+
+
+def _verify_efficiency(ctx, axle, state, z):
+    return _verify_max_decel(ctx, axle, state, z) / \
+        float(bb.ideal_decel_g(ctx.input("braking.mu"), _grade(ctx)))
+
+
+def _verify_margin(ctx, axle, state, z):
+    lo, hi = ctx.input("braking.mu_min"), ctx.input("braking.mu_max")
+    out = []
+    for s in ([state] if state else list(ctx.problem.states)):
+        share, _, ff, h, L, _ = _balance(ctx, s)
+        margin = float(bb.front_lock_margin(share, hi, ff, h, L))
+        for mu in np.linspace(lo, hi, VERIFY_MU_SAMPLES if hi > lo else 1):
+            m_mu = float(bb.front_lock_margin(share, mu, ff, h, L))
+            seen = lock_test_at(ctx, s, mu).axle
+            if seen != ("front" if m_mu >= 0 else "rear"):
+                margin = -abs(margin) if margin != 0 else -1e-3
+                break
+        out.append(margin)
+    return min(out)
+
+
+def _verify_distance(ctx, axle, state, z):
+    return stop_at(ctx, state).distance
+
+
+def _verify_mfdd(ctx, axle, state, z):
+    r = stop_at(ctx, state)
+    return bd.mfdd_from_trace(r.speed / KMH, r.states["s"], ctx.input("braking.speed_kmh"))
+
+
+def _pressure_factor(ctx, state):
+    """Simulated / predicted pressure for the same deceleration, from a stop at 80 % of
+    the limit (the pressure is commanded; the deceleration is what the simulation gave,
+    read where the speed has halved)."""
+    r = stop_at(ctx, state, 0.8)
+    j_pred = 0.8 * float(_max_decel(ctx, state))
+    v0 = ctx.input("braking.speed_kmh") * KMH
+    j_sim = float(np.interp(-0.5 * v0, -r.speed, r.decel_g))
+    return j_pred / j_sim
+
+
+def _verify_pressure(axle):
+    def f(ctx, _, state, z):
+        return float(_line_pressure(ctx, state, axle)) * _pressure_factor(ctx, state)
+    return f
+
+
+def _bore(ctx, state, pressure_bar):
+    b = "brakes."
+    return bs.master_cylinder_bore(pressure_bar * 1e5, ctx.input(b + "pedal_force_N"),
+                                   ctx.input(b + "pedal_ratio"),
+                                   ctx.input(b + "booster_gain")) * 1000
+
+
+def _pedal(ctx, state, pressure_bar):
+    b = "brakes."
+    return bs.pedal_force(pressure_bar * 1e5, ctx.input(b + "master_cylinder_bore_mm") / 1000,
+                          ctx.input(b + "pedal_ratio"), ctx.input(b + "booster_gain"))
+
+
+def _fluid_ratio(ctx, axle, state, z):
+    b = "brakes."
+    area = {a: ctx.input(f"{b}{a}_pistons") * ctx.input(f"{b}{a}_piston_area_mm2") * 1e-6
+            for a in ("front", "rear")}
+    dv_p = bs.caliper_volume(ctx.input(b + "caliper_clearance_mm") / 1000, area["front"],
+                             area["rear"])
+    dv_mc = bs.master_cylinder_volume(ctx.input(b + "master_cylinder_bore_mm") / 1000,
+                                      ctx.input(b + "pedal_travel_mm") / 1000,
+                                      ctx.input(b + "pedal_ratio"))
+    return dv_mc / dv_p
+
+
+# -- what each needs ----------------------------------------------------------------------
+def _needs_stop(axle, state):
+    return [f"load_states.{state}.mass_kg", f"load_states.{state}.front_fraction",
+            f"load_states.{state}.cg_height_mm", "vehicle.wheelbase_mm",
+            "brakes.front_share", "braking.mu", "braking.speed_kmh"]
+
+
+def _sizing(*axles):
+    def needs(axle, state):
+        out = _needs_stop(axle, state) + ["brakes.pad_mu"]
+        for a in axles:
+            out += [f"brakes.{a}_piston_area_mm2", f"brakes.{a}_effective_radius_mm"]
+        return out
+    return needs
+
+
+def _plus(needs, *paths):
+    return lambda axle, state: needs(axle, state) + list(paths)
+
+
+_SIZED = _sizing("front")
+_PEDAL = ("brakes.pedal_force_N", "brakes.pedal_ratio")
+_FLUID = ("brakes.front_piston_area_mm2", "brakes.rear_piston_area_mm2",
+          "brakes.caliper_clearance_mm", "brakes.master_cylinder_bore_mm",
+          "brakes.pedal_travel_mm", "brakes.pedal_ratio")
+
+for _q in (
+    Quantity("braking.max_decel_g", "g", "deceleration at braking.mu before the first axle "
+             "locks", lambda ctx, axle, state, z: _max_decel(ctx, state),
+             verify=_verify_max_decel, needs=_needs_stop),
+    Quantity("braking.front_lock_margin", "-", "front share minus the ideal share at the "
+             "top of mu_range: >= 0 when the front axle locks first for every μ in the range "
+             "(every load state unless one is named)",
+             lambda ctx, axle, state, z: _margins(ctx, state), verify=_verify_margin,
+             needs=_needs_stop),
+    Quantity("braking.distance_m", "m", "stopping distance from speed_kmh: reaction, linear "
+             "build-up (and lag), then max_decel_g", lambda ctx, axle, state, z:
+             _distance(ctx, state), verify=_verify_distance, needs=_needs_stop),
+    Quantity("braking.efficiency", "-", "braking efficiency: max_decel over the ideal "
+             "μ·cos α + sin α", lambda ctx, axle, state, z:
+             bb.braking_efficiency(*_balance(ctx, state)), verify=_verify_efficiency,
+             needs=_needs_stop),
+    Quantity("braking.mfdd_m_per_s2", "m/s^2", "mean fully developed deceleration, ECE "
+             "R13-H Annex 4", lambda ctx, axle, state, z: _mfdd(ctx, state),
+             verify=_verify_mfdd, needs=_needs_stop),
+    Quantity("braking.line_pressure_bar", "bar", "front line pressure at the predicted "
+             "limit", lambda ctx, axle, state, z: _line_pressure(ctx, state),
+             verify=_verify_pressure("front"), needs=_SIZED),
+    Quantity("braking.rear_line_pressure_bar", "bar", "rear calliper pressure at the "
+             "predicted limit", lambda ctx, axle, state, z: _line_pressure(ctx, state, "rear"),
+             verify=_verify_pressure("rear"), needs=_sizing("front", "rear")),
+    Quantity("braking.master_cylinder_bore_mm", "mm", "master-cylinder bore giving the "
+             "line pressure from the pedal force and leverage",
+             lambda ctx, axle, state, z: _bore(ctx, state, _line_pressure(ctx, state)),
+             verify=lambda ctx, axle, state, z: float(_bore(
+                 ctx, state, _verify_pressure("front")(ctx, axle, state, z))),
+             needs=_plus(_SIZED, *_PEDAL)),
+    Quantity("braking.pedal_force_N", "N", "pedal force for the line pressure with the "
+             "given master cylinder", lambda ctx, axle, state, z:
+             _pedal(ctx, state, _line_pressure(ctx, state)),
+             verify=lambda ctx, axle, state, z: float(_pedal(
+                 ctx, state, _verify_pressure("front")(ctx, axle, state, z))),
+             needs=_plus(_SIZED, "brakes.master_cylinder_bore_mm", "brakes.pedal_ratio")),
+    Quantity("braking.fluid_volume_ratio", "-", "master-cylinder stroke volume over the "
+             "callipers' take-up (>= 1 needed)", _fluid_ratio,
+             needs=lambda axle, state: list(_FLUID)),
+    Quantity("braking.capsize_decel_g", "g", "deceleration at which the rear wheels lift "
+             "off", lambda ctx, axle, state, z: bb.capsize_decel_g(
+                 *_state(ctx, state)[1:], _grade(ctx)),
+             needs=lambda axle, state: [f"load_states.{state}.front_fraction",
+                                        f"load_states.{state}.cg_height_mm",
+                                        "vehicle.wheelbase_mm", "braking.grade_pct"]),
+):
+    register(_q)
