@@ -116,7 +116,10 @@ def distance_resisted(speed, speed_end, brake_decel, mass, reaction_time=0.0,
                         ca.tan(ca.atan(speed * r) - ca.sqrt(_guard(a0 * k)) * reaction_time)
                         / r)
     v_r = ca.if_else(k < 1e-9, speed - a0 * reaction_time, v_drag)
-    s_r, _ = _coast(speed, v_r, _guard(a0), k)
+    s_coast, _ = _coast(speed, v_r, _guard(a0), k)
+    s_r = ca.if_else(k < 1e-9, speed * reaction_time - a0 * reaction_time ** 2 / 2,
+                     ca.if_else(a0 < 1e-9, ca.log(1 + k * speed * reaction_time) / _guard(k),
+                                s_coast))
     # build-up: brake deceleration rising linearly
     n = RAMP_STEPS
     h = build_up_time / n

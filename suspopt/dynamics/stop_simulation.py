@@ -44,9 +44,9 @@ from .brake_balance import G
 from .tyre_longitudinal import DRY, MagicFormula, shape
 
 DT = 1e-3               # s, RK4 step
-V_STOP = 0.3            # m/s: below this the vehicle is taken as stopped
+V_STOP = 1.0            # m/s: below this the vehicle is taken as stopped
 LOCK_SLIP = 0.5         # a wheel with more slip than this is locked
-OMEGA_EPS = 2.0         # rad/s, smoothing of the brake torque's sign
+OMEGA_EPS = 1.0         # rad/s, smoothing of the brake torque's sign
 MIN_LAG = 2e-3          # s, floor of the hydraulic lag (an ideal step is not integrable)
 N_STATE = 12            # s, v, z, z', θ, θ', ω1, ω2, u1, u2, p1, p2
 STATE_NAMES = ("s", "v", "z", "zd", "pitch", "pitch_rate", "omega_f", "omega_r", "u_f",

@@ -1,0 +1,290 @@
+"""Brake balance, braking distance, MFDD and brake sizing against the seeds' closed
+forms and published numbers, second formulations (brute-force searches, scipy
+integrations) and finite differences of the exact CasADi derivatives."""
+
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from suspopt.dynamics import brake_balance as bb
+from suspopt.dynamics import brake_sizing as bs
+from suspopt.dynamics import braking_distance as bd
+
+G = 9.81
+# seed 001 minicar: a = b = 1175 mm, h = 350 mm, L = 2350 mm
+FF, H, L = 0.5, 0.35, 2.35
+
+
+# -- seed 000 "Braking - ideal case" ------------------------------------------------------
+@pytest.mark.parametrize("mu", [0.3, 0.8, 1.2])
+def test_ideal_stop_time_and_distance(mu):
+    V1, V2 = 30.0, 12.0
+    a = mu * G
+    assert float(bd.stopping_distance(V1, a)) == pytest.approx(V1 ** 2 / (2 * mu * G))
+    assert float(bd.time_to_speed(V1, 0.0, a)) == pytest.approx(V1 / (mu * G))
+    assert float(bd.distance_to_speed(V1, V2, a)) == pytest.approx(
+        (V1 ** 2 - V2 ** 2) / (2 * mu * G))
+    assert float(bd.time_to_speed(V1, V2, a)) == pytest.approx((V1 - V2) / (mu * G))
+
+
+@pytest.mark.parametrize("mu,grade_pct", [(0.8, 0.0), (1.0, 0.0), (0.5, 8.0), (0.9, -6.0)])
+def test_ideal_tyre_forces(mu, grade_pct):
+    """Seed 000: F_x1 = μ·m·g/l·[b·cos α - h·sin α + h·μ_x ...] written with V̇ = -(μ cos
+    α + sin α)·g; on the level F_x1 = μ·m·g·(b + h·μ)/l, F_x2 = μ·m·g·(a - h·μ)/l."""
+    m = 700.0
+    al = math.atan(grade_pct / 100)
+    a_, b_ = (1 - FF) * L, FF * L
+    j = mu * math.cos(al) + math.sin(al)
+    f1 = mu * m * G * (b_ * math.cos(al) - H * math.sin(al) + H * j) / L
+    f2 = mu * m * G * (a_ * math.cos(al) + H * math.sin(al) - H * j) / L
+    got = bb.ideal_forces(m, mu, FF, H, L, math.atan(grade_pct / 100))
+    assert float(got[0]) == pytest.approx(f1) and float(got[1]) == pytest.approx(f2)
+    if grade_pct == 0:
+        assert f1 == pytest.approx(mu * m * G * (b_ + H * mu) / L)
+    # the vehicle's balance: tyre forces decelerate it at j less the grade
+    assert f1 + f2 == pytest.approx(m * G * (j - math.sin(al)))
+    # both axles at μ: the ideal share is (b + h μ)/L on any grade
+    assert f1 / (f1 + f2) == pytest.approx(float(bb.ideal_front_share(mu, FF, H, L)))
+
+
+def test_ideal_parabola():
+    """Seed 000's parabola (F1 + F2)² + m·g·cos²α·(F1·a/h - F2·b/h) = 0 holds at the ideal
+    forces for every μ, and not off it."""
+    m = 625.0
+    for mu in np.linspace(0.1, 1.4, 8):
+        f1, f2 = (float(f) for f in bb.ideal_forces(m, mu, FF, H, L))
+        r = float(bb.ideal_parabola_residual(f1, f2, m, FF, H, L))
+        assert abs(r) < 1e-9 * (f1 + f2) ** 2
+        # seed 001 Eq. 27 with positive forces: (F1 + F2)² - m g (F1 a/h - F2 b/h) = 0
+        a_, b_ = (1 - FF) * L, FF * L
+        assert (f1 + f2) ** 2 - m * G * (f1 * a_ / H - f2 * b_ / H) == pytest.approx(
+            0.0, abs=1e-6 * (f1 + f2) ** 2)
+        assert abs(float(bb.ideal_parabola_residual(1.1 * f1, f2, m, FF, H, L))) > 1e-3 * f1 ** 2
+
+
+def test_seed001_ideal_distribution():
+    """Seed 001 §5.4 / Table 31: 65 % front, bias 1.84 (exact 1.848) at 1 g."""
+    share = float(bb.ideal_front_share(1.0, FF, H, L))
+    assert share == pytest.approx((1.175 + 0.35) / 2.35) and round(share, 2) == 0.65
+    assert float(bb.bias_ratio(share)) == pytest.approx(1.848, abs=0.001)
+    assert round(float(bb.bias_ratio(share)), 2) in (1.84, 1.85)
+    assert float(bb.share_from_ratio(bb.bias_ratio(share))) == pytest.approx(share)
+
+
+def _lock_by_search(share, mu, ff, h, wb, grade, axle):
+    """Brute force: the smallest j at which the axle's force share reaches μ·F_z."""
+    m = 1.0
+    a_, b_ = (1 - ff) * wb, ff * wb
+
+    def excess(j):
+        fb = m * G * (j - math.sin(grade))
+        fz1 = m * G * (b_ * math.cos(grade) - h * math.sin(grade) + h * j) / wb
+        fz2 = m * G * (a_ * math.cos(grade) + h * math.sin(grade) - h * j) / wb
+        return share * fb - mu * fz1 if axle == "front" else (1 - share) * fb - mu * fz2
+    js = np.linspace(math.sin(grade) + 1e-9, 3.0, 30001)
+    ex = np.array([excess(j) for j in js])
+    k = np.argmax(ex >= 0)
+    if ex[k] < 0:
+        return math.inf
+    return brentq(excess, js[k - 1], js[k])
+
+
+@pytest.mark.parametrize("share,mu,grade_pct", [(0.65, 1.0, 0.0), (0.55, 0.3, 0.0),
+                                                (0.75, 0.8, 5.0), (0.60, 1.1, -4.0),
+                                                (0.50, 0.3, 0.0), (0.68, 0.65, 10.0)])
+def test_lock_lines_and_order(share, mu, grade_pct):
+    gr = math.atan(grade_pct / 100)
+    jf = _lock_by_search(share, mu, FF, H, L, gr, "front")
+    jr = _lock_by_search(share, mu, FF, H, L, gr, "rear")
+    assert float(bb.front_lock_decel_g(share, mu, FF, H, L, gr)) == pytest.approx(jf, rel=1e-6)
+    assert float(bb.rear_lock_decel_g(share, mu, FF, H, L, gr)) == pytest.approx(jr, rel=1e-6)
+    assert float(bb.max_decel_g(share, mu, FF, H, L, gr)) == pytest.approx(min(jf, jr),
+                                                                            rel=1e-6)
+    assert bb.locking_order(share, mu, FF, H, L) == (1 if jf < jr else -1)
+    ideal = mu * math.cos(gr) + math.sin(gr)
+    assert float(bb.braking_efficiency(share, mu, FF, H, L, gr)) == pytest.approx(
+        min(jf, jr) / ideal, rel=1e-6)
+    assert min(jf, jr) <= ideal + 1e-9                  # never beyond the ideal
+
+
+def test_lock_lines_in_the_force_plane():
+    """Seed 000 in its sign convention (braking forces and μ_x negative): front lock
+    F_x1 = μ_x(m g b - h F_x2)/((1 + μ_x h/l) l); rear lock, from F_z2 = (m g a +
+    h (F_x1 + F_x2))/l, F_x2 = μ_x(m g a + h F_x1)/((1 - μ_x h/l) l) (the seed's printed
+    signs of this one are garbled). The lines cross on the parabola."""
+    m, mu = 700.0, 0.8
+    mux = -mu
+    a_, b_ = (1 - FF) * L, FF * L
+    for f1 in (1000.0, 3000.0):
+        front, rear = (float(x) for x in bb.lock_lines(mu, m, FF, H, L, f1))
+        F1, F2 = -f1, -front
+        assert F1 == pytest.approx(mux * (m * G * b_ - H * F2) / ((1 + mux * H / L) * L))
+        F2r = -rear
+        assert F2r == pytest.approx(mux * (m * G * a_ + H * F1) / ((1 - mux * H / L) * L))
+    f1, f2 = (float(f) for f in bb.ideal_forces(m, mu, FF, H, L))
+    front, rear = (float(x) for x in bb.lock_lines(mu, m, FF, H, L, f1))
+    assert front == pytest.approx(f2) and rear == pytest.approx(f2)
+
+
+def test_capsizing_limits():
+    """Seed 000: F_x2 = 0 when F_x1 = m·g·a/h (forward), F_x1 = 0 when F_x2 = m·g·b/h
+    (reverse); the rear normal load vanishes at j = a/h."""
+    m = 700.0
+    a_, b_ = (1 - FF) * L, FF * L
+    j = float(bb.capsize_decel_g(FF, H, L))
+    assert j == pytest.approx(a_ / H)
+    assert float(bb.normal_loads(m, FF, H, L, j)[1]) == pytest.approx(0.0, abs=1e-9)
+    f_fwd, f_rev = bb.capsize_forces(m, FF, H, L)
+    assert f_fwd == pytest.approx(m * G * a_ / H) and f_rev == pytest.approx(m * G * b_ / H)
+
+
+def test_front_lock_margin_over_the_mu_range():
+    """The margin at μ_max is the least over the range (brute force over μ), and its sign
+    is the locking order at every μ below."""
+    for share in (0.60, 0.649, 0.66, 0.72):
+        mus = np.linspace(0.3, 1.0, 71)
+        orders = [bb.locking_order(share, mu, FF, H, L) for mu in mus]
+        margin = float(bb.front_lock_margin(share, 1.0, FF, H, L))
+        assert (margin >= 0) == all(o >= 0 for o in orders)
+        assert margin == pytest.approx(min(share - (FF * L + H * mu) / L for mu in mus))
+
+
+# -- distances with build-up and lag ---------------------------------------------------
+def _profile_distance(V, v_end, a, t_r, t_b, lag, dt=1e-5):
+    """Independent reference: integrate the lagged ramp profile numerically."""
+    t = np.arange(0.0, 30.0, dt)
+    ramp = a * np.clip((t - t_r) / t_b, 0, 1) if t_b > 0 else a * (t >= t_r)
+    if lag > 0:          # exact first-order lag of the sampled profile
+        e = math.exp(-dt / lag)
+        out = np.empty_like(ramp)
+        acc = 0.0
+        for i, r in enumerate(ramp):
+            acc = r + (acc - r) * e
+            out[i] = acc
+        ramp = out
+    v = V - np.concatenate([[0.0], np.cumsum((ramp[1:] + ramp[:-1]) / 2 * dt)])
+    s = np.concatenate([[0.0], np.cumsum((v[1:] + v[:-1]) / 2 * dt)])
+    k = np.argmax(v <= v_end)
+    return float(np.interp(v_end, [v[k], v[k - 1]], [s[k], s[k - 1]]))
+
+
+@pytest.mark.parametrize("V,a,t_r,t_b,lag", [(25.0, 9.81, 0.0, 0.4, 0.0),
+                                            (27.78, 7.0, 1.0, 0.2, 0.0),
+                                            (27.78, 9.6, 0.3, 0.2, 0.06),
+                                            (5.0, 9.81, 0.0, 2.0, 0.0)])
+def test_stopping_distance_against_integration(V, a, t_r, t_b, lag):
+    ref = _profile_distance(V, 0.0, a, t_r, t_b, lag, dt=1e-4 if lag else 1e-5)
+    assert float(bd.stopping_distance(V, a, t_r, t_b, lag)) == pytest.approx(ref, abs=2e-3)
+    ref2 = _profile_distance(V, 0.5 * V, a, t_r, t_b, lag, dt=1e-4 if lag else 1e-5)
+    assert float(bd.distance_to_speed(V, 0.5 * V, a, t_r, t_b, lag)) == pytest.approx(
+        ref2, abs=2e-3)
+
+
+def test_seed001_straight_line_braking():
+    """Seed 001 §5.4: about 37 m from 90 km/h at 1 g; constant 1 g alone gives 31.9 m,
+    the rest is the brake ramp-up (0.3 to 0.5 s)."""
+    V = 90 / 3.6
+    assert float(bd.stopping_distance(V, G)) == pytest.approx(31.86, abs=0.01)
+    for t_b in (0.3, 0.4, 0.5):
+        s = float(bd.stopping_distance(V, G, 0.0, t_b))
+        assert s == pytest.approx(37.0, abs=2.0)
+        assert s == pytest.approx(_profile_distance(V, 0.0, G, 0.0, t_b, 0.0), abs=2e-3)
+
+
+def test_seed003_brake_test():
+    """Seed 003: from 100 km/h at 3 m/s²: 128.60 m in 9.259 s."""
+    V = 100 / 3.6
+    assert float(bd.stopping_distance(V, 3.0)) == pytest.approx(128.60, abs=0.01)
+    assert float(bd.time_to_speed(V, 0.0, 3.0)) == pytest.approx(9.259, abs=0.001)
+
+
+def test_mfdd():
+    """R13-H: constant deceleration gives MFDD = a; with a long build-up that reaches
+    into the 0.8 v0 - 0.1 v0 band, the formula on an integrated trace."""
+    V = 100 / 3.6
+    assert float(bd.mfdd(V, 7.5, 0.5, 0.3)) == pytest.approx(7.5)
+    # 5 s ramp: the speed band starts inside it
+    t = np.arange(0, 20, 1e-4)
+    acc = 7.5 * np.clip(t / 5.0, 0, 1)
+    v = V - np.concatenate([[0.0], np.cumsum((acc[1:] + acc[:-1]) / 2 * 1e-4)])
+    s = np.concatenate([[0.0], np.cumsum((v[1:] + v[:-1]) / 2 * 1e-4)])
+    keep = v > 0
+    ref = bd.mfdd_from_trace(v[keep] * 3.6, s[keep], 100.0)
+    vb, ve = 80.0, 10.0
+    sb = np.interp(-vb, -v[keep] * 3.6, s[keep])
+    se = np.interp(-ve, -v[keep] * 3.6, s[keep])
+    assert ref == pytest.approx((vb ** 2 - ve ** 2) / (25.92 * (se - sb)))
+    assert float(bd.mfdd(V, 7.5, 0.0, 5.0)) == pytest.approx(ref, rel=1e-4)
+
+
+@pytest.mark.parametrize("drag,roll,grade_pct,t_r,t_b", [(0.69, 0.006, 0.0, 0.0, 0.0),
+                                                        (0.69, 0.006, 0.0, 1.0, 0.3),
+                                                        (0.0, 0.0, 0.0, 0.5, 0.2),
+                                                        (0.8, 0.01, 6.0, 0.2, 0.4),
+                                                        (0.5, 0.0, 0.0, 0.7, 0.2)])
+def test_distance_with_resistances(drag, roll, grade_pct, t_r, t_b):
+    """Closed form + RK4 against scipy on dv/dt = -(brake(t) + ½ρCxS v²/m + f g cos α +
+    g sin α), stopped at 1 m/s."""
+    m, V, ab = 700.0, 27.78, 6.0
+    al = math.atan(grade_pct / 100)
+
+    def f(t, y):
+        brake = ab * min(max((t - t_r) / t_b, 0.0), 1.0) if t_b > 0 else ab * (t >= t_r)
+        return [y[1], -(brake + 0.5 * 1.2 * drag * y[1] ** 2 / m + roll * G * math.cos(al)
+                        + G * math.sin(al))]
+    ev = lambda t, y: y[1] - 1.0  # noqa: E731
+    ev.terminal = True
+    sol = solve_ivp(f, (0, 60), [0.0, V], events=ev, rtol=1e-11, atol=1e-11, max_step=0.01)
+    got = float(bd.distance_resisted(V, 1.0, ab, m, t_r, t_b, drag, 1.2, roll, al))
+    assert got == pytest.approx(sol.y_events[0][0][0], abs=1e-4)
+    if drag == 0 and roll == 0 and grade_pct == 0:
+        assert got == pytest.approx(float(bd.distance_to_speed(V, 1.0, ab, t_r, t_b)), abs=1e-6)
+
+
+# -- seed 001 ch. 6 brake sizing --------------------------------------------------------
+def test_seed001_brake_hydraulics():
+    """Eqs. 29-32: 780 N·m with 2 pads, 2 pistons of 9.62e-4 m², μ_b = 0.3, r_e = 119 mm
+    -> 56.8 bar (57); 450 N × 4 -> D = 20 mm; ΔV_p = 4.04e-6 m³; ΔV_mc = 7.85e-6 m³."""
+    A = 9.62e-4
+    p = float(bs.line_pressure(780.0, 2, 0.3, 2 * A, 0.119))
+    assert p / 1e5 == pytest.approx(780 / (2 * 0.3 * 2 * A * 0.119) / 1e5)
+    assert round(p / 1e5) == 57
+    assert float(bs.disc_torque(p, 2, 0.3, 2 * A, 0.119)) == pytest.approx(780.0)
+    assert float(bs.line_pressure(400.0, 2, 0.3, A, 0.119)) / 1e5 == pytest.approx(58.2,
+                                                                                   abs=0.1)
+    D = float(bs.master_cylinder_bore(57e5, 450.0, 4.0)) * 1000
+    assert D == pytest.approx(20.05, abs=0.01)
+    assert float(bs.pedal_force(57e5, D / 1000, 4.0)) == pytest.approx(450.0)
+    assert float(bs.caliper_volume(0.7e-3, 2 * A, A)) == pytest.approx(4.04e-6, abs=0.01e-6)
+    assert float(bs.master_cylinder_volume(0.020, 0.100, 4.0)) == pytest.approx(
+        7.85e-6, abs=0.01e-6)
+
+
+# -- exact derivatives for the NLP ---------------------------------------------------------
+def test_casadi_derivatives_against_finite_differences():
+    """The NLP relations' CasADi derivatives (share, μ, CG height, front fraction) match
+    central differences of the same functions, on both sides of the lock-order switch."""
+    x = ca.SX.sym("x", 4)                 # share, mu, h, ff
+    share, mu, h, ff = x[0], x[1], x[2], x[3]
+    j = bb.max_decel_g(share, mu, ff, h, L, 0.03)
+    outs = ca.vertcat(j, bb.front_lock_margin(share, mu, ff, h, L),
+                      bd.stopping_distance(27.78, j * G, 0.3, 0.2, 0.06),
+                      bd.mfdd(27.78, j * G, 0.3, 0.2, 0.06),
+                      bb.braking_efficiency(share, mu, ff, h, L, 0.03),
+                      bd.distance_resisted(27.78, 0.0, j * G, 700.0, 0.3, 0.2, 0.69, 1.2,
+                                           0.006, 0.03))
+    f = ca.Function("f", [x], [outs])
+    J = ca.Function("J", [x], [ca.jacobian(outs, x)])
+    for x0 in ([0.70, 0.9, 0.35, 0.5], [0.58, 0.9, 0.35, 0.5], [0.66, 0.4, 0.5, 0.55]):
+        x0 = np.array(x0)
+        exact = np.array(J(x0))
+        fd = np.zeros_like(exact)
+        for k in range(4):
+            e = np.zeros(4)
+            e[k] = 1e-6
+            fd[:, k] = (np.array(f(x0 + e)) - np.array(f(x0 - e))).ravel() / 2e-6
+        assert np.allclose(exact, fd, rtol=1e-5, atol=1e-6), (x0, exact, fd)
