@@ -40,13 +40,16 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from ..kinematics.compiled import compiled
 from .brake_balance import G
 from .tyre_longitudinal import DRY, MagicFormula, shape
 
-DT = 1e-3               # s, RK4 step
+# RK4 step: stable while the locked-wheel rate T/(I_w·OMEGA_EPS) stays below 2.78/DT
+# (T < 1600 N·m per wheel at 1 kg m²) and the tyre's relaxation mode (about 180 rad/s)
+DT = 2e-3               # s
 V_STOP = 1.0            # m/s: below this the vehicle is taken as stopped
 LOCK_SLIP = 0.5         # a wheel with more slip than this is locked
-OMEGA_EPS = 1.0         # rad/s, smoothing of the brake torque's sign
+OMEGA_EPS = 1.2         # rad/s, smoothing of the brake torque's sign
 MIN_LAG = 2e-3          # s, floor of the hydraulic lag (an ideal step is not integrable)
 N_STATE = 12            # s, v, z, z', θ, θ', ω1, ω2, u1, u2, p1, p2
 STATE_NAMES = ("s", "v", "z", "zd", "pitch", "pitch_rate", "omega_f", "omega_r", "u_f",
@@ -247,7 +250,9 @@ CHUNK = 512             # steps per compiled call (the stop is checked between c
 
 @lru_cache(maxsize=4)
 def _integrator(n: int) -> ca.Function:
-    return step_function().mapaccum("stop_run", n)
+    """``n`` steps as one call, compiled to C once per machine (cached library; the
+    CasADi virtual machine without a compiler)."""
+    return compiled(step_function().mapaccum("stop_run", n))
 
 
 @dataclass
