@@ -1,0 +1,132 @@
+"""Braking in studies: the example study end to end (the front share a decision
+variable, verified by the stop simulation), a sizing input as a variable, and bad
+braking inputs (one line, exit 2, nothing written)."""
+
+import json
+import re
+
+import pytest
+
+from conftest import ROOT
+from suspopt.cli import main
+
+EXAMPLE = (ROOT / "studies" / "minicar_brakes.toml").read_text().replace(
+    '"../hardpoints/', f'"{ROOT}/hardpoints/')
+FF, H, L = 0.5, 0.35, 2.35
+
+
+def run(tmp_path, text, name="study.toml"):
+    f = tmp_path / name
+    f.write_text(text)
+    out = tmp_path / "out"
+    code = main(["run", str(f), "--out", str(out), "--quiet"])
+    doc = json.loads((out / "results.json").read_text()) if (out / "results.json").exists() \
+        else None
+    return code, doc
+
+
+def test_example_study_meets_its_targets_and_verifies(tmp_path):
+    code, doc = run(tmp_path, EXAMPLE)
+    assert code == 0, doc and doc["targets"]
+    assert doc["status"] == "optimal"
+    share = doc["variables"][0]["optimised"]
+    # the shortest stop on mu = 1 with the front first up to mu = 1 (+0.01 of margin):
+    # the ideal share (b + h mu)/L at mu = 1, laden and unladen alike (one CG)
+    assert share == pytest.approx((FF * L + H * 1.0) / L + 0.01, abs=1e-6)
+    t = {x["name"]: x for x in doc["targets"]}
+    assert all(x["pass"] for x in t.values())
+    # the front-lock line at that share: mu b / (beta L - mu h)
+    j = FF * L / (share * L - H)
+    for name in ("braking.max_decel_g", "braking.max_decel_g@unladen"):
+        assert t[name]["predicted"] == pytest.approx(j, rel=1e-6)
+        assert t[name]["verified"] == pytest.approx(j, abs=0.01)     # the lock test
+    # the stop simulation has drag and rolling resistance that the closed form leaves
+    # out: it stops shorter, by less than their share of the deceleration
+    d = t["braking.distance_m"]
+    assert d["verified"] < d["predicted"] < 1.03 * d["verified"]
+    # seed 001 ch. 6: about 780 N m a front wheel at 1 g, 57 bar, a 20 mm master cylinder
+    assert t["braking.line_pressure_bar"]["verified"] == pytest.approx(57.0, abs=1.5)
+    assert doc["quantities"]["braking.master_cylinder_bore_mm"] == pytest.approx(20.0, abs=0.3)
+    assert doc["quantities"]["braking.fluid_volume_ratio"] == pytest.approx(
+        7.85e-6 / 4.04e-6, rel=0.01)
+    # MFDD of the simulated stop: below mu g, above the closed form's decel less 2 %
+    assert 0.97 * j * 9.81 < doc["quantities"]["braking.mfdd_m_per_s2"] < 9.81
+
+
+def test_a_sizing_input_as_a_decision_variable(tmp_path):
+    """The master-cylinder bore moved by IPOPT until the 450 N pedal force makes the line
+    pressure: D = sqrt(4 F τ / (π p)) with p at the limit (seed 001 Eq. 30)."""
+    text = EXAMPLE.replace(
+        '[[variables]]\npath = "brakes.front_share"\nlower = 0.50\nupper = 0.85',
+        '[[variables]]\npath = "brakes.master_cylinder_bore_mm"\nlower = 15.0\nupper = 30.0')
+    text = re.sub(r"\[\[targets\]\].*?(?=\[solver\])", "", text, flags=re.S)
+    text = text.replace("[solver]", '[[targets]]\nquantity = "braking.pedal_force_N"\n'
+                        'equal = 450.0\ntolerance = 5.0\n\n[solver]')
+    code, doc = run(tmp_path, text)
+    assert code == 0, doc and doc["targets"]
+    share = 0.60                                    # the study's own, not moved here
+    m, r, iw = 700.0, 0.343, 1.0
+    jmax = min(FF * L / (share * L - H), (1 - FF) * L / ((1 - share) * L + H))
+    torque = r * share * m * jmax * 9.81 / 2 + iw * jmax * 9.81 / r
+    p = torque / (2 * 0.3 * 2 * 962e-6 * 0.119)
+    bore = (4 * 450.0 * 4.0 / (3.141592653589793 * p)) ** 0.5 * 1000
+    assert doc["variables"][0]["optimised"] == pytest.approx(bore, rel=1e-4)
+
+
+def sub(old, new):
+    def edit(s):
+        assert old in s, old
+        return s.replace(old, new, 1)
+    return edit
+
+
+CASES = [
+    ("unknown brakes key", sub("pad_mu = 0.3", "pad_friction = 0.3"),
+     r"brakes\.pad_friction: unknown key"),
+    ("negative piston area", sub("front_piston_area_mm2 = 962.0",
+                                 "front_piston_area_mm2 = -962.0"),
+     r"brakes\.front_piston_area_mm2: Input should be greater than 0"),
+    ("mu range above 2", sub("mu_range = [0.3, 1.0]", "mu_range = [0.3, 2.5]"),
+     r"braking: .*mu_range \[0\.3, 2\.5\] reaches above a friction of 2"),
+    ("line pressure without sizing", sub("pad_mu = 0.3\n", ""),
+     r"targets\[5\]\.quantity: braking\.line_pressure_bar needs brakes\.pad_mu"),
+    ("no ride rate for the stop", lambda s: s.replace("spring_rate_N_per_mm = 32.9\n", "")
+     .replace("rear_ride_rate_N_per_mm = 16.99\n", ""),
+     r"braking: the stop simulation needs a ride rate"),
+    ("text for a share", sub("front_share = 0.60", 'front_share = "0.6"'),
+     r"brakes\.front_share: '0\.6' is text, not a number"),
+    ("abs as a number", sub("abs = true", "abs = 1.5"), r"braking\.abs"),
+]
+
+
+@pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
+@pytest.mark.parametrize("command", ["check", "run"])
+def test_bad_braking_input(capsys, tmp_path, name, edit, pattern, command):
+    f = tmp_path / "study.toml"
+    f.write_text(edit(EXAMPLE))
+    before = sorted(p.name for p in tmp_path.iterdir())
+    argv = [command, str(f)] + (["--out", str(tmp_path / "out"), "--quiet"]
+                                if command == "run" else ["--quiet"])
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert str(f) in lines[0]
+    assert re.search(pattern, lines[0]), lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_braking_target_without_load_state_mass(capsys, tmp_path):
+    """A study without load states has no mass: a braking target is refused at load."""
+    text = (ROOT / "studies" / "minicar_front_kinematics.toml").read_text().replace(
+        '"../hardpoints/', f'"{ROOT}/hardpoints/')
+    text = text.replace("[solver]", '[braking]\nfront_ride_rate_N_per_mm = 12.6\n\n'
+                        '[[targets]]\nquantity = "braking.max_decel_g"\nmin = 0.5\n\n[solver]')
+    f = tmp_path / "study.toml"
+    f.write_text(text)
+    code = main(["check", str(f), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1
+    assert re.search(r"targets\[7\]\.quantity: braking\.max_decel_g needs "
+                     r"load_states\.design\.mass_kg", err[0]), err[0]
