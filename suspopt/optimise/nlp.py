@@ -90,11 +90,12 @@ def transcribe(problem: Problem) -> _Transcription:
         s = t.scale
         n = v.numel()
         if t.kind == "equal":
-            add(t.name, (v - t.goal) / s, -1.0, 1.0)
+            band = 1.0 - t.margin / s
+            add(t.name, (v - t.goal) / s, -band, band)
             f += ca.sumsqr((v - t.goal) / s) / n
         elif t.kind == "bounds":
-            add(t.name, v / s, -np.inf if t.lower is None else t.lower / s,
-                np.inf if t.upper is None else t.upper / s)
+            add(t.name, v / s, -np.inf if t.lower is None else (t.lower + t.margin) / s,
+                np.inf if t.upper is None else (t.upper - t.margin) / s)
         elif t.kind == "curve":
             f += ca.sumsqr((v - t.curve_at(t.stations)) / s) / n
         else:
@@ -194,7 +195,7 @@ def problem_key(problem: Problem) -> str:
         [(i.path, i.value) for i in problem.inputs],
         [(v.path, v.baseline, v.lower, v.upper, v.tie) for v in problem.variables],
         [(t.name, t.ref.name, t.kind, t.stations.tolist(), t.goal, t.tolerance, t.lower,
-          t.upper, t.weight, None if t.curve is None else [c.tolist() for c in t.curve])
+          t.upper, t.margin, t.weight, None if t.curve is None else [c.tolist() for c in t.curve])
          for t in problem.targets],
         [(a, repr(am.model.options), am.model.pack(am.hardpoints).tolist())
          for a, am in problem.axles.items()],
@@ -252,18 +253,27 @@ def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=No
     return sol, solver.stats()
 
 
-def solve(problem: Problem, progress=None) -> NlpResult:
-    """Transcribe and solve; the best of ``problem.multi_start`` starts is kept."""
+def solve(problem: Problem, progress=None, start: dict[str, float] | None = None
+          ) -> NlpResult:
+    """Transcribe and solve; the best of ``problem.multi_start`` starts is kept.
+    ``start``: values for some variables to start from (a warm start) instead of their
+    baselines; the poses start from the baseline's."""
     t0 = time.perf_counter()
     tr = transcription(problem)
     if tr.n_moves == 0:                           # nothing free: an analysis
         return NlpResult("optimal", problem.values(), _predicted(problem, tr, tr.x0),
                          message="no free variables: analysis", time_s=0.0)
-    starts = [tr.x0] + _scattered_starts(problem, tr)
+    first = tr.x0
+    if start:
+        first = tr.x0.copy()
+        for k, v in enumerate(problem.variables):
+            if v.path in start:
+                first[k] = (start[v.path] - v.baseline) / v.scale
+    starts = [first] + _scattered_starts(problem, tr)
     best = None
     iterations = 0
     for x0 in starts:
-        sol, stats = _ipopt(tr, problem, x0, progress if x0 is tr.x0 else None)
+        sol, stats = _ipopt(tr, problem, x0, progress if x0 is first else None)
         iterations += stats["iter_count"]
         xopt = np.array(sol["x"]).ravel()
         viol = _violation(tr, sol["g"]).max(initial=0.0)
