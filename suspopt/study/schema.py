@@ -182,8 +182,8 @@ class Braking(Strict):
     rolling_radius_mm: float | None = Field(None, gt=100, le=800, description="default: "
                                             "the first axle's loaded radius")
     pitch_inertia_kg_m2: float | None = Field(
-        None, gt=0, le=1e6, description="default: seed 001 Eq. 25, 0.1425·m·l·L with the "
-        "vehicle length L taken as 1.36 wheelbases (the seed's 3.2 m / 2.35 m)")
+        None, gt=0, le=1e6, description="default: seed 001 Eq. 25, 0.1425·m·l·L with "
+        "[vehicle] length_mm (else 1.36 wheelbases, the seed's 3.2 m / 2.35 m)")
     front_ride_rate_N_per_mm: float | None = Field(
         None, gt=0, le=2000, description="per wheel, tyre in series (default: the front "
         "axle's wheel rate from its kinematics in series with its tyre rate)")

@@ -31,9 +31,12 @@ import numpy as np
 from ...dynamics import brake_balance as bb
 from ...dynamics import brake_sizing as bs
 from ...dynamics import braking_distance as bd
+from ...dynamics import springs
 from ...dynamics import stop_simulation as sim
+from ...dynamics import vehicle as vehicle_data
 from ...dynamics.tyre_longitudinal import MagicFormula
 from ..quantities import Quantity, register
+from . import ride
 
 KMH = 1 / 3.6
 LENGTH_PER_WHEELBASE = 3.2 / 2.35      # seed 001: vehicle length over wheelbase (Eq. 25)
@@ -125,9 +128,9 @@ def _ride_rate(ctx, state, axle):
     if _finite(r):
         return r
     if axle in ctx.problem.axles and _finite(ctx.input(f"axle.{axle}.spring_rate_N_per_mm")):
-        kw = float(ctx.metric(axle, "wheel_rate_N_per_mm", 0.0, state))
+        kw = float(ride.wheel_rate(ctx, axle, state))
         kt = ctx.input(f"axle.{axle}.tyre_rate_N_per_mm")
-        return kw * kt / (kw + kt) if _finite(kt) else kw
+        return float(springs.series_rate(kw, kt)) if _finite(kt) else kw
     return None
 
 
@@ -152,7 +155,8 @@ def _anti(ctx, state, axle, key, metric):
 
 def stop_vehicle(ctx, state) -> sim.StopVehicle:
     """The stop simulation's vehicle at a load state, from the study's inputs (numeric
-    context). An axle without ride rate takes the other's (the steady loads, which
+    context). Ride rates: the ride set's wheel rate at the load state in series with
+    the tyre (or [braking]'s). An axle without ride rate takes the other's (the steady loads, which
     decide the locking, do not depend on them); without any damping, a damping ratio
     of 0.3 of each axle's bounce."""
     m, ff, h, L = _state(ctx, state)
@@ -170,7 +174,9 @@ def stop_vehicle(ctx, state) -> sim.StopVehicle:
          2 * DEFAULT_DAMPING_RATIO * math.sqrt(k[a] * corner[a]) for a in k}
     iy = ctx.input("braking.pitch_inertia_kg_m2")
     if not _finite(iy):
-        iy = 0.1425 * m * L * LENGTH_PER_WHEELBASE * L
+        length = ctx.input("vehicle.length_mm")
+        length = length if _finite(length) else LENGTH_PER_WHEELBASE * L * 1000
+        iy = vehicle_data.pitch_inertia_kg_m2(m, L * 1000, length)
     ad = _anti(ctx, state, "front", "anti_dive_pct", "anti_dive_pct")
     al = _anti(ctx, state, "rear", "anti_lift_pct", "anti_lift_pct")
     return sim.StopVehicle(
