@@ -44,7 +44,7 @@ def suspopt_stop(veh, hw, cmd):
 
 def scipy_stop(veh, hw, cmd, method):
     f = sim.rhs_function()
-    P = sim._params(veh, hw, DRY, 1.0, cmd)
+    P = sim.params_vector(veh, hw, DRY, 1.0, cmd)
     x0 = sim.initial_state(veh, 100 / 3.6, cmd)[:sim.N_STATE]
     mode = np.zeros(2)
 

@@ -276,7 +276,13 @@ def test_casadi_derivatives_against_finite_differences():
                       bd.mfdd(27.78, j * G, 0.3, 0.2, 0.06),
                       bb.braking_efficiency(share, mu, ff, h, L, 0.03),
                       bd.distance_resisted(27.78, 0.0, j * G, 700.0, 0.3, 0.2, 0.69, 1.2,
-                                           0.006, 0.03))
+                                           0.006, 0.03),
+                      # the line pressure of the front callipers (bar) and the bore (mm)
+                      bs.line_pressure(0.343 * share * 700 * j * G / 2, 2, 0.3,
+                                       2 * 962e-6 * h / 0.35, 0.119) / 1e5,
+                      1000 * bs.master_cylinder_bore(
+                          bs.line_pressure(0.343 * share * 700 * j * G / 2, 2, 0.3,
+                                           2 * 962e-6 * h / 0.35, 0.119), 450.0, 4.0))
     f = ca.Function("f", [x], [outs])
     J = ca.Function("J", [x], [ca.jacobian(outs, x)])
     for x0 in ([0.70, 0.9, 0.35, 0.5], [0.58, 0.9, 0.35, 0.5], [0.66, 0.4, 0.5, 0.55]):

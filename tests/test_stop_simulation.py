@@ -146,7 +146,7 @@ def test_rk4_against_scipy_on_the_same_equations():
     cmd = sim.BrakeCommand(sim.line_pressure_for_decel(0.8, 0.7, veh, hw), 0.2, 0.2)
     r = sim.simulate_stop(veh, hw, cmd, V100, 1.0)
     f = sim.rhs_function()
-    P = sim._params(veh, hw, DRY, 1.0, cmd)
+    P = sim.params_vector(veh, hw, DRY, 1.0, cmd)
     x0 = sim.initial_state(veh, V100, cmd)[:sim.N_STATE]
     ev = lambda t, x: x[1] - 3.0  # noqa: E731
     ev.terminal = True

@@ -21,7 +21,9 @@ Model (one wheel model per axle carrying both wheels, straight line, symmetric):
   ``rear_ratio`` through first-order lags τ; torque per wheel T = K·p (Eq. 29 of seed
   001 or seed 000's CarSim coefficients 650/320 N·m/MPa);
 - ABS (optional, seed 000): per axle, reduce (dump, dp/dt = -p/τ_dump) above
-  ``abs_slip_high``, hold between, increase (normal lag) below ``abs_slip_low``.
+  ``abs_slip_high``, hold between, increase (normal lag) below ``abs_slip_low``; off
+  below ``ABS_MIN_SPEED`` (the relaxed tyre is barely damped at walking pace, and
+  production ABS stops controlling there too).
 
 The right-hand side is written once (:func:`rhs_function`, CasADi SX) and integrated by a
 fixed-step RK4 built as a CasADi Function and repeated with ``mapaccum``, so the whole
@@ -50,6 +52,7 @@ DT = 2e-3               # s
 V_STOP = 1.0            # m/s: below this the vehicle is taken as stopped
 LOCK_SLIP = 0.5         # a wheel with more slip than this is locked
 OMEGA_EPS = 1.2         # rad/s, smoothing of the brake torque's sign
+ABS_MIN_SPEED = 2.5     # m/s: ABS control ends below this (9 km/h), as in production units
 MIN_LAG = 2e-3          # s, floor of the hydraulic lag (an ideal step is not integrable)
 N_STATE = 12            # s, v, z, z', θ, θ', ω1, ω2, u1, u2, p1, p2
 STATE_NAMES = ("s", "v", "z", "zd", "pitch", "pitch_rate", "omega_f", "omega_r", "u_f",
@@ -113,6 +116,14 @@ class BrakeCommand:
     abs_dump_time: float = 0.03
 
 
+def anti_slopes(anti_dive_pct, anti_lift_pct, share, cg_height, wheelbase):
+    """tan θ of the front and rear side-view force lines from the anti-dive and
+    (rear, braking) anti-lift percentages, which count them against the load transfer
+    of each axle's braking share: AD = 100·β·(L/h)·tan θ1 (DESIGN.md's metrics)."""
+    return (anti_dive_pct / 100 * cg_height / (wheelbase * max(share, 1e-6)),
+            anti_lift_pct / 100 * cg_height / (wheelbase * max(1 - share, 1e-6)))
+
+
 def rear_ratio_for_share(share, vehicle: StopVehicle, brakes: BrakeHardware):
     """Rear delivery ratio that makes the front share of the *tyre* braking force β in a
     steady stop: per wheel T = R·(F_axle/2) + I_w·a/R, so T1/T2 = (β·m + 2·I_w/R²) /
@@ -137,7 +148,7 @@ _P_NAMES = ("m", "ff", "h", "L", "Iy", "k1", "k2", "c1", "c2", "tan1", "tan2", "
             "tau", "t_r", "t_b", "p1", "t_hold", "rate", "tau_dump")
 
 
-def _params(vehicle: StopVehicle, brakes: BrakeHardware, tyre: MagicFormula, mu: float,
+def params_vector(vehicle: StopVehicle, brakes: BrakeHardware, tyre: MagicFormula, mu: float,
             cmd: BrakeCommand) -> np.ndarray:
     v, b = vehicle, brakes
     vals = dict(m=v.mass, ff=v.front_fraction, h=v.cg_height, L=v.wheelbase,
@@ -240,7 +251,8 @@ def step_function() -> ca.Function:
         md = mode[i]
         nxt = ca.if_else(slip > high, 2.0, ca.if_else(slip < low, 0.0,
                                                       ca.if_else(md > 1.5, 1.0, md)))
-        new_modes.append(ca.if_else(abs_on > 0.5, nxt, 0.0))
+        new_modes.append(ca.if_else(ca.logic_and(abs_on > 0.5, x[1] > ABS_MIN_SPEED),
+                                    nxt, 0.0))
     Xn = ca.vertcat(xn, *new_modes, t + h, abs_on, high, low)
     return ca.Function("stop_step", [X, P], [Xn, y])
 
@@ -265,6 +277,7 @@ class StopResult:
     distance: float                  # m, to rest (nan when it did not stop)
     stop_time: float                 # s
     locks: dict[str, float] = field(default_factory=dict)   # axle -> first lock time (s)
+    mass: float = 1.0                # kg, for the deceleration in g
 
     @property
     def speed(self):
@@ -286,8 +299,6 @@ class StopResult:
             return None
         return min(self.locks, key=self.locks.get)
 
-    mass: float = 1.0
-
 
 def simulate_stop(vehicle: StopVehicle, brakes: BrakeHardware, cmd: BrakeCommand,
                   speed: float, mu: float, tyre: MagicFormula = DRY,
@@ -298,7 +309,7 @@ def simulate_stop(vehicle: StopVehicle, brakes: BrakeHardware, cmd: BrakeCommand
     if t_end is None:
         t_end = cmd.reaction_time + cmd.build_up_time + cmd.hold_time + \
             5 * brakes.time_constant + speed / (max(mu, 0.05) * G / 3) + 0.5
-    P = _params(vehicle, brakes, tyre, mu, cmd)
+    P = params_vector(vehicle, brakes, tyre, mu, cmd)
     Pt = np.tile(P[:, None], (1, CHUNK))
     X = initial_state(vehicle, speed, cmd)
     xs, ys = [X[:, None]], []

@@ -179,12 +179,12 @@ def stop_vehicle(ctx, state) -> sim.StopVehicle:
         iy = vehicle_data.pitch_inertia_kg_m2(m, L * 1000, length)
     ad = _anti(ctx, state, "front", "anti_dive_pct", "anti_dive_pct")
     al = _anti(ctx, state, "rear", "anti_lift_pct", "anti_lift_pct")
+    tan1, tan2 = sim.anti_slopes(ad, al, share, h, L)
     return sim.StopVehicle(
         mass=m, front_fraction=ff, cg_height=h, wheelbase=L, pitch_inertia=iy,
         ride_rate_front=2 * k["front"], ride_rate_rear=2 * k["rear"],
         damping_front=2 * c["front"], damping_rear=2 * c["rear"],
-        anti_dive_slope=ad / 100 * h / (L * max(share, 1e-6)),
-        anti_lift_slope=al / 100 * h / (L * max(1 - share, 1e-6)),
+        anti_dive_slope=tan1, anti_lift_slope=tan2,
         wheel_radius=ctx.input("braking.rolling_radius_mm") / 1000,
         wheel_inertia=ctx.input("braking.wheel_inertia_kg_m2"),
         drag_area=ctx.input("braking.drag_area_m2"),
