@@ -63,7 +63,8 @@ def test_ideal_parabola():
         a_, b_ = (1 - FF) * L, FF * L
         assert (f1 + f2) ** 2 - m * G * (f1 * a_ / H - f2 * b_ / H) == pytest.approx(
             0.0, abs=1e-6 * (f1 + f2) ** 2)
-        assert abs(float(bb.ideal_parabola_residual(1.1 * f1, f2, m, FF, H, L))) > 1e-3 * f1 ** 2
+        off = float(bb.ideal_parabola_residual(1.1 * f1, f2, m, FF, H, L))
+        assert abs(off) > 1e-3 * f1 ** 2
 
 
 def test_seed001_ideal_distribution():
@@ -242,7 +243,8 @@ def test_distance_with_resistances(drag, roll, grade_pct, t_r, t_b):
     got = float(bd.distance_resisted(V, 1.0, ab, m, t_r, t_b, drag, 1.2, roll, al))
     assert got == pytest.approx(sol.y_events[0][0][0], abs=1e-4)
     if drag == 0 and roll == 0 and grade_pct == 0:
-        assert got == pytest.approx(float(bd.distance_to_speed(V, 1.0, ab, t_r, t_b)), abs=1e-6)
+        plain = float(bd.distance_to_speed(V, 1.0, ab, t_r, t_b))
+        assert got == pytest.approx(plain, abs=1e-6)
 
 
 # -- seed 001 ch. 6 brake sizing --------------------------------------------------------

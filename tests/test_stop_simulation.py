@@ -101,7 +101,8 @@ def test_lock_test_finds_the_closed_form_limit(share, mu):
     veh = minicar()
     hw = hardware(veh, share)
     j = float(bb.max_decel_g(share, mu, 0.5, 0.35, 2.35))
-    lt = sim.lock_test(veh, hw, share, V100, mu, sim.line_pressure_for_decel(j, share, veh, hw))
+    p = sim.line_pressure_for_decel(j, share, veh, hw)
+    lt = sim.lock_test(veh, hw, share, V100, mu, p)
     assert lt.axle == ("front" if bb.locking_order(share, mu, 0.5, 0.35, 2.35) > 0 else "rear")
     assert lt.decel_g == pytest.approx(j, rel=0.01)
 

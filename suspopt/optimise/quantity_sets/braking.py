@@ -47,7 +47,8 @@ VERIFY_MU_SAMPLES = 3                  # lock tests across mu_range per load sta
 # -- the inputs ---------------------------------------------------------------------------
 def _state(ctx, state):
     s = ctx.problem.state(state)
-    return (ctx.input(f"load_states.{s}.mass_kg"), ctx.input(f"load_states.{s}.front_fraction"),
+    return (ctx.input(f"load_states.{s}.mass_kg"),
+            ctx.input(f"load_states.{s}.front_fraction"),
             ctx.input(f"load_states.{s}.cg_height_mm") / 1000,
             ctx.input("vehicle.wheelbase_mm") / 1000)
 
@@ -156,8 +157,8 @@ def _anti(ctx, state, axle, key, metric):
 def stop_vehicle(ctx, state) -> sim.StopVehicle:
     """The stop simulation's vehicle at a load state, from the study's inputs (numeric
     context). Ride rates: the ride set's wheel rate at the load state in series with
-    the tyre (or [braking]'s). An axle without ride rate takes the other's (the steady loads, which
-    decide the locking, do not depend on them); without any damping, a damping ratio
+    the tyre (or [braking]'s). An axle without ride rate takes the other's (the steady
+    loads, which decide the locking, do not depend on them); without any damping, a damping ratio
     of 0.3 of each axle's bounce."""
     m, ff, h, L = _state(ctx, state)
     share = ctx.input("brakes.front_share")
