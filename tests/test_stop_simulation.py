@@ -89,20 +89,27 @@ def test_steady_load_transfer_is_the_closed_forms():
         static = veh.mass * G * 0.5
         assert r.outputs["fz_f"][k] - static == pytest.approx(fx * 0.35 / 2.35, rel=2e-3)
         assert r.outputs["fz_r"][k] - static == pytest.approx(-fx * 0.35 / 2.35, rel=2e-3)
+        # the springs carry what the linkage does not: δ1 - δ2 = L·θ
+        f1, f2 = r.outputs["fx_f"][k], r.outputs["fx_r"][k]
+        d1 = (fx * 0.35 / 2.35 - f1 * ad) / veh.ride_rate_front
+        d2 = (-fx * 0.35 / 2.35 + f2 * veh.anti_lift_slope) / veh.ride_rate_rear
+        assert r.pitch_deg[k] == pytest.approx(math.degrees((d1 - d2) / 2.35), rel=5e-3)
         pitches.append(r.pitch_deg[k])
     assert pitches[1] < pitches[0] and pitches[0] > 0          # nose down, less with anti
 
 
-@pytest.mark.parametrize("share,mu", [(0.70, 1.0), (0.659, 1.0), (0.62, 1.0), (0.50, 0.3),
-                                      (0.659, 0.3), (0.66, 0.65)])
-def test_lock_test_finds_the_closed_form_limit(share, mu):
+@pytest.mark.parametrize("share,mu,grade_pct", [(0.70, 1.0, 0), (0.659, 1.0, 0),
+                                                (0.62, 1.0, 0), (0.50, 0.3, 0),
+                                                (0.659, 0.3, 0), (0.66, 0.65, 0),
+                                                (0.70, 0.8, 10), (0.60, 0.8, -8)])
+def test_lock_test_finds_the_closed_form_limit(share, mu, grade_pct):
     """A slowly rising pressure: the first axle to lock is the closed forms' and at the
-    deceleration its lock line gives (within 1 %)."""
-    veh = minicar()
+    deceleration its lock line gives (within 1 %), on the level and on grades."""
+    gr = math.atan(grade_pct / 100)
+    veh = minicar(grade=gr)
     hw = hardware(veh, share)
-    j = float(bb.max_decel_g(share, mu, 0.5, 0.35, 2.35))
-    p = sim.line_pressure_for_decel(j, share, veh, hw)
-    lt = sim.lock_test(veh, hw, share, V100, mu, p)
+    j = float(bb.max_decel_g(share, mu, 0.5, 0.35, 2.35, gr))
+    lt = sim.lock_test(veh, hw, share, V100, mu, j)
     assert lt.axle == ("front" if bb.locking_order(share, mu, 0.5, 0.35, 2.35) > 0 else "rear")
     assert lt.decel_g == pytest.approx(j, rel=0.01)
 

@@ -13,7 +13,9 @@ Model (one wheel model per axle carrying both wheels, straight line, symmetric):
   U2 = k2·δ2 + c2·δ2' - F_x2·tan θ2, m·z'' = U1 + U2 and
   I_y·θ'' = (F_x1 + F_x2)·h - a·U1 + b·U2; normal loads F_zi = static_i + U_i. In the
   steady state U1 = (F_x1 + F_x2)·h/L: the load transfer of the closed forms, whatever
-  the anti-dive (which changes how the body pitches, not the loads);
+  the anti-dive (which changes how the body pitches, not the loads); the static
+  loads are the weight's normal component m·g·cos α·(b, a)/L, the slope's moment
+  entering through the tyre forces that hold it;
 - wheels: 2·I_w·dω/dt = F_x·R - 2·T·tanh(ω/ω_ε) (the brake cannot drive the wheel
   backwards); tyre force from the relaxed slip (:mod:`.tyre_longitudinal`);
 - brakes: the master-cylinder pressure command (reaction, linear build-up, hold, an
@@ -134,8 +136,9 @@ def rear_ratio_for_share(share, vehicle: StopVehicle, brakes: BrakeHardware):
 
 
 def line_pressure_for_decel(decel_g, share, vehicle: StopVehicle, brakes: BrakeHardware):
-    """Front line pressure (Pa) for a steady deceleration (g) from the tyres with front
-    force share β: T1 = R·β·m·j·g/2 + I_w·j·g/R per wheel."""
+    """Front line pressure (Pa) for a steady deceleration (g) by the tyres' braking
+    force alone (no grade, no drag) with front force share β:
+    T1 = R·β·m·j·g/2 + I_w·j·g/R per wheel."""
     a = decel_g * G
     t1 = vehicle.wheel_radius * share * vehicle.mass * a / 2 + \
         vehicle.wheel_inertia * a / vehicle.wheel_radius
@@ -176,16 +179,19 @@ def _equations(t, x, mode, P):
     d1d, d2d = -zd + a * thd, -zd - b * thd
     g1 = p["mu"] * shape(u1 / p["sigma"], p["B"], p["C"], p["E"])    # F_x / F_z
     g2 = p["mu"] * shape(u2 / p["sigma"], p["B"], p["C"], p["E"])
+    # the weight's normal component; the slope's moment comes in through the tyre
+    # forces, which hold it (at rest on a grade F = -m·g·sin α gives the seed's
+    # m·g·(b·cos α - h·sin α)/L)
     w0 = m * G / L
-    s1 = w0 * (b * cg - h * sg) + p["k1"] * d1 + p["c1"] * d1d     # static + spring
-    s2 = w0 * (a * cg + h * sg) + p["k2"] * d2 + p["c2"] * d2d
+    s1 = w0 * b * cg + p["k1"] * d1 + p["c1"] * d1d     # static + spring
+    s2 = w0 * a * cg + p["k2"] * d2 + p["c2"] * d2d
     # F_z1 = s1 + tan θ1·g1·F_z1 (the linkage carries part of the load): solved exactly,
     # the Magic Formula being linear in the load
     fz1 = ca.fmax(s1, 0) / (1 - p["tan1"] * g1)
     fz2 = ca.fmax(s2, 0) / (1 + p["tan2"] * g2)
     fx1, fx2 = g1 * fz1, g2 * fz2
-    U1 = fz1 - w0 * (b * cg - h * sg)
-    U2 = fz2 - w0 * (a * cg + h * sg)
+    U1 = fz1 - w0 * b * cg
+    U2 = fz2 - w0 * a * cg
     moving = ca.if_else(v > 0, 1.0, 0.0)
     resist = 0.5 * p["rho"] * p["cxs"] * v ** 2 / m + p["f"] * G * cg + G * sg
     vd = -(fx1 + fx2) / m - resist * moving
@@ -366,8 +372,9 @@ def _result(Xs: np.ndarray, Ys: np.ndarray, vehicle: StopVehicle) -> StopResult:
 class LockTest:
     """Where the first wheel locks in a slowly rising pressure: the axle (None: none
     locked), and at the peak of its tyre force on the way to the lock: the deceleration
-    (g) that force means at the design's force split (F_x,axle / (share·m·g), the
-    closed forms' measure), the tyre deceleration actually reached (g; the callipers
+    (g) that force means at the design's force split (F_x,axle / (share·m·g) + sin α,
+    the closed forms' measure), the deceleration actually reached (g, tyres and
+    grade; the callipers
     split torque, and near its peak the locking wheel spends torque on spinning down, so
     the other axle's share rises) and the front line pressure (Pa)."""
 
@@ -379,12 +386,15 @@ class LockTest:
 
 
 def lock_test(vehicle: StopVehicle, brakes: BrakeHardware, share: float, speed: float,
-              mu: float, expected_pressure: float, tyre: MagicFormula = DRY,
+              mu: float, expected_decel_g: float, tyre: MagicFormula = DRY,
               start: float = 0.85, rate: float = 0.15) -> LockTest:
-    """Ramp the pressure to ``start`` × the expected lock pressure in 0.3 s, hold 0.4 s
-    (the pitch settles), then raise it by ``rate`` × that pressure per second until a
-    wheel locks. ``expected_pressure`` only paces the test: the lock is found, not
-    assumed. ``brakes`` should realise ``share`` (:func:`with_share`)."""
+    """Ramp the pressure to ``start`` × the pressure of the expected lock deceleration
+    (g, grade included) in 0.3 s, hold 0.4 s (the pitch settles), then raise it by
+    ``rate`` × that pressure per second until a wheel locks. The expectation only paces
+    the test: the lock is found, not assumed. ``brakes`` should realise ``share``
+    (:func:`with_share`)."""
+    expected_pressure = line_pressure_for_decel(
+        expected_decel_g - math.sin(vehicle.grade), share, vehicle, brakes)
     cmd = BrakeCommand(pressure=start * expected_pressure, build_up_time=0.3,
                        hold_time=0.4, rate=rate * expected_pressure)
     t_end = 0.7 + (2.0 - start) / rate
@@ -397,8 +407,9 @@ def lock_test(vehicle: StopVehicle, brakes: BrakeHardware, share: float, speed: 
     fx = r.outputs[f"fx_{axle[0]}"][:k_lock + 1]
     k = int(np.argmax(fx))
     part = share if axle == "front" else 1 - share
-    return LockTest(axle, float(fx[k] / (part * vehicle.mass * G)), float(r.decel_g[k]),
-                    float(r.states["p_f"][k]), r)
+    slope = math.sin(vehicle.grade)            # gravity's share of the deceleration
+    return LockTest(axle, float(fx[k] / (part * vehicle.mass * G)) + slope,
+                    float(r.decel_g[k]) + slope, float(r.states["p_f"][k]), r)
 
 
 def with_share(vehicle: StopVehicle, brakes: BrakeHardware, share: float) -> BrakeHardware:

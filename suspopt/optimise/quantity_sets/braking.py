@@ -217,13 +217,13 @@ def _tyre(ctx) -> MagicFormula:
 @lru_cache(maxsize=256)
 def _lock(vehicle, hw, tyre, share, speed, mu, grade) -> sim.LockTest:
     args = (share, mu, vehicle.front_fraction, vehicle.cg_height, vehicle.wheelbase, grade)
-    p = sim.line_pressure_for_decel(float(bb.max_decel_g(*args)), share, vehicle, hw)
-    return sim.lock_test(vehicle, hw, share, speed, mu, p, tyre)
+    return sim.lock_test(vehicle, hw, share, speed, mu, float(bb.max_decel_g(*args)), tyre)
 
 
 @lru_cache(maxsize=64)
 def _stop(vehicle, hw, tyre, share, speed, mu, decel_g, t_r, t_b, use_abs) -> sim.StopResult:
-    p = sim.line_pressure_for_decel(decel_g, share, vehicle, hw)
+    # the tyres' part of the deceleration: the grade's is gravity's
+    p = sim.line_pressure_for_decel(decel_g - math.sin(vehicle.grade), share, vehicle, hw)
     cmd = sim.BrakeCommand(pressure=p, reaction_time=t_r, build_up_time=t_b, abs=use_abs)
     return sim.simulate_stop(vehicle, hw, cmd, speed, mu, tyre)
 
