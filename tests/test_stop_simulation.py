@@ -164,3 +164,16 @@ def test_rk4_against_scipy_on_the_same_equations():
     s_rk4 = float(np.interp(-3.0, -r.speed, r.states["s"]))
     assert s_rk4 == pytest.approx(s_ref, abs=0.01)
     assert not math.isnan(r.distance)
+
+
+def test_seed001_straight_line_braking_simulated():
+    """Seed 001 §5.4: from 90 km/h at the 1 g grip limit (μ = 1, the ideal 65 % split,
+    unladen 625 kg) about 37 m; here with a 0.4 s build-up (the digest's reading of the
+    extra 5 m over 31.9 m), the seed 000 brake lag and ABS."""
+    veh = minicar(mass=625.0, pitch_inertia=0.1425 * 625 * 2.35 * 3.2)
+    share = float(bb.ideal_front_share(1.0, 0.5, 0.35, 2.35))
+    hw = hardware(veh, share)
+    p = sim.line_pressure_for_decel(1.0, share, veh, hw)
+    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.4, abs=True), 25.0, 1.0)
+    assert r.distance == pytest.approx(37.0, abs=2.0)
+    assert not r.locks
