@@ -23,7 +23,7 @@ and heave, anti-dive from the kinematics, Magic Formula slip, brake lag):
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from dataclasses import replace
 
 import casadi as ca
 import numpy as np
@@ -42,6 +42,7 @@ KMH = 1 / 3.6
 LENGTH_PER_WHEELBASE = 3.2 / 2.35      # seed 001: vehicle length over wheelbase (Eq. 25)
 DEFAULT_DAMPING_RATIO = 0.3            # only when no damping is given anywhere
 VERIFY_MU_SAMPLES = 3                  # lock tests across mu_range per load state
+LOCK_TEST_KMH = 100.0                  # lowest start speed of a lock test
 
 
 # -- the inputs ---------------------------------------------------------------------------
@@ -214,38 +215,36 @@ def _tyre(ctx) -> MagicFormula:
                         ctx.input("braking.relaxation_length_mm") / 1000)
 
 
-@lru_cache(maxsize=256)
-def _lock(vehicle, hw, tyre, share, speed, mu, grade) -> sim.LockTest:
-    args = (share, mu, vehicle.front_fraction, vehicle.cg_height, vehicle.wheelbase, grade)
-    return sim.lock_test(vehicle, hw, share, speed, mu, float(bb.max_decel_g(*args)), tyre)
-
-
-@lru_cache(maxsize=64)
-def _stop(vehicle, hw, tyre, share, speed, mu, decel_g, t_r, t_b, use_abs) -> sim.StopResult:
-    # the tyres' part of the deceleration: the grade's is gravity's
-    p = sim.line_pressure_for_decel(decel_g - math.sin(vehicle.grade), share, vehicle, hw)
-    cmd = sim.BrakeCommand(pressure=p, reaction_time=t_r, build_up_time=t_b, abs=use_abs)
-    return sim.simulate_stop(vehicle, hw, cmd, speed, mu, tyre)
-
-
 def _setup(ctx, state):
     v = stop_vehicle(ctx, state)
     return v, stop_hardware(ctx, v), _tyre(ctx), ctx.input("brakes.front_share")
 
 
 def lock_test_at(ctx, state, mu) -> sim.LockTest:
-    v, hw, tyre, share = _setup(ctx, state)
-    return _lock(v, hw, tyre, share, ctx.input("braking.speed_kmh") * KMH, float(mu),
-                 v.grade)
+    """The lock test at a load state and friction, once per verification context. From
+    the study's speed, or 100 km/h if that is lower (the lock must come before the stop;
+    the quasi-static limit does not depend on speed)."""
+    def build():
+        v, hw, tyre, share = _setup(ctx, state)
+        j = float(bb.max_decel_g(share, mu, v.front_fraction, v.cg_height, v.wheelbase,
+                                 v.grade))
+        speed = max(ctx.input("braking.speed_kmh"), LOCK_TEST_KMH) * KMH
+        return replace(sim.lock_test(v, hw, share, speed, float(mu), j, tyre), result=None)
+    return ctx.memo(("braking.lock", ctx.problem.state(state), float(mu)), build)
 
 
 def stop_at(ctx, state, fraction=1.0) -> sim.StopResult:
-    """The study's stop, the driver asking for ``fraction`` of the predicted limit."""
-    v, hw, tyre, share = _setup(ctx, state)
-    speed, t_r, t_b, _ = _stop_args(ctx)
-    j = float(_max_decel(ctx, state)) * fraction
-    return _stop(v, hw, tyre, share, speed, ctx.input("braking.mu"), j, t_r, t_b,
-                 ctx.input("braking.abs") > 0.5)
+    """The study's stop, the driver asking for ``fraction`` of the predicted limit (its
+    tyres' part: the grade's is gravity's), once per verification context."""
+    def build():
+        v, hw, tyre, share = _setup(ctx, state)
+        speed, t_r, t_b, _ = _stop_args(ctx)
+        j = float(_max_decel(ctx, state)) * fraction
+        p = sim.line_pressure_for_decel(j - math.sin(v.grade), share, v, hw)
+        cmd = sim.BrakeCommand(pressure=p, reaction_time=t_r, build_up_time=t_b,
+                               abs=ctx.input("braking.abs") > 0.5)
+        return sim.simulate_stop(v, hw, cmd, speed, ctx.input("braking.mu"), tyre)
+    return ctx.memo(("braking.stop", ctx.problem.state(state), fraction), build)
 
 
 # -- verifications ------------------------------------------------------------------------
