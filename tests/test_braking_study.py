@@ -35,6 +35,13 @@ def test_example_study_meets_its_targets_and_verifies(tmp_path):
     assert share == pytest.approx((FF * L + H * 1.0) / L + 0.01, abs=1e-6)
     t = {x["name"]: x for x in doc["targets"]}
     assert all(x["pass"] for x in t.values())
+    # the rear piston that makes the rear run at line pressure at that split (laden):
+    # T1/T2 = (beta m + 2 I/R^2)/((1 - beta) m + 2 I/R^2), T = n mu_b p A r_e
+    e = 2 * 1.0 / 0.343 ** 2
+    area = 2 * 962.0 * ((1 - share) * 700 + e) / (share * 700 + e)
+    assert doc["variables"][1]["optimised"] == pytest.approx(area, rel=1e-4)
+    assert doc["quantities"]["braking.rear_line_pressure_bar"] == pytest.approx(
+        doc["quantities"]["braking.line_pressure_bar"], rel=1e-6)
     # the front-lock line at that share: mu b / (beta L - mu h)
     j = FF * L / (share * L - H)
     for name in ("braking.max_decel_g", "braking.max_decel_g@unladen"):
@@ -47,8 +54,9 @@ def test_example_study_meets_its_targets_and_verifies(tmp_path):
     # seed 001 ch. 6: about 780 N m a front wheel at 1 g, 57 bar, a 20 mm master cylinder
     assert t["braking.line_pressure_bar"]["verified"] == pytest.approx(57.0, abs=1.5)
     assert doc["quantities"]["braking.master_cylinder_bore_mm"] == pytest.approx(20.0, abs=0.3)
+    # Eqs. 31-32 with the resized rear piston: 7.85e-6 m3 over 2 c (2 A_front + A_rear)
     assert doc["quantities"]["braking.fluid_volume_ratio"] == pytest.approx(
-        7.85e-6 / 4.04e-6, rel=0.01)
+        7.854e-6 / (2 * 0.7e-3 * (2 * 962e-6 + area * 1e-6)), rel=1e-3)
     # MFDD of the simulated stop: below mu g, above the closed form's decel less 2 %
     assert 0.97 * j * 9.81 < doc["quantities"]["braking.mfdd_m_per_s2"] < 9.81
 
@@ -62,8 +70,12 @@ def test_a_sizing_input_as_a_decision_variable(tmp_path):
     text = re.sub(r"\[\[targets\]\].*?(?=\[solver\])", "", text, flags=re.S)
     text = text.replace("[solver]", '[[targets]]\nquantity = "braking.pedal_force_N"\n'
                         'equal = 450.0\ntolerance = 5.0\n\n[solver]')
+    text = text.replace('[[variables]]                      # the rear piston sized so '
+                        'that no valve is needed\npath = "brakes.rear_piston_area_mm2"\n'
+                        'lower = 400.0\nupper = 2000.0\n', "")
     code, doc = run(tmp_path, text)
     assert code == 0, doc and doc["targets"]
+    assert len(doc["variables"]) == 1
     share = 0.60                                    # the study's own, not moved here
     m, r, iw = 700.0, 0.343, 1.0
     jmax = min(FF * L / (share * L - H), (1 - FF) * L / ((1 - share) * L + H))
@@ -89,7 +101,7 @@ CASES = [
     ("mu range above 2", sub("mu_range = [0.3, 1.0]", "mu_range = [0.3, 2.5]"),
      r"braking: .*mu_range \[0\.3, 2\.5\] reaches above a friction of 2"),
     ("line pressure without sizing", sub("pad_mu = 0.3\n", ""),
-     r"targets\[5\]\.quantity: braking\.line_pressure_bar needs brakes\.pad_mu"),
+     r"targets\[5\]\.quantity: braking\.rear_pressure_ratio needs brakes\.pad_mu"),
     ("no ride rate for the stop", lambda s: s.replace("spring_rate_N_per_mm = 32.9\n", "")
      .replace("rear_ride_rate_N_per_mm = 16.99\n", ""),
      r"braking: the stop simulation needs a ride rate"),

@@ -57,3 +57,20 @@ def caliper_volume(clearance, front_area, rear_area):
 def master_cylinder_volume(bore, pedal_travel, pedal_ratio):
     """Eq. 32: fluid (m³) the master cylinder delivers over the pedal travel (m)."""
     return pedal_travel / pedal_ratio * ca.pi * bore ** 2 / 4
+
+
+def wheel_torque_for_decel(decel, axle_share, mass, radius, wheel_inertia):
+    """Brake torque per wheel (N·m) for a steady deceleration ``decel`` (m/s²) by the
+    tyres: the wheel's half of its axle's braking force times the radius (``axle_share``
+    of the total, two wheels an axle) plus the wheel's spin-down I_w·a/R."""
+    return radius * axle_share * mass * decel / 2 + wheel_inertia * decel / radius
+
+
+def rear_pressure_ratio(share, mass, radius, wheel_inertia, torque_per_pa_front,
+                        torque_per_pa_rear):
+    """Rear calliper pressure over the front's that gives front force share β in every
+    steady stop: T1/T2 = (β·m + 2·I_w/R²)/((1-β)·m + 2·I_w/R²) for any deceleration,
+    p = T/K. Above 1 the split needs more rear pressure than the line's."""
+    e = 2 * wheel_inertia / radius ** 2
+    return torque_per_pa_front / torque_per_pa_rear * ((1 - share) * mass + e) / \
+        (share * mass + e)

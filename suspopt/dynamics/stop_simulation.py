@@ -46,6 +46,7 @@ import numpy as np
 
 from ..kinematics.compiled import compiled
 from .brake_balance import G
+from .brake_sizing import rear_pressure_ratio, wheel_torque_for_decel
 from .tyre_longitudinal import DRY, MagicFormula, shape
 
 # RK4 step: stable while the locked-wheel rate T/(I_w·OMEGA_EPS) stays below 2.78/DT
@@ -130,19 +131,17 @@ def rear_ratio_for_share(share, vehicle: StopVehicle, brakes: BrakeHardware):
     """Rear delivery ratio that makes the front share of the *tyre* braking force β in a
     steady stop: per wheel T = R·(F_axle/2) + I_w·a/R, so T1/T2 = (β·m + 2·I_w/R²) /
     ((1-β)·m + 2·I_w/R²) at any deceleration."""
-    e = 2 * vehicle.wheel_inertia / vehicle.wheel_radius ** 2
-    t_ratio = (share * vehicle.mass + e) / ((1 - share) * vehicle.mass + e)
-    return brakes.torque_per_pa_front / (brakes.torque_per_pa_rear * t_ratio)
+    return float(rear_pressure_ratio(share, vehicle.mass, vehicle.wheel_radius,
+                                     vehicle.wheel_inertia, brakes.torque_per_pa_front,
+                                     brakes.torque_per_pa_rear))
 
 
 def line_pressure_for_decel(decel_g, share, vehicle: StopVehicle, brakes: BrakeHardware):
     """Front line pressure (Pa) for a steady deceleration (g) by the tyres' braking
     force alone (no grade, no drag) with front force share β:
     T1 = R·β·m·j·g/2 + I_w·j·g/R per wheel."""
-    a = decel_g * G
-    t1 = vehicle.wheel_radius * share * vehicle.mass * a / 2 + \
-        vehicle.wheel_inertia * a / vehicle.wheel_radius
-    return t1 / brakes.torque_per_pa_front
+    return wheel_torque_for_decel(decel_g * G, share, vehicle.mass, vehicle.wheel_radius,
+                                  vehicle.wheel_inertia) / brakes.torque_per_pa_front
 
 
 # -- the equations ----------------------------------------------------------------------

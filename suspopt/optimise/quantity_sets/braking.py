@@ -81,12 +81,11 @@ def _torque_per_pa(ctx, axle):
 def _wheel_torque(ctx, state, axle, decel_g):
     """Brake torque per wheel (N·m) for a steady stop at ``decel_g``: R·F_axle/2 plus
     the wheel's spin-down I_w·a/R."""
-    m = _state(ctx, state)[0]
     share = ctx.input("brakes.front_share")
-    part = share if axle == "front" else 1 - share
-    R = ctx.input("braking.rolling_radius_mm") / 1000
-    a = decel_g * bb.G
-    return R * part * m * a / 2 + ctx.input("braking.wheel_inertia_kg_m2") * a / R
+    return bs.wheel_torque_for_decel(decel_g * bb.G, share if axle == "front" else 1 - share,
+                                     _state(ctx, state)[0],
+                                     ctx.input("braking.rolling_radius_mm") / 1000,
+                                     ctx.input("braking.wheel_inertia_kg_m2"))
 
 
 def _line_pressure(ctx, state, axle="front"):
@@ -324,6 +323,20 @@ def _fluid_ratio(ctx, axle, state, z):
     return dv_mc / dv_p
 
 
+def _rear_ratio(ctx, axle, state, z):
+    return _line_pressure(ctx, state, "rear") / _line_pressure(ctx, state)
+
+
+def _capsize(ctx, axle, state, z):
+    return bb.capsize_decel_g(*_state(ctx, state)[1:], _grade(ctx))
+
+
+def _as_float(fn):
+    """The closed form as its own verification (statics with no simulation to run),
+    as a number."""
+    return lambda ctx, axle, state, z: float(fn(ctx, axle, state, z))
+
+
 # -- what each needs ----------------------------------------------------------------------
 def _needs_stop(axle, state):
     return [f"load_states.{state}.mass_kg", f"load_states.{state}.front_fraction",
@@ -375,6 +388,9 @@ for _q in (
     Quantity("braking.rear_line_pressure_bar", "bar", "rear calliper pressure at the "
              "predicted limit", lambda ctx, axle, state, z: _line_pressure(ctx, state, "rear"),
              verify=_verify_pressure("rear"), needs=_sizing("front", "rear")),
+    Quantity("braking.rear_pressure_ratio", "-", "rear calliper pressure over the line's "
+             "for the front share (a proportioning valve gives <= 1; any deceleration)",
+             _rear_ratio, verify=_as_float(_rear_ratio), needs=_sizing("front", "rear")),
     Quantity("braking.master_cylinder_bore_mm", "mm", "master-cylinder bore giving the "
              "line pressure from the pedal force and leverage",
              lambda ctx, axle, state, z: _bore(ctx, state, _line_pressure(ctx, state)),
@@ -388,11 +404,10 @@ for _q in (
                  ctx, state, _verify_pressure("front")(ctx, axle, state, z))),
              needs=_plus(_SIZED, "brakes.master_cylinder_bore_mm", "brakes.pedal_ratio")),
     Quantity("braking.fluid_volume_ratio", "-", "master-cylinder stroke volume over the "
-             "callipers' take-up (>= 1 needed)", _fluid_ratio,
+             "callipers' take-up (>= 1 needed)", _fluid_ratio, verify=_as_float(_fluid_ratio),
              needs=lambda axle, state: list(_FLUID)),
     Quantity("braking.capsize_decel_g", "g", "deceleration at which the rear wheels lift "
-             "off", lambda ctx, axle, state, z: bb.capsize_decel_g(
-                 *_state(ctx, state)[1:], _grade(ctx)),
+             "off", _capsize, verify=_as_float(_capsize),
              needs=lambda axle, state: [f"load_states.{state}.front_fraction",
                                         f"load_states.{state}.cg_height_mm",
                                         "vehicle.wheelbase_mm", "braking.grade_pct"]),
