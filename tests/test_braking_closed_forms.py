@@ -81,13 +81,13 @@ def _lock_by_search(share, mu, ff, h, wb, grade, axle):
     m = 1.0
     a_, b_ = (1 - ff) * wb, ff * wb
 
-    def excess(j):
+    def excess(j):          # numpy arrays or floats
         fb = m * G * (j - math.sin(grade))
         fz1 = m * G * (b_ * math.cos(grade) - h * math.sin(grade) + h * j) / wb
         fz2 = m * G * (a_ * math.cos(grade) + h * math.sin(grade) - h * j) / wb
         return share * fb - mu * fz1 if axle == "front" else (1 - share) * fb - mu * fz2
     js = np.linspace(math.sin(grade) + 1e-9, 3.0, 30001)
-    ex = np.array([excess(j) for j in js])
+    ex = excess(js)
     k = np.argmax(ex >= 0)
     if ex[k] < 0:
         return math.inf
@@ -144,13 +144,14 @@ def test_capsizing_limits():
 
 
 def test_front_lock_margin_over_the_mu_range():
-    """The margin at μ_max is the least over the range (brute force over μ), and its sign
-    is the locking order at every μ below."""
-    for share in (0.60, 0.649, 0.66, 0.72):
-        mus = np.linspace(0.3, 1.0, 71)
-        orders = [bb.locking_order(share, mu, FF, H, L) for mu in mus]
+    """The margin at μ_max is the least over the range, and its sign says whether the
+    front locks first at every μ of the range (brute-force lock searches)."""
+    for share in (0.60, 0.645, 0.655, 0.72):
+        mus = np.linspace(0.3, 1.0, 15)
+        front_first = [_lock_by_search(share, mu, FF, H, L, 0.0, "front")
+                       <= _lock_by_search(share, mu, FF, H, L, 0.0, "rear") for mu in mus]
         margin = float(bb.front_lock_margin(share, 1.0, FF, H, L))
-        assert (margin >= 0) == all(o >= 0 for o in orders)
+        assert (margin >= 0) == all(front_first)
         assert margin == pytest.approx(min(share - (FF * L + H * mu) / L for mu in mus))
 
 
