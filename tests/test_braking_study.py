@@ -142,3 +142,34 @@ def test_braking_target_without_load_state_mass(capsys, tmp_path):
     assert code == 2 and len(err) == 1
     assert re.search(r"targets\[7\]\.quantity: braking\.max_decel_g needs "
                      r"load_states\.design\.mass_kg", err[0]), err[0]
+
+
+def test_nlp_derivatives_against_finite_differences(tmp_path):
+    """The example's NLP (braking targets of the front share and the rear piston):
+    IPOPT's gradient and constraint Jacobian against central differences of f and g,
+    at a share clear of the lock-order switch."""
+    import casadi as ca
+    import numpy as np
+
+    from suspopt.optimise.nlp import transcribe
+    from suspopt.study.loader import load_study
+
+    f = tmp_path / "study.toml"
+    f.write_text(EXAMPLE)
+    problem = load_study(f).problem()
+    tr = transcribe(problem)
+    x = tr.x0.copy()
+    for k, v in enumerate(problem.variables):        # share 0.68, rear piston 1100 mm2
+        x[k] = ({"brakes.front_share": 0.68}.get(v.path, 1100.0) - v.baseline) / v.scale
+    fg = ca.Function("fg", [tr.x], [tr.f, tr.g])
+    d = tr.derivatives
+    grad = np.array(d["grad_f"](x, [])[1]).ravel()
+    jac = np.array(d["jac_g"](x, [])[1])
+    for k in range(len(problem.variables)):
+        e = np.zeros_like(x)
+        e[k] = 1e-6
+        fp, gp = (np.array(a).ravel() for a in fg(x + e))
+        fm, gm = (np.array(a).ravel() for a in fg(x - e))
+        assert grad[k] == pytest.approx((fp[0] - fm[0]) / 2e-6, rel=1e-5, abs=1e-8)
+        np.testing.assert_allclose(jac[:, k], (gp - gm) / 2e-6, rtol=1e-5, atol=1e-7)
+    assert np.abs(jac[:, :len(problem.variables)]).max() > 1e-3

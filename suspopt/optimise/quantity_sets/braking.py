@@ -17,7 +17,11 @@ and heave, anti-dive from the kinematics, Magic Formula slip, brake lag):
 - ``distance_m``, ``mfdd_m_per_s2``: the stop itself, the driver braking to the
   predicted limit over the build-up (with ABS when ``[braking] abs``);
 - ``line_pressure_bar`` and the hydraulics: a stop at 80 % of the limit, the pressure
-  scaled by the deceleration it actually gave.
+  scaled by the deceleration it actually gave (the rear pressure ratio by the force
+  split it gave);
+- ``fluid_volume_ratio`` and ``capsize_decel_g`` are statics with nothing to simulate
+  (the rear wheels cannot lift before a lock below μ = a/h, beyond the schema's μ <= 2
+  for any usual car): their closed forms are their verification.
 """
 
 from __future__ import annotations
@@ -327,6 +331,18 @@ def _rear_ratio(ctx, axle, state, z):
     return _line_pressure(ctx, state, "rear") / _line_pressure(ctx, state)
 
 
+def _verify_rear_ratio(ctx, axle, state, z):
+    """The rear pressure ratio the simulated callipers needed for the share: the one set
+    (from the sizing) scaled by how far the simulated rear/front force ratio at 80 % of
+    the limit is from (1-β)/β (the rear force is proportional to its pressure)."""
+    r = stop_at(ctx, state, 0.8)
+    share = ctx.input("brakes.front_share")
+    v0 = ctx.input("braking.speed_kmh") * KMH
+    f1, f2 = (float(np.interp(-0.5 * v0, -r.speed, r.outputs[k])) for k in ("fx_f", "fx_r"))
+    hw = stop_hardware(ctx, stop_vehicle(ctx, state))
+    return hw.rear_ratio * (1 - share) / share * f1 / f2
+
+
 def _capsize(ctx, axle, state, z):
     return bb.capsize_decel_g(*_state(ctx, state)[1:], _grade(ctx))
 
@@ -390,7 +406,7 @@ for _q in (
              verify=_verify_pressure("rear"), needs=_sizing("front", "rear")),
     Quantity("braking.rear_pressure_ratio", "-", "rear calliper pressure over the line's "
              "for the front share (a proportioning valve gives <= 1; any deceleration)",
-             _rear_ratio, verify=_as_float(_rear_ratio), needs=_sizing("front", "rear")),
+             _rear_ratio, verify=_verify_rear_ratio, needs=_sizing("front", "rear")),
     Quantity("braking.master_cylinder_bore_mm", "mm", "master-cylinder bore giving the "
              "line pressure from the pedal force and leverage",
              lambda ctx, axle, state, z: _bore(ctx, state, _line_pressure(ctx, state)),
