@@ -177,3 +177,32 @@ def test_seed001_straight_line_braking_simulated():
     r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.4, abs=True), 25.0, 1.0)
     assert r.distance == pytest.approx(37.0, abs=2.0)
     assert not r.locks
+
+
+def test_torque_table():
+    """A torque table instead of coefficients: the straight table of 650/320 N·m/MPa
+    stops as the coefficients do; a rear limiting valve (the rear torque's slope falls to
+    30 % above 0.8 MPa) gives the deceleration and split of the wheels' torque balance
+    a·(m + 4·I_w/R²) = 2·(T1 + T2)/R."""
+    veh = minicar()
+    lin = sim.BrakeHardware(time_constant=0.06)
+    table = sim.BrakeHardware(time_constant=0.06, torque_table=(
+        (0.0, 5e6), (0.0, 650e-6 * 5e6), (0.0, 320e-6 * 5e6)))
+    cmd = sim.BrakeCommand(1.2e6, 0.0, 0.2)
+    a = sim.simulate_stop(veh, lin, cmd, V100, 1.0)
+    b = sim.simulate_stop(veh, table, cmd, V100, 1.0)
+    assert b.distance == pytest.approx(a.distance, abs=1e-9)
+    p = np.array([0.0, 0.8e6, 8e6])
+    valve = sim.BrakeHardware(time_constant=0.06, torque_table=(
+        tuple(p), tuple(650e-6 * p), (0.0, 320e-6 * 0.8e6, 320e-6 * (0.8e6 + 0.3 * 7.2e6))))
+    p_line = 1.0e6
+    t1, t2 = 650e-6 * p_line, 320e-6 * (0.8e6 + 0.3 * 0.2e6)
+    acc = 2 * (t1 + t2) / 0.343 / (700.0 + 4 * 1.0 / 0.343 ** 2)
+    r = sim.simulate_stop(veh, valve, sim.BrakeCommand(p_line, 0.0, 0.2), V100, 1.0)
+    mid = np.argmin(abs(r.speed - V100 / 2))
+    assert r.decel_g[mid] * G == pytest.approx(acc, rel=5e-3)
+    f1 = 2 * (t1 - 1.0 * acc / 0.343) / 0.343
+    assert r.outputs["fx_f"][mid] == pytest.approx(f1, rel=5e-3)
+    assert valve.pressure(valve.torque(3.7e6, "rear"), "rear") == pytest.approx(3.7e6)
+    with pytest.raises(ValueError, match="sets the brake split"):
+        sim.with_share(veh, valve, 0.7)

@@ -21,7 +21,7 @@ Model (one wheel model per axle carrying both wheels, straight line, symmetric):
 - brakes: the master-cylinder pressure command (reaction, linear build-up, hold, an
   optional further ramp) reaches the front callipers at ratio 1 and the rear at
   ``rear_ratio`` through first-order lags τ; torque per wheel T = K·p (Eq. 29 of seed
-  001 or seed 000's CarSim coefficients 650/320 N·m/MPa);
+  001 or seed 000's CarSim coefficients 650/320 N·m/MPa) or from a torque table;
 - ABS (optional, seed 000): per axle, reduce (dump, dp/dt = -p/τ_dump) above
   ``abs_slip_high``, hold between, increase (normal lag) below ``abs_slip_low``; off
   below ``ABS_MIN_SPEED`` (the relaxed tyre is barely damped at walking pace, and
@@ -56,6 +56,7 @@ V_STOP = 1.0            # m/s: below this the vehicle is taken as stopped
 LOCK_SLIP = 0.5         # a wheel with more slip than this is locked
 OMEGA_EPS = 1.2         # rad/s, smoothing of the brake torque's sign
 ABS_MIN_SPEED = 2.5     # m/s: ABS control ends below this (9 km/h), as in production units
+TABLE_POINTS = 12       # rows of a brake torque table
 MIN_LAG = 2e-3          # s, floor of the hydraulic lag (an ideal step is not integrable)
 N_STATE = 12            # s, v, z, z', θ, θ', ω1, ω2, u1, u2, p1, p2
 STATE_NAMES = ("s", "v", "z", "zd", "pitch", "pitch_rate", "omega_f", "omega_r", "u_f",
@@ -94,12 +95,57 @@ class StopVehicle:
 @dataclass(frozen=True)
 class BrakeHardware:
     """Torque per line pressure per wheel (N·m/Pa), the rear delivery/line pressure
-    ratio (a proportioning valve; 1 = none) and the fluid lag (s)."""
+    ratio (a proportioning valve; 1 = none) and the fluid lag (s). Or, instead of the
+    coefficients, a torque table (seed 000's CarSim "torque as nonlinear function of
+    pressure"): (pressures Pa, front torques N·m, rear torques N·m) per wheel, pressures
+    rising, at most ``TABLE_POINTS`` rows, linear between and beyond the rows."""
 
     torque_per_pa_front: float = 650e-6       # seed 000 CarSim: 650 N·m/MPa
     torque_per_pa_rear: float = 320e-6        # 320 N·m/MPa
     rear_ratio: float = 1.0
     time_constant: float = 0.06               # seed 000 CarSim: 0.06 s
+    torque_table: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]] | None = None
+
+    def table(self) -> np.ndarray:
+        """(3, TABLE_POINTS): pressures and the two torques, the coefficients as a
+        straight line when no table is given; short tables padded along their last
+        segment (the same piecewise-linear function)."""
+        if self.torque_table is None:
+            p = np.array([0.0, 1e6])
+            rows = np.vstack([p, self.torque_per_pa_front * p, self.torque_per_pa_rear * p])
+        else:
+            rows = np.array(self.torque_table, float)
+            if rows.ndim != 2 or rows.shape[0] != 3 or not 2 <= rows.shape[1] <= TABLE_POINTS:
+                raise ValueError(f"a torque table has 3 rows of 2 to {TABLE_POINTS} values")
+            if np.any(np.diff(rows[0]) <= 0):
+                raise ValueError("the torque table's pressures must rise")
+        n = rows.shape[1]
+        if n < TABLE_POINTS:
+            step = rows[:, -1] - rows[:, -2]
+            extra = rows[:, -1:] + step[:, None] * np.arange(1, TABLE_POINTS - n + 1)
+            rows = np.hstack([rows, extra])
+        return rows
+
+    def torque(self, pressure, axle: str):
+        """Torque per wheel (N·m) at a calliper pressure (Pa), numbers."""
+        rows = self.table()
+        p = np.asarray(pressure, float)
+        t = rows[1 if axle == "front" else 2]
+        return _pw_lin(p, rows[0], t)
+
+    def pressure(self, torque, axle: str):
+        """The calliper pressure (Pa) that gives ``torque`` (torques rising with p)."""
+        rows = self.table()
+        t = rows[1 if axle == "front" else 2]
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("the torque table's torques must rise with the pressure")
+        return _pw_lin(np.asarray(torque, float), t, rows[0])
+
+
+def _pw_lin(x, xs, ys):
+    """Piecewise linear through (xs, ys), extended linearly beyond both ends."""
+    k = np.clip(np.searchsorted(xs, x) - 1, 0, len(xs) - 2)
+    return ys[k] + (ys[k + 1] - ys[k]) * (x - xs[k]) / (xs[k + 1] - xs[k])
 
 
 @dataclass(frozen=True)
@@ -130,7 +176,10 @@ def anti_slopes(anti_dive_pct, anti_lift_pct, share, cg_height, wheelbase):
 def rear_ratio_for_share(share, vehicle: StopVehicle, brakes: BrakeHardware):
     """Rear delivery ratio that makes the front share of the *tyre* braking force β in a
     steady stop: per wheel T = R·(F_axle/2) + I_w·a/R, so T1/T2 = (β·m + 2·I_w/R²) /
-    ((1-β)·m + 2·I_w/R²) at any deceleration."""
+    ((1-β)·m + 2·I_w/R²) at any deceleration. Linear brakes only: a torque table sets
+    the split itself."""
+    if brakes.torque_table is not None:
+        raise ValueError("a torque table sets the brake split itself")
     return float(rear_pressure_ratio(share, vehicle.mass, vehicle.wheel_radius,
                                      vehicle.wheel_inertia, brakes.torque_per_pa_front,
                                      brakes.torque_per_pa_rear))
@@ -140,14 +189,16 @@ def line_pressure_for_decel(decel_g, share, vehicle: StopVehicle, brakes: BrakeH
     """Front line pressure (Pa) for a steady deceleration (g) by the tyres' braking
     force alone (no grade, no drag) with front force share β:
     T1 = R·β·m·j·g/2 + I_w·j·g/R per wheel."""
-    return wheel_torque_for_decel(decel_g * G, share, vehicle.mass, vehicle.wheel_radius,
-                                  vehicle.wheel_inertia) / brakes.torque_per_pa_front
+    return float(brakes.pressure(wheel_torque_for_decel(
+        decel_g * G, share, vehicle.mass, vehicle.wheel_radius, vehicle.wheel_inertia),
+        "front"))
 
 
 # -- the equations ----------------------------------------------------------------------
 _P_NAMES = ("m", "ff", "h", "L", "Iy", "k1", "k2", "c1", "c2", "tan1", "tan2", "R", "Iw",
-            "cxs", "rho", "f", "grade", "mu", "B", "C", "E", "sigma", "K1", "K2", "ratio",
-            "tau", "t_r", "t_b", "p1", "t_hold", "rate", "tau_dump")
+            "cxs", "rho", "f", "grade", "mu", "B", "C", "E", "sigma", "ratio",
+            "tau", "t_r", "t_b", "p1", "t_hold", "rate", "tau_dump") + tuple(
+    f"{row}{i}" for row in ("tp", "t1_", "t2_") for i in range(TABLE_POINTS))
 
 
 def params_vector(vehicle: StopVehicle, brakes: BrakeHardware, tyre: MagicFormula, mu: float,
@@ -159,10 +210,12 @@ def params_vector(vehicle: StopVehicle, brakes: BrakeHardware, tyre: MagicFormul
                 tan2=v.anti_lift_slope, R=v.wheel_radius, Iw=v.wheel_inertia,
                 cxs=v.drag_area, rho=v.air_density, f=v.rolling, grade=v.grade, mu=mu,
                 B=tyre.B, C=tyre.C, E=tyre.E, sigma=tyre.relaxation_length_m,
-                K1=b.torque_per_pa_front, K2=b.torque_per_pa_rear, ratio=b.rear_ratio,
+                ratio=b.rear_ratio,
                 tau=max(b.time_constant, MIN_LAG), t_r=cmd.reaction_time,
                 t_b=cmd.build_up_time, p1=cmd.pressure, t_hold=cmd.hold_time,
                 rate=cmd.rate, tau_dump=cmd.abs_dump_time)
+    for row, values in zip(("tp", "t1_", "t2_"), b.table()):
+        vals.update({f"{row}{i}": x for i, x in enumerate(values)})
     return np.array([vals[k] for k in _P_NAMES], float)
 
 
@@ -209,8 +262,10 @@ def _equations(t, x, mode, P):
 
     p1d = pdot(cmd, p1, m1)
     p2d = pdot(p["ratio"] * cmd, p2, m2)
-    T1 = p["K1"] * ca.fmax(p1, 0) * ca.tanh(w1 / OMEGA_EPS)
-    T2 = p["K2"] * ca.fmax(p2, 0) * ca.tanh(w2 / OMEGA_EPS)
+    tab = {r: ca.vertcat(*(p[f"{r}{i}"] for i in range(TABLE_POINTS)))
+           for r in ("tp", "t1_", "t2_")}
+    T1 = ca.pw_lin(ca.fmax(p1, 0), tab["tp"], tab["t1_"]) * ca.tanh(w1 / OMEGA_EPS)
+    T2 = ca.pw_lin(ca.fmax(p2, 0), tab["tp"], tab["t2_"]) * ca.tanh(w2 / OMEGA_EPS)
     w1d = (fx1 * R - 2 * T1) / (2 * p["Iw"])
     w2d = (fx2 * R - 2 * T2) / (2 * p["Iw"])
     u1d = (v - w1 * R) - ca.fabs(v) * u1 / p["sigma"]
