@@ -201,8 +201,9 @@ _P_NAMES = ("m", "ff", "h", "L", "Iy", "k1", "k2", "c1", "c2", "tan1", "tan2", "
     f"{row}{i}" for row in ("tp", "t1_", "t2_") for i in range(TABLE_POINTS))
 
 
-def params_vector(vehicle: StopVehicle, brakes: BrakeHardware, tyre: MagicFormula, mu: float,
-            cmd: BrakeCommand) -> np.ndarray:
+def params_vector(vehicle: StopVehicle, brakes: BrakeHardware, tyre: MagicFormula,
+                  mu: float, cmd: BrakeCommand) -> np.ndarray:
+    """The equations' parameter vector P (:data:`_P_NAMES`, the torque table last)."""
     v, b = vehicle, brakes
     vals = dict(m=v.mass, ff=v.front_fraction, h=v.cg_height, L=v.wheelbase,
                 Iy=v.pitch_inertia, k1=v.ride_rate_front, k2=v.ride_rate_rear,

@@ -203,10 +203,7 @@ def stop_hardware(ctx, vehicle) -> sim.BrakeHardware:
     k = {}
     for axle, default in (("front", 650.0), ("rear", 320.0)):
         coeff = ctx.input(f"brakes.{axle}_torque_N_m_per_MPa")
-        try:
-            sized = float(_torque_per_pa(ctx, axle))
-        except (KeyError, TypeError):
-            sized = math.nan
+        sized = float(_torque_per_pa(ctx, axle))           # NaN without the sizing
         k[axle] = sized if _finite(sized) else (coeff if _finite(coeff) else default) * 1e-6
     hw = sim.BrakeHardware(k["front"], k["rear"], 1.0, ctx.input("brakes.time_constant_s"))
     return sim.with_share(vehicle, hw, ctx.input("brakes.front_share"))
