@@ -378,7 +378,7 @@ def test_the_design_page_example_study_runs(tmp_path, capsys):
     err = capsys.readouterr().err
     doc = json.loads((tmp_path / "out" / "results.json").read_text())
     assert code == 0, (err, doc["targets"])
-    assert "[load_cases] is read and checked" in err and "[braking]" not in err
+    assert "[braking]" not in err and "[load_cases]" not in err     # both used now
     # [braking] is used: the stop simulation's lock test (laden: front first, at the
     # front-lock line mu*b/(beta*L - mu*h) = 1.175/(0.65*2.35 - 0.35) g)
     assert doc["quantities"]["braking.max_decel_g"] == pytest.approx(
@@ -403,7 +403,8 @@ def test_the_design_page_example_study_runs(tmp_path, capsys):
     assert raw["spring"]["rate_N_per_mm"] == pytest.approx(32.9)
 
 
-@pytest.mark.parametrize("name", EXAMPLES + ["design example"])
+@pytest.mark.parametrize("name", EXAMPLES + ["design example",
+                                             "sedan_macpherson_sideload.toml"])
 def test_structured_derivatives_equal_casadis_own(name, tmp_path):
     """The chain-rule gradient, constraint Jacobian and Hessian of the Lagrangian
     (per-station SX derivatives, mapped) against CasADi's automatic derivatives of the

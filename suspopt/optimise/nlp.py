@@ -200,6 +200,7 @@ def problem_key(problem: Problem) -> str:
         [(a, repr(am.model.options), am.model.pack(am.hardpoints).tolist())
          for a, am in problem.axles.items()],
         problem.states, problem.max_iterations, problem.tolerance,
+        [d.outputs for d in problem.derived],
         sorted((k, repr(v)) for k, v in problem.settings.items())]
     return hashlib.sha256(repr(parts).encode()).hexdigest()
 
