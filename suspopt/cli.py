@@ -64,6 +64,7 @@ def cmd_kinematics(args) -> int:
     from .kinematics.axle import Axle
     from .kinematics.plausibility import design_warnings
     from .kinematics.types import suspension_type
+    from .tables import csv_bytes
 
     travel = parse_range(args.travel, "travel_mm") if args.travel is not None else None
     rack = parse_range(args.rack, "rack_mm") if args.rack is not None else None
@@ -100,7 +101,7 @@ def cmd_kinematics(args) -> int:
     with outs.transaction() as tx:
         if args.csv:
             table = df + 0.0                       # no "-0" in the file
-            tx.write_text(args.csv, table.to_csv(index=False, float_format="%.9g", na_rep="nan"))
+            tx.write_bytes(args.csv, csv_bytes(table))     # vectorised: no Python per value
         if args.json:
             tx.write_text(args.json, json.dumps(result.to_json(), indent=2) + "\n")
         if args.plot:
@@ -163,13 +164,17 @@ def build_parser() -> argparse.ArgumentParser:
     k.set_defaults(func=cmd_kinematics)
     from .cli_study import add_parsers
     add_parsers(sub)
+    from .cli_sweep import add_parsers as add_sweep
+    add_sweep(sub)
     return ap
 
 
 RANGE_OPTIONS = ("--travel", "--rack", "--roll")
 #: neutral error keys -> the command-line options that give them
 OPTION_OF_KEY = {"travel_mm": "--travel", "rack_mm": "--rack", "roll_deg": "--roll",
-                 "csv": "--csv", "json": "--json", "plot": "--plot", "out": "--out"}
+                 "csv": "--csv", "json": "--json", "plot": "--plot", "out": "--out",
+                 "param": "--param", "workers": "--workers", "batch": "--batch",
+                 "dask": "--dask", "resume": "--resume"}
 
 
 def _cli_terms(err) -> str:

@@ -16,6 +16,7 @@ slacks, closure and bounds kept) to name the targets in conflict.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import time
 from collections import OrderedDict
@@ -255,13 +256,21 @@ def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=No
     return sol, solver.stats()
 
 
-def solve(problem: Problem, progress=None, start: dict[str, float] | None = None
-          ) -> NlpResult:
+def solve(problem: Problem, progress=None, start: dict[str, float] | None = None,
+          fixed: dict[str, float] | None = None) -> NlpResult:
     """Transcribe and solve; the best of ``problem.multi_start`` starts is kept.
     ``start``: values for some variables to start from (a warm start) instead of their
-    baselines; the poses start from the baseline's."""
+    baselines; the poses start from the baseline's. ``fixed``: variables held at a value
+    by their bounds for this solve (a sweep's inputs: the transcription and the IPOPT
+    instance are the problem's, built once for every value)."""
     t0 = time.perf_counter()
     tr = transcription(problem)
+    if fixed:
+        lbx, ubx = tr.lbx.copy(), tr.ubx.copy()
+        for k, v in enumerate(problem.variables):
+            if v.path in fixed:
+                lbx[k] = ubx[k] = (fixed[v.path] - v.baseline) / v.scale
+        tr = dataclasses.replace(tr, lbx=lbx, ubx=ubx, x0=np.clip(tr.x0, lbx, ubx))
     if tr.n_moves == 0:                           # nothing free: an analysis
         return NlpResult("optimal", problem.values(), _predicted(problem, tr, tr.x0),
                          message="no free variables: analysis", time_s=0.0)
@@ -269,7 +278,7 @@ def solve(problem: Problem, progress=None, start: dict[str, float] | None = None
     if start:
         first = tr.x0.copy()
         for k, v in enumerate(problem.variables):
-            if v.path in start:
+            if v.path in start and not (fixed and v.path in fixed):
                 first[k] = (start[v.path] - v.baseline) / v.scale
     starts = [first] + _scattered_starts(problem, tr)
     best = None
@@ -327,6 +336,7 @@ def _scattered_starts(problem: Problem, tr: _Transcription) -> list[np.ndarray]:
     nv = tr.n_moves
     for _ in range(problem.multi_start - 1):
         xs = 0.5 * rng.uniform(tr.lbx[:nv], tr.ubx[:nv])
+        xs = np.where(tr.lbx[:nv] == tr.ubx[:nv], tr.lbx[:nv], xs)   # fixed stay put
         try:
             blocks = initial_blocks(problem, tr.blocks, _values(problem, xs))
         except KinematicsError:

@@ -1,0 +1,126 @@
+"""``suspopt sweep``: a study's ``[sweep]`` (or ``--param``) on local workers or Dask."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from .console import console, literal
+from .errors import InputError
+
+
+def cmd_sweep(args) -> int:
+    from .study.sweep_points import make_plan, parse_cli_param
+    from .study.sweep_run import run_sweep
+    from .study.loader import load_study
+
+    study = load_study(args.study)
+    for note in study.notes:
+        print(f"suspopt: note: {note}", file=sys.stderr)
+    params = [parse_cli_param(p) for p in args.param] if args.param else None
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers must be at least 1, got {args.workers}", key="workers")
+    if args.batch is not None and args.batch < 1:
+        raise InputError(f"--batch must be at least 1, got {args.batch}", key="batch")
+    plan = make_plan(study, params=params, mode=args.mode, method=args.method,
+                     samples=args.samples, seed=args.seed)
+    if args.batch:
+        plan.batch = args.batch
+    out = Path(args.out) if args.out else Path("reports") / f"{study.name}_sweep"
+    con = None if args.quiet else console()
+    if con is None:
+        outcome = run_sweep(study, plan, out, workers=args.workers, dask=args.dask,
+                            resume=args.resume, plots=not args.no_plots)
+    else:
+        from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
+                                   TimeElapsedColumn, TimeRemainingColumn)
+
+        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                      TextColumn("{task.fields[rate]}"), TimeElapsedColumn(),
+                      TextColumn("ETA"), TimeRemainingColumn(), console=con,
+                      transient=False) as bar:
+            task = bar.add_task(f"{literal(study.name)} ({plan.mode}, {plan.method})",
+                                total=plan.n, rate="")
+            start = {}
+
+            def progress(done, total):
+                import time
+                now = time.perf_counter()
+                start.setdefault("t", now)
+                start.setdefault("n", done)
+                dt = now - start["t"]
+                rate = (done - start["n"]) / dt if dt > 0 else 0.0
+                bar.update(task, completed=done, rate=f"{rate:,.0f} points/s" if rate else "")
+            outcome = run_sweep(study, plan, out, workers=args.workers, dask=args.dask,
+                                resume=args.resume, progress=progress,
+                                plots=not args.no_plots)
+        _summary(con, outcome, plan)
+    if outcome.failed:
+        print(f"suspopt: warning: {outcome.failed} of {outcome.total} points failed "
+              "(their status and error are in sweep.csv)", file=sys.stderr)
+    return 0
+
+
+def _summary(con, outcome, plan) -> None:
+    from rich import box
+    from rich.table import Table
+
+    from .study.sweep_plots import main_quantities
+    df = outcome.frame
+    ok = df[df["status"] == "ok"]
+    t = Table(title=f"sweep: {outcome.total} points ({outcome.computed} computed now, "
+                    f"{outcome.failed} failed), {outcome.seconds:.1f} s",
+              box=box.SIMPLE_HEAD)
+    for col in ("column", "min", "mean", "max", "at min: point"):
+        t.add_column(col, justify="left" if col == "column" else "right")
+    cols = list(plan.paths) + main_quantities(df, plan)
+    if plan.mode == "optimise":
+        cols += [c for c in df.columns if c.startswith("optimised.")][:6]
+    for c in dict.fromkeys(cols):
+        v = ok[c].to_numpy(float) if c in ok else []
+        fin = [x for x in v if math.isfinite(x)]
+        if not fin:
+            t.add_row(literal(c), "—", "—", "—", "")
+            continue
+        k = int(ok[c].idxmin()) if len(fin) else None
+        t.add_row(literal(c), f"{min(fin):.6g}", f"{sum(fin) / len(fin):.6g}",
+                  f"{max(fin):.6g}", str(int(df.loc[k, "point_id"])) if k is not None else "")
+    con.print(t)
+    if outcome.failed:
+        bad = df[df["status"] != "ok"].head(5)
+        for _, r in bad.iterrows():
+            con.print(f"  point {int(r['point_id'])}: {literal(r['status'])}: "
+                      f"{literal(r['error'])}")
+    con.print(f"written: {literal(outcome.folder)}/ (sweep.sqlite, sweep.csv, "
+              f"sweep.parquet, {len(outcome.plots)} plots, plots.json)")
+
+
+def add_parsers(sub) -> None:
+    s = sub.add_parser(
+        "sweep", help="run a batch sweep of a study (analyse or optimise each point)",
+        description="Sweep study inputs (the study's [sweep], or --param) over a grid, a "
+                    "Latin hypercube or a list; evaluate every quantity at each point, or "
+                    "solve each point. Results go to a SQLite store in the output folder "
+                    "as they finish (--resume continues a killed sweep), then sweep.csv, "
+                    "sweep.parquet and the plots.")
+    s.add_argument("study", help="study TOML file")
+    s.add_argument("--out", metavar="DIR",
+                   help="output folder (default reports/<study name>_sweep)")
+    s.add_argument("--workers", type=int, metavar="N",
+                   help="local worker processes (default: the number of cores, at most 8)")
+    s.add_argument("--dask", metavar="ADDRESS",
+                   help="run on an existing Dask cluster (tcp://host:port)")
+    s.add_argument("--resume", action="store_true",
+                   help="continue the sweep stored in the output folder")
+    s.add_argument("--param", action="append", metavar="PATH=A:B:N",
+                   help="sweep PATH over N values from A to B, or PATH=V1,V2,... "
+                        "(repeatable; replaces the study's [[sweep.parameters]])")
+    s.add_argument("--mode", choices=("analyse", "optimise"))
+    s.add_argument("--method", choices=("grid", "lhs", "list"))
+    s.add_argument("--samples", type=int, metavar="N", help="lhs: number of points")
+    s.add_argument("--seed", type=int, metavar="N", help="lhs: the sampler's seed")
+    s.add_argument("--batch", type=int, metavar="N", help="points per task")
+    s.add_argument("--no-plots", action="store_true", help="write no plots")
+    s.add_argument("--quiet", action="store_true", help="print nothing on success")
+    s.set_defaults(func=cmd_sweep)

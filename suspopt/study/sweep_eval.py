@@ -1,0 +1,355 @@
+"""Evaluating sweep points in batches: the vectorised analysis and the warm-started solves.
+
+:class:`Analyser` turns every quantity of a study into ONE CasADi function of the swept
+inputs and the knuckle poses at the travel stations the quantities read, built from the
+same quantity expressions as the NLP (:class:`~suspopt.optimise.stations.NlpContext`):
+the pose sensitivities are the model's exact ones at the given poses, so no physics is
+written twice. A batch of designs is then a handful of mapped calls: the parameter
+vectors, the compiled continuation path (tangent predictor and Newton per station,
+``mapaccum``) over every design at once, the quantities, the curve metrics. A design
+whose path fails the closure or assembly-branch check is re-solved alone by the
+careful continuation, which either succeeds or says why the geometry cannot reach the
+travel (the point's recorded error).
+
+:class:`Optimiser` solves one NLP per point, warm-started from the previous point of its
+batch (its neighbour in the plan's order). Swept study inputs become decision
+variables held fixed by their bounds, so every point reuses one transcription and one
+IPOPT instance (:mod:`suspopt.optimise.nlp` caches it by the problem's digest); a
+swept target goal changes the NLP itself, so such a point has its own transcription
+(cached too: a worker meets each goal once).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import casadi as ca
+import numpy as np
+
+from ..errors import InputError, KinematicsError
+from ..kinematics.compiled import compiled
+from ..kinematics.solver import TOL_MM, CornerSolver, _compiled_parts
+from ..kinematics.metrics import METRICS
+from ..optimise.nlp import solve
+from ..optimise.problem import DesignVariable, Problem
+from ..optimise.quantities import resolve
+from ..optimise.stations import POSE_SCALE, SENS_SCALE, NlpContext
+from ..kinematics.model import SENSITIVITIES
+from .loader import Study
+from .sweep_points import Plan, goal_target, point_study
+
+HEAVY_NODES = 150       # MX nodes above which a quantity stays an MX graph: the full-car
+                        # spectral ride model (300-400 nodes, millions of SX operations)
+OK = "ok"
+FAILED = "failed"          # the geometry cannot reach a position, or a model is undefined
+
+
+def analysis_study(study: Study) -> Study:
+    """The study as an analysis (its variables at their study values)."""
+    info = study.spec.study.model_copy(update={"mode": "analyse"})
+    return dataclasses.replace(study, spec=study.spec.model_copy(update={"study": info}),
+                               choices=[])
+
+
+@dataclasses.dataclass
+class Batch:
+    """A batch's results: one entry (row) per point."""
+
+    ids: list[int]
+    status: list[str]
+    error: list[str]
+    outputs: np.ndarray               # n x len(output names)
+    curves: np.ndarray | None = None  # n x len(curves) x stations
+
+
+class Analyser:
+    """Every quantity (and the curves) of many designs at once (module docstring)."""
+
+    def __init__(self, study: Study, plan: Plan, paths=None):
+        base = analysis_study(study)
+        problem = base.problem()
+        self.paths = tuple(paths if paths is not None else plan.paths)
+        self.x0 = np.array([problem.inputs.get(p).value for p in self.paths], float)
+        self.problem = dataclasses.replace(problem, variables=[
+            DesignVariable(p, v, v - 1.0, v + 1.0, problem.inputs.get(p).unit)
+            for p, v in zip(self.paths, self.x0)])            # scale 1: xs = value - v
+        self.names = plan.quantities
+        self.curve_names = plan.curves
+        self.travel = plan.travel()
+        self._build()
+
+    # -- building -------------------------------------------------------------------------
+    def _build(self, expand=True):
+        prob = self.problem
+        xs = ca.MX.sym("xs", len(self.paths))
+        ctx = NlpContext(prob, xs)
+        axles, states = tuple(prob.axles), prob.states
+        vals = []
+        for name in self.names:
+            ref = resolve(name, axles, states)
+            v = ref.evaluate(ctx, 0.0)
+            v = v if isinstance(v, ca.MX) else ca.MX(v)
+            if ref.quantity.parts == "largest":
+                v = ca.mmax(v)
+            elif ref.quantity.parts == "smallest":
+                v = ca.mmin(v)
+            vals.append(v)
+        # a quantity whose graph is large (the full-car spectral ride model) stays an MX
+        # graph; the rest is expanded to SX and compiled
+        sizes = [ca.Function("size", ca.symvar(v), [v]).n_nodes() if ca.symvar(v) else 0
+                 for v in vals]
+        self.heavy = np.array([n > HEAVY_NODES for n in sizes], bool)
+        groups = [ca.vertcat(*[v for v, h in zip(vals, self.heavy) if not h]),
+                  ca.vertcat(*[v for v, h in zip(vals, self.heavy) if h])]
+        stations, holders, values = ctx.assemble(lambda *a: None)
+        if holders:
+            groups = ca.graph_substitute(groups, holders, values)
+        if stations:
+            groups = ca.graph_substitute(groups, [st.PHI for st in stations],
+                                         [st.phi_value for st in stations])
+        self.stations = {}                    # axle -> the travels the quantities read
+        inputs, syms, exprs = [xs], [], []
+        for st in stations:
+            m = prob.axles[st.axle].model
+            n = st.n
+            Q = ca.MX.sym(f"Q_{st.axle}", 6, n)
+            inputs.append(Q)
+            self.stations[st.axle] = np.array(st.zs, float)
+            p0 = ctx.p(st.axle, "")
+            sv = m.sensitivity_values.map(n)(Q, ca.DM(st.zs).T, ca.repmat(p0, 1, n))
+            sv = dict(zip(SENSITIVITIES, sv))
+            for _, kind, _, sym in st.blocks:
+                scale = POSE_SCALE if kind == "q" else SENS_SCALE[kind]
+                val = Q if kind == "q" else sv[kind]
+                syms.append(sym)
+                exprs.append(ca.mtimes(ca.DM(np.diag(1.0 / scale)), val))
+        if syms:
+            groups = ca.graph_substitute(groups, syms, exprs)
+        light = ca.Function("sweep_quantities", inputs, [groups[0]])
+        if expand:
+            try:                              # SX, compiled: ~100x faster than the MX VM
+                light = compiled(light.expand())
+            except RuntimeError:
+                pass
+        self.F = light
+        self.F_heavy = ca.Function("sweep_quantities_heavy", inputs, [groups[1]]) \
+            if self.heavy.any() else None
+        self.axle_order = [st.axle for st in stations]
+        # each axle's design-state parameter vector, as a function of the swept values
+        self.curve_axles = sorted({c.split(".")[0] for c in self.curve_names},
+                                  key=list(prob.axles).index)
+        self.p_axles = list(dict.fromkeys(self.axle_order + self.curve_axles))
+        self.P = ca.Function("sweep_p", [xs], [ctx.p(a, "") for a in self.p_axles])
+        try:
+            self.P = self.P.expand()
+        except RuntimeError:
+            pass
+        self._maps = {}
+
+    def _map(self, f: ca.Function, n: int) -> ca.Function:
+        key = (f.name(), id(f), n)
+        if key not in self._maps:
+            self._maps[key] = f.map(n)
+        return self._maps[key]
+
+    # -- evaluating -----------------------------------------------------------------------
+    def values(self, X) -> dict:
+        """Every input's value at one point (derived inputs follow)."""
+        return self.problem.values(dict(zip(self.paths, (float(v) for v in X))))
+
+    def run(self, ids, X) -> Batch:
+        X = np.atleast_2d(np.asarray(X, float))
+        B = len(X)
+        D = ca.DM((X - self.x0).T)
+        status, error = [OK] * B, [""] * B
+        Ps = self._map(self.P, B)(D)
+        Ps = [Ps] if isinstance(Ps, ca.DM) else Ps
+        P = {a: p.full() for a, p in zip(self.p_axles, Ps)}
+        poses = {}
+        for a in self.p_axles:
+            zs = np.unique(np.concatenate([self.stations.get(a, np.zeros(0)),
+                                           self.travel if a in self.curve_axles else []]))
+            Q, bad = self._poses(a, P[a], zs)
+            for j in np.nonzero(bad)[0]:
+                if status[j] != OK:
+                    continue
+                try:
+                    hp = self.problem.axles[a].hardpoints_at(self.values(X[j]),
+                                                             self.problem.states[0])
+                    Q[:, :, j] = CornerSolver(hp).solve(zs).q
+                except (KinematicsError, InputError) as err:
+                    status[j], error[j] = FAILED, f"{a}: {err.reason}"
+            poses[a] = (zs, Q)
+        args = [D]
+        for a in self.axle_order:
+            zs, Q = poses[a]
+            idx = np.searchsorted(zs, self.stations[a])
+            args.append(Q[:, idx, :].transpose(0, 2, 1).reshape(6, -1))
+        out = np.zeros((B, len(self.names)))
+        if (~self.heavy).any():
+            out[:, ~self.heavy] = self._map(self.F, B)(*args).full().T
+        if self.F_heavy is not None:
+            out[:, self.heavy] = self._map(self.F_heavy, B)(*args).full().T
+        curves = None
+        if self.curve_names:
+            curves = np.full((B, len(self.curve_names), len(self.travel)), np.nan)
+            n = len(self.travel)
+            for a in self.curve_axles:
+                zs, Q = poses[a]
+                idx = np.searchsorted(zs, self.travel)
+                Qc = Q[:, idx, :].transpose(0, 2, 1).reshape(6, -1)   # design-major
+                m = self.problem.axles[a].model
+                fm = _compiled_parts(m)["metrics"](n * B)
+                Z = np.tile(self.travel, B)[None, :]
+                M = fm(Qc, Z, 0.0, 0.0, np.repeat(P[a], n, axis=1)).full()
+                for c, name in enumerate(self.curve_names):
+                    ax, _, metric = name.partition(".")
+                    if ax == a:
+                        curves[:, c, :] = M[METRICS_INDEX[metric]].reshape(B, n)
+        failed = np.array([s != OK for s in status])
+        out[failed] = np.nan
+        if curves is not None:
+            curves[failed] = np.nan
+        return Batch(list(ids), status, error, out, curves)
+
+    def _poses(self, axle: str, P: np.ndarray, zs: np.ndarray):
+        """Poses (6 x len(zs) x B) of every design by the compiled continuation from the
+        design position (q = 0 at z = 0 by construction), and which designs failed it."""
+        B = P.shape[1]
+        m = self.problem.axles[axle].model
+        fast = _compiled_parts(m)
+        Q = np.zeros((6, len(zs), B))
+        bad = np.zeros(B, bool)
+        if not np.any(zs != 0):
+            return Q, bad
+        nu = 3 if m.type.coupled else 2
+        b0 = np.sign(np.array(self._map(m.branch, B)(np.zeros((6, B)), 0.0, P)))
+        bad |= np.any(b0 == 0, axis=0)
+        for sel in (np.nonzero(zs > 0)[0], np.nonzero(zs < 0)[0][::-1]):
+            n = len(sel)
+            if n == 0:
+                continue
+            key = ("path", axle, n, B)
+            if key not in self._maps:
+                self._maps[key] = fast["accumulator"](n).map(B)
+            U = np.zeros((nu, n * B))
+            U[0] = np.tile(zs[sel], B)
+            _, Y = self._maps[key](np.zeros((6 + nu, B)), U, np.repeat(P, n, axis=1))
+            Y = Y.full().reshape(-1, B, n)
+            Q[:, sel, :] = Y[:6].transpose(0, 2, 1)
+            signs = np.sign(Y[7:])
+            bad |= ~np.all(np.isfinite(Y), axis=(0, 2)) | (Y[6].max(axis=1) > TOL_MM) | \
+                np.any(signs != b0[:, :, None], axis=(0, 2))
+        return Q, bad
+
+
+METRICS_INDEX = {name: k for k, name in enumerate(METRICS)}
+
+
+def single_point(study: Study, plan: Plan, values) -> tuple[dict, dict]:
+    """One design analysed alone, the plain way: the point's own study and problem, the
+    continuation solver on its corners and each quantity evaluated numerically -- what a
+    loop over points would do (the reference the batched sweep must reproduce, and the
+    benchmark's baseline). Returns ({quantity: value}, {curve: values over travel})."""
+    from ..optimise.numeric import NumericContext
+    pst = analysis_study(point_study(study, plan.paths, values))
+    problem = pst.problem()
+    vals = problem.values()
+    hps = {a: am.hardpoints_at(vals, problem.states[0]) for a, am in problem.axles.items()}
+    ctx = NumericContext(problem, vals, hps)
+    axles = tuple(problem.axles)
+    out = {}
+    for name in plan.quantities:
+        ref = resolve(name, axles, problem.states)
+        v = ref.quantity.fn(ctx, ref.axle, ref.state, 0.0, *ref._extra)
+        v = np.asarray(v, float)
+        if ref.quantity.parts == "largest":
+            v = np.max(v, axis=0)
+        elif ref.quantity.parts == "smallest":
+            v = np.min(v, axis=0)
+        out[name] = float(v)
+    curves = {}
+    if plan.curves:
+        z = plan.travel()
+        for c in plan.curves:
+            a, _, metric = c.partition(".")
+            curves[c] = np.asarray(ctx.metric(a, metric, z, ""), float)
+    return out, curves
+
+
+class Optimiser:
+    """One warm-started IPOPT solve per point (module docstring)."""
+
+    def __init__(self, study: Study, plan: Plan):
+        self.study, self.plan = study, plan
+        self.goal_paths = [p for p in plan.paths if goal_target(study, p) is not None]
+        self.input_paths = [p for p in plan.paths if p not in self.goal_paths]
+        base = study.problem()
+        self.var_paths = [v.path for v in base.variables]
+        cols = {p: plan.points[:, k] for k, p in enumerate(plan.paths)}
+        self.fixed = [DesignVariable(p, base.inputs.get(p).value,
+                                     float(cols[p].min()), float(cols[p].max()),
+                                     base.inputs.get(p).unit) for p in self.input_paths]
+        self.problem = self._with_fixed(base)
+        self.analyser = Analyser(study, plan, paths=self.input_paths + self.var_paths)
+        self.target_names = [t.name for t in self.problem.targets]
+        self.extra = (["solver.objective", "solver.iterations"]
+                      + [f"optimised.{p}" for p in self.var_paths]
+                      + [f"predicted.{t}" for t in self.target_names])
+
+    def _with_fixed(self, problem: Problem) -> Problem:
+        return dataclasses.replace(problem, variables=list(problem.variables) + self.fixed)
+
+    def run(self, ids, X) -> Batch:
+        X = np.atleast_2d(np.asarray(X, float))
+        status, error, rows = [], [], []
+        start = None
+        design = []
+        for x in X:
+            over = dict(zip(self.plan.paths, x))
+            if self.goal_paths:
+                pst = point_study(self.study, self.goal_paths, [over[p] for p in self.goal_paths])
+                problem = self._with_fixed(pst.problem())
+            else:
+                problem = self.problem
+            fixed = {p: over[p] for p in self.input_paths}
+            try:
+                r = solve(problem, start=start, fixed=fixed)
+            except KinematicsError as err:
+                status.append(FAILED)
+                error.append(err.reason)
+                rows.append([math.nan] * len(self.extra))
+                design.append(None)
+                continue
+            status.append(r.status if r.status != "optimal" else OK)
+            error.append("" if r.status == "optimal" else r.message)
+            if r.status == "optimal":
+                start = {p: r.values[p] for p in self.var_paths}
+            rows.append([r.objective, r.iterations] + [r.values[p] for p in self.var_paths]
+                        + [r.predicted.get(t, math.nan) for t in self.target_names])
+            design.append([r.values[p] for p in self.input_paths + self.var_paths])
+        # every quantity at each optimum, by the batched analysis
+        good = [k for k, d in enumerate(design) if d is not None]
+        q = np.full((len(X), len(self.analyser.names)), np.nan)
+        if good:
+            res = self.analyser.run(good, np.array([design[k] for k in good]))
+            q[good] = res.outputs
+            for k, s, e in zip(good, res.status, res.error):
+                if s != OK and status[k] == OK:
+                    status[k], error[k] = FAILED, e
+        return Batch(list(ids), status, error, np.hstack([q, np.array(rows, float)]))
+
+
+def evaluator(study: Study, plan: Plan):
+    return Analyser(study, plan) if plan.mode == "analyse" else Optimiser(study, plan)
+
+
+def output_names(study: Study, plan: Plan) -> list[str]:
+    """The store's output columns: the quantities, then (optimise) the solver's."""
+    if plan.mode == "analyse":
+        return list(plan.quantities)
+    base = study.problem()
+    return list(plan.quantities) + ["solver.objective", "solver.iterations"] + \
+        [f"optimised.{v.path}" for v in base.variables] + \
+        [f"predicted.{t.name}" for t in base.targets]

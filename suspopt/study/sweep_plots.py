@@ -1,0 +1,176 @@
+"""A sweep's plots, saved as SVG and PNG in its output folder, with an index for reports.
+
+- ``curves_<axle>_<metric>``: the metric over wheel travel, one line per point, coloured
+  by the first swept parameter (the overlay engineers ask for: "change the springs
+  from X to Y and overlay the results");
+- ``vs_<parameter>``: the main quantities against each swept parameter;
+- ``tornado``: each parameter's effect on each main quantity over the swept ranges (the
+  change of a linear least-squares fit from the parameter's low to its high end, the
+  others at their means: a global sensitivity, valid for grids and Latin hypercubes);
+- ``pareto``: the two ``[sweep] pareto`` quantities, the non-dominated points joined.
+
+The main quantities: the pareto pair, then the quantities with the largest relative
+spread over the sweep (at most four in all). Only points with status "ok" are plotted.
+"""
+
+from __future__ import annotations
+
+import re
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+MAX_LINES = 200            # curve overlays: at most this many points (evenly chosen)
+MAIN = 4
+
+
+def _safe(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_")[:80]
+
+
+def main_quantities(df, plan) -> list[str]:
+    ok = df[df["status"] == "ok"]
+    chosen = [q.lstrip("-") for q in (plan.pareto or ())]
+    spread = []
+    for q in plan.quantities:
+        v = ok[q].to_numpy(float)
+        v = v[np.isfinite(v)]
+        if q in chosen or len(v) < 2:
+            continue
+        s = np.ptp(v) / max(np.abs(v).mean(), 1e-12)
+        if s > 1e-9:
+            spread.append((s, q))
+    chosen += [q for _, q in sorted(spread, reverse=True)]
+    return chosen[:MAIN]
+
+
+def pareto_mask(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Points no other point beats in both a and b (both minimised)."""
+    order = np.lexsort((b, a))
+    keep = np.zeros(len(a), bool)
+    best = np.inf
+    for k in order:
+        if b[k] < best:
+            keep[k] = True
+            best = b[k]
+    return keep
+
+
+def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
+    """Write every plot (SVG and PNG) in the transaction; return the index entries."""
+    ok = df[df["status"] == "ok"]
+    index = []
+
+    def save(fig, stem, kind, title, **extra):
+        files = {}
+        for ext in ("svg", "png"):
+            path = outs.add(folder / f"{stem}.{ext}", key="out")
+            with tx.temp_path(path) as tmp:
+                fig.savefig(tmp, format=ext, dpi=110 if ext == "png" else None,
+                            bbox_inches="tight")
+            files[ext] = path.name
+        plt.close(fig)
+        index.append({"kind": kind, "title": title, "files": files, **extra})
+
+    if ok.empty:
+        return index
+    first = plan.paths[0]
+    colour = ok[first].to_numpy(float)
+    norm = plt.Normalize(colour.min(), colour.max() if np.ptp(colour) else colour.min() + 1)
+    if curves is not None and len(curves):
+        ids = ok["point_id"].to_numpy()
+        if len(ids) > MAX_LINES:
+            ids = ids[np.linspace(0, len(ids) - 1, MAX_LINES).astype(int)]
+        sel = curves[curves["point_id"].isin(ids)]
+        cval = dict(zip(ok["point_id"], colour))
+        for name in plan.curves:
+            part = sel[sel["curve"] == name]
+            fig, ax = plt.subplots(figsize=(6.4, 4.2))
+            for pid, g in part.groupby("point_id"):
+                ax.plot(g["travel_mm"], g["value"], lw=0.8, alpha=0.7,
+                        color=plt.cm.viridis(norm(cval[pid])))
+            ax.set_xlabel("wheel travel [mm] (+ bump)")
+            ax.set_ylabel(name)
+            ax.grid(alpha=0.3)
+            fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax,
+                         label=first)
+            ax.set_title(f"{name} over travel, {len(ids)} points")
+            save(fig, f"curves_{_safe(name)}", "overlay", f"{name} over wheel travel",
+                 x="travel_mm", y=name, colour=first)
+    mains = main_quantities(df, plan)
+    if mains:
+        for path in plan.paths:
+            fig, axes = plt.subplots(len(mains), 1, figsize=(6.4, 2.2 * len(mains)),
+                                     sharex=True, squeeze=False)
+            x = ok[path].to_numpy(float)
+            other = [p for p in plan.paths if p != path]
+            c = ok[other[0]].to_numpy(float) if other else None
+            for ax, q in zip(axes[:, 0], mains):
+                ax.scatter(x, ok[q], s=6, c=c, cmap="viridis" if c is not None else None)
+                ax.set_ylabel(q, fontsize=8)
+                ax.grid(alpha=0.3)
+            axes[-1, 0].set_xlabel(f"{path} [{plan.units.get(path, '')}]")
+            axes[0, 0].set_title(f"against {path}" + (f" (colour: {other[0]})" if other else ""))
+            save(fig, f"vs_{_safe(path)}", "metric_vs_parameter", f"quantities against {path}",
+                 x=path, y=mains)
+        effects = sensitivity(ok, plan.paths, mains)
+        if effects is not None:
+            fig, axes = plt.subplots(1, len(mains), figsize=(3.2 * len(mains), 0.5 +
+                                     0.45 * len(plan.paths)), squeeze=False)
+            for ax, q in zip(axes[0], mains):
+                e = effects[q]
+                order = np.argsort(np.abs(e))
+                ax.barh([plan.paths[k] for k in order], e[order],
+                        color=["#c44" if v < 0 else "#48c" for v in e[order]])
+                ax.axvline(0, color="k", lw=0.6)
+                ax.set_title(q, fontsize=8)
+                ax.tick_params(axis="y", labelsize=7)
+            fig.suptitle("change over each parameter's range (linear fit)", fontsize=9)
+            save(fig, "tornado", "tornado", "sensitivity of the main quantities",
+                 y=mains, effects={q: dict(zip(plan.paths, map(float, effects[q])))
+                                   for q in mains})
+    if plan.pareto:
+        (qa, sa), (qb, sb) = [(q.lstrip("-"), -1.0 if q.startswith("-") else 1.0)
+                              for q in plan.pareto]
+        a, b = ok[qa].to_numpy(float), ok[qb].to_numpy(float)
+        fin = np.isfinite(a) & np.isfinite(b)
+        keep = np.zeros(len(a), bool)
+        keep[fin] = pareto_mask(sa * a[fin], sb * b[fin])
+        fig, ax = plt.subplots(figsize=(6.4, 4.6))
+        sc = ax.scatter(a, b, s=8, c=colour, cmap="viridis", alpha=0.6)
+        front = np.nonzero(keep)[0]
+        front = front[np.argsort(a[front])]
+        ax.plot(a[front], b[front], "r.-", lw=1.2, label=f"Pareto front ({len(front)})")
+        ax.set_xlabel(qa + (" (maximised)" if sa < 0 else ""))
+        ax.set_ylabel(qb + (" (maximised)" if sb < 0 else ""))
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.colorbar(sc, ax=ax, label=first)
+        save(fig, "pareto", "pareto", f"{qa} against {qb}", x=qa, y=qb,
+             front=[int(i) for i in ok["point_id"].to_numpy()[front]])
+    return index
+
+
+def sensitivity(ok, paths, quantities):
+    """Per quantity: each parameter's effect over its range (a linear least-squares
+    fit's slope times the parameter's swept range), or None if too few points."""
+    X = ok[list(paths)].to_numpy(float)
+    if len(X) < len(paths) + 2:
+        return None
+    span = np.ptp(X, axis=0)
+    span[span == 0] = 1.0
+    Z = (X - X.mean(axis=0)) / span
+    A = np.hstack([Z, np.ones((len(Z), 1))])
+    out = {}
+    for q in quantities:
+        y = ok[q].to_numpy(float)
+        good = np.isfinite(y)
+        if good.sum() < len(paths) + 2:
+            out[q] = np.zeros(len(paths))
+            continue
+        coef, *_ = np.linalg.lstsq(A[good], y[good], rcond=None)
+        out[q] = coef[:-1]
+    return out
