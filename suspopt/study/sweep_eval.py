@@ -42,6 +42,9 @@ from .sweep_points import Plan, goal_target, point_study
 HEAVY_NODES = 150       # MX nodes above which a quantity stays an MX graph: the full-car
                         # spectral ride model (300-400 nodes, millions of SX operations)
 OK = "ok"
+#: optimise mode's columns after the quantities: the solve, and the variables' moves
+#: from their study values (RMS and largest, in the variables' units)
+SOLVER_COLUMNS = ("solver.objective", "solver.iterations", "moves.rms", "moves.max_abs")
 FAILED = "failed"          # the geometry cannot reach a position, or a model is undefined
 
 
@@ -287,14 +290,18 @@ class Optimiser:
         self.input_paths = [p for p in plan.paths if p not in self.goal_paths]
         base = study.problem()
         self.var_paths = [v.path for v in base.variables]
+        # every input the variables move: their own paths and the paths tied to them
+        self.moved = list(dict.fromkeys(self.var_paths + [t for v in base.variables
+                                                          for t in v.tie]))
         cols = {p: plan.points[:, k] for k, p in enumerate(plan.paths)}
         self.fixed = [DesignVariable(p, base.inputs.get(p).value,
                                      float(cols[p].min()), float(cols[p].max()),
                                      base.inputs.get(p).unit) for p in self.input_paths]
         self.problem = self._with_fixed(base)
-        self.analyser = Analyser(study, plan, paths=self.input_paths + self.var_paths)
+        self.analyser = Analyser(study, plan, paths=self.input_paths + self.moved)
         self.target_names = [t.name for t in self.problem.targets]
-        self.extra = (["solver.objective", "solver.iterations"]
+        self.baselines = np.array([v.baseline for v in base.variables], float)
+        self.extra = (list(SOLVER_COLUMNS)
                       + [f"optimised.{p}" for p in self.var_paths]
                       + [f"predicted.{t}" for t in self.target_names])
 
@@ -326,9 +333,12 @@ class Optimiser:
             error.append("" if r.status == "optimal" else r.message)
             if r.status == "optimal":
                 start = {p: r.values[p] for p in self.var_paths}
-            rows.append([r.objective, r.iterations] + [r.values[p] for p in self.var_paths]
+            moves = np.array([r.values[p] for p in self.var_paths]) - self.baselines
+            rms = float(np.sqrt(np.mean(moves ** 2))) if moves.size else 0.0
+            rows.append([r.objective, r.iterations, rms, float(np.abs(moves).max(initial=0.0))]
+                        + [r.values[p] for p in self.var_paths]
                         + [r.predicted.get(t, math.nan) for t in self.target_names])
-            design.append([r.values[p] for p in self.input_paths + self.var_paths])
+            design.append([r.values[p] for p in self.input_paths + self.moved])
         # every quantity at each optimum, by the batched analysis
         good = [k for k, d in enumerate(design) if d is not None]
         q = np.full((len(X), len(self.analyser.names)), np.nan)
@@ -350,6 +360,6 @@ def output_names(study: Study, plan: Plan) -> list[str]:
     if plan.mode == "analyse":
         return list(plan.quantities)
     base = study.problem()
-    return list(plan.quantities) + ["solver.objective", "solver.iterations"] + \
+    return list(plan.quantities) + list(SOLVER_COLUMNS) + \
         [f"optimised.{v.path}" for v in base.variables] + \
         [f"predicted.{t.name}" for t in base.targets]

@@ -66,8 +66,10 @@ class Plan:
         return d
 
     def digest(self) -> str:
-        """Equal digests, equal sweeps: a store only resumes the sweep it holds."""
-        h = hashlib.sha256(json.dumps(self.meta(), sort_keys=True, default=str).encode())
+        """Equal digests, equal sweeps: a store only resumes the sweep it holds. (The
+        study by its content, not its path; how the points are batched is no part.)"""
+        meta = {k: v for k, v in self.meta().items() if k not in ("study_file", "batch")}
+        h = hashlib.sha256(json.dumps(meta, sort_keys=True, default=str).encode())
         h.update(np.ascontiguousarray(self.points, float).tobytes())
         return h.hexdigest()
 
@@ -158,9 +160,15 @@ def make_plan(study: Study, sweep: Sweep | None = None, *, params=None, mode=Non
     curves = _curves(problem, sw, file)
     pareto = None
     if sw.pareto:
+        columns = set(quantities)
+        if sw.mode == "optimise":
+            columns |= {"solver.objective", "solver.iterations", "moves.rms",
+                        "moves.max_abs"} | \
+                {f"optimised.{v.path}" for v in problem.variables} | \
+                {f"predicted.{t.name}" for t in problem.targets}
         for k, name in enumerate(sw.pareto):
-            if name.lstrip("-") not in quantities:
-                raise InputError(f"{name.lstrip('-')!r} is not one of the sweep's quantities",
+            if name.lstrip("-") not in columns:
+                raise InputError(f"{name.lstrip('-')!r} is not one of the sweep's columns",
                                  file=file, key=f"sweep.pareto[{k}]")
         pareto = tuple(sw.pareto)
     if sw.mode == "optimise" and sw.travel_mm is not None:
