@@ -60,17 +60,11 @@ def _floats(v: np.ndarray) -> np.ndarray:
     src[:, 14:17] = _LUT[np.minimum(ae, 999)][:, 2:]
     src[:, 17] = 0
     ns = D - np.argmax((src[:, :9] != 48)[:, ::-1], axis=1)    # significant digits
-    # one layout per (sign, exponent class, digits kept): rows grouped by it, each
-    # group one gather of its columns
+    # one layout per (sign, exponent class, digits kept): the text of every value is
+    # one gather of its row's characters by its layout
     ecls = np.where((e >= -4) & (e < D), e + 4, 13 + (ae >= 100))
     key = ((v < 0) * 16 + ecls) * 10 + ns
-    order = np.argsort(key, kind="stable")
-    ks, starts = np.unique(key[order], return_index=True)
-    out = np.empty((n, WIDTH), np.uint8)
-    bounds = list(starts) + [n]
-    for k, (a0, a1) in zip(ks.tolist(), zip(bounds[:-1], bounds[1:])):
-        rows = order[a0:a1]
-        out[rows] = src[rows][:, _layout(k)]
+    out = src.ravel()[_LAYOUT_TABLE[key] + (np.arange(n) * _SRC)[:, None]]
     zero = v == 0
     for text, mask in (("0", zero & ~np.signbit(v)), ("-0", zero & np.signbit(v)),
                        ("nan", np.isnan(v)), ("inf", v == np.inf), ("-inf", v == -np.inf)):
@@ -106,6 +100,9 @@ def _layout(key: int) -> np.ndarray:
             cols += [14, 15, 16] if ecls == 14 else [15, 16]
         _LAYOUTS[key] = np.array(cols + [17] * (WIDTH - len(cols)), np.intp)
     return _LAYOUTS[key]
+
+
+_LAYOUT_TABLE = np.array([_layout(k) for k in range(2 * 16 * 10)])   # by key
 
 
 def _squeeze(mat: np.ndarray) -> bytes:

@@ -275,9 +275,11 @@ class CornerSolver:
         return new
 
     def _tile(self, n):
-        if n not in self._tiles:                 # converted once: CasADi copies numpy
-            self._tiles[n] = ca.DM(np.tile(self.p[:, None], (1, n)))
-        return self._tiles[n]
+        # the parameter column once: a mapped function repeats an input given at its
+        # unmapped size, so p is never tiled (and copied) per station
+        if "p" not in self._tiles:
+            self._tiles["p"] = ca.DM(self.p)
+        return self._tiles["p"]
 
     # -- metrics --------------------------------------------------------------------------
     def metrics(self, sol: Solution) -> pd.DataFrame:

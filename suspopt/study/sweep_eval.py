@@ -148,7 +148,19 @@ class Analyser:
             self.P = self.P.expand()
         except RuntimeError:
             pass
+        self._curve_fns = {a: self._curve_function(a) for a in self.curve_axles}
         self._maps = {}
+
+    def _curve_function(self, axle: str) -> ca.Function:
+        """The curve metrics of ``axle`` at (q, z, p), zero rack and roll, compiled: the
+        model's station metrics with its exact pose sensitivities, only the ones kept."""
+        m = self.problem.axles[axle].model
+        names = tuple(c.partition(".")[2] for c in self.curve_names
+                      if c.partition(".")[0] == axle)
+        q, z, p = ca.SX.sym("q", 6), ca.SX.sym("z"), ca.SX.sym("p", len(m.layout))
+        sens = m.sensitivity_values(q, z, p)
+        f = ca.Function("sweep_curves", [q, z, p], [m.station_metrics(names)(q, z, p, *sens)])
+        return compiled(f)
 
     def _map(self, f: ca.Function, n: int) -> ca.Function:
         key = (f.name(), id(f), n)
@@ -202,14 +214,13 @@ class Analyser:
                 zs, Q = poses[a]
                 idx = np.searchsorted(zs, self.travel)
                 Qc = Q[:, idx, :].transpose(0, 2, 1).reshape(6, -1)   # design-major
-                m = self.problem.axles[a].model
-                fm = _compiled_parts(m)["metrics"](n * B)
                 Z = np.tile(self.travel, B)[None, :]
-                M = fm(Qc, Z, 0.0, 0.0, np.repeat(P[a], n, axis=1)).full()
-                for c, name in enumerate(self.curve_names):
-                    ax, _, metric = name.partition(".")
-                    if ax == a:
-                        curves[:, c, :] = M[METRICS_INDEX[metric]].reshape(B, n)
+                M = self._map(self._curve_fns[a], n * B)(Qc, Z, np.repeat(P[a], n, axis=1)
+                                                         ).full()
+                rows = [c for c, name in enumerate(self.curve_names)
+                        if name.partition(".")[0] == a]
+                for r, c in enumerate(rows):
+                    curves[:, c, :] = M[r].reshape(B, n)
         failed = np.array([s != OK for s in status])
         out[failed] = np.nan
         if curves is not None:

@@ -58,11 +58,12 @@ def _evaluator(spec: dict):
 
 
 def run_batch(spec: dict, ids, X):
-    """The task: evaluate one batch of points (in a worker). Returns (batch, seconds)."""
+    """The task: evaluate one batch of points (in a worker). Returns (batch, seconds it
+    took, the worker's process id); the seconds leave out building the evaluator."""
     ev = _evaluator(spec)
     t0 = time.perf_counter()
     b = ev.run(list(ids), np.asarray(X, float))
-    return b, time.perf_counter() - t0
+    return b, time.perf_counter() - t0, os.getpid()
 
 
 def worker_spec(plan: Plan) -> dict:
@@ -82,6 +83,7 @@ class SweepOutcome:
     files: dict = field(default_factory=dict)
     plots: list = field(default_factory=list)
     seconds: float = 0.0
+    busy_s: float = 0.0      # the busiest worker's time evaluating its batches
 
     @property
     def failed(self) -> int:
@@ -155,7 +157,9 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
         done = plan.n - len(todo)
         if progress:
             progress(done, plan.n)
-        for ids, (batch, secs) in _execute(spec, plan, jobs, workers, dask):
+        busy: dict = {}
+        for ids, (batch, secs, pid) in _execute(spec, plan, jobs, workers, dask):
+            busy[pid] = busy.get(pid, 0.0) + secs
             store.commit(batch, plan.points[ids], secs)
             done += len(ids)
             if progress:
@@ -164,7 +168,8 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
         curves = store.curves() if plan.curves else None
     finally:
         store.close()
-    outcome = SweepOutcome(folder, plan.n, len(todo), frame)
+    outcome = SweepOutcome(folder, plan.n, len(todo), frame,
+                           busy_s=max(busy.values(), default=0.0))
     _export(outcome, plan, outs, files, curves, plots)
     outcome.seconds = time.perf_counter() - t0
     return outcome

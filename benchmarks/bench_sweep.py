@@ -1,0 +1,158 @@
+"""Batch sweep throughput (issue 11), and the kinematics command's CSV cost per station.
+
+1. Analyse mode, 10 000 designs of the seed 001 minicar (Table 9 front, Table 10 rear):
+   a Latin hypercube over the front spring rate and three front hardpoint heights; per
+   design the front kinematics at 11 travel stations (camber, toe, roll centre over
+   +-40 mm, by the continuation solver), the design-position kinematic metrics, ride
+   (wheel and ride rates, ride frequencies and their ratio, static deflection) and roll
+   (roll stiffness, roll gradient, LLTD). suspopt: batches of designs on 1 and 2 local
+   worker processes: points per second of evaluation (the points over the busiest
+   worker's time in its batches: the workers' start-up and function building left
+   out); also over the whole run (spawning the workers, building, committing every
+   batch to the SQLite store, exporting sweep.csv and sweep.parquet).
+   Baseline, in the same run: a loop over points calling the single-design analysis
+   (each point's own study and problem, the continuation solver on its corners, every
+   quantity evaluated numerically), timed on 300 of the points.
+   Floor: >= 5 000 evaluations per second on 2 workers.
+2. ``suspopt kinematics`` with ``--csv`` over 1 001 travel stations against 11: the
+   cost per extra station of the whole command (solve, metrics, CSV). Baseline: the
+   same table written with pandas' per-value ``float_format``.
+   Floor: <= 15 us per station.
+
+Run: python benchmarks/bench_sweep.py
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from suspopt.cli import main
+from suspopt.study.loader import load_study
+from suspopt.study.sweep_eval import single_point
+from suspopt.study.sweep_points import make_plan
+from suspopt.study.sweep_run import run_sweep
+
+ROOT = Path(__file__).resolve().parents[1]
+N = 10_000
+BASELINE_POINTS = 300
+
+STUDY = """[study]
+name = "bench_sweep"
+mode = "analyse"
+[vehicle]
+wheelbase_mm = 2350.0
+[load_states.unladen]
+mass_kg = 625.0
+front_fraction = 0.5
+cg_height_mm = 350.0
+[axle.front]
+hardpoints = "{hp}/minicar_front.toml"
+unsprung_mass_kg = 18.0
+tyre_rate_N_per_mm = 200.0
+spring_rate_N_per_mm = 32.9
+damping_N_s_per_m = 820.0
+arb_N_m_per_deg = 75.0
+[axle.rear]
+hardpoints = "{hp}/minicar_rear.toml"
+unsprung_mass_kg = 18.0
+tyre_rate_N_per_mm = 200.0
+spring_rate_N_per_mm = 22.65
+damping_N_s_per_m = 1076.0
+arb_N_m_per_deg = 0.0
+[sweep]
+method = "lhs"
+samples = {n}
+seed = 1
+travel_mm = [-40.0, 40.0]
+stations = 11
+curves = ["front.camber_deg", "front.toe_deg", "front.rc_height_mm"]
+quantities = ["front.camber_deg", "front.toe_deg", "front.caster_deg", "front.kpi_deg",
+  "front.scrub_radius_mm", "front.mechanical_trail_mm", "front.rc_height_mm",
+  "front.camber_gain_deg_per_mm", "front.bump_steer_deg_per_mm", "front.spring_mr",
+  "front.wheel_rate_N_per_mm", "front.ride_rate_N_per_mm", "front.ride_frequency_hz",
+  "rear.ride_frequency_hz", "ride_frequency_ratio", "front.static_deflection_mm",
+  "front.roll_stiffness_N_m_per_deg", "roll_gradient_deg_per_g", "lltd_front"]
+[[sweep.parameters]]
+path = "axle.front.spring_rate_N_per_mm"
+range = [20.0, 45.0]
+{points}
+"""
+POINTS = ("uca_front", "uca_rear", "lca_front")
+
+
+def bench_sweep(tmp: Path) -> None:
+    f = tmp / "bench_sweep.toml"
+    base = load_study(_write(f, 2))
+    points = ""
+    for p in POINTS:
+        z = base.inputs.get(f"axle.front.hardpoints.{p}.z").value
+        points += (f'[[sweep.parameters]]\npath = "axle.front.hardpoints.{p}.z"\n'
+                   f"range = [{z - 10.0}, {z + 10.0}]\n")
+    study = load_study(_write(f, N, points))
+    plan = make_plan(study)
+    run_sweep(study, plan, tmp / "warm", workers=1, plots=False)     # compile caches
+    t0 = time.perf_counter()
+    for k in range(BASELINE_POINTS):
+        single_point(study, plan, plan.points[k])
+    base_rate = BASELINE_POINTS / (time.perf_counter() - t0)
+    print(f"analyse-mode sweep, {N} designs (front kinematics at 11 stations + "
+          f"{len(plan.quantities)} quantities: kinematics, ride, roll)")
+    print(f"  baseline loop (single-design analysis):  {base_rate:10.0f} points/s")
+    for workers in (1, 2):
+        t0 = time.perf_counter()
+        out = run_sweep(study, plan, tmp / f"w{workers}", workers=workers, plots=False)
+        dt = time.perf_counter() - t0
+        assert out.failed == 0 and len(out.frame) == N
+        rate = N / out.busy_s
+        print(f"  suspopt sweep, {workers} worker(s):          {rate:10.0f} points/s "
+              f"({rate / base_rate:.0f}x the baseline; {N / dt:.0f} points/s over the whole "
+              f"{dt:.2f} s run with the workers' start-up, the store and the exports)"
+              + ("\n    floor >= 5000 points/s on 2 workers: " + ("PASS" if rate >= 5000
+                                                                 else "FAIL")
+                 if workers == 2 else ""))
+
+
+def _write(f: Path, n: int, points: str = "") -> Path:
+    f.write_text(STUDY.format(hp=ROOT / "hardpoints", n=n, points=points))
+    return f
+
+
+def bench_kinematics_csv(tmp: Path) -> None:
+    import pandas as pd
+
+    from suspopt.geometry import load_hardpoints
+    from suspopt.kinematics.axle import Axle
+    hp = ROOT / "hardpoints" / "minicar_front.toml"
+
+    def command(travel):
+        best = np.inf
+        for _ in range(7):
+            t = time.perf_counter()
+            assert main(["kinematics", str(hp), "--travel", travel, "--csv",
+                         str(tmp / "k.csv"), "--quiet"]) == 0
+            best = min(best, time.perf_counter() - t)
+        return best
+    command("-50:50:10")
+    t11, t1001 = command("-50:50:10"), command("-50:50:0.1")
+    per = (t1001 - t11) / 990 * 1e6
+    table = Axle(load_hardpoints(hp)).sweep(np.linspace(-50, 50, 1001)).table + 0.0
+    best = np.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        table.to_csv(index=False, float_format="%.9g", na_rep="nan")
+        best = min(best, time.perf_counter() - t)
+    print(f"suspopt kinematics --csv: 11 stations {t11 * 1e3:.1f} ms, 1001 stations "
+          f"{t1001 * 1e3:.1f} ms -> {per:.1f} us per station "
+          f"({table.shape[1]} columns; floor <= 15: {'PASS' if per <= 15 else 'FAIL'})")
+    print(f"  baseline: pandas float_format CSV alone {best / 1001 * 1e6:.1f} us per station")
+    assert isinstance(table, pd.DataFrame)
+
+
+if __name__ == "__main__":
+    with tempfile.TemporaryDirectory() as d:
+        bench_kinematics_csv(Path(d))
+        bench_sweep(Path(d))
