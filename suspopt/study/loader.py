@@ -502,7 +502,8 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
     add("vehicle.overall_length_mm", spec.vehicle.overall_length_mm, "mm", "overall length")
     add("vehicle.roof_height_mm", spec.vehicle.roof_height_mm, "mm", "roof height")
     add("vehicle.drive_front_share", shared("vehicle.drive_front_share",
-                                            "drive_front_fraction", None), "-",
+                                            "drive_front_fraction",
+                                            spec.vehicle.drive_front_share), "-",
         "share of the drive force on the front axle")
     add("brakes.front_share", shared("brakes.front_share", "brake_front_fraction",
                                      spec.brakes.front_share), "-",

@@ -37,6 +37,8 @@ class VehicleData(Strict):
     wheelbase_mm: float | None = Field(None, description="wheelbase, mm")
     c_factor_mm_per_rev: float | None = Field(
         None, description="rack travel per steering-wheel turn, mm/rev")
+    drive_front_share: float | None = Field(None, ge=0, le=1, description="share of the "
+                                            "drive force on the front axle")
     overall_length_mm: float | None = Field(None, description="overall length, mm (empirical "
                                     "pitch and yaw inertias, seed 001 Eqs. 25-26)")
     roof_height_mm: float | None = Field(None, description="roof height, mm (empirical roll "
