@@ -37,3 +37,44 @@ def sedan():
 
 def all_hardpoint_files():
     return sorted(HP.glob("*.toml"))
+
+
+# -- bad study input: one line, exit 2, nothing written ---------------------------------
+def sub(old, new, count=1):
+    """An edit of a study's text that must find ``old``."""
+    def edit(s):
+        assert old in s, old
+        return s.replace(old, new, count)
+    return edit
+
+
+def append(text):
+    return lambda s: s + "\n" + text + "\n"
+
+
+def refused(capsys, tmp_path, text, pattern, command="run"):
+    """Run ``suspopt <command>`` on a study with ``text``: exit 2 with one stderr line
+    naming the file and matching ``pattern``, no traceback, nothing written, the input
+    untouched. ``pattern`` None: the text is valid after all (exit 0 or 1, no error)."""
+    import re
+
+    from suspopt.cli import main
+
+    f = tmp_path / "study.toml"
+    f.write_text(text)
+    before = sorted(p.name for p in tmp_path.iterdir())
+    argv = [command, str(f)] + (["--out", str(tmp_path / "out"), "--quiet"]
+                                if command == "run" else ["--quiet"])
+    code = main(argv)
+    err = capsys.readouterr().err
+    if pattern is None:
+        assert code in (0, 1) and "error" not in err, err
+        return None
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert str(f) in lines[0] or "hardpoints" in lines[0], lines[0]
+    assert re.search(pattern, lines[0]), lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    assert f.read_text() == text
+    return lines[0]

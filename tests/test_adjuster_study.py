@@ -2,11 +2,10 @@
 thread starts, the seed's limits as verified targets, and bad input."""
 
 import json
-import re
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, refused, sub
 from suspopt.cli import main
 from suspopt.dynamics.motor import CATALOGUE
 from suspopt.dynamics.screw import is_standard_trapezoidal, nearest_trapezoidal
@@ -210,11 +209,6 @@ def test_a_ball_screw_cannot_be_irreversible(tmp_path, capsys):
 GOOD = TEXT
 
 
-def sub(old, new):
-    def edit(s):
-        assert old in s, old
-        return s.replace(old, new, 1)
-    return edit
 
 
 CASES = [
@@ -268,20 +262,7 @@ CASES = [
 
 @pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
 def test_bad_adjuster_input(capsys, tmp_path, name, edit, pattern):
-    f = tmp_path / "study.toml"
-    f.write_text(edit(GOOD))
-    before = sorted(p.name for p in tmp_path.iterdir())
-    if pattern is None:                        # valid after all
-        assert main(["check", str(f), "--quiet"]) == 0, capsys.readouterr().err
-        return
-    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
-    err = capsys.readouterr().err
-    assert code == 2, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in err, err
-    assert str(f) in lines[0]
-    assert re.search(pattern, lines[0]), lines[0]
-    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    refused(capsys, tmp_path, edit(GOOD), pattern)
 
 
 def test_adjuster_quantities_are_listed_only_with_an_adjuster(capsys):

@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, refused, sub
 from suspopt.cli import main
 
 EXAMPLE = (ROOT / "studies" / "minicar_brakes.toml").read_text().replace(
@@ -85,11 +85,6 @@ def test_a_sizing_input_as_a_decision_variable(tmp_path):
     assert doc["variables"][0]["optimised"] == pytest.approx(bore, rel=1e-4)
 
 
-def sub(old, new):
-    def edit(s):
-        assert old in s, old
-        return s.replace(old, new, 1)
-    return edit
 
 
 CASES = [
@@ -114,19 +109,7 @@ CASES = [
 @pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
 @pytest.mark.parametrize("command", ["check", "run"])
 def test_bad_braking_input(capsys, tmp_path, name, edit, pattern, command):
-    f = tmp_path / "study.toml"
-    f.write_text(edit(EXAMPLE))
-    before = sorted(p.name for p in tmp_path.iterdir())
-    argv = [command, str(f)] + (["--out", str(tmp_path / "out"), "--quiet"]
-                                if command == "run" else ["--quiet"])
-    code = main(argv)
-    err = capsys.readouterr().err
-    assert code == 2, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in err, err
-    assert str(f) in lines[0]
-    assert re.search(pattern, lines[0]), lines[0]
-    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    refused(capsys, tmp_path, edit(EXAMPLE), pattern, command)
 
 
 def test_braking_target_without_load_state_mass(capsys, tmp_path):

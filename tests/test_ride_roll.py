@@ -10,7 +10,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, refused
 from suspopt.cli import main
 from suspopt.dynamics import his, roll, springs
 from suspopt.dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
@@ -271,12 +271,7 @@ BAD = [
 @pytest.mark.parametrize("name,edit,pattern", BAD, ids=[b[0] for b in BAD])
 def test_bad_rates_study(capsys, tmp_path, name, edit, pattern):
     text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
-    f = tmp_path / "s.toml"
-    f.write_text(edit(text))
-    code = main(["check", str(f), "--quiet"])
-    err = capsys.readouterr().err.strip().splitlines()
-    assert code == 2 and len(err) == 1, err
-    assert re.search(pattern, err[0]), err[0]
+    refused(capsys, tmp_path, edit(text), pattern, "check")
 
 
 # -- the convex rate layer -------------------------------------------------------------------

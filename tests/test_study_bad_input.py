@@ -5,22 +5,13 @@ import re
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, append, refused, sub
 from suspopt.cli import main
 
 GOOD = (ROOT / "studies" / "minicar_front_kinematics.toml").read_text().replace(
     '"../hardpoints/', f'"{ROOT}/hardpoints/')
 
 
-def sub(old, new, count=1):
-    def edit(s):
-        assert old in s, old
-        return s.replace(old, new, count)
-    return edit
-
-
-def append(text):
-    return lambda s: s + "\n" + text + "\n"
 
 
 CASES = [
@@ -101,24 +92,7 @@ CASES = [
 @pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
 @pytest.mark.parametrize("command", ["check", "run"])
 def test_bad_study_file(capsys, tmp_path, name, edit, pattern, command):
-    f = tmp_path / "study.toml"
-    f.write_text(edit(GOOD))
-    before = sorted(p.name for p in tmp_path.iterdir())
-    argv = [command, str(f)] + (["--out", str(tmp_path / "out"), "--quiet"]
-                                if command == "run" else ["--quiet"])
-    code = main(argv)
-    err = capsys.readouterr().err
-    if pattern is None:
-        assert code in (0, 1) and "error" not in err, err
-        return
-    assert code == 2, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert "Traceback" not in err
-    assert str(f) in lines[0] or "hardpoints" in lines[0]
-    assert re.search(pattern, lines[0]), lines[0]
-    assert sorted(p.name for p in tmp_path.iterdir()) == before     # nothing written
-    assert f.read_text() == edit(GOOD)                               # the input untouched
+    refused(capsys, tmp_path, edit(GOOD), pattern, command)
 
 
 def test_run_output_folder_checked_before_solving(capsys, tmp_path):

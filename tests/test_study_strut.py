@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, refused, sub
 from suspopt.cli import main
 from suspopt.dynamics.corner_loads import corner_forces
 from suspopt.geometry import load_hardpoints
@@ -98,11 +98,6 @@ def test_the_strut_quantities_are_listed_per_case(capsys):
     assert "front.strut_friction_N" in out and "front.spring_clearance_mm" in out
 
 
-def sub(old, new):
-    def edit(s):
-        assert old in s, old
-        return s.replace(old, new, 1)
-    return edit
 
 
 BAD = [
@@ -146,16 +141,7 @@ BAD = [
 
 @pytest.mark.parametrize("name,edit,pattern", BAD, ids=[b[0] for b in BAD])
 def test_bad_strut_input(capsys, tmp_path, name, edit, pattern):
-    f = tmp_path / "study.toml"
-    f.write_text(edit(TEXT))
-    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
-    err = capsys.readouterr().err
-    assert code == 2, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in err, err
-    assert str(f) in lines[0]
-    assert re.search(pattern, lines[0]), lines[0]
-    assert not (tmp_path / "out").exists()
+    refused(capsys, tmp_path, edit(TEXT), pattern)
 
 
 def test_strut_table_on_a_double_wishbone_axle_is_refused(capsys, tmp_path):

@@ -645,6 +645,6 @@ def _adjuster_inputs(a, add) -> None:
             ("inertia_kg_cm2", s.inertia_kg_cm2, "kg cm2", "screw-side inertia")):
         add(f"adjuster.screw.{key}", value, unit, what)
     m = a.motor_constants
-    for key, field in type(m).model_fields.items():
+    for key, info in type(m).model_fields.items():
         add(f"adjuster.motor.{key}", getattr(m, key), PARAMETERS[key],
-            f"motor: {field.description}")
+            f"motor: {info.description}")
