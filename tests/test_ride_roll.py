@@ -363,3 +363,52 @@ def test_ramp_refuses_a_coupled_axle(tmp_path):
     t = result.targets["roll_gradient_deg_per_g@laden"]
     assert t.verified is None and not t.passed
     assert "couples them" in t.message
+
+
+# -- ride comfort in a study ----------------------------------------------------------------
+def test_comfort_spectral_and_time_domain_agree_on_the_study(tmp_path):
+    """The NLP's spectral RMS values and the verification's random-road run (a minute
+    of seed 001's class-D road at 90 km/h) agree within the run's sampling spread; the
+    empirical inertias are seed 001's Table 24 values (Eq. 24-25, 700 kg laden)."""
+    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.quantities import resolve
+    from suspopt.optimise.quantity_sets import comfort
+
+    problem = _study(tmp_path, STUDY.read_text()).problem()
+    ctx = NumericContext(problem, problem.values(),
+                         {a: am.hardpoints for a, am in problem.axles.items()})
+    p = comfort.ride_params(ctx, "laden")
+    assert p.roll_inertia_kg_m2 == pytest.approx(180.0, rel=0.01)          # Table 24
+    assert p.pitch_inertia_kg_m2 == pytest.approx(0.1425 * 700 * 2.35 * 3.2, rel=1e-12)
+    for name in ("ride.weighted_rms_m_s2@laden", "front.suspension_travel_rms_mm@laden",
+                 "rear.tyre_load_rms_N@laden"):
+        ref = resolve(name, ("front", "rear"), problem.states)
+        assert float(ref.verify(ctx)) == pytest.approx(float(ref.evaluate(ctx)), rel=0.05)
+
+
+def test_comfort_optimal_damping_is_a_minimum(tmp_path):
+    """Dampers for the least weighted RMS at the driver: IPOPT's optimum (quasi-Newton:
+    the spectral Hessian is costly) is not improved by moving the free damper either way,
+    and the time-domain verification confirms the value."""
+    from suspopt.optimise.numeric import NumericContext
+    from suspopt.study.runner import evaluate
+
+    text = STUDY.read_text()
+    text = text[:text.index("[[variables]]")] + (
+        '[[variables]]\npath = "axle.front.damping_N_s_per_m"\nlower = 300.0\nupper = 4000.0\n'
+        '[[variables]]\npath = "axle.rear.damping_N_s_per_m"\nlower = 300.0\nupper = 4000.0\n'
+        '[[targets]]\nquantity = "ride.weighted_rms_m_s2@laden"\nminimise = 1.0\n')
+    study = _study(tmp_path, text)
+    result = evaluate(study)
+    assert result.ok, {k: (t.predicted, t.verified, t.message) for k, t in result.targets.items()}
+    problem, values = result.problem, result.nlp.values
+    hps = {a: am.hardpoints for a, am in problem.axles.items()}
+    t = problem.targets[0]
+
+    def rms(**moves):
+        return float(t.ref.evaluate(NumericContext(problem, {**values, **moves}, hps)))
+    best = rms()
+    for path in ("axle.front.damping_N_s_per_m", "axle.rear.damping_N_s_per_m"):
+        c = values[path]
+        if 300.0 + 1 < c < 4000.0 - 1:
+            assert rms(**{path: c * 1.03}) >= best and rms(**{path: c / 1.03}) >= best

@@ -233,6 +233,11 @@ def _solver(key, x, f, g, problem: Problem, derivs=None):
                 "iteration_callback": hook}
         if derivs:                     # the structured derivatives: built in milliseconds
             opts.update(derivs)
+        if any(t.ref.quantity.costly_hessian for t in problem.targets):
+            # second derivatives through hundreds of frequency-response solves cost more
+            # than the quasi-Newton iterations they save
+            opts.pop("hess_lag", None)
+            opts["ipopt.hessian_approximation"] = "limited-memory"
         else:                          # inlined SX: slower to build, ~10x faster to run
             opts["expand"] = True
         return ca.nlpsol("suspopt", "ipopt", {"x": x, "f": f, "g": g}, opts), hook

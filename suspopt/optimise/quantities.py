@@ -64,6 +64,7 @@ class Quantity:
                                       # say) that no NLP expression stands for
     verify_rel_tol: float = 0.0       # a statistical verification's relative spread:
                                       # bounds and agreement are judged within it
+    costly_hessian: bool = False      # IPOPT uses a quasi-Newton Hessian when it appears
 
     @property
     def scale(self) -> float:

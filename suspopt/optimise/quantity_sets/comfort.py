@@ -140,21 +140,24 @@ register(Quantity(
     "(full-car spectral integral; verified by the time-domain run on a random road)",
     lambda ctx, axle, state, z: _spectral(ctx, state)["driver_aw"],
     verify=lambda ctx, axle, state, z: _random_run(ctx, state).driver_aw_m_s2,
-    needs=_needs, verify_rel_tol=STATISTICAL))
+    needs=_needs, verify_rel_tol=STATISTICAL,
+    costly_hessian=True))
 register(Quantity(
     "{axle}.suspension_travel_rms_mm", "mm",
     "RMS suspension travel of a corner on the [ride] road (verified in the time domain)",
     lambda ctx, axle, state, z: 1000 * _spectral(ctx, state)["travel"][CORNER[axle]],
     verify=lambda ctx, axle, state, z: 1000 * _run_std(_random_run(ctx, state), "travel_m",
                                                       CORNER[axle]),
-    needs=_needs, verify_rel_tol=STATISTICAL))
+    needs=_needs, verify_rel_tol=STATISTICAL,
+    costly_hessian=True))
 register(Quantity(
     "{axle}.tyre_load_rms_N", "N",
     "RMS dynamic tyre load of a corner on the [ride] road (verified in the time domain)",
     lambda ctx, axle, state, z: _spectral(ctx, state)["tyre_load"][CORNER[axle]],
     verify=lambda ctx, axle, state, z: _run_std(_random_run(ctx, state), "tyre_load_N",
                                                 CORNER[axle]),
-    needs=_needs, verify_rel_tol=STATISTICAL))
+    needs=_needs, verify_rel_tol=STATISTICAL,
+    costly_hessian=True))
 register(Quantity(
     "ride.bump_peak_accel_m_s2", "m/s2",
     "largest driver vertical acceleration over the [ride.bump] speed bump (7-DOF time "
