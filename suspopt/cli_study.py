@@ -143,6 +143,21 @@ def _g(v) -> str:
     return f"{v:.6g}"
 
 
+def cmd_docs(args) -> int:
+    from .study.reference import stale_references, write_references
+
+    folder = Path(args.out)
+    if args.check:
+        stale = stale_references(folder)
+        for page in stale:
+            print(f"suspopt: {folder / page} is out of date (run `suspopt docs`)",
+                  file=sys.stderr)
+        return 1 if stale else 0
+    for path in write_references(folder):
+        print(f"written: {path}")
+    return 0
+
+
 def add_parsers(sub) -> None:
     r = sub.add_parser("run", help="optimise (or analyse) a study, verify, write results",
                        description="Solve a study file with IPOPT, verify the optimum with "
@@ -162,3 +177,11 @@ def add_parsers(sub) -> None:
     c.set_defaults(func=cmd_check)
     s = sub.add_parser("schema", help="print the study file's JSON Schema (for editors)")
     s.set_defaults(func=cmd_schema)
+    d = sub.add_parser("docs", help="regenerate the study-file and quantity references",
+                       description="Write docs/reference/study-file.md and quantities.md "
+                                   "from the schema and the quantity registry.")
+    d.add_argument("--out", metavar="DIR", default="docs/reference",
+                   help="folder of the generated pages (default docs/reference)")
+    d.add_argument("--check", action="store_true",
+                   help="write nothing; exit 1 when a page is out of date")
+    d.set_defaults(func=cmd_docs)
