@@ -143,17 +143,44 @@ def _g(v) -> str:
     return f"{v:.6g}"
 
 
+def command_reference() -> str:
+    """Every ``suspopt`` command's usage and options, from the parser itself."""
+    import argparse
+    import os
+
+    from .cli import build_parser
+    from .study.reference import GENERATED
+
+    saved = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "90"               # the same wrapping on every terminal
+    ap = build_parser()
+    sub = next(a for a in ap._actions if isinstance(a, argparse._SubParsersAction))
+    out = [GENERATED, "", "# The `suspopt` command", "",
+           "Exit codes: 0 success; 1 the study ran but a target or its verification "
+           "failed; 2 bad input (one line on stderr naming the file, the key and the "
+           "reason; nothing written). Every command has `--help`.", ""]
+    for name, parser in sub.choices.items():
+        text = parser.format_help().replace(os.path.basename(ap.prog) + " ", "suspopt ", 1)
+        out += [f"## `suspopt {name}`", "", "```", text.rstrip(), "```", ""]
+    if saved is None:
+        os.environ.pop("COLUMNS")
+    else:
+        os.environ["COLUMNS"] = saved
+    return "\n".join(out)
+
+
 def cmd_docs(args) -> int:
     from .study.reference import stale_references, write_references
 
     folder = Path(args.out)
+    extra = {"command.md": command_reference()}
     if args.check:
-        stale = stale_references(folder)
+        stale = stale_references(folder, extra)
         for page in stale:
             print(f"suspopt: {folder / page} is out of date (run `suspopt docs`)",
                   file=sys.stderr)
         return 1 if stale else 0
-    for path in write_references(folder):
+    for path in write_references(folder, extra):
         print(f"written: {path}")
     return 0
 

@@ -175,12 +175,17 @@ def quantity_reference() -> str:
     return "\n".join(out) + "\n"
 
 
-def write_references(folder: Path) -> list[Path]:
+def pages(extra: dict[str, str] | None = None) -> dict[str, str]:
+    """Every generated page's text by file name (``extra``: pages made above this
+    layer, the command reference)."""
+    return {**{page: globals()[fn]() for page, fn in PAGES.items()}, **(extra or {})}
+
+
+def write_references(folder: Path, extra: dict[str, str] | None = None) -> list[Path]:
     """The generated pages that differ from what ``folder`` holds, written."""
     changed = []
-    for page, fn in PAGES.items():
+    for page, text in pages(extra).items():
         path = folder / page
-        text = globals()[fn]()
         if not path.exists() or path.read_text(encoding="utf-8") != text:
             folder.mkdir(parents=True, exist_ok=True)
             path.write_text(text, encoding="utf-8")
@@ -188,8 +193,8 @@ def write_references(folder: Path) -> list[Path]:
     return changed
 
 
-def stale_references(folder: Path) -> list[str]:
+def stale_references(folder: Path, extra: dict[str, str] | None = None) -> list[str]:
     """The pages in ``folder`` that the code would generate differently."""
-    return [page for page, fn in PAGES.items()
+    return [page for page, text in pages(extra).items()
             if not (folder / page).exists()
-            or (folder / page).read_text(encoding="utf-8") != globals()[fn]()]
+            or (folder / page).read_text(encoding="utf-8") != text]
