@@ -150,7 +150,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     k = sub.add_parser("kinematics", help="kinematic sweep of a hardpoint file",
                        description="Solve a corner over wheel travel, rack travel and/or body "
-                                   "roll (full factorial) and report the DESIGN.md metrics.")
+                                   "roll (full factorial) and report the metrics (docs/conventions.md).")
     k.add_argument("hardpoints", help="hardpoint TOML file")
     k.add_argument("--travel", metavar="A:B:STEP", help="wheel travel, mm, + bump "
                    "(default -50:50:10 when no sweep is given)")
