@@ -163,7 +163,56 @@ def build_parser() -> argparse.ArgumentParser:
     k.set_defaults(func=cmd_kinematics)
     from .cli_study import add_parsers
     add_parsers(sub)
+    d = sub.add_parser("docs", help="regenerate the generated reference pages in docs/",
+                       description="Write docs/reference/ (study file, quantities, "
+                                   "hardpoints per type, this command) from the code.")
+    d.add_argument("--out", metavar="DIR", default="docs/reference",
+                   help="folder of the generated pages (default docs/reference)")
+    d.add_argument("--check", action="store_true",
+                   help="write nothing; exit 1 when a page is out of date")
+    d.set_defaults(func=cmd_docs)
     return ap
+
+
+def command_reference() -> str:
+    """Every ``suspopt`` command's usage and options, from the parser itself."""
+    import argparse
+    import os
+
+    from .study.reference import GENERATED
+
+    saved = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "90"               # the same wrapping on every terminal
+    ap = build_parser()
+    sub = next(a for a in ap._actions if isinstance(a, argparse._SubParsersAction))
+    out = [GENERATED, "", "# The `suspopt` command", "",
+           "Exit codes: 0 success; 1 the study ran but a target or its verification "
+           "failed; 2 bad input (one line on stderr naming the file, the key and the "
+           "reason; nothing written). Every command has `--help`.", ""]
+    for name, parser in sub.choices.items():
+        text = parser.format_help().replace(os.path.basename(ap.prog) + " ", "suspopt ", 1)
+        out += [f"## `suspopt {name}`", "", "```", text.rstrip(), "```", ""]
+    if saved is None:
+        os.environ.pop("COLUMNS")
+    else:
+        os.environ["COLUMNS"] = saved
+    return "\n".join(out)
+
+
+def cmd_docs(args) -> int:
+    from .study.reference import stale_references, write_references
+
+    folder = Path(args.out)
+    extra = {"command.md": command_reference()}
+    if args.check:
+        stale = stale_references(folder, extra)
+        for page in stale:
+            print(f"suspopt: {folder / page} is out of date (run `suspopt docs`)",
+                  file=sys.stderr)
+        return 1 if stale else 0
+    for path in write_references(folder, extra):
+        print(f"written: {path}")
+    return 0
 
 
 RANGE_OPTIONS = ("--travel", "--rack", "--roll")
