@@ -412,3 +412,15 @@ def test_comfort_optimal_damping_is_a_minimum(tmp_path):
         c = values[path]
         if 300.0 + 1 < c < 4000.0 - 1:
             assert rms(**{path: c * 1.03}) >= best and rms(**{path: c / 1.03}) >= best
+
+
+def test_the_study_vehicle_from_python(tmp_path):
+    """`Study.vehicle(state)`: seed 001 Table 17's laden corner (157 kg sprung, 18 kg
+    unsprung, 200 N/mm tyres), Table 24's roll inertia, the kinematics' track and RC."""
+    v = _study(tmp_path, STUDY.read_text()).vehicle("laden")
+    assert v.sprung_corner_mass_kg("front") == pytest.approx(157.0)
+    assert v.front.unsprung_mass_kg == 18.0 and v.rear.tyre_rate_N_per_mm == 200.0
+    assert v.roll_inertia_kg_m2 == pytest.approx(180.0, rel=0.01)
+    assert v.front.track_mm == pytest.approx(1300.0, abs=1e-6)
+    assert v.front.rc_height_mm == pytest.approx(99.35, abs=0.05)
+    assert v.front.bar_N_m_per_deg == 75.0

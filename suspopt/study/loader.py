@@ -72,6 +72,17 @@ class Study:
         self._check_reach(problem)
         return problem
 
+    def vehicle(self, state: str = ""):
+        """The study's vehicle at a load state (:class:`suspopt.dynamics.vehicle.Vehicle`,
+        numbers from the baseline design), for use from Python."""
+        from ..optimise.numeric import NumericContext
+        from ..optimise.quantity_sets.comfort import vehicle_of
+
+        problem = self.problem()
+        ctx = NumericContext(problem, problem.values(),
+                             {a: am.hardpoints for a, am in problem.axles.items()})
+        return vehicle_of(ctx, state)
+
     def settings(self) -> dict:
         """The non-numeric settings the quantity sets read (:attr:`Problem.settings`)."""
         out = {}

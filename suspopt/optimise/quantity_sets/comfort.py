@@ -52,33 +52,40 @@ def _inertias(ctx, s, track_mm):
     return ixx, iyy
 
 
-def ride_params(ctx, state) -> full_car.RideParams:
-    """The study's vehicle at a load state as the full-car ride model."""
+def vehicle_of(ctx, state) -> vehicle.Vehicle:
+    """The study's vehicle at a load state: masses, CG, inertias and per-axle rates,
+    tracks, bars (and HIS) and roll centres from the kinematics."""
     s = ctx.problem.state(state)
 
     def axle(a):
-        his_roll = ride._his_rates(ctx, a)[1]
         return vehicle.Axle(
             track_mm=ride._track(ctx, a),
             unsprung_mass_kg=ctx.input(f"axle.{a}.unsprung_mass_kg"),
             wheel_rate_N_per_mm=ride.wheel_rate(ctx, a, state),
             tyre_rate_N_per_mm=ctx.input(f"axle.{a}.tyre_rate_N_per_mm"),
             damping_N_s_per_m=ctx.input(f"axle.{a}.damping_N_s_per_m"),
-            bar_N_m_per_deg=ride.bar_stiffness(ctx, a) + his_roll)
+            bar_N_m_per_deg=ride.bar_stiffness(ctx, a) + ride._his_rates(ctx, a)[1],
+            rc_height_mm=ctx.metric(a, "rc_height_mm", 0.0, ""),
+            loaded_radius_mm=ctx.input(f"axle.{a}.loaded_radius_mm"))
     front, rear = axle("front"), axle("rear")
     ixx, iyy = _inertias(ctx, s, front.track_mm)
-    v = vehicle.Vehicle(ctx.input(f"load_states.{s}.mass_kg"),
-                        ctx.input(f"load_states.{s}.front_fraction"),
-                        ctx.input(f"load_states.{s}.cg_height_mm"),
-                        ctx.input("vehicle.wheelbase_mm"), front, rear,
-                        roll_inertia_kg_m2=ixx, pitch_inertia_kg_m2=iyy)
+    return vehicle.Vehicle(ctx.input(f"load_states.{s}.mass_kg"),
+                           ctx.input(f"load_states.{s}.front_fraction"),
+                           ctx.input(f"load_states.{s}.cg_height_mm"),
+                           ctx.input("vehicle.wheelbase_mm"), front, rear,
+                           roll_inertia_kg_m2=ixx, pitch_inertia_kg_m2=iyy)
+
+
+def ride_params(ctx, state) -> full_car.RideParams:
+    """The study's vehicle at a load state as the full-car ride model."""
     x, y = ctx.input("ride.driver_x_mm") / 1000, ctx.input("ride.driver_y_mm") / 1000
     seat = None
     if ride._given(ctx, "ride.seat.mass_kg"):
         seat = full_car.Seat(ctx.input("ride.seat.mass_kg"),
                              ctx.input("ride.seat.stiffness_N_per_m"),
                              ctx.input("ride.seat.damping_N_s_per_m"), x, y)
-    return full_car.RideParams.from_vehicle(v, seat=seat, driver_x_m=x, driver_y_m=y)
+    return full_car.RideParams.from_vehicle(vehicle_of(ctx, state), seat=seat,
+                                            driver_x_m=x, driver_y_m=y)
 
 
 def _spectral(ctx, state):
