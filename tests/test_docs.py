@@ -33,3 +33,38 @@ def test_every_table_and_quantity_is_documented():
     for pattern in registry():
         shown = pattern.replace("{axle}", "<axle>").replace("{case}", "<case>")
         assert f"| `{shown}` |" in quantities, pattern
+
+
+def _commands(page):
+    """The `suspopt ...` lines of a page's code blocks."""
+    out, inside = [], False
+    for line in page.read_text().splitlines():
+        if line.startswith("```"):
+            inside = not inside
+            continue
+        if inside and line.startswith("suspopt "):
+            out.append(line.split()[1:])
+    return out
+
+
+def test_every_command_the_examples_show_runs(tmp_path, monkeypatch, capsys):
+    """Run in a copy of the studies and hardpoints, as a reader would from the root."""
+    shutil.copytree(ROOT / "studies", tmp_path / "studies")
+    shutil.copytree(ROOT / "hardpoints", tmp_path / "hardpoints")
+    monkeypatch.chdir(tmp_path)
+    commands = _commands(ROOT / "docs" / "examples.md")
+    assert len(commands) >= 7
+    for argv in commands:
+        assert main(argv + ["--quiet"]) == 0, (argv, capsys.readouterr().err)
+
+
+def test_no_page_links_outside_the_repository():
+    import re
+
+    for page in (ROOT / "docs").rglob("*.md"):
+        for target in re.findall(r"\]\(([^)]+)\)", page.read_text()):
+            if target.startswith(("http://", "https://")):
+                continue
+            assert (page.parent / target.split("#")[0]).resolve().is_relative_to(ROOT), \
+                (page, target)
+            assert (page.parent / target.split("#")[0]).exists(), (page, target)
