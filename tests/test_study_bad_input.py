@@ -122,3 +122,22 @@ def test_run_rewrites_a_previous_result_whole(capsys, tmp_path):
     assert first != second and '"goal": 80.0' in second
     assert (out / "notes.txt").read_text() == "mine"
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
+
+
+def test_a_target_undefined_at_the_design_is_refused(capsys, tmp_path, monkeypatch):
+    """A target with no value at the study's own design (here a quantity that is NaN
+    there) is refused before solving: IPOPT cannot start from NaN."""
+    from suspopt.optimise import quantities as q
+
+    nan = q.Quantity("undefined_here", "-", "NaN at every design",
+                     lambda ctx, axle, state, z: float("nan"))
+    monkeypatch.setitem(q.registry(), "undefined_here", nan)
+    text = append('[[targets]]\nquantity = "undefined_here"\nmax = 1.0')(GOOD)
+    refused(capsys, tmp_path, text,
+            r"targets\[7\]\.quantity: undefined_here is undefined at the study's design")
+
+
+def test_a_wheel_rate_without_a_spring_rate_is_refused(capsys, tmp_path):
+    text = append('[[targets]]\nquantity = "front.wheel_rate_N_per_mm"\nmin = 10.0')(GOOD)
+    refused(capsys, tmp_path, text, r"targets\[7\]\.quantity: front\.wheel_rate_N_per_mm "
+            r"needs axle\.front\.spring_rate_N_per_mm")

@@ -289,7 +289,7 @@ def solve(problem: Problem, progress=None, start: dict[str, float] | None = None
         if best is None or cand[:2] < best[:2]:
             best = cand
     failed, fval, xopt, sol, stats, viol = best
-    hist = stats["iterations"]
+    hist = stats.get("iterations") or {"obj": [], "inf_pr": [], "inf_du": []}
     result = NlpResult(
         "optimal" if not failed else "failed", _values(problem, xopt),
         _predicted(problem, tr, xopt), message=stats["return_status"],

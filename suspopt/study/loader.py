@@ -70,6 +70,7 @@ class Study:
                           s.max_iterations, s.tolerance, s.multi_start, s.seed,
                           self.settings(), self.derived)
         self._check_reach(problem)
+        self._check_defined(problem)
         return problem
 
     def vehicle(self, state: str = ""):
@@ -293,6 +294,30 @@ class Study:
                 except KinematicsError as err:
                     raise InputError(f"{t.name}: {err.reason}", file=self.file,
                                      key=f"{t.key}.over_travel_mm") from None
+
+
+    def _check_defined(self, problem: Problem) -> None:
+        """Every target must have a value at the study's own design (the optimiser
+        cannot start from NaN: a wheel rate without a spring rate, an instant centre
+        at infinity)."""
+        from ..optimise.numeric import NumericContext
+
+        ctx = NumericContext(problem, problem.values(),
+                             {a: am.hardpoints for a, am in problem.axles.items()})
+        for t in problem.targets:
+            zs = t.stations if len(t.stations) > 1 else 0.0
+            try:
+                vals = np.asarray(t.ref.evaluate(ctx, zs), float).ravel()
+            except KinematicsError:
+                continue                       # the reach check speaks for geometry
+            bad = ~np.isfinite(vals)
+            if bad.any():
+                where = "" if np.ndim(zs) == 0 else \
+                    f" at {np.atleast_1d(zs)[bad[:np.size(zs)]][0]:g} mm of travel"
+                raise InputError(f"{t.ref.name}"
+                                 f" is undefined at the study's design{where} (the "
+                                 "optimiser cannot start from it): check the inputs it "
+                                 "reads", file=self.file, key=f"{t.key}.quantity")
 
 
 def _grid(a: float, b: float, step: float) -> np.ndarray:

@@ -184,7 +184,8 @@ _RIDE = _MASS + ("tyre_rate_N_per_mm",)
 
 register(Quantity("{axle}.wheel_rate_N_per_mm", "N/mm",
                   "spring rate·MR² + F_s·dMR/dz (+ HIS heave), F_s the load state's static "
-                  "spring force (the kinematic metric without load-state masses)", wheel_rate))
+                  "spring force (the kinematic metric without load-state masses)", wheel_rate,
+                  needs=lambda axle, state: [f"axle.{axle}.spring_rate_N_per_mm"]))
 register(Quantity("{axle}.ride_rate_N_per_mm", "N/mm", "wheel rate and tyre rate in series",
                   ride_rate, needs=_needs_axle(*_RIDE)))
 register(Quantity("{axle}.ride_frequency_hz", "Hz", "sqrt(ride rate / sprung corner mass)/2π "
