@@ -59,7 +59,7 @@ def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str,
 def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
     zs = t.verify_stations
     try:
-        vals = np.atleast_1d(t.ref.verify(ctx, zs if len(zs) > 1 else 0.0))
+        vals = np.asarray(t.ref.verify(ctx, zs if len(zs) > 1 else 0.0), float).ravel()
     except KinematicsError as err:
         return Verified(None, False, False, f"verification could not solve: {err.reason}")
     if not np.all(np.isfinite(vals)):
