@@ -162,3 +162,4 @@ def add_parsers(sub) -> None:
     c.set_defaults(func=cmd_check)
     s = sub.add_parser("schema", help="print the study file's JSON Schema (for editors)")
     s.set_defaults(func=cmd_schema)
+

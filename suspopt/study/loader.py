@@ -70,7 +70,19 @@ class Study:
                           s.max_iterations, s.tolerance, s.multi_start, s.seed,
                           self.settings(), self.derived)
         self._check_reach(problem)
+        self._check_defined(problem)
         return problem
+
+    def vehicle(self, state: str = ""):
+        """The study's vehicle at a load state (:class:`suspopt.dynamics.vehicle.Vehicle`,
+        numbers from the baseline design), for use from Python."""
+        from ..optimise.numeric import NumericContext
+        from ..optimise.quantity_sets.comfort import vehicle_of
+
+        problem = self.problem()
+        ctx = NumericContext(problem, problem.values(),
+                             {a: am.hardpoints for a, am in problem.axles.items()})
+        return vehicle_of(ctx, state)
 
     def settings(self) -> dict:
         """The non-numeric settings the quantity sets read (:attr:`Problem.settings`)."""
@@ -282,6 +294,30 @@ class Study:
                 except KinematicsError as err:
                     raise InputError(f"{t.name}: {err.reason}", file=self.file,
                                      key=f"{t.key}.over_travel_mm") from None
+
+
+    def _check_defined(self, problem: Problem) -> None:
+        """Every target must have a value at the study's own design (the optimiser
+        cannot start from NaN: a wheel rate without a spring rate, an instant centre
+        at infinity)."""
+        from ..optimise.numeric import NumericContext
+
+        ctx = NumericContext(problem, problem.values(),
+                             {a: am.hardpoints for a, am in problem.axles.items()})
+        for t in problem.targets:
+            zs = t.stations if len(t.stations) > 1 else 0.0
+            try:
+                vals = np.asarray(t.ref.evaluate(ctx, zs), float).ravel()
+            except KinematicsError:
+                continue                       # the reach check speaks for geometry
+            bad = ~np.isfinite(vals)
+            if bad.any():
+                where = "" if np.ndim(zs) == 0 else \
+                    f" at {np.atleast_1d(zs)[bad[:np.size(zs)]][0]:g} mm of travel"
+                raise InputError(f"{t.ref.name}"
+                                 f" is undefined at the study's design{where} (the "
+                                 "optimiser cannot start from it): check the inputs it "
+                                 "reads", file=self.file, key=f"{t.key}.quantity")
 
 
 def _grid(a: float, b: float, step: float) -> np.ndarray:
@@ -502,7 +538,8 @@ def _inputs(spec: StudyFile, hps: dict[str, HardpointSet], file: str) -> list[In
     add("vehicle.overall_length_mm", spec.vehicle.overall_length_mm, "mm", "overall length")
     add("vehicle.roof_height_mm", spec.vehicle.roof_height_mm, "mm", "roof height")
     add("vehicle.drive_front_share", shared("vehicle.drive_front_share",
-                                            "drive_front_fraction", None), "-",
+                                            "drive_front_fraction",
+                                            spec.vehicle.drive_front_share), "-",
         "share of the drive force on the front axle")
     add("brakes.front_share", shared("brakes.front_share", "brake_front_fraction",
                                      spec.brakes.front_share), "-",
@@ -644,6 +681,6 @@ def _adjuster_inputs(a, add) -> None:
             ("inertia_kg_cm2", s.inertia_kg_cm2, "kg cm2", "screw-side inertia")):
         add(f"adjuster.screw.{key}", value, unit, what)
     m = a.motor_constants
-    for key, field in type(m).model_fields.items():
+    for key, info in type(m).model_fields.items():
         add(f"adjuster.motor.{key}", getattr(m, key), PARAMETERS[key],
-            f"motor: {field.description}")
+            f"motor: {info.description}")
