@@ -118,17 +118,19 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
                  x=path, y=mains)
         effects = sensitivity(ok, plan.paths, mains)
         if effects is not None:
-            fig, axes = plt.subplots(1, len(mains), figsize=(3.2 * len(mains), 0.5 +
-                                     0.45 * len(plan.paths)), squeeze=False)
-            for ax, q in zip(axes[0], mains):
+            fig, axes = plt.subplots(len(mains), 1, figsize=(7.0, len(mains) * (
+                0.7 + 0.35 * len(plan.paths))), squeeze=False)
+            for ax, q in zip(axes[:, 0], mains):
                 e = effects[q]
                 order = np.argsort(np.abs(e))
                 ax.barh([plan.paths[k] for k in order], e[order],
                         color=["#c44" if v < 0 else "#48c" for v in e[order]])
                 ax.axvline(0, color="k", lw=0.6)
-                ax.set_title(q, fontsize=8)
+                ax.set_title(q, fontsize=8, loc="left")
                 ax.tick_params(axis="y", labelsize=7)
-            fig.suptitle("change over each parameter's range (linear fit)", fontsize=9)
+            axes[-1, 0].set_xlabel("change over each parameter's swept range (linear fit), "
+                                   "in the quantity's unit", fontsize=8)
+            fig.tight_layout()
             save(fig, "tornado", "tornado", "sensitivity of the main quantities",
                  y=mains, effects={q: dict(zip(plan.paths, map(float, effects[q])))
                                    for q in mains})
