@@ -22,6 +22,9 @@ def _load(path):
 def cmd_check(args) -> int:
     study = _load(args.study)
     problem = study.problem()
+    if study.spec.sweep is not None:           # its paths, columns and points too
+        from .study.sweep_points import make_plan
+        make_plan(study)
     if args.inputs:
         for i in study.inputs:
             print(f"{i.path}\t{_g(i.value)}\t{i.unit}\t{i.description}")

@@ -109,12 +109,18 @@ def test_grid_sweep_equals_each_point_alone(tmp_path):
         for c, vals in ref_curves.items():
             got = curves[(curves.point_id == k) & (curves.curve == c)]["value"].to_numpy()
             np.testing.assert_allclose(got, vals, rtol=1e-9, atol=1e-9)
-    # and DESIGN.md's closed form: the ride frequency from the wheel rate and the tyre
-    # in series on the sprung corner mass
+    # and DESIGN.md's closed forms: the ride frequency from the wheel rate and the tyre
+    # in series on the sprung corner mass; the wheel rate from the swept spring rate
     ms = 625.0 / 2 / 2 - 18.0
     kw = df["front.wheel_rate_N_per_mm"].to_numpy()
     ride = kw * 200.0 / (kw + 200.0) * 1000.0
     np.testing.assert_allclose(df["front.ride_frequency_hz"], np.sqrt(ride / ms) / 2 / np.pi,
+                               rtol=1e-12)
+    # seed 001 Eq. 10: k MR^2 + F_s dMR/dz, F_s the sprung corner weight / MR (standard
+    # gravity, ISO 80000-3)
+    mr = df["front.spring_mr"].to_numpy()
+    np.testing.assert_allclose(kw, df["axle.front.spring_rate_N_per_mm"] * mr ** 2
+                               + ms * 9.80665 / mr * df["front.spring_mr_gradient_per_mm"],
                                rtol=1e-12)
     # a stiffer spring, a higher wheel rate, at every geometry and bar
     for _, g in df.groupby(["axle.front.hardpoints.uca_front.z", "axle.front.arb_N_m_per_deg"]):
@@ -404,3 +410,13 @@ def test_csv_writer_matches_printf(tmp_path):
                               f"{s if ',' not in s else chr(34) + s + chr(34)},{i}\n"
                               for v, s, i in zip(x, df["s"], df["i"]))
     assert csv_text(df) == ref
+
+
+def test_check_validates_the_sweep(tmp_path, capsys):
+    bad = study_file(tmp_path, GRID.replace("axle.front.arb_N_m_per_deg", "axle.front.arb"))
+    assert main(["check", str(bad), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "sweep.parameters[2].path" in err[0], err
+    assert "unknown input path 'axle.front.arb'" in err[0] and "x, y, z" not in err[0]
+    for f in ("minicar_rates_sweep.toml", "minicar_front_kinematics_sweep.toml"):
+        assert main(["check", str(ROOT / "studies" / f), "--quiet"]) == 0

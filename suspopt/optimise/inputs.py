@@ -54,8 +54,10 @@ class InputSet:
             hint = f"did you mean {close[0]!r}?"
         else:
             head = path.rsplit(".", 1)[0]
-            same = [p for p in self._by_path if p.startswith(head + ".")]
-            hint = f"known under {head}: {', '.join(p.rsplit('.', 1)[1] for p in same[:12])}" \
+            # the names one level below head (a hardpoint's x, y, z once, as its point)
+            same = list(dict.fromkeys(p[len(head) + 1:].split(".")[0] for p in self._by_path
+                                      if p.startswith(head + ".")))
+            hint = f"known under {head}: {', '.join(same[:16])}" \
                 if same else "see `suspopt check --inputs`"
         raise InputError(f"unknown input path {path!r} ({hint})", file=file, key=key)
 
