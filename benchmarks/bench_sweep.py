@@ -129,16 +129,21 @@ def bench_kinematics_csv(tmp: Path) -> None:
     hp = ROOT / "hardpoints" / "minicar_front.toml"
 
     def command(travel):
-        best = np.inf
+        """Best wall and CPU time of the whole command (the CPU time is what this
+        process used: on a machine shared with other work the wall time also counts
+        the waits for a core)."""
+        best, cpu = np.inf, np.inf
         for _ in range(7):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             assert main(["kinematics", str(hp), "--travel", travel, "--csv",
                          str(tmp / "k.csv"), "--quiet"]) == 0
             best = min(best, time.perf_counter() - t)
-        return best
+            cpu = min(cpu, time.process_time() - c)
+        return best, cpu
     command("-50:50:10")
-    t11, t1001 = command("-50:50:10"), command("-50:50:0.1")
+    (t11, c11), (t1001, c1001) = command("-50:50:10"), command("-50:50:0.1")
     per = (t1001 - t11) / 990 * 1e6
+    per_cpu = (c1001 - c11) / 990 * 1e6
     table = Axle(load_hardpoints(hp)).sweep(np.linspace(-50, 50, 1001)).table + 0.0
     best = np.inf
     for _ in range(5):
@@ -146,7 +151,7 @@ def bench_kinematics_csv(tmp: Path) -> None:
         table.to_csv(index=False, float_format="%.9g", na_rep="nan")
         best = min(best, time.perf_counter() - t)
     print(f"suspopt kinematics --csv: 11 stations {t11 * 1e3:.1f} ms, 1001 stations "
-          f"{t1001 * 1e3:.1f} ms -> {per:.1f} us per station "
+          f"{t1001 * 1e3:.1f} ms -> {per:.1f} us per station wall, {per_cpu:.1f} us CPU "
           f"({table.shape[1]} columns; floor <= 15: {'PASS' if per <= 15 else 'FAIL'})")
     print(f"  baseline: pandas float_format CSV alone {best / 1001 * 1e6:.1f} us per station")
     assert isinstance(table, pd.DataFrame)
