@@ -4,7 +4,7 @@
 45-70 us per row of a kinematics table). Here a float column becomes text with numpy
 alone: each value is rounded to 9 significant digits (an integer mantissa and a decimal
 exponent), its digits are laid into a fixed-width byte matrix -- positional notation for
-exponents -5..8, scientific otherwise, trailing zeros dropped, as ``%.9g`` writes them
+exponents -4..8, scientific otherwise, trailing zeros dropped, as ``%.9g`` writes them
 -- and the unused slots (zero bytes) are removed from the whole table at once.
 """
 
@@ -52,19 +52,29 @@ def _floats(v: np.ndarray) -> np.ndarray:
     m = np.clip(np.where(odd | ~finite, 10 ** (D - 1), m), 10 ** (D - 1), 10 ** D - 1)
     # the row's characters: 9 digits, ".", "0", "-", "e", the exponent's sign and digits
     src = np.empty((n, _SRC), np.uint8)
-    src[:, :4] = _LUT[m // 100000][:, 1:]
-    src[:, 4:9] = _LUT[m % 100000]
+    hi, mid, lo = m // 1000000, (m // 1000) % 1000, m % 1000
+    src[:, 0:3] = _digits3(hi)
+    src[:, 3:6] = _digits3(mid)
+    src[:, 6:9] = _digits3(lo)
     src[:, 9:13] = np.frombuffer(b".0-e", np.uint8)
     ae = np.abs(e)
     src[:, 13] = np.where(e < 0, 45, 43)
-    src[:, 14:17] = _LUT[np.minimum(ae, 999)][:, 2:]
+    src[:, 14:17] = _digits3(np.minimum(ae, 999))
     src[:, 17] = 0
-    ns = D - np.argmax((src[:, :9] != 48)[:, ::-1], axis=1)    # significant digits
-    # one layout per (sign, exponent class, digits kept): the text of every value is
-    # one gather of its row's characters by its layout
+    tz = np.where(lo != 0, _TZ3[lo], np.where(mid != 0, 3 + _TZ3[mid], 6 + _TZ3[hi]))
+    ns = D - tz                                               # significant digits
+    # one layout per (sign, exponent class): a column gather of its rows' characters;
+    # a digit (or the point) past the significant ones becomes a zero byte, removed
+    # with the others when the table is joined
     ecls = np.where((e >= -4) & (e < D), e + 4, 13 + (ae >= 100))
-    key = ((v < 0) * 16 + ecls) * 10 + ns
-    out = src.ravel()[_LAYOUT_TABLE[key] + (np.arange(n) * _SRC)[:, None]]
+    group = (v < 0) * 16 + ecls
+    out = np.zeros((n, WIDTH), np.uint8)
+    for g in np.unique(group).tolist():
+        rows = np.nonzero(group == g)[0]
+        cols, digit = _group_layout(g)
+        block = src[rows][:, cols]
+        block[digit[None, :] >= ns[rows, None]] = 0
+        out[rows, :len(cols)] = block
     zero = v == 0
     for text, mask in (("0", zero & ~np.signbit(v)), ("-0", zero & np.signbit(v)),
                        ("nan", np.isnan(v)), ("inf", v == np.inf), ("-inf", v == -np.inf)):
@@ -79,30 +89,40 @@ def _floats(v: np.ndarray) -> np.ndarray:
 
 
 _SRC = 18                 # src columns: 0-8 digits, 9 ".", 10 "0", 11 "-", 12 "e",
-_LAYOUTS: dict = {}       # 13 exponent sign, 14-16 exponent digits, 17 nothing
+_GROUPS: dict = {}        # 13 exponent sign, 14-16 exponent digits, 17 nothing
+#: three ASCII digits of every number below 1000, one uint32 each (a 1-D gather), and
+#: its count of trailing zeros
+_LUT3 = np.hstack([_LUT[:1000, 2:], np.zeros((1000, 1), np.uint8)]).view(np.uint32).ravel()
+_TZ3 = np.array([3] + [len(str(k)) - len(str(k).rstrip("0")) for k in range(1, 1000)],
+                np.int64)
 
 
-def _layout(key: int) -> np.ndarray:
-    """The src columns that spell a value of layout ``key`` (see :func:`_floats`)."""
-    if key not in _LAYOUTS:
-        rest, ns = divmod(key, 10)
-        neg, ecls = divmod(rest, 16)
-        cols = [11] if neg else []
+def _digits3(k: np.ndarray) -> np.ndarray:
+    """n x 3 ASCII digits of integers 0-999."""
+    return _LUT3[k].view(np.uint8).reshape(-1, 4)[:, :3]
+
+
+def _group_layout(group: int):
+    """(src columns, the digit index each shows: shown while below the value's count of
+    significant digits; -1 always shown) of a layout group (see :func:`_floats`)."""
+    if group not in _GROUPS:
+        neg, ecls = divmod(group, 16)
+        cols, digit = ([11], [-1]) if neg else ([], [])
         if ecls < 13:                                  # positional, e = ecls - 4
             e = ecls - 4
             if e < 0:
-                cols += [10, 9] + [10] * (-e - 1) + list(range(ns))
+                cols += [10, 9] + [10] * (-e - 1) + list(range(DIGITS))
+                digit += [-1] * (1 - e) + list(range(DIGITS))
             else:
-                cols += list(range(e + 1)) + ([9] + list(range(e + 1, ns)) if ns > e + 1
-                                              else [])
+                cols += list(range(e + 1)) + [9] + list(range(e + 1, DIGITS))
+                digit += [-1] * (e + 1) + [e + 1] + list(range(e + 1, DIGITS))
         else:                                          # scientific
-            cols += [0] + ([9] + list(range(1, ns)) if ns > 1 else []) + [12, 13]
+            cols += [0, 9] + list(range(1, DIGITS)) + [12, 13]
+            digit += [-1, 1] + list(range(1, DIGITS)) + [-1, -1]
             cols += [14, 15, 16] if ecls == 14 else [15, 16]
-        _LAYOUTS[key] = np.array(cols + [17] * (WIDTH - len(cols)), np.intp)
-    return _LAYOUTS[key]
-
-
-_LAYOUT_TABLE = np.array([_layout(k) for k in range(2 * 16 * 10)])   # by key
+            digit += [-1] * (3 if ecls == 14 else 2)
+        _GROUPS[group] = (np.array(cols, np.intp), np.array(digit, np.int64))
+    return _GROUPS[group]
 
 
 def _squeeze(mat: np.ndarray) -> bytes:
