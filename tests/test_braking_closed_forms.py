@@ -14,7 +14,7 @@ from suspopt.dynamics import brake_balance as bb
 from suspopt.dynamics import brake_sizing as bs
 from suspopt.dynamics import braking_distance as bd
 
-G = 9.81
+G = 9.80665            # the project's standard gravity (the seeds round it to 9.81)
 # seed 001 minicar: a = b = 1175 mm, h = 350 mm, L = 2350 mm
 FF, H, L = 0.5, 0.35, 2.35
 

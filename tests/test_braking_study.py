@@ -58,7 +58,7 @@ def test_example_study_meets_its_targets_and_verifies(tmp_path):
     assert doc["quantities"]["braking.fluid_volume_ratio"] == pytest.approx(
         7.854e-6 / (2 * 0.7e-3 * (2 * 962e-6 + area * 1e-6)), rel=1e-3)
     # MFDD of the simulated stop: below mu g, above the closed form's decel less 2 %
-    assert 0.97 * j * 9.81 < doc["quantities"]["braking.mfdd_m_per_s2"] < 9.81
+    assert 0.97 * j * 9.80665 < doc["quantities"]["braking.mfdd_m_per_s2"] < 9.80665
 
 
 def test_a_sizing_input_as_a_decision_variable(tmp_path):
@@ -79,7 +79,7 @@ def test_a_sizing_input_as_a_decision_variable(tmp_path):
     share = 0.60                                    # the study's own, not moved here
     m, r, iw = 700.0, 0.343, 1.0
     jmax = min(FF * L / (share * L - H), (1 - FF) * L / ((1 - share) * L + H))
-    torque = r * share * m * jmax * 9.81 / 2 + iw * jmax * 9.81 / r
+    torque = r * share * m * jmax * 9.80665 / 2 + iw * jmax * 9.80665 / r
     p = torque / (2 * 0.3 * 2 * 962e-6 * 0.119)
     bore = (4 * 450.0 * 4.0 / (3.141592653589793 * p)) ** 0.5 * 1000
     assert doc["variables"][0]["optimised"] == pytest.approx(bore, rel=1e-4)

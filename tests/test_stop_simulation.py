@@ -12,7 +12,7 @@ from suspopt.dynamics import braking_distance as bd
 from suspopt.dynamics import stop_simulation as sim
 from suspopt.dynamics.tyre_longitudinal import DRY
 
-G = 9.81
+G = 9.80665            # the project's standard gravity (the seeds round it to 9.81)
 V100 = 100 / 3.6
 
 

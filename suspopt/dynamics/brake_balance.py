@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-G = 9.81            # m/s^2, as the seeds use
+from .springs import G    # one standard gravity for every model
 
 
 def axle_distances(front_fraction, wheelbase):
