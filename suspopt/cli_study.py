@@ -57,7 +57,8 @@ def cmd_run(args) -> int:
                 status.update(f"IPOPT iteration {k}: objective {f:.6g}, "
                               f"infeasibility {viol:.3g}")
             result = evaluate(study, progress=progress)
-    write(result, outs, files)
+    from .report.render import render
+    write(result, outs, files, render=render)
     for line in result.warnings:                   # suspicious, not wrong: exit unchanged
         print(f"suspopt: warning: {line}", file=sys.stderr)
     if con is not None:
@@ -73,6 +74,35 @@ def cmd_run(args) -> int:
             print(f"suspopt: failed: verification does not confirm {', '.join(failed)}",
                   file=sys.stderr)
     return 0 if result.ok else 1
+
+
+def cmd_report(args) -> int:
+    """Rebuild report.html / report.pdf from a result folder, without solving."""
+    from .atomic import OutputSet
+    from .errors import InputError
+    from .report.render import HTML, PDF, render
+
+    folder = Path(args.result_dir)
+    for name in ("results.json", "report_data.json"):
+        if not (folder / name).is_file():
+            raise InputError(f"no {name} here (a folder written by suspopt run)",
+                             file=str(folder), key="RESULT_DIR")
+    formats = [f for f, on in ((HTML, args.html), (PDF, args.pdf)) if on] or [HTML, PDF]
+    outs = OutputSet(inputs=[folder / "results.json", folder / "report_data.json"])
+    targets = {f: outs.add(folder / f, key="RESULT_DIR") for f in formats}
+    try:
+        results = json.loads((folder / "results.json").read_text())
+        data = json.loads((folder / "report_data.json").read_text())
+        blobs = render(results, data, folder, formats)
+    except (ValueError, KeyError, TypeError) as err:
+        raise InputError(f"not a readable suspopt result ({type(err).__name__}: {err})",
+                         file=str(folder), key="RESULT_DIR") from None
+    with outs.transaction() as tx:
+        for f, blob in blobs.items():
+            tx.write_bytes(targets[f], blob)
+    if not args.quiet:
+        print(f"written: {', '.join(str(targets[f]) for f in blobs)}")
+    return 0
 
 
 def cmd_schema(args) -> int:
@@ -122,7 +152,8 @@ def _summary(con, result, out: Path) -> None:
                       f"{met}/{len(o['targets'])}", _g(o["objective"]),
                       "yes" if k == result.choices["chosen"] else "")
         con.print(c)
-    files = [literal(f) for f in result.hardpoint_files.values()] + ["results.json"]
+    files = [literal(f) for f in result.hardpoint_files.values()] + [
+        "results.json", "report_data.json", "report.html", "report.pdf"]
     con.print(f"written: {literal(out)}/ ({', '.join(files)})")
 
 
@@ -160,5 +191,14 @@ def add_parsers(sub) -> None:
     c.add_argument("--quantities", action="store_true", help="list every quantity name")
     c.add_argument("--quiet", action="store_true", help="print nothing when valid")
     c.set_defaults(func=cmd_check)
+    p = sub.add_parser("report", help="rebuild the HTML/PDF report from a result folder",
+                       description="Rebuild report.html and/or report.pdf from the "
+                                   "results.json and report_data.json that suspopt run wrote, "
+                                   "without solving anything.")
+    p.add_argument("result_dir", metavar="RESULT_DIR", help="a folder written by suspopt run")
+    p.add_argument("--html", action="store_true", help="write report.html")
+    p.add_argument("--pdf", action="store_true", help="write report.pdf (both when neither)")
+    p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    p.set_defaults(func=cmd_report)
     s = sub.add_parser("schema", help="print the study file's JSON Schema (for editors)")
     s.set_defaults(func=cmd_schema)

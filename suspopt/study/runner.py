@@ -22,9 +22,11 @@ from ..optimise.nlp import NlpResult, solve
 from ..optimise.rates import NotConvex, RateLayer, warm_start
 from ..optimise.problem import Problem
 from .loader import Study
-from .verify import optimised_hardpoints, verify
+from .report_data import REPORT_DATA, collect
+from .verify import optimised_hardpoints, read_back, verify
 
 RESULTS = "results.json"
+REPORTS = ("report.html", "report.pdf")      # drawn by suspopt.report (a layer above)
 
 
 @dataclass
@@ -72,6 +74,7 @@ class StudyResult:
     warnings: list[str] = field(default_factory=list)      # suspicious, not wrong
     hardpoint_files: dict[str, str] = field(default_factory=dict)
     choices: dict | None = None         # [[choose]]: every alternative, and the chosen
+    context: object = None              # the verification's numeric context (the report's)
 
     @property
     def status(self) -> str:
@@ -166,7 +169,8 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
     nlp = _solve(study, problem, progress)
     texts = {a: _provenance(study, a, nlp.status) + t
              for a, t in optimised_hardpoints(problem, nlp.values).items()}
-    verified, quantities = verify(problem, nlp.values, texts, nlp.predicted)
+    ctx = read_back(problem, nlp.values, texts)
+    verified, quantities = verify(problem, nlp.values, texts, nlp.predicted, ctx)
     variables = [VariableResult(v.path, v.baseline, nlp.values[v.path], v.lower, v.upper,
                                 v.unit) for v in problem.variables]
     targets = {}
@@ -190,7 +194,8 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
         w = size_warning(nlp.values["adjuster.screw.diameter_mm"],
                          nlp.values["adjuster.screw.pitch_mm"])
         warnings += [f"adjuster: {w}"] if w else []
-    return StudyResult(study, problem, nlp, variables, targets, quantities, texts, warnings)
+    return StudyResult(study, problem, nlp, variables, targets, quantities, texts, warnings,
+                       context=ctx)
 
 
 def _provenance(study: Study, axle: str, status: str) -> str:
@@ -200,26 +205,43 @@ def _provenance(study: Study, axle: str, status: str) -> str:
             f"(sha256 {study.sha256[:16]})\n")
 
 
-def output_set(study: Study, out_dir) -> tuple[OutputSet, dict[str, Path]]:
-    """The run's outputs, checked before any solving: the folder and its files."""
+def output_set(study: Study, out_dir, reports: bool = True
+               ) -> tuple[OutputSet, dict[str, Path]]:
+    """The run's outputs, checked before any solving: the folder and its files (with
+    ``reports``, the report files too)."""
     outs = OutputSet(inputs=[study.file] + [f for hp in study.hardpoints.values()
                                             for f in hp.sources])
     folder = outs.add_folder(out_dir, key="out")
-    files = {RESULTS: outs.add(folder / RESULTS, key="out")}
+    files = {RESULTS: outs.add(folder / RESULTS, key="out"),
+             REPORT_DATA: outs.add(folder / REPORT_DATA, key="out")}
+    for name in REPORTS if reports else ():
+        files[name] = outs.add(folder / name, key="out")
     for axle, hp in study.hardpoints.items():
         name = f"{axle}_{Path(hp.file).stem}_optimised.toml"
         files[axle] = outs.add(folder / name, key="out")
     return outs, files
 
 
-def write(result: StudyResult, outs: OutputSet, files: dict[str, Path]) -> None:
-    """Write the hardpoint files and results.json together (or nothing)."""
+def report_data(result: StudyResult) -> dict:
+    """What the report draws (:mod:`.report_data`), JSON-ready."""
+    return _finite(collect(result.problem, result.study, result.nlp.values, result.context,
+                           result.quantities))
+
+
+def write(result: StudyResult, outs: OutputSet, files: dict[str, Path], render=None) -> None:
+    """Write the hardpoint files, results.json, report_data.json and (with ``render``,
+    ``(results, data, folder) -> {file name: bytes}``) the reports together, or nothing."""
     result.hardpoint_files = {a: files[a].name for a in result.hardpoint_texts}
+    doc = _finite(result.to_json())
+    data = report_data(result)
+    reports = render(doc, data, files[RESULTS].parent) if render else {}
     with outs.transaction() as tx:
         for axle, text in result.hardpoint_texts.items():
             tx.write_text(files[axle], text)
-        tx.write_text(files[RESULTS], json.dumps(_finite(result.to_json()), indent=2,
-                                                 allow_nan=False) + "\n")
+        tx.write_text(files[RESULTS], json.dumps(doc, indent=2, allow_nan=False) + "\n")
+        tx.write_text(files[REPORT_DATA], json.dumps(data, allow_nan=False) + "\n")
+        for name, blob in reports.items():
+            tx.write_bytes(files[name], blob)
 
 
 def _finite(node):

@@ -38,11 +38,18 @@ def optimised_hardpoints(problem: Problem, values) -> dict[str, str]:
             for a, am in problem.axles.items()}
 
 
-def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str, float]
-           ) -> tuple[dict[str, Verified], dict[str, float | None]]:
-    """Verify every target on the read-back files; also every quantity at design."""
+def read_back(problem: Problem, values, texts: dict[str, str]) -> NumericContext:
+    """The numeric context on the optimised files as written and parsed back."""
     hps = {a: hardpoints_from_toml(t, f"{a}_optimised.toml") for a, t in texts.items()}
-    ctx = NumericContext(problem, values, hps)
+    return NumericContext(problem, values, hps)
+
+
+def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str, float],
+           ctx: NumericContext | None = None
+           ) -> tuple[dict[str, Verified], dict[str, float | None]]:
+    """Verify every target on the read-back files; also every quantity at design.
+    ``ctx``: the read-back context to use (its simulations are kept for the report)."""
+    ctx = ctx or read_back(problem, values, texts)
     out = {t.name: _verify_target(t, ctx, predicted.get(t.name)) for t in problem.targets}
     quantities = {}
     given = {i.path: i.value for i in problem.inputs}

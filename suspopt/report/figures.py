@@ -1,0 +1,308 @@
+"""The report's figures, drawn with matplotlib from the stored report data.
+
+Every function returns a :class:`matplotlib.figure.Figure` (no pyplot state); the
+document saves it as SVG for the HTML and as PDF for the PDF, both vector. Baseline
+grey dashed, optimised blue solid (:mod:`.style`), target bands shaded green.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.figure import Figure
+from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d projection)
+
+from .style import BAND, CASE_COLOURS, DESIGNS_STYLE
+
+WIDTH_IN = 7.0
+
+LABELS = {
+    "camber_deg": "camber [deg] (+ top out)", "toe_deg": "toe [deg] (+ in)",
+    "track_change_mm": "track change [mm]", "rc_height_mm": "roll-centre height [mm]",
+    "axle_rc_height_mm": "axle roll-centre height [mm]", "spring_mr": "spring motion ratio [-]",
+    "anti_dive_pct": "anti-dive [%]", "anti_lift_pct": "anti-lift [%]",
+    "anti_squat_pct": "anti-squat [%]", "caster_deg": "caster [deg]", "kpi_deg": "KPI [deg]",
+    "scrub_radius_mm": "scrub radius [mm]", "mechanical_trail_mm": "mechanical trail [mm]",
+    "road_wheel_angle_deg": "road-wheel angle [deg]",
+}
+PANELS = {
+    "travel": ("camber_deg", "toe_deg", "track_change_mm", "rc_height_mm", "spring_mr",
+               "anti_dive_pct", "anti_lift_pct", "anti_squat_pct", "caster_deg", "kpi_deg",
+               "scrub_radius_mm", "mechanical_trail_mm"),
+    "roll": ("camber_deg", "toe_deg", "axle_rc_height_mm", "spring_mr"),
+    "rack": ("road_wheel_angle_deg", "camber_deg", "toe_deg", "caster_deg", "kpi_deg",
+             "scrub_radius_mm", "mechanical_trail_mm"),
+}
+XLABEL = {"travel": "wheel travel [mm] (+ bump)", "roll": "body roll [deg] (+ left up)",
+          "rack": "rack travel [mm] (+ left)"}
+
+
+def _fig(h_in: float, w_in: float = WIDTH_IN) -> Figure:
+    return Figure(figsize=(w_in, h_in))
+
+
+def _layout(fig: Figure, nrow: int, ncol: int, *, bottom: float = 0.0, titles: bool = False,
+            left: float = 0.62, gap_x: float = 0.68, gap_y: float = 0.52) -> None:
+    """Fixed margins in inches (a constrained layout costs more than the drawing)."""
+    W, H = fig.get_size_inches()
+    top = 0.12 + (0.2 if titles else 0.0)
+    bot = 0.45 + bottom
+    aw = (W - left - 0.12 - (ncol - 1) * gap_x) / ncol
+    ah = (H - top - bot - (nrow - 1) * (gap_y + (0.2 if titles else 0))) / nrow
+    fig.subplots_adjust(left=left / W, right=1 - 0.12 / W, bottom=bot / H, top=1 - top / H,
+                        wspace=gap_x / aw, hspace=(gap_y + (0.2 if titles else 0)) / ah)
+
+
+def _plot(ax, x, y, design, **kw):
+    st = dict(DESIGNS_STYLE[design])
+    st.update(kw)
+    ax.plot(np.asarray(x, float), np.array([np.nan if v is None else v for v in y], float),
+            **st)
+
+
+def _finish(ax, xlabel, ylabel):
+    ax.set_xlabel(xlabel, fontsize=8)
+    ax.set_ylabel(ylabel, fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.grid(True, alpha=0.3)
+
+
+def kinematics(curves: dict, kind: str, bands: dict) -> Figure | None:
+    """Panels of metrics over one sweep; ``bands``: column -> [(x0, x1, lo, hi, label)]."""
+    cols = [c for c in PANELS[kind] if all(c in curves[d] and any(
+        v is not None for v in curves[d][c]) for d in curves)]
+    if not cols:
+        return None
+    ncol = 3
+    nrow = math.ceil(len(cols) / ncol)
+    fig = _fig(1.9 * nrow + 0.45)
+    axes = fig.subplots(nrow, ncol, squeeze=False)
+    _layout(fig, nrow, ncol, bottom=0.3)
+    for ax, col in zip(axes.flat, cols):
+        for d in ("baseline", "optimised"):
+            _plot(ax, curves[d]["x"], curves[d][col], d)
+        for x0, x1, lo, hi, label in bands.get(col, ()):
+            lo_, hi_ = (-1e9 if lo is None else lo), (1e9 if hi is None else hi)
+            ylim = ax.get_ylim()
+            if x0 == x1:                         # at the design position only
+                ax.errorbar([x0], [0.5 * (lo_ + hi_) if lo is not None and hi is not None
+                                   else (lo if lo is not None else hi)],
+                            yerr=[[0.5 * (hi_ - lo_)] * 1] if lo is not None and hi is not None
+                            else None, fmt="s", color=BAND, ms=4, capsize=3, label=label)
+            else:
+                ax.fill_between([x0, x1], [lo_] * 2, [hi_] * 2, color=BAND, alpha=0.15,
+                                lw=0, label=label)
+            ax.set_ylim(min(ylim[0], lo if lo is not None else ylim[0]),
+                        max(ylim[1], hi if hi is not None else ylim[1]))
+        lo, hi = ax.get_ylim()
+        if hi - lo < 1e-6:
+            ax.set_ylim(lo - 1, hi + 1)
+        ax.axvline(0, color="0.6", lw=0.6)
+        _finish(ax, XLABEL[kind], LABELS[col])
+    for ax in list(axes.flat)[len(cols):]:
+        ax.set_visible(False)
+    handles, labels = [], []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=7, frameon=False)
+    return fig
+
+
+def geometry(axle: dict) -> Figure:
+    """Front (y-z), side (x-z), top (x-y) views and a 3D view of one corner."""
+    fig = _fig(6.6)
+    grid = fig.add_gridspec(2, 2, left=0.1, right=0.98, bottom=0.08, top=0.95, wspace=0.3,
+                            hspace=0.3)
+    views = (("front view (from ahead)", 1, 2, grid[0, 0]), ("side view (from the left)", 0, 2,
+             grid[0, 1]), ("top view", 0, 1, grid[1, 0]))
+    R = axle.get("loaded_radius_mm") or 0.0
+    for title, i, j, cell in views:
+        ax = fig.add_subplot(cell)
+        for d in ("baseline", "optimised"):
+            pts = {k: np.array(v) for k, v in axle["points"][d].items()}
+            st = dict(DESIGNS_STYLE[d])
+            for a, b in axle["links"]:
+                ax.plot([pts[a][i], pts[b][i]], [pts[a][j], pts[b][j]], color=st["color"],
+                        ls=st["ls"], lw=st["lw"])
+            xy = np.array(list(pts.values()))
+            ax.plot(xy[:, i], xy[:, j], "o", ms=2.5, color=st["color"], label=st["label"])
+            wc = pts["wheel_center"]
+            if (i, j) == (0, 2) and R:
+                t = np.linspace(0, 2 * np.pi, 90)
+                ax.plot(wc[0] + R * np.cos(t), wc[2] + R * np.sin(t), color=st["color"],
+                        lw=0.7, ls=st["ls"], alpha=0.6)
+        if j == 2 and R:
+            ground = np.array(axle["points"]["baseline"]["wheel_center"])[2] - R
+            ax.axhline(ground, color="0.4", lw=0.8)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(title, fontsize=8)
+        _finish(ax, "xyz"[i] + " [mm]", "xyz"[j] + " [mm]")
+        if i == 1:
+            ax.legend(fontsize=7, loc="best")
+    ax = fig.add_subplot(grid[1, 1], projection="3d")
+    for d in ("baseline", "optimised"):
+        pts = {k: np.array(v) for k, v in axle["points"][d].items()}
+        st = DESIGNS_STYLE[d]
+        for a, b in axle["links"]:
+            ax.plot(*zip(pts[a], pts[b]), color=st["color"], ls=st["ls"], lw=st["lw"])
+    ax.set_title("3D view (ISO 8855)", fontsize=8)
+    for setl, n in ((ax.set_xlabel, "x"), (ax.set_ylabel, "y"), (ax.set_zlabel, "z")):
+        setl(f"{n} [mm]", fontsize=7)
+    ax.tick_params(labelsize=6)
+    xyz = np.array(list(axle["points"]["optimised"].values()))
+    ax.set_box_aspect(np.ptp(xyz, axis=0) + 1e-6)
+    return fig
+
+
+def ride_frf(ride: dict) -> Figure:
+    fig = _fig(4.6)
+    axes = fig.subplots(2, 2)
+    _layout(fig, 2, 2, left=0.75, gap_x=0.85)
+    f = ride["f_hz"]
+    panels = (("driver_acceleration", "driver acceleration\n[(m/s²)/m]"),
+              ("heave_acceleration", "body heave acceleration\n[(m/s²)/m]"),
+              ("travel_fl", "front-left travel [m/m]"),
+              ("tyre_load_fl", "front-left tyre load [N/m]"))
+    for ax, (k, lab) in zip(axes.flat, panels):
+        for d in ("baseline", "optimised"):
+            if k in ride["frf"][d]:
+                _plot(ax, f, ride["frf"][d][k], d)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        _finish(ax, "frequency [Hz]", lab)
+    axes.flat[0].legend(fontsize=7)
+    return fig
+
+
+def ride_bump(bump: dict) -> Figure:
+    fig = _fig(2.8)
+    axes = fig.subplots(1, 3)
+    _layout(fig, 1, 3)
+    for ax, (k, lab) in zip(axes, (("driver_acc_m_s2", "driver acceleration [m/s²]"),
+                                   ("travel_fl_mm", "front-left travel [mm] (+ bump)"),
+                                   ("tyre_load_fl_N", "front-left tyre load [N] (dynamic)"))):
+        for d in ("baseline", "optimised"):
+            if d in bump:
+                _plot(ax, bump[d]["t_s"], bump[d][k], d)
+        _finish(ax, "time [s]", lab)
+    axes[0].legend(fontsize=7)
+    return fig
+
+
+def roll_ramp(roll: dict) -> Figure:
+    fig = _fig(2.8)
+    axes = fig.subplots(1, 3)
+    _layout(fig, 1, 3)
+    for ax, (k, lab) in zip(axes, (("roll_deg", "body roll [deg]"),
+                                   ("camber_front_deg", "front outer camber to ground [deg]"),
+                                   ("camber_rear_deg", "rear outer camber to ground [deg]"))):
+        for d in ("baseline", "optimised"):
+            _plot(ax, roll["ramp"][d]["ay_g"], roll["ramp"][d][k], d)
+        _finish(ax, "lateral acceleration [g]", lab)
+    axes[0].legend(fontsize=7)
+    return fig
+
+
+def braking_parabola(b: dict) -> Figure:
+    fig = _fig(4.4, 6.0)
+    ax = fig.subplots()
+    _layout(fig, 1, 1, left=0.75)
+    p = b["parabola"]
+    ax.plot(p["fx_front_N"], p["fx_rear_N"], color="k", lw=1.6, label="ideal braking")
+    fmax = max(p["fx_front_N"])
+    for (mu, ln), c in zip(b["lock_lines"].items(), CASE_COLOURS[2:]):
+        ax.plot(ln["fx_front_N"], ln["front_lock_N"], color=c, lw=0.9, ls="-.",
+                label=f"front lock, μ = {mu}")
+        ax.plot(ln["fx_front_N"], ln["rear_lock_N"], color=c, lw=0.9, ls=":",
+                label=f"rear lock, μ = {mu}")
+    x = np.linspace(0, fmax, 10)
+    for d in ("baseline", "optimised"):
+        s = b["share"][d]
+        _plot(ax, x, x * (1 - s) / s, d, label=f"{d} bias line ({100 * s:.1f} % front)")
+    ax.set_xlim(0, fmax)
+    ax.set_ylim(0, 0.8 * max(p["fx_rear_N"]) + 0.5 * fmax * 0.5)
+    _finish(ax, "front braking force F_x1 [N]", "rear braking force F_x2 [N]")
+    ax.legend(fontsize=6.5, loc="upper right")
+    return fig
+
+
+def braking_stop(b: dict) -> Figure:
+    fig = _fig(4.2)
+    axes = fig.subplots(2, 2)
+    _layout(fig, 2, 2)
+    for ax, (k, lab) in zip(axes.flat, (("speed_kmh", "speed [km/h]"),
+                                        ("decel_g", "deceleration [g]"),
+                                        ("distance_m", "distance [m]"),
+                                        ("pitch_deg", "body pitch [deg]"))):
+        for d in ("baseline", "optimised"):
+            _plot(ax, b["stop"][d]["t_s"], b["stop"][d][k], d)
+        _finish(ax, "time [s]", lab)
+    axes.flat[0].legend(fontsize=7)
+    return fig
+
+
+def strut_travel(s: dict) -> Figure:
+    fig = _fig(3.4)
+    ax = fig.subplots()
+    _layout(fig, 1, 1, left=0.75)
+    for c, col in zip(s["cases"], CASE_COLOURS):
+        for d in ("baseline", "optimised"):
+            st = DESIGNS_STYLE[d]
+            ax.plot(s["travel_mm"], s["side_load_N"][d][c], color=col, ls=st["ls"],
+                    lw=st["lw"], label=f"{c} ({d})")
+    _finish(ax, "wheel travel [mm] (+ bump)", "top-mount side load [N]")
+    ax.legend(fontsize=6.5, ncol=2)
+    return fig
+
+
+def strut_inclination(s: dict) -> Figure:
+    fig = _fig(3.0)
+    ax = fig.subplots()
+    _layout(fig, 1, 1, left=0.75)
+    inc = s["inclination"]
+    for c, col in zip(s["cases"], CASE_COLOURS):
+        ax.plot(inc["deg"], inc["side_load_N"][c], color=col, lw=1.4, label=c)
+    if inc.get("design_deg") is not None:
+        ax.axvline(inc["design_deg"], color=DESIGNS_STYLE["optimised"]["color"], lw=0.9,
+                   ls="--", label="optimised inclination")
+    _finish(ax, "spring-axis inclination [deg] (+ lower seat outboard)",
+            "side load at design [N]")
+    ax.legend(fontsize=7)
+    return fig
+
+
+def adjuster_lift(a: dict) -> Figure:
+    fig = _fig(2.8)
+    axes = fig.subplots(1, 3)
+    _layout(fig, 1, 3)
+    for ax, (k, lab) in zip(axes, (("lift_mm", "lift [mm]"), ("current_A", "motor current [A]"),
+                                   ("speed_rad_s", "screw speed [rad/s]"))):
+        for d in ("baseline", "optimised"):
+            if k in a["sim"][d]:
+                _plot(ax, a["sim"][d]["t"], a["sim"][d][k], d)
+        _finish(ax, "time [s]", lab)
+    axes[0].legend(fontsize=7)
+    return fig
+
+
+def solver_history(history: list[dict]) -> Figure | None:
+    if not history:
+        return None
+    fig = _fig(2.6)
+    ax1, ax2 = fig.subplots(1, 2)
+    _layout(fig, 1, 2, left=0.75, gap_x=0.85)
+    k = [h["iteration"] for h in history]
+    obj = np.array([np.nan if h["objective"] is None else h["objective"] for h in history])
+    ax1.plot(k, obj, color=DESIGNS_STYLE["optimised"]["color"], marker=".", ms=3)
+    _finish(ax1, "IPOPT iteration", "objective [-]")
+    for key, lab, c in (("inf_pr", "primal infeasibility", "#d62728"),
+                        ("inf_du", "dual infeasibility", "#9467bd")):
+        v = np.array([np.nan if h[key] is None else max(h[key], 1e-16) for h in history])
+        ax2.semilogy(k, v, color=c, marker=".", ms=3, label=lab)
+    _finish(ax2, "IPOPT iteration", "infeasibility [-]")
+    ax2.legend(fontsize=7)
+    return fig

@@ -1,0 +1,213 @@
+"""The PDF report: ReportLab's page layout (A4, a table of contents, tables whose rows
+never split and whose header repeats on every page, numbered figures kept with their
+captions), the figures merged in afterwards as matplotlib's vector PDF pages (pypdf).
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+from xml.sax.saxutils import escape
+
+import matplotlib
+from pypdf import PdfReader, PdfWriter, Transformation
+from reportlab.lib import colors
+from reportlab.lib.pagesizes import A4
+from reportlab.lib.styles import ParagraphStyle
+from reportlab.lib.units import mm
+from reportlab.pdfbase import pdfmetrics
+from reportlab.pdfbase.ttfonts import TTFont
+from reportlab.platypus import (BaseDocTemplate, CondPageBreak, Flowable, Frame,
+                                KeepTogether, PageBreak, PageTemplate, Paragraph, Spacer,
+                                Table, TableStyle)
+from reportlab.platypus.tableofcontents import TableOfContents
+
+from .document import Document, Figure
+from .document import Table as DocTable
+from .style import OPTIMISED
+
+FONT_DIR = Path(matplotlib.get_data_path()) / "fonts" / "ttf"
+MARGIN = 16 * mm
+
+
+def _fonts() -> None:
+    """DejaVu (shipped with matplotlib): the report's text has ±, →, μ, ζ, Δ, ≤."""
+    if "DejaVu" in pdfmetrics.getRegisteredFontNames():
+        return
+    for name, file in (("DejaVu", "DejaVuSans.ttf"), ("DejaVu-Bold", "DejaVuSans-Bold.ttf"),
+                       ("DejaVu-Oblique", "DejaVuSans-Oblique.ttf"),
+                       ("DejaVuMono", "DejaVuSansMono.ttf")):
+        pdfmetrics.registerFont(TTFont(name, str(FONT_DIR / file)))
+    pdfmetrics.registerFontFamily("DejaVu", normal="DejaVu", bold="DejaVu-Bold",
+                                  italic="DejaVu-Oblique", boldItalic="DejaVu-Bold")
+
+
+def _styles() -> dict:
+    blue = colors.HexColor(OPTIMISED)
+    base = ParagraphStyle("body", fontName="DejaVu", fontSize=9, leading=12, spaceAfter=4)
+    return {
+        "body": base,
+        "title": ParagraphStyle("title", parent=base, fontName="DejaVu-Bold", fontSize=18,
+                                leading=22, textColor=blue, spaceAfter=4),
+        "desc": ParagraphStyle("desc", parent=base, fontName="DejaVu-Oblique"),
+        "h2": ParagraphStyle("h2", parent=base, fontName="DejaVu-Bold", fontSize=13,
+                             leading=16, textColor=blue, spaceBefore=10, spaceAfter=6,
+                             keepWithNext=1),
+        "caption": ParagraphStyle("caption", parent=base, fontSize=8, leading=10,
+                                  textColor=colors.HexColor("#444444"), spaceAfter=8),
+        "tcaption": ParagraphStyle("tcaption", parent=base, fontName="DejaVu-Bold",
+                                   fontSize=8.5, leading=11, keepWithNext=1, spaceAfter=3),
+        "cell": ParagraphStyle("cell", parent=base, fontSize=7.5, leading=9, spaceAfter=0),
+        "cellr": ParagraphStyle("cellr", parent=base, fontSize=7.5, leading=9, spaceAfter=0,
+                                alignment=2),
+        "toc1": ParagraphStyle("toc1", parent=base, fontSize=10, leading=14, leftIndent=10),
+        "mono": ParagraphStyle("mono", parent=base, fontName="DejaVuMono", fontSize=7.5),
+    }
+
+
+class FigureSlot(Flowable):
+    """Space for one figure: where it lands (page and position) is recorded when drawn,
+    and the figure's own PDF page is merged there afterwards."""
+
+    def __init__(self, key: str, width: float, height: float, slots: dict):
+        super().__init__()
+        self.key, self.width, self.height, self.slots = key, width, height, slots
+
+    def wrap(self, aw, ah):
+        return self.width, self.height
+
+    def draw(self):
+        x, y = self.canv.absolutePosition(0, 0)
+        self.slots[self.key] = (self.canv.getPageNumber() - 1, x, y, self.width, self.height)
+
+
+class _Doc(BaseDocTemplate):
+    def __init__(self, buf, footer: str, **kw):
+        super().__init__(buf, pagesize=A4, leftMargin=MARGIN, rightMargin=MARGIN,
+                         topMargin=MARGIN, bottomMargin=MARGIN, **kw)
+        frame = Frame(MARGIN, MARGIN, A4[0] - 2 * MARGIN, A4[1] - 2 * MARGIN, id="body")
+        self.addPageTemplates([PageTemplate("page", [frame], onPage=self._footer)])
+        self.footer = footer
+
+    def _footer(self, canv, doc):
+        canv.saveState()
+        canv.setFont("DejaVu", 7)
+        canv.setFillColor(colors.HexColor("#777777"))
+        canv.drawString(MARGIN, 9 * mm, self.footer)
+        canv.drawRightString(A4[0] - MARGIN, 9 * mm, f"page {doc.page}")
+        canv.restoreState()
+
+    def afterFlowable(self, flowable):
+        if isinstance(flowable, Paragraph) and flowable.style.name == "h2":
+            key = getattr(flowable, "_bookmark", None)
+            text = flowable.getPlainText()
+            self.notify("TOCEntry", (0, text, self.page, key))
+            if key:
+                self.canv.bookmarkPage(key)
+                self.canv.addOutlineEntry(text, key, 0)
+
+
+def _widths(t: DocTable, width: float) -> list[float]:
+    """Column widths from the widest cell of each (7.5 pt text + padding); when they do
+    not fit, the text columns (names, messages) give up room and wrap first."""
+    pad = 7.0
+    nat = [max([pdfmetrics.stringWidth(str(r[i]), "DejaVu", 7.5) for r in t.rows]
+               + [pdfmetrics.stringWidth(c, "DejaVu-Bold", 7.5)]) + pad
+           for i, c in enumerate(t.columns)]
+    total = sum(nat)
+    if total <= width:
+        return [w * width / total for w in nat]
+    numeric = t.numeric or [False] * len(nat)
+    text = [i for i, n in enumerate(numeric) if not n and nat[i] > 0.12 * width]
+    excess = total - width
+    room = sum(nat[i] - 0.12 * width for i in text)
+    if text and room > 0:
+        cut = min(1.0, excess / room)
+        for i in text:
+            nat[i] -= cut * (nat[i] - 0.12 * width)
+    total = sum(nat)
+    return [w * width / total for w in nat]
+
+
+def _table(t: DocTable, st: dict, width: float) -> list:
+    right = t.numeric or [False] * len(t.columns)
+    head = [Paragraph(f"<b>{escape(c)}</b>", st["cellr" if r else "cell"])
+            for c, r in zip(t.columns, right)]
+    body = [[Paragraph(escape(str(c)), st["cellr" if r else "cell"]) for c, r in zip(row, right)]
+            for row in t.rows]
+    widths = _widths(t, width)
+    table = Table([head] + body, colWidths=widths, repeatRows=1, splitByRow=1)
+    style = [("BACKGROUND", (0, 0), (-1, 0), colors.HexColor("#e8eef8")),
+             ("LINEBELOW", (0, 0), (-1, 0), 0.8, colors.HexColor("#9999aa")),
+             ("LINEBELOW", (0, 1), (-1, -1), 0.25, colors.HexColor("#dddddd")),
+             ("VALIGN", (0, 0), (-1, -1), "TOP"),
+             ("TOPPADDING", (0, 0), (-1, -1), 1.5), ("BOTTOMPADDING", (0, 0), (-1, -1), 1.5)]
+    for i, c in enumerate(t.row_class or []):
+        if c == "fail":
+            style.append(("BACKGROUND", (0, i + 1), (-1, i + 1), colors.HexColor("#fdecea")))
+    table.setStyle(TableStyle(style))
+    cap = Paragraph(f"Table {t.number}: {escape(t.caption)}", st["tcaption"])
+    return [CondPageBreak(40 * mm), cap, table, Spacer(1, 6)]
+
+
+def pdf(doc: Document, figures: dict) -> bytes:
+    """The PDF's bytes; ``figures``: key -> the figure's one-page PDF."""
+    _fonts()
+    st = _styles()
+    width = A4[0] - 2 * MARGIN
+    slots: dict = {}
+    t = doc.title
+    story = [Paragraph(escape(t["study"]), st["title"])]
+    if t["description"]:
+        story.append(Paragraph(escape(t["description"]), st["desc"]))
+    meta = [("vehicle", t["vehicle"]), ("date", t["date"]), ("suspopt version", t["version"]),
+            ("study file", t["study_file"]), ("study sha256", t["sha256"]),
+            ("status", t["status"])]
+    story.append(Table([[Paragraph(k, st["cell"]), Paragraph(escape(str(v)), st[
+        "mono" if k == "study sha256" else "cell"])] for k, v in meta],
+        colWidths=[32 * mm, width - 32 * mm], style=TableStyle(
+            [("VALIGN", (0, 0), (-1, -1), "TOP")])))
+    story.append(Spacer(1, 8))
+    toc = TableOfContents()
+    toc.levelStyles = [st["toc1"]]
+    story += [Paragraph("Contents", st["h2"]), toc, PageBreak()]
+    readers = {k: PdfReader(io.BytesIO(v)) for k, v in figures.items() if v}
+    for k, s in enumerate(doc.sections, 1):
+        h = Paragraph(f"{k}. {escape(s.title)}", st["h2"])
+        h._bookmark = s.id
+        story.append(CondPageBreak(50 * mm))
+        story.append(h)
+        for b in s.blocks:
+            if isinstance(b, str):
+                story.append(Paragraph(escape(b), st["body"]))
+            elif isinstance(b, DocTable):
+                story += _table(b, st, width)
+            elif isinstance(b, Figure) and b.key in readers:
+                box = readers[b.key].pages[0].mediabox
+                fw, fh = float(box.width), float(box.height)
+                w = min(width, fw)
+                hgt = fh * w / fw
+                if hgt > 0.78 * (A4[1] - 2 * MARGIN):
+                    hgt = 0.78 * (A4[1] - 2 * MARGIN)
+                    w = fw * hgt / fh
+                cap = Paragraph(f"<b>Figure {b.number}:</b> {escape(b.caption)}", st["caption"])
+                story.append(KeepTogether([FigureSlot(b.key, w, hgt, slots), Spacer(1, 3), cap]))
+    buf = io.BytesIO()
+    _Doc(buf, f"suspopt {t['version']} · {t['study']} · sha256 {t['sha256'][:16]}",
+         title=f"{t['study']} — suspopt design report", author="suspopt",
+         subject=t["description"], creator=f"suspopt {t['version']}",
+         invariant=1).multiBuild(story)
+    writer = PdfWriter(clone_from=PdfReader(io.BytesIO(buf.getvalue())))
+    for key, (page, x, y, w, h) in slots.items():
+        src = readers[key].pages[0]
+        box = src.mediabox
+        sx = w / float(box.width)
+        sy = h / float(box.height)
+        writer.pages[page].merge_transformed_page(
+            src, Transformation().translate(-float(box.left), -float(box.bottom))
+            .scale(sx, sy).translate(x, y))
+    writer.add_metadata({"/Title": f"{t['study']} — suspopt design report",
+                         "/Producer": f"suspopt {t['version']} (ReportLab, pypdf)"})
+    out = io.BytesIO()
+    writer.write(out)
+    return out.getvalue()

@@ -1,0 +1,95 @@
+"""The design report as files: ``report.html`` (one self-contained file: inline CSS and
+SVG, nothing fetched) and ``report.pdf`` (the same content, paginated), from a result
+folder's ``results.json`` and ``report_data.json``.
+
+The PDF renderer is ReportLab (pure Python, wheels with no system libraries: a fresh
+``pip install`` produces PDFs anywhere; WeasyPrint would need the OS's pango). Its
+figures are matplotlib's own PDF output, merged as vector page content with pypdf at
+the places ReportLab reserved for them, so the PDF's figures are the HTML's, vector,
+with the same fonts.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import jinja2  # noqa: E402
+from matplotlib import rcParams  # noqa: E402
+
+from .document import Document, Figure, build, load  # noqa: E402
+
+HTML, PDF = "report.html", "report.pdf"
+TEMPLATES = Path(__file__).parent / "templates"
+
+
+def _figures(doc: Document, want_svg: bool, want_pdf: bool) -> tuple[dict, dict]:
+    """Every figure of the document drawn once, saved as SVG and/or PDF."""
+    svgs, pdfs = {}, {}
+    for s in doc.sections:
+        for b in s.blocks:
+            if not isinstance(b, Figure):
+                continue
+            if b.draw is None:                     # ready-made (sweep plots)
+                svgs[b.key], pdfs[b.key] = b.svg or "", b.pdf
+                continue
+            fig = b.draw()
+            if fig is None:
+                continue
+            if want_pdf:
+                with matplotlib.rc_context({"pdf.fonttype": 3}):
+                    buf = io.BytesIO()
+                    fig.savefig(buf, format="pdf", metadata={"CreationDate": None})
+                pdfs[b.key] = buf.getvalue()
+            if want_svg:
+                with matplotlib.rc_context({"svg.fonttype": "none",
+                                            "svg.hashsalt": b.key}):
+                    buf = io.StringIO()
+                    fig.savefig(buf, format="svg", metadata={"Date": None})
+                text = buf.getvalue()
+                svgs[b.key] = text[text.index("<svg"):]    # no XML prolog inside HTML
+    return svgs, pdfs
+
+
+def _drop_missing(doc: Document, have: dict) -> None:
+    for s in doc.sections:
+        s.blocks = [b for b in s.blocks if not isinstance(b, Figure) or have.get(b.key)]
+
+
+def html(doc: Document, svgs: dict) -> str:
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES),
+                             autoescape=jinja2.select_autoescape(["html", "j2"]),
+                             trim_blocks=True, lstrip_blocks=True)
+    ok = doc.title["status"] == "optimal" and all(
+        "fail" not in (b.row_class or []) for s in doc.sections if s.id == "summary"
+        for b in s.blocks if hasattr(b, "row_class"))
+    return env.get_template("report.html.j2").render(
+        title=doc.title, sections=doc.sections, svgs=svgs, ok=ok,
+        css=(TEMPLATES / "report.css").read_text())
+
+
+def render(results: dict, data: dict, result_dir=None, formats=(HTML, PDF)) -> dict:
+    """{file name: bytes} of the requested report files."""
+    doc = build(results, data, result_dir)
+    with matplotlib.rc_context({"font.family": "DejaVu Sans", "font.size": 8,
+                                "axes.titlesize": 8}):
+        svgs, pdfs = _figures(doc, HTML in formats, PDF in formats)
+    _drop_missing(doc, svgs if HTML in formats else pdfs)
+    out = {}
+    if HTML in formats:
+        out[HTML] = html(doc, svgs).encode("utf-8")
+    if PDF in formats:
+        from .pdf import pdf
+        out[PDF] = pdf(doc, pdfs)
+    return out
+
+
+def render_folder(result_dir, formats=(HTML, PDF)) -> dict:
+    results, data = load(result_dir)
+    return render(results, data, result_dir, formats)
+
+
+__all__ = ["render", "render_folder", "HTML", "PDF", "rcParams"]

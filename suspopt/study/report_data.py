@@ -1,0 +1,274 @@
+"""What the design report draws, computed once after the solve and stored beside
+``results.json`` (``report_data.json``), so ``suspopt report`` redraws without solving.
+
+Everything here is evaluated for two designs, the study's *baseline* (every input as
+given) and the *optimised* one (the verification's context, on the written files read
+back), with the same models the quantities use: the continuation solver's sweeps, the
+full-car ride model, the roll ramp, the ideal-braking closed forms and the stop
+simulation, the strut balance, the adjuster's motor simulation. A section appears only
+when the study can evaluate its model (its quantities exist); a model that cannot run
+on a design (a sweep out of reach) leaves its part out with the reason in ``notes``.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+
+import numpy as np
+
+from ..dynamics import brake_balance as bb
+from ..dynamics import full_car
+from ..dynamics.comfort import comfort_label
+from ..dynamics.strut_loads import inclination_sweep
+from ..errors import KinematicsError, SuspoptError
+from ..geometry.layouts import layout
+from ..kinematics.axle import Axle
+from ..kinematics.types import suspension_type
+from ..optimise.numeric import NumericContext
+from ..optimise.quantities import resolve
+from ..optimise.quantity_sets import adjuster as q_adjuster
+from ..optimise.quantity_sets import braking as q_braking
+from ..optimise.quantity_sets import comfort as q_comfort
+from ..optimise.quantity_sets import ride as q_ride
+from ..optimise.quantity_sets.strut import load_cases
+
+REPORT_DATA = "report_data.json"
+FORMAT = 1
+MAX_POINTS = 400               # per trace: enough for a smooth curve, a small file
+DESIGNS = ("baseline", "optimised")
+#: kinematic curves (column, which sweeps)
+KIN_COLUMNS = ("camber_deg", "toe_deg", "track_change_mm", "rc_height_mm",
+               "axle_rc_height_mm", "spring_mr", "anti_dive_pct", "anti_lift_pct",
+               "anti_squat_pct", "caster_deg", "kpi_deg", "scrub_radius_mm",
+               "mechanical_trail_mm", "road_wheel_angle_deg", "wheel_travel_mm")
+TRAVEL_MM = 50.0
+ROLL_DEG = 4.0
+RACK_MM = 30.0
+FRF_HZ = (0.3, 30.0, 160)
+FRF_OUTPUTS = ("driver_acceleration", "heave_acceleration", "pitch_acceleration",
+               "travel_fl", "travel_rl", "tyre_load_fl", "tyre_load_rl")
+
+
+def _arr(x, n: int = MAX_POINTS) -> list:
+    """A trace as a JSON list (at most ``n`` points, 6 significant digits, NaN -> null)."""
+    a = np.asarray(x, float).ravel()
+    if a.size > n:
+        a = a[np.unique(np.linspace(0, a.size - 1, n).round().astype(int))]
+    return [float(f"{v:.6g}") if math.isfinite(v) else None for v in a]
+
+
+def _f(v):
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def collect(problem, study, values_opt: dict, ctx_opt: NumericContext, quantities: dict
+            ) -> dict:
+    """The report's data document for a solved and verified study."""
+    values_base = problem.values()
+    s0 = problem.states[0]
+    hps = {"baseline": {a: am.hardpoints_at(values_base, s0) for a, am in problem.axles.items()},
+           "optimised": ctx_opt.hardpoints}
+    ctxs = {"baseline": NumericContext(problem, values_base, hps["baseline"]),
+            "optimised": ctx_opt}
+    vals = {"baseline": values_base, "optimised": values_opt}
+    doc = {"format": FORMAT, "notes": [],
+           "date": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+           "study_file": str(study.file), "vehicle": _vehicle(study, problem),
+           "design_state": s0, "axles": {}}
+    for axle in problem.axles:
+        doc["axles"][axle] = _axle(axle, hps, problem, doc["notes"])
+    have = {k for k, v in quantities.items() if v is not None}
+    for name, fn, needs in (("ride", _ride, "ride.weighted_rms_m_s2"),
+                            ("roll", _roll, "roll_gradient_deg_per_g"),
+                            ("braking", _braking, "braking.distance_m"),
+                            ("adjuster", _adjuster, "adjuster.lift_time_s")):
+        if needs not in have:
+            continue
+        try:
+            doc[name] = fn(ctxs, vals, problem)
+        except (SuspoptError, ValueError, RuntimeError, ArithmeticError) as err:
+            doc["notes"].append(f"{name}: not drawn ({err})")
+    strut = getattr(study.spec, "strut", None)
+    if strut is not None and strut.axle in problem.axles:
+        try:
+            doc["strut"] = _strut(strut.axle, ctxs, vals, hps, problem)
+        except (SuspoptError, ValueError, RuntimeError) as err:
+            doc["notes"].append(f"strut: not drawn ({err})")
+    return doc
+
+
+def _vehicle(study, problem) -> str:
+    names = [f"{a}: {am.hardpoints.suspension.name} ({am.hardpoints.type})"
+             for a, am in problem.axles.items()]
+    return "; ".join(names) or study.name
+
+
+# -- geometry and kinematics ---------------------------------------------------------
+def _links(hp) -> list[list[str]]:
+    """The point pairs drawn as lines: the layout's links and axes, the wheel-carrier
+    points joined to the wheel centre, and the spring/damper axes."""
+    lay = layout(hp.type)
+    pairs = {tuple(p) for p in lay.distinct}
+    pairs |= {("wheel_center", k) for k in lay.knuckle if k != "wheel_center"}
+    pairs |= {("spring_upper", "spring_lower"), ("damper_upper", "damper_lower"),
+              ("arb_link_lower", "arb_link_upper")}
+    return sorted([a, b] for a, b in pairs if a in hp.points and b in hp.points)
+
+
+def _axle(axle, hps, problem, notes) -> dict:
+    base = hps["baseline"][axle]
+    out = {"name": base.suspension.name, "type": base.type, "side": base.suspension.side,
+           "loaded_radius_mm": _f(base.wheel.loaded_radius_mm), "links": _links(base),
+           "points": {d: {k: [round(float(c), 4) for c in v]
+                          for k, v in hps[d][axle].points.items()} for d in DESIGNS},
+           "sweeps": {}}
+    steered = suspension_type(base.type).steered
+    sweeps = {"travel": [np.linspace(-TRAVEL_MM, TRAVEL_MM, 41), 0.0, 0.0],
+              "roll": [0.0, 0.0, np.linspace(-ROLL_DEG, ROLL_DEG, 17)]}
+    if steered:
+        sweeps["rack"] = [0.0, np.linspace(-RACK_MM, RACK_MM, 25), 0.0]
+    for kind, (t, r, f) in sweeps.items():
+        curves = {}
+        for d in DESIGNS:
+            table = _sweep(hps[d][axle], kind, t, r, f)
+            if table is None:
+                notes.append(f"{axle}: the {d} {kind} sweep could not be solved; left out")
+                curves = None
+                break
+            x = {"travel": "travel_mm", "rack": "rack_mm", "roll": "roll_deg"}[kind]
+            curves[d] = {"x": _arr(table[x])} | {
+                c: _arr(table[c]) for c in KIN_COLUMNS
+                if c in table and np.isfinite(table[c].to_numpy()).any()}
+        if curves:
+            out["sweeps"][kind] = curves
+    return out
+
+
+def _sweep(hp, kind, t, r, f):
+    """The sweep's table; a shorter one when the full range is out of reach."""
+    for scale in (1.0, 0.6, 0.3):
+        try:
+            return Axle(hp).sweep(*(v * scale if np.ndim(v) else v for v in (t, r, f))).table
+        except KinematicsError:
+            continue
+    return None
+
+
+# -- ride ------------------------------------------------------------------------------
+def _ride(ctxs, vals, problem) -> dict:
+    speed = vals["optimised"]["ride.speed_kmh"]
+    f = np.geomspace(*FRF_HZ)
+    out = {"speed_kmh": speed, "f_hz": _arr(f), "frf": {}, "modes": {}, "bump": {},
+           "weighted_rms_m_s2": {}, "comfort": {}}
+    aw = resolve("ride.weighted_rms_m_s2", tuple(problem.axles), problem.states).quantity
+    for d, ctx in ctxs.items():
+        p = q_comfort.ride_params(ctx, "")
+        frf = full_car.track_frf(p, speed / 3.6, f, "left")
+        out["frf"][d] = {k: _arr(np.hypot(*(np.asarray(c, float).ravel() for c in frf[k])))
+                         for k in FRF_OUTPUTS if k in frf}
+        out["modes"][d] = [{"kind": m.kind, "frequency_hz": _f(m.natural_frequency_hz),
+                            "damping_ratio": _f(m.damping_ratio)}
+                           for m in full_car.modes(p)]
+        a = float(aw.fn(ctx, None, "", 0.0))          # the spectral integral (the NLP's)
+        out["weighted_rms_m_s2"][d] = _f(a)
+        out["comfort"][d] = comfort_label(a)
+        try:
+            run = q_comfort._bump_run(ctx, "")
+        except (KeyError, ValueError):
+            continue
+        out["bump"][d] = {"t_s": _arr(run.t_s), "driver_acc_m_s2": _arr(run.driver_acc_m_s2),
+                          "travel_fl_mm": _arr(1000 * run.travel_m[:, 0]),
+                          "travel_rl_mm": _arr(1000 * run.travel_m[:, 2]),
+                          "tyre_load_fl_N": _arr(run.tyre_load_N[:, 0])}
+    if not out["bump"]:
+        del out["bump"]
+    return out
+
+
+def _roll(ctxs, vals, problem) -> dict:
+    out = {"ramp": {}}
+    for d, ctx in ctxs.items():
+        r = q_ride.ramp(ctx, "")
+        out["ramp"][d] = {"ay_g": _arr(r.ay_g), "roll_deg": _arr(r.roll_deg),
+                          "pitch_deg": _arr(r.pitch_deg),
+                          "roll_gradient_deg_per_g": _f(r.roll_gradient_deg_per_g),
+                          "lltd_front": _f(r.lltd_front),
+                          "camber_front_deg": _arr(r.camber_to_ground_deg["front", "right"]),
+                          "camber_rear_deg": _arr(r.camber_to_ground_deg["rear", "right"])}
+    return out
+
+
+# -- braking ---------------------------------------------------------------------------
+def _braking(ctxs, vals, problem) -> dict:
+    s0 = problem.states[0]
+    v = vals["optimised"]
+    m, ff = v[f"load_states.{s0}.mass_kg"], v[f"load_states.{s0}.front_fraction"]
+    h, L = v[f"load_states.{s0}.cg_height_mm"] / 1000, v["vehicle.wheelbase_mm"] / 1000
+    mus = np.linspace(0.0, max(1.2, v["braking.mu_max"]), 61)
+    f1, f2 = (np.asarray(x, float) for x in bb.ideal_forces(m, mus, ff, h, L))
+    lines = {}
+    for mu in sorted({v["braking.mu_min"], v["braking.mu"], v["braking.mu_max"]}):
+        x = np.linspace(0.0, mu * m * bb.G * 1.05, 40)
+        front, rear = (np.asarray(y, float) for y in bb.lock_lines(mu, m, ff, h, L, x))
+        lines[f"{mu:g}"] = {"fx_front_N": _arr(x), "front_lock_N": _arr(front),
+                            "rear_lock_N": _arr(rear)}
+    out = {"state": s0, "mass_kg": m, "mu": v["braking.mu"], "speed_kmh": v["braking.speed_kmh"],
+           "parabola": {"mu": _arr(mus), "fx_front_N": _arr(f1), "fx_rear_N": _arr(f2)},
+           "lock_lines": lines, "share": {}, "stop": {}}
+    for d, ctx in ctxs.items():
+        out["share"][d] = vals[d]["brakes.front_share"]
+        r = q_braking.stop_at(ctx, "")
+        out["stop"][d] = {"t_s": _arr(r.t), "speed_kmh": _arr(np.asarray(r.speed) * 3.6),
+                          "decel_g": _arr(r.decel_g), "pitch_deg": _arr(r.pitch_deg),
+                          "distance_m": _arr(r.states["s"]), "stop_distance_m": _f(r.distance),
+                          "first_lock": r.first_lock}
+    return out
+
+
+# -- strut -------------------------------------------------------------------------------
+def _strut(axle, ctxs, vals, hps, problem) -> dict:
+    cases = load_cases(vals["optimised"])
+    axles, states = tuple(problem.axles), problem.states
+    zs = np.linspace(-TRAVEL_MM, TRAVEL_MM, 21)
+    out = {"axle": axle, "cases": cases, "travel_mm": _arr(zs), "side_load_N": {},
+           "inclination": {}}
+    for d, ctx in ctxs.items():
+        out["side_load_N"][d] = {}
+        for c in cases:
+            ref = resolve(f"{axle}.strut_side_load_N.{c}", axles, states)
+            try:
+                out["side_load_N"][d][c] = _arr(ref.verify(ctx, zs))
+            except KinematicsError:
+                out["side_load_N"][d][c] = _arr(ref.verify(ctx, zs * 0.5))
+                out["travel_mm"] = _arr(zs * 0.5)
+    s0 = problem.states[0]
+    v = vals["optimised"]
+    spec = {c: {k: v[f"load_cases.{c}.{k}"] for k in ("ax_g", "ay_g", "vertical_factor")}
+            for c in cases}
+    veh = {"mass_kg": v[f"load_states.{s0}.mass_kg"],
+           "front_fraction": v[f"load_states.{s0}.front_fraction"],
+           "unsprung_mass_kg": v[f"axle.{axle}.unsprung_mass_kg"]}
+    offset = v.get(f"axle.{axle}.strut.spring_offset_mm", 0.0)
+    offset = offset if offset == offset else 0.0
+    df = inclination_sweep(hps["optimised"][axle], spec, veh, range(-20, 31, 2), offset)
+    out["inclination"] = {"offset_mm": offset, "deg": _arr(sorted(set(df["inclination_deg"])))}
+    out["inclination"]["side_load_N"] = {
+        c: _arr(df[df["case"] == c].sort_values("inclination_deg")["side_load_N"])
+        for c in cases}
+    beta = v.get(f"axle.{axle}.strut.spring_inclination_deg")
+    out["inclination"]["design_deg"] = _f(beta) if beta is not None else None
+    return out
+
+
+# -- adjuster ----------------------------------------------------------------------------
+def _adjuster(ctxs, vals, problem) -> dict:
+    out = {"kind": problem.settings["adjuster"]["kind"], "sim": {}, "model": {}}
+    for d, ctx in ctxs.items():
+        sim = q_adjuster.simulation(ctx, "")
+        out["sim"][d] = {k: _arr(sim[k]) for k in ("t", "current_A", "speed_rad_s", "lift_mm")
+                         if k in sim}
+        out["model"][d] = {k: _f(v) for k, v in q_adjuster.model(ctx, "").items()
+                           if np.ndim(v) == 0}
+    return out
