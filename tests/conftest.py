@@ -37,3 +37,23 @@ def sedan():
 
 def all_hardpoint_files():
     return sorted(HP.glob("*.toml"))
+
+
+@pytest.fixture(scope="session")
+def example_run(tmp_path_factory):
+    """``example_run(name)``: the example study ``studies/<name>`` run once per session
+    through the command (shared by the modules that read its results and reports):
+    (exit code, results.json, the output folder)."""
+    import json
+
+    from suspopt.cli import main
+
+    cache = {}
+
+    def run(name):
+        if name not in cache:
+            out = tmp_path_factory.mktemp(name.split(".")[0]) / "out"
+            code = main(["run", str(ROOT / "studies" / name), "--out", str(out), "--quiet"])
+            cache[name] = (code, json.loads((out / "results.json").read_text()), out)
+        return cache[name]
+    return run

@@ -16,10 +16,8 @@ TEXT = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("adjuster") / "out"
-    code = main(["run", str(STUDY), "--out", str(out), "--quiet"])
-    return code, json.loads((out / "results.json").read_text())
+def run(example_run):
+    return example_run(STUDY.name)[:2]
 
 
 def test_example_meets_the_seed_constraints_verified(run):
@@ -124,7 +122,8 @@ mean_power_W = 250.0
     # the tests' seed 000 design (test_adjuster.test_seed000_prototype_range)
     assert 17.0 <= q["adjuster.mean_current_A"] <= 21.0
     assert 200.0 <= q["adjuster.mean_power_W"] <= 250.0
-    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["results.json"]
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [
+        "report.html", "report.pdf", "report_data.json", "results.json"]
 
 
 CUSTOM = """[study]

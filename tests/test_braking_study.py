@@ -25,8 +25,8 @@ def run(tmp_path, text, name="study.toml"):
     return code, doc
 
 
-def test_example_study_meets_its_targets_and_verifies(tmp_path):
-    code, doc = run(tmp_path, EXAMPLE)
+def test_example_study_meets_its_targets_and_verifies(example_run):
+    code, doc = example_run("minicar_brakes.toml")[:2]
     assert code == 0, doc and doc["targets"]
     assert doc["status"] == "optimal"
     share = doc["variables"][0]["optimised"]

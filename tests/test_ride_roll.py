@@ -221,10 +221,8 @@ def test_derivatives_against_finite_differences():
 
 # -- the example study ----------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def rates_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("rates") / "out"
-    code = main(["run", str(STUDY), "--out", str(out), "--quiet"])
-    return code, json.loads((out / "results.json").read_text())
+def rates_run(example_run):
+    return example_run(STUDY.name)[:2]
 
 
 def test_minicar_rates_meets_its_targets_verified(rates_run):

@@ -20,15 +20,9 @@ RESULT_KEYS = {"study", "status", "variables", "targets", "solver", "quantities"
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    """Each example study run once through the command (module-wide)."""
-    out = {}
-    for name in EXAMPLES:
-        d = tmp_path_factory.mktemp(name.split(".")[0])
-        code = main(["run", str(STUDIES / name), "--out", str(d / "out"), "--quiet"])
-        doc = json.loads((d / "out" / "results.json").read_text())
-        out[name] = (code, doc, d / "out")
-    return out
+def runs(example_run):
+    """Each example study run once through the command (session-wide)."""
+    return {name: example_run(name) for name in EXAMPLES}
 
 
 def study_spec(name):

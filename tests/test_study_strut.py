@@ -23,11 +23,9 @@ CASES = {"static": (0.0, 0.0, 1.0), "braking": (-0.8, 0.0, 1.0), "cornering": (0
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    d = tmp_path_factory.mktemp("sideload")
-    code = main(["run", str(STUDY), "--out", str(d / "out"), "--quiet"])
-    doc = json.loads((d / "out" / "results.json").read_text())
-    return code, doc, load_hardpoints(d / "out" / doc["hardpoint_files"]["front"])
+def run(example_run):
+    code, doc, out = example_run(STUDY.name)
+    return code, doc, load_hardpoints(out / doc["hardpoint_files"]["front"])
 
 
 def side_loads(hp, z):

@@ -86,7 +86,7 @@ def build(results: dict, data: dict, result_dir=None) -> Document:
              "version": results.get("suspopt_version", ""),
              "sha256": results.get("study_sha256", ""), "status": results["status"],
              "study_file": data.get("study_file", "")}
-    sections = [_summary(results, data, n_pass), _variables(results), _targets(results)]
+    sections = [_summary(results, data, n_pass), _variables(results), _targets(results, data)]
     sections += [_hardpoints(data), _geometry(data), _kinematics(results, data)]
     for builder in (_ride, _roll, _braking, _strut, _adjuster):
         s = builder(results, data)
@@ -158,26 +158,28 @@ def _variables(results) -> Section | None:
                "bound"], rows, [False, False, True, True, True, True, True, False])])
 
 
-def _targets(results) -> Section | None:
+def _targets(results, data) -> Section | None:
     t = results["targets"]
     if not t:
         return None
+    base = data.get("baseline_quantities", {})
     rows, cls = [], []
     for x in t:
-        tol = fmt(x["tolerance"]) if x["tolerance"] is not None else ""
-        rows.append([x["name"], _where(x), _goal(x), tol, fmt(x["predicted"]),
+        b = base.get(x["quantity"]) if not x.get("over_travel_mm") else None
+        rows.append([x["name"], _where(x), _goal(x), fmt(b), fmt(x["predicted"]),
                      fmt(x["verified"]), x["unit"], PASS if x["pass"] else FAIL,
                      "yes" if x["agrees"] else "NO"])
         cls.append("pass" if x["pass"] else "fail")
     blocks = [
+        "Baseline: the design as given, verified the same way (design-position targets). "
         "Predicted: the NLP's value at its optimum (condensed models, the NLP's stations). "
         "Verified: the independent evaluation of the written design (continuation solver "
         "at dense stations, time-domain simulations); a target over travel shows its "
         "worst station. 'Agrees' flags predicted and verified values more than 1 % of "
         "the quantity's scale apart.",
         Table("Targets: predicted vs verified vs tolerance",
-              ["target", "where", "goal", "tolerance", "predicted", "verified", "unit",
-               "result", "agrees"], rows,
+              ["target", "where", "goal (± tolerance)", "baseline", "predicted", "verified",
+               "unit", "result", "agrees"], rows,
               [False, False, True, True, True, True, False, False, False], cls)]
     msgs = [f"{x['name']}: {x['message']}" for x in t if x.get("message")]
     blocks += msgs
@@ -185,6 +187,8 @@ def _targets(results) -> Section | None:
 
 
 def _hardpoints(data) -> Section | None:
+    if not data.get("axles"):
+        return None
     s = Section("hardpoints", "Hardpoints")
     s.blocks.append("ISO 8855 coordinates in mm (x forward, y left, z up) of the described "
                     "corner; the other side is its mirror image. Move = optimised − baseline.")
@@ -203,6 +207,8 @@ def _hardpoints(data) -> Section | None:
 
 
 def _geometry(data) -> Section:
+    if not data.get("axles"):
+        return None
     s = Section("geometry", "Geometry drawings")
     for axle, a in data.get("axles", {}).items():
         s.blocks.append(Figure(f"geometry_{axle}",
@@ -233,6 +239,8 @@ def _bands(results, axle) -> dict:
 
 
 def _kinematics(results, data) -> Section:
+    if not data.get("axles"):
+        return None
     s = Section("kinematics", "Kinematic curves")
     s.blocks.append("Per corner over wheel travel (both wheels together), body roll and "
                     "rack travel; baseline grey dashed, optimised blue, target bands "
@@ -252,9 +260,10 @@ def _q(results, name):
     return results.get("quantities", {}).get(name)
 
 
-def _qrows(results, names_units) -> list[list[str]]:
-    return [[label, fmt(_q(results, n)), unit] for n, label, unit in names_units
-            if _q(results, n) is not None]
+def _qrows(results, data, names_units) -> list[list[str]]:
+    base = data.get("baseline_quantities", {})
+    return [[label, fmt(base.get(n)), fmt(_q(results, n)), unit]
+            for n, label, unit in names_units if _q(results, n) is not None]
 
 
 def _ride(results, data) -> Section | None:
@@ -274,7 +283,8 @@ def _ride(results, data) -> Section | None:
         for q, lab, u in ((f"{a}.ride_frequency_hz", f"{a} ride frequency", "Hz"),
                           (f"{a}.damping_ratio", f"{a} damping ratio", "-")):
             if _q(results, q) is not None:
-                rows.append([lab, "", fmt(_q(results, q)), u])
+                rows.append([lab, fmt(data.get("baseline_quantities", {}).get(q)),
+                             fmt(_q(results, q)), u])
     s.blocks.append(Table("Ride comfort and frequencies (baseline, optimised)",
                           ["quantity", "baseline", "optimised", "unit"], rows,
                           [False, True, True, False]))
@@ -296,7 +306,7 @@ def _ride(results, data) -> Section | None:
 
 def _roll(results, data) -> Section | None:
     r = data.get("roll")
-    rows = _qrows(results, (("roll_gradient_deg_per_g", "roll gradient", "deg/g"),
+    rows = _qrows(results, data, (("roll_gradient_deg_per_g", "roll gradient", "deg/g"),
                             ("lltd_front", "front lateral load transfer (LLTD)", "-"),
                             ("front.roll_stiffness_N_m_per_deg", "front roll stiffness",
                              "N m/deg"),
@@ -306,18 +316,18 @@ def _roll(results, data) -> Section | None:
                              "deg/g"),
                             ("pitch_gradient_traction_deg_per_g", "pitch gradient, traction",
                              "deg/g")))
-    if not r and not rows:
+    if not r:                      # the ramp needs both axles: no roll model without it
         return None
     s = Section("roll", "Roll and pitch")
     if r:
         rb, ro = r["ramp"]["baseline"], r["ramp"]["optimised"]
-        rows.append(["roll ramp: roll gradient (baseline → optimised)",
-                     f"{fmt(rb['roll_gradient_deg_per_g'])} → "
-                     f"{fmt(ro['roll_gradient_deg_per_g'])}", "deg/g"])
-        rows.append(["roll ramp: LLTD front (baseline → optimised)",
-                     f"{fmt(rb['lltd_front'])} → {fmt(ro['lltd_front'])}", "-"])
-    s.blocks.append(Table("Roll and pitch of the optimised design (verified values)",
-                          ["quantity", "value", "unit"], rows, [False, True, False]))
+        rows.append(["roll ramp: roll gradient", fmt(rb["roll_gradient_deg_per_g"]),
+                     fmt(ro["roll_gradient_deg_per_g"]), "deg/g"])
+        rows.append(["roll ramp: front share of the load transfer", fmt(rb["lltd_front"]),
+                     fmt(ro["lltd_front"]), "-"])
+    s.blocks.append(Table("Roll and pitch (verified values)",
+                          ["quantity", "baseline", "optimised", "unit"], rows,
+                          [False, True, True, False]))
     if r:
         s.blocks.append(Figure("roll_ramp", "The quasi-static lateral-acceleration ramp on "
                                "the re-solved kinematics (right-hand turn, outer wheels).",
@@ -341,7 +351,8 @@ def _braking(results, data) -> Section | None:
                       ("braking.distance_m", "braking distance (verified)", "m"),
                       ("braking.mfdd_m_per_s2", "mean fully developed deceleration", "m/s²")):
         if _q(results, q) is not None:
-            rows.append([lab, "", fmt(_q(results, q)), u])
+            rows.append([lab, fmt(data.get("baseline_quantities", {}).get(q)),
+                         fmt(_q(results, q)), u])
     s.blocks.append(f"A stop from {fmt(b['speed_kmh'])} km/h at μ = {fmt(b['mu'])}, load "
                     f"state {b['state']} ({fmt(b['mass_kg'])} kg).")
     s.blocks.append(Table("Braking: baseline and optimised", ["quantity", "baseline",

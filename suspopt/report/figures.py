@@ -153,6 +153,7 @@ def geometry(axle: dict) -> Figure:
     for setl, n in ((ax.set_xlabel, "x"), (ax.set_ylabel, "y"), (ax.set_zlabel, "z")):
         setl(f"{n} [mm]", fontsize=7)
     ax.tick_params(labelsize=6)
+    ax.locator_params(nbins=4)
     xyz = np.array(list(axle["points"]["optimised"].values()))
     ax.set_box_aspect(np.ptp(xyz, axis=0) + 1e-6)
     return fig
@@ -223,8 +224,8 @@ def braking_parabola(b: dict) -> Figure:
     for d in ("baseline", "optimised"):
         s = b["share"][d]
         _plot(ax, x, x * (1 - s) / s, d, label=f"{d} bias line ({100 * s:.1f} % front)")
-    ax.set_xlim(0, fmax)
-    ax.set_ylim(0, 0.8 * max(p["fx_rear_N"]) + 0.5 * fmax * 0.5)
+    ax.set_xlim(0, 1.05 * fmax)
+    ax.set_ylim(0, 1.7 * max(p["fx_rear_N"]))
     _finish(ax, "front braking force F_x1 [N]", "rear braking force F_x2 [N]")
     ax.legend(fontsize=6.5, loc="upper right")
     return fig

@@ -118,13 +118,15 @@ def _widths(t: DocTable, width: float) -> list[float]:
     if total <= width:
         return [w * width / total for w in nat]
     numeric = t.numeric or [False] * len(nat)
-    text = [i for i, n in enumerate(numeric) if not n and nat[i] > 0.12 * width]
+    floor = [max(pdfmetrics.stringWidth(w, "DejaVu-Bold", 7.5) for w in c.split()) + pad
+             for c in t.columns]
+    text = [i for i, n in enumerate(numeric) if not n and nat[i] > 0.1 * width]
     excess = total - width
-    room = sum(nat[i] - 0.12 * width for i in text)
+    room = sum(nat[i] - max(0.1 * width, floor[i]) for i in text)
     if text and room > 0:
         cut = min(1.0, excess / room)
         for i in text:
-            nat[i] -= cut * (nat[i] - 0.12 * width)
+            nat[i] -= cut * (nat[i] - max(0.1 * width, floor[i]))
     total = sum(nat)
     return [w * width / total for w in nat]
 
@@ -147,7 +149,19 @@ def _table(t: DocTable, st: dict, width: float) -> list:
             style.append(("BACKGROUND", (0, i + 1), (-1, i + 1), colors.HexColor("#fdecea")))
     table.setStyle(TableStyle(style))
     cap = Paragraph(f"Table {t.number}: {escape(t.caption)}", st["tcaption"])
-    return [CondPageBreak(40 * mm), cap, table, Spacer(1, 6)]
+    return [CondPageBreak(40 * mm), cap, table, Spacer(1, 6)]   # caption: keepWithNext
+
+
+def _figure(b: Figure, reader, slots: dict, st: dict, width: float):
+    box = reader.pages[0].mediabox
+    fw, fh = float(box.width), float(box.height)
+    w = min(width, fw)
+    hgt = fh * w / fw
+    if hgt > 0.78 * (A4[1] - 2 * MARGIN):
+        hgt = 0.78 * (A4[1] - 2 * MARGIN)
+        w = fw * hgt / fh
+    cap = Paragraph(f"<b>Figure {b.number}:</b> {escape(b.caption)}", st["caption"])
+    return KeepTogether([FigureSlot(b.key, w, hgt, slots), Spacer(1, 3), cap])
 
 
 def pdf(doc: Document, figures: dict) -> bytes:
@@ -176,22 +190,30 @@ def pdf(doc: Document, figures: dict) -> bytes:
         h = Paragraph(f"{k}. {escape(s.title)}", st["h2"])
         h._bookmark = s.id
         story.append(CondPageBreak(50 * mm))
-        story.append(h)
-        for b in s.blocks:
+        lead = [h]                 # the heading stays with its text and first table/figure
+        for i, b in enumerate(s.blocks):
             if isinstance(b, str):
-                story.append(Paragraph(escape(b), st["body"]))
+                flow = [Paragraph(escape(b), st["body"])]
             elif isinstance(b, DocTable):
-                story += _table(b, st, width)
+                flow = _table(b, st, width)[1:]
             elif isinstance(b, Figure) and b.key in readers:
-                box = readers[b.key].pages[0].mediabox
-                fw, fh = float(box.width), float(box.height)
-                w = min(width, fw)
-                hgt = fh * w / fw
-                if hgt > 0.78 * (A4[1] - 2 * MARGIN):
-                    hgt = 0.78 * (A4[1] - 2 * MARGIN)
-                    w = fw * hgt / fh
-                cap = Paragraph(f"<b>Figure {b.number}:</b> {escape(b.caption)}", st["caption"])
-                story.append(KeepTogether([FigureSlot(b.key, w, hgt, slots), Spacer(1, 3), cap]))
+                flow = [_figure(b, readers[b.key], slots, st, width)]
+            else:
+                continue
+            if lead is not None:
+                lead += flow
+                if not isinstance(b, str):
+                    story.append(KeepTogether(lead) if not isinstance(b, DocTable)
+                                 else KeepTogether(lead[:-2]))
+                    if isinstance(b, DocTable):
+                        story += lead[-2:]
+                    lead = None
+                continue
+            if isinstance(b, DocTable):
+                story.append(CondPageBreak(40 * mm))
+            story += flow
+        if lead is not None:
+            story += lead
     buf = io.BytesIO()
     _Doc(buf, f"suspopt {t['version']} · {t['study']} · sha256 {t['sha256'][:16]}",
          title=f"{t['study']} — suspopt design report", author="suspopt",

@@ -79,6 +79,7 @@ def collect(problem, study, values_opt: dict, ctx_opt: NumericContext, quantitie
            "design_state": s0, "axles": {}}
     for axle in problem.axles:
         doc["axles"][axle] = _axle(axle, hps, problem, doc["notes"])
+    doc["baseline_quantities"] = _baseline(problem, ctxs["baseline"])
     have = {k for k, v in quantities.items() if v is not None}
     for name, fn, needs in (("ride", _ride, "ride.weighted_rms_m_s2"),
                             ("roll", _roll, "roll_gradient_deg_per_g"),
@@ -97,6 +98,30 @@ def collect(problem, study, values_opt: dict, ctx_opt: NumericContext, quantitie
         except (SuspoptError, ValueError, RuntimeError) as err:
             doc["notes"].append(f"strut: not drawn ({err})")
     return doc
+
+
+#: quantities the report shows before → after besides the targets'
+HEADLINE = ("front.ride_frequency_hz", "rear.ride_frequency_hz", "front.damping_ratio",
+            "rear.damping_ratio", "ride_frequency_ratio", "roll_gradient_deg_per_g",
+            "lltd_front", "front.roll_stiffness_N_m_per_deg", "rear.roll_stiffness_N_m_per_deg",
+            "pitch_gradient_braking_deg_per_g", "pitch_gradient_traction_deg_per_g",
+            "braking.max_decel_g", "braking.distance_m", "braking.mfdd_m_per_s2",
+            "braking.front_lock_margin")
+
+
+def _baseline(problem, ctx) -> dict:
+    """The baseline's verified value of each design-position target and headline
+    quantity (targets over travel are judged at their stations: left out here)."""
+    names = [t.ref.name for t in problem.targets if len(t.stations) == 1]
+    names += [n for n in HEADLINE if n not in names]
+    out = {}
+    for n in names:
+        try:
+            ref = resolve(n, tuple(problem.axles), problem.states)
+            out[n] = _f(np.ravel(ref.verify(ctx, 0.0))[0])
+        except (SuspoptError, KeyError, ValueError, RuntimeError, ArithmeticError):
+            continue
+    return out
 
 
 def _vehicle(study, problem) -> str:
