@@ -17,6 +17,13 @@ earlier solve of the same structure ("warm", as multi-start and sweeps do); stud
 loading is excluded from all.
 
 Floors (issue 5): each study <= 1 s of solve and >= 20x faster than the baseline.
+
+The full-vehicle study (issue 12: <= 10 s of solve) mixes kinematics with rates, brakes,
+the strut balance and the adjuster: its baseline is SLSQP on the same objective (the
+minimised/maximised terms too) and constraint rows, each evaluation the NLP's own
+formulas numerically on freshly solved kinematics (suspopt's continuation solver: a
+per-station fsolve has no strut, ride or braking model), gradients by finite
+differences, stopped after BASELINE_BUDGET_S (then the ratio is a lower bound).
 Run: python benchmarks/bench_optimise.py
 """
 
@@ -38,6 +45,82 @@ from suspopt.study.loader import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ["minicar_front_kinematics.toml", "sedan_macpherson_kinematics.toml"]
+FULL_VEHICLE = "full_vehicle.toml"
+BASELINE_BUDGET_S = 120.0
+
+
+class _OutOfTime(Exception):
+    pass
+
+
+def full_baseline(problem):
+    """SLSQP + finite differences on the full problem (see the module docstring)."""
+    import casadi as ca
+
+    vs = problem.variables
+    cache = {}
+    t_end = [np.inf]
+
+    def evaluate(xs):
+        key = xs.tobytes()
+        if key not in cache:
+            if time.perf_counter() > t_end[0]:
+                raise _OutOfTime
+            ctx = suspopt_context(problem, problem.values(
+                {v.path: v.baseline + v.scale * x for v, x in zip(vs, xs)}))
+            try:
+                cache[key] = [np.concatenate([np.array(ca.DM(t.ref.evaluate(ctx, z)),
+                                                       float).ravel() for z in t.stations])
+                              for t in problem.targets]
+            except (KinematicsError, RuntimeError):
+                cache[key] = None
+        return cache[key]
+
+    def objective(xs):
+        vals = evaluate(xs)
+        if vals is None:
+            return 1e6
+        f = MOVE_WEIGHT * float(xs @ xs)
+        for t, v in zip(problem.targets, vals):
+            if t.kind == "equal":
+                f += float(np.mean(((v - t.goal) / t.scale) ** 2))
+            elif t.kind in ("minimise", "maximise"):
+                sign = 1.0 if t.kind == "minimise" else -1.0
+                f += t.weight * float(np.max(sign * v / t.scale))
+        return f
+
+    def constraints(xs):
+        vals = evaluate(xs)
+        out = []
+        for t, v in zip(problem.targets, vals or [None] * len(problem.targets)):
+            if t.kind not in ("equal", "bounds"):
+                continue
+            if v is None:
+                out += [-1.0]
+                continue
+            s = t.scale
+            if t.kind == "equal":
+                band = 1.0 - t.margin / s
+                out += list(band - (v - t.goal) / s) + list(band + (v - t.goal) / s)
+            else:
+                if t.lower is not None:
+                    out += list((v - t.lower - t.margin) / s)
+                if t.upper is not None:
+                    out += list((t.upper - t.margin - v) / s)
+        return np.array(out)
+
+    bounds = [((v.lower - v.baseline) / v.scale, (v.upper - v.baseline) / v.scale) for v in vs]
+    t0 = time.perf_counter()
+    t_end[0] = t0 + BASELINE_BUDGET_S
+    try:
+        res = minimize(objective, np.zeros(len(vs)), method="SLSQP", bounds=bounds,
+                       constraints=[{"type": "ineq", "fun": constraints}],
+                       options={"maxiter": 300, "ftol": 1e-9})
+        done, nit, fun = True, res.nit, res.fun
+        ok = bool(res.success and constraints(res.x).min() >= -1e-6)
+    except _OutOfTime:
+        done, nit, fun, ok = False, -1, float("nan"), False
+    return time.perf_counter() - t0, nit, fun, ok, len(cache), done
 
 
 class FsolveContext:
@@ -161,6 +244,19 @@ def main():
                   f"{res.objective:10.4g} | {label:22s} {t_base:6.2f} {it_base:4d} "
                   f"{nfev:5d} {f_base:10.4g} {t_base / cold:6.1f}x {t_base / warm:6.1f}x"
                   + flag + ("" if ok_base else "  (SLSQP: no feasible optimum)"))
+    study = load_study(ROOT / "studies" / FULL_VEHICLE)
+    problem = study.problem()
+    solve(problem)
+    cold, res = timed(problem, cold=True)
+    warm, _ = timed(problem, cold=False)
+    t_base, it_base, f_base, ok_base, nfev, done = full_baseline(problem)
+    flag = "" if res.status == "optimal" else f"  suspopt: {res.status}"
+    print(f"{study.name:28s} {cold:7.3f} {warm:7.3f} {res.iterations:4d} "
+          f"{res.objective:10.4g} | {'SLSQP + suspopt solver':22s} {t_base:6.1f} "
+          f"{it_base:4d} {nfev:5d} {f_base:10.4g} {'>' if not done else ' '}"
+          f"{t_base / cold:5.1f}x {t_base / warm:6.1f}x" + flag
+          + ("" if done else f"  (SLSQP stopped after {BASELINE_BUDGET_S:g} s)")
+          + ("" if ok_base or not done else "  (SLSQP: no feasible optimum)"))
     print(f"native code: {'yes' if native_enabled() else 'no (CasADi virtual machine)'}; "
           "ratios: baseline time / suspopt time")
 

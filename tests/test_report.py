@@ -103,7 +103,7 @@ def close(text: str, value: float, rel: float = 6e-4) -> bool:
         shown = float(text.replace("−", "-"))
     except ValueError:
         return False
-    return abs(shown - value) <= rel * abs(value) + 1e-12
+    return abs(shown - value) <= rel * abs(value) + 1e-6
 
 
 @pytest.fixture(scope="module")
@@ -174,7 +174,7 @@ def test_pdf_opens_with_sections_numbers_and_vector_figures(reports, name):
         assert t["name"][:30] in flat or t["name"][:20] in flat, t["name"]
         v = t["verified"]
         if v is not None:
-            assert any(abs(x - v) <= 6e-4 * abs(v) + 1e-12 for x in numbers), (t["name"], v)
+            assert any(abs(x - v) <= 6e-4 * abs(v) + 1e-6 for x in numbers), (t["name"], v)
     # every figure is on the page as vector paths: no raster image anywhere
     n_fig = len(re.findall(r"Figure \d+:", flat))
     assert n_fig >= 1

@@ -134,7 +134,8 @@ def _summary(results, data, n_pass) -> Section:
                    / max(v["upper"] - v["lower"], 1e-12))[:6]
     if moves:
         s.blocks.append("Largest changes (share of each variable's range): " + "; ".join(
-            f"{v['name']} {fmt(v['baseline'])} → {fmt(v['optimised'])} {v['unit']}"
+            f"{v['name']} {fmt(v['baseline'])} → {fmt(v['optimised'])}"
+            + ("" if v["unit"] in ("-", "") else f" {v['unit']}")
             for v in moves) + ".")
     for w in results.get("warnings", []):
         s.blocks.append(f"Warning: {w}")
@@ -214,7 +215,8 @@ def _geometry(data) -> Section:
         s.blocks.append(Figure(f"geometry_{axle}",
                                f"{axle} axle ({a['type']}): front, side and top views and a "
                                f"3D view, baseline (grey, dashed) and optimised (blue) "
-                               f"overlaid; the grey line is the ground.",
+                               f"overlaid; the grey line is the ground, the thin outline the "
+                               f"tyre (a sketch: drawn upright, without toe).",
                                lambda a=a: F.geometry(a)))
     return s
 

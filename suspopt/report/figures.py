@@ -16,6 +16,7 @@ from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d project
 from .style import BAND, CASE_COLOURS, DESIGNS_STYLE
 
 WIDTH_IN = 7.0
+TYRE_WIDTH_MM = 205.0        # the drawings' tyre outline (a sketch: upright, no toe)
 
 LABELS = {
     "camber_deg": "camber [deg] (+ top out)", "toe_deg": "toe [deg] (+ in)",
@@ -131,6 +132,11 @@ def geometry(axle: dict) -> Figure:
             xy = np.array(list(pts.values()))
             ax.plot(xy[:, i], xy[:, j], "o", ms=2.5, color=st["color"], label=st["label"])
             wc = pts["wheel_center"]
+            if (i, j) != (0, 2) and R:           # the tyre's outline (upright, no toe)
+                half = {0: R, 1: 0.5 * TYRE_WIDTH_MM, 2: R}
+                xs = wc[i] + half[i] * np.array([-1, 1, 1, -1, -1])
+                ys = wc[j] + half[j] * np.array([-1, -1, 1, 1, -1])
+                ax.plot(xs, ys, color=st["color"], lw=0.7, ls=st["ls"], alpha=0.6)
             if (i, j) == (0, 2) and R:
                 t = np.linspace(0, 2 * np.pi, 90)
                 ax.plot(wc[0] + R * np.cos(t), wc[2] + R * np.sin(t), color=st["color"],

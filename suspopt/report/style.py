@@ -16,7 +16,8 @@ PASS, FAIL = "pass", "FAIL"
 
 def fmt(v, digits: int = 4) -> str:
     """A number for a table: ``digits`` significant figures (at least 1 decimal for
-    values of 1-1000, plain notation in 1e-4..1e7), "—" when undefined."""
+    values of 1-1000, plain notation in 1e-4..1e7), "0" below 1e-6 (zero to the solver's
+    tolerance), "—" when undefined."""
     if v is None:
         return "—"
     if isinstance(v, bool):
@@ -26,9 +27,9 @@ def fmt(v, digits: int = 4) -> str:
     v = float(v)
     if not math.isfinite(v):
         return "—"
-    if v == 0:
-        return "0"
     a = abs(v)
+    if a < 1e-6:                  # zero to the solver's tolerance (a bound met exactly)
+        return "0"
     if a >= 1e7 or a < 1e-4:
         return f"{v:.{digits - 1}e}"
     decimals = max(0, digits - 1 - int(math.floor(math.log10(a))))
