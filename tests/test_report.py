@@ -188,8 +188,9 @@ def test_pdf_opens_with_sections_numbers_and_vector_figures(reports, name):
 
 def test_regenerating_from_stored_results_needs_no_solver(reports, tmp_path, monkeypatch):
     """The report rebuilt by `suspopt report` (IPOPT and the study runner made to
-    raise) is the one `suspopt run` wrote: the same HTML, the same PDF text."""
-    code, doc, out = reports["full_vehicle.toml"]
+    raise) is the one `suspopt run` wrote: the same HTML, the same PDF text. (`run`
+    draws its report from the same two JSON documents.)"""
+    code, doc, out = reports["minicar_rates.toml"]
     copy = tmp_path / "copy"
     shutil.copytree(out, copy)
     (copy / "report.html").unlink()

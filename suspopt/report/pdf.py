@@ -51,12 +51,13 @@ def _styles() -> dict:
                                 leading=22, textColor=blue, spaceAfter=4),
         "desc": ParagraphStyle("desc", parent=base, fontName="DejaVu-Oblique"),
         "h2": ParagraphStyle("h2", parent=base, fontName="DejaVu-Bold", fontSize=13,
-                             leading=16, textColor=blue, spaceBefore=10, spaceAfter=6,
-                             keepWithNext=1),
+                             leading=16, textColor=blue, spaceBefore=10, spaceAfter=6),
+        "h2toc": ParagraphStyle("h2toc", parent=base, fontName="DejaVu-Bold", fontSize=13,
+                                leading=16, textColor=blue, spaceBefore=10, spaceAfter=6),
         "caption": ParagraphStyle("caption", parent=base, fontSize=8, leading=10,
                                   textColor=colors.HexColor("#444444"), spaceAfter=8),
         "tcaption": ParagraphStyle("tcaption", parent=base, fontName="DejaVu-Bold",
-                                   fontSize=8.5, leading=11, keepWithNext=1, spaceAfter=3),
+                                   fontSize=8.5, leading=11, spaceAfter=0),
         "cell": ParagraphStyle("cell", parent=base, fontSize=7.5, leading=9, spaceAfter=0),
         "cellr": ParagraphStyle("cellr", parent=base, fontSize=7.5, leading=9, spaceAfter=0,
                                 alignment=2),
@@ -108,48 +109,57 @@ class _Doc(BaseDocTemplate):
 
 
 def _widths(t: DocTable, width: float) -> list[float]:
-    """Column widths from the widest cell of each (7.5 pt text + padding); when they do
-    not fit, the text columns (names, messages) give up room and wrap first."""
-    pad = 7.0
+    """Column widths: every column its widest cell (7.5 pt text + padding) when that
+    fits; else the numeric and short columns keep theirs (never below the header's
+    longest word) and the long text columns (names, messages) share the rest and wrap."""
+    pad = 13.0                 # the cell padding (6 + 6 pt) and a little
     nat = [max([pdfmetrics.stringWidth(str(r[i]), "DejaVu", 7.5) for r in t.rows]
                + [pdfmetrics.stringWidth(c, "DejaVu-Bold", 7.5)]) + pad
            for i, c in enumerate(t.columns)]
+    floor = [max(pdfmetrics.stringWidth(w, "DejaVu-Bold", 7.5) for w in c.split()) + pad
+             for c in t.columns]
     total = sum(nat)
     if total <= width:
         return [w * width / total for w in nat]
     numeric = t.numeric or [False] * len(nat)
-    floor = [max(pdfmetrics.stringWidth(w, "DejaVu-Bold", 7.5) for w in c.split()) + pad
-             for c in t.columns]
-    text = [i for i, n in enumerate(numeric) if not n and nat[i] > 0.1 * width]
-    excess = total - width
-    room = sum(nat[i] - max(0.1 * width, floor[i]) for i in text)
-    if text and room > 0:
-        cut = min(1.0, excess / room)
+    text = [i for i, n in enumerate(numeric) if not n and nat[i] > 0.12 * width]
+    fixed = sum(w for i, w in enumerate(nat) if i not in text)
+    room = width - fixed
+    if text and room > sum(floor[i] for i in text):
+        share = sum(nat[i] for i in text)
+        out = list(nat)
         for i in text:
-            nat[i] -= cut * (nat[i] - max(0.1 * width, floor[i]))
-    total = sum(nat)
-    return [w * width / total for w in nat]
+            out[i] = max(floor[i], room * nat[i] / share)
+        k = width / sum(out)
+        return [w * k for w in out]
+    nat = [max(n, f) for n, f in zip(nat, floor)]
+    return [w * width / sum(nat) for w in nat]
 
 
 def _table(t: DocTable, st: dict, width: float) -> list:
+    """The table with its caption as a first row: both repeat on every page it runs
+    onto, and a row is never split."""
     right = t.numeric or [False] * len(t.columns)
+    cap = Paragraph(f"Table {t.number}: {escape(t.caption)}", st["tcaption"])
     head = [Paragraph(f"<b>{escape(c)}</b>", st["cellr" if r else "cell"])
             for c, r in zip(t.columns, right)]
     body = [[Paragraph(escape(str(c)), st["cellr" if r else "cell"]) for c, r in zip(row, right)]
             for row in t.rows]
-    widths = _widths(t, width)
-    table = Table([head] + body, colWidths=widths, repeatRows=1, splitByRow=1)
-    style = [("BACKGROUND", (0, 0), (-1, 0), colors.HexColor("#e8eef8")),
-             ("LINEBELOW", (0, 0), (-1, 0), 0.8, colors.HexColor("#9999aa")),
-             ("LINEBELOW", (0, 1), (-1, -1), 0.25, colors.HexColor("#dddddd")),
+    n = len(t.columns)
+    table = Table([[cap] + [""] * (n - 1), head] + body, colWidths=_widths(t, width),
+                  repeatRows=2, splitByRow=1)
+    style = [("SPAN", (0, 0), (-1, 0)),
+             ("LEFTPADDING", (0, 0), (-1, 0), 0), ("BOTTOMPADDING", (0, 0), (-1, 0), 3),
+             ("BACKGROUND", (0, 1), (-1, 1), colors.HexColor("#e8eef8")),
+             ("LINEBELOW", (0, 1), (-1, 1), 0.8, colors.HexColor("#9999aa")),
+             ("LINEBELOW", (0, 2), (-1, -1), 0.25, colors.HexColor("#dddddd")),
              ("VALIGN", (0, 0), (-1, -1), "TOP"),
-             ("TOPPADDING", (0, 0), (-1, -1), 1.5), ("BOTTOMPADDING", (0, 0), (-1, -1), 1.5)]
+             ("TOPPADDING", (0, 1), (-1, -1), 1.5), ("BOTTOMPADDING", (0, 1), (-1, -1), 1.5)]
     for i, c in enumerate(t.row_class or []):
         if c == "fail":
-            style.append(("BACKGROUND", (0, i + 1), (-1, i + 1), colors.HexColor("#fdecea")))
+            style.append(("BACKGROUND", (0, i + 2), (-1, i + 2), colors.HexColor("#fdecea")))
     table.setStyle(TableStyle(style))
-    cap = Paragraph(f"Table {t.number}: {escape(t.caption)}", st["tcaption"])
-    return [CondPageBreak(40 * mm), cap, table, Spacer(1, 6)]   # caption: keepWithNext
+    return [CondPageBreak(35 * mm), table, Spacer(1, 8)]
 
 
 def _figure(b: Figure, reader, slots: dict, st: dict, width: float):
@@ -184,36 +194,33 @@ def pdf(doc: Document, figures: dict) -> bytes:
     story.append(Spacer(1, 8))
     toc = TableOfContents()
     toc.levelStyles = [st["toc1"]]
-    story += [Paragraph("Contents", st["h2"]), toc, PageBreak()]
+    story += [Paragraph("Contents", st["h2toc"]), toc, PageBreak()]
     readers = {k: PdfReader(io.BytesIO(v)) for k, v in figures.items() if v}
     for k, s in enumerate(doc.sections, 1):
         h = Paragraph(f"{k}. {escape(s.title)}", st["h2"])
         h._bookmark = s.id
-        story.append(CondPageBreak(50 * mm))
-        lead = [h]                 # the heading stays with its text and first table/figure
-        for i, b in enumerate(s.blocks):
+        story.append(CondPageBreak(60 * mm))
+        lead = [h]        # the heading stays with its text and a first figure
+        for b in s.blocks:
             if isinstance(b, str):
                 flow = [Paragraph(escape(b), st["body"])]
             elif isinstance(b, DocTable):
-                flow = _table(b, st, width)[1:]
+                flow = _table(b, st, width)
             elif isinstance(b, Figure) and b.key in readers:
                 flow = [_figure(b, readers[b.key], slots, st, width)]
             else:
                 continue
-            if lead is not None:
+            if lead is None:
+                story += flow
+            elif isinstance(b, str):
                 lead += flow
-                if not isinstance(b, str):
-                    story.append(KeepTogether(lead) if not isinstance(b, DocTable)
-                                 else KeepTogether(lead[:-2]))
-                    if isinstance(b, DocTable):
-                        story += lead[-2:]
-                    lead = None
-                continue
-            if isinstance(b, DocTable):
-                story.append(CondPageBreak(40 * mm))
-            story += flow
-        if lead is not None:
-            story += lead
+            elif isinstance(b, Figure):
+                story.append(KeepTogether(lead + flow))
+                lead = None
+            else:             # a table splits by rows: the page break before it is enough
+                story += lead + flow[1:]
+                lead = None
+        story += lead or []
     buf = io.BytesIO()
     _Doc(buf, f"suspopt {t['version']} · {t['study']} · sha256 {t['sha256'][:16]}",
          title=f"{t['study']} — suspopt design report", author="suspopt",
