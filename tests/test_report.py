@@ -294,3 +294,17 @@ def test_full_vehicle_report_data_obeys_the_closed_forms(reports):
         moved["optimised"] - moved["baseline"], abs=1e-3)
     assert z["optimised"]["lca_rear"][2] - z["baseline"]["lca_rear"][2] == pytest.approx(
         moved["optimised"] - moved["baseline"], abs=1e-3)
+
+
+def test_alternatives_of_a_choose_study_are_tabled(reports):
+    """height_adjuster's [[choose]]: one row per combination (the study file's product),
+    the chosen one marked and meeting every target."""
+    code, doc, out = reports["height_adjuster.toml"]
+    spec = tomllib.loads((ROOT / "studies" / "height_adjuster.toml").read_text())
+    n = math.prod(len(c["values"]) for c in spec["choose"])
+    rows = table(parse((out / "report.html").read_text()), "Alternatives")[1:]
+    assert len(rows) == n
+    chosen = [r for r in rows if r[-1] == "chosen"]
+    assert len(chosen) == 1
+    met, total = chosen[0][-3].split("/")
+    assert met == total == str(len(doc["targets"]))

@@ -144,6 +144,22 @@ def _summary(results, data, n_pass) -> Section:
     return s
 
 
+def _choices(results) -> Table | None:
+    c = results.get("choices")
+    if not c:
+        return None
+    rows = []
+    for k, o in enumerate(c["options"]):
+        met = sum(bool(t["pass"]) for t in o["targets"].values())
+        rows.append([str(v) for v in o["values"].values()] + [
+            o["status"], f"{met}/{len(o['targets'])}", fmt(o["objective"]),
+            "chosen" if k == c["chosen"] else ""])
+    return Table(f"Alternatives ([[choose]]), one solve each; the rule: {c['rule']}",
+                 list(c["keys"]) + ["status", "targets met", "objective", ""], rows,
+                 [False] * len(c["keys"]) + [False, True, True, False],
+                 ["" if k == c["chosen"] else "" for k in range(len(rows))])
+
+
 def _variables(results) -> Section | None:
     v = results["variables"]
     if not v:
@@ -156,7 +172,8 @@ def _variables(results) -> Section | None:
         "active when it ends at one of its bounds.",
         Table("Decision variables: before → after, with bounds",
               ["variable", "unit", "baseline", "optimised", "change", "lower", "upper",
-               "bound"], rows, [False, False, True, True, True, True, True, False])])
+               "bound"], rows, [False, False, True, True, True, True, True, False])]
+        + ([_choices(results)] if _choices(results) else []))
 
 
 def _targets(results, data) -> Section | None:

@@ -116,8 +116,8 @@ def _widths(t: DocTable, width: float) -> list[float]:
     nat = [max([pdfmetrics.stringWidth(str(r[i]), "DejaVu", 7.5) for r in t.rows]
                + [pdfmetrics.stringWidth(c, "DejaVu-Bold", 7.5)]) + pad
            for i, c in enumerate(t.columns)]
-    floor = [max(pdfmetrics.stringWidth(w, "DejaVu-Bold", 7.5) for w in c.split()) + pad
-             for c in t.columns]
+    floor = [max([pdfmetrics.stringWidth(w, "DejaVu-Bold", 7.5) for w in c.split()] + [0.0])
+             + pad for c in t.columns]
     total = sum(nat)
     if total <= width:
         return [w * width / total for w in nat]

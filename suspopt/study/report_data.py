@@ -152,7 +152,7 @@ def _axle(axle, hps, problem, notes) -> dict:
     steered = suspension_type(base.type).steered
     sweeps = {"travel": [np.linspace(-TRAVEL_MM, TRAVEL_MM, 41), 0.0, 0.0],
               "roll": [0.0, 0.0, np.linspace(-ROLL_DEG, ROLL_DEG, 17)]}
-    if steered:
+    if steered and axle == "front":       # a rear "rack" is a rear-steer actuator: not drawn
         sweeps["rack"] = [0.0, np.linspace(-RACK_MM, RACK_MM, 25), 0.0]
     for kind, (t, r, f) in sweeps.items():
         curves = {}
