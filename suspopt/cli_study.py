@@ -202,3 +202,4 @@ def add_parsers(sub) -> None:
     p.set_defaults(func=cmd_report)
     s = sub.add_parser("schema", help="print the study file's JSON Schema (for editors)")
     s.set_defaults(func=cmd_schema)
+
