@@ -256,7 +256,13 @@ def _braking(ctxs, vals, problem) -> dict:
 def _strut(axle, ctxs, vals, hps, problem) -> dict:
     cases = load_cases(vals["optimised"])
     axles, states = tuple(problem.axles), problem.states
-    zs = np.linspace(-TRAVEL_MM, TRAVEL_MM, 21)
+    # over the side-load targets' travel when there are any (their worst case is then
+    # the table's), else +-TRAVEL_MM
+    spans = [(float(t.stations[0]), float(t.stations[-1])) for t in problem.targets
+             if t.ref.name.startswith(f"{axle}.strut_side_load_N") and len(t.stations) > 1]
+    lo, hi = (min(a for a, _ in spans), max(b for _, b in spans)) if spans else \
+        (-TRAVEL_MM, TRAVEL_MM)
+    zs = np.linspace(lo, hi, 21)
     out = {"axle": axle, "cases": cases, "travel_mm": _arr(zs), "side_load_N": {},
            "inclination": {}}
     for d, ctx in ctxs.items():
