@@ -125,8 +125,12 @@ def _baseline(problem, ctx) -> dict:
 
 
 def _vehicle(study, problem) -> str:
-    names = [f"{a}: {am.hardpoints.suspension.name} ({am.hardpoints.type})"
-             for a, am in problem.axles.items()]
+    names = []
+    for a, am in problem.axles.items():
+        hp = am.hardpoints
+        kind = hp.type.replace("_", " ")
+        names.append(f"{a}: {hp.suspension.name}" + (
+            "" if kind.lower() in hp.suspension.name.lower() else f" ({kind})"))
     return "; ".join(names) or study.name
 
 
