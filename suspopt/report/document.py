@@ -338,12 +338,15 @@ def _roll(results, data) -> Section | None:
     if not r:                      # the ramp needs both axles: no roll model without it
         return None
     s = Section("roll", "Roll and pitch")
-    if r:
-        rb, ro = r["ramp"]["baseline"], r["ramp"]["optimised"]
-        rows.append(["roll ramp: roll gradient", fmt(rb["roll_gradient_deg_per_g"]),
+    rb, ro = r["ramp"]["baseline"], r["ramp"]["optimised"]
+    if _q(results, "roll_gradient_deg_per_g") is None:    # else the same numbers (verified)
+        rows.append(["roll gradient (roll ramp)", fmt(rb["roll_gradient_deg_per_g"]),
                      fmt(ro["roll_gradient_deg_per_g"]), "deg/g"])
-        rows.append(["roll ramp: front share of the load transfer", fmt(rb["lltd_front"]),
+    if _q(results, "lltd_front") is None:
+        rows.append(["front lateral load transfer (roll ramp)", fmt(rb["lltd_front"]),
                      fmt(ro["lltd_front"]), "-"])
+    s.blocks.append("Roll gradient and load transfer as verified: the quasi-static "
+                    "lateral-acceleration ramp on the re-solved kinematics, drawn below.")
     s.blocks.append(Table("Roll and pitch (verified values)",
                           ["quantity", "baseline", "optimised", "unit"], rows,
                           [False, True, True, False]))

@@ -215,9 +215,9 @@ def roll_ramp(roll: dict) -> Figure:
 
 
 def braking_parabola(b: dict) -> Figure:
-    fig = _fig(4.4, 6.0)
+    fig = _fig(5.0, 6.0)
     ax = fig.subplots()
-    _layout(fig, 1, 1, left=0.75)
+    _layout(fig, 1, 1, left=0.75, bottom=0.75)
     p = b["parabola"]
     ax.plot(p["fx_front_N"], p["fx_rear_N"], color="k", lw=1.6, label="ideal braking")
     fmax = max(p["fx_front_N"])
@@ -233,7 +233,8 @@ def braking_parabola(b: dict) -> Figure:
     ax.set_xlim(0, 1.05 * fmax)
     ax.set_ylim(0, 1.7 * max(p["fx_rear_N"]))
     _finish(ax, "front braking force F_x1 [N]", "rear braking force F_x2 [N]")
-    ax.legend(fontsize=6.5, loc="upper right")
+    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=3, fontsize=6.5,
+               frameon=False)
     return fig
 
 
