@@ -198,7 +198,10 @@ def test_regenerating_from_stored_results_needs_no_solver(reports, tmp_path, mon
     import casadi
 
     import suspopt.optimise.nlp as nlp
+    import suspopt.report.render as render
     import suspopt.study.runner as runner
+
+    render._DRAWN.clear()              # every figure drawn anew from the stored data
 
     def boom(*a, **k):
         raise AssertionError("the report solved something")
@@ -210,8 +213,9 @@ def test_regenerating_from_stored_results_needs_no_solver(reports, tmp_path, mon
     a, b = PdfReader(copy / "report.pdf"), PdfReader(out / "report.pdf")
     assert [p.extract_text() for p in a.pages] == [p.extract_text() for p in b.pages]
     (copy / "report.html").unlink()
+    (copy / "report.pdf").unlink()
     assert main(["report", str(copy), "--html", "--quiet"]) == 0
-    assert (copy / "report.html").is_file()
+    assert (copy / "report.html").is_file() and not (copy / "report.pdf").exists()
 
 
 def test_sweep_plots_are_embedded_when_the_folder_has_them(reports, tmp_path):

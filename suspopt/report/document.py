@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Callable
 
@@ -33,7 +34,7 @@ class Table:
 class Figure:
     key: str
     caption: str
-    draw: Callable | None = None            # -> matplotlib Figure
+    draw: Callable | None = None            # partial(figure function, its data)
     svg: str | None = None                  # a ready SVG (sweep plots)
     pdf: bytes | None = None
     number: int = 0
@@ -234,7 +235,7 @@ def _geometry(data) -> Section:
                                f"3D view, baseline (grey, dashed) and optimised (blue) "
                                f"overlaid; the grey line is the ground, the thin outline the "
                                f"tyre (a sketch: drawn upright, without toe).",
-                               lambda a=a: F.geometry(a)))
+                               partial(F.geometry, a)))
     return s
 
 
@@ -271,7 +272,7 @@ def _kinematics(results, data) -> Section:
             b = bands if kind == "travel" else {}
             s.blocks.append(Figure(
                 f"kin_{axle}_{kind}", f"{axle} axle: metrics vs {what[kind]}",
-                lambda c=curves, k=kind, b=b: F.kinematics(c, k, b)))
+                partial(F.kinematics, curves, kind, b)))
     return s
 
 
@@ -316,10 +317,10 @@ def _ride(results, data) -> Section | None:
                            "ζ optimised"], mrows, [False, True, True, True, True]))
     s.blocks.append(Figure("ride_frf", "Frequency responses to one wheel track (left) at "
                            "the study speed: magnitudes per metre of road height.",
-                           lambda: F.ride_frf(r)))
+                           partial(F.ride_frf, r)))
     if r.get("bump"):
         s.blocks.append(Figure("ride_bump", "Response to the study's speed bump.",
-                               lambda: F.ride_bump(r["bump"])))
+                               partial(F.ride_bump, r["bump"])))
     return s
 
 
@@ -353,7 +354,7 @@ def _roll(results, data) -> Section | None:
     if r:
         s.blocks.append(Figure("roll_ramp", "The quasi-static lateral-acceleration ramp on "
                                "the re-solved kinematics (right-hand turn, outer wheels).",
-                               lambda: F.roll_ramp(r)))
+                               partial(F.roll_ramp, r)))
     return s
 
 
@@ -383,9 +384,9 @@ def _braking(results, data) -> Section | None:
     s.blocks.append(Figure("braking_parabola", "Ideal braking parabola with the bias lines "
                            "of both designs and the front/rear lock lines: below the "
                            "parabola the front axle locks first where the bias line meets "
-                           "a front lock line first.", lambda: F.braking_parabola(b)))
+                           "a front lock line first.", partial(F.braking_parabola, b)))
     s.blocks.append(Figure("braking_stop", "The simulated stop (load transfer, tyre slip, "
-                           "brake lag).", lambda: F.braking_stop(b)))
+                           "brake lag).", partial(F.braking_stop, b)))
     return s
 
 
@@ -408,11 +409,11 @@ def _strut(results, data) -> Section | None:
                            "largest, baseline", "largest, optimised"], rows,
                           [False, True, True, True, True]))
     s.blocks.append(Figure("strut_travel", "Side load over wheel travel per load case "
-                           "(dashed: baseline).", lambda: F.strut_travel(st)))
+                           "(dashed: baseline).", partial(F.strut_travel, st)))
     s.blocks.append(Figure("strut_inclination", "Side load at the design position against "
                            f"the spring-axis inclination (optimised geometry, upper-seat "
                            f"offset {fmt(st['inclination']['offset_mm'])} mm).",
-                           lambda: F.strut_inclination(st)))
+                           partial(F.strut_inclination, st)))
     return s
 
 
@@ -444,7 +445,7 @@ def _adjuster(results, data) -> Section | None:
                                                                "unit"], rows,
                           [False, True, True, True, False]))
     s.blocks.append(Figure("adjuster_lift", "Simulated lift from rest at the supply voltage.",
-                           lambda: F.adjuster_lift(a)))
+                           partial(F.adjuster_lift, a)))
     return s
 
 
@@ -459,7 +460,7 @@ def _solver(results) -> Section:
         s.blocks.append(f"Conflict: {c}")
     if n.get("history"):
         s.blocks.append(Figure("solver_history", "IPOPT: objective and infeasibility per "
-                               "iteration.", lambda: F.solver_history(n["history"])))
+                               "iteration.", partial(F.solver_history, n["history"])))
     return s
 
 

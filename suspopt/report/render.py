@@ -11,7 +11,10 @@ with the same fonts.
 
 from __future__ import annotations
 
+import hashlib
 import io
+import json
+from collections import OrderedDict
 from pathlib import Path
 
 import matplotlib
@@ -24,6 +27,23 @@ from .document import Document, Figure, build, load  # noqa: E402
 
 HTML, PDF = "report.html", "report.pdf"
 TEMPLATES = Path(__file__).parent / "templates"
+#: drawn figures by (function, data, format): a report redrawn from the same data in one
+#: process (`run`, then `report`; a batch of runs) reuses them
+_DRAWN: OrderedDict = OrderedDict()
+_DRAWN_MAX = 64
+
+
+def _cache_key(b: Figure, fmt: str) -> str:
+    f = b.draw
+    blob = json.dumps([b.key, f.func.__qualname__, f.args, fmt], sort_keys=True,
+                      default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def _remember(key: str, value):
+    _DRAWN[key] = value
+    while len(_DRAWN) > _DRAWN_MAX:
+        _DRAWN.popitem(last=False)
 
 
 def _figures(doc: Document, want_svg: bool, want_pdf: bool) -> tuple[dict, dict]:
@@ -36,6 +56,14 @@ def _figures(doc: Document, want_svg: bool, want_pdf: bool) -> tuple[dict, dict]
             if b.draw is None:                     # ready-made (sweep plots)
                 svgs[b.key], pdfs[b.key] = b.svg or "", b.pdf
                 continue
+            keys = {fmt: _cache_key(b, fmt) for fmt, on in (("svg", want_svg),
+                                                              ("pdf", want_pdf)) if on}
+            if all(k in _DRAWN for k in keys.values()):
+                if want_svg:
+                    svgs[b.key] = _DRAWN[keys["svg"]]
+                if want_pdf:
+                    pdfs[b.key] = _DRAWN[keys["pdf"]]
+                continue
             fig = b.draw()
             if fig is None:
                 continue
@@ -44,6 +72,7 @@ def _figures(doc: Document, want_svg: bool, want_pdf: bool) -> tuple[dict, dict]
                     buf = io.BytesIO()
                     fig.savefig(buf, format="pdf", metadata={"CreationDate": None})
                 pdfs[b.key] = buf.getvalue()
+                _remember(keys["pdf"], pdfs[b.key])
             if want_svg:
                 with matplotlib.rc_context({"svg.fonttype": "none",
                                             "svg.hashsalt": b.key}):
@@ -51,6 +80,7 @@ def _figures(doc: Document, want_svg: bool, want_pdf: bool) -> tuple[dict, dict]
                     fig.savefig(buf, format="svg", metadata={"Date": None})
                 text = buf.getvalue()
                 svgs[b.key] = text[text.index("<svg"):]    # no XML prolog inside HTML
+                _remember(keys["svg"], svgs[b.key])
     return svgs, pdfs
 
 
