@@ -21,7 +21,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 import jinja2  # noqa: E402
-from matplotlib import rcParams  # noqa: E402
 
 from .document import Document, Figure, build, load  # noqa: E402
 
@@ -121,5 +120,3 @@ def render_folder(result_dir, formats=(HTML, PDF)) -> dict:
     results, data = load(result_dir)
     return render(results, data, result_dir, formats)
 
-
-__all__ = ["render", "render_folder", "HTML", "PDF", "rcParams"]
