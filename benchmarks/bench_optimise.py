@@ -117,10 +117,12 @@ def full_baseline(problem):
                        constraints=[{"type": "ineq", "fun": constraints}],
                        options={"maxiter": 300, "ftol": 1e-9})
         done, nit, fun = True, res.nit, res.fun
-        ok = bool(res.success and constraints(res.x).min() >= -1e-6)
+        worst = float(constraints(res.x).min())
+        ok = bool(res.success and worst >= -1e-6)
+        why = "" if ok else f"{res.message}; worst scaled constraint {worst:.2g}"
     except _OutOfTime:
-        done, nit, fun, ok = False, -1, float("nan"), False
-    return time.perf_counter() - t0, nit, fun, ok, len(cache), done
+        done, nit, fun, ok, why = False, -1, float("nan"), False, ""
+    return time.perf_counter() - t0, nit, fun, ok, len(cache), done, why
 
 
 class FsolveContext:
@@ -249,14 +251,14 @@ def main():
     solve(problem)
     cold, res = timed(problem, cold=True)
     warm, _ = timed(problem, cold=False)
-    t_base, it_base, f_base, ok_base, nfev, done = full_baseline(problem)
+    t_base, it_base, f_base, ok_base, nfev, done, why = full_baseline(problem)
     flag = "" if res.status == "optimal" else f"  suspopt: {res.status}"
     print(f"{study.name:28s} {cold:7.3f} {warm:7.3f} {res.iterations:4d} "
           f"{res.objective:10.4g} | {'SLSQP + suspopt solver':22s} {t_base:6.1f} "
           f"{it_base:4d} {nfev:5d} {f_base:10.4g} {'>' if not done else ' '}"
           f"{t_base / cold:5.1f}x {t_base / warm:6.1f}x" + flag
           + ("" if done else f"  (SLSQP stopped after {BASELINE_BUDGET_S:g} s)")
-          + ("" if ok_base or not done else "  (SLSQP: no feasible optimum)"))
+          + ("" if ok_base or not done else f"  (SLSQP: {why})"))
     print(f"native code: {'yes' if native_enabled() else 'no (CasADi virtual machine)'}; "
           "ratios: baseline time / suspopt time")
 
