@@ -125,7 +125,8 @@ def test_html_has_its_sections_and_the_results_numbers(reports, name):
     # the title block
     assert doc["study_sha256"] in html and doc["suspopt_version"] in html
     # every target: its predicted and verified value and its verdict
-    rows = {r[0]: r for r in table(p, "Targets: predicted vs verified")[1:]}
+    rows = {r[0]: r for r in table(p, "Targets: predicted vs verified")[1:]} \
+        if doc["targets"] else {}
     for t in doc["targets"]:
         r = rows[t["name"]]
         for key, col in (("predicted", 4), ("verified", 5)):
@@ -282,7 +283,7 @@ def test_full_vehicle_report_data_obeys_the_closed_forms(reports):
     data = json.loads((out / "report_data.json").read_text())
     b = data["braking"]
     p = b["parabola"]
-    m, g, ff, h, L = 1849.22, 9.81, 0.55, 0.55, 2.72043      # the braking models' g
+    m, g, ff, h, L = 1849.22, 9.80665, 0.55, 0.55, 2.72043   # standard gravity
     for mu, f1, f2 in zip(p["mu"], p["fx_front_N"], p["fx_rear_N"]):
         assert f1 + f2 == pytest.approx(mu * m * g, rel=1e-5, abs=1e-6)
         assert f1 == pytest.approx(mu * m * g * (ff + h * mu / L), rel=1e-5, abs=1e-6)
