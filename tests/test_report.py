@@ -220,27 +220,28 @@ def test_regenerating_from_stored_results_needs_no_solver(reports, tmp_path, mon
 
 
 def test_sweep_plots_are_embedded_when_the_folder_has_them(reports, tmp_path):
-    """The hook for `suspopt sweep`: sweep_plots.json lists SVG (HTML) and PDF (PDF)."""
-    from matplotlib.figure import Figure
-
+    """The hook for `suspopt sweep`: its plots.json beside the result folder (the sweep's
+    default <name>_sweep) puts its plots, vector in both formats, in the last section."""
     code, doc, out = reports["minicar_front_kinematics.toml"]
-    copy = tmp_path / "copy"
+    copy = tmp_path / "minicar_front_kinematics"
     shutil.copytree(out, copy)
-    fig = Figure(figsize=(4, 3))
-    ax = fig.subplots()
-    ax.plot([0, 1, 2], [3, 1, 2])
-    ax.set_xlabel("spring rate [N/mm]")
-    for fmt in ("svg", "pdf"):
-        fig.savefig(copy / f"tornado.{fmt}", format=fmt)
-    (copy / "sweep_plots.json").write_text(json.dumps({"plots": [
-        {"title": "tornado", "caption": "Tornado of the camber gain", "svg": "tornado.svg",
-         "pdf": "tornado.pdf"}]}))
+    sweep = ROOT / "studies" / "minicar_front_kinematics_sweep.toml"
+    text = sweep.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    (tmp_path / "s.toml").write_text(text)
+    assert main(["sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / (copy.name + "_sweep")),
+                 "--param", "targets.front.rc_height_mm.equal=72:76:2", "--workers", "1",
+                 "--quiet"]) == 0
+    plots = json.loads((tmp_path / (copy.name + "_sweep") / "plots.json").read_text())["plots"]
     assert main(["report", str(copy), "--quiet"]) == 0
     p = parse((copy / "report.html").read_text())
     assert p.sections[-1] == ["sweeps", f"{len(p.sections)}. Sweeps"]
-    assert p.figures[-1].endswith("Tornado of the camber gain")
-    text = " ".join(pg.extract_text() for pg in PdfReader(copy / "report.pdf").pages)
-    assert "Tornado of the camber gain" in " ".join(text.split())
+    assert len([f for f in p.figures if "against" in f or "ensitivity" in f or "areto" in f]) \
+        >= len(plots) - 1
+    reader = PdfReader(copy / "report.pdf")
+    text = " ".join(" ".join(pg.extract_text() for pg in reader.pages).split())
+    assert "Sweeps" in text
+    assert not any("/Image" in str(pg.get("/Resources", {}).get("/XObject", {})) for pg in
+                   reader.pages)
 
 
 @pytest.mark.parametrize("case", ["missing", "no_data", "garbage"])

@@ -17,7 +17,7 @@ from typing import Callable
 from . import figures as F
 from .style import FAIL, PASS, fmt, fmt_mm, signed
 
-SWEEP_INDEX = "sweep_plots.json"     # the sweep command's plots, when present (see below)
+SWEEP_INDEX = "plots.json"           # the sweep command's plot index (see _sweeps)
 
 
 @dataclass
@@ -465,18 +465,22 @@ def _solver(results) -> Section:
 
 
 def _sweeps(folder: Path) -> Section | None:
-    """The hook for ``suspopt sweep``: a ``sweep_plots.json`` in the result folder,
-    ``{"plots": [{"title": ..., "caption": ..., "svg": "file.svg", "pdf": "file.pdf"}]}``
-    (files relative to the folder: the SVG for the HTML, the PDF for the PDF), is
-    embedded as the last section."""
-    index = folder / SWEEP_INDEX
-    if not index.is_file():
+    """The plots of ``suspopt sweep`` on the same study: its ``plots.json`` in the
+    result folder or in the sweep's default folder beside it (``<name>_sweep``),
+    ``{"plots": [{"title": ..., "files": {"svg": ..., "pdf": ...}}]}`` (files relative
+    to that folder: the SVG for the HTML, the PDF for the PDF), embedded as the last
+    section."""
+    for where in (folder, folder.parent / f"{folder.name}_sweep"):
+        if (where / SWEEP_INDEX).is_file():
+            break
+    else:
         return None
-    doc = json.loads(index.read_text())
+    doc = json.loads((where / SWEEP_INDEX).read_text())
     s = Section("sweeps", "Sweeps")
     for k, p in enumerate(doc.get("plots", [])):
-        svg = (folder / p["svg"]).read_text() if p.get("svg") else None
-        pdf = (folder / p["pdf"]).read_bytes() if p.get("pdf") else None
-        s.blocks.append(Figure(f"sweep_{k}", p.get("caption") or p.get("title", ""),
-                               svg=svg, pdf=pdf))
+        files = p.get("files", {})
+        svg = (where / files["svg"]).read_text() if files.get("svg") else None
+        pdf = (where / files["pdf"]).read_bytes() if files.get("pdf") else None
+        caption = p.get("caption") or f"Sweep: {p.get('title', '')}."
+        s.blocks.append(Figure(f"sweep_{k}", caption, svg=svg, pdf=pdf))
     return s

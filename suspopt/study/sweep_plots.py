@@ -60,13 +60,14 @@ def pareto_mask(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
-    """Write every plot (SVG and PNG) in the transaction; return the index entries."""
+    """Write every plot (SVG, PDF and PNG) in the transaction; return the index entries
+    (the design report embeds the SVG in HTML and the PDF in its PDF)."""
     ok = df[df["status"] == "ok"]
     index = []
 
     def save(fig, stem, kind, title, **extra):
         files = {}
-        for ext in ("svg", "png"):
+        for ext in ("svg", "pdf", "png"):
             path = outs.add(folder / f"{stem}.{ext}", key="out")
             with tx.temp_path(path) as tmp:
                 fig.savefig(tmp, format=ext, dpi=110 if ext == "png" else None,
