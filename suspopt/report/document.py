@@ -353,7 +353,8 @@ def _roll(results, data) -> Section | None:
                           [False, True, True, False]))
     if r:
         s.blocks.append(Figure("roll_ramp", "The quasi-static lateral-acceleration ramp on "
-                               "the re-solved kinematics (right-hand turn, outer wheels).",
+                               "the re-solved kinematics (a left-hand turn: the outer "
+                               "wheels are the right-hand ones).",
                                partial(F.roll_ramp, r)))
     return s
 

@@ -185,33 +185,33 @@ def ride_frf(ride: dict) -> Figure:
     return fig
 
 
-def ride_bump(bump: dict) -> Figure:
+def _three_panels(runs: dict, x: str, xlabel: str, panels) -> Figure:
+    """Three traces side by side, baseline and optimised overlaid: ``runs`` maps each
+    design to its arrays, ``panels`` is ((key, axis label), ...)."""
     fig = _fig(2.8)
     axes = fig.subplots(1, 3)
     _layout(fig, 1, 3)
-    for ax, (k, lab) in zip(axes, (("driver_acc_m_s2", "driver acceleration [m/s²]"),
-                                   ("travel_fl_mm", "front-left travel [mm] (+ bump)"),
-                                   ("tyre_load_fl_N", "front-left tyre load [N] (dynamic)"))):
+    for ax, (k, lab) in zip(axes, panels):
         for d in ("baseline", "optimised"):
-            if d in bump:
-                _plot(ax, bump[d]["t_s"], bump[d][k], d)
-        _finish(ax, "time [s]", lab)
+            if d in runs:
+                _plot(ax, runs[d][x], runs[d][k], d)
+        _finish(ax, xlabel, lab)
     axes[0].legend(fontsize=7)
     return fig
+
+
+def ride_bump(bump: dict) -> Figure:
+    return _three_panels(bump, "t_s", "time [s]", (
+        ("driver_acc_m_s2", "driver acceleration [m/s²]"),
+        ("travel_fl_mm", "front-left travel [mm] (+ bump)"),
+        ("tyre_load_fl_N", "front-left tyre load [N] (dynamic)")))
 
 
 def roll_ramp(roll: dict) -> Figure:
-    fig = _fig(2.8)
-    axes = fig.subplots(1, 3)
-    _layout(fig, 1, 3)
-    for ax, (k, lab) in zip(axes, (("roll_deg", "body roll [deg]"),
-                                   ("camber_front_deg", "front outer camber to ground [deg]"),
-                                   ("camber_rear_deg", "rear outer camber to ground [deg]"))):
-        for d in ("baseline", "optimised"):
-            _plot(ax, roll["ramp"][d]["ay_g"], roll["ramp"][d][k], d)
-        _finish(ax, "lateral acceleration [g]", lab)
-    axes[0].legend(fontsize=7)
-    return fig
+    return _three_panels(roll["ramp"], "ay_g", "lateral acceleration [g]", (
+        ("roll_deg", "body roll [deg]"),
+        ("camber_front_deg", "front outer camber to ground [deg]"),
+        ("camber_rear_deg", "rear outer camber to ground [deg]")))
 
 
 def braking_parabola(b: dict) -> Figure:
