@@ -7,6 +7,8 @@ definition serves the numeric solver and the optimiser.
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
+
 import casadi as ca
 
 from ...geometry.layouts import LAYOUTS, PointLayout
@@ -20,7 +22,7 @@ STEERING_METRICS = ("steer_gain_deg_per_mm", "steering_ratio", "tierod_arm_angle
                     "ackermann_pct", "turning_circle_m")
 
 
-class SuspensionType:
+class SuspensionType(ABC):
     """Base of the registered types: the kinematics of one layout of points."""
 
     name: str = ""
@@ -53,9 +55,9 @@ class SuspensionType:
     has_steering_axis = True
 
     # -- kinematics ----------------------------------------------------------------------
+    @abstractmethod
     def closure(self, C) -> list:
         """The five linkage residuals (mm) of corner C; the travel row is the corner's."""
-        raise NotImplementedError
 
     def steering_axis(self, C):
         """(lower point, upper point) of the steering axis at C's pose, or None."""
@@ -76,9 +78,9 @@ class SuspensionType:
         """Current positions of the type's own moving points (beyond the wheel's)."""
         return {}
 
+    @abstractmethod
     def branch_indicators(self, C) -> list:
         """Quantities whose signs fix the assembly mode (names: :attr:`branch_names`)."""
-        raise NotImplementedError
 
     def front_view_pole(self, C, G, Rphi, x_w):
         """Homogeneous front-view (y, z, w) point of the instant centre that the

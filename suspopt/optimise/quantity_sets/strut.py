@@ -105,23 +105,17 @@ def _clearance(ctx, axle, state, z):
     return _numeric(ca.vertcat(lo, gd))
 
 
-register(Quantity(
-    "{axle}.strut_side_load_N", "N",
-    "damper-rod side load at the top mount (normal to the strut axis), largest over the "
-    "load cases", _per_case(SIDE_LOAD, False), over_travel=True, parts="largest",
-    needs=_needs_cases(False)))
-register(Quantity(
-    "{axle}.strut_side_load_N.{case}", "N",
-    "damper-rod side load at the top mount in one load case", _per_case(SIDE_LOAD, False),
-    over_travel=True, needs=_needs_cases(False), cases=load_cases))
-register(Quantity(
-    "{axle}.strut_friction_N", "N",
-    "rod guide and piston sliding friction, largest over the load cases",
-    _per_case(FRICTION, True), over_travel=True, parts="largest", needs=_needs_cases(True)))
-register(Quantity(
-    "{axle}.strut_friction_N.{case}", "N",
-    "rod guide and piston sliding friction in one load case", _per_case(FRICTION, True),
-    over_travel=True, needs=_needs_cases(True), cases=load_cases))
+# each load-case quantity: the largest over the cases, and one per case
+for _name, _what, _part, _friction in (
+        ("strut_side_load_N", "damper-rod side load at the top mount (normal to the strut "
+         "axis)", SIDE_LOAD, False),
+        ("strut_friction_N", "rod guide and piston sliding friction", FRICTION, True)):
+    register(Quantity("{axle}." + _name, "N", f"{_what}, largest over the load cases",
+                      _per_case(_part, _friction), over_travel=True, parts="largest",
+                      needs=_needs_cases(_friction)))
+    register(Quantity("{axle}." + _name + ".{case}", "N", f"{_what} in one load case",
+                      _per_case(_part, _friction), over_travel=True,
+                      needs=_needs_cases(_friction), cases=load_cases))
 register(Quantity(
     "{axle}.spring_inclination_deg", "deg",
     "spring axis to strut axis in the strut's front view, + lower seat outboard",
