@@ -16,7 +16,8 @@
    Floor: >= 5 000 evaluations per second on 2 workers.
 2. ``suspopt kinematics`` with ``--csv`` over 1 001 travel stations against 11: the
    cost per extra station of the whole command (solve, metrics, CSV). Baseline: the
-   same table written with pandas' per-value ``float_format``.
+   same table written by ``DataFrame.to_csv`` (the same shortest round-trip digits,
+   formatted value by value), against suspopt's writer (Arrow's C++ CSV writer).
    Floor: <= 15 us per station.
 
 Run: python benchmarks/bench_sweep.py
@@ -126,6 +127,7 @@ def bench_kinematics_csv(tmp: Path) -> None:
 
     from suspopt.geometry import load_hardpoints
     from suspopt.kinematics.axle import Axle
+    from suspopt.tables import csv_bytes
     hp = ROOT / "hardpoints" / "minicar_front.toml"
 
     def command(travel):
@@ -145,15 +147,21 @@ def bench_kinematics_csv(tmp: Path) -> None:
     per = (t1001 - t11) / 990 * 1e6
     per_cpu = (c1001 - c11) / 990 * 1e6
     table = Axle(load_hardpoints(hp)).sweep(np.linspace(-50, 50, 1001)).table + 0.0
-    best = np.inf
-    for _ in range(5):
-        t = time.perf_counter()
-        table.to_csv(index=False, float_format="%.9g", na_rep="nan")
-        best = min(best, time.perf_counter() - t)
+
+    def best_of(fn, k=5):
+        best = np.inf
+        for _ in range(k):
+            t = time.perf_counter()
+            fn()
+            best = min(best, time.perf_counter() - t)
+        return best / len(table) * 1e6
+    pandas_us = best_of(lambda: table.to_csv(index=False))
+    ours_us = best_of(lambda: csv_bytes(table))
     print(f"suspopt kinematics --csv: 11 stations {t11 * 1e3:.1f} ms, 1001 stations "
           f"{t1001 * 1e3:.1f} ms -> {per:.1f} us per station wall, {per_cpu:.1f} us CPU "
           f"({table.shape[1]} columns; floor <= 15: {'PASS' if per <= 15 else 'FAIL'})")
-    print(f"  baseline: pandas float_format CSV alone {best / 1001 * 1e6:.1f} us per station")
+    print(f"  the CSV alone: suspopt {ours_us:.1f} us per station, baseline pandas to_csv "
+          f"{pandas_us:.1f} us ({pandas_us / ours_us:.1f}x)")
     assert isinstance(table, pd.DataFrame)
 
 

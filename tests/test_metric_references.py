@@ -9,6 +9,7 @@ suspopt's metric code except to be checked.
 
 import math
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -415,7 +416,7 @@ def test_fast_path_rejects_a_path_on_another_branch(minicar):
     U = np.vstack([z_alt + np.array([0.5, 1.0, 1.5]), np.zeros(3)])
     # the fast path from there converges (tiny residual) but on the other branch: refused
     acc = s._fast["accumulator"](3)
-    _, Y = acc(np.concatenate([q_alt, [z_alt, 0.0]]), U, s._tile(3))
+    _, Y = acc(np.concatenate([q_alt, [z_alt, 0.0]]), U, ca.repmat(ca.DM(s.p), 1, 3))
     Y = np.array(Y)
     assert Y[6].max() < TOL_MM                          # a genuine closure ...
     assert np.any(np.sign(Y[7:]) != s.branch0[:, None])  # ... of another assembly

@@ -4,6 +4,7 @@ store and its exports, bad input."""
 
 from __future__ import annotations
 
+import csv
 import os
 import signal
 import sqlite3
@@ -192,7 +193,7 @@ values = [0.0, -150.0, 10.0]
     assert df.loc[1, plan.quantities[0]] != df.loc[1, plan.quantities[0]]      # NaN
     assert np.isfinite(df.loc[[0, 2], list(plan.quantities)].to_numpy()).all()
     text = (tmp_path / "out" / "sweep.csv").read_text().splitlines()
-    assert len(text) == 4 and text[2].split(",")[1] == "failed"
+    assert len(text) == 4 and next(csv.reader(text[2:3]))[1] == "failed"
 
 
 KILL_SWEEP = """[[sweep.parameters]]
@@ -395,21 +396,41 @@ def test_resume_refuses_another_sweep(tmp_path, capsys):
     assert "another sweep" in err and err.count("\n") == 1
 
 
-def test_csv_writer_matches_printf(tmp_path):
-    """The vectorised CSV floats against Python's own '%.9g' for every magnitude."""
+def _significant(text: str) -> str:
+    mantissa = text.lower().split("e")[0].lstrip("-").replace(".", "")
+    return mantissa.strip("0")
+
+
+def test_csv_writer_round_trips_every_float(tmp_path):
+    """Every float read back (by Python's csv and float) is the same double, written
+    with no more digits than Python's shortest repr; text is quoted only where CSV
+    needs it, and the file is whole."""
+    import csv
+
     from suspopt.tables import csv_text
     rng = np.random.default_rng(5)
     x = np.concatenate([rng.normal(size=20000) * 10.0 ** rng.integers(-320, 308, 20000),
                         rng.normal(size=20000) * 10.0 ** rng.integers(-6, 10, 20000),
                         np.round(rng.normal(size=5000), 3), np.arange(-50, 50.05, 0.1),
                         [0.0, -0.0, np.nan, np.inf, -np.inf, 5e-324, 1.7976931348623157e308,
-                         9.9999999996, 999999999.6, 1e-5, 1e-4, 0.5, 2.5]])
-    df = pd.DataFrame({"x": x, "s": ["a,b"] + ["ok"] * (len(x) - 1),
-                       "i": np.arange(len(x))})
-    ref = "x,s,i\n" + "".join(f"{'nan' if v != v else format(v, '.9g')},"
-                              f"{s if ',' not in s else chr(34) + s + chr(34)},{i}\n"
-                              for v, s, i in zip(x, df["s"], df["i"]))
-    assert csv_text(df) == ref
+                         9.9999999996, 999999999.6, 1e-5, 1e-4, 0.5, 2.5, 0.1 + 0.2]])
+    words = ["ok"] * len(x)
+    words[:3] = ["a,b", 'say "hi"', None]
+    df = pd.DataFrame({"x": x, "s": words, "i": np.arange(len(x))})
+    text = csv_text(df)
+    rows = list(csv.reader(text.splitlines()))
+    assert rows[0] == ["x", "s", "i"] and len(rows) == len(x) + 1
+    got = np.array([float(r[0]) for r in rows[1:]])
+    assert np.array_equal(got, x, equal_nan=True)
+    assert np.array_equal(np.signbit(got), np.signbit(x))
+    finite = [k for k, v in enumerate(x) if np.isfinite(v) and v != 0]
+    assert all(len(_significant(rows[k + 1][0])) <= len(_significant(repr(float(x[k]))))
+               for k in finite)
+    assert [r[1] for r in rows[1:4]] == ["a,b", 'say "hi"', ""]
+    assert [int(r[2]) for r in rows[1:]] == list(range(len(x)))
+    # a table of plain text needs no quotes
+    plain = csv_text(pd.DataFrame({"status": ["ok", "failed"], "v": [1.5, np.nan]}))
+    assert plain == "status,v\nok,1.5\nfailed,nan\n"
 
 
 def test_check_validates_the_sweep(tmp_path, capsys):

@@ -13,14 +13,17 @@ import pandas as pd
 
 from .. import __version__
 from ..geometry import HardpointSet
+from .batched import BySize, evaluate
 from .metrics import METRICS, ackermann, axle_roll_centre
 from .reasons import undefined_reasons
 from .solver import CornerSolver
 
 _ack_sym = [ca.SX.sym(n) for n in ("dl", "dr", "t", "L")]
 _ACKERMANN = ca.Function("ackermann", _ack_sym, list(ackermann(*_ack_sym)))
+_ACKERMANN_N = BySize(lambda n: _ACKERMANN.map("ackermann", "serial", n, [2, 3], []))
 _rc_sym = [ca.SX.sym(n) for n in ("y1", "z1", "h1", "y2", "z2", "h2")]
 _AXLE_RC = ca.Function("axle_rc", _rc_sym, list(axle_roll_centre(*_rc_sym)))
+_AXLE_RC_N = BySize(_AXLE_RC.map)
 
 #: the axle columns of a sweep table, after the corner metrics: name -> (unit, meaning)
 AXLE_METRICS = {
@@ -91,7 +94,7 @@ class Axle:
                                      -other["road_wheel_angle_deg"].to_numpy())
         df["ackermann_pct"] = np.where(r != 0, pct, np.nan)
         df["turning_circle_m"] = np.where(r != 0, circle, np.nan)
-        y, h = (np.array(a).ravel() for a in _AXLE_RC.map(len(df))(
+        y, h = (a.ravel() for a in evaluate(_AXLE_RC_N(len(df)),
             df["contact_point_y_mm"].to_numpy(), df["contact_point_z_mm"].to_numpy(),
             df["rc_height_mm"].to_numpy(), -other["contact_point_y_mm"].to_numpy(),
             other["contact_point_z_mm"].to_numpy(), other["rc_height_mm"].to_numpy()))
@@ -105,5 +108,5 @@ class Axle:
         n = len(delta_this)
         track = 2 * float(self.corner.design()["half_track_mm"])
         L = self.corner.hp.vehicle.wheelbase_mm or float("nan")
-        pct, circle = _ACKERMANN.map(n)(delta_this, delta_other, track, L)
-        return np.array(pct).ravel(), np.array(circle).ravel()
+        pct, circle = evaluate(_ACKERMANN_N(n), delta_this, delta_other, track, L)
+        return pct.ravel(), circle.ravel()

@@ -18,6 +18,7 @@ import pandas as pd
 
 from ..errors import InputError, KinematicsError
 from ..geometry import HardpointSet
+from .batched import BySize, evaluate
 from .compiled import compiled
 from .metrics import METRICS
 from .model import KinematicModel, model_for
@@ -53,7 +54,6 @@ class CornerSolver:
         m = self.model
         self.p = m.pack(hp)
         self._fast = _compiled_parts(m)
-        self._tiles = {}
         self._design = None
         self.branch0 = np.sign(np.array(m.branch(np.zeros(6), 0.0, self.p)).ravel())
         J0 = np.array(m.residual(np.zeros(6), 0.0, 0.0, self.p)[1])
@@ -95,8 +95,7 @@ class CornerSolver:
         if not np.any(f != 0):
             return t
         n = len(t)
-        return t + np.array(self._fast["roll_travel"](n)(np.radians(f)[None, :],
-                                                         self._tile(n))).ravel()
+        return t + evaluate(self._fast["roll_travel"](n), np.radians(f), self.p)[0].ravel()
 
     def _solve(self, t, r, f) -> Solution:
         zt = self._wheel_travel(t, f)
@@ -166,8 +165,7 @@ class CornerSolver:
         n = U.shape[1]
         acc = self._fast["accumulator"](n)
         start = [z0, r0, w0] if self.model.type.coupled else [z0, r0]
-        _, Y = acc(np.concatenate([q0, start]), U, self._tile(n))
-        Y = np.array(Y)
+        _, Y = evaluate(acc, np.concatenate([q0, start]), U, self.p)
         res = Y[6]
         signs = np.sign(Y[7:])
         if not np.all(np.isfinite(Y)) or res.max() > TOL_MM or \
@@ -274,19 +272,12 @@ class CornerSolver:
         new.station = err.station
         return new
 
-    def _tile(self, n):
-        # the parameter column once: a mapped function repeats an input given at its
-        # unmapped size, so p is never tiled (and copied) per station
-        if "p" not in self._tiles:
-            self._tiles["p"] = ca.DM(self.p)
-        return self._tiles["p"]
-
     # -- metrics --------------------------------------------------------------------------
     def metrics(self, sol: Solution) -> pd.DataFrame:
         """Metric table of solved stations (DESIGN.md column names)."""
         n = sol.q.shape[1]
-        M = np.array(self._fast["metrics"](n)(sol.q, sol.wheel_travel_mm, sol.rack_mm,
-                                               np.radians(sol.roll_deg), self._tile(n)))
+        M, = evaluate(self._fast["metrics"](n), sol.q, sol.wheel_travel_mm, sol.rack_mm,
+                      np.radians(sol.roll_deg), self.p)
         data = np.vstack([sol.travel_mm, sol.rack_mm, sol.roll_deg, sol.wheel_travel_mm, M])
         return pd.DataFrame(data.T, columns=INPUT_COLUMNS + tuple(METRICS))
 
@@ -320,25 +311,14 @@ def _compiled_parts(m: KinematicModel) -> dict:
     p = ca.SX.sym("p", len(m.layout))
     moving = m.moving_points_expr(q, r, p)
     parts = {
-        "accumulator": _BySize(lambda n: step.mapaccum("path", n, [0], [0])),
-        "metrics": _BySize(metrics.map),
-        "roll_travel": _BySize(m.roll_travel.map),
+        "accumulator": BySize(lambda n: step.mapaccum("path", n, [0], [0])),
+        # the parameters (the last input) shared by every station, not repeated
+        "metrics": BySize(lambda n: metrics.map("metrics", "serial", n, [4], [])),
+        "roll_travel": BySize(lambda n: m.roll_travel.map("roll_travel", "serial", n,
+                                                           [1], [])),
         "points": ca.Function("points", [q, r, p], [ca.vertcat(*moving.values())]),
         "point_names": tuple(moving),
     }
     m._numeric_parts = parts
     return parts
-
-
-class _BySize:
-    """Vectorised variants of a function, built once per number of stations."""
-
-    def __init__(self, make):
-        self.make = make
-        self.cache = {}
-
-    def __call__(self, n: int) -> ca.Function:
-        if n not in self.cache:
-            self.cache[n] = self.make(n)
-        return self.cache[n]
 
