@@ -2,7 +2,6 @@
 the lateral-acceleration ramp against conservation laws; CasADi derivatives against
 finite differences; the minicar rates study end to end."""
 
-import json
 import math
 import re
 

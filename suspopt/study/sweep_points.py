@@ -121,7 +121,7 @@ def make_plan(study: Study, sweep: Sweep | None = None, *, params=None, mode=Non
                 k: ([p.model_dump() for p in v] if k == "parameters" else v)
                 for k, v in over.items()}})
         except Exception as err:                       # pydantic: one line
-            msg = getattr(err, "errors", lambda: [{"msg": str(err)}])()[0]["msg"]
+            msg = (err.errors() if hasattr(err, "errors") else [{"msg": str(err)}])[0]["msg"]
             raise InputError(msg.removeprefix("Value error, "), file=file,
                              key="sweep") from None
     if not sw.parameters:
