@@ -144,10 +144,10 @@ def test_nlp_derivatives_against_finite_differences(tmp_path):
     x = tr.x0.copy()
     for k, v in enumerate(problem.variables):        # share 0.68, rear piston 1100 mm2
         x[k] = ({"brakes.front_share": 0.68}.get(v.path, 1100.0) - v.baseline) / v.scale
-    fg = ca.Function("fg", [tr.x], [tr.f, tr.g])
+    fg = ca.Function("fg", [tr.x], ca.substitute([tr.f, tr.g], [tr.p], [ca.DM(tr.p0)]))
     d = tr.derivatives
-    grad = np.array(d["grad_f"](x, [])[1]).ravel()
-    jac = np.array(d["jac_g"](x, [])[1])
+    grad = np.array(d["grad_f"](x, tr.p0)[1]).ravel()
+    jac = np.array(d["jac_g"](x, tr.p0)[1])
     for k in range(len(problem.variables)):
         e = np.zeros_like(x)
         e[k] = 1e-6

@@ -418,13 +418,13 @@ def test_structured_derivatives_equal_casadis_own(name, tmp_path):
     x = tr.x0 + 1e-2 * rng.normal(size=tr.x0.size)
     lam_f, lam_g = 0.7, rng.normal(size=tr.g.numel())
     lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", tr.g.numel())
-    auto = ca.Function("auto", [tr.x, lf, lg],
+    auto = ca.Function("auto", [tr.x, tr.p, lf, lg],
                        [ca.gradient(tr.f, tr.x), ca.jacobian(tr.g, tr.x),
                         ca.triu(ca.hessian(lf * tr.f + ca.dot(lg, tr.g), tr.x)[0])])
-    ref = [np.array(a) for a in auto(x, lam_f, lam_g)]
+    ref = [np.array(a) for a in auto(x, tr.p0, lam_f, lam_g)]
     d = tr.derivatives
-    got = [np.array(d["grad_f"](x, [])[1]), np.array(d["jac_g"](x, [])[1]),
-           np.array(d["hess_lag"](x, [], lam_f, lam_g))]
+    got = [np.array(d["grad_f"](x, tr.p0)[1]), np.array(d["jac_g"](x, tr.p0)[1]),
+           np.array(d["hess_lag"](x, tr.p0, lam_f, lam_g))]
     for r, g_ in zip(ref, got):
         assert np.abs(r).max() > 1e-3
         np.testing.assert_allclose(g_, r, rtol=0, atol=1e-9 * np.abs(r).max())

@@ -306,9 +306,9 @@ pareto = ["front.rc_height_mm", "moves.rms"]
 
 
 def test_optimise_sweep_equals_each_solve_alone(tmp_path):
-    """Warm-started solves: the roll-centre goal swept (an NLP per goal) and the
-    tie-rod height swept (a variable held by its bounds: one NLP for every value) give
-    the optima that solving each point's own study gives."""
+    """Warm-started solves: the roll-centre goal swept (an NLP parameter) and the
+    tie-rod height swept (a variable held by its bounds) give the optima that solving
+    each point's own study gives."""
     from suspopt.optimise.nlp import solve
     f = tmp_path / "opt.toml"
     f.write_text(KINEMATIC + """[[sweep.parameters]]
@@ -339,6 +339,28 @@ steps = 2
         assert df.loc[k, "moves.rms"] == pytest.approx(np.sqrt(np.mean(moves ** 2)), abs=1e-4)
     index = (tmp_path / "out" / "plots.json").read_text()
     assert '"pareto"' in index and (tmp_path / "out" / "pareto.svg").exists()
+
+
+def test_goals_and_bounds_are_parameters_of_one_nlp(tmp_path, monkeypatch):
+    """Problems that differ only in a target's goal or bound share one transcription
+    (built once), and each optimum meets its own goal and bound: each camber-gain lower
+    bound lies above the unbounded optima (-0.051 to -0.053 deg/mm), so the optimum
+    sits on it; the roll centre is within its tolerance of each goal."""
+    from suspopt.optimise import nlp
+    f = tmp_path / "opt.toml"
+    f.write_text(KINEMATIC.replace("equal = -0.050\ntolerance = 0.002", "min = -0.050"))
+    study = load_study(f)
+    built = []
+    real = nlp.transcribe
+    monkeypatch.setattr(nlp, "transcribe", lambda p: built.append(p) or real(p))
+    nlp._CACHE.clear()
+    paths = ["targets.front.rc_height_mm.equal", "targets.front.camber_gain_deg_per_mm.min"]
+    for goal, low in ((70.0, -0.048), (80.0, -0.047), (75.0, -0.049)):
+        r = nlp.solve(point_study(study, paths, [goal, low]).problem())
+        assert r.status == "optimal"
+        assert r.predicted["front.camber_gain_deg_per_mm"] == pytest.approx(low, abs=1e-6)
+        assert abs(r.predicted["front.rc_height_mm"] - goal) <= 3.0 + 1e-7
+    assert len(built) == 1
 
 
 def test_plots_and_index(tmp_path):

@@ -10,6 +10,10 @@ goal terms plus a small penalty on the moves, so that among equally good designs
 nearest the baseline is chosen. Exact first and second derivatives: the Hessian by the
 chain rule through the stations.
 
+The targets' goals are the NLP's parameters and their bounds its constraint bounds, so
+problems that differ only in what they ask (a sweep over a target's goal or bound) share
+one transcription and one IPOPT instance.
+
 A problem with no feasible point is re-solved elastically (targets relaxed with
 slacks, closure and bounds kept) to name the targets in conflict.
 """
@@ -62,20 +66,40 @@ class _Transcription:
     ubx: np.ndarray
     x0: np.ndarray
     rows: list[tuple[str, slice]]                 # (target name or a physics row, g rows)
+    p: ca.MX                                      # the equal targets' goals
+    p0: np.ndarray                                # ... their values for this problem
     predicted: ca.Function                        # x -> every target's station values
     n_moves: int
     blocks: list[tuple[str, str, list, ca.MX]]    # (axle, "q" or a sensitivity, stations, sym)
     derivatives: dict = field(default_factory=dict)   # grad_f, jac_g, hess_lag (structured)
 
 
+def _band(t) -> tuple[float, float]:
+    """The bounds of a target's scaled constraint rows."""
+    s = t.scale
+    if t.kind == "equal":
+        band = 1.0 - t.margin / s
+        return -band, band
+    if t.kind == "bounds":
+        return (-np.inf if t.lower is None else (t.lower + t.margin) / s,
+                np.inf if t.upper is None else (t.upper - t.margin) / s)
+    return -np.inf, 0.0                            # a minimax epigraph
+
+
+def _goals(problem: Problem) -> np.ndarray:
+    return np.array([t.goal for t in problem.targets if t.kind == "equal"], float)
+
+
 def transcribe(problem: Problem) -> _Transcription:
     nv = len(problem.variables)
     xs = ca.MX.sym("xs", nv)
+    goals = ca.MX.sym("goals", len(_goals(problem)))
     ctx = NlpContext(problem, xs)
     g, lbg, ubg, rows = [], [], [], []
     f = MOVE_WEIGHT * ca.sumsqr(xs) if nv else ca.MX(0)
     epi = []
     values = []
+    k_goal = 0
 
     def add(name, expr, lo, hi):
         start = sum(e.numel() for e in g)
@@ -91,12 +115,12 @@ def transcribe(problem: Problem) -> _Transcription:
         s = t.scale
         n = v.numel()
         if t.kind == "equal":
-            band = 1.0 - t.margin / s
-            add(t.name, (v - t.goal) / s, -band, band)
-            f += ca.sumsqr((v - t.goal) / s) / n
+            goal = goals[k_goal]
+            k_goal += 1
+            add(t.name, (v - goal) / s, *_band(t))
+            f += ca.sumsqr((v - goal) / s) / n
         elif t.kind == "bounds":
-            add(t.name, v / s, -np.inf if t.lower is None else (t.lower + t.margin) / s,
-                np.inf if t.upper is None else (t.upper - t.margin) / s)
+            add(t.name, v / s, *_band(t))
         elif t.kind == "curve":
             f += ca.sumsqr((v - t.curve_at(t.stations)) / s) / n
         else:
@@ -106,7 +130,7 @@ def transcribe(problem: Problem) -> _Transcription:
             else:                                  # minimax: an epigraph variable
                 e = ca.MX.sym(f"epi{len(epi)}")
                 epi.append(e)
-                add(t.name, sign * v / s - e, -np.inf, 0.0)
+                add(t.name, sign * v / s - e, *_band(t))
                 f += t.weight * e
 
     # the stations: poses, sensitivities, closure and branch guards; then the metrics
@@ -117,7 +141,7 @@ def transcribe(problem: Problem) -> _Transcription:
     g = ca.vertcat(*g)
     blocks = [b for st in stations for b in st.blocks]
     x = ca.vertcat(xs, *(ca.vec(b[3]) for b in blocks), *epi)
-    derivs = derivatives(x, f, g, stations)
+    derivs = derivatives(x, goals, f, g, stations)
     # f, g and the values in x alone: the station outputs are the mapped function
     phis, phi_values = [st.PHI for st in stations], [st.phi_value for st in stations]
     out = ca.graph_substitute([f, g] + values, phis, phi_values) if phis else [f, g] + values
@@ -130,7 +154,8 @@ def transcribe(problem: Problem) -> _Transcription:
                           np.full(x.numel() - nv, np.inf)])
     predicted = ca.Function("predicted", [x], values or [ca.MX(0)])
     tr = _Transcription(x, f, g, np.array(lbg, float), np.array(ubg, float),
-                        lbx, ubx, x0, rows, predicted, nv, blocks, derivs)
+                        lbx, ubx, x0, rows, goals, _goals(problem), predicted, nv,
+                        blocks, derivs)
     if epi:                                       # start each epigraph at its extreme
         k = 0
         for t, val in zip(problem.targets, _station_values(tr, x0)):
@@ -191,12 +216,14 @@ def _violation(tr: _Transcription, g) -> np.ndarray:
 
 
 def problem_key(problem: Problem) -> str:
-    """A digest of everything the NLP is made from: equal digests, equal NLPs."""
+    """A digest of everything the NLP is made from, but the targets' goals and bounds
+    (its parameters and constraint bounds): equal digests, equal NLPs."""
     parts = [
         [(i.path, i.value) for i in problem.inputs],
         [(v.path, v.baseline, v.lower, v.upper, v.tie) for v in problem.variables],
-        [(t.name, t.ref.name, t.kind, t.stations.tolist(), t.goal, t.tolerance, t.lower,
-          t.upper, t.margin, t.weight, None if t.curve is None else [c.tolist() for c in t.curve])
+        [(t.name, t.ref.name, t.kind, t.stations.tolist(), t.tolerance, t.lower is None,
+          t.upper is None, t.margin, t.weight,
+          None if t.curve is None else [c.tolist() for c in t.curve])
          for t in problem.targets],
         [(a, repr(am.model.options), am.model.pack(am.hardpoints).tolist())
          for a, am in problem.axles.items()],
@@ -222,10 +249,18 @@ def _cached(key, build):
 
 
 def transcription(problem: Problem) -> _Transcription:
-    return _cached((problem_key(problem), "transcription"), lambda: transcribe(problem))
+    """The problem's transcription (cached by :func:`problem_key`), with its own goals
+    and target bounds."""
+    tr = _cached((problem_key(problem), "transcription"), lambda: transcribe(problem))
+    lbg, ubg = tr.lbg.copy(), tr.ubg.copy()
+    spans = dict(tr.rows)
+    for t in problem.targets:
+        if t.name in spans:
+            lbg[spans[t.name]], ubg[spans[t.name]] = _band(t)
+    return dataclasses.replace(tr, lbg=lbg, ubg=ubg, p0=_goals(problem))
 
 
-def _solver(key, x, f, g, problem: Problem, derivs=None):
+def _solver(key, x, p, f, g, problem: Problem, derivs=None):
     def build():
         hook = _Progress(x.numel(), g.numel())
         opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
@@ -241,7 +276,7 @@ def _solver(key, x, f, g, problem: Problem, derivs=None):
             opts["ipopt.hessian_approximation"] = "limited-memory"
         else:                          # inlined SX: slower to build, ~10x faster to run
             opts["expand"] = True
-        return ca.nlpsol("suspopt", "ipopt", {"x": x, "f": f, "g": g}, opts), hook
+        return ca.nlpsol("suspopt", "ipopt", {"x": x, "p": p, "f": f, "g": g}, opts), hook
     return _cached(key, build)
 
 
@@ -253,11 +288,11 @@ def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=No
     lbg = tr.lbg if lbg is None else lbg
     ubg = tr.ubg if ubg is None else ubg
     key = (problem_key(problem), "solver" if own else "elastic")
-    solver, hook = _solver(key, x, tr.f if f is None else f, g, problem,
+    solver, hook = _solver(key, x, tr.p, tr.f if f is None else f, g, problem,
                            tr.derivatives if own else None)
     hook.reset(lbg, ubg, progress)
-    sol = solver(x0=x0, lbx=tr.lbx if lbx is None else lbx, ubx=tr.ubx if ubx is None else ubx,
-                 lbg=lbg, ubg=ubg)
+    sol = solver(x0=x0, p=tr.p0, lbx=tr.lbx if lbx is None else lbx,
+                 ubx=tr.ubx if ubx is None else ubx, lbg=lbg, ubg=ubg)
     return sol, solver.stats()
 
 
@@ -366,7 +401,7 @@ def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> 
     relax = ca.mtimes(select, sn - sp)
     x = ca.vertcat(tr.x, sp, sn)
     f = ca.sum1(sp) + ca.sum1(sn) + 1e-6 * ca.sumsqr(tr.x[:tr.n_moves])
-    viol0 = _violation(tr, ca.Function("g", [tr.x], [tr.g])(xopt))
+    viol0 = _violation(tr, ca.Function("g", [tr.x, tr.p], [tr.g])(xopt, tr.p0))
     s0 = np.zeros(m)
     x0 = np.concatenate([xopt, s0 + viol0[idx], s0 + viol0[idx]])
     lbx = np.concatenate([tr.lbx, np.zeros(2 * m)])

@@ -228,7 +228,7 @@ class Stations:
         return self.PHI[self.rows[key[1:2] + key[3:5]], self.zs.index(key[2])]
 
 
-def derivatives(x, f, g, stations) -> dict[str, ca.Function]:
+def derivatives(x, p, f, g, stations) -> dict[str, ca.Function]:
     """IPOPT's derivative functions (``grad_f``, ``jac_g``, ``hess_lag``), by the chain
     rule through the stations.
 
@@ -281,7 +281,6 @@ def derivatives(x, f, g, stations) -> dict[str, ca.Function]:
     if stations:                       # the station outputs are the mapped function
         out = ca.graph_substitute(out, [st.PHI for st in stations],
                                   [st.phi_value for st in stations])
-    p = ca.MX.sym("p", 0)
     return {"grad_f": ca.Function("grad_f", [x, p], out[:2], ["x", "p"], ["f", "grad_f_x"]),
             "jac_g": ca.Function("jac_g", [x, p], out[2:4], ["x", "p"], ["g", "jac_g_x"]),
             "hess_lag": ca.Function("hess_lag", [x, p, lam_f, lam_g], [out[4]],

@@ -13,10 +13,9 @@ travel (the point's recorded error).
 
 :class:`Optimiser` solves one NLP per point, warm-started from the previous point of its
 batch (its neighbour in the plan's order). Swept study inputs become decision
-variables held fixed by their bounds, so every point reuses one transcription and one
-IPOPT instance (:mod:`suspopt.optimise.nlp` caches it by the problem's digest); a
-swept target goal changes the NLP itself, so such a point has its own transcription
-(cached too: a worker meets each goal once).
+variables held fixed by their bounds, and swept target goals and bounds are the NLP's
+parameters and constraint bounds, so every point reuses one transcription and one
+IPOPT instance (:mod:`suspopt.optimise.nlp` caches it by the problem's digest).
 """
 
 from __future__ import annotations
