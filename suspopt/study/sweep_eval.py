@@ -27,6 +27,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import InputError, KinematicsError
+from ..kinematics.batched import evaluate
 from ..kinematics.compiled import compiled
 from ..kinematics.solver import TOL_MM, CornerSolver, _compiled_parts
 from ..kinematics.metrics import METRICS
@@ -175,11 +176,9 @@ class Analyser:
     def run(self, ids, X) -> Batch:
         X = np.atleast_2d(np.asarray(X, float))
         B = len(X)
-        D = ca.DM((X - self.x0).T)
+        D = (X - self.x0).T
         status, error = [OK] * B, [""] * B
-        Ps = self._map(self.P, B)(D)
-        Ps = [Ps] if isinstance(Ps, ca.DM) else Ps
-        P = {a: p.full() for a, p in zip(self.p_axles, Ps)}
+        P = dict(zip(self.p_axles, evaluate(self._map(self.P, B), D)))
         poses = {}
         for a in self.p_axles:
             zs = np.unique(np.concatenate([self.stations.get(a, np.zeros(0)),
@@ -202,9 +201,9 @@ class Analyser:
             args.append(Q[:, idx, :].transpose(0, 2, 1).reshape(6, -1))
         out = np.zeros((B, len(self.names)))
         if (~self.heavy).any():
-            out[:, ~self.heavy] = self._map(self.F, B)(*args).full().T
+            out[:, ~self.heavy] = evaluate(self._map(self.F, B), *args)[0].T
         if self.F_heavy is not None:
-            out[:, self.heavy] = self._map(self.F_heavy, B)(*args).full().T
+            out[:, self.heavy] = evaluate(self._map(self.F_heavy, B), *args)[0].T
         curves = None
         if self.curve_names:
             curves = np.full((B, len(self.curve_names), len(self.travel)), np.nan)
@@ -214,8 +213,8 @@ class Analyser:
                 idx = np.searchsorted(zs, self.travel)
                 Qc = Q[:, idx, :].transpose(0, 2, 1).reshape(6, -1)   # design-major
                 Z = np.tile(self.travel, B)[None, :]
-                M = self._map(self._curve_fns[a], n * B)(Qc, Z, np.repeat(P[a], n, axis=1)
-                                                         ).full()
+                M, = evaluate(self._map(self._curve_fns[a], n * B), Qc, Z,
+                              np.repeat(P[a], n, axis=1))
                 rows = [c for c, name in enumerate(self.curve_names)
                         if name.partition(".")[0] == a]
                 for r, c in enumerate(rows):
@@ -237,7 +236,7 @@ class Analyser:
         if not np.any(zs != 0):
             return Q, bad
         nu = 3 if m.type.coupled else 2
-        b0 = np.sign(np.array(self._map(m.branch, B)(np.zeros((6, B)), 0.0, P)))
+        b0 = np.sign(evaluate(self._map(m.branch, B), np.zeros((6, B)), 0.0, P)[0])
         bad |= np.any(b0 == 0, axis=0)
         for sel in (np.nonzero(zs > 0)[0], np.nonzero(zs < 0)[0][::-1]):
             n = len(sel)
@@ -248,8 +247,8 @@ class Analyser:
                 self._maps[key] = fast["accumulator"](n).map(B)
             U = np.zeros((nu, n * B))
             U[0] = np.tile(zs[sel], B)
-            _, Y = self._maps[key](np.zeros((6 + nu, B)), U, np.repeat(P, n, axis=1))
-            Y = Y.full().reshape(-1, B, n)
+            _, Y = evaluate(self._maps[key], np.zeros((6 + nu, B)), U, np.repeat(P, n, axis=1))
+            Y = Y.reshape(-1, B, n)
             Q[:, sel, :] = Y[:6].transpose(0, 2, 1)
             signs = np.sign(Y[7:])
             bad |= ~np.all(np.isfinite(Y), axis=(0, 2)) | (Y[6].max(axis=1) > TOL_MM) | \
