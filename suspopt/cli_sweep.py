@@ -56,6 +56,8 @@ def cmd_sweep(args) -> int:
                                 resume=args.resume, progress=progress,
                                 plots=not args.no_plots)
         _summary(con, outcome, plan)
+    for line in outcome.warnings:
+        print(f"suspopt: warning: {line}", file=sys.stderr)
     if outcome.failed:
         print(f"suspopt: warning: {outcome.failed} of {outcome.total} points failed "
               "(their status and error are in sweep.csv)", file=sys.stderr)

@@ -263,14 +263,50 @@ def test_dask_local_cluster_equals_local_pool(tmp_path):
     plan = make_plan(study)
     plan.batch = 5
     local = run_sweep(study, plan, tmp_path / "local", workers=2, plots=False).frame
+    # two threads in one worker (Dask's default is several): the batches are taken one
+    # at a time (CasADi's function building is not thread-safe), with a warning
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   protocol="tcp", host="127.0.0.1",
                                   dashboard_address=None) as cluster:
-        on_dask = run_sweep(study, plan, tmp_path / "dask", dask=cluster.scheduler_address,
-                            plots=False).frame
+        outcome = run_sweep(study, plan, tmp_path / "dask", dask=cluster.scheduler_address,
+                            plots=False)
+    on_dask = outcome.frame
     cols = [c for c in local.columns if c != "elapsed_s"]
     pd.testing.assert_frame_equal(on_dask[cols], local[cols], rtol=1e-12)
     assert (local["status"] == "ok").all() and len(local) == plan.n
+    assert len(outcome.warnings) == 1 and "--nthreads 1" in outcome.warnings[0]
+
+
+def test_batches_in_one_process_run_one_at_a_time(monkeypatch):
+    """Threads of one worker process (a Dask worker's) never build or evaluate at the
+    same time: the evaluator's build and run are both inside the process's lock."""
+    import threading
+
+    from suspopt.study import sweep_run
+    inside, most = [0], [0]
+    guard = threading.Lock()
+
+    def busy(*_):
+        with guard:
+            inside[0] += 1
+            most[0] = max(most[0], inside[0])
+        time.sleep(0.05)
+        with guard:
+            inside[0] -= 1
+
+    class Fake:
+        def run(self, ids, X):
+            busy()
+            return ids
+
+    monkeypatch.setattr(sweep_run, "_evaluator", lambda spec: busy() or Fake())
+    threads = [threading.Thread(target=sweep_run.run_batch, args=({}, [k], [[0.0]]))
+               for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert most[0] == 1
 
 
 KINEMATIC = f"""[study]

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -57,13 +58,20 @@ def _evaluator(spec: dict):
     return _EVALUATORS[key]
 
 
+#: one batch at a time per process: a Dask worker runs tasks on several threads, and
+#: CasADi's building of functions, the evaluator's caches and the IPOPT instance an
+#: optimise sweep reuses are not thread-safe (parallel work needs worker processes)
+_ONE_AT_A_TIME = threading.Lock()
+
+
 def run_batch(spec: dict, ids, X):
     """The task: evaluate one batch of points (in a worker). Returns (batch, seconds it
     took, the worker's process id); the seconds leave out building the evaluator."""
-    ev = _evaluator(spec)
-    t0 = time.perf_counter()
-    b = ev.run(list(ids), np.asarray(X, float))
-    return b, time.perf_counter() - t0, os.getpid()
+    with _ONE_AT_A_TIME:
+        ev = _evaluator(spec)
+        t0 = time.perf_counter()
+        b = ev.run(list(ids), np.asarray(X, float))
+        return b, time.perf_counter() - t0, os.getpid()
 
 
 def worker_spec(plan: Plan) -> dict:
@@ -84,6 +92,7 @@ class SweepOutcome:
     plots: list = field(default_factory=list)
     seconds: float = 0.0
     busy_s: float = 0.0      # the busiest worker's time evaluating its batches
+    warnings: list = field(default_factory=list)     # suspicious, not wrong
 
     @property
     def failed(self) -> int:
@@ -158,7 +167,8 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
         if progress:
             progress(done, plan.n)
         busy: dict = {}
-        for ids, (batch, secs, pid) in _execute(spec, plan, jobs, workers, dask):
+        warnings: list = []
+        for ids, (batch, secs, pid) in _execute(spec, plan, jobs, workers, dask, warnings):
             busy[pid] = busy.get(pid, 0.0) + secs
             store.commit(batch, plan.points[ids], secs)
             done += len(ids)
@@ -169,7 +179,7 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
     finally:
         store.close()
     outcome = SweepOutcome(folder, plan.n, len(todo), frame,
-                           busy_s=max(busy.values(), default=0.0))
+                           busy_s=max(busy.values(), default=0.0), warnings=warnings)
     _export(outcome, plan, outs, files, curves, plots)
     outcome.seconds = time.perf_counter() - t0
     return outcome
@@ -179,10 +189,10 @@ def default_workers() -> int:
     return max(1, min(os.cpu_count() or 1, 8))
 
 
-def _execute(spec, plan: Plan, jobs, workers: int, dask: str | None):
+def _execute(spec, plan: Plan, jobs, workers: int, dask: str | None, warnings: list):
     """(ids, (batch, seconds)) for every job, in the order they finish."""
     if dask is not None:
-        yield from _on_dask(spec, plan, jobs, dask)
+        yield from _on_dask(spec, plan, jobs, dask, warnings)
     elif workers <= 1:
         for ids in jobs:
             yield ids, run_batch(spec, ids, plan.points[ids])
@@ -200,7 +210,7 @@ def _execute(spec, plan: Plan, jobs, workers: int, dask: str | None):
                     yield pending.pop(f), f.result()
 
 
-def _on_dask(spec, plan: Plan, jobs, address: str):
+def _on_dask(spec, plan: Plan, jobs, address: str, warnings: list):
     try:
         from dask.distributed import Client, as_completed
     except ImportError:
@@ -213,6 +223,12 @@ def _on_dask(spec, plan: Plan, jobs, address: str):
                          key="dask") from None
     own = isinstance(address, str)
     try:
+        threaded = {w: n for w, n in client.nthreads().items() if n > 1}
+        if threaded:
+            warnings.append(
+                f"{len(threaded)} Dask worker(s) have several threads and run one batch "
+                "at a time each (CasADi and IPOPT are not shared between threads): start "
+                "them with --nthreads 1 --nworkers N to use every core")
         futures = {client.submit(run_batch, spec, ids, plan.points[ids], pure=False): ids
                    for ids in jobs}
         for f in as_completed(futures):
