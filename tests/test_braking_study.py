@@ -123,7 +123,7 @@ def test_braking_target_without_load_state_mass(capsys, tmp_path):
     code = main(["check", str(f), "--quiet"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1
-    assert re.search(r"targets\[7\]\.quantity: braking\.max_decel_g needs "
+    assert re.search(r"targets\[8\]\.quantity: braking\.max_decel_g needs "
                      r"load_states\.design\.mass_kg", err[0]), err[0]
 
 

@@ -245,13 +245,17 @@ def test_packaging_box_narrows_the_variable_bounds(runs):
 
 def curve_study(tmp_path, extra=""):
     """The minicar study with its toe band replaced by a toe curve (a linear bump steer
-    of 0.0015 deg/mm), RMS tolerance 0.01 deg."""
+    of 0.0015 deg/mm), RMS tolerance 0.01 deg, and no anti-dive band."""
     z = np.linspace(-40.0, 40.0, 17)
     (tmp_path / "toe.csv").write_text("travel_mm,toe_deg\n" + "".join(
         f"{a:g},{0.0015 * a:.6f}\n" for a in z))
     spec = example_text("minicar_front_kinematics.toml")
     spec = spec.replace('over_travel_mm = [-40.0, 40.0]\nmin = -0.10\nmax = 0.10',
                         'curve = "toe.csv"\ntolerance = 0.01')
+    # without the anti-dive band: with it the pivots cannot also fit this toe curve
+    spec = spec.replace('[[targets]]\nquantity = "front.anti_dive_pct"\nmin = 10.0\n'
+                        'max = 40.0\n', '')
+    assert "anti_dive" not in spec.split("[[targets]]", 1)[1]
     study = tmp_path / "curve.toml"
     study.write_text(spec + extra)
     return study

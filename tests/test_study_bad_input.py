@@ -134,10 +134,10 @@ def test_a_target_undefined_at_the_design_is_refused(capsys, tmp_path, monkeypat
     monkeypatch.setitem(q.registry(), "undefined_here", nan)
     text = append('[[targets]]\nquantity = "undefined_here"\nmax = 1.0')(GOOD)
     refused(capsys, tmp_path, text,
-            r"targets\[7\]\.quantity: undefined_here is undefined at the study's design")
+            r"targets\[8\]\.quantity: undefined_here is undefined at the study's design")
 
 
 def test_a_wheel_rate_without_a_spring_rate_is_refused(capsys, tmp_path):
     text = append('[[targets]]\nquantity = "front.wheel_rate_N_per_mm"\nmin = 10.0')(GOOD)
-    refused(capsys, tmp_path, text, r"targets\[7\]\.quantity: front\.wheel_rate_N_per_mm "
+    refused(capsys, tmp_path, text, r"targets\[8\]\.quantity: front\.wheel_rate_N_per_mm "
             r"needs axle\.front\.spring_rate_N_per_mm")
