@@ -142,19 +142,18 @@ class Store:
 def load(path):
     """A sweep's results as a pandas DataFrame: ``path`` is the output folder or its
     ``sweep.sqlite`` (readable while the sweep runs)."""
-    p = Path(path)
-    store = Store(p / STORE if p.is_dir() else p)
-    try:
-        return store.frame()
-    finally:
-        store.close()
+    return _read(path, Store.frame)
 
 
 def load_curves(path):
     """A sweep's curves (long form, see :meth:`Store.curves`)."""
+    return _read(path, Store.curves)
+
+
+def _read(path, what):
     p = Path(path)
     store = Store(p / STORE if p.is_dir() else p)
     try:
-        return store.curves()
+        return what(store)
     finally:
         store.close()
