@@ -63,20 +63,24 @@ def load(result_dir) -> tuple[dict, dict]:
 
 
 def _goal(t) -> str:
+    """The goal as the study file gives it (its digits, not a table's)."""
     k = t["kind"]
     if k == "equal":
-        return f"{fmt(t['goal'])} ± {fmt(t['tolerance'])}"
+        return f"{t['goal']:g} ± {t['tolerance']:g}"
     if k == "bounds":
         lo, hi = t["goal"]
-        return f"[{fmt(lo) if lo is not None else '−∞'}, {fmt(hi) if hi is not None else '∞'}]"
+        return f"[{'−∞' if lo is None else format(lo, 'g')}, " \
+               f"{'∞' if hi is None else format(hi, 'g')}]"
     if k == "curve":
-        return f"curve, RMS ≤ {fmt(t['tolerance'])}"
+        return f"curve, RMS ≤ {t['tolerance']:g}"
     return k
 
 
 def _where(t) -> str:
     o = t.get("over_travel_mm")
-    return f"{o[0]:g} to {o[1]:g} mm" if o else "design"
+    if not o:
+        return "design"
+    return f"±{o[1]:g} mm" if o[0] == -o[1] else f"{o[0]:g} to {o[1]:g} mm"
 
 
 def build(results: dict, data: dict, result_dir=None) -> Document:
@@ -197,7 +201,7 @@ def _targets(results, data) -> Section | None:
         "worst station. 'Agrees' flags predicted and verified values more than 1 % of "
         "the quantity's scale apart.",
         Table("Targets: predicted vs verified vs tolerance",
-              ["target", "where", "goal (± tolerance)", "baseline", "predicted", "verified",
+              ["target", "where", "goal", "baseline", "predicted", "verified",
                "unit", "result", "agrees"], rows,
               [False, False, True, True, True, True, False, False, False], cls)]
     msgs = [f"{x['name']}: {x['message']}" for x in t if x.get("message")]

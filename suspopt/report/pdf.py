@@ -108,11 +108,14 @@ class _Doc(BaseDocTemplate):
                 self.canv.addOutlineEntry(text, key, 0)
 
 
+CELL_PAD = 3.5                 # pt left and right of a table cell's text
+
+
 def _widths(t: DocTable, width: float) -> list[float]:
     """Column widths: every column its widest cell (7.5 pt text + padding) when that
     fits; else the numeric and short columns keep theirs (never below the header's
     longest word) and the long text columns (names, messages) share the rest and wrap."""
-    pad = 13.0                 # the cell padding (6 + 6 pt) and a little
+    pad = 2 * CELL_PAD + 1.0   # the cell padding and a little
     nat = [max([pdfmetrics.stringWidth(str(r[i]), "DejaVu", 7.5) for r in t.rows]
                + [pdfmetrics.stringWidth(c, "DejaVu-Bold", 7.5)]) + pad
            for i, c in enumerate(t.columns)]
@@ -124,6 +127,13 @@ def _widths(t: DocTable, width: float) -> list[float]:
     numeric = t.numeric or [False] * len(nat)
     text = [i for i, n in enumerate(numeric) if not n and nat[i] > 0.12 * width]
     fixed = sum(w for i, w in enumerate(nat) if i not in text)
+    # a text column wraps between words, not inside one (a quantity's name is one
+    # word), when the room allows it: its floor is then its longest word
+    words = [max([pdfmetrics.stringWidth(w, "DejaVu", 7.5) for r in t.rows
+                  for w in str(r[i]).split()] + [0.0]) + pad for i in text]
+    if width - fixed >= sum(max(floor[i], w) for i, w in zip(text, words)):
+        for i, w in zip(text, words):
+            floor[i] = max(floor[i], w)
     room = width - fixed
     if text and room > sum(floor[i] for i in text):
         share = sum(nat[i] for i in text)
@@ -149,6 +159,8 @@ def _table(t: DocTable, st: dict, width: float) -> list:
     table = Table([[cap] + [""] * (n - 1), head] + body, colWidths=_widths(t, width),
                   repeatRows=2, splitByRow=1)
     style = [("SPAN", (0, 0), (-1, 0)),
+             ("LEFTPADDING", (0, 1), (-1, -1), CELL_PAD),
+             ("RIGHTPADDING", (0, 1), (-1, -1), CELL_PAD),
              ("LEFTPADDING", (0, 0), (-1, 0), 0), ("BOTTOMPADDING", (0, 0), (-1, 0), 3),
              ("BACKGROUND", (0, 1), (-1, 1), colors.HexColor("#e8eef8")),
              ("LINEBELOW", (0, 1), (-1, 1), 0.8, colors.HexColor("#9999aa")),
