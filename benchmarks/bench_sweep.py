@@ -20,6 +20,13 @@
    formatted value by value), against suspopt's writer (Arrow's C++ CSV writer).
    Floor: <= 15 us per station.
 
+3. Optimise mode over a target's goal: ``studies/minicar_front_kinematics_sweep.toml``
+   (the roll-centre goal 66-84 mm, 10 warm-started IPOPT solves of 9 hardpoint
+   variables) in one worker. The goal is the NLP's parameter, so one transcription
+   and one IPOPT instance serve every point. Baseline, in the same run: the same
+   solves with the NLP built anew for each point (the NLP cache cleared), as when a
+   goal was a constant of the NLP. No floor.
+
 Run: python benchmarks/bench_sweep.py
 """
 
@@ -165,7 +172,39 @@ def bench_kinematics_csv(tmp: Path) -> None:
     assert isinstance(table, pd.DataFrame)
 
 
+def bench_goal_sweep() -> None:
+    from suspopt.optimise import nlp
+    from suspopt.study.sweep_points import point_study
+
+    study = load_study(ROOT / "studies" / "minicar_front_kinematics_sweep.toml")
+    plan = make_plan(study)
+    problems = [point_study(study, plan.paths, x).problem() for x in plan.points]
+
+    def run(rebuild: bool):
+        """The sweep's solves, each warm-started from the last optimum (as a sweep
+        batch does); the NLP built once, or anew for every point."""
+        nlp._CACHE.clear()
+        start, status = None, []
+        t = time.perf_counter()
+        for p in problems:
+            if rebuild:
+                nlp._CACHE.clear()
+            r = nlp.solve(p, start=start)
+            if r.status == "optimal":
+                start = {v.path: r.values[v.path] for v in p.variables}
+            status.append(r.status)
+        return time.perf_counter() - t, status
+    run(False)                                            # compiled libraries loaded
+    (shared, status), (rebuilt, again) = run(False), run(True)
+    assert status == again
+    print(f"optimise-mode sweep over a target goal ({plan.n} points, "
+          f"{status.count('optimal')} optimal, the rest infeasible and diagnosed): "
+          f"{shared / plan.n * 1e3:.0f} ms per point with one NLP; baseline, the NLP "
+          f"built per point, {rebuilt / plan.n * 1e3:.0f} ms ({rebuilt / shared:.1f}x)")
+
+
 if __name__ == "__main__":
     with tempfile.TemporaryDirectory() as d:
         bench_kinematics_csv(Path(d))
+        bench_goal_sweep()
         bench_sweep(Path(d))
