@@ -1,9 +1,11 @@
-"""A sweep's plots, saved as SVG and PNG in its output folder, with an index for reports.
+"""A sweep's plots, saved as SVG, PDF and PNG in its output folder, with an index for
+reports.
 
 - ``curves_<axle>_<metric>``: the metric over wheel travel, one line per point, coloured
   by the first swept parameter (the overlay engineers ask for: "change the springs
   from X to Y and overlay the results");
-- ``vs_<parameter>``: the main quantities against each swept parameter;
+- ``vs_<parameter>``: the main quantities against each swept parameter, coloured by
+  another;
 - ``tornado``: each parameter's effect on each main quantity over the swept ranges (the
   change of a linear least-squares fit from the parameter's low to its high end, the
   others at their means: a global sensitivity, valid for grids and Latin hypercubes);
@@ -25,6 +27,29 @@ import numpy as np  # noqa: E402
 
 MAX_LINES = 200            # curve overlays: at most this many points (evenly chosen)
 MAIN = 4
+LEVELS = 8                 # colour levels of a coloured point cloud
+
+
+def _dots(ax, x, y, c=None, size=2.5, alpha=1.0):
+    """A point cloud, coloured by ``c`` in :data:`LEVELS` bands: one marker line per
+    band, drawn (in SVG and PDF too) as one marker repeated, several times faster than a
+    scatter of thousands of individually coloured points. Returns the bands' colour map
+    for a colour bar (None without ``c``)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if c is None:
+        ax.plot(x, y, "o", ms=size, ls="none", color="#3465a4", alpha=alpha)
+        return None
+    c = np.asarray(c, float)
+    lo, hi = float(np.nanmin(c)), float(np.nanmax(c))
+    edges = np.linspace(lo, hi if hi > lo else lo + 1.0, LEVELS + 1)
+    band = np.clip(np.searchsorted(edges, c, side="right") - 1, 0, LEVELS - 1)
+    cmap = plt.get_cmap("viridis", LEVELS)
+    for k in range(LEVELS):
+        m = band == k
+        if m.any():
+            ax.plot(x[m], y[m], "o", ms=size, ls="none", color=cmap(k), alpha=alpha)
+    return plt.cm.ScalarMappable(norm=matplotlib.colors.BoundaryNorm(edges, LEVELS),
+                                 cmap=cmap)
 
 
 def _safe(name: str) -> str:
@@ -110,11 +135,13 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
             other = [p for p in plan.paths if p != path]
             c = ok[other[0]].to_numpy(float) if other else None
             for ax, q in zip(axes[:, 0], mains):
-                ax.scatter(x, ok[q], s=6, c=c, cmap="viridis" if c is not None else None)
+                bands = _dots(ax, x, ok[q], c)
                 ax.set_ylabel(q, fontsize=8)
                 ax.grid(alpha=0.3)
             axes[-1, 0].set_xlabel(f"{path} [{plan.units.get(path, '')}]")
-            axes[0, 0].set_title(f"against {path}" + (f" (colour: {other[0]})" if other else ""))
+            axes[0, 0].set_title(f"against {path}")
+            if bands is not None:
+                fig.colorbar(bands, ax=list(axes[:, 0]), label=other[0])
             save(fig, f"vs_{_safe(path)}", "metric_vs_parameter", f"quantities against {path}",
                  x=path, y=mains)
         effects = sensitivity(ok, plan.paths, mains)
@@ -143,7 +170,7 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
         keep = np.zeros(len(a), bool)
         keep[fin] = pareto_mask(sa * a[fin], sb * b[fin])
         fig, ax = plt.subplots(figsize=(6.4, 4.6))
-        sc = ax.scatter(a, b, s=8, c=colour, cmap="viridis", alpha=0.6)
+        bands = _dots(ax, a, b, colour, size=3.0, alpha=0.6)
         front = np.nonzero(keep)[0]
         front = front[np.argsort(a[front])]
         ax.plot(a[front], b[front], "r.-", lw=1.2, label=f"Pareto front ({len(front)})")
@@ -151,7 +178,7 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
         ax.set_ylabel(qb + (" (maximised)" if sb < 0 else ""))
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.colorbar(sc, ax=ax, label=first)
+        fig.colorbar(bands, ax=ax, label=first)
         save(fig, "pareto", "pareto", f"{qa} against {qb}", x=qa, y=qb,
              front=[int(i) for i in ok["point_id"].to_numpy()[front]])
     return index
