@@ -15,6 +15,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
+from ..kinematics.batched import evaluate
 from ..kinematics.compiled import compiled
 from ..kinematics.metrics import design_values
 from ..kinematics.solver import CornerSolver
@@ -129,8 +130,8 @@ def side_load_table(hp, cases: dict, vehicle: dict, travel_mm, rod: dict | None 
     rows = [[cases[c][k] for k in CASE_INPUTS[:3]] + [vehicle[k] for k in CASE_INPUTS[3:]]
             + ([rod[k] for k in ROD_INPUTS] if rod is not None else []) for c in names]
     A = np.repeat(np.array(rows, float).T, z.size, axis=1)
-    out = np.array(_COMPILED[key, n](np.tile(q, len(names)), np.tile(z, len(names))[None, :],
-                            np.tile(solver.p[:, None], (1, n)), A))
+    out, = evaluate(_COMPILED[key, n], np.tile(q, len(names)), np.tile(z, len(names)),
+                    solver.p, A)
     df = pd.DataFrame(out.T, columns=outputs)
     df.insert(0, "travel_mm", np.tile(z, len(names)))
     df.insert(0, "case", np.repeat(names, z.size))

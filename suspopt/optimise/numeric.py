@@ -7,10 +7,10 @@ travels, so a target over travel is checked at dense stations rather than the NL
 
 from __future__ import annotations
 
-import casadi as ca
 import numpy as np
 
 from ..geometry import HardpointSet
+from ..kinematics.batched import evaluate
 from ..kinematics.solver import CornerSolver
 from .problem import Problem
 
@@ -75,7 +75,5 @@ class NumericContext:
         s = self.solver(axle, state)
         n = zs.size
         a = np.array([self.values[p] for p in paths], float)
-        out = np.array(fn.function(s.model).map(n)(
-            self.poses(axle, zs, state), zs[None, :], np.tile(s.p[:, None], (1, n)),
-            ca.DM(np.tile(a[:, None], (1, n)))))
+        out, = evaluate(fn.function(s.model).map(n), self.poses(axle, zs, state), zs, s.p, a)
         return out[:, 0] if np.ndim(z) == 0 else out
