@@ -147,3 +147,25 @@ def thread_force_balance(load_N, mean_diameter_mm, lead_mm_, half_angle_deg, mu)
         sol = ca.solve(a, ca.vertcat(load_N, 0))
         out.append(sense * sol[1])
     return out[0], out[1]
+
+
+def thread_drive_torque_N_m(load_N, mean_diameter_mm, lead_mm_, half_angle_deg, mu,
+                            direction=1.0):
+    """Torque that drives the nut against an axial load ``F`` in the direction of motion
+    (``+1`` raising the load, ``−1`` lowering it), from the force balance of the nut on
+    one thread element eliminated by hand (no friction angle): the thread normal force
+    ``N`` has the direction ``(cos α_n cos λ, cos α_n sin λ)`` (axial, tangential) and
+    the friction ``μ N`` opposes the sliding along the helix, so
+
+        axial:      N (cos α_n cos λ − d μ sin λ) = F
+        tangential: T / r = N (cos α_n sin λ + d μ cos λ) · d
+
+    (``d`` the direction). Negative while lowering a screw that is not self-locking:
+    the load back-drives it. Ball screws: ``α = 0`` and ``μ`` the rolling friction.
+    The lift simulation's screw model; floats or CasADi symbols."""
+    lam = ca.atan(lead_mm_ / (math.pi * mean_diameter_mm))
+    tan_a = ca.tan(half_angle_deg * (math.pi / 180.0))
+    cos_an = 1.0 / ca.sqrt(1.0 + (tan_a * ca.cos(lam)) ** 2)
+    normal = load_N / (cos_an * ca.cos(lam) - direction * mu * ca.sin(lam))
+    return direction * 0.5e-3 * mean_diameter_mm * normal * (
+        cos_an * ca.sin(lam) + direction * mu * ca.cos(lam))

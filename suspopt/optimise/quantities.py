@@ -64,6 +64,9 @@ class Quantity:
                                       # say) that no NLP expression stands for
     verify_rel_tol: float = 0.0       # a statistical verification's relative spread:
                                       # bounds and agreement are judged within it
+    model_rel_tol: float = 0.0        # the verification is a fuller model: predicted
+                                      # and verified agree within this relative
+                                      # difference (bounds: the verified value alone)
     costly_hessian: bool = False      # IPOPT uses a quasi-Newton Hessian when it appears
 
     @property

@@ -227,6 +227,10 @@ class Study:
                 curve=curve, key=key, margin=t.margin or 0.0))
         return out + self._adjuster_limits(names)
 
+    #: the limits the verification's fuller lift model judges (``margin_pct`` applies)
+    LIFT_LIMITS = ("lift_time_s", "mean_power_W", "peak_current_A", "mean_current_A",
+                   "rated_current_ratio")
+
     def _adjuster_limits(self, names) -> list[TargetSpec]:
         """``[adjuster.limits]``: seed 000's constraints as bound targets."""
         a = self.spec.adjuster
@@ -253,8 +257,9 @@ class Study:
                 names[name] += 1
                 name = f"{name}#{names[name]}"
             names.setdefault(name, 1)
+            margin = 0.01 * lim.margin_pct * abs(hi) if q in self.LIFT_LIMITS and hi else 0.0
             out.append(TargetSpec(name, ref, "bounds", zero, zero, lower=lo, upper=hi,
-                                  key=f"adjuster.limits.{q}"))
+                                  key=f"adjuster.limits.{q}", margin=margin))
         return out
 
     def _curve(self, rel: str, ref, key):
@@ -669,6 +674,10 @@ def _adjuster_inputs(a, add) -> None:
     add("adjuster.reduction", a.reduction, "-", "reduction ratio, motor to screw")
     add("adjuster.reduction_efficiency", a.reduction_efficiency, "-",
         "belt and gear train efficiency")
+    add("adjuster.current_limit_A", a.current_limit_A, "A",
+        "supply/driver current limit (NaN: none)")
+    add("adjuster.actuation_time_s", a.limits.lift_time_s, "s",
+        "specified actuation time, [adjuster.limits] lift_time_s (seed 000's t)")
     for key, value, unit, what in (
             ("diameter_mm", s.diameter_mm, "mm", "screw nominal diameter"),
             ("pitch_mm", s.pitch_mm, "mm", "screw pitch"),

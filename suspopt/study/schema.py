@@ -585,6 +585,10 @@ class AdjusterLimits(Strict):
     bore_clearance_mm: float = Field(0.0, ge=0, le=100, description="screw bore minus "
                                      "damper tube diameter, at least (needs "
                                      "damper_tube_diameter_mm)")
+    margin_pct: float = Field(0.0, ge=0, lt=50, description="the NLP keeps the lift "
+                              "limits (lift time, power, currents) this many % inside: its "
+                              "condensed model holds the start load over the lift, the "
+                              "verification (judged against the limits themselves) does not")
 
 
 class Adjuster(Strict):
@@ -602,6 +606,10 @@ class Adjuster(Strict):
                                                   "tube outer diameter, mm")
     reduction: float = Field(gt=0, le=10000, description="motor turns per screw turn")
     reduction_efficiency: float = Field(0.9, gt=0, le=1, description="belt and gear train")
+    current_limit_A: float | None = Field(None, gt=0, le=10000, description="the supply's "
+                                          "or driver's current limit, A (the verification's "
+                                          "lift clips the motor current to it; the NLP's "
+                                          "closed form does not)")
     motor: str | MotorConstants = Field(description="a catalogue name (suspopt.dynamics."
                                         "motor.CATALOGUE) or the constants")
     screw: Screw

@@ -74,6 +74,7 @@ def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
     v = t.reduce(vals, zs)
     scale = t.ref.quantity.scale
     stat = t.ref.quantity.verify_rel_tol      # a statistical verification's own spread
+    fuller = t.ref.quantity.model_rel_tol     # a fuller verification model's allowance
     if t.kind == "equal":
         passed = abs(v - t.goal) <= t.tolerance * (1 + 1e-9) + stat * abs(t.goal)
     elif t.kind == "bounds":
@@ -84,11 +85,14 @@ def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
         passed = v <= t.tolerance
     else:
         passed = predicted is not None and abs(v - predicted) <= max(
-            AGREEMENT * scale, stat * abs(predicted))
+            AGREEMENT * scale, (stat + fuller) * abs(predicted))
     agrees = predicted is not None and abs(v - predicted) <= max(AGREEMENT * (
-        t.tolerance if t.kind == "curve" else scale), stat * abs(predicted))
+        t.tolerance if t.kind == "curve" else scale), (stat + fuller) * abs(predicted))
     msg = "" if agrees else (f"prediction {predicted:.6g} and verification {v:.6g} "
                              "disagree" if predicted is not None else "")
     if stat and agrees:
         msg = f"statistical verification (a random road): within {100 * stat:g} %"
+    elif fuller and agrees and abs(v - predicted) > AGREEMENT * scale:
+        msg = (f"the fuller verification model differs by {100 * (v / predicted - 1):+.2f} % "
+               f"(agreement within {100 * fuller:g} %)")
     return Verified(v, bool(passed), bool(agrees), msg, (float(vals.min()), float(vals.max())))
