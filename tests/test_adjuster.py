@@ -294,3 +294,143 @@ def test_derivatives_match_finite_differences(over):
         fd = (np.array(f(x0 + e)[0]) - np.array(f(x0 - e)[0])).ravel() / (2 * h)
         scale = np.abs(y0.ravel()) / abs(x0[j]) + 1e-9
         assert np.all(np.abs(jac[:, j] - fd) <= 1e-5 * scale + 1e-6 * np.abs(fd)), VARS[j]
+
+
+# -- the fuller lift (the verification model) ------------------------------------------------
+def screw_ref(p, direction=1):
+    """The screw + collar torque per newton of load, Shigley's closed forms written here
+    (raise F d_m/2 tan(λ+φ'), lower F d_m/2 tan(φ'−λ)), N·m/N."""
+    dm = p["diameter_mm"] - p["pitch_mm"] / 2
+    lam_d, phi_d, _ = ref_screw(p["diameter_mm"], p["pitch_mm"], p["starts"], p["friction"],
+                                15.0)
+    lam, phi = math.radians(lam_d), math.radians(phi_d)
+    thread = math.tan(lam + phi) if direction > 0 else math.tan(phi - lam)
+    return 0.5e-3 * dm * thread + p["collar_friction"] * 0.5e-3 * p["collar_diameter_mm"]
+
+
+def test_thread_drive_torque_shigley_example_8_1():
+    """The lift model's force-balance torque (eliminated by hand, no friction angle) on
+    Shigley's Example 8-1 (square thread 32x4 double start, f = 0.08, 6.4 kN): raising
+    15.94 N m, lowering −0.466 N m."""
+    assert float(sc.thread_drive_torque_N_m(6400.0, 30.0, 8.0, 0.0, 0.08, 1.0)) == \
+        pytest.approx(15.94, abs=0.005)
+    assert float(sc.thread_drive_torque_N_m(6400.0, 30.0, 8.0, 0.0, 0.08, -1.0)) == \
+        pytest.approx(-0.466, abs=0.0005)
+    # a 30° trapezoidal thread against Shigley's algebraic efficiency form
+    lam, _, eta = ref_screw(40, 7, 1, 0.1, 15.0)
+    t = float(sc.thread_drive_torque_N_m(1000.0, 36.5, 7.0, 15.0, 0.1, 1.0))
+    assert 1000.0 * 7e-3 / (2 * math.pi * t) == pytest.approx(eta, rel=1e-12)
+
+
+@pytest.mark.parametrize("direction", ["raise", "lower"])
+def test_first_order_limit(direction):
+    """Constant load, no current limit, a negligible inductance: the lift against the
+    first-order analytic solution J ω̇ = k_t (V − k_e ω)/R − T_r, ω = ω_ss (1 − e^{−t/τ})
+    with τ = R J/(k_t k_e), travel gear·ω_ss (t − τ (1 − e^{−t/τ})), charge
+    (T_r t + J ω)/k_t; the resisting torque from Shigley's raising or lowering torque."""
+    p = design(inductance_mH=1e-5)
+    s = ad.simulate("trapezoidal", p, direction=direction)
+    k_t, k_e, r, v = (p[k] for k in ("k_t_N_m_per_A", "k_e_V_s_per_rad", "resistance_ohm",
+                                     "supply_voltage_V"))
+    sign = 1 if direction == "raise" else -1
+    t_r = 3120.0 * screw_ref(p, sign) / (40.0 * 0.90) + k_t * p["no_load_current_A"]
+    lead = 10.0
+    j = 1e-4 * (p["inertia_kg_cm2"] + (6.0 + 3120.0 / 9.80665 * (1e-1 * lead / (2 * math.pi))
+                                       ** 2) / 40.0 ** 2)
+    w_ss = (v - r * t_r / k_t) / k_e
+    tau = r * j / (k_t * k_e)
+    gear = lead / (2 * math.pi * 40.0)
+    from scipy.optimize import brentq
+    t = brentq(lambda t: gear * w_ss * (t - tau * (1 - math.exp(-t / tau))) - 50.0, 0, 100)
+    assert s["lift_time_s"] == pytest.approx(t, rel=2e-6)
+    assert s["speed_rad_s"][-1] == pytest.approx(w_ss * (1 - math.exp(-t / tau)), rel=1e-5)
+    charge = (t_r * t + j * w_ss * (1 - math.exp(-t / tau))) / k_t
+    assert s["energy_J"] == pytest.approx(v * charge, rel=2e-6)
+    assert s["work_J"] == pytest.approx(3120.0 * 0.050, rel=1e-9)
+
+
+def rising(lift=50.0, f0=3120.0, rise=0.06):
+    """A load rising (convexly) by ``rise`` over the lift: F(s), and its nodes."""
+    def f(s):
+        return f0 * (1 + rise * (0.6 * s / lift + 0.4 * (s / lift) ** 2))
+    return f, f(ad.load_nodes_mm(lift))
+
+
+@pytest.mark.parametrize("limit,direction", [(None, "raise"), (45.0, "raise"),
+                                              (45.0, "lower")])
+def test_fuller_lift_conserves_energy(limit, direction):
+    """A rising load and the supply's current limit: the supply's energy = copper loss
+    R∫I² + motor friction + the seat's work ∫F ds through the screw (Shigley's torques,
+    with the collar) and the reduction + the kinetic and magnetic energy at the end, each
+    integrated here from the time series (trapezoid) and the load written here."""
+    p = design()
+    f, nodes = rising()
+    s = ad.simulate("trapezoidal", p, load=nodes, current_limit_A=limit, direction=direction)
+    k_t, r = p["k_t_N_m_per_A"], p["resistance_ohm"]
+    ind = 1e-3 * p["inductance_mH"]
+    t, i, w = s["t"], s["current_A"], s["speed_rad_s"]
+    if limit is not None:
+        assert s["peak_current_A"] == pytest.approx(limit, rel=1e-6)
+    # the hold: the current rises towards min(V/R, I_lim) with the rotor at rest
+    hold = np.linspace(0, t[0], 4001)
+    i_hold = min(12.0 / r, limit or math.inf) * (1 - np.exp(-hold * r / ind))
+    assert i_hold[-1] == pytest.approx(i[0], rel=1e-8)
+    copper = r * (np.trapezoid(i_hold ** 2, hold) + np.trapezoid(i ** 2, t))
+    ss = np.linspace(0, 50.0, 20001)
+    seat = np.trapezoid(f(ss), ss) * 1e-3                       # ∫F ds, J
+    assert s["work_J"] == pytest.approx(seat, rel=1e-9)
+    sign = 1 if direction == "raise" else -1
+    screw_eff = 10.0e-3 / (2 * math.pi * screw_ref(p, sign))    # work per screw work
+    mech = seat / (screw_eff * 0.90)
+    friction = k_t * p["no_load_current_A"] * 50.0 / (10.0 / (2 * math.pi * 40.0))
+    kinetic = 0.5 * float(ad.inertia_kg_m2(p | {"load_N": float(f(0 if sign > 0 else 50))},
+                                           10.0)) * w[-1] ** 2
+    magnetic = 0.5 * ind * i[-1] ** 2
+    total = copper + friction + mech + kinetic + magnetic
+    assert total == pytest.approx(s["energy_J"], rel=3e-4)
+    # the supply's energy is what the applied voltage delivers
+    v_hold = min(12.0, r * (limit or math.inf))
+    supplied = v_hold * np.trapezoid(i_hold, hold) + np.trapezoid(s["voltage_V"] * i, t)
+    assert supplied == pytest.approx(s["energy_J"], rel=3e-4)
+
+
+def test_rising_load_makes_the_verification_differ():
+    """A 6 % load rise over the lift: the fuller lift differs measurably from the closed
+    form (which holds the start load), and matches the quasi-steady integral written
+    here (steady current and speed at each seat position, plus the start-up's hold and
+    lag from the closed form at the start load) to 0.05 %."""
+    p = design()
+    f, nodes = rising()
+    s = ad.simulate("trapezoidal", p, load=nodes)
+    q = cf(p)
+    k_t, k_e, r = p["k_t_N_m_per_A"], p["k_e_V_s_per_rad"], p["resistance_ohm"]
+    ss = np.linspace(0, 50.0, 4001)
+    i_ss = (f(ss) * screw_ref(p) / 36.0 + k_t * p["no_load_current_A"]) / k_t
+    speed = (12.0 - r * i_ss) / k_e * 10.0 / (2 * math.pi * 40.0)       # mm/s
+    dt = 1.0 / speed
+    t_move = np.trapezoid(dt, ss)
+    charge = np.trapezoid(i_ss * dt, ss)
+    t_cf_start = q["lift_time_s"] - 50.0 / q["lift_speed_mm_per_s"]     # hold + lag
+    e_cf_start = q["energy_J"] - 12.0 * q["running_current_A"] * 50.0 / q["lift_speed_mm_per_s"]
+    assert s["lift_time_s"] == pytest.approx(t_move + t_cf_start, rel=5e-4)
+    assert s["energy_J"] == pytest.approx(12.0 * charge + e_cf_start, rel=5e-4)
+    d_time = s["lift_time_s"] / q["lift_time_s"] - 1
+    d_energy = s["energy_J"] / q["energy_J"] - 1
+    d_run = s["running_current_A"] / q["running_current_A"] - 1
+    assert 0.002 < d_time < 0.01             # measured: +0.46 %
+    assert 0.02 < d_energy < 0.04            # measured: +2.69 %
+    assert 0.04 < d_run < 0.07               # measured: +5.23 % (the end load, 6 % up)
+
+
+def test_a_current_limit_clips_the_start_up():
+    """A 45 A supply limit: the start-up peak (105 A unlimited) is clipped to the limit,
+    and the lift takes longer than the closed form (which knows no limit) says."""
+    p = design()
+    q, s = cf(p), ad.simulate("trapezoidal", p, current_limit_A=45.0)
+    assert q["peak_current_A"] > 100.0
+    assert s["peak_current_A"] == pytest.approx(45.0, rel=1e-8)
+    assert s["current_A"].max() <= 45.0 * (1 + 1e-8)
+    assert s["lift_time_s"] / q["lift_time_s"] - 1 > 0.003      # measured: +0.38 %
+    # a limit below the running current cannot lift it
+    stuck = ad.simulate("trapezoidal", p, current_limit_A=0.9 * q["running_current_A"])
+    assert stuck["lift_time_s"] == math.inf

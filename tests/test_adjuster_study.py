@@ -39,10 +39,19 @@ def test_example_meets_the_seed_constraints_verified(run):
     mr = q["front.spring_mr"]
     assert q["adjuster.load_N"] == pytest.approx((1100 * 0.62 / 2 - 35) * 9.80665 / mr,
                                                  rel=1e-12)
-    # P_req = F_n / η_tot · s / t on the simulated lift time
-    assert q["adjuster.required_power_W"] == pytest.approx(
-        q["adjuster.load_N"] / q["adjuster.efficiency_total"] * 0.050
-        / q["adjuster.lift_time_s"], rel=1e-12)
+    # P_req = F_n / η_tot · s / t: on the simulated lift time, and on the specified 4 s
+    # (seed 000's sizing); verified with the work ∫F ds of the load rising over the lift
+    assert q["adjuster.required_power_W"] * q["adjuster.lift_time_s"] == pytest.approx(
+        q["adjuster.required_power_spec_W"] * 4.0, rel=1e-12)
+    nominal = q["adjuster.load_N"] / q["adjuster.efficiency_total"] * 0.050 / 4.0
+    assert 1.005 < q["adjuster.required_power_spec_W"] / nominal < 1.03
+    # the fuller verification differs from the condensed prediction, visibly: the load
+    # rises over the lift, so the energy and the end current come out higher
+    e = t["adjuster.energy_J"]
+    assert 0.005 < e["verified"] / e["predicted"] - 1 < 0.03
+    assert "fuller verification model differs by +" in e["message"]
+    # the limits the NLP held 2 % inside verify against the limits themselves
+    assert t["adjuster.mean_power_W"]["predicted"] <= 245.0 + 1e-4
     # a continuous screw size that is not an ISO 2902 one is flagged with the nearest
     d, p = (next(v["optimised"] for v in doc["variables"] if v["name"] == f"adjuster.screw.{k}")
             for k in ("diameter_mm", "pitch_mm"))
@@ -93,9 +102,50 @@ def test_the_nearest_iso_size_of_the_optimum_verifies_in_analysis(run, tmp_path)
     assert res["inputs"]["adjuster.screw.diameter_mm"] == d
 
 
-def test_an_adjuster_study_needs_no_axle_when_its_load_is_given(tmp_path):
-    f = tmp_path / "a.toml"
-    f.write_text('''[study]
+def test_the_load_over_the_lift_from_the_corner():
+    """The verification's load over the lift on the study's corner (baseline) against
+    virtual work: raising the seat by s lifts the body by h = −z, so the work on the
+    seat is ∫F ds = W·h + (F_end² − F_0²)/(2k) (the corner weight raised plus the
+    spring's strain energy), z_end solved here on the corner's spring length."""
+    import math
+
+    import numpy as np
+    from scipy.optimize import brentq
+
+    from suspopt.dynamics import adjuster as ad
+    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.quantity_sets import adjuster as qa
+    from suspopt.study.loader import load_study
+
+    study = load_study(STUDY)
+    pr = study.problem()
+    ctx = NumericContext(pr, pr.values(), {a: am.hardpoints for a, am in pr.axles.items()})
+    f = qa.load_over_lift(ctx, "laden")
+    w = (1100 * 0.62 / 2 - 35) * 9.80665
+    k = pr.values()["axle.front.spring_rate_N_per_mm"]
+    solver = ctx.solver("front", "laden")
+
+    def table(z):
+        return solver.metrics(solver.solve(np.array([0.0, z])))
+    l0 = float(table(-1.0)["spring_length_mm"].iloc[0])
+    mr0 = float(table(-1.0)["spring_mr"].iloc[0])
+
+    def gap(z):
+        m = table(z).iloc[1]
+        return m["spring_length_mm"] - l0 - 50.0 + w / k * (1 / m["spring_mr"] - 1 / mr0)
+    z_end = brentq(gap, -80.0, -20.0, xtol=1e-9)
+    f_end = w / float(table(z_end)["spring_mr"].iloc[1])
+    assert f[0] == pytest.approx(w / mr0, rel=1e-9)
+    assert f[-1] == pytest.approx(f_end, rel=1e-7)
+    assert 1.02 < f[-1] / f[0] < 1.03                  # the load rises 2.5 % over 50 mm
+    p = {kk: float(v) for kk, v in qa.parameters(ctx, "laden").items()}
+    sim = ad.simulate("trapezoidal", p, load=f)
+    work = 1e-3 * (w * -z_end + (f_end ** 2 - f[0] ** 2) / (2 * k))
+    assert sim["work_J"] == pytest.approx(work, rel=2e-5)
+    assert math.isfinite(sim["lift_time_s"])
+
+
+ADJUSTER_ONLY = '''[study]
 name = "adjuster_only"
 mode = "analyse"
 [adjuster]
@@ -113,7 +163,12 @@ inertia_kg_cm2 = 6.0
 [adjuster.limits]
 lift_time_s = 4.0
 mean_power_W = 250.0
-''')
+'''
+
+
+def test_an_adjuster_study_needs_no_axle_when_its_load_is_given(tmp_path):
+    f = tmp_path / "a.toml"
+    f.write_text(ADJUSTER_ONLY)
     code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
     doc = json.loads((tmp_path / "out" / "results.json").read_text())
     assert code == 0 and doc["hardpoint_files"] == {}
@@ -123,6 +178,36 @@ mean_power_W = 250.0
     assert 200.0 <= q["adjuster.mean_power_W"] <= 250.0
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [
         "report.html", "report.pdf", "report_data.json", "results.json"]
+
+
+def test_a_current_limit_is_verified_and_disagrees_visibly(tmp_path):
+    """adjuster.current_limit_A: the verification's lift clips the start-up current to
+    it; the NLP's closed form does not know it, so the peak current's prediction and
+    verification disagree (visible in results.json), while pass is the verified value's."""
+    f = tmp_path / "a.toml"
+    f.write_text(ADJUSTER_ONLY.replace("reduction = 40.0\n",
+                                       "reduction = 40.0\ncurrent_limit_A = 40.0\n")
+                 + '[[targets]]\nquantity = "adjuster.peak_current_A"\nmax = 150.0\n')
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code == 0
+    t = {r["name"]: r for r in doc["targets"]}["adjuster.peak_current_A"]
+    assert t["predicted"] > 100.0 and t["verified"] == pytest.approx(40.0, rel=1e-6)
+    assert t["pass"] and not t["agrees"] and "disagree" in t["message"]
+    assert doc["inputs"]["adjuster.current_limit_A"] == 40.0
+
+
+def test_without_a_margin_the_fuller_verification_refuses_the_optimum(tmp_path, capsys):
+    """The NLP's closed form holds the start load; the verified lift's load rises over
+    it, so an optimum on the lift-time limit with no margin fails its verification."""
+    f = tmp_path / "s.toml"
+    f.write_text(CUSTOM.replace("{ROOT}", str(ROOT)).replace("margin_pct = 1.0\n", ""))
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    t = {r["name"]: r for r in doc["targets"]}["adjuster.lift_time_s"]
+    assert code == 1 and not t["pass"]
+    assert t["predicted"] == pytest.approx(3.3, abs=1e-5) and t["verified"] > 3.3 + 1e-3
+    assert "verification does not confirm adjuster.lift_time_s" in capsys.readouterr().err
 
 
 CUSTOM = """[study]
@@ -150,6 +235,7 @@ wall_mm = 2.0
 [adjuster.limits]
 lift_time_s = 3.3
 mean_power_W = 250.0
+margin_pct = 1.0
 [[variables]]
 path = "adjuster.motor.k_t_N_m_per_A"
 lower = 0.015
@@ -256,6 +342,10 @@ CASES = [
      r"adjuster\.motor: k_e_V_s_per_rad: missing key"),
     ("motor a number", sub('motor = "pm12-190"', 'motor = 3'),
      r"adjuster\.motor: expected a catalogue motor name or a table of its constants"),
+    ("current limit not positive", sub("reduction = 40.0 ", "current_limit_A = -5.0\nreduction = 40.0 "),
+     r"adjuster\.current_limit_A: Input should be greater than 0"),
+    ("margin too large", sub("margin_pct = 2.0 ", "margin_pct = 60.0 "),
+     r"adjuster\.limits\.margin_pct: Input should be less than 50"),
 ]
 
 
