@@ -442,14 +442,17 @@ def _adjuster(results, data) -> Section | None:
              fmt(_q(results, f"adjuster.{k}")), u] for k, lab, u in ADJ_ROWS
             if a["model"]["optimised"].get(k) is not None or _q(results, f"adjuster.{k}")
             is not None]
-    s.blocks.append(f"Screw type: {a['kind']}. Closed form (the NLP's model) for both "
-                    "designs, and the verified value (thread force balance, motor "
-                    "simulation) for the optimised one.")
+    s.blocks.append(f"Screw type: {a['kind']}. Closed form (the NLP's model: the load at "
+                    "the start of the lift held constant) for both designs, and the "
+                    "verified value for the optimised one (the thread force balance; the "
+                    "lift simulated with the load over the lift from the re-solved corner, "
+                    "the screw torque at each instant and the supply's current limit).")
     s.blocks.append(Table("Height adjuster: screw and motor", ["quantity", "baseline",
                                                                "optimised", "verified",
                                                                "unit"], rows,
                           [False, True, True, True, False]))
-    s.blocks.append(Figure("adjuster_lift", "Simulated lift from rest at the supply voltage.",
+    s.blocks.append(Figure("adjuster_lift", "Simulated lift from rest at the supply voltage "
+                           "(the verification model), with the screw's load over the lift.",
                            partial(F.adjuster_lift, a)))
     return s
 

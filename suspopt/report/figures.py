@@ -284,11 +284,12 @@ def strut_inclination(s: dict) -> Figure:
 
 
 def adjuster_lift(a: dict) -> Figure:
-    fig = _fig(2.8)
-    axes = fig.subplots(1, 3)
-    _layout(fig, 1, 3)
+    fig = _fig(4.6)
+    axes = fig.subplots(2, 2).ravel()
+    _layout(fig, 2, 2, left=0.75, gap_x=0.95, bottom=0.0)
     for ax, (k, lab) in zip(axes, (("lift_mm", "lift [mm]"), ("current_A", "motor current [A]"),
-                                   ("speed_rad_s", "screw speed [rad/s]"))):
+                                   ("speed_rad_s", "motor speed [rad/s]"),
+                                   ("load_N", "screw load [N]"))):
         for d in ("baseline", "optimised"):
             if k in a["sim"][d]:
                 _plot(ax, a["sim"][d]["t"], a["sim"][d][k], d)

@@ -302,8 +302,8 @@ def _adjuster(ctxs, vals, problem) -> dict:
     out = {"kind": problem.settings["adjuster"]["kind"], "sim": {}, "model": {}}
     for d, ctx in ctxs.items():
         sim = q_adjuster.simulation(ctx, "")
-        out["sim"][d] = {k: _arr(sim[k]) for k in ("t", "current_A", "speed_rad_s", "lift_mm")
-                         if k in sim}
+        out["sim"][d] = {k: _arr(sim[k]) for k in ("t", "current_A", "speed_rad_s", "lift_mm",
+                                                   "load_N") if k in sim}
         out["model"][d] = {k: _f(v) for k, v in q_adjuster.model(ctx, "").items()
                            if np.ndim(v) == 0}
     return out
