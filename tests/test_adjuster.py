@@ -325,7 +325,8 @@ def test_thread_drive_torque_shigley_example_8_1():
 @pytest.mark.parametrize("direction", ["raise", "lower"])
 def test_first_order_limit(direction):
     """Constant load, no current limit, a negligible inductance: the lift against the
-    first-order analytic solution J ω̇ = k_t (V − k_e ω)/R − T_r, ω = ω_ss (1 − e^{−t/τ})
+    first-order analytic solution J ω̇ = k_t (V − k_e ω)/R − T_r,
+    ω = ω_ss (1 − e^{−t/τ})
     with τ = R J/(k_t k_e), travel gear·ω_ss (t − τ (1 − e^{−t/τ})), charge
     (T_r t + J ω)/k_t; the resisting torque from Shigley's raising or lowering torque."""
     p = design(inductance_mH=1e-5)
@@ -411,7 +412,8 @@ def test_rising_load_makes_the_verification_differ():
     t_move = np.trapezoid(dt, ss)
     charge = np.trapezoid(i_ss * dt, ss)
     t_cf_start = q["lift_time_s"] - 50.0 / q["lift_speed_mm_per_s"]     # hold + lag
-    e_cf_start = q["energy_J"] - 12.0 * q["running_current_A"] * 50.0 / q["lift_speed_mm_per_s"]
+    e_cf_start = q["energy_J"] - 12.0 * q["running_current_A"] * 50.0 / \
+        q["lift_speed_mm_per_s"]
     assert s["lift_time_s"] == pytest.approx(t_move + t_cf_start, rel=5e-4)
     assert s["energy_J"] == pytest.approx(12.0 * charge + e_cf_start, rel=5e-4)
     d_time = s["lift_time_s"] / q["lift_time_s"] - 1

@@ -3,17 +3,24 @@ control"): a DC motor drives, through a belt/gear reduction, a power screw that 
 the spring's lower seat against the spring force.
 
 :func:`closed_form` is the condensed model the NLP uses (floats or CasADi symbols):
-the screw's efficiencies and torques, the reflected torque, the steady lift speed from
-the motor's torque–speed line, and the exact start-up corrections of the linear state
-space (:func:`suspopt.dynamics.motor.start_up`) ⇒ lift time, currents, power, energy.
-:func:`simulate` integrates the state space in time (compiled CVODES) for the same lift,
-with the screw torque from the thread force balance: the verification.
+the axial load held at its start value, the screw's efficiencies and torques from the
+friction angle, the reflected torque, the steady lift speed from the motor's
+torque–speed line, and the exact start-up corrections of the linear state space
+(:func:`suspopt.dynamics.motor.start_up`) ⇒ lift time, currents, power, energy.
+
+:func:`simulate` is the verification, a fuller model integrated in time (CVODES): what
+the closed form leaves out, i.e. the load varying over the lift (given at
+:func:`load_nodes_mm`, from the corner's kinematics in the quantity set), the screw
+torque from the thread force balance at each instant for the direction of motion (raise
+or lower; the reduction's efficiency on the side the power flows), and the supply's
+current limit. With a constant load and no limit it reduces to the closed form's state
+space, which the tests check against the analytic first-order solution.
 
 Parameters are a mapping with the keys of :data:`PARAMETERS` (units in the names); the
-screw ``kind`` is ``"trapezoidal"`` or ``"ball"``. Assumptions: the axial load is constant
-over the lift (a quasi-static lift of a standing car: the spring force stays the sprung
-corner weight over the motion ratio while the body rises); the mass lifted is that
-load's mass (``load_N / g``) moving with the seat; a constant reduction efficiency.
+screw ``kind`` is ``"trapezoidal"`` or ``"ball"``. Assumptions of both: a quasi-static
+lift of a standing car (the wheel stays on the ground, the body rises); the mass lifted
+is the start load's mass (``load_N / g``) moving with the seat (its kinetic energy is
+a few hundredths of a joule); a constant reduction efficiency.
 """
 
 from __future__ import annotations

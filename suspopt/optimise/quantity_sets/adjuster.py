@@ -30,6 +30,7 @@ from ...dynamics import adjuster as ad
 from ...dynamics import screw as sc
 from ...dynamics.springs import G, spring_force_N
 from ...dynamics.vehicle import sprung_corner_mass_kg
+from ...errors import KinematicsError
 from ..quantities import Quantity, register
 
 #: model parameter -> study input path
@@ -94,8 +95,12 @@ def load_over_lift(ctx, state: str) -> np.ndarray | None:
     l0 = float(length(0.0))
 
     def z_of(s):
-        return brentq(lambda z: length(z) - l0 - s + comp * (1 / mr(z) - 1 / mr0),
-                      zg[-1], zg[0], xtol=1e-10)
+        def gap(z):
+            return length(z) - l0 - s + comp * (1 / mr(z) - 1 / mr0)
+        if gap(zg[-1]) * gap(zg[0]) > 0:
+            raise KinematicsError(f"the seat lift of {s:.4g} mm does not fit the corner's "
+                                  f"rebound to {zg[-1]:.4g} mm")
+        return brentq(gap, zg[-1], zg[0], xtol=1e-10)
     zs = np.array([0.0] + [z_of(s) for s in ad.load_nodes_mm(lift)[1:]])
     return w / np.asarray(ctx.metric(axle, "spring_mr", zs, state), float)
 
