@@ -157,11 +157,13 @@ def _needs(*extra):
 
 
 #: how far the fuller lift model may differ from the condensed closed form and still
-#: "agree": the load's rise over the lift (2-3 % on the studies' corners over 50 mm)
-#: moves the currents, power and energy by about as much; a current limit that clips
-#: the start-up, or a closed form that is wrong, shows as a disagreement. Bounds are
-#: judged on the verified value alone.
-LIFT_MODEL_REL_TOL = 0.03
+#: "agree": the load's rise over the lift (2.4 % on the generic MacPherson front, about
+#: 3 % on the sedan's, over 50 mm) moves the end-of-lift current by about as much and the
+#: power and energy by about half; a current limit that clips the start-up, or a closed
+#: form that is wrong, shows as a disagreement. Every difference above the usual 1 % of
+#: the unit's scale is named in the target's message. Bounds are judged on the verified
+#: value alone.
+LIFT_MODEL_REL_TOL = 0.05
 
 
 def _add(name, unit, description, verify=None, extra=(), fn=None, fuller=False):
