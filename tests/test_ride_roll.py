@@ -294,13 +294,15 @@ def test_convex_layer_and_ipopt_agree(tmp_path):
 
 
 def test_convex_layer_qp_by_osqp_agrees_with_ipopt(tmp_path):
-    """Without the ratio targets the layer is a QP (OSQP); an LLTD band joins in."""
+    """Without the ratio and roll-gradient targets the layer is a QP (OSQP); an LLTD band
+    joins in, its axle stiffnesses (suspension and tyres in series) linearised and the QP
+    repeated to the fixed point: IPOPT's optimum of the exact constraint."""
     from suspopt.optimise.nlp import solve
     from suspopt.optimise.rates import RateLayer
 
-    text = re.sub(r'\[\[targets\]\]\nquantity = "ride_frequency_ratio@\w+"\nmin = 1.15\n'
-                  r'(margin = [\d.]+\n)?', "", STUDY.read_text())
-    assert "ride_frequency_ratio" not in text
+    text = re.sub(r'\[\[targets\]\]\nquantity = "(ride_frequency_ratio|roll_gradient_deg_per_g)'
+                  r'@\w+"\n(min|max) = [\d.]+\n(margin = [\d.]+\n)?', "", STUDY.read_text())
+    assert "ride_frequency_ratio" not in text and '"roll_gradient' not in text
     text += '\n[[targets]]\nquantity = "lltd_front@laden"\nmin = 0.60\nmax = 0.62\n'
     problem = _study(tmp_path, text).problem()
     convex, ipopt = RateLayer(problem).solve(), solve(problem)

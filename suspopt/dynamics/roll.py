@@ -1,8 +1,9 @@
 """Steady-state roll and pitch: roll stiffness, anti-roll bar, roll gradient, lateral
 load transfer (LLTD), pitch gradients with the anti-features of the kinematics.
 
-Linear, small-angle, tyres rigid in roll (DESIGN.md's ``roll_gradient_deg_per_g``);
-floats or CasADi symbols alike. Lengths in mm at the interface, stiffnesses in N·m/deg
+Linear, small-angle (DESIGN.md's ``roll_gradient_deg_per_g``): each axle's suspension
+roll stiffness (springs + bar + HIS) in series with its tyres' (tyre rate·t²/2), the
+tyres' roll of the elastic moment only; floats or CasADi symbols alike. Lengths in mm at the interface, stiffnesses in N·m/deg
 at the interface (N·m/rad inside), masses in kg. Results per g of acceleration.
 """
 
@@ -19,6 +20,19 @@ def wheel_pair_roll_stiffness(wheel_rate_N_per_mm, track_mm):
     """Roll stiffness of an axle's two springs: k_w·t²/2 per rad, returned per deg
     (seed 001 Eq. 14 with K_wheel, as its Table 19 is computed)."""
     return 1000.0 * wheel_rate_N_per_mm * (track_mm / 1000) ** 2 / 2 * DEG
+
+
+def tyre_roll_stiffness(tyre_rate_N_per_mm, track_mm):
+    """Roll stiffness of an axle's two tyres as vertical springs at the contact points:
+    k_t·t²/2 per rad, returned per deg (DESIGN.md ``<axle>.tyre_roll_stiffness``)."""
+    return wheel_pair_roll_stiffness(tyre_rate_N_per_mm, track_mm)
+
+
+def series_roll_stiffness(suspension_N_m_per_deg, tyre_N_m_per_deg):
+    """The axle's roll stiffness to the ground: suspension and tyres in series,
+    K_a = K_s·K_t / (K_s + K_t) (the same moment through both, their rolls adding)."""
+    return suspension_N_m_per_deg * tyre_N_m_per_deg / (suspension_N_m_per_deg
+                                                        + tyre_N_m_per_deg)
 
 
 def bar_torsional_rate(diameter_mm, active_length_mm, shear_modulus_MPa=79300.0):
@@ -50,10 +64,11 @@ def roll_gradient_deg_per_g(sprung_mass_kg, roll_arm_mm, roll_stiffness_N_m_per_
 
 
 class LoadTransfer:
-    """Lateral load transfer per axle in a steady turn, N per g (tyres rigid).
+    """Lateral load transfer per axle in a steady turn, N per g.
 
-    Front: [K_φf·φ + m_sf·g·z_rf + 2·m_uf·g·r_f] / t_f: the elastic part (through the
-    springs and bar), the geometric part (the sprung axle load through its roll centre)
+    Front: [K_af·φ + m_sf·g·z_rf + 2·m_uf·g·r_f] / t_f: the elastic part (through the
+    axle's series stiffness K_a of springs, bar and HIS with the tyres, φ the body's
+    roll to the ground), the geometric part (the sprung axle load through its roll centre)
     and the unsprung part (wheel masses at their centres). φ per g from
     :func:`roll_gradient_deg_per_g` on the sprung CG height above the roll axis at the
     sprung CG's station (both derived from the load state, the unsprung masses and the
@@ -61,7 +76,8 @@ class LoadTransfer:
 
     def __init__(self, mass_kg, front_fraction, cg_height_mm, wheelbase_mm, axles):
         """``axles``: {"front"|"rear": dict(track_mm, unsprung_mass_kg, roll_stiffness
-        (N·m/deg, springs + bar + HIS), rc_height_mm, loaded_radius_mm)}."""
+        (N·m/deg, springs + bar + HIS), rc_height_mm, loaded_radius_mm, and
+        tyre_roll_stiffness (N·m/deg; absent: rigid tyres))}."""
         f, r = axles["front"], axles["rear"]
         mu_f, mu_r = 2 * f["unsprung_mass_kg"], 2 * r["unsprung_mass_kg"]
         self.m_sf = mass_kg * front_fraction - mu_f
@@ -73,13 +89,17 @@ class LoadTransfer:
         self.h_ra = roll_axis_height_mm(f["rc_height_mm"], r["rc_height_mm"], self.a_s,
                                         wheelbase_mm)
         self.arm_mm = self.h_s - self.h_ra
-        k = f["roll_stiffness"] + r["roll_stiffness"]
+        self.k_axle = {a: ax["roll_stiffness"] if ax.get("tyre_roll_stiffness") is None
+                       else series_roll_stiffness(ax["roll_stiffness"],
+                                                  ax["tyre_roll_stiffness"])
+                       for a, ax in axles.items()}               # N·m/deg, to the ground
+        k = self.k_axle["front"] + self.k_axle["rear"]
         self.roll_deg_per_g = roll_gradient_deg_per_g(self.m_s, self.arm_mm, k)
         phi = self.roll_deg_per_g                               # deg per g
         self.transfer_N = {}
         for name, ax, m_s_axle, m_u in (("front", f, self.m_sf, mu_f),
                                         ("rear", r, self.m_sr, mu_r)):
-            moment = ax["roll_stiffness"] * phi + G * (m_s_axle * ax["rc_height_mm"]
+            moment = self.k_axle[name] * phi + G * (m_s_axle * ax["rc_height_mm"]
                                                       + m_u * ax["loaded_radius_mm"]) / 1000
             self.transfer_N[name] = moment / (ax["track_mm"] / 1000)
 

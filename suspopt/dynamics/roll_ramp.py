@@ -4,23 +4,26 @@ The independent check of the condensed roll formulas (:mod:`.roll`): no roll cen
 roll stiffness or motion ratio enters. Each corner is its continuation-solver sweep
 over wheel travel (contact point, wheel centre, spring length, camber) as splines, the
 right-hand corners the mirror images. The body's pose on the road (lateral and vertical
-position, roll, pitch, yaw) and the four wheel travels are the unknowns; each contact
-point stays on the road, and each axle's contact points do not slide sideways on
-average (tyres laterally rigid; the left/right track change of a rolled axle goes into
-the tyres). The equilibrium minimises
+position, roll, pitch, yaw), the four wheel travels and the four tyre deflections are
+the unknowns; each tyre is a vertical spring at its contact point (the wheel's contact
+point sinks into the road by the deflection, so the body's roll to the ground includes
+the tyres'), and each axle's contact points do not slide sideways on average (tyres
+laterally rigid; the left/right track change of a rolled axle goes into the tyres). The
+equilibrium minimises
 
-    Π = springs + bars + weights + lateral d'Alembert forces (sprung and unsprung)
+    Π = springs + bars + tyres + weights + lateral d'Alembert forces (sprung and unsprung)
 
 under those constraints (IPOPT, exact derivatives through the splines), and the
 constraints' multipliers are the road's reactions: every tyre's vertical load and each
 axle's lateral force. Springs carry the load state's static corner weight at the
-design position (DESIGN.md's F_s). Turn to the left (+y): the right-hand corners are
-outside, positive roll puts the right side down.
+design position (DESIGN.md's F_s), the tyres the static reactions of the same pose (a
+first solve with the tyres held rigid). Turn to the left (+y): the right-hand corners
+are outside, positive roll puts the right side down.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -62,6 +65,7 @@ class RampAxle:
     spring_rate_N_per_mm: float
     unsprung_mass_kg: float          # per corner
     bar_N_m_per_deg: float           # bar (and HIS) roll stiffness of the axle
+    tyre_rate_N_per_mm: float | None = None   # vertical, per tyre; None: rigid
 
 
 @dataclass
@@ -73,6 +77,7 @@ class RampResult:
     fz_N: dict                       # (axle, side) -> array, the road's vertical reaction
     fy_N: dict                       # axle -> array, the road's lateral force on the axle
     camber_to_ground_deg: dict       # (axle, side) -> array, + top outboard
+    tyre_deflection_mm: dict = field(default_factory=dict)   # (axle, side), + compressed
 
     def slope(self, values) -> float:
         """Least-squares slope through the first point against a_y (per g)."""
@@ -137,7 +142,9 @@ class RollRamp:
         T = ca.MX.sym("T", 2)                           # road-frame lateral, vertical shift
         ang = ca.MX.sym("ang", 3)                       # roll, pitch, yaw
         z = ca.MX.sym("z", 4)                           # wheel travels, CORNERS order
+        d = ca.MX.sym("d", 4)                           # tyre deflections (+ compressed)
         ay = ca.MX.sym("ay")
+        f0 = ca.MX.sym("f0", 4)                         # the tyres' static loads, N
         R = _rotation(ang[0], ang[1], ang[2])
         shift = ca.vertcat(0, T[0], T[1] - self.ground)
 
@@ -160,7 +167,9 @@ class RollRamp:
             cp = road(ca.vertcat(ax.curves.x_mm, sgn * s["cp_y"](zk), s["cp_z"](zk)))
             wc = road(ca.vertcat(ax.curves.x_mm, sgn * s["wc_y"](zk), s["wc_z"](zk)))
             pot += ax.unsprung_mass_kg * G * (wc[2] + ay * wc[1])
-            g_vert.append(cp[2])
+            kt = ax.tyre_rate_N_per_mm or 0.0                   # rigid: d held at 0
+            pot += f0[k] * d[k] + 0.5 * kt * d[k] ** 2
+            g_vert.append(cp[2] + d[k])
             g_lat[a] = g_lat.get(a, 0) + cp[1] / 2
             rel[a, side] = zk
             camber.append(s["camber"](zk) - sgn * ang[0] * 180 / np.pi)
@@ -168,25 +177,36 @@ class RollRamp:
             t = float(2 * abs(np.interp(0.0, ax.curves.travel, ax.curves.columns["cp_y"])))
             twist = (rel[a, "left"] - rel[a, "right"]) / t                    # rad
             pot += 0.5 * ax.bar_N_m_per_deg * 180 / np.pi * 1000 * twist ** 2
-        x = ca.vertcat(T, ang, z)
+        x = ca.vertcat(T, ang, z, d)
         g = ca.vertcat(*g_vert, g_lat["front"], g_lat["rear"])
-        self._solver = ca.nlpsol("ramp", "ipopt", {"x": x, "p": ay, "f": pot / 1000, "g": g},
+        self._rigid = np.array([not self.axles[a].tyre_rate_N_per_mm for a, _, _ in CORNERS])
+        self._solver = ca.nlpsol("ramp", "ipopt", {"x": x, "p": ca.vertcat(ay, f0),
+                                                   "f": pot / 1000, "g": g},
                                  {"ipopt.print_level": 0, "print_time": False,
                                   "ipopt.tol": 1e-12, "ipopt.sb": "yes"})
         self._camber = ca.Function("camber", [x], [ca.vertcat(*camber)])
-        self._design_lat = np.array(ca.Function("g", [x], [g])(np.zeros(9))).ravel()[4:]
+        self._design_lat = np.array(ca.Function("g", [x], [g])(np.zeros(13))).ravel()[4:]
+
+    def _solve(self, x0, ay, f0, rigid):
+        lbg = ubg = np.concatenate([np.zeros(4), self._design_lat])
+        lim = np.concatenate([[500, 500, 0.5, 0.5, 0.5], np.full(8, 1e3)])
+        lim[9:][rigid] = 0.0
+        sol = self._solver(x0=x0, p=np.concatenate([[ay], f0]), lbg=lbg, ubg=ubg,
+                           lbx=-lim, ubx=lim)
+        if not self._solver.stats()["success"]:
+            raise RuntimeError(f"roll ramp: no equilibrium at {ay:g} g "
+                               f"({self._solver.stats()['return_status']})")
+        return sol
 
     def run(self, ay_g=np.linspace(0.0, 0.3, 7)) -> RampResult:
         ay_g = np.asarray(ay_g, float)
-        x0 = np.zeros(9)
-        lbg = ubg = np.concatenate([np.zeros(4), self._design_lat])
-        lim = np.concatenate([[500, 500, 0.5, 0.5, 0.5], np.full(4, 1e3)])
+        # the static pose with the tyres rigid: its reactions are the tyres' static loads
+        static = self._solve(np.zeros(13), 0.0, np.zeros(4), np.ones(4, bool))
+        f0 = -1000 * np.array(static["lam_g"]).ravel()[:4]
+        x0 = np.array(static["x"]).ravel()
         out = []
         for a in ay_g:
-            sol = self._solver(x0=x0, p=a, lbg=lbg, ubg=ubg, lbx=-lim, ubx=lim)
-            if not self._solver.stats()["success"]:
-                raise RuntimeError(f"roll ramp: no equilibrium at {a:g} g "
-                                   f"({self._solver.stats()['return_status']})")
+            sol = self._solve(x0, a, f0, self._rigid)
             x0 = np.array(sol["x"]).ravel()
             out.append((x0, -1000 * np.array(sol["lam_g"]).ravel(),
                         np.array(self._camber(x0)).ravel()))
@@ -198,4 +218,5 @@ class RollRamp:
         fz = {k: lam[:, i] for i, k in enumerate(keys)}
         fy = {"front": lam[:, 4], "rear": lam[:, 5]}
         return RampResult(ay_g, np.degrees(X[:, 2]), np.degrees(X[:, 3]), travel, fz, fy,
-                          {k: cam[:, i] for i, k in enumerate(keys)})
+                          {k: cam[:, i] for i, k in enumerate(keys)},
+                          {k: X[:, 9 + i] for i, k in enumerate(keys)})

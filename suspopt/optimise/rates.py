@@ -5,8 +5,13 @@ ratio makes it conic).
 In the variables spring rate and bar stiffness (the geometry fixed, so the motion
 ratios, roll centres and tracks are numbers) every wheel rate and roll stiffness is
 affine; ride-rate, ride-frequency, damping-ratio and deflection bounds are bounds on a
-wheel rate (each is monotone in it); roll-gradient and LLTD bounds are linear in the roll
-stiffnesses once multiplied by the (positive) stability margin K_φ - m_s·g·h; a bound
+wheel rate (each is monotone in it); roll-gradient and LLTD bounds are linear in the
+axles' roll stiffnesses to the ground once multiplied by the (positive) stability margin
+K_φ - m_s·g·h. Those are the suspension's in series with the tyres', K_a = K_t - K_t²/(K_s +
+K_t), concave in the rates: a roll-gradient upper bound (and the stability margin) is
+convex as it stands; a lower bound and the LLTD bands are solved with K_a linearised at
+the previous solution, repeated until the rates stop moving (the fixed point satisfies
+the exact constraints with their exact gradients: IPOPT's optimum); a bound
 on the rear/front frequency ratio is the epigraph of a convex function of the other
 axle's wheel rate when it asks the stiffer axle to stay stiffer. The affine maps are
 read off the registered quantities themselves (evaluated at unit moves, checked for
@@ -63,6 +68,9 @@ class RateLayer:
             if v.tie:
                 raise NotConvex(f"{v.path} carries ties")
         self.values = problem.values()
+        self._maps: dict = {}
+        self.linearised = False
+        self._at = np.array([v.baseline for v in self.vars])
         hps = {a: am.hardpoints_at(self.values, problem.states[0])
                for a, am in problem.axles.items()}
         self.ctx = NumericContext(problem, dict(self.values), hps)
@@ -112,8 +120,22 @@ class RateLayer:
         return c + a @ x
 
     def _roll(self, axle, state, x):
-        c, a = self.affine(lambda: ride.roll_stiffness(self.ctx, axle, state))
+        key = ("roll", axle, state)
+        if key not in self._maps:
+            self._maps[key] = self.affine(lambda: ride.roll_stiffness(self.ctx, axle, state))
+        c, a = self._maps[key]
         return c + a @ x
+
+    def _series(self, axle, state, x, linear: bool):
+        """The axle's roll stiffness to the ground, suspension and tyres in series: the
+        exact concave expression, or its tangent at the previous solution."""
+        ks = self._roll(axle, state, x)
+        kt = float(ride.tyre_roll_stiffness(self.ctx, axle))
+        if not linear:
+            return kt * (1 - cp.inv_pos(ks / kt + 1))       # scaled for the conic solver
+        self.linearised = True
+        k0 = float(self._roll(axle, state, self._at))
+        return kt * k0 / (k0 + kt) + (kt / (k0 + kt)) ** 2 * (ks - k0)
 
     # -- constraints ---------------------------------------------------------------------------
     def _wheel_rate_bound(self, pattern, axle, state, bound, upper: bool):
@@ -163,31 +185,33 @@ class RateLayer:
             return self._lltd(state, x, lo, hi)
         return self._ratio(state, x, lo, hi)
 
-    def _roll_terms(self, state, x):
+    def _roll_terms(self, state, x, linear: bool):
         lt = ride._load_transfer(self.ctx, state)
         A = lt.m_s * springs.G * lt.arm_mm / 1000            # N m per rad of roll, per g
-        k = {a: self._roll(a, state, x) for a in ("front", "rear")}
+        k = {a: self._series(a, state, x, linear) for a in ("front", "rear")}
         return lt, A, A * math.pi / 180, k
 
     def _roll_gradient(self, state, x, lo, hi):
         """phi = A / (S - A·DEG) in deg/g (S in N m/deg): bounds on S."""
-        _, A, Ad, k = self._roll_terms(state, x)
+        _, A, Ad, k = self._roll_terms(state, x, False)
         S = k["front"] + k["rear"]
         out = [S >= Ad * (1 + 1e-6)]
         if hi is not None:
             out.append(S >= Ad + A / hi)
         if lo is not None:
-            out.append(S <= Ad + A / lo)
+            _, _, _, kl = self._roll_terms(state, x, True)
+            out.append(kl["front"] + kl["rear"] <= Ad + A / lo)
         return out
 
     def _lltd(self, state, x, lo, hi):
-        """Transfer moments M_a = K_a·A/(S - Ad) + G_a; times (S - Ad) > 0 they are affine."""
-        lt, A, Ad, k = self._roll_terms(state, x)
+        """Transfer moments M_a = K_a·A/(S - Ad) + G_a; times (S - Ad) > 0 they are affine
+        (K_a linearised)."""
+        lt, A, Ad, k = self._roll_terms(state, x, True)
         base_phi = lt.roll_deg_per_g
         S = k["front"] + k["rear"]
         t = {a: float(ride._track(self.ctx, a)) / 1000 for a in ("front", "rear")}
-        G = {a: lt.transfer_N[a] * t[a] - float(ride.roll_stiffness(self.ctx, a, state))
-             * base_phi for a in ("front", "rear")}
+        G = {a: lt.transfer_N[a] * t[a] - float(lt.k_axle[a]) * base_phi
+             for a in ("front", "rear")}
         scaled = {a: (k[a] * A + G[a] * (S - Ad)) / t[a] for a in ("front", "rear")}
         out = [S >= Ad * (1 + 1e-6)]
         for c, sign in ((lo, 1.0), (hi, -1.0)):
@@ -224,10 +248,37 @@ class RateLayer:
     # -- the program ------------------------------------------------------------------------
     def solve(self) -> NlpResult:
         t0 = time.perf_counter()
-        n = len(self.vars)
-        x = cp.Variable(n)
         x0 = np.array([v.baseline for v in self.vars])
         sc = np.array([v.scale for v in self.vars])
+        self._at, iterations = x0, 0
+        for _ in range(50):                      # one pass unless K_a is linearised
+            prob, x, solver = self._program(x0, sc)
+            iterations += int(prob.solver_stats.num_iters or 0)
+            if prob.status != "optimal" or not self.linearised:
+                break
+            step = np.max(np.abs((np.asarray(x.value, float) - self._at) / sc))
+            self._at = np.asarray(x.value, float)
+            if step < 1e-10:
+                break
+        if prob.status != "optimal":
+            status = "infeasible" if "infeasible" in prob.status else "failed"
+            return NlpResult(status, self.values, {}, message=f"{solver}: {prob.status}",
+                             time_s=time.perf_counter() - t0)
+        xv = np.clip(np.asarray(x.value, float), [v.lower for v in self.vars],
+                     [v.upper for v in self.vars])
+        moved = {v.path: float(xi) for v, xi in zip(self.vars, xv)}
+        values = self.problem.values(moved)
+        return NlpResult("optimal", values, self._predicted(values),
+                         message=f"convex rate layer ({solver}: {prob.status})",
+                         iterations=iterations,
+                         time_s=time.perf_counter() - t0,
+                         objective=float(prob.value),
+                         kkt={"solver": solver, "status": prob.status})
+
+    def _program(self, x0, sc):
+        """The convex program at the current linearisation point; solved."""
+        self.linearised = False
+        x = cp.Variable(len(self.vars))
         obj = MOVE_WEIGHT * cp.sum_squares(cp.multiply(1 / sc, x - x0))
         cons = [x >= [v.lower for v in self.vars], x <= [v.upper for v in self.vars]]
         for t in self.targets:
@@ -249,21 +300,7 @@ class RateLayer:
         else:
             prob.solve(solver=cp.OSQP, eps_abs=1e-10, eps_rel=1e-10, max_iter=200000,
                        polishing=True)
-        solver = "Clarabel" if conic else "OSQP"
-        if prob.status != "optimal":
-            status = "infeasible" if "infeasible" in prob.status else "failed"
-            return NlpResult(status, self.values, {}, message=f"{solver}: {prob.status}",
-                             time_s=time.perf_counter() - t0)
-        xv = np.clip(np.asarray(x.value, float), [v.lower for v in self.vars],
-                     [v.upper for v in self.vars])
-        moved = {v.path: float(xi) for v, xi in zip(self.vars, xv)}
-        values = self.problem.values(moved)
-        return NlpResult("optimal", values, self._predicted(values),
-                         message=f"convex rate layer ({solver}: {prob.status})",
-                         iterations=int(prob.solver_stats.num_iters or 0),
-                         time_s=time.perf_counter() - t0,
-                         objective=float(prob.value),
-                         kkt={"solver": solver, "status": prob.status})
+        return prob, x, "Clarabel" if conic else "OSQP"
 
     def _predicted(self, values) -> dict[str, float]:
         ctx = NumericContext(self.problem, values, self.ctx.hardpoints)

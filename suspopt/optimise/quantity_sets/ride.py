@@ -113,10 +113,16 @@ def bar_stiffness(ctx, axle):
 
 
 def roll_stiffness(ctx, axle, state, z=0.0):
-    """Springs (wheel rate·t²/2) + bar + HIS, N m/deg."""
+    """The suspension's: springs (wheel rate·t²/2) + bar + HIS, N m/deg (tyres apart)."""
     return roll.wheel_pair_roll_stiffness(_spring_wheel_rate(ctx, axle, state),
                                           _track(ctx, axle)) \
         + bar_stiffness(ctx, axle) + _his_rates(ctx, axle)[1]
+
+
+def tyre_roll_stiffness(ctx, axle, state="", z=0.0):
+    """The axle's two tyres as vertical springs: tyre rate·t²/2, N m/deg."""
+    return roll.tyre_roll_stiffness(ctx.input(f"axle.{axle}.tyre_rate_N_per_mm"),
+                                    _track(ctx, axle))
 
 
 def _load_transfer(ctx, state):
@@ -124,6 +130,7 @@ def _load_transfer(ctx, state):
     axles = {a: dict(track_mm=_track(ctx, a),
                      unsprung_mass_kg=ctx.input(f"axle.{a}.unsprung_mass_kg"),
                      roll_stiffness=roll_stiffness(ctx, a, state),
+                     tyre_roll_stiffness=tyre_roll_stiffness(ctx, a),
                      rc_height_mm=ctx.metric(a, "rc_height_mm", 0.0, ""),
                      loaded_radius_mm=ctx.input(f"axle.{a}.loaded_radius_mm"))
              for a in ("front", "rear")}
@@ -162,7 +169,8 @@ def ramp(ctx, state) -> "RollRamp":
             curves = CornerCurves.from_table(table, x, ctx.input(f"axle.{a}.loaded_radius_mm"))
             axles[a] = RampAxle(curves, ctx.input(f"axle.{a}.spring_rate_N_per_mm"),
                                 ctx.input(f"axle.{a}.unsprung_mass_kg"),
-                                bar_stiffness(ctx, a) + _his_rates(ctx, a)[1])
+                                bar_stiffness(ctx, a) + _his_rates(ctx, a)[1],
+                                ctx.input(f"axle.{a}.tyre_rate_N_per_mm"))
         return RollRamp(axles, ctx.input(f"load_states.{s}.mass_kg"),
                         ctx.input(f"load_states.{s}.front_fraction"),
                         ctx.input(f"load_states.{s}.cg_height_mm")).run(RAMP_G)
@@ -214,19 +222,27 @@ register(Quantity("{axle}.damping_ratio", "-",
                       _corner_mass(ctx, axle, state)),
                   needs=_needs_axle(*_RIDE, "damping_N_s_per_m")))
 register(Quantity("{axle}.roll_stiffness_N_m_per_deg", "N m/deg",
-                  "wheel rate·track²/2 + bar + HIS", roll_stiffness,
+                  "the suspension's roll stiffness: wheel rate·track²/2 + bar + HIS (the "
+                  "tyres, in series with it, apart)", roll_stiffness,
                   needs=_needs_axle(*_MASS)))
+register(Quantity("{axle}.tyre_roll_stiffness_N_m_per_deg", "N m/deg",
+                  "the tyres' roll stiffness: tyre rate·track²/2 (in series with the "
+                  "suspension's in the roll gradient and LLTD)", tyre_roll_stiffness,
+                  needs=lambda axle, state: [f"axle.{axle}.tyre_rate_N_per_mm"]))
 register(Quantity("roll_gradient_deg_per_g", "deg/g",
-                  "m_s·g·h / (K_φf + K_φr - m_s·g·h), h the sprung CG above the roll axis; "
-                  "verified by the lateral-acceleration ramp on both axles' kinematics",
+                  "m_s·g·h / (K_f + K_r - m_s·g·h), h the sprung CG above the roll axis, "
+                  "K_a each axle's suspension roll stiffness in series with its tyres'; "
+                  "verified by the lateral-acceleration ramp on both axles' kinematics "
+                  "with the tyres as vertical springs",
                   lambda ctx, axle, state, z: _load_transfer(ctx, state).roll_deg_per_g,
                   verify=lambda ctx, axle, state, z: ramp(ctx, state).roll_gradient_deg_per_g,
-                  needs=_needs_both(*_MASS, "loaded_radius_mm")))
+                  needs=_needs_both(*_RIDE, "loaded_radius_mm")))
 register(Quantity("lltd_front", "-", "front share of the total lateral load transfer "
-                  "(elastic + geometric + unsprung); verified by the ramp",
+                  "(elastic through each axle's series suspension-tyre stiffness, geometric, "
+                  "unsprung); verified by the ramp",
                   lambda ctx, axle, state, z: _load_transfer(ctx, state).lltd_front,
                   verify=lambda ctx, axle, state, z: ramp(ctx, state).lltd_front,
-                  needs=_needs_both(*_MASS, "loaded_radius_mm")))
+                  needs=_needs_both(*_RIDE, "loaded_radius_mm")))
 register(Quantity("pitch_gradient_braking_deg_per_g", "deg/g",
                   "body pitch per g of braking, front anti-dive and rear anti-lift reacting "
                   "their share of the load transfer (seed 001 Eqs. 11-13)",
