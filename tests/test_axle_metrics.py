@@ -100,3 +100,52 @@ def test_axle_roll_centre_in_roll_against_2d_fourbars(phi_deg):
     assert row["axle_rc_lateral_mm"] == pytest.approx(rc[0], abs=1e-7)
     assert row["axle_rc_height_mm"] == pytest.approx(rc[1] - 0.5 * (cpl[1] + cpr[1]), abs=1e-7)
     assert row["contact_point_z_mm"] == pytest.approx(cpl[1], abs=1e-8)
+
+
+# -- Ackermann: both conventions ----------------------------------------------------------
+def _minicar_axle():
+    from conftest import HP
+    from suspopt.geometry import load_hardpoints
+    from suspopt.kinematics.axle import Axle
+    return Axle(load_hardpoints(HP / "minicar_front.toml"))
+
+
+def test_ackermann_both_conventions_closed_form():
+    """Pure Ackermann angles (cot d_o - cot d_i = t/L) give 100 % in both conventions,
+    parallel steer 0 %; in between each is its own ratio (numpy by hand)."""
+    axle = _minicar_axle()
+    t, L = 1300.0, 2350.0                  # the minicar's track (Table 9) and wheelbase
+    di = np.radians([5.0, 20.0, 35.0])
+    do = np.arctan(1 / (1 / np.tan(di) + t / L))
+    pure = axle.ackermann_all(np.degrees(di), -np.degrees(do))
+    assert pure[0] == pytest.approx(100.0, abs=1e-9)
+    assert pure[1] == pytest.approx(100.0, abs=1e-9)
+    par = axle.ackermann_all(np.array([10.0, 30.0]), np.array([-10.0, -30.0]))
+    assert par[0] == pytest.approx(0.0, abs=1e-12) and par[1] == pytest.approx(0.0, abs=1e-12)
+    # a half-way toe-out: the two conventions differ
+    di, do = math.radians(30.0), math.radians(26.0)
+    outer_ideal = math.atan(1 / (1 / math.tan(di) + t / L))
+    inner_ideal = math.atan(1 / (1 / math.tan(do) - t / L))
+    pct_o, pct_i, circle = (v[0] for v in axle.ackermann_all(np.array([30.0]),
+                                                             np.array([-26.0])))
+    assert pct_o == pytest.approx(100 * (di - do) / (di - outer_ideal), rel=1e-12)
+    assert pct_i == pytest.approx(100 * (di - do) / (inner_ideal - do), rel=1e-12)
+    assert pct_i < pct_o
+    assert circle == pytest.approx(2 * 2.350 / math.sin(do), rel=1e-12)
+
+
+def test_ackermann_seed001_table16():
+    """Seed 001 Table 16: Ackermann 90 % at the 48 mm steering-box travel (Table 11).
+    That is the ideal-inner convention (90.1 %); `ackermann_pct`, the ideal outer angle
+    for the actual inner one, gives 93.5 % on the same angles."""
+    df = _minicar_axle().sweep(0.0, np.array([-48.0, 48.0])).table
+    for _, row in df.iterrows():
+        assert row["ackermann_ideal_inner_pct"] == pytest.approx(90.0, abs=0.5)
+        assert row["ackermann_pct"] == pytest.approx(93.5, abs=0.1)
+        assert row["ackermann_ideal_outer_pct"] == row["ackermann_pct"]
+    # by hand from the sweep's own two road-wheel angles at -48 mm (left wheel inner)
+    rw = _minicar_axle().sweep(0.0, np.array([-48.0, 48.0])).table["road_wheel_angle_deg"]
+    di, do = math.radians(abs(rw[0])), math.radians(abs(rw[1]))   # mirror: right = -left(+48)
+    inner_ideal = math.atan(1 / (1 / math.tan(do) - 1300 / 2350))
+    assert df["ackermann_ideal_inner_pct"][0] == pytest.approx(
+        100 * (di - do) / (inner_ideal - do), rel=1e-4)

@@ -108,6 +108,102 @@ def test_his_decouples_heave_and_roll_seed002():
     assert k_o >= 4 * k_p
 
 
+# -- tyres in roll: suspension and tyres in series ----------------------------------------
+def _design_roll_gradient(m, ff, h_cg, L, mu, r, rc, k_susp, k_tyre):
+    """DESIGN.md's condensed roll gradient by hand (numpy), deg/g: sprung mass and its CG
+    height, the roll axis at the sprung CG's station, each axle's K_s, K_t in series by
+    their compliances."""
+    m_sf, m_sr = m * ff - 2 * mu, m * (1 - ff) - 2 * mu
+    m_s = m_sf + m_sr
+    h_s = (m * h_cg - 4 * mu * r) / m_s
+    a_s = L * m_sr / m_s
+    arm = (h_s - (rc[0] + (rc[1] - rc[0]) * a_s / L)) / 1000
+    per_rad = 180 / math.pi
+    k = sum(1 / (1 / (ks * per_rad) + 1 / (kt * per_rad)) if kt else ks * per_rad
+            for ks, kt in zip(k_susp, k_tyre))                              # N m/rad
+    mgh = m_s * g * arm
+    return np.degrees(mgh / (k - mgh))
+
+
+def test_tyre_roll_stiffness_and_series_closed_form():
+    """The tyres' k_t·t²/2 and the series stiffness against compliances added by hand;
+    seed 001's Table 19 axles (273 + 273 N m/deg) on 200 N/mm tyres: about 10 % more roll
+    than with rigid tyres (the issue's 10-12 %)."""
+    kt = roll.tyre_roll_stiffness(200.0, 1300.0)
+    assert kt == pytest.approx(200e3 * 1.3 ** 2 / 2 * math.pi / 180, rel=1e-12)   # 2949.6
+    assert roll.series_roll_stiffness(273.0, kt) == pytest.approx(1 / (1 / 273 + 1 / kt),
+                                                                  rel=1e-12)
+    axles = {a: dict(track_mm=1300.0, unsprung_mass_kg=18.0, roll_stiffness=273.0,
+                     rc_height_mm=rc, loaded_radius_mm=343.0, tyre_roll_stiffness=kt)
+             for a, rc in (("front", 99.4), ("rear", 25.4))}
+    lt = roll.LoadTransfer(700.0, 0.5, 350.0, 2350.0, axles)
+    ref = _design_roll_gradient(700.0, 0.5, 350.0, 2350.0, 18.0, 343.0, (99.4, 25.4),
+                                (273.0, 273.0), (kt, kt))
+    assert lt.roll_deg_per_g == pytest.approx(ref, rel=1e-12)
+    rigid = roll.LoadTransfer(700.0, 0.5, 350.0, 2350.0, {
+        a: {k: v for k, v in ax.items() if k != "tyre_roll_stiffness"} for a, ax in axles.items()})
+    assert rigid.roll_deg_per_g == pytest.approx(_design_roll_gradient(
+        700.0, 0.5, 350.0, 2350.0, 18.0, 343.0, (99.4, 25.4), (273.0, 273.0), (None, None)),
+        rel=1e-12)
+    assert 1.09 < lt.roll_deg_per_g / rigid.roll_deg_per_g < 1.12
+    # the elastic part of each axle's transfer goes through its series stiffness
+    phi = lt.roll_deg_per_g
+    k_a = 1 / (1 / 273 + 1 / kt)
+    front = (k_a * phi + g * (lt.m_sf * 99.4 + 36.0 * 343.0) / 1000) / 1.3
+    assert lt.transfer_N["front"] == pytest.approx(front, rel=1e-12)
+
+
+def test_seed002_his_roll_gradient_through_the_tyres():
+    """Seed 002's Model 2 HIS on its rear axle (M_s 1000 kg, h 0.722 m, t 1.82 m, springs
+    126114 N/m at MR 1.685, tyres 300 kN/m), as a car of two such axles: with rigid tyres
+    the gas springs leave 0.16 deg/g (the issue's 0.15), through the tyres 0.99 (the
+    issue's about 0.95), the tyres alone 0.83; the thesis measures 1.41-1.45 (its K_roll
+    5015 N m/deg) and targets 1.5. By hand: polytropic gas, (2A_p - A_r)², t²/2."""
+    a_p, a_r = math.pi * 0.028 ** 2, math.pi * 0.0075 ** 2
+    p = (50e5 + 101325) * 2 ** 1.4                          # 0.1 l of liquid in 0.2 l
+    k_cyl = 1.4 * p / 1e-4 * (2 * a_p - a_r) ** 2            # N/m at the cylinder
+    mr = 1 / 1.685
+    k_his = k_cyl * mr ** 2 * 1.82 ** 2 / 2                   # N m/rad at the wheels
+    k_springs = 126114 * mr ** 2 * 1.82 ** 2 / 2
+    k_tyres = 300000 * 1.82 ** 2 / 2
+    mgh = 1000 * g * 0.722
+    by_hand = {"rigid": np.degrees(mgh / (k_his + k_springs - mgh)),
+               "series": np.degrees(mgh / (1 / (1 / (k_his + k_springs) + 1 / k_tyres) - mgh)),
+               "tyres": np.degrees(mgh / (k_tyres - mgh))}
+    his_roll = his.his_rates(28.0, 7.5, 0.2, 50.0, 0.1, mr, 1820.0)[1]
+    assert his_roll == pytest.approx(math.radians(k_his), rel=1e-12)
+    k_s = roll.wheel_pair_roll_stiffness(126.114 * mr ** 2, 1820.0) + his_roll
+    out = {}
+    for case, kt in (("rigid", None), ("series", roll.tyre_roll_stiffness(300.0, 1820.0))):
+        axles = {a: dict(track_mm=1820.0, unsprung_mass_kg=0.0, roll_stiffness=k_s,
+                         rc_height_mm=0.0, loaded_radius_mm=350.0, tyre_roll_stiffness=kt)
+                 for a in ("front", "rear")}
+        out[case] = roll.LoadTransfer(2000.0, 0.5, 722.0, 2800.0, axles).roll_deg_per_g
+        assert out[case] == pytest.approx(by_hand[case], rel=1e-12)
+    assert out["rigid"] == pytest.approx(0.16, abs=0.01)
+    assert out["series"] == pytest.approx(0.99, abs=0.01)
+    assert by_hand["tyres"] < out["series"] < 1.41            # below the thesis' measure
+
+
+# seed 002 Table 6.2, copied from the digest: roll rate deg/s, T_dam N m, c N m/(deg/s)
+TABLE_6_2 = [(0.5, 9, 18), (1, 32, 32), (1.5, 59, 39.3), (3, 147, 49), (5, 298, 59.6),
+             (7.5, 550, 73.3), (10, 855, 85.5), (12.5, 1230, 98.4), (15, 1650, 110)]
+
+
+def test_his_roll_damping_against_seed002_table_6_2():
+    """The HIS roll damping torque is the table's: every row within 15 % (the worst the
+    9 N m at 0.5 deg/s), from 3 deg/s up within 6 %; the digest's own fit 28.8·ω^1.484;
+    the log-log slope between the end rows as the table's (not the orifice law's 2);
+    Eq. 6.8's coefficient column; odd in the rate."""
+    for w, t, c in TABLE_6_2:
+        assert his.roll_damping_torque(w) == pytest.approx(t, rel=0.15 if w < 3 else 0.06)
+        assert his.roll_damping_coefficient(w) == pytest.approx(c, rel=0.15 if w < 3 else 0.06)
+        assert his.roll_damping_torque(w) == pytest.approx(28.8 * w ** 1.484, rel=5e-3)
+    slope = math.log(his.roll_damping_torque(15.0) / his.roll_damping_torque(1.0)) / math.log(15)
+    assert slope == pytest.approx(math.log(1650 / 32) / math.log(15), abs=0.03)   # 1.456
+    assert his.roll_damping_torque(-5.0) == -his.roll_damping_torque(5.0)
+
+
 # -- load transfer: the moment balance --------------------------------------------------
 def test_load_transfer_balances_the_overturning_moment():
     """Sum of (transfer x track) = m g h_cg + m_s g h phi per g (the rolled CG's shift),
@@ -183,6 +279,81 @@ def test_ramp_matches_the_condensed_formula_where_both_are_exact(minicar_ramp):
                 rc_height_mm=d["rc_height_mm"]) for a, (_, d) in minicar_ramp.items()})
     assert res.roll_gradient_deg_per_g == pytest.approx(lt.roll_deg_per_g, rel=1e-3)
     assert res.lltd_front == pytest.approx(lt.lltd_front, rel=1e-3)
+
+
+def _linear_roll(minicar_ramp, unsprung, bar, kt):
+    """The two-axle linear roll model by hand, tyres as vertical springs: body roll to the
+    ground phi = each axle's suspension roll plus its tyres' roll, the tyres carrying the
+    axle's whole transfer moment M_a (elastic E_a + geometric + unsprung G_a), so
+    E_a = K_a (phi - G_a/K_ta) and sum E_a = m_s g h (1 + phi): phi = (m_s g h +
+    sum K_a G_a/K_ta) / (sum K_a - m_s g h). Returns (phi deg/g, DESIGN.md's condensed
+    phi without the G_a/K_ta terms)."""
+    per_rad = 180 / math.pi
+    axles = {}
+    for a, (_, d) in minicar_ramp.items():
+        mr, t = d["spring_mr"], 2 * d["half_track_mm"]
+        kw = springs.wheel_rate(30.0, mr, springs.spring_force_N(175.0 - unsprung, mr),
+                                d["spring_mr_gradient_per_mm"])
+        axles[a] = dict(track_mm=t, unsprung_mass_kg=unsprung, loaded_radius_mm=343.0,
+                        rc_height_mm=d["rc_height_mm"],
+                        roll_stiffness=roll.wheel_pair_roll_stiffness(kw, t)
+                        + (bar if a == "front" else 0.0),
+                        tyre_roll_stiffness=roll.tyre_roll_stiffness(kt, t))
+    lt = roll.LoadTransfer(700.0, 0.5, 350.0, 2350.0, axles)
+    ks = {a: ax["roll_stiffness"] * per_rad for a, ax in axles.items()}
+    kt_r = {a: kt * 1000 * (ax["track_mm"] / 1000) ** 2 / 2 for a, ax in axles.items()}
+    ka = {a: 1 / (1 / ks[a] + 1 / kt_r[a]) for a in axles}
+    G = {a: g * ((lt.m_sf if a == "front" else lt.m_sr) * axles[a]["rc_height_mm"]
+                 + 2 * unsprung * 343.0) / 1000 for a in axles}
+    mgh = lt.m_s * g * lt.arm_mm / 1000
+    phi = (mgh + sum(ka[a] * G[a] / kt_r[a] for a in axles)) / (sum(ka.values()) - mgh)
+    return math.degrees(phi), lt.roll_deg_per_g
+
+
+def test_ramp_with_tyres_against_the_linear_two_axle_model(minicar_ramp):
+    """Tyres of 200 N/mm as vertical springs at the contact points: with no unsprung mass
+    and a near-rigid front bar (small roll, the roll centres stay put) the ramp's body
+    roll is the linear model's by hand, tyre roll included; each tyre's load change is
+    its rate times its deflection; the forces still balance. DESIGN.md's condensed
+    formula, whose tyres roll only under the elastic moment, is below both (the front
+    roll centre's geometric transfer deflects the tyres too)."""
+    ax = {a: RampAxle(c, 30.0, 0.0, 1e5 if a == "front" else 0.0, 200.0)
+          for a, (c, _) in minicar_ramp.items()}
+    res = RollRamp(ax, 700.0, 0.5, 350.0).run(np.linspace(0.0, 0.2, 3))
+    by_hand, condensed = _linear_roll(minicar_ramp, 0.0, 1e5, 200.0)
+    assert res.roll_gradient_deg_per_g == pytest.approx(by_hand, rel=5e-3)
+    assert condensed < 0.9 * res.roll_gradient_deg_per_g
+    for k in res.fz_N:
+        assert res.fz_N[k] - res.fz_N[k][0] == pytest.approx(
+            200.0 * (res.tyre_deflection_mm[k] - res.tyre_deflection_mm[k][0]), rel=1e-7,
+            abs=1e-6)
+    assert sum(res.fz_N.values()) == pytest.approx(np.full(3, 700 * g), rel=1e-8)
+    assert res.fy_N["front"] + res.fy_N["rear"] == pytest.approx(700 * g * res.ay_g,
+                                                                 rel=1e-8, abs=1e-6)
+    # the rigid-tyre ramp on the same car rolls less by the tyres' share
+    rigid = RollRamp({a: RampAxle(c, 30.0, 0.0, 1e5 if a == "front" else 0.0)
+                      for a, (c, _) in minicar_ramp.items()}, 700.0, 0.5, 350.0)
+    assert rigid.run(np.linspace(0.0, 0.2, 3)).roll_gradient_deg_per_g < \
+        0.2 * res.roll_gradient_deg_per_g
+
+
+@pytest.mark.parametrize("unsprung,rel", [(0.0, 3e-3), (18.0, 1e-2)])
+def test_ramp_tyre_share_of_roll_on_the_minicar(minicar_ramp, unsprung, rel):
+    """Seed 001's springs and bar (30 N/mm, 75 N m/deg; without and with its 18 kg
+    wheels): the tyres add the same share of roll in the ramp (tyres against rigid) as in
+    the linear model (series against rigid), about 9 %: the issue's 10-12 % too little
+    roll with rigid tyres. (The wheels' own overturning couple, which the linear model
+    leaves out, moves the share by 0.5 %.)"""
+    def ramp_roll(kt):
+        ax = {a: RampAxle(c, 30.0, unsprung, 75.0 if a == "front" else 0.0, kt)
+              for a, (c, _) in minicar_ramp.items()}
+        return RollRamp(ax, 700.0, 0.5, 350.0).run(np.linspace(0.0, 0.2, 3)) \
+            .roll_gradient_deg_per_g
+    ratio_ramp = ramp_roll(200.0) / ramp_roll(None)
+    by_hand, _ = _linear_roll(minicar_ramp, unsprung, 75.0, 200.0)
+    _, rigid = _linear_roll(minicar_ramp, unsprung, 75.0, 1e12)
+    assert ratio_ramp == pytest.approx(by_hand / rigid, rel=rel)
+    assert 1.07 < ratio_ramp < 1.12
 
 
 # -- exact derivatives of the relations the NLP uses -------------------------------------

@@ -6,13 +6,16 @@ Roll moves both lines' fluid by (A_U + A_D)·x = (2A_p - A_r)·x, heave only by 
 area A_r·x (the chambers' changes cancel but for the rod), so the gas springs stiffen
 roll through (2A_p - A_r)² and heave through A_r² (the digest's §5.3/5.7 derivation,
 re-derived in :func:`mode_stiffness`). Linearised about the static line pressure;
-fluid incompressible, lines rigid. SI inside, study units at the interface. Floats or
+fluid incompressible, lines rigid. The roll damping is seed 002's measured
+characteristic (Table 6.2), not derived from the restrictor's size. SI inside, study units at the interface. Floats or
 CasADi symbols alike.
 """
 
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 from .roll import DEG
 
@@ -74,25 +77,39 @@ def static_force_N(rod_radius_mm, volume_l, precharge_bar, liquid_volume_l,
     return (p - P_ATM) * math.pi * (rod_radius_mm / 1000) ** 2
 
 
-def orifice_pressure_drop(flow_m3_s, orifice_radius_mm, density_kg_m3=850.0,
-                          discharge_coefficient=0.7):
-    """Turbulent orifice law Δp = ρ·Q·|Q| / (2·C_d²·A_o²), Pa."""
-    a_o = math.pi * (orifice_radius_mm / 1000) ** 2
-    return density_kg_m3 * flow_m3_s * abs(flow_m3_s) / (2 * discharge_coefficient ** 2
-                                                        * a_o ** 2)
+#: seed 002 Table 6.2 (Model 2, restrictor radius 1.1 mm, the rear axle of its SUV): the
+#: damping torque at constant roll rates, T_dam = T - T_spring, (deg/s, N·m)
+TABLE_6_2 = ((0.5, 9.0), (1.0, 32.0), (1.5, 59.0), (3.0, 147.0), (5.0, 298.0),
+             (7.5, 550.0), (10.0, 855.0), (12.5, 1230.0), (15.0, 1650.0))
 
 
-def roll_damping_torque(roll_rate_deg_s, piston_radius_mm, rod_radius_mm, orifice_radius_mm,
-                        motion_ratio, track_mm, density_kg_m3=850.0,
-                        discharge_coefficient=0.7):
-    """Roll damping torque of the HIS at a constant roll rate, N·m (seed 002 Table 6.2's
-    test: restrictor in each line, the accumulator at rest).
+def _power_law(table):
+    """Least squares of log T = log c + n·log ω over the table: (c N·m at 1 deg/s, n)."""
+    w, t = (np.log(np.array(c, float)) for c in zip(*table))
+    n, log_c = np.polyfit(w, t, 1)
+    return float(np.exp(log_c)), float(n)
 
-    A roll rate ω moves the cylinders at ±MR·(t/2)·ω, each line's flow is
-    (A_U + A_D)·v, the restrictor's Δp acts on (A_U + A_D) in both cylinders: the axle
-    torque is 2·(A_U + A_D)·Δp·MR·t/2 — progressive, ∝ ω²."""
-    a_u, a_d, _ = areas_m2(piston_radius_mm, rod_radius_mm)
-    v = motion_ratio * track_mm / 2000 * roll_rate_deg_s * DEG
-    q = (a_u + a_d) * v
-    dp = orifice_pressure_drop(q, orifice_radius_mm, density_kg_m3, discharge_coefficient)
-    return 2 * (a_u + a_d) * dp * motion_ratio * track_mm / 2000
+
+#: the table's power law (c, n): T = c·ω^n, ω in deg/s, T in N·m
+SEED002_ROLL_DAMPING = _power_law(TABLE_6_2)
+
+
+def roll_damping_torque(roll_rate_deg_s, coefficient_N_m=SEED002_ROLL_DAMPING[0],
+                        exponent=SEED002_ROLL_DAMPING[1]):
+    """Roll damping torque of an HIS at a constant roll rate, N·m, odd in the rate:
+    T = c·|ω|^n·sign(ω), ω in deg/s.
+
+    The default (c, n) is the least-squares power law of seed 002's Table 6.2 (its
+    Model 2 with the 1.1 mm restrictor: c ≈ 28.8 N·m, n ≈ 1.48; every row within 15 %,
+    the worst 10.3 against 9 N·m at 0.5 deg/s, from 3 deg/s up within 6 %),
+    valid from 0.5 to 15 deg/s. It is that axle's measured characteristic, not a
+    model of its geometry: the thesis withholds the restrictor's loss coefficient, the
+    laminar-turbulent transition and the cylinders' motion ratio, and a turbulent
+    orifice law on its stated sizes gives 17-83 times the table and ∝ ω² where the
+    table goes ∝ ω^1.48. Another HIS needs its own measured (c, n)."""
+    return coefficient_N_m * roll_rate_deg_s * abs(roll_rate_deg_s) ** (exponent - 1)
+
+
+def roll_damping_coefficient(roll_rate_deg_s, **law):
+    """Seed 002 Eq. 6.8: c = T_dam / ω, N·m/(deg/s) (Table 6.2's third column)."""
+    return roll_damping_torque(roll_rate_deg_s, **law) / roll_rate_deg_s

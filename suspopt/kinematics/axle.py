@@ -14,12 +14,12 @@ import pandas as pd
 from .. import __version__
 from ..geometry import HardpointSet
 from .batched import BySize, evaluate
-from .metrics import METRICS, ackermann, axle_roll_centre
+from .metrics import METRICS, ackermann_percentages, axle_roll_centre
 from .reasons import undefined_reasons
 from .solver import CornerSolver
 
 _ack_sym = [ca.SX.sym(n) for n in ("dl", "dr", "t", "L")]
-_ACKERMANN = ca.Function("ackermann", _ack_sym, list(ackermann(*_ack_sym)))
+_ACKERMANN = ca.Function("ackermann", _ack_sym, list(ackermann_percentages(*_ack_sym)))
 _ACKERMANN_N = BySize(lambda n: _ACKERMANN.map("ackermann", "serial", n, [2, 3], []))
 _rc_sym = [ca.SX.sym(n) for n in ("y1", "z1", "h1", "y2", "z2", "h2")]
 _AXLE_RC = ca.Function("axle_rc", _rc_sym, list(axle_roll_centre(*_rc_sym)))
@@ -27,7 +27,12 @@ _AXLE_RC_N = BySize(_AXLE_RC.map)
 
 #: the axle columns of a sweep table, after the corner metrics: name -> (unit, meaning)
 AXLE_METRICS = {
-    "ackermann_pct": ("%", "Ackermann percentage (rows with rack travel)"),
+    "ackermann_pct": ("%", "Ackermann percentage, the ideal outer angle for the actual inner "
+                      "one (rows with rack travel)"),
+    "ackermann_ideal_outer_pct": ("%", "the same as ackermann_pct: actual toe-out over the "
+                                  "ideal outer angle's for the actual inner angle"),
+    "ackermann_ideal_inner_pct": ("%", "Ackermann percentage, the ideal inner angle for the "
+                                  "actual outer one (seed 001's convention)"),
     "turning_circle_m": ("m", "turning-circle diameter, outer front wheel (rows with rack)"),
     "axle_rc_height_mm": ("mm", "axle roll-centre height from both corners' force lines"),
     "axle_rc_lateral_mm": ("mm", "axle roll-centre lateral position (y)"),
@@ -90,9 +95,11 @@ class Axle:
             worst = max(worst, other_sol.max_residual_mm)
         else:                                   # symmetric: the other corner is the mirror
             other = df
-        pct, circle = self.ackermann(df["road_wheel_angle_deg"].to_numpy(),
-                                     -other["road_wheel_angle_deg"].to_numpy())
+        pct, pct_inner, circle = self.ackermann_all(df["road_wheel_angle_deg"].to_numpy(),
+                                                    -other["road_wheel_angle_deg"].to_numpy())
         df["ackermann_pct"] = np.where(r != 0, pct, np.nan)
+        df["ackermann_ideal_outer_pct"] = df["ackermann_pct"]
+        df["ackermann_ideal_inner_pct"] = np.where(r != 0, pct_inner, np.nan)
         df["turning_circle_m"] = np.where(r != 0, circle, np.nan)
         y, h = (a.ravel() for a in evaluate(_AXLE_RC_N(len(df)),
             df["contact_point_y_mm"].to_numpy(), df["contact_point_z_mm"].to_numpy(),
@@ -103,10 +110,16 @@ class Axle:
         design = c.design()
         return SweepResult(c.hp, df, design, worst, undefined_reasons(c.hp, design))
 
-    def ackermann(self, delta_this, delta_other):
-        """Ackermann % and turning circle (m) from this and the other wheel's angles."""
+    def ackermann_all(self, delta_this, delta_other):
+        """(Ackermann % ideal outer, Ackermann % ideal inner, turning circle m) from this
+        and the other wheel's angles (:func:`~.metrics.ackermann_percentages`)."""
         n = len(delta_this)
         track = 2 * float(self.corner.design()["half_track_mm"])
         L = self.corner.hp.vehicle.wheelbase_mm or float("nan")
-        pct, circle = evaluate(_ACKERMANN_N(n), delta_this, delta_other, track, L)
-        return pct.ravel(), circle.ravel()
+        return tuple(a.ravel() for a in evaluate(_ACKERMANN_N(n), delta_this, delta_other,
+                                                 track, L))
+
+    def ackermann(self, delta_this, delta_other):
+        """Ackermann % (ideal outer angle for the actual inner) and turning circle (m)."""
+        pct, _, circle = self.ackermann_all(delta_this, delta_other)
+        return pct, circle

@@ -315,16 +315,32 @@ def axle_roll_centre(y1, z1, h1, y2, z2, h2):
     return y, z - 0.5 * (z1 + z2)
 
 
-def ackermann(delta_left, delta_right, track, wheelbase):
-    """Ackermann percentage and turning-circle diameter from both road-wheel angles.
+def ackermann_percentages(delta_left, delta_right, track, wheelbase):
+    """Both Ackermann percentages and the turning-circle diameter from both road-wheel
+    angles: (ideal outer %, ideal inner %, circle m).
 
-    Angles in deg (same sign for both wheels in a turn), track and wheelbase in mm.
-    Ackermann % = (d_i - d_o) / (d_i - d_o,ideal) with cot d_o,ideal = cot d_i + t/L;
-    turning circle = 2 L / sin d_o (outer front wheel path), in m.
+    Angles in deg (same sign for both wheels in a turn), track and wheelbase in mm; d_i
+    the inner (larger) angle, d_o the outer, pure Ackermann cot d_o - cot d_i = t/L.
+    * ideal outer (``ackermann_pct``, ``ackermann_ideal_outer_pct``): the actual
+      toe-out against the ideal outer angle for the actual inner one,
+      (d_i - d_o) / (d_i - d_o,ideal), cot d_o,ideal = cot d_i + t/L;
+    * ideal inner (``ackermann_ideal_inner_pct``, seed 001's 90 %): against the ideal
+      inner angle for the actual outer one, (d_i - d_o) / (d_i,ideal - d_o),
+      cot d_i,ideal = cot d_o - t/L.
+    Both are 100 % for pure Ackermann and 0 for parallel steer; they differ in between
+    because the ideal toe-out grows with the angle it is built on.
+    Turning circle = 2 L / sin d_o (outer front wheel path), in m.
     """
     di = ca.fmax(ca.fabs(delta_left), ca.fabs(delta_right)) / DEG
     do = ca.fmin(ca.fabs(delta_left), ca.fabs(delta_right)) / DEG
     do_ideal = ca.atan(1.0 / (1.0 / ca.tan(di) + track / wheelbase))
-    pct = 100 * (di - do) / (di - do_ideal)
+    di_ideal = ca.atan2(1.0, 1.0 / ca.tan(do) - track / wheelbase)
     circle = 2 * wheelbase / ca.sin(do) / 1000.0
+    return 100 * (di - do) / (di - do_ideal), 100 * (di - do) / (di_ideal - do), circle
+
+
+def ackermann(delta_left, delta_right, track, wheelbase):
+    """Ackermann percentage (ideal outer angle for the actual inner one: see
+    :func:`ackermann_percentages`) and turning-circle diameter (m)."""
+    pct, _, circle = ackermann_percentages(delta_left, delta_right, track, wheelbase)
     return pct, circle
