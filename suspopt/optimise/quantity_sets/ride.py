@@ -2,9 +2,10 @@
 
 Condensed relations of :mod:`suspopt.dynamics` on the kinematics' motion ratios, roll
 centres, tracks and anti-features; in the NLP they are CasADi expressions of the rates,
-masses and hardpoints. The roll gradient and the LLTD are verified by the quasi-static
-lateral-acceleration ramp on both axles' re-solved kinematics
-(:mod:`suspopt.dynamics.roll_ramp`); the rest by the same relations on the re-solved
+masses and hardpoints. The roll gradient and the LLTD (each axle's suspension roll
+stiffness in series with its tyres') are verified by the quasi-static
+lateral-acceleration ramp on both axles' re-solved kinematics with the tyres as vertical
+springs (:mod:`suspopt.dynamics.roll_ramp`); the rest by the same relations on the re-solved
 kinematics of the written files.
 """
 
