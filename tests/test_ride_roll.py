@@ -420,6 +420,24 @@ def test_minicar_rates_optimum_by_closed_form(rates_run):
     assert 1.15 <= ratio["verified"] < ratio["predicted"]           # the 2-DOF body modes
 
 
+def test_minicar_rates_roll_gradient_through_the_tyres(rates_run):
+    """The optimum's unladen roll gradient (the NLP's) is DESIGN.md's formula by hand on
+    the reported suspension and tyre roll stiffnesses (k_t·t²/2 of 200 N/mm on 1.3 m)
+    and roll centres: the tyres in series."""
+    _, doc = rates_run
+    q = doc["quantities"]
+    kt = 200e3 * 1.3 ** 2 / 2 * math.pi / 180
+    assert q["front.tyre_roll_stiffness_N_m_per_deg"] == pytest.approx(kt, rel=1e-9)
+    assert q["rear.tyre_roll_stiffness_N_m_per_deg"] == pytest.approx(kt, rel=1e-9)
+    ref = _design_roll_gradient(625.0, 0.5, 350.0, 2350.0, 18.0, 343.0,
+                                (q["front.rc_height_mm"], q["rear.rc_height_mm"]),
+                                (q["front.roll_stiffness_N_m_per_deg"],
+                                 q["rear.roll_stiffness_N_m_per_deg"]), (kt, kt))
+    t = next(t for t in doc["targets"] if t["name"] == "roll_gradient_deg_per_g@unladen")
+    assert t["predicted"] == pytest.approx(ref, rel=1e-9)
+    assert t["verified"] <= 3.0
+
+
 BAD = [
     ("mass needed", lambda s: s.replace("unsprung_mass_kg = 18.0\n", "", 1),
      r"front\.added_deflection_mm@laden needs axle\.front\.unsprung_mass_kg"),
