@@ -7,8 +7,8 @@ area A_r·x (the chambers' changes cancel but for the rod), so the gas springs s
 roll through (2A_p - A_r)² and heave through A_r² (the digest's §5.3/5.7 derivation,
 re-derived in :func:`mode_stiffness`). Linearised about the static line pressure;
 fluid incompressible, lines rigid. The roll damping is seed 002's measured
-characteristic (Table 6.2), not derived from the restrictor's size. SI inside, study units at the interface. Floats or
-CasADi symbols alike.
+characteristic (Table 6.2), not derived from the restrictor's size. SI inside, study
+units at the interface. Floats or CasADi symbols alike.
 """
 
 from __future__ import annotations

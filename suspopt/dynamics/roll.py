@@ -3,8 +3,9 @@ load transfer (LLTD), pitch gradients with the anti-features of the kinematics.
 
 Linear, small-angle (DESIGN.md's ``roll_gradient_deg_per_g``): each axle's suspension
 roll stiffness (springs + bar + HIS) in series with its tyres' (tyre rate·t²/2), the
-tyres' roll of the elastic moment only; floats or CasADi symbols alike. Lengths in mm at the interface, stiffnesses in N·m/deg
-at the interface (N·m/rad inside), masses in kg. Results per g of acceleration.
+tyres' roll of the elastic moment only; floats or CasADi symbols alike. Lengths in mm
+at the interface, stiffnesses in N·m/deg at the interface (N·m/rad inside), masses in
+kg. Results per g of acceleration.
 """
 
 from __future__ import annotations
