@@ -29,15 +29,32 @@ from __future__ import annotations
 import math
 
 import casadi as ca
+import numpy as np
 
+from ..errors import InputError
 from .strut import strut_frame
 
 RAD = math.pi / 180.0
 
 
+def _given(**args) -> None:
+    """Numeric arguments (floats, arrays, CasADi numbers) must be finite: a missing value
+    (None, NaN) is an InputError naming it. Symbols pass."""
+    for name, v in args.items():
+        if isinstance(v, (ca.SX, ca.MX)):
+            continue
+        if v is None:
+            raise InputError("missing: the spring-axis geometry needs it", key=name)
+        a = np.asarray(v.full() if isinstance(v, ca.DM) else v, float)
+        if not np.all(np.isfinite(a)):
+            raise InputError(f"not a finite number ({a.ravel().tolist()})", key=name)
+
+
 def inclined_spring_seats(strut_top, strut_lower, side_sign, beta_deg, offset_mm,
                           seat_distance_mm):
     """(spring_upper, spring_lower) positions (mm) for an inclination (deg) and offset."""
+    _given(strut_top=strut_top, strut_lower=strut_lower, beta_deg=beta_deg,
+           offset_mm=offset_mm, seat_distance_mm=seat_distance_mm)
     u, e1, _ = strut_frame(strut_top, strut_lower, side_sign)
     upper = strut_top + offset_mm * e1
     b = beta_deg * RAD
@@ -48,6 +65,8 @@ def spring_axis_angles(strut_top, strut_lower, spring_upper, spring_lower, side_
     """(beta_deg, offset_mm, out_of_plane_deg) of given seats, the inverse of
     :func:`inclined_spring_seats`: beta in the front-view plane, the upper seat's offset
     along the outboard normal, and the axis' lean out of that plane (about fore-aft)."""
+    _given(strut_top=strut_top, strut_lower=strut_lower, spring_upper=spring_upper,
+           spring_lower=spring_lower)
     u, e1, e2 = strut_frame(strut_top, strut_lower, side_sign)
     d = spring_lower - spring_upper
     beta = ca.atan2(ca.dot(d, e1), -ca.dot(d, u)) / RAD
@@ -67,6 +86,10 @@ def spring_clearance(strut_top, strut_lower, spring_upper, spring_lower, side_si
     ends of their overlap: ``(at the lower seat, at the rod guide)``; negative = clash.
     The guide level is ``guide_below_top_mm`` down the strut axis from the top mount
     (clipped to the spring's length)."""
+    _given(strut_top=strut_top, strut_lower=strut_lower, spring_upper=spring_upper,
+           spring_lower=spring_lower, spring_inner_diameter_mm=spring_inner_diameter_mm,
+           damper_body_diameter_mm=damper_body_diameter_mm,
+           guide_below_top_mm=guide_below_top_mm)
     u, _, _ = strut_frame(strut_top, strut_lower, side_sign)
     room = 0.5 * (spring_inner_diameter_mm - damper_body_diameter_mm)
     d = spring_lower - spring_upper

@@ -15,6 +15,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
+from ..errors import InputError
 from ..kinematics.batched import evaluate
 from ..kinematics.compiled import compiled
 from ..kinematics.metrics import design_values
@@ -56,13 +57,15 @@ def smooth_norm(v, eps=SIDE_LOAD_EPS_N):
     return ca.sqrt(ca.sumsqr(v) + eps ** 2)
 
 
-def strut_function(model, outputs=tuple(OUTPUTS)) -> ca.Function:
+def strut_function(model, outputs=tuple(OUTPUTS), mirror: bool = False) -> ca.Function:
     """``f(q, z, p, a)`` -> the named :data:`OUTPUTS` (a column), for kinematic model
     ``model`` (a MacPherson corner). ``a`` holds :data:`CASE_INPUTS` (accelerations in
     g, vehicle mass kg, static front share, unsprung corner mass kg), then
-    :data:`ROD_INPUTS` (mm, mm, -) if a rod output is asked for."""
+    :data:`ROD_INPUTS` (mm, mm, -) if a rod output is asked for. ``mirror``: the load
+    case's lateral acceleration is applied reversed (the turn the other way)."""
     if model.kind != "macpherson":
-        raise ValueError("the strut balance needs a MacPherson corner")
+        raise InputError("the strut balance needs a MacPherson corner",
+                         key="suspension.type")
     rod = any(o in ROD_OUTPUTS for o in outputs)
     na = len(CASE_INPUTS) + (len(ROD_INPUTS) if rod else 0)
     q, z = ca.SX.sym("q", 6), ca.SX.sym("z")
@@ -72,9 +75,10 @@ def strut_function(model, outputs=tuple(OUTPUTS)) -> ca.Function:
     pts = corner_positions(model, q, p)
     _, half_track = design_values(P, V["loaded_radius_mm"], s)
     o = model.options
+    ay = -a[1] if mirror else a[1]
     F_cp, F_wc, Fz = corner_forces(
-        a[0], a[1], a[2], a[3], a[4], V["cg_height_mm"], V["wheelbase_mm"],
-        2 * half_track, V["brake_front_fraction"], V["drive_front_fraction"], a[5], s,
+        a[0], ay, a[2], a[3], a[4], V["cg_height_mm"], V["wheelbase_mm"], 2 * half_track,
+        V["brake_front_fraction"], V["drive_front_fraction"], a[5], s,
         front=o.axle == "front", brakes_inboard=o.brakes == "inboard")
     b = strut_balance(pts, F_cp, F_wc, s)
     side = smooth_norm(b["rod_top"])
@@ -99,22 +103,84 @@ def strut_function(model, outputs=tuple(OUTPUTS)) -> ca.Function:
         val["guide_reaction_N"] = ca.if_else(ok, -R_A, nan)
         val["piston_reaction_N"] = ca.if_else(ok, R_B, nan)
         val["friction_N"] = ca.if_else(ok, rod_friction(side, l1, l2, a[8]), nan)
-    return ca.Function("strut_loads", [q, z, p, a], [ca.vertcat(*(val[k] for k in outputs))],
-                       ["q", "z", "p", "a"], ["out"], {"cse": True})
+    return ca.Function("strut_loads_mirrored" if mirror else "strut_loads", [q, z, p, a],
+                       [ca.vertcat(*(val[k] for k in outputs))], ["q", "z", "p", "a"],
+                       ["out"], {"cse": True})
 
 
 _COMPILED: dict = {}      # (model options, outputs)[, n] -> compiled strut function[, mapped]
+#: a load case's entries when not given (as in a study's [[load_cases]])
+CASE_DEFAULTS = {"ax_g": 0.0, "ay_g": 0.0, "vertical_factor": 1.0}
+
+
+def _number(table: dict, key: str, where: str, file=None) -> float:
+    """``table[key]`` as a finite float, or an InputError naming ``where.key``."""
+    if key not in table or table[key] is None:
+        raise InputError("missing: the strut loads need it", file=file, key=f"{where}.{key}")
+    try:
+        v = float(table[key])
+    except (TypeError, ValueError):
+        raise InputError(f"{table[key]!r} is not a number", file=file,
+                         key=f"{where}.{key}") from None
+    if not np.isfinite(v):
+        raise InputError(f"{v} is not a finite number", file=file, key=f"{where}.{key}")
+    return v
+
+
+def checked_inputs(hp, cases: dict, vehicle: dict, rod: dict | None = None):
+    """The inputs of :func:`side_load_table` as numbers, every one checked: a missing or
+    non-finite value (the hardpoint set's CG height or wheelbase, a vehicle or rod entry,
+    a case's acceleration) is an :class:`InputError` naming it, never NaN loads.
+    Returns ``(case rows, vehicle row, rod row)``."""
+    if hp.type != "macpherson":
+        raise InputError(f"the strut loads need a MacPherson corner (this is a {hp.type})",
+                         file=hp.file, key="suspension.type")
+    for k in ("cg_height_mm", "wheelbase_mm"):
+        _number(hp.vehicle.model_dump(), k, "vehicle", hp.file)
+    if not cases:
+        raise InputError("no load cases given", key="cases")
+    rows = {}
+    for name, c in cases.items():
+        c = {**CASE_DEFAULTS, **c}
+        unknown = sorted(set(c) - set(CASE_DEFAULTS))
+        if unknown:
+            raise InputError(f"unknown entry {unknown[0]!r} (a case has "
+                             f"{', '.join(CASE_DEFAULTS)})", key=f"cases.{name}")
+        rows[name] = [_number(c, k, f"cases.{name}") for k in CASE_INPUTS[:3]]
+    veh = [_number(vehicle, k, "vehicle") for k in CASE_INPUTS[3:]]
+    r = [_number(rod, k, "rod") for k in ROD_INPUTS] if rod is not None else []
+    return rows, veh, r
+
+
+def both_directions(cases: dict, side_sign: int = 1) -> dict:
+    """The load cases with each one of ``ay_g`` != 0 applied as given and mirrored, named
+    ``<case>.inner`` and ``<case>.outer`` for a corner on ``side_sign`` (+1 left: a
+    left-hand turn, ``ay_g`` > 0, makes it the inner wheel); the others unchanged."""
+    out = {}
+    for name, c in cases.items():
+        c = {**CASE_DEFAULTS, **c}
+        ay = c["ay_g"]
+        if ay == 0:
+            out[name] = c
+            continue
+        inner = abs(ay) if side_sign > 0 else -abs(ay)
+        out[f"{name}.inner"] = {**c, "ay_g": inner}
+        out[f"{name}.outer"] = {**c, "ay_g": -inner}
+    return out
 
 
 def side_load_table(hp, cases: dict, vehicle: dict, travel_mm, rod: dict | None = None,
                     outputs=None) -> pd.DataFrame:
     """Strut loads per load case over wheel travel: one row per (case, travel).
 
-    ``cases``: name -> {"ax_g", "ay_g", "vertical_factor"}; ``vehicle``: {"mass_kg",
+    ``cases``: name -> {"ax_g", "ay_g", "vertical_factor"} (defaults 0, 0, 1; each case
+    as given: :func:`both_directions` adds the mirrored turn); ``vehicle``: {"mass_kg",
     "front_fraction", "unsprung_mass_kg"} (the CG height and wheelbase are the hardpoint
     set's); ``rod``: {"guide_below_top_mm", "guide_spacing_mm", "friction_coefficient"}
-    for the guide/piston reactions and friction. Poses from the continuation solver;
-    every (case, travel) pair in one mapped call."""
+    for the guide/piston reactions and friction. A missing input is an InputError naming
+    it (:func:`checked_inputs`). Poses from the continuation solver; every (case, travel)
+    pair in one mapped call."""
+    case_rows, veh, rod_row = checked_inputs(hp, cases, vehicle, rod)
     outputs = tuple(outputs or (o for o in OUTPUTS if rod is not None or o not in ROD_OUTPUTS))
     solver = CornerSolver(hp)
     z = np.asarray(travel_mm, float).ravel()
@@ -127,8 +193,7 @@ def side_load_table(hp, cases: dict, vehicle: dict, travel_mm, rod: dict | None 
     if (key, n) not in _COMPILED:
         _COMPILED[key, n] = f.map(n)
     names = list(cases)
-    rows = [[cases[c][k] for k in CASE_INPUTS[:3]] + [vehicle[k] for k in CASE_INPUTS[3:]]
-            + ([rod[k] for k in ROD_INPUTS] if rod is not None else []) for c in names]
+    rows = [case_rows[c] + veh + rod_row for c in names]
     A = np.repeat(np.array(rows, float).T, z.size, axis=1)
     out, = evaluate(_COMPILED[key, n], np.tile(q, len(names)), np.tile(z, len(names)),
                     solver.p, A)
@@ -149,6 +214,12 @@ def inclination_sweep(hp, cases: dict, vehicle: dict, betas_deg=range(-20, 21),
     coil/damper clearance too. One row per (inclination, case, travel)."""
     from .spring_axis import inclined_spring_seats, spring_clearance
 
+    checked_inputs(hp, cases, vehicle)               # before any solve
+    offset_mm = _number({"offset_mm": offset_mm}, "offset_mm", "inclination_sweep")
+    if clearance is not None:
+        clearance = {k: _number(clearance, k, "clearance") for k in
+                     ("spring_inner_diameter_mm", "damper_body_diameter_mm",
+                      "guide_below_top_mm")}
     P = hp.points
     top, low = ca.DM(P["strut_top"]), ca.DM(P["strut_lower"])
     length = float(np.linalg.norm(P["spring_lower"] - P["spring_upper"]))
