@@ -1,6 +1,7 @@
 """The strut side-load study end to end: seed 003's front strut, its side load minimised
-by the spring axis; the verification re-checked with an independent numpy balance on
-the written file; bad [strut] inputs refused in one line."""
+by the spring axis over every load case and both turn directions; the verification
+re-checked with an independent numpy balance on the written file; bad [strut] inputs
+refused in one line."""
 
 import json
 import math
@@ -20,6 +21,11 @@ STUDY = ROOT / "studies" / "sedan_macpherson_sideload.toml"
 TEXT = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
 CASES = {"static": (0.0, 0.0, 1.0), "braking": (-0.8, 0.0, 1.0), "cornering": (0.0, 0.7, 1.0),
          "brake_in_turn": (-0.5, 0.5, 1.0), "bump": (0.0, 0.0, 2.0)}
+# every case the way the left corner meets it: a turn's inner and outer wheel apart
+PARTS = {"static": (0.0, 0.0, 1.0), "braking": (-0.8, 0.0, 1.0),
+         "cornering.inner": (0.0, 0.7, 1.0), "cornering.outer": (0.0, -0.7, 1.0),
+         "brake_in_turn.inner": (-0.5, 0.5, 1.0), "brake_in_turn.outer": (-0.5, -0.5, 1.0),
+         "bump": (0.0, 0.0, 2.0)}
 
 
 @pytest.fixture(scope="module")
@@ -28,14 +34,15 @@ def run(example_run):
     return code, doc, load_hardpoints(out / doc["hardpoint_files"]["front"])
 
 
-def side_loads(hp, z):
-    """|F_D| per load case (rows) and travel (columns): numpy balance, solver poses."""
+def side_loads(hp, z, cases=PARTS):
+    """|F_D| per load case and direction (rows) and travel (columns): numpy balance,
+    solver poses."""
     hp = hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": 550.0}))
     s = CornerSolver(hp)
     sol = s.solve(z)
     half_track = abs(_points_np(hp, s, np.zeros(6))["contact_point"][1])
-    out = np.zeros((len(CASES), len(z)))
-    for i, (ax, ay, n) in enumerate(CASES.values()):
+    out = np.zeros((len(cases), len(z)))
+    for i, (ax, ay, n) in enumerate(cases.values()):
         Fc, Fw, _ = (np.array(v).ravel() for v in corner_forces(
             ax, ay, n, 1849.22, 0.55, 550.0, 2720.43, 2 * half_track, 0.70, 1.0, 49.5,
             1.0, True))
@@ -53,13 +60,18 @@ def test_side_load_study_meets_its_targets_and_the_balance_confirms(run):
     t = {t["name"]: t for t in doc["targets"]}
     z = np.linspace(-30.0, 30.0, 61)                        # the verification's stations
     opt = side_loads(hp, z)
+    # the largest over the cases, both turn directions and the travel
     assert t["front.strut_side_load_N"]["verified"] == pytest.approx(opt.max(), abs=0.02)
-    for i, c in enumerate(CASES):
-        assert doc["quantities"][f"front.strut_side_load_N.{c}"] == pytest.approx(
-            opt[i, 30], abs=0.02)
+    assert t["front.strut_side_load_N"]["predicted"] == pytest.approx(opt.max(), abs=0.02)
+    q = doc["quantities"]
+    for i, c in enumerate(PARTS):
+        assert q[f"front.strut_side_load_N.{c}"] == pytest.approx(opt[i, 30], abs=0.02)
         # rod guide 150 mm below the top mount, piston 120 mm below it, mu = 0.1
-        assert doc["quantities"][f"front.strut_friction_N.{c}"] == pytest.approx(
+        assert q[f"front.strut_friction_N.{c}"] == pytest.approx(
             0.1 * opt[i, 30] * (2 * 150.0 + 120.0) / 120.0, rel=1e-6)
+    for c in ("cornering", "brake_in_turn"):         # a case: the larger direction
+        assert q[f"front.strut_side_load_N.{c}"] == max(
+            q[f"front.strut_side_load_N.{c}.{d}"] for d in ("inner", "outer"))
     # the coaxial spring of the start: the largest side load falls by several hundred N
     src = load_hardpoints(ROOT / "hardpoints" / "sedan_macpherson_front.toml")
     P = src.points
@@ -91,8 +103,9 @@ def test_written_spring_seats_are_the_optimised_inclination_and_offset(run):
 def test_the_strut_quantities_are_listed_per_case(capsys):
     assert main(["check", str(STUDY), "--quantities"]) == 0
     out = capsys.readouterr().out
-    for c in CASES:
+    for c in PARTS:
         assert f"front.strut_side_load_N.{c}" in out and f"front.strut_friction_N.{c}" in out
+    assert "front.strut_side_load_N.static.inner" not in out      # no turn, one direction
     assert "front.strut_friction_N" in out and "front.spring_clearance_mm" in out
 
 
@@ -189,10 +202,12 @@ minimise = 1.0
     assert doc["targets"][0]["verified"] == pytest.approx(0.1, abs=0.01)   # sqrt(0 + eps^2)
 
 
-def test_another_load_state_in_the_nlp_and_the_verification(tmp_path):
-    """Side loads at two load states (their masses, shares and CG heights) in one NLP:
-    the NLP's values at its start (the baseline) equal the verification's, and both the
-    numpy balance with that state's data, at the design position and at 20 mm bump."""
+def test_every_load_state_and_both_directions_in_the_nlp_and_the_verification(tmp_path):
+    """Side loads at two load states (their masses, shares and CG heights) and both turn
+    directions in one NLP: a name without @state is the largest over both states, a case
+    with ay_g the larger of its inner and outer wheel (the right-hand turn for this left
+    corner: its tyre then carries more). The NLP's values at its start (the baseline)
+    and the verification's (the separate bodies) both equal the numpy balance."""
     hp_file = ROOT / "hardpoints" / "sedan_macpherson_front.toml"
     f = tmp_path / "states.toml"
     f.write_text(f'''[study]
@@ -225,26 +240,50 @@ max = 1e5
 [[targets]]
 quantity = "front.strut_side_load_N.braking"
 max = 1e5
+[[targets]]
+quantity = "front.strut_side_load_N.cornering.outer@laden"
+max = 1e5
+[[targets]]
+quantity = "front.strut_side_load_N.cornering.inner@laden"
+max = 1e5
+[[targets]]
+quantity = "front.strut_side_load_N"
+max = 1e5
 ''')
     assert main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     doc = json.loads((tmp_path / "out" / "results.json").read_text())
     t = {t["name"]: t for t in doc["targets"]}
     hp = load_hardpoints(hp_file)
-    for name, (mass, ff, cg), zs, cases in (
-            ("front.strut_side_load_N@unladen", (1600.0, 0.60, 520.0), [0.0, 20.0],
-             [(-0.8, 0.0), (0.0, 0.7)]),
-            ("front.strut_side_load_N.braking", (1849.22, 0.55, 550.0), [0.0],
-             [(-0.8, 0.0)])):
+    states = {"laden": (1849.22, 0.55, 550.0), "unladen": (1600.0, 0.60, 520.0)}
+    both = [(-0.8, 0.0), (0.0, 0.7), (0.0, -0.7)]
+    fz = {}
+
+    def ref(state, zs, cases):
+        mass, ff, cg = states[state]
         h = hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": cg}))
         s = CornerSolver(h)
         sol = s.solve(np.array(zs))
         half_track = abs(_points_np(h, s, np.zeros(6))["contact_point"][1])
-        ref = []
+        out = []
         for ax, ay in cases:
-            Fc, Fw, _ = (np.array(v).ravel() for v in corner_forces(
+            Fc, Fw, Fz = (np.array(v).ravel() for v in corner_forces(
                 ax, ay, 1.0, mass, ff, cg, 2720.43, 2 * half_track, 0.70, 1.0, 49.5, 1.0,
                 True))
-            ref += [np.linalg.norm(_reference_balance(_points_np(h, s, sol.q[:, k]), Fc, Fw,
+            fz[state, ay] = float(Fz[0])
+            out += [np.linalg.norm(_reference_balance(_points_np(h, s, sol.q[:, k]), Fc, Fw,
                                                       1.0)["rod_top"]) for k in range(len(zs))]
-        assert t[name]["predicted"] == pytest.approx(max(ref), abs=1e-4)   # eps^2 / 2F
-        assert t[name]["verified"] == pytest.approx(max(ref), abs=1e-4)
+        return max(out)
+
+    expect = {
+        "front.strut_side_load_N@unladen": ref("unladen", [0.0, 20.0], both),
+        "front.strut_side_load_N.braking": max(ref(s, [0.0], [(-0.8, 0.0)]) for s in states),
+        "front.strut_side_load_N.cornering.outer@laden": ref("laden", [0.0], [(0.0, -0.7)]),
+        "front.strut_side_load_N.cornering.inner@laden": ref("laden", [0.0], [(0.0, 0.7)]),
+        "front.strut_side_load_N": max(ref(s, [0.0], both) for s in states)}
+    assert fz["laden", -0.7] > fz["laden", 0.7]                 # outer: the loaded tyre
+    for name, v in expect.items():
+        assert t[name]["predicted"] == pytest.approx(v, abs=1e-4), name   # eps^2 / 2F
+        assert t[name]["verified"] == pytest.approx(v, abs=1e-4), name
+    # the unladen braking is not the laden one: the name without @ took the larger
+    assert ref("unladen", [0.0], [(-0.8, 0.0)]) != pytest.approx(ref("laden", [0.0],
+                                                                     [(-0.8, 0.0)]))

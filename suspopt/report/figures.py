@@ -8,6 +8,7 @@ grey dashed, optimised blue solid (:mod:`.style`), target bands shaded green.
 from __future__ import annotations
 
 import math
+from itertools import cycle
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -257,7 +258,7 @@ def strut_travel(s: dict) -> Figure:
     fig = _fig(3.4)
     ax = fig.subplots()
     _layout(fig, 1, 1, left=0.75)
-    for c, col in zip(s["cases"], CASE_COLOURS):
+    for c, col in zip(s["cases"], cycle(CASE_COLOURS)):
         for d in ("baseline", "optimised"):
             st = DESIGNS_STYLE[d]
             ax.plot(s["travel_mm"], s["side_load_N"][d][c], color=col, ls=st["ls"],
@@ -272,7 +273,7 @@ def strut_inclination(s: dict) -> Figure:
     ax = fig.subplots()
     _layout(fig, 1, 1, left=0.75)
     inc = s["inclination"]
-    for c, col in zip(s["cases"], CASE_COLOURS):
+    for c, col in zip(s["cases"], cycle(CASE_COLOURS)):
         ax.plot(inc["deg"], inc["side_load_N"][c], color=col, lw=1.4, label=c)
     if inc.get("design_deg") is not None:
         ax.axvline(inc["design_deg"], color=DESIGNS_STYLE["optimised"]["color"], lw=0.9,

@@ -20,7 +20,7 @@ import numpy as np
 from ..dynamics import brake_balance as bb
 from ..dynamics import full_car
 from ..dynamics.comfort import comfort_label
-from ..dynamics.strut_loads import inclination_sweep
+from ..dynamics.strut_loads import both_directions, inclination_sweep
 from ..errors import KinematicsError, SuspoptError
 from ..geometry.layouts import layout
 from ..kinematics.axle import Axle
@@ -31,7 +31,7 @@ from ..optimise.quantity_sets import adjuster as q_adjuster
 from ..optimise.quantity_sets import braking as q_braking
 from ..optimise.quantity_sets import comfort as q_comfort
 from ..optimise.quantity_sets import ride as q_ride
-from ..optimise.quantity_sets.strut import load_cases
+from ..optimise.quantity_sets.strut import case_names, load_cases
 
 REPORT_DATA = "report_data.json"
 FORMAT = 1
@@ -258,7 +258,9 @@ def _braking(ctxs, vals, problem) -> dict:
 
 # -- strut -------------------------------------------------------------------------------
 def _strut(axle, ctxs, vals, hps, problem) -> dict:
-    cases = load_cases(vals["optimised"])
+    # a case with a lateral acceleration as its inner and its outer wheel
+    names = case_names(vals["optimised"])
+    cases = [c for c in names if f"{c}.inner" not in names]
     axles, states = tuple(problem.axles), problem.states
     # over the side-load targets' travel when there are any (their worst case is then
     # the table's), else +-TRAVEL_MM
@@ -280,8 +282,9 @@ def _strut(axle, ctxs, vals, hps, problem) -> dict:
                 out["travel_mm"] = _arr(zs * 0.5)
     s0 = problem.states[0]
     v = vals["optimised"]
-    spec = {c: {k: v[f"load_cases.{c}.{k}"] for k in ("ax_g", "ay_g", "vertical_factor")}
-            for c in cases}
+    spec = both_directions({c: {k: v[f"load_cases.{c}.{k}"] for k in
+                                ("ax_g", "ay_g", "vertical_factor")}
+                            for c in load_cases(v)}, problem.axles[axle].hardpoints.side_sign)
     veh = {"mass_kg": v[f"load_states.{s0}.mass_kg"],
            "front_fraction": v[f"load_states.{s0}.front_fraction"],
            "unsprung_mass_kg": v[f"axle.{axle}.unsprung_mass_kg"]}
