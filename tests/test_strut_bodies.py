@@ -20,8 +20,8 @@ from suspopt.kinematics import CornerSolver
 B, D, SL = np.array([0.0, 700.0, 175.0]), np.array([0.0, 580.0, 755.0]), \
     np.array([0.0, 600.0, 290.0])
 U = (D - SL) / np.linalg.norm(D - SL)
-PLANAR = {"lca_front": np.array([200.0, 400.0, 175.0]), "lca_rear": np.array([-200.0, 400.0, 175.0]),
-          "lca_outer": B, "tierod_outer": np.array([-150.0, 690.0, 300.0]),
+PLANAR = {"lca_front": np.array([200.0, 400.0, 175.0]),
+          "lca_rear": np.array([-200.0, 400.0, 175.0]), "lca_outer": B, "tierod_outer": np.array([-150.0, 690.0, 300.0]),
           "tierod_inner": np.array([-150.0, 400.0, 300.0]), "strut_top": D, "strut_lower": SL,
           "spring_upper": D, "spring_lower": D - 290.0 * U,            # coaxial
           "wheel_center": np.array([0.0, 776.0, 340.0]),

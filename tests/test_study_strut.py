@@ -199,7 +199,9 @@ minimise = 1.0
     hp = load_hardpoints(tmp_path / "out" / doc["hardpoint_files"]["front"])
     assert abs(hp["spring_lower"][1] - 590.0) > 50.0           # it had to move
     assert side_loads(hp, np.array([0.0]))[0, 0] < 0.05          # numpy: |F_D| ~ 0
-    assert doc["targets"][0]["verified"] == pytest.approx(0.1, abs=0.01)   # sqrt(0 + eps^2)
+    # the NLP's smoothed magnitude sqrt(|F|^2 + eps^2) ~ eps; the bodies' exact |F| ~ 0
+    assert doc["targets"][0]["predicted"] == pytest.approx(0.1, abs=0.01)
+    assert doc["targets"][0]["verified"] < 0.05
 
 
 def test_every_load_state_and_both_directions_in_the_nlp_and_the_verification(tmp_path):
@@ -287,3 +289,35 @@ max = 1e5
     # the unladen braking is not the laden one: the name without @ took the larger
     assert ref("unladen", [0.0], [(-0.8, 0.0)]) != pytest.approx(ref("laden", [0.0],
                                                                      [(-0.8, 0.0)]))
+
+
+def test_the_verification_is_not_the_condensed_balance(tmp_path, monkeypatch):
+    """The side load's verification solves the separate bodies: with the condensed
+    balance and every station function made to fail, it still answers, and with the
+    numpy balance's values (both turn directions, the largest over the travel)."""
+    import suspopt.dynamics.strut as strut
+    import suspopt.dynamics.strut_loads as strut_loads
+    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.quantities import resolve
+    from suspopt.study.loader import load_study
+
+    f = tmp_path / "study.toml"
+    f.write_text(TEXT)
+    problem = load_study(f).problem()
+    vals = problem.values()
+    hps = {a: am.hardpoints_at(vals, problem.states[0]) for a, am in problem.axles.items()}
+
+    def refused(*a, **k):
+        raise AssertionError("the verification called the condensed model")
+    monkeypatch.setattr(strut, "strut_balance", refused)
+    monkeypatch.setattr(strut_loads, "strut_balance", refused)
+    monkeypatch.setattr(NumericContext, "station", refused)
+    ctx = NumericContext(problem, vals, hps)
+    z = np.array([-30.0, 0.0, 30.0])
+    ref = side_loads(hps["front"], z)
+    axles = tuple(problem.axles)
+    got = resolve("front.strut_side_load_N", axles, problem.states).verify(ctx, z)
+    assert np.allclose(got, ref.max(axis=0), rtol=1e-9)
+    for i, c in enumerate(PARTS):
+        v = resolve(f"front.strut_side_load_N.{c}", axles, problem.states).verify(ctx, z)
+        assert np.allclose(v, ref[i], rtol=1e-9), c
