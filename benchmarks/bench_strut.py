@@ -6,7 +6,9 @@ Both start from the same knuckle poses (suspopt's continuation solver, timed apa
 then suspopt evaluates every (case, travel) pair in one mapped call of the compiled
 strut function (points, loads, 6x6 solve, side load), and the baseline loops over the
 pairs in Python: numpy knuckle transform, contact point, corner loads and a
-``numpy.linalg.solve`` of the same six equations. The side loads are compared.
+``numpy.linalg.solve`` of the same six equations. The side loads are compared. Then
+the verification's model (``strut_bodies.body_loads``: the separate bodies, 23 joint
+reactions by least squares per point) on the same poses, for its cost and agreement.
 
 Run: python benchmarks/bench_strut.py
 """
@@ -19,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from suspopt.dynamics.corner_loads import G
+from suspopt.dynamics.strut_bodies import body_loads
 from suspopt.dynamics.strut_loads import side_load_table
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.solver import CornerSolver
@@ -118,6 +121,11 @@ def main():
     print(f"  ratio baseline / suspopt:                 {t_np / t_ours:8.1f}x")
     print(f"  largest difference: {np.abs(ours - ref).max():.2e} N "
           f"(suspopt smooths |F| by sqrt(|F|^2 + 0.1^2))")
+    rows = [dict(c, **VEHICLE) for c in CASES.values()]
+    t_bodies = best(lambda: body_loads(solver, q, rows), 3)
+    bodies = body_loads(solver, q, rows)["side_load_N"]
+    print(f"  verification (separate bodies, lstsq):    {1e3 * t_bodies:8.2f} ms, "
+          f"largest difference from the numpy baseline {np.abs(bodies - ref).max():.2e} N")
 
 
 if __name__ == "__main__":

@@ -23,8 +23,9 @@ own (six equations each, moments about the origin, N and N m):
 free to spin about their own axes, so their moment about the axis is identically zero)
 and one combination of unknowns is free (the rigid pivots' axial split, which the
 bushings' axial rates decide): the system is solved by least squares with its minimum
-norm, which splits the axial load equally, as the condensed model does; the residual
-and the rank are returned so that a caller can see the solution is exact. Nothing of
+norm (an SVD pseudo-inverse per position, shared by the load cases), which splits the
+axial load equally, as the condensed model does; the residual and the rank are
+returned so that a caller can see the solution is exact. Nothing of
 :mod:`.strut` is used: no condensation of the arm into a two-component force, no
 two-force assumption for the tie rod, the rod's guide and piston reactions solved as
 unknowns rather than from the beam formula.
@@ -51,10 +52,15 @@ def _unit(v):
     return v / np.linalg.norm(v)
 
 
+def _skew(r):
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
 def _cols(force, at):
-    """The wrench (6) of a unit force at a point, per unknown component (6 x k)."""
-    force = np.atleast_2d(force)
-    return np.vstack([force.T, np.cross(at, force).T / MOMENT_SCALE_MM])
+    """The wrench (6) of a unit force at a point, per unknown component (6 x k): the
+    force's columns over their moments ``at x f`` (a cross product as a skew matrix)."""
+    F = np.atleast_2d(force).T
+    return np.vstack([F, _skew(at) @ F / MOMENT_SCALE_MM])
 
 
 def contact_point(wheel_center, spindle, loaded_radius_mm):
@@ -64,26 +70,17 @@ def contact_point(wheel_center, spindle, loaded_radius_mm):
     return wheel_center + loaded_radius_mm * down
 
 
-def solve_bodies(pts: dict, F_cp, F_wc, guide, piston) -> dict:
-    """Each body's equilibrium at one position.
-
-    ``pts``: current positions (mm, numpy 3-vectors) of ``contact_point``,
-    ``wheel_center``, ``lca_front``, ``lca_rear``, ``lca_outer``, ``tierod_inner``,
-    ``tierod_outer``, ``spring_upper``, ``spring_lower``, ``strut_top`` and
-    ``strut_lower``; ``F_cp``, ``F_wc`` (N) the loads at the contact point and the wheel
-    centre; ``guide`` and ``piston`` the points (mm, on the strut axis) where the rod
-    touches the tube. Returns the reactions by name (:data:`UNKNOWNS`; each force on the
-    named body's partner as listed in the module text, ``top_mount`` the body's force on
-    the rod, ``guide``/``piston`` the tube's force on the rod as 3-vectors),
-    ``side_load_N`` (|F_top|), ``residual_N`` (largest imbalance) and ``rank``."""
+def body_system(pts: dict, guide, piston):
+    """The bodies' equilibrium matrix at one position (24 rows: arm, tie rod, knuckle,
+    rod; columns :data:`UNKNOWNS`), its minimum-norm least-squares inverse and rank, and
+    the strut axis' two normals (rows of ``N``): ``(A, pinv, rank, N)``. It depends on
+    the position alone, so one serves every load case there."""
     u = _unit(pts["strut_top"] - pts["strut_lower"])
     n1 = _unit(np.cross(u, [1.0, 0.0, 0.0]) if abs(u[0]) < 0.9 else np.cross(u, [0, 1.0, 0]))
-    n2 = np.cross(u, n1)
-    N = np.vstack([n1, n2])                          # the two normals of the strut axis
+    N = np.vstack([n1, np.cross(u, n1)])             # the two normals of the strut axis
     s_hat = _unit(pts["spring_lower"] - pts["spring_upper"])
     eye = np.eye(3)
     A = np.zeros((24, N_UNKNOWNS))
-    b = np.zeros(24)
     arm, rod, knuckle, top = slice(0, 6), slice(6, 12), slice(12, 18), slice(18, 24)
     # columns: the force each unknown puts on each body
     c = 0
@@ -100,9 +97,35 @@ def solve_bodies(pts: dict, F_cp, F_wc, guide, piston) -> dict:
     A[top, c:c + 2] = _cols(N, piston)
     A[knuckle, c:c + 2] = -_cols(N, piston); c += 2
     A[top, c:c + 3] = _cols(eye, pts["strut_top"]); c += 3                   # body on rod
-    b[knuckle] = -(_cols(F_cp, pts["contact_point"])[:, 0]
-                   + _cols(F_wc, pts["wheel_center"])[:, 0])
-    x, _, rank, _ = np.linalg.lstsq(A, b, rcond=1e-10)
+    U, S, Vt = np.linalg.svd(A, full_matrices=False)
+    rank = int(np.sum(S > RCOND * S[0]))
+    pinv = (Vt[:rank].T / S[:rank]) @ U[:, :rank].T
+    return A, pinv, rank, N
+
+
+#: singular values below this share of the largest count as zero (the free spins and
+#: the axial split give exact zeros, ~1e-16)
+RCOND = 1e-10
+
+
+def solve_bodies(pts: dict, F_cp, F_wc, guide=None, piston=None, system=None) -> dict:
+    """Each body's equilibrium at one position.
+
+    ``pts``: current positions (mm, numpy 3-vectors) of ``contact_point``,
+    ``wheel_center``, ``lca_front``, ``lca_rear``, ``lca_outer``, ``tierod_inner``,
+    ``tierod_outer``, ``spring_upper``, ``spring_lower``, ``strut_top`` and
+    ``strut_lower``; ``F_cp``, ``F_wc`` (N) the loads at the contact point and the wheel
+    centre; ``guide`` and ``piston`` the points (mm, on the strut axis) where the rod
+    touches the tube (or ``system``, :func:`body_system` of the position). Returns the
+    reactions by name (:data:`UNKNOWNS`; each force on the named body's partner as
+    listed in the module text, ``top_mount`` the body's force on the rod,
+    ``guide``/``piston`` the tube's force on the rod as 3-vectors), ``side_load_N``
+    (|F_top|), ``residual_N`` (largest imbalance) and ``rank``."""
+    A, pinv, rank, N = system or body_system(pts, guide, piston)
+    b = np.zeros(24)
+    b[12:18] = -(_cols(F_cp, pts["contact_point"])[:, 0]
+                 + _cols(F_wc, pts["wheel_center"])[:, 0])
+    x = pinv @ b
     out, c = {}, 0
     for name, n in UNKNOWNS:
         out[name] = x[c] if n == 1 else x[c:c + n]
@@ -111,7 +134,7 @@ def solve_bodies(pts: dict, F_cp, F_wc, guide, piston) -> dict:
     out["piston"] = out["piston"] @ N
     out["side_load_N"] = float(np.linalg.norm(out["top_mount"]))
     out["residual_N"] = float(np.max(np.abs(A @ x - b)))
-    out["rank"] = int(rank)
+    out["rank"] = rank
     return out
 
 
@@ -192,6 +215,8 @@ def body_loads(solver, q, cases, rod: dict | None = None) -> dict[str, np.ndarra
             "ball_joint_force_N", "guide_reaction_N", "piston_reaction_N", "friction_N",
             "residual_N")
     out = {k: np.full((len(cases), len(pts_all)), np.nan) for k in keys}
+    rods = [rod_points(pts, L0, l1, l2) for pts in pts_all]
+    systems = [body_system(pts, *r) for pts, r in zip(pts_all, rods)]
     for i, c in enumerate(cases):
         vals = {k: _finite(c[k], k) for k in ("ax_g", "ay_g", "vertical_factor", "mass_kg",
                                               "front_fraction", "unsprung_mass_kg")}
@@ -201,8 +226,8 @@ def body_loads(solver, q, cases, rod: dict | None = None) -> dict[str, np.ndarra
             2 * st["half_track_mm"], V["brake_front_fraction"], V["drive_front_fraction"],
             vals["unsprung_mass_kg"], s, front=st["front"], brakes_inboard=st["inboard"]))
         for k, pts in enumerate(pts_all):
-            guide, piston = rod_points(pts, L0, l1, l2)
-            r = solve_bodies(pts, F_cp, F_wc, guide, piston)
+            guide, piston = rods[k]
+            r = solve_bodies(pts, F_cp, F_wc, system=systems[k])
             if r["rank"] < RANK:
                 continue
             u = _unit(pts["strut_top"] - pts["strut_lower"])
