@@ -153,3 +153,22 @@ def test_spring_axis_functions_refuse_missing_numbers(sedan):
     with pytest.raises(InputError, match=r"^guide_below_top_mm: missing"):
         spring_clearance(P["strut_top"], P["strut_lower"], P["spring_upper"],
                          P["spring_lower"], 1, 150.0, 50.0, None)
+
+
+def test_lateral_transfer_is_split_by_the_static_weight_share():
+    """DESIGN.md: each axle takes its static weight share of the lateral load transfer
+    M g ay h / t (by hand: front 0.58, rear 0.42 of it), and the mirrored turn swaps the
+    corners (left in a left turn = right in a right turn)."""
+    from suspopt.dynamics.corner_loads import G, corner_forces
+
+    M, ff, h, L, t, ay = 1500.0, 0.58, 520.0, 2650.0, 1540.0, 0.6
+
+    def fz(front, side, a):
+        return float(np.array(corner_forces(0.0, a, 1.0, M, ff, h, L, t, 0.7, 1.0, 0.0,
+                                            side, front)[2]))
+    total = M * G * ay * h / t
+    for front, share in ((True, ff), (False, 1 - ff)):
+        # a left turn (ay > 0) loads the right (outer) corner
+        assert fz(front, -1, ay) - fz(front, 1, ay) == pytest.approx(2 * share * total,
+                                                                     rel=1e-12)
+        assert fz(front, 1, ay) == pytest.approx(fz(front, -1, -ay), rel=1e-12)
