@@ -43,8 +43,13 @@ nothing was written and the remedy is the user's (free space, another place).
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import errno
+import hashlib
+import json
 import os
 import secrets
+import shutil
 import signal
 import stat
 import threading
@@ -54,6 +59,13 @@ from pathlib import Path
 from .errors import InputError
 
 TEMP_PREFIX = ".suspopt-"
+#: called with the name of each step of a whole-folder commit (the tests crash there)
+_crash_point = None
+
+
+def _step(name: str) -> None:
+    if _crash_point is not None:
+        _crash_point(name)
 
 
 class OutputError(InputError):
@@ -109,6 +121,8 @@ class OutputSet:
         self._targets: dict[Path, _Target] = {}
         self._folders: dict[Path, str | None] = {}     # planned folders -> key
         self._probed: set[Path] = set()
+        self._whole: dict[Path, str | None] = {}       # folders replaced as a whole
+        self._dropped: set[Path] = set()               # their files not carried over
         for p in inputs:
             self.add_input(p)
 
@@ -128,7 +142,12 @@ class OutputSet:
             raise InputError("file name contains a NUL character", file=repr(given), key=key)
         if given.endswith(("/", os.sep)) or os.path.basename(given) in (".", ".."):
             raise InputError("names a folder; give a file name", file=given, key=key)
-        t = _Target(given, _resolve(given), key)
+        self._names_fit(given, key)
+        parent = _resolve(os.path.dirname(given) or ".")
+        # in a whole folder a name is an entry of the new folder: a link there is
+        # replaced, not written through
+        final = parent / os.path.basename(given) if parent in self._whole else _resolve(given)
+        t = _Target(given, final, key)
         other = self._targets.get(t.final)
         if other is not None:
             raise InputError(f"is the same file as another output of this run "
@@ -141,20 +160,30 @@ class OutputSet:
         self._targets[t.final] = t
         return t.final
 
-    def add_folder(self, path, key: str | None = None) -> Path:
+    def add_folder(self, path, key: str | None = None, whole: bool = False) -> Path:
         """An output folder: created at the transaction if missing (and removed again if
-        the run fails); files in it that this run does not write are left alone."""
+        the run fails); files in it that this run does not write are left alone.
+
+        With ``whole``, the folder is written as a whole: the transaction builds the new
+        folder beside it and swaps it in with one rename (see :func:`_swap`), carrying
+        over the files in it that this run does not write (and did not
+        :meth:`discard`). Such a folder must hold files and symbolic links only, and
+        must not be the current folder or hold it."""
         given = os.fspath(path)
         if not given:
             raise InputError("empty folder name", key=key)
         if "\0" in given:
             raise InputError("folder name contains a NUL character", file=repr(given), key=key)
+        self._names_fit(given, key)
+        # a dangling link is refused as such: resolved first, it would name its target
+        for q in (Path(given), *Path(given).parents):
+            if q.is_symlink() and not q.exists():
+                raise InputError("is a broken symbolic link" if q == Path(given) else
+                                 f"{str(q)!r} is a broken symbolic link", file=given, key=key)
         final = _resolve(given)
         missing = []
         probe = final
         while not probe.exists() and probe not in self._folders:
-            if probe.is_symlink():                 # a dangling or looping link
-                raise InputError("is a broken symbolic link", file=given, key=key)
             missing.append(probe)
             probe = probe.parent
         if probe not in self._folders:
@@ -167,10 +196,55 @@ class OutputSet:
             if len(os.fsencode(m.name)) > limit:
                 raise InputError(f"folder name is {len(os.fsencode(m.name))} bytes, over the "
                                  f"limit of {limit} of this file system", file=given, key=key)
+        if whole:
+            self._check_whole(final, given, key)
+            self._whole[final] = key
         for m in missing:
             self._folders.setdefault(m, key)
         self._folders.setdefault(final, key)
         return final
+
+    def discard(self, path) -> None:
+        """A file of a whole folder that the new folder does not carry over (an output of
+        an earlier run that this one does not write)."""
+        p = Path(os.fspath(path))
+        self._dropped.add(_resolve(p.parent) / p.name)
+
+    @staticmethod
+    def _names_fit(given: str, key) -> None:
+        for part in Path(given).parts:
+            size = len(os.fsencode(part))
+            limit = _name_max(Path(os.sep))
+            if size > limit:
+                raise InputError(f"a name in it is {size} bytes, over the limit of "
+                                 f"{limit} of this file system",
+                                 file=given[:80] + ("..." if len(given) > 80 else ""),
+                                 key=key)
+
+    def _check_whole(self, final: Path, given: str, key) -> None:
+        parent = final.parent
+        if parent == final:
+            raise InputError("is the root folder: a run replaces its output folder as a "
+                             "whole", file=given, key=key)
+        cwd = _resolve(os.getcwd())
+        if cwd == final or final in cwd.parents:
+            raise InputError("is (or holds) the current folder: a run replaces its output "
+                             "folder as a whole; give a folder of its own", file=given,
+                             key=key)
+        recover(final)
+        if not final.exists():
+            return
+        if os.stat(final).st_dev != os.stat(parent).st_dev:
+            raise InputError("is a mount point: a run replaces its output folder as a "
+                             "whole by a rename in the folder above", file=given, key=key)
+        for entry in os.scandir(final):
+            if not (entry.is_symlink() or entry.is_file(follow_symlinks=False)):
+                kind = "folder" if entry.is_dir(follow_symlinks=False) else "special file"
+                raise InputError(f"holds a {kind} suspopt did not write ({entry.name!r}): a "
+                                 f"run replaces its output folder as a whole and carries "
+                                 f"over files only; move it out", file=given, key=key)
+        if parent not in self._folders:
+            self._writable(parent, given, key)
 
     def transaction(self) -> "_Transaction":
         """A context: write the outputs in it; they are committed when it ends cleanly."""
@@ -206,7 +280,9 @@ class OutputSet:
 
     def _check_type(self, t: _Target) -> None:
         try:
-            st = os.stat(t.final)
+            st = os.lstat(t.final) if t.final.parent in self._whole else os.stat(t.final)
+            if stat.S_ISLNK(st.st_mode):
+                return
         except FileNotFoundError:
             return
         except OSError as err:                   # a symlink loop, a name too long, ...
@@ -243,7 +319,9 @@ class OutputSet:
         self._probed.add(folder)
 
     def _target(self, path) -> _Target:
-        final = _resolve(path)
+        p = Path(os.fspath(path))
+        parent = _resolve(p.parent)
+        final = parent / p.name if parent in self._whole else _resolve(p)
         t = self._targets.get(final)
         if t is None:                 # not declared up front: check it now
             self.add(path)
@@ -292,6 +370,7 @@ class _Transaction:
         self._set = outputs
         self._staged: dict[Path, tuple[_Target, Path]] = {}
         self._created: list[Path] = []
+        self._swaps: dict[Path, _Swap] = {}
         self._signals = _Signals()
 
     # -- writing -------------------------------------------------------------------
@@ -332,6 +411,17 @@ class _Transaction:
         t = self._set._target(path)
         if t.final in self._staged:           # written twice: the last write wins
             return self._staged[t.final]
+        swap = self._swaps.get(t.final.parent)
+        if swap is not None:                  # straight into the new folder
+            tmp = swap.new / t.final.name
+            try:
+                os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+            except OSError as err:
+                raise OutputError(f"could not write: {_why(err)}; no output was changed",
+                                  file=t.given, key=t.key) from None
+            swap.names.add(t.final.name)
+            self._staged[t.final] = (t, tmp)
+            return t, tmp
         while True:
             tmp = t.final.parent / _temp_name()
             try:
@@ -378,6 +468,17 @@ class _Transaction:
 
     def _make_folders(self) -> None:
         for folder, key in sorted(self._set._folders.items(), key=lambda kv: len(kv[0].parts)):
+            if folder in self._set._whole:
+                swap = _Swap(folder, key)
+                self._swaps[folder] = swap
+                try:
+                    swap.begin()
+                except OSError as err:
+                    swap.abandon()
+                    del self._swaps[folder]
+                    raise OutputError(f"could not prepare the new folder: {_why(err)}",
+                                      file=str(folder), key=key) from None
+                continue
             try:
                 os.mkdir(folder)
                 self._created.append(folder)
@@ -393,17 +494,44 @@ class _Transaction:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
         self._staged.clear()
+        for swap in self._swaps.values():
+            swap.abandon()
+        self._swaps.clear()
         for folder in reversed(self._created):
             with contextlib.suppress(OSError):   # not empty: someone else put files there
                 os.rmdir(folder)
         self._created.clear()
 
     def _commit(self) -> None:
-        staged = list(self._staged.values())
-        for t, _tmp in staged:                   # the filesystem may have changed meanwhile
+        whole = [(t, tmp) for t, tmp in self._staged.values() if t.final.parent in self._swaps]
+        staged = [(t, tmp) for t, tmp in self._staged.values()
+                  if t.final.parent not in self._swaps]
+        for t, _tmp in staged + whole:           # the filesystem may have changed meanwhile
             self._set._check_type(t)
         umask = os.umask(0)
         os.umask(umask)
+        for t, tmp in whole:                     # a replaced file's mode, else the usual
+            try:
+                st = os.lstat(t.final)
+                mode = stat.S_IMODE(st.st_mode) if stat.S_ISREG(st.st_mode) else None
+            except FileNotFoundError:
+                mode = None
+            os.chmod(tmp, 0o666 & ~umask if mode is None else mode)
+        self._commit_files(staged, umask)
+        for folder, swap in list(self._swaps.items()):
+            try:
+                swap.commit(self._set._dropped, umask)
+            except OSError as err:
+                raise OutputError(f"could not move the new folder into place: {_why(err)}; "
+                                  f"no output was changed", file=str(folder),
+                                  key=swap.key) from None
+            finally:
+                swap.end()
+        self._swaps.clear()
+        self._staged.clear()
+        self._created.clear()
+
+    def _commit_files(self, staged, umask) -> None:
         backups: dict[Path, Path] = {}
         existed: set[Path] = set()
         done: list[_Target] = []
@@ -443,8 +571,6 @@ class _Transaction:
             for b in backups.values():
                 with contextlib.suppress(OSError):
                     os.unlink(b)
-        self._staged.clear()
-        self._created.clear()
         for folder in {t.final.parent for t, _ in staged}:
             with contextlib.suppress(OSError):       # durability of the renames, best effort
                 fd = os.open(folder, os.O_RDONLY)
@@ -452,6 +578,222 @@ class _Transaction:
                     os.fsync(fd)
                 finally:
                     os.close(fd)
+
+
+# -- whole folders: built beside, swapped in with one rename ------------------------------
+RENAME_EXCHANGE = 2
+AT_FDCWD = -100
+
+
+def _renameat2():
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        fn = libc.renameat2                   # glibc 2.28+
+    except (OSError, AttributeError):
+        return None
+    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p,
+                   ctypes.c_uint]
+    fn.restype = ctypes.c_int
+    return fn
+
+
+_RENAMEAT2 = _renameat2()
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two existing paths in one step (Linux ``renameat2(RENAME_EXCHANGE)``);
+    False where the system or the file system cannot (the caller falls back)."""
+    if _RENAMEAT2 is None:
+        return False
+    if _RENAMEAT2(AT_FDCWD, os.fsencode(a), AT_FDCWD, os.fsencode(b), RENAME_EXCHANGE) == 0:
+        return True
+    e = ctypes.get_errno()
+    if e in (errno.EINVAL, errno.ENOSYS, errno.EOPNOTSUPP, errno.ENOTSUP):
+        return False
+    raise OSError(e, os.strerror(e), str(b))
+
+
+def _journal(folder: Path) -> Path:
+    """The journal of a swap of ``folder``: beside it, named after it."""
+    tag = hashlib.sha256(os.fsencode(folder.name)).hexdigest()[:16]
+    return folder.parent / f"{TEMP_PREFIX}swap-{tag}"
+
+
+def _fsync_dir(folder: Path) -> None:
+    with contextlib.suppress(OSError):         # durability, best effort
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def _write_journal(path: Path, doc: dict) -> None:
+    tmp = path.parent / _temp_name()
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(doc, f)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    _fsync_dir(path.parent)
+
+
+@contextlib.contextmanager
+def _locked(folder: Path):
+    """One swap of a folder's parent at a time (an advisory lock on the parent itself:
+    nothing is left behind, and a killed holder releases it)."""
+    try:
+        import fcntl
+    except ImportError:                      # no advisory locks: one writer assumed
+        yield
+        return
+    fd = os.open(folder.parent, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)                          # releases the lock
+
+
+def _rmtree(path: Path) -> None:
+    if path.is_symlink() or not path.is_dir():
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(path)
+        return
+    shutil.rmtree(path, ignore_errors=True)
+
+
+def recover(folder) -> str | None:
+    """Finish what a killed run left of a swap of ``folder``: a swap that was done is
+    cleaned up, anything short of it rolled back (the folder as it was). Returns what was
+    done (``"completed"``, ``"rolled back"``) or None when there was nothing to do."""
+    folder = _resolve(folder)
+    journal = _journal(folder)
+    if not os.path.lexists(journal):
+        return None
+    with _locked(folder):
+        return _recover(folder, journal)
+
+
+def _recover(folder: Path, journal: Path) -> str | None:
+    try:
+        doc = json.loads(journal.read_text(encoding="utf-8"))
+        new, old = folder.parent / doc["new"], folder.parent / doc["old"]
+        ino = doc.get("ino")
+        if doc.get("folder") != folder.name or not all(
+                n.startswith(TEMP_PREFIX) and "/" not in n for n in (doc["new"], doc["old"])):
+            raise ValueError
+    except FileNotFoundError:
+        return None                            # recovered meanwhile by another run
+    except (OSError, ValueError, KeyError, TypeError):
+        os.unlink(journal)                    # a journal that is not one: nothing to undo
+        return None
+    try:
+        st = os.lstat(folder)
+    except FileNotFoundError:
+        st = None
+    if ino is not None and st is not None and st.st_ino == ino:
+        done = "completed"                     # the new folder is in: drop the old one
+        _rmtree(new)
+        _rmtree(old)
+    else:
+        done = "rolled back"                   # the old folder stays, or comes back
+        if st is None and old.is_dir():
+            os.rename(old, folder)
+        _rmtree(new)
+    os.unlink(journal)
+    _fsync_dir(folder.parent)
+    return done
+
+
+class _Swap:
+    """The new content of one whole folder, staged in a sibling folder."""
+
+    def __init__(self, folder: Path, key):
+        self.folder, self.key = folder, key
+        self.journal = _journal(folder)
+        self.new = folder.parent / _temp_name()
+        self.old = folder.parent / _temp_name()
+        self.names: set[str] = set()
+        self.lock = None
+
+    def begin(self) -> None:
+        self.lock = _locked(self.folder)
+        self.lock.__enter__()
+        if os.path.lexists(self.journal):
+            _recover(self.folder, self.journal)
+        _write_journal(self.journal, {"folder": self.folder.name, "new": self.new.name,
+                                      "old": self.old.name, "ino": None})
+        os.mkdir(self.new, 0o700)
+
+    def end(self) -> None:
+        if self.lock is not None:
+            self.lock.__exit__(None, None, None)
+            self.lock = None
+
+    def abandon(self) -> None:
+        _rmtree(self.new)
+        with contextlib.suppress(OSError):
+            os.unlink(self.journal)
+        self.end()
+
+    def commit(self, dropped: set[Path], umask: int) -> None:
+        """Carry over, then swap: after this the folder is wholly the new one."""
+        exists = self.folder.is_dir()
+        if exists:
+            for entry in os.scandir(self.folder):
+                p = self.folder / entry.name
+                if entry.name in self.names or p in dropped:
+                    continue
+                self._carry(entry, p)
+            os.chmod(self.new, stat.S_IMODE(os.stat(self.folder).st_mode))
+        else:
+            os.chmod(self.new, 0o777 & ~umask)
+        _fsync_dir(self.new)
+        _write_journal(self.journal, {"folder": self.folder.name, "new": self.new.name,
+                                      "old": self.old.name,
+                                      "ino": os.lstat(self.new).st_ino})
+        _step("journal")
+        if not exists:
+            os.rename(self.new, self.folder)   # fails if a folder appeared meanwhile
+            _step("renamed")
+            gone = None
+        elif _exchange(self.new, self.folder):
+            _step("exchanged")
+            gone = self.new                    # now holds the old folder
+        else:                                  # two renames; the journal covers the gap
+            os.rename(self.folder, self.old)
+            _step("aside")
+            try:
+                os.rename(self.new, self.folder)
+            except OSError:
+                os.rename(self.old, self.folder)
+                raise
+            _step("renamed")
+            gone = self.old
+        _fsync_dir(self.folder.parent)
+        if gone is not None:
+            _rmtree(gone)
+        _step("removed")
+        with contextlib.suppress(OSError):
+            os.unlink(self.journal)
+        _fsync_dir(self.folder.parent)
+
+    def _carry(self, entry, p: Path) -> None:
+        """A file this run does not write goes over as a hard link (no bytes copied);
+        a link is recreated."""
+        dest = self.new / entry.name
+        if entry.is_symlink():
+            os.symlink(os.readlink(p), dest)
+        elif entry.is_file(follow_symlinks=False):
+            try:
+                os.link(p, dest, follow_symlinks=False)
+            except OSError:
+                shutil.copy2(p, dest, follow_symlinks=False)
+        else:
+            kind = "folder" if entry.is_dir(follow_symlinks=False) else "special file"
+            raise OutputError(f"a {kind} appeared in it during the run ({entry.name!r}); "
+                              f"no output was changed", file=str(self.folder), key=self.key)
 
 
 def write_text(path, text: str, *, tx: _Transaction | None = None, key: str | None = None,

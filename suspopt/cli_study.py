@@ -48,9 +48,14 @@ def cmd_check(args) -> int:
 def cmd_run(args) -> int:
     from .study.runner import evaluate, output_set, write
 
+    from .errors import InputError
+
+    if args.out is not None and not args.out.strip():
+        raise InputError("empty folder name (leave --out out for reports/<study name>)",
+                         key="out")
     study = _load(args.study)
-    out = Path(args.out) if args.out else Path("reports") / study.name
-    outs, files = output_set(study, out)           # every target checked before solving
+    out = Path(args.out) if args.out is not None else Path("reports") / study.name
+    outs, files = output_set(study, out, force=args.force)   # checked before solving
     con = None if args.quiet else console()
     if con is None:
         result = evaluate(study)
@@ -85,20 +90,33 @@ def cmd_report(args) -> int:
     from .errors import InputError
     from .report.render import HTML, PDF, render
 
+    from .atomic import recover
+    from .report.document import load
+
     folder = Path(args.result_dir)
+    if folder.is_dir():
+        recover(folder)                    # a run killed while swapping the folder in
     for name in ("results.json", "report_data.json"):
         if not (folder / name).is_file():
             raise InputError(f"no {name} here (a folder written by suspopt run)",
                              file=str(folder), key="RESULT_DIR")
     formats = [f for f, on in ((HTML, args.html), (PDF, args.pdf)) if on] or [HTML, PDF]
     outs = OutputSet(inputs=[folder / "results.json", folder / "report_data.json"])
+    # the two report files of the same results: renamed one by one (the folder is not
+    # swapped: `suspopt report .` is fine, and the results do not change)
     targets = {f: outs.add(folder / f, key="RESULT_DIR") for f in formats}
+    results, data = load(folder)           # typed: one line when tampered with
+
+    def refuse(reason):                    # a plot the report cannot embed
+        raise InputError(reason, key="RESULT_DIR")
     try:
-        results = json.loads((folder / "results.json").read_text())
-        data = json.loads((folder / "report_data.json").read_text())
-        blobs = render(results, data, folder, formats)
-    except (ValueError, KeyError, TypeError) as err:
-        raise InputError(f"not a readable suspopt result ({type(err).__name__}: {err})",
+        blobs = render(results, data, folder, formats, warn=refuse)
+    except (ValueError, KeyError, TypeError, IndexError, AttributeError,
+            ZeroDivisionError, RecursionError) as err:
+        if isinstance(err, InputError):
+            raise
+        raise InputError(f"not a readable suspopt result ({type(err).__name__}: "
+                         f"{str(err).splitlines()[0][:160] if str(err) else ''})",
                          file=str(folder), key="RESULT_DIR") from None
     with outs.transaction() as tx:
         for f, blob in blobs.items():
@@ -124,8 +142,11 @@ def _summary(con, result, out: Path) -> None:
 
     n = result.nlp
     how = "convex rate layer, " if n.message.startswith("convex") else ""
-    t = Table(title=f"{literal(result.study.name)}: {n.status} — {how}{n.iterations} "
-                    f"iterations, {n.time_s:.2f} s", box=box.SIMPLE_HEAD)
+    if result.study.spec.study.mode == "analyse" and n.status == "optimal":
+        head = f"analysed — the design as given (not optimised), {n.time_s:.2f} s"
+    else:
+        head = f"{n.status} — {how}{n.iterations} iterations, {n.time_s:.2f} s"
+    t = Table(title=f"{literal(result.study.name)}: {head}", box=box.SIMPLE_HEAD)
     for col in ("target", "goal", "predicted", "verified", "unit", "pass"):
         t.add_column(col, justify="left" if col in ("target", "unit") else "right")
     for r in result.targets.values():
@@ -183,7 +204,11 @@ def add_parsers(sub) -> None:
                                    "the continuation solver on the written files, and write "
                                    "the optimised hardpoint files and results.json.")
     r.add_argument("study", help="study TOML file")
-    r.add_argument("--out", metavar="DIR", help="output folder (default reports/<study name>)")
+    r.add_argument("--out", metavar="DIR", help="output folder (default reports/<study name>); "
+                   "replaced as a whole, the files suspopt did not write carried over")
+    r.add_argument("--force", action="store_true",
+                   help="replace an output folder that holds another study's results "
+                        "(refused without it: another name, or another study file)")
     r.add_argument("--quiet", action="store_true", help="print nothing on success")
     r.set_defaults(func=cmd_run)
     c = sub.add_parser("check", help="validate a study and its hardpoint files",

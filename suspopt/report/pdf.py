@@ -198,7 +198,7 @@ def pdf(doc: Document, figures: dict) -> bytes:
         story.append(Paragraph(escape(t["description"]), st["desc"]))
     meta = [("vehicle", t["vehicle"]), ("date", t["date"]), ("suspopt version", t["version"]),
             ("study file", t["study_file"]), ("study sha256", t["sha256"]),
-            ("status", t["status"])]
+            ("status", t["label"])]
     story.append(Table([[Paragraph(k, st["cell"]), Paragraph(escape(str(v)), st[
         "mono" if k == "study sha256" else "cell"])] for k, v in meta],
         colWidths=[32 * mm, width - 32 * mm], style=TableStyle(

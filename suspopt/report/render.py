@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import sys
 from collections import OrderedDict
 from pathlib import Path
 
@@ -100,9 +101,15 @@ def html(doc: Document, svgs: dict) -> str:
         css=(TEMPLATES / "report.css").read_text())
 
 
-def render(results: dict, data: dict, result_dir=None, formats=(HTML, PDF)) -> dict:
-    """{file name: bytes} of the requested report files."""
-    doc = build(results, data, result_dir)
+def _warn(reason: str) -> None:
+    print(f"suspopt: warning: {reason}", file=sys.stderr)
+
+
+def render(results: dict, data: dict, result_dir=None, formats=(HTML, PDF),
+           warn=_warn) -> dict:
+    """{file name: bytes} of the requested report files. A sweep plot that cannot be
+    embedded is left out with ``warn(reason)`` (by default a warning line on stderr)."""
+    doc = build(results, data, result_dir, warn)
     with matplotlib.rc_context({"font.family": "DejaVu Sans", "font.size": 8,
                                 "axes.titlesize": 8}):
         svgs, pdfs = _figures(doc, HTML in formats, PDF in formats)

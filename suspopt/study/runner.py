@@ -205,13 +205,16 @@ def _provenance(study: Study, axle: str, status: str) -> str:
             f"(sha256 {study.sha256[:16]})\n")
 
 
-def output_set(study: Study, out_dir, reports: bool = True
+def output_set(study: Study, out_dir, reports: bool = True, force: bool = False
                ) -> tuple[OutputSet, dict[str, Path]]:
     """The run's outputs, checked before any solving: the folder and its files (with
-    ``reports``, the report files too)."""
+    ``reports``, the report files too). The folder is replaced as a whole (the files
+    in it that suspopt did not write are carried over); one that holds another study's
+    results is refused unless ``force``."""
     outs = OutputSet(inputs=[study.file] + [f for hp in study.hardpoints.values()
                                             for f in hp.sources])
-    folder = outs.add_folder(out_dir, key="out")
+    folder = outs.add_folder(out_dir, key="out", whole=True)
+    earlier = _earlier(study, folder, force)
     files = {RESULTS: outs.add(folder / RESULTS, key="out"),
              REPORT_DATA: outs.add(folder / REPORT_DATA, key="out")}
     for name in REPORTS if reports else ():
@@ -219,7 +222,59 @@ def output_set(study: Study, out_dir, reports: bool = True
     for axle, hp in study.hardpoints.items():
         name = f"{axle}_{Path(hp.file).stem}_optimised.toml"
         files[axle] = outs.add(folder / name, key="out")
+    written = {p.name for p in files.values()}
+    for name in [*REPORTS, *earlier]:        # an earlier run's, not this one's: not kept
+        if name not in written:
+            outs.discard(folder / name)
     return outs, files
+
+
+MAX_RESULTS_BYTES = 64 << 20
+
+
+def _earlier(study: Study, folder: Path, force: bool) -> list[str]:
+    """The optimised hardpoint files an earlier run of this study wrote in ``folder``;
+    InputError when the folder holds another study's results (unless ``force``)."""
+    path = folder / RESULTS
+    if not path.is_file():
+        return []
+    try:
+        if path.stat().st_size > MAX_RESULTS_BYTES:
+            raise ValueError("too large")
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        name, sha = doc["study"], doc.get("study_sha256")
+        hp = doc.get("hardpoint_files") or {}
+        if not isinstance(name, str) or not isinstance(hp, dict):
+            raise ValueError("not a suspopt result")
+    except (OSError, ValueError, KeyError, TypeError, RecursionError):
+        if force:
+            return []
+        raise InputError("holds a results.json that is not a suspopt result; refusing "
+                         "to replace the folder (--force replaces it)", file=str(folder),
+                         key="out") from None
+    stale = [v for v in hp.values() if isinstance(v, str) and v == Path(v).name
+             and v.endswith("_optimised.toml")]
+    same = name == study.name and (sha == study.sha256 or _same_file(folder, study.file))
+    if same or force:
+        return stale
+    other = name if name != study.name else f"{name}, from another study file"
+    raise InputError(f"holds the results of another study ({other}); refusing to "
+                     f"replace them (--force replaces them, or give another --out)",
+                     file=str(folder), key="out")
+
+
+def _same_file(folder: Path, study_file) -> bool:
+    """Whether the folder's results came from ``study_file`` (report_data.json names it,
+    as given on the command line: absolute, or relative to where the run started)."""
+    try:
+        path = folder / REPORT_DATA
+        if path.stat().st_size > MAX_RESULTS_BYTES:
+            return False
+        given = json.loads(path.read_text(encoding="utf-8")).get("study_file")
+        return isinstance(given, str) and bool(given) and Path(given).is_file() and \
+            Path(given).samefile(study_file)
+    except (OSError, ValueError, AttributeError, RecursionError):
+        return False
 
 
 def report_data(result: StudyResult) -> dict:
