@@ -142,7 +142,7 @@ class OutputSet:
             raise InputError("file name contains a NUL character", file=repr(given), key=key)
         if given.endswith(("/", os.sep)) or os.path.basename(given) in (".", ".."):
             raise InputError("names a folder; give a file name", file=given, key=key)
-        self._names_fit(given, key)
+        self._names_fit(given, key, last=False)     # the file's own name: _check
         parent = _resolve(os.path.dirname(given) or ".")
         # in a whole folder a name is an entry of the new folder: a link there is
         # replaced, not written through
@@ -211,8 +211,9 @@ class OutputSet:
         self._dropped.add(_resolve(p.parent) / p.name)
 
     @staticmethod
-    def _names_fit(given: str, key) -> None:
-        for part in Path(given).parts:
+    def _names_fit(given: str, key, last: bool = True) -> None:
+        parts = Path(given).parts
+        for part in parts if last else parts[:-1]:
             size = len(os.fsencode(part))
             limit = _name_max(Path(os.sep))
             if size > limit:

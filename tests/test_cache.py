@@ -75,8 +75,28 @@ def garbage_with_its_checksum(lib, other):
     (lib.parent / (lib.name + ".sha256")).write_text(f"{sha(lib)}  {lib.name}\n")
 
 
+def checksum_is_a_fifo(lib, other):
+    # reading it would block forever (no writer): it must not be opened as a file
+    (lib.parent / (lib.name + ".sha256")).unlink()
+    os.mkfifo(lib.parent / (lib.name + ".sha256"))
+
+
+def library_links_to_dev_zero(lib, other):
+    # its checksum intact: hashing the link's target would read zeros forever
+    lib.unlink()
+    lib.symlink_to("/dev/zero")
+
+
+def lock_is_a_fifo(lib, other):
+    # the rebuild's lock file: opening a FIFO for writing blocks without a reader
+    no_checksum(lib, other)
+    os.mkfifo(lib.parent / (lib.name + ".lock"))
+
+
 CASES = {f.__name__: f for f in (truncate, flip_middle, garbage, no_checksum,
-                                 checksum_of_another_file, garbage_with_its_checksum)}
+                                 checksum_of_another_file, garbage_with_its_checksum,
+                                 checksum_is_a_fifo, library_links_to_dev_zero,
+                                 lock_is_a_fifo)}
 
 
 @pytest.fixture(scope="module")
@@ -106,7 +126,7 @@ def corrupted_runs(reference, tmp_path_factory):
         shutil.copytree(clean, cache, dirs_exist_ok=True)
         lib = cache / target
         CASES[name](lib, cache / other)
-        damaged = lib.stat().st_ino
+        damaged = lib.lstat().st_ino
         try:
             return name, (cache, lib, damaged, *solve(cache, cache / "out.csv"))
         except AssertionError as err:
@@ -127,7 +147,8 @@ def test_damaged_library_is_rebuilt(name, reference, corrupted_runs):
     assert log[lib.name].startswith("rebuilt"), log     # rebuilt, and loaded as native code
     assert not any(what.startswith("vm") for what in log.values())
     assert (cache / "out.csv").read_bytes() == ref_csv  # the same numbers, to the last digit
-    assert lib.stat().st_ino != damaged and checksum_ok(lib)   # a new file, renamed in
+    assert lib.lstat().st_ino != damaged and checksum_ok(lib)  # a new file, renamed in
+    assert not lib.is_symlink()
     assert sorted(p.name for p in cache.iterdir() if p.name.startswith(".")) == []
 
 

@@ -397,3 +397,142 @@ def test_output_folder_holding_the_input(tmp_path):
     outs.add_folder(tmp_path, key="out")
     with pytest.raises(InputError, match="front.toml: out: is an input of this run"):
         outs.add(tmp_path / "front.toml", key="out")
+
+
+# -- a run's folder as a whole: built beside, swapped in with one rename ----------------
+
+CRASH = textwrap.dedent("""
+    import os, sys
+    import suspopt.atomic as atomic
+    from suspopt.atomic import OutputSet
+    folder, step, exchange = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
+    if not exchange:
+        atomic._exchange = lambda a, b: False          # the two-rename fall-back
+    def crash(name):
+        if name == step:
+            os._exit(9)                                # as SIGKILL: no clean-up runs
+    atomic._crash_point = crash
+    outs = OutputSet()
+    f = outs.add_folder(folder, key="out", whole=True)
+    outs.discard(os.path.join(f, "stale.toml"))
+    with outs.transaction() as tx:
+        for name in ("results.json", "report_data.json", "report.html", "report.pdf",
+                     "front_optimised.toml"):
+            tx.write_text(os.path.join(f, name), "new " + name)
+""")
+OLD = {"results.json": "old results.json", "report_data.json": "old report_data.json",
+       "report.html": "old report.html", "report.pdf": "old report.pdf",
+       "front_optimised.toml": "old front_optimised.toml", "stale.toml": "old stale"}
+
+
+def _folder_state(folder):
+    """'old', 'new' or a description of a mixed folder."""
+    if not folder.exists():
+        return "missing"
+    got = {p.name: p.read_text() for p in folder.iterdir()}
+    if got == OLD | {"notes.txt": "mine"}:
+        return "old"
+    new = {k: "new " + k for k in OLD if k != "stale.toml"} | {"notes.txt": "mine"}
+    return "new" if got == new else f"mixed: {got}"
+
+
+@pytest.mark.parametrize("exchange", [True, False], ids=["renameat2", "two-renames"])
+@pytest.mark.parametrize("step", ["journal", "exchanged", "aside", "renamed", "removed"])
+def test_a_run_killed_during_the_swap_leaves_old_or_new(tmp_path, step, exchange):
+    """Killed (os._exit, no clean-up) at each step of the commit: the folder is wholly
+    the old one or wholly the new one (never the five files mixed); the next run's
+    recovery completes or rolls back and leaves nothing beside it; that run then
+    commits. Before the swap a killed run is rolled back, after it completed."""
+    from suspopt.atomic import _RENAMEAT2, recover
+    if exchange and _RENAMEAT2 is None:
+        pytest.skip("no renameat2 here")
+    if step in (("aside", "renamed") if exchange else ("exchanged",)):
+        pytest.skip("not a step of this way")
+    folder = tmp_path / "out"
+    folder.mkdir()
+    for k, v in OLD.items():
+        (folder / k).write_text(v)
+    (folder / "notes.txt").write_text("mine")          # not suspopt's: carried over
+    p = subprocess.run([sys.executable, "-c", CRASH, str(folder), step,
+                        "1" if exchange else "0"], capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 9, p.stderr
+    state = _folder_state(folder)
+    swapped = step in ("exchanged", "renamed", "removed")
+    # the two-rename way has one moment with no folder at all (the journal covers it)
+    assert state == ("new" if swapped else "missing" if step == "aside" else "old")
+    assert recover(folder) == ("completed" if swapped else "rolled back")
+    assert _folder_state(folder) == ("new" if swapped else "old")
+    assert sorted(os.listdir(tmp_path)) == ["out"]     # no staging, journal or old copy
+    p = subprocess.run([sys.executable, "-c", CRASH, str(folder), "none",
+                        "1" if exchange else "0"], capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert _folder_state(folder) == "new" and sorted(os.listdir(tmp_path)) == ["out"]
+
+
+def test_the_next_transaction_recovers_by_itself(tmp_path):
+    """No explicit recover(): declaring the folder again rolls a killed run back."""
+    folder = tmp_path / "out"
+    folder.mkdir()
+    for k, v in OLD.items():
+        (folder / k).write_text(v)
+    (folder / "notes.txt").write_text("mine")
+    p = subprocess.run([sys.executable, "-c", CRASH, str(folder), "journal", "1"],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 9 and len(os.listdir(tmp_path)) == 3    # + staging, journal
+    outs = OutputSet()
+    f = outs.add_folder(folder, key="out", whole=True)
+    assert sorted(os.listdir(tmp_path)) == ["out"] and _folder_state(folder) == "old"
+    with outs.transaction() as tx:
+        tx.write_text(f / "results.json", "newer")
+    assert (folder / "results.json").read_text() == "newer"
+    assert (folder / "report.html").read_text() == "old report.html"   # carried over
+
+
+def test_whole_folder_carries_over_links_and_keeps_them_links(tmp_path):
+    folder = tmp_path / "out"
+    folder.mkdir()
+    (tmp_path / "elsewhere.json").write_text("not to be written through")
+    (folder / "results.json").symlink_to(tmp_path / "elsewhere.json")
+    (folder / "keep").symlink_to("nowhere")
+    outs = OutputSet()
+    f = outs.add_folder(folder, key="out", whole=True)
+    with outs.transaction() as tx:
+        tx.write_text(f / "results.json", "new")
+    assert (tmp_path / "elsewhere.json").read_text() == "not to be written through"
+    assert not (folder / "results.json").is_symlink()
+    assert os.readlink(folder / "keep") == "nowhere"
+
+
+@pytest.mark.parametrize("case", ["subfolder", "fifo", "cwd", "holds_cwd"])
+def test_whole_folder_refused(tmp_path, monkeypatch, case):
+    folder = tmp_path / "out"
+    folder.mkdir()
+    if case == "subfolder":
+        (folder / "mine").mkdir()
+        pattern = "holds a folder suspopt did not write ('mine')"
+    elif case == "fifo":
+        os.mkfifo(folder / "pipe")
+        pattern = "holds a special file"
+    else:
+        monkeypatch.chdir(folder if case == "cwd" else tmp_path)
+        folder = folder if case == "cwd" else tmp_path
+        pattern = "current folder"
+    before = snapshot(tmp_path)
+    with pytest.raises(InputError, match=pattern.replace("(", r"\(").replace(")", r"\)")):
+        OutputSet().add_folder(folder, key="out", whole=True)
+    assert snapshot(tmp_path) == before
+
+
+def test_whole_folder_transaction_failing_leaves_nothing_beside(tmp_path):
+    folder = tmp_path / "out"
+    folder.mkdir()
+    (folder / "results.json").write_text("old")
+    outs = OutputSet()
+    f = outs.add_folder(folder, key="out", whole=True)
+    with pytest.raises(RuntimeError):
+        with outs.transaction() as tx:
+            tx.write_text(f / "results.json", "new")
+            raise RuntimeError
+    assert snapshot(tmp_path) == {"out": ("dir",), "out/results.json": ("file", b"old")}

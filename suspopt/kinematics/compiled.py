@@ -25,6 +25,7 @@ import hashlib
 import os
 import re
 import shutil
+import stat
 import subprocess
 import sys
 import tempfile
@@ -68,9 +69,35 @@ def _checksum_path(lib: Path) -> Path:
     return lib.with_name(lib.name + ".sha256")
 
 
-def _sha256(path: Path) -> str:
+MAX_LIBRARY_BYTES = 256 << 20      # a compiled function is KBs to a few MBs
+MAX_CHECKSUM_BYTES = 4096
+
+
+class _NotAFile(OSError):
+    """A cache entry that is not a plain file (a link, FIFO, device, folder): never read,
+    rebuilt over."""
+
+
+def _open_regular(path: Path, limit: int):
+    """A file object on ``path`` if it is a regular file (not a link) of at most
+    ``limit`` bytes; opened without following links and without blocking, so a FIFO or
+    a device planted in the cache neither hangs nor feeds endless bytes."""
+    st = os.lstat(path)                              # FileNotFoundError when absent
+    if not stat.S_ISREG(st.st_mode):
+        raise _NotAFile(f"{path.name} is not a regular file")
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0)
+                 | getattr(os, "O_NONBLOCK", 0))
+    f = os.fdopen(fd, "rb")
+    st = os.fstat(f.fileno())
+    if not stat.S_ISREG(st.st_mode) or st.st_size > limit:
+        f.close()
+        raise _NotAFile(f"{path.name} is not a regular file of at most {limit} bytes")
+    return f
+
+
+def _sha256(path: Path, limit: int = MAX_LIBRARY_BYTES) -> str:
     h = hashlib.sha256()
-    with open(path, "rb") as f:
+    with _open_regular(path, limit) as f:
         for block in iter(lambda: f.read(1 << 20), b""):
             h.update(block)
     return h.hexdigest()
@@ -79,9 +106,12 @@ def _sha256(path: Path) -> str:
 def _invalid(lib: Path) -> str | None:
     """Why ``lib`` must not be loaded, or None if its bytes match its checksum."""
     try:
-        text = _checksum_path(lib).read_text(encoding="ascii", errors="replace")
+        with _open_regular(_checksum_path(lib), MAX_CHECKSUM_BYTES) as f:
+            text = f.read(MAX_CHECKSUM_BYTES).decode("ascii", errors="replace")
     except FileNotFoundError:
-        return "no checksum" if lib.exists() else "not built"
+        return "no checksum" if os.path.lexists(lib) else "not built"
+    except _NotAFile as err:
+        return f"checksum damaged ({err})"
     except OSError as err:
         return f"checksum unreadable ({err.strerror})"
     m = re.match(r"([0-9a-f]{64})\b", text)
@@ -91,6 +121,8 @@ def _invalid(lib: Path) -> str | None:
         actual = _sha256(lib)
     except FileNotFoundError:
         return "not built"
+    except _NotAFile as err:
+        return f"library damaged ({err})"
     except OSError as err:
         return f"library unreadable ({err.strerror})"
     return None if actual == m.group(1) else "checksum mismatch"
@@ -98,7 +130,25 @@ def _invalid(lib: Path) -> str | None:
 
 @contextlib.contextmanager
 def _build_lock(lib: Path):
-    with open(lib.with_name(lib.name + ".lock"), "a") as f:
+    path = lib.with_name(lib.name + ".lock")
+    flags = os.O_WRONLY | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)
+    for _ in range(2):                  # a lock file that is not a file is replaced once
+        try:
+            fd = os.open(path, flags, 0o644)
+        except OSError:                 # a link (ELOOP), a FIFO with no reader (ENXIO)
+            fd = -1
+        if fd >= 0 and stat.S_ISREG(os.fstat(fd).st_mode):
+            break
+        if fd >= 0:
+            os.close(fd)
+        if os.path.isdir(path) and not os.path.islink(path):
+            os.rmdir(path)              # OSError (not empty): the build is skipped
+        else:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(path)
+    else:
+        raise OSError(f"{path.name} is not a regular file")
+    with os.fdopen(fd, "a") as f:
         if fcntl is not None:
             fcntl.flock(f, fcntl.LOCK_EX)
         try:

@@ -109,6 +109,18 @@ class _Doc(BaseDocTemplate):
 
 
 CELL_PAD = 3.5                 # pt left and right of a table cell's text
+#: the longest text a table cell (MAX_CELL) or the title block (MAX_META) shows in full:
+#: a table row never splits, so a row taller than the page cannot be laid out; names
+#: from a results folder have no length limit (the full text is in results.json)
+MAX_CELL = 240
+MAX_META = 1200
+
+
+def _clip(text, limit: int = MAX_CELL) -> str:
+    text = str(text)
+    if len(text) <= limit:
+        return text
+    return text[:limit] + f"… ({len(text)} characters; in full in results.json)"
 
 
 def _widths(t: DocTable, width: float) -> list[float]:
@@ -116,7 +128,7 @@ def _widths(t: DocTable, width: float) -> list[float]:
     fits; else the numeric and short columns keep theirs (never below the header's
     longest word) and the long text columns (names, messages) share the rest and wrap."""
     pad = 2 * CELL_PAD + 1.0   # the cell padding and a little
-    nat = [max([pdfmetrics.stringWidth(str(r[i]), "DejaVu", 7.5) for r in t.rows]
+    nat = [max([pdfmetrics.stringWidth(_clip(r[i]), "DejaVu", 7.5) for r in t.rows]
                + [pdfmetrics.stringWidth(c, "DejaVu-Bold", 7.5)]) + pad
            for i, c in enumerate(t.columns)]
     floor = [max([pdfmetrics.stringWidth(w, "DejaVu-Bold", 7.5) for w in c.split()] + [0.0])
@@ -130,7 +142,7 @@ def _widths(t: DocTable, width: float) -> list[float]:
     # a text column wraps between words, not inside one (a quantity's name is one
     # word), when the room allows it: its floor is then its longest word
     words = [max([pdfmetrics.stringWidth(w, "DejaVu", 7.5) for r in t.rows
-                  for w in str(r[i]).split()] + [0.0]) + pad for i in text]
+                  for w in _clip(r[i]).split()] + [0.0]) + pad for i in text]
     if width - fixed >= sum(max(floor[i], w) for i, w in zip(text, words)):
         for i, w in zip(text, words):
             floor[i] = max(floor[i], w)
@@ -150,11 +162,11 @@ def _table(t: DocTable, st: dict, width: float) -> list:
     """The table with its caption as a first row: both repeat on every page it runs
     onto, and a row is never split."""
     right = t.numeric or [False] * len(t.columns)
-    cap = Paragraph(f"Table {t.number}: {escape(t.caption)}", st["tcaption"])
-    head = [Paragraph(f"<b>{escape(c)}</b>", st["cellr" if r else "cell"])
+    cap = Paragraph(f"Table {t.number}: {escape(_clip(t.caption, MAX_META))}", st["tcaption"])
+    head = [Paragraph(f"<b>{escape(_clip(c))}</b>", st["cellr" if r else "cell"])
             for c, r in zip(t.columns, right)]
-    body = [[Paragraph(escape(str(c)), st["cellr" if r else "cell"]) for c, r in zip(row, right)]
-            for row in t.rows]
+    body = [[Paragraph(escape(_clip(c)), st["cellr" if r else "cell"])
+             for c, r in zip(row, right)] for row in t.rows]
     n = len(t.columns)
     table = Table([[cap] + [""] * (n - 1), head] + body, colWidths=_widths(t, width),
                   repeatRows=2, splitByRow=1)
@@ -182,7 +194,8 @@ def _figure(b: Figure, reader, slots: dict, st: dict, width: float):
     if hgt > 0.78 * (A4[1] - 2 * MARGIN):
         hgt = 0.78 * (A4[1] - 2 * MARGIN)
         w = fw * hgt / fh
-    cap = Paragraph(f"<b>Figure {b.number}:</b> {escape(b.caption)}", st["caption"])
+    cap = Paragraph(f"<b>Figure {b.number}:</b> {escape(_clip(b.caption, MAX_META))}",
+                    st["caption"])
     return KeepTogether([FigureSlot(b.key, w, hgt, slots), Spacer(1, 3), cap])
 
 
@@ -193,13 +206,13 @@ def pdf(doc: Document, figures: dict) -> bytes:
     width = A4[0] - 2 * MARGIN
     slots: dict = {}
     t = doc.title
-    story = [Paragraph(escape(t["study"]), st["title"])]
+    story = [Paragraph(escape(_clip(t["study"])), st["title"])]
     if t["description"]:
         story.append(Paragraph(escape(t["description"]), st["desc"]))
     meta = [("vehicle", t["vehicle"]), ("date", t["date"]), ("suspopt version", t["version"]),
             ("study file", t["study_file"]), ("study sha256", t["sha256"]),
             ("status", t["label"])]
-    story.append(Table([[Paragraph(k, st["cell"]), Paragraph(escape(str(v)), st[
+    story.append(Table([[Paragraph(k, st["cell"]), Paragraph(escape(_clip(v, MAX_META)), st[
         "mono" if k == "study sha256" else "cell"])] for k, v in meta],
         colWidths=[32 * mm, width - 32 * mm], style=TableStyle(
             [("VALIGN", (0, 0), (-1, -1), "TOP")])))
@@ -234,7 +247,8 @@ def pdf(doc: Document, figures: dict) -> bytes:
                 lead = None
         story += lead or []
     buf = io.BytesIO()
-    _Doc(buf, f"suspopt {t['version']} · {t['study']} · sha256 {t['sha256'][:16]}",
+    _Doc(buf, f"suspopt {_clip(t['version'], 20)} · {_clip(t['study'], 60)} · sha256 "
+              f"{t['sha256'][:16]}",
          title=f"{t['study']} — suspopt design report", author="suspopt",
          subject=t["description"], creator=f"suspopt {t['version']}",
          invariant=1).multiBuild(story)
