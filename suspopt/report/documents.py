@@ -71,7 +71,7 @@ class Target(_Open):
     message: str = ""
 
     @model_validator(mode="after")
-    def _shape(self):
+    def check_shape(self):
         if self.kind == "equal" and not (isinstance(self.goal, float) and
                                          self.tolerance is not None):
             raise ValueError("an equal target needs a number goal and a tolerance")
@@ -110,7 +110,7 @@ class Option(_Open):
     targets: dict[str, dict[str, Union[bool, float, None]]]
 
     @model_validator(mode="after")
-    def _passes(self):
+    def check_passes(self):
         if not all(isinstance(t.get("pass"), bool) for t in self.targets.values()):
             raise ValueError("every alternative's target has a pass flag")
         return self
@@ -149,10 +149,11 @@ class Points(_Open):
     optimised: dict[str, list[float]]
 
     @model_validator(mode="after")
-    def _xyz(self):
-        for name, p in {**self.baseline, **self.optimised}.items():
-            if len(p) != 3:
-                raise ValueError(f"point {name!r} is not [x, y, z]")
+    def check_xyz(self):
+        for design in (self.baseline, self.optimised):
+            for name, p in design.items():
+                if len(p) != 3:
+                    raise ValueError(f"point {name[:80]!r} is not [x, y, z]")
         if set(self.baseline) - set(self.optimised):
             raise ValueError("every baseline point has an optimised one")
         return self
@@ -211,7 +212,7 @@ class Strut(_Open):
     inclination: dict
 
     @model_validator(mode="after")
-    def _cases(self):
+    def check_cases(self):
         if not self.travel_mm:
             raise ValueError("travel_mm is empty")
         for d in self.side_load_N.values():
