@@ -39,3 +39,12 @@ def test_negative_ranges_need_no_equals_sign(tmp_path, capsys):
     df = pd.read_csv(csv)
     assert df["travel_mm"].tolist() == [-30, -20, -10] and (df["roll_deg"] == -1.5).all()
     assert capsys.readouterr().out == ""
+
+
+def test_run_documents_force(capsys):
+    import pytest
+    with pytest.raises(SystemExit) as exit_:
+        main(["run", "--help"])
+    assert exit_.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--force replace an output folder that holds another study's results" in text

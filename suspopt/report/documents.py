@@ -14,7 +14,7 @@ import json
 import os
 import stat
 from pathlib import Path
-from typing import Literal, Optional, Union
+from typing import Any, Literal, Optional, Union
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
@@ -68,7 +68,7 @@ class Target(_Open):
     agrees: bool
     over_travel_mm: Optional[list[float]] = None
     verified_range: Optional[list[Num]] = None
-    message: str = ""
+    message: Optional[str] = ""
 
     @model_validator(mode="after")
     def check_shape(self):
@@ -133,7 +133,7 @@ class Results(_Open):
     solver: Solver
     conflicts: Optional[list[str]] = None
     warnings: list[str] = []
-    quantities: dict[str, Union[Num, list[Num]]] = {}
+    quantities: dict[str, Any] = {}       # a table; its values are the registry's
     suspopt_version: str = ""
     study_sha256: str = ""
     choices: Optional[Choices] = None
@@ -232,7 +232,7 @@ class ReportData(_Open):
     date: str = ""
     study_file: str = ""
     notes: list[str] = []
-    baseline_quantities: dict[str, Union[Num, list[Num]]] = {}
+    baseline_quantities: dict[str, Any] = {}
     axles: dict[str, Axle] = {}
     ride: Optional[Ride] = None
     roll: Optional[Roll] = None
