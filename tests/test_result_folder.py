@@ -224,6 +224,8 @@ def test_a_plot_the_sweep_did_not_write_is_refused(folder, capsys, tmp_path, cas
     html = render(results, data, folder, (HTML,), warn=warned.append)[HTML].decode()
     assert len(warned) == 1 and "left out" in warned[0], warned
     assert "TOP SECRET" not in html and "Sweeps" not in html
+    render(results, data, folder, (HTML,))          # as `suspopt run` calls it
+    one_line(capsys, "suspopt: warning: ", "plots.json", "left out")
 
 
 # -- item 12: long names in the PDF ----------------------------------------------------------
