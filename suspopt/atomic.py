@@ -30,7 +30,13 @@ Rules, and why:
 - Temporaries have short fixed-length names (``.suspopt-`` and 8 random letters), so any final name
   within the file system's limit works; a final name over the limit is refused.
 - Commit: an existing target is hard-linked to a backup, then every temporary is renamed
-  over its target; a rename failing part-way puts the backups back. SIGINT and SIGTERM
+  over its target; a rename failing part-way puts the backups back.
+- A folder declared ``whole`` (a run's result folder) is committed in one step instead:
+  its new content is written in a sibling folder (with the files this run does not write
+  carried over as hard links) and swapped in by ``renameat2(RENAME_EXCHANGE)``, or, where
+  that is missing, by two renames under a journal; :func:`recover` (run whenever the
+  folder is declared again) completes a swap that was done and rolls back one that was
+  not, so a killed run leaves the old folder or the new one, never a mix. SIGINT and SIGTERM
   wait until the renames are done; before that SIGTERM unwinds like an exception, so the
   temporaries (and folders this set created) are removed.
 
