@@ -645,6 +645,9 @@ def _write_journal(path: Path, doc: dict) -> None:
     _fsync_dir(path.parent)
 
 
+_HELD: dict[Path, list[int]] = {}      # parent -> [fd, holders] in this process
+
+
 @contextlib.contextmanager
 def _locked(folder: Path):
     """One swap of a folder's parent at a time (an advisory lock on the parent itself:
@@ -654,12 +657,23 @@ def _locked(folder: Path):
     except ImportError:                      # no advisory locks: one writer assumed
         yield
         return
-    fd = os.open(folder.parent, os.O_RDONLY)
+    parent = folder.parent
+    if parent in _HELD:                       # this process holds it (two folders, one
+        _HELD[parent][1] += 1                 # parent): a second flock would deadlock
+    else:
+        fd = os.open(parent, os.O_RDONLY)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        except BaseException:
+            os.close(fd)
+            raise
+        _HELD[parent] = [fd, 1]
     try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
         yield
     finally:
-        os.close(fd)                          # releases the lock
+        _HELD[parent][1] -= 1
+        if _HELD[parent][1] == 0:
+            os.close(_HELD.pop(parent)[0])   # releases the lock
 
 
 def _rmtree(path: Path) -> None:

@@ -536,3 +536,15 @@ def test_whole_folder_transaction_failing_leaves_nothing_beside(tmp_path):
             tx.write_text(f / "results.json", "new")
             raise RuntimeError
     assert snapshot(tmp_path) == {"out": ("dir",), "out/results.json": ("file", b"old")}
+
+
+def test_two_whole_folders_in_one_parent(tmp_path):
+    outs = OutputSet()
+    a = outs.add_folder(tmp_path / "a", key="out", whole=True)
+    b = outs.add_folder(tmp_path / "b", key="out", whole=True)
+    with outs.transaction() as tx:
+        tx.write_text(a / "results.json", "a")
+        tx.write_text(b / "results.json", "b")
+    assert snapshot(tmp_path) == {"a": ("dir",), "b": ("dir",),
+                                  "a/results.json": ("file", b"a"),
+                                  "b/results.json": ("file", b"b")}
