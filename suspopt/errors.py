@@ -25,8 +25,16 @@ class SuspoptError(Exception):
         return new
 
     def __str__(self) -> str:
-        parts = [p for p in (self.file, self.key) if p]
-        return ": ".join(parts + [self.reason])
+        parts = [str(p) for p in (self.file, self.key) if p]
+        return one_line(": ".join(parts + [str(self.reason)]))
+
+
+def one_line(text: str) -> str:
+    """``text`` with every non-printable character (a newline, a tab, a terminal escape)
+    written as its escape, so that a message echoing a user's text stays one line."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 class InputError(SuspoptError, ValueError):

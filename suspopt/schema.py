@@ -11,8 +11,9 @@ probably is. :func:`parse_model` turns a validation failure into one
 from __future__ import annotations
 
 import difflib
+from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, ValidationError, field_validator
 
 from .errors import InputError
 
@@ -68,6 +69,27 @@ def check_plausible(name: str, value: float) -> None:
                 " (a unit typo?)"
         raise ValueError(f"{value:g} is not plausible for {what}: expected "
                          f"{lo:g} to {hi:g}{hint}")
+
+
+#: the longest name a user may give (a target's name, an input path, a quantity)
+MAX_LABEL = 200
+
+
+def one_line_label(v: str) -> str:
+    """A name that the tables, the report and one-line errors can hold: one line of
+    printable text (no newline, tab or control character), at most :data:`MAX_LABEL`."""
+    if not v.strip():
+        raise ValueError("must not be empty")
+    bad = next((c for c in v if not c.isprintable()), None)
+    if bad is not None:
+        raise ValueError(f"must be one line of printable text (it holds {repr(bad)})")
+    if len(v) > MAX_LABEL:
+        raise ValueError(f"is {len(v)} characters long: at most {MAX_LABEL}")
+    return v
+
+
+#: a user-given name: non-empty, one printable line, at most MAX_LABEL characters
+Label = Annotated[str, AfterValidator(one_line_label)]
 
 
 class Strict(BaseModel):

@@ -28,7 +28,8 @@ from ..optimise.inputs import Input, InputSet, point_path
 from ..optimise.problem import AxleModel, Derived, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
 from ..schema import parse_model
-from .schema import NOT_YET, READ_ONLY, Choices, StudyFile
+from . import limits
+from .schema import MAX_TRAVEL_MM, NOT_YET, READ_ONLY, Choices, StudyFile
 
 IMPLICIT_STATE = "design"        # the load state of a study that declares none
 
@@ -122,6 +123,9 @@ class Study:
                 lo, hi = inp.value + v.range[0], inp.value + v.range[1]
             else:
                 lo, hi = v.lower, v.upper
+            limits.check_variable_bounds(
+                v.path, inp.unit, lo, hi, file=self.file, key=f"{key}.range"
+                if v.range is not None else (f"{key}.lower", f"{key}.upper"))
             if v.path in boxes:
                 blo, bhi, bkey = boxes[v.path]
                 lo, hi = max(lo, blo), min(hi, bhi)
@@ -129,7 +133,10 @@ class Study:
                     raise InputError(f"its bounds and the packaging box ({bkey}) do not "
                                      "overlap", file=self.file, key=key)
             for t in v.tie:
-                self._finite_input(t, f"{key}.tie")
+                tied = self._finite_input(t, f"{key}.tie")
+                limits.check_variable_bounds(t, tied.unit, tied.value + lo - inp.value,
+                                             tied.value + hi - inp.value, file=self.file,
+                                             key=f"{key}.tie")
                 if t == v.path or t in seen:
                     raise InputError(f"{t} is tied twice or to itself", file=self.file,
                                      key=f"{key}.tie")
@@ -170,7 +177,9 @@ class Study:
     # -- targets --------------------------------------------------------------------------
     def _targets(self, axles) -> list[TargetSpec]:
         s = self.spec.solver
-        out, names = [], {}
+        out = []
+        names = limits.target_names(self.spec.targets, self._limit_quantities(),
+                                    file=self.file)
         for k, t in enumerate(self.spec.targets):
             key = f"targets[{k}]"
             named = () if self.states == (IMPLICIT_STATE,) else self.states
@@ -195,6 +204,7 @@ class Study:
             if never:
                 raise InputError(f"{t.quantity} is undefined: {never}", file=self.file,
                                  key=f"{key}.quantity")
+            limits.check_target_values(t, ref, file=self.file, key=key)
             if (t.over_travel_mm is not None or t.curve is not None) and \
                     not ref.quantity.over_travel:
                 raise InputError(f"{t.quantity} is not a function of wheel travel",
@@ -206,29 +216,40 @@ class Study:
                                      f"{ref.quantity.unit})", file=self.file, key=key)
                 curve = self._curve(t.curve, ref, f"{key}.curve")
                 a, b = curve[0][0], curve[0][-1]
+                self._station_counts(a, b, key, nlp=False)
                 n = t.stations or min(len(curve[0]), 41)
                 stations = np.linspace(a, b, n) if n != len(curve[0]) else curve[0]
                 verify = _grid(a, b, s.verify_spacing_mm)
             elif t.over_travel_mm is not None:
                 a, b = t.over_travel_mm
+                self._station_counts(a, b, key, nlp=t.stations is None)
                 n = t.stations or int(math.ceil((b - a) / s.station_spacing_mm - 1e-9)) + 1
                 stations = np.round(np.linspace(a, b, max(n, 2)), 9)
                 verify = _grid(a, b, s.verify_spacing_mm)
             else:
                 stations = verify = np.array([0.0])
-            name = t.name or t.quantity
-            if name in names:
-                names[name] += 1
-                name = f"{name}#{names[name]}"
-            names.setdefault(name, 1)
             out.append(TargetSpec(
-                name, ref, t.kind, stations, verify, goal=t.equal, tolerance=t.tolerance,
+                names[k], ref, t.kind, stations, verify, goal=t.equal, tolerance=t.tolerance,
                 lower=t.min, upper=t.max, weight=t.minimise or t.maximise or 1.0,
                 curve=curve, key=key, margin=t.margin or 0.0))
-        return out + self._adjuster_limits(names)
+        return out + self._adjuster_limits(names[len(out):])
 
-    def _adjuster_limits(self, names) -> list[TargetSpec]:
-        """``[adjuster.limits]``: seed 000's constraints as bound targets."""
+    def _station_counts(self, a: float, b: float, key: str, nlp: bool) -> None:
+        """The stations the [solver] spacings make over a target's travel, bounded."""
+        s = self.spec.solver
+        if nlp:
+            limits.station_count(a, b, s.station_spacing_mm, limit=limits.MAX_NLP_STATIONS,
+                                 what="NLP", target_key=key, file=self.file,
+                                 key="solver.station_spacing_mm")
+        limits.station_count(a, b, s.verify_spacing_mm, limit=limits.MAX_VERIFY_STATIONS,
+                             what="verification", target_key=key, file=self.file,
+                             key="solver.verify_spacing_mm")
+
+    def _limit_quantities(self) -> list[str]:
+        """The quantities of the [adjuster.limits] targets, in order."""
+        return [f"adjuster.{q}" for q, _, _ in self._limit_rows()]
+
+    def _limit_rows(self) -> list[tuple]:
         a = self.spec.adjuster
         if a is None:
             return []
@@ -245,14 +266,14 @@ class Study:
             rows.append(("efficiency_raise", None, 0.5))
         if a.damper_tube_diameter_mm is not None:
             rows.append(("bore_clearance_mm", lim.bore_clearance_mm, None))
+        return rows
+
+    def _adjuster_limits(self, names: list[str]) -> list[TargetSpec]:
+        """``[adjuster.limits]``: seed 000's constraints as bound targets (``names``:
+        theirs, unique among all targets)."""
         out, zero = [], np.array([0.0])
-        for q, lo, hi in rows:
-            name = f"adjuster.{q}"
-            ref = resolve(name, tuple(self.hardpoints), ())
-            if name in names:
-                names[name] += 1
-                name = f"{name}#{names[name]}"
-            names.setdefault(name, 1)
+        for (q, lo, hi), name in zip(self._limit_rows(), names):
+            ref = resolve(f"adjuster.{q}", tuple(self.hardpoints), ())
             out.append(TargetSpec(name, ref, "bounds", zero, zero, lower=lo, upper=hi,
                                   key=f"adjuster.limits.{q}"))
         return out
@@ -279,6 +300,10 @@ class Study:
                              key=key)
         if np.any(np.diff(z) <= 0):
             raise InputError("travel_mm must increase row by row", file=str(path), key=key)
+        if np.max(np.abs(z)) > MAX_TRAVEL_MM:          # as a target's over_travel_mm
+            raise InputError(f"travel_mm reaches {np.max(np.abs(z)):g} mm: beyond "
+                             f"±{MAX_TRAVEL_MM:g} mm of wheel travel", file=str(path),
+                             key=key)
         return z, v
 
     def _check_reach(self, problem: Problem) -> None:

@@ -10,12 +10,18 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from typing import Annotated, Literal
 
 from pydantic import Field, ValidationError, field_validator, model_validator
 
 from ..dynamics.motor import CATALOGUE
-from ..schema import Strict, validation_error
+from ..schema import MAX_LABEL, Label, Strict, validation_error
+
+MAX_TRAVEL_MM = 500.0            # the widest wheel travel a target may ask for, ±mm
+
+#: a load state's name (quantities name it after an @)
+STATE_NAME = re.compile(r"[A-Za-z0-9_\-]{1,100}")
 
 Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
 Triple = Annotated[list[float], Field(min_length=3, max_length=3)]
@@ -226,7 +232,7 @@ class LoadCase(Strict):
     """``[[load_cases]]``: a quasi-static state of the vehicle for the strut forces
     (``<axle>.strut_side_load_N``): accelerations in g, steady load transfer."""
 
-    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
+    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_\-]+$")
     ax_g: float = Field(0.0, ge=-3, le=3, description="longitudinal acceleration, g "
                         "(+ forward; braking is negative)")
     ay_g: float = Field(0.0, ge=-3, le=3, description="lateral acceleration, g (+ toward "
@@ -380,13 +386,13 @@ class Sweep(Strict):
 class Variable(Strict):
     """``[[variables]]``: a study input that the optimiser may move."""
 
-    path: str = Field(description="dotted input path, e.g. axle.front.hardpoints.uca_front.z "
-                                  "(ISO 8855 mm whatever the file's frame)")
+    path: Label = Field(description="dotted input path, e.g. axle.front.hardpoints."
+                        "uca_front.z (ISO 8855 mm whatever the file's frame)")
     range: Pair | None = Field(
         None, description="[below, above] the study's value, in the input's unit")
     lower: float | None = Field(None, description="absolute lower bound")
     upper: float | None = Field(None, description="absolute upper bound")
-    tie: list[str] = Field(default_factory=list,
+    tie: list[Label] = Field(default_factory=list, max_length=1000,
                            description="paths that move by the same amount")
 
     @model_validator(mode="after")
@@ -407,14 +413,18 @@ class Target(Strict):
     """``[[targets]]``: a quantity's goal: equal (with tolerance), min/max, minimise or
     maximise (a weight), or a curve over travel (least squares)."""
 
-    quantity: str = Field(description="quantity name, e.g. front.camber_gain_deg_per_mm")
-    name: str | None = Field(None, description="label (default: the quantity name)")
+    quantity: Label = Field(description="quantity name, e.g. front.camber_gain_deg_per_mm "
+                            "(@<load state> for a state other than the design one)")
+    name: Label | None = Field(None, description="label (default: the "
+                               f"quantity name); one printable line, at most {MAX_LABEL} "
+                               "characters, unique among the targets")
     equal: float | None = None
     tolerance: float | None = Field(None, gt=0, description="for equal and curve targets")
     min: float | None = None
     max: float | None = None
-    minimise: float | None = Field(None, gt=0, description="weight")
-    maximise: float | None = Field(None, gt=0, description="weight")
+    minimise: float | None = Field(None, ge=1e-6, le=1e6, description="weight (relative "
+                                   "to the other targets': 1e-6 to 1e6)")
+    maximise: float | None = Field(None, ge=1e-6, le=1e6, description="weight, as minimise")
     curve: str | None = Field(None, description="CSV with travel_mm and the quantity's "
                                                 "column, relative to the study")
     over_travel_mm: Pair | None = Field(
@@ -425,6 +435,15 @@ class Target(Strict):
                                  "inside min/max (or the tolerance), in the quantity's "
                                  "unit, so that a verification by a fuller model than the "
                                  "NLP's can confirm the target")
+
+    @field_validator("quantity")
+    @classmethod
+    def _state(cls, v):
+        base, at, state = v.partition("@")
+        if at and not state:
+            raise ValueError(f"{v!r} ends in a bare '@': write {base}@<load state>, or "
+                             f"{base} for the design state")
+        return v
 
     @model_validator(mode="after")
     def _kind(self):
@@ -443,7 +462,7 @@ class Target(Strict):
             a, b = self.over_travel_mm
             if not a < b:
                 raise ValueError(f"over_travel_mm {[a, b]} must run from low to high")
-            if max(abs(a), abs(b)) > 500:
+            if max(abs(a), abs(b)) > MAX_TRAVEL_MM:
                 raise ValueError(f"over_travel_mm {[a, b]} is beyond ±500 mm of wheel "
                                  "travel (metres?)")
         if self.margin is not None:
@@ -489,7 +508,7 @@ class SolverOptions(Strict):
 class Packaging(Strict):
     """``[[packaging]]``: a box (ISO 8855 mm, absolute) that a point must stay inside."""
 
-    point: str = Field(description="axle.<axle>.hardpoints.<point>")
+    point: Label = Field(description="axle.<axle>.hardpoints.<point>")
     lower: Triple
     upper: Triple
 
@@ -650,7 +669,8 @@ class Choice(Strict):
     catalogue motor, a number of thread starts): one solve each, the best verified
     design is kept and the others are tabulated in results.json."""
 
-    key: str = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$",
+    key: str = Field(max_length=MAX_LABEL,
+                     pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$",
                      description="dotted key of a table value, e.g. adjuster.motor")
     values: list[str | int | float] = Field(min_length=1, max_length=100)
 
@@ -710,6 +730,14 @@ class StudyFile(Strict):
             if self.axle[self.adjuster.axle].unsprung_mass_kg is None:
                 raise ValueError(f"adjuster.axle: the corner load needs axle."
                                  f"{self.adjuster.axle}.unsprung_mass_kg")
+        return self
+
+    @model_validator(mode="after")
+    def _state_names(self):
+        for name in self.load_states:   # a quantity names one as <quantity>@<state>
+            if not STATE_NAME.fullmatch(name):
+                raise ValueError(f"load state name {name!r} must be 1 to 100 letters, "
+                                 "digits, '_' or '-'")
         return self
 
     @model_validator(mode="after")
