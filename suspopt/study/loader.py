@@ -7,6 +7,7 @@ hardpoint file), the dotted key and the reason. Paths in a study are relative to
 from __future__ import annotations
 
 import copy
+import errno
 import hashlib
 import io
 import itertools
@@ -433,9 +434,13 @@ def _study(file: str, sha: str, data) -> Study:
     hps = {}
     for axle, ad in spec.axle.items():
         path = base / ad.hardpoints
-        if not path.exists():
-            raise InputError(f"hardpoint file {str(path)!r} not found", file=file,
-                             key=f"axle.{axle}.hardpoints")
+        try:
+            path.stat()
+        except OSError as err:            # a name too long for the system, say
+            why = "not found" if err.errno == errno.ENOENT else \
+                f"cannot be read ({err.strerror.lower()})"
+            raise InputError(f"hardpoint file {str(path)!r} {why}", file=file,
+                             key=f"axle.{axle}.hardpoints") from None
         hp = load_hardpoints(path)
         if hp.suspension.axle != axle:
             raise InputError(f"{ad.hardpoints} is a {hp.suspension.axle} corner, not {axle}",
