@@ -30,8 +30,9 @@ REFUSED = [
     ("tie driven outside", sub("range = [-15.0, 15.0]", "range = [-15.0, 99715.0]"),
      r"variables\[4\]\.tie: axle\.front\.hardpoints\.uca_rear\.y would reach 100003 mm"),
     ("spring rate variable beyond plausible",
-     append('[[variables]]\npath = "axle.front.spring_rate_N_per_mm"\nlower = 0.0\n'
-            'upper = 50.0'), r"variables\[9\]\.lower: axle\.front\.spring_rate_N_per_mm "
+     lambda s: sub('hardpoints = "', 'spring_rate_N_per_mm = 30.0\nhardpoints = "')(s) + (
+         '[[variables]]\npath = "axle.front.spring_rate_N_per_mm"\nlower = 0.0\n'
+            'upper = 50.0\n'), r"variables\[9\]\.lower: axle\.front\.spring_rate_N_per_mm "
      r"would reach 0 N/mm, outside \[1, 1000\] \(plausible for a coil-spring rate"),
     ("equal of 1e308", sub("equal = 75.0", "equal = 1e308"),
      r"targets\[1\]\.equal: 1e\+308 mm is not a plausible value of front\.rc_height_mm: "
@@ -124,11 +125,18 @@ def test_legitimate_neighbour_is_accepted(capsys, tmp_path, name, edit):
 
 
 def test_curve_travel_beyond_500_mm_is_refused(capsys, tmp_path):
+    """A curve's travel bounded as over_travel_mm is (its verification grid was built
+    from it before the reach check: 2e300 mm of stations)."""
     (tmp_path / "toe.csv").write_text("travel_mm,toe_deg\n-1e300,0\n1e300,0\n")
-    text = append('[[targets]]\nquantity = "front.toe_deg"\ncurve = "toe.csv"\n'
-                  'tolerance = 0.05')(GOOD)
-    refused(capsys, tmp_path, text, r"toe\.csv: targets\[8\]\.curve: travel_mm reaches "
-            r"1e\+300 mm: beyond ±500 mm of wheel travel", "check")
+    f = tmp_path / "study.toml"
+    f.write_text(append('[[targets]]\nquantity = "front.toe_deg"\ncurve = "toe.csv"\n'
+                        'tolerance = 0.05')(GOOD))
+    code = main(["check", str(f), "--quiet"])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(lines) == 1, lines
+    assert re.search(r"toe\.csv: targets\[8\]\.curve: travel_mm reaches 1e\+300 mm: "
+                     r"beyond ±500 mm of wheel travel$", lines[0]), lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["study.toml", "toe.csv"]
 
 
 def test_error_lines_escape_what_the_user_wrote():
