@@ -200,3 +200,17 @@ min = 5.0
     passed = {t["name"]: t["pass"] for t in targets}
     assert passed["bump steer"] is False
     assert passed["front.kpi_deg"] and passed["front.kpi_deg#2"]
+
+
+def test_choose_alternatives_are_bounded(capsys, tmp_path):
+    """[[choose]] multiplies: two more keys of 100 values each made 100 000 alternatives,
+    each validated (and solved by the run) one by one."""
+    from conftest import ROOT
+
+    text = (ROOT / "studies" / "height_adjuster.toml").read_text().replace(
+        '"../', f'"{ROOT}/')
+    for key, base in (("adjuster.lift_mm", 40.0), ("adjuster.supply_voltage_V", 10.0)):
+        values = ", ".join(f"{base + 0.1 * i:g}" for i in range(100))
+        text += f'\n[[choose]]\nkey = "{key}"\nvalues = [{values}]\n'
+    refused(capsys, tmp_path, text, r"choose: the values make 100000 alternatives \(one "
+            r"solve each\), more than 1000$", "check")

@@ -18,6 +18,7 @@ from pydantic import Field, ValidationError, field_validator, model_validator
 from ..dynamics.motor import CATALOGUE
 from ..schema import MAX_LABEL, Label, Strict, validation_error
 
+MAX_ALTERNATIVES = 1000         # [[choose]]: the product of the values' counts
 MAX_TRAVEL_MM = 500.0            # the widest wheel travel a target may ask for, ±mm
 
 #: a load state's name (quantities name it after an @)
@@ -693,6 +694,15 @@ class Choices(Strict):
         if len(set(keys)) != len(keys):
             raise ValueError(f"choose keys must be unique (got {keys})")
         return self
+
+    @field_validator("choose")
+    @classmethod
+    def _count(cls, v):
+        n = math.prod(len(c.values) for c in v)
+        if n > MAX_ALTERNATIVES:            # each one is validated and solved
+            raise ValueError(f"the values make {n} alternatives (one solve each), more "
+                             f"than {MAX_ALTERNATIVES}")
+        return v
 
 
 class StudyFile(Strict):
