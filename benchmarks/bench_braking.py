@@ -5,8 +5,8 @@ Python at every evaluation, adaptive RK45 and LSODA), in the same run.
 
 The stop: seed 001 minicar laden (700 kg, a = b = 1175 mm, h = 350 mm), front share
 0.659, from 100 km/h on μ = 1 at the front-lock limit (0.98 g), 0.2 s build-up, 0.06 s
-brake lag, no ABS (the scipy baselines cannot carry its discrete modes). Both stop at
-the simulation's V_STOP; the distances are printed to show they solve the same problem.
+brake lag, no ABS (the scipy baselines cannot carry its discrete modes). Both run to
+rest (an event at v = 0); the distances are printed to show they solve the same problem.
 
 Run: python benchmarks/bench_braking.py
 """
@@ -52,7 +52,7 @@ def scipy_stop(veh, hw, cmd, method):
         return np.array(f(t, x, mode, P)[0]).ravel()
 
     def stopped(t, x):
-        return x[1] - sim.V_STOP
+        return x[1]
     stopped.terminal = True
     sol = solve_ivp(rhs, (0.0, 20.0), x0, method=method, rtol=1e-6, atol=1e-6,
                     events=stopped)
@@ -70,13 +70,13 @@ def timed(fn, repeats):
 def main():
     veh, hw, cmd = setup()
     t_ours, r = timed(lambda: suspopt_stop(veh, hw, cmd), REPEATS)
-    s_ours = float(r.states["s"][-1])
+    s_ours = r.distance
     print(f"suspopt RK4 (compiled mapaccum): {t_ours * 1e3:8.2f} ms  "
-          f"distance to {sim.V_STOP} m/s {s_ours:.3f} m  ({len(r.t)} steps)")
+          f"distance to rest {s_ours:.3f} m  ({len(r.t)} steps)")
     for method in ("RK45", "LSODA"):
         t_ref, (s_ref, nfev) = timed(lambda: scipy_stop(veh, hw, cmd, method), 3)
         print(f"scipy solve_ivp {method:5s}:           {t_ref * 1e3:8.2f} ms  "
-              f"distance to {sim.V_STOP} m/s {s_ref:.3f} m  ({nfev} evaluations)  "
+              f"distance to rest {s_ref:.3f} m  ({nfev} evaluations)  "
               f"ratio {t_ref / t_ours:6.1f}x")
 
 

@@ -206,3 +206,147 @@ def test_torque_table():
     assert valve.pressure(valve.torque(3.7e6, "rear"), "rear") == pytest.approx(3.7e6)
     with pytest.raises(ValueError, match="sets the brake split"):
         sim.with_share(veh, valve, 0.7)
+
+
+# -- the end of the stop (issue 18 item 10) -------------------------------------------------
+def _chatter(r, window):
+    """Total variation (g) and number of turning points of the deceleration over the
+    last ``window`` seconds, and its least value there."""
+    d = r.decel_g[r.t > r.t[-1] - window]
+    dd = np.diff(d)
+    return np.abs(dd).sum(), int(np.sum(np.sign(dd[1:]) != np.sign(dd[:-1]))), d.min()
+
+
+@pytest.mark.parametrize("t_r,t_b,lag", [(0.0, 0.2, 0.06), (0.8, 0.4, 0.0)])
+def test_a_stop_runs_to_rest_with_the_impulse_of_its_brakes(t_r, t_b, lag):
+    """Below the friction limit the stop runs to v = 0 (not to a cut-off speed and an
+    extrapolation): the vehicle's and wheels' momentum m·V + 4·I_w·V/R² is the brake
+    torques' impulse 2·∫(T1 + T2)·dt/R whatever the tyre does, so the time to rest is the
+    closed form's (the torques follow the commanded pressure) to 1e-6; the distance is
+    the closed form's plus the tyre's relaxation delay, less than 0.3 %; the deceleration
+    holds without chatter to the end."""
+    veh, share, j = minicar(), 0.70, 0.6
+    hw = hardware(veh, share, lag)
+    p = sim.line_pressure_for_decel(j, share, veh, hw)
+    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, t_r, t_b), V100, 1.0)
+    assert abs(r.speed[-1]) * 3.6 < 0.01 and r.speed.min() >= 0
+    t_closed = float(bd.time_to_speed(V100, 0.0, j * G, t_r, t_b, max(lag, sim.MIN_LAG)))
+    assert r.stop_time == pytest.approx(t_closed, rel=1e-6)
+    assert r.t[-1] == r.stop_time and r.states["s"][-1] == r.distance
+    closed = float(bd.stopping_distance(V100, j * G, t_r, t_b, max(lag, sim.MIN_LAG)))
+    assert closed < r.distance < 1.003 * closed
+    tv, turns, least = _chatter(r, 1.0)
+    assert tv < 1e-4 and least > 0.59
+
+
+def test_a_locked_stop_slides_to_rest_on_the_locked_friction():
+    """Over-braked, no ABS: both axles lock during the build-up and the wheels stay
+    held at ω = 0 (the brake holds them, it does not drive them back); the vehicle then
+    slides at the Magic Formula's κ = 1 friction, μ·sin(C·atan(B - E·(B - atan B))), to
+    rest: once the body's heave has settled (1.5 s) the deceleration is that to 0.2 %
+    and the rest of the stop v²/(2·μ_slide·g) long."""
+    veh = minicar()
+    hw = hardware(veh, 0.65)
+    p = 2.5 * sim.line_pressure_for_decel(1.0, 0.65, veh, hw)
+    mu = 0.8
+    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.2), V100, mu)
+    assert set(r.locks) == {"front", "rear"} and max(r.locks.values()) < 0.3
+    k = int(np.searchsorted(r.t, 1.5))
+    assert np.all(r.states["omega_f"][k:] == 0) and np.all(r.states["omega_r"][k:] == 0)
+    slide = mu * math.sin(1.9 * math.atan(10 - 0.97 * (10 - math.atan(10))))
+    assert r.decel_g[k:] == pytest.approx(slide, rel=2e-3)
+    assert abs(r.speed[-1]) * 3.6 < 0.01
+    assert r.distance - r.states["s"][k] == pytest.approx(r.speed[k] ** 2 / (2 * slide * G),
+                                                          rel=2e-3)
+    assert r.stop_time - r.t[k] == pytest.approx(r.speed[k] / (slide * G), rel=2e-3)
+
+
+def test_energy_of_the_stop():
+    """With drag and rolling resistance: the initial kinetic energy ½·m·V² is the work
+    of the tyre forces, drag and rolling resistance along the trace; with the wheels'
+    ½·4·I_w·(V/R)² it is the brakes' heat 2·∫T·ω dt (T from the calliper pressure) plus
+    the tyres' slip work ∫F_x·(V - ω·R) dt plus the resistances' (trapezoidal rule over
+    the 2 ms trace, to 1e-6)."""
+    veh = minicar(drag_area=0.69, rolling=0.006)
+    hw = hardware(veh, 0.7)
+    p = sim.line_pressure_for_decel(0.5, 0.7, veh, hw)
+    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.5, 0.3), V100, 1.0)
+    v, t, R = r.speed, r.t, veh.wheel_radius
+    fx = r.outputs["fx_f"] + r.outputs["fx_r"]
+    resist = 0.5 * 1.2 * 0.69 * v ** 2 + 0.006 * 700 * G
+    ke0 = 0.5 * 700 * V100 ** 2
+    assert np.trapezoid((fx + resist) * v, t) == pytest.approx(ke0, rel=1e-6)
+    wf, wr = r.states["omega_f"], r.states["omega_r"]
+    heat = np.trapezoid(2 * hw.torque(r.states["p_f"], "front") * wf
+                        + 2 * hw.torque(r.states["p_r"], "rear") * wr, t)
+    slip = np.trapezoid(r.outputs["fx_f"] * (v - wf * R) + r.outputs["fx_r"] * (v - wr * R), t)
+    total = ke0 + 0.5 * 4 * veh.wheel_inertia * (V100 / R) ** 2
+    assert heat + slip + np.trapezoid(resist * v, t) == pytest.approx(total, rel=1e-6)
+    assert heat > 0.8 * total and slip > 0
+
+
+def full_vehicle_optimum():
+    """studies/full_vehicle.toml's optimum, unladen (the stop of its report): seed 003's
+    sedan, 1849 kg, 55 % front, CG 550 mm, front share 0.762, ABS, drag and rolling
+    resistance; ride rates, dampers and anti-dive/lift slopes as its kinematics give."""
+    veh = sim.StopVehicle(mass=1849.22, front_fraction=0.55, cg_height=0.55,
+                          wheelbase=2.72043, pitch_inertia=3476.8, ride_rate_front=40616.0,
+                          ride_rate_rear=34481.0, damping_front=4000.0, damping_rear=5000.0,
+                          anti_dive_slope=0.0701, anti_lift_slope=-0.0316, wheel_radius=0.34,
+                          wheel_inertia=1.0, drag_area=0.68, rolling=0.01)
+    share = 0.7622
+    hw = hardware(veh, share)
+    j = float(bb.max_decel_g(share, 1.0, 0.55, 0.55, 2.72043))
+    return veh, hw, sim.BrakeCommand(sim.line_pressure_for_decel(j, share, veh, hw), 0.0,
+                                     0.2, abs=True)
+
+
+def test_the_full_vehicle_abs_stop_comes_to_rest_without_chatter():
+    """Issue 18: on the full-vehicle optimum the deceleration oscillated between 0.14
+    and 0.98 g over the last half second (27 Hz: the ABS against the undamped wheel on
+    its tyre at low speed) and the trace ended at 3.6 km/h. Now: at rest, the
+    deceleration over the last second never below 0.5 g, a few ABS cycles (8 turning
+    points, 0.85 g of total variation in the last 0.5 s where there were 24 and 13.7 g),
+    and the distance between the closed forms at μ·g with drag and at 0.9·μ·g."""
+    veh, hw, cmd = full_vehicle_optimum()
+    r = sim.simulate_stop(veh, hw, cmd, V100, 1.0)
+    assert abs(r.speed[-1]) * 3.6 < 0.01
+    assert _chatter(r, 1.0)[2] > 0.5
+    tv, turns, least = _chatter(r, 0.5)
+    assert tv < 2.0 and turns <= 12 and least > 0.5
+    assert float(bd.distance_resisted(V100, 0.0, G, veh.mass, 0.06, 0.2, 0.68, 1.2, 0.01)) \
+        < r.distance < float(bd.stopping_distance(V100, 0.9 * G, 0.0, 0.2, 0.06))
+    # the ABS rests below its speed: the front pressure only rises there
+    slow = r.speed < sim.ABS_MIN_SPEED - 0.1
+    assert np.all(np.diff(r.states["p_f"][slow]) >= -1e-6)
+
+
+def test_carcass_damping_at_standstill():
+    """The tyre at V = 0 is the carcass spring c_x = μ·F_z·B·C/σ with the damper
+    t_c·c_x: a wheel (inertia I) kicked on it rings at ω_n = R·sqrt(c_x/I) with damping
+    ratio ω_n·t_c/2 (the closed form of the damped oscillator, against scipy on the
+    module's deflection_rate/transient_slip). Without t_c it would not decay at all."""
+    from suspopt.dynamics import tyre_longitudinal as tl
+
+    mu, fz, R, inertia = 1.0, 4000.0, 0.34, 1.0
+    sigma, tc = DRY.relaxation_length_m, DRY.carcass_damping_s
+    cx = mu * fz * DRY.B * DRY.C / sigma
+    wn = R * math.sqrt(cx / inertia)
+    zeta = wn * tc / 2
+
+    def rhs(t, y):
+        u, w = y
+        ud = float(tl.deflection_rate(0.0, -w * R, u, sigma, tc))
+        f = float(DRY.force(tl.transient_slip(u, ud, sigma, tc), fz, mu))
+        return [ud, f * R / inertia]
+    period = 2 * math.pi / (wn * math.sqrt(1 - zeta ** 2))
+    sol = solve_ivp(rhs, (0, 3 * period), [0.0, 0.01], rtol=1e-10, atol=1e-13,
+                    dense_output=True)
+    w1, w2 = sol.sol(0.0)[1], sol.sol(period)[1]
+    assert w2 / w1 == pytest.approx(math.exp(-zeta * wn * period), rel=1e-3)
+    assert 0.1 < zeta < 0.5                    # damped, not overdamped
+    # and the steady characteristic is untouched: u' = 0 gives κ' = V_sx/V at any speed
+    for v, vs in ((30.0, 3.0), (2.0, 0.3)):
+        u = vs / v * sigma
+        assert float(tl.deflection_rate(v, vs, u, sigma, tc)) == pytest.approx(0.0, abs=1e-12)
+        assert float(tl.transient_slip(u, 0.0, sigma, tc)) == pytest.approx(vs / v)

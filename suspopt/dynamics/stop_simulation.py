@@ -16,21 +16,27 @@ Model (one wheel model per axle carrying both wheels, straight line, symmetric):
   the anti-dive (which changes how the body pitches, not the loads); the static
   loads are the weight's normal component m·g·cos α·(b, a)/L, the slope's moment
   entering through the tyre forces that hold it;
-- wheels: 2·I_w·dω/dt = F_x·R - 2·T·tanh(ω/ω_ε) (the brake cannot drive the wheel
-  backwards); tyre force from the relaxed slip (:mod:`.tyre_longitudinal`);
+- wheels: 2·I_w·dω/dt = F_x·R - 2·T_b, the brake's T_b = T while the wheel turns and,
+  once it has stopped, whatever holds it (up to T: Karnopp's stick-slip friction, so a
+  locked wheel stays at ω = 0 and the brake never drives it backwards); tyre force from
+  the transient slip of the contact point's deflection u, relaxation length and carcass
+  damping (:mod:`.tyre_longitudinal`: no division by V, damped at standstill);
 - brakes: the master-cylinder pressure command (reaction, linear build-up, hold, an
   optional further ramp) reaches the front callipers at ratio 1 and the rear at
   ``rear_ratio`` through first-order lags τ; torque per wheel T = K·p (Eq. 29 of seed
   001 or seed 000's CarSim coefficients 650/320 N·m/MPa) or from a torque table;
 - ABS (optional, seed 000): per axle, reduce (dump, dp/dt = -p/τ_dump) above
   ``abs_slip_high``, hold between, increase (normal lag) below ``abs_slip_low``; off
-  below ``ABS_MIN_SPEED`` (the relaxed tyre is barely damped at walking pace, and
-  production ABS stops controlling there too).
+  below ``ABS_MIN_SPEED``, where production ABS stops controlling (the wheels may then
+  lock for the last metres). The slips are the wheels' (V - ω·R)/max(V, SLIP_FLOOR).
 
 The right-hand side is written once (:func:`rhs_function`, CasADi SX) and integrated by a
 fixed-step RK4 built as a CasADi Function and repeated with ``mapaccum``, so the whole
 stop is one compiled call; the ABS modes are updated once per step from the slips at
-its start. The stop ends at ``V_STOP``; the remaining v²/(2a) is added to the distance.
+its start, and a wheel whose rotation would reverse within a step is stopped. The stop
+runs to rest: the step in which v crosses zero is cut to the length that ends at v = 0
+(the event located to 1e-7 m/s), after which the vehicle and its wheels stay at rest.
+No extrapolation: distance and time are the trace's last point.
 
 SI units throughout (m, s, N, Pa, rad) unless a name says otherwise.
 """
@@ -47,15 +53,17 @@ import numpy as np
 from ..kinematics.compiled import compiled
 from .brake_balance import G
 from .brake_sizing import rear_pressure_ratio, wheel_torque_for_decel
-from .tyre_longitudinal import DRY, MagicFormula, shape
+from .tyre_longitudinal import (DRY, MagicFormula, deflection_rate, shape,
+                                transient_slip)
 
-# RK4 step: stable while the locked-wheel rate T/(I_w·OMEGA_EPS) stays below 2.78/DT
-# (T < 1600 N·m per wheel at 1 kg m²) and the tyre's relaxation mode (about 180 rad/s)
+# RK4 step: stable while the wheel-on-tyre mode (about 120-250 rad/s, damped by the
+# relaxation and the carcass) stays well below 2.78/DT; the stick-slip brake adds no
+# stiffness (a stopping wheel is held, not driven back)
 DT = 2e-3               # s
-V_STOP = 1.0            # m/s: below this the vehicle is taken as stopped
+SLIP_FLOOR = 1.0        # m/s: the wheel slip (ABS, locks) is taken over max(V, this)
 LOCK_SLIP = 0.5         # a wheel with more slip than this is locked
-OMEGA_EPS = 1.2         # rad/s, smoothing of the brake torque's sign
 ABS_MIN_SPEED = 2.5     # m/s: ABS control ends below this (9 km/h), as in production units
+LOCK_MIN_SPEED = ABS_MIN_SPEED  # m/s: a wheel stopping below this is the stop's end
 TABLE_POINTS = 12       # rows of a brake torque table
 MIN_LAG = 2e-3          # s, floor of the hydraulic lag (an ideal step is not integrable)
 N_STATE = 12            # s, v, z, z', θ, θ', ω1, ω2, u1, u2, p1, p2
@@ -196,7 +204,7 @@ def line_pressure_for_decel(decel_g, share, vehicle: StopVehicle, brakes: BrakeH
 
 # -- the equations ----------------------------------------------------------------------
 _P_NAMES = ("m", "ff", "h", "L", "Iy", "k1", "k2", "c1", "c2", "tan1", "tan2", "R", "Iw",
-            "cxs", "rho", "f", "grade", "mu", "B", "C", "E", "sigma", "ratio",
+            "cxs", "rho", "f", "grade", "mu", "B", "C", "E", "sigma", "tc", "ratio",
             "tau", "t_r", "t_b", "p1", "t_hold", "rate", "tau_dump") + tuple(
     f"{row}{i}" for row in ("tp", "t1_", "t2_") for i in range(TABLE_POINTS))
 
@@ -211,6 +219,7 @@ def params_vector(vehicle: StopVehicle, brakes: BrakeHardware, tyre: MagicFormul
                 tan2=v.anti_lift_slope, R=v.wheel_radius, Iw=v.wheel_inertia,
                 cxs=v.drag_area, rho=v.air_density, f=v.rolling, grade=v.grade, mu=mu,
                 B=tyre.B, C=tyre.C, E=tyre.E, sigma=tyre.relaxation_length_m,
+                tc=tyre.carcass_damping_s,
                 ratio=b.rear_ratio,
                 tau=max(b.time_constant, MIN_LAG), t_r=cmd.reaction_time,
                 t_b=cmd.build_up_time, p1=cmd.pressure, t_hold=cmd.hold_time,
@@ -230,8 +239,14 @@ def _equations(t, x, mode, P):
     # suspension and loads
     d1, d2 = -z + a * th, -z - b * th
     d1d, d2d = -zd + a * thd, -zd - b * thd
-    g1 = p["mu"] * shape(u1 / p["sigma"], p["B"], p["C"], p["E"])    # F_x / F_z
-    g2 = p["mu"] * shape(u2 / p["sigma"], p["B"], p["C"], p["E"])
+    # the contact points' deflections: their rates and the transient slips
+    vs1, vs2 = v - w1 * R, v - w2 * R
+    u1d = deflection_rate(v, vs1, u1, p["sigma"], p["tc"])
+    u2d = deflection_rate(v, vs2, u2, p["sigma"], p["tc"])
+    kap1 = transient_slip(u1, u1d, p["sigma"], p["tc"])
+    kap2 = transient_slip(u2, u2d, p["sigma"], p["tc"])
+    g1 = p["mu"] * shape(kap1, p["B"], p["C"], p["E"])    # F_x / F_z
+    g2 = p["mu"] * shape(kap2, p["B"], p["C"], p["E"])
     # the weight's normal component; the slope's moment comes in through the tyre
     # forces, which hold it (at rest on a grade F = -m·g·sin α gives the seed's
     # m·g·(b·cos α - h·sin α)/L)
@@ -265,17 +280,23 @@ def _equations(t, x, mode, P):
     p2d = pdot(p["ratio"] * cmd, p2, m2)
     tab = {r: ca.vertcat(*(p[f"{r}{i}"] for i in range(TABLE_POINTS)))
            for r in ("tp", "t1_", "t2_")}
-    T1 = ca.pw_lin(ca.fmax(p1, 0), tab["tp"], tab["t1_"]) * ca.tanh(w1 / OMEGA_EPS)
-    T2 = ca.pw_lin(ca.fmax(p2, 0), tab["tp"], tab["t2_"]) * ca.tanh(w2 / OMEGA_EPS)
-    w1d = (fx1 * R - 2 * T1) / (2 * p["Iw"])
-    w2d = (fx2 * R - 2 * T2) / (2 * p["Iw"])
-    u1d = (v - w1 * R) - ca.fabs(v) * u1 / p["sigma"]
-    u2d = (v - w2 * R) - ca.fabs(v) * u2 / p["sigma"]
+    T1 = ca.pw_lin(ca.fmax(p1, 0), tab["tp"], tab["t1_"])
+    T2 = ca.pw_lin(ca.fmax(p2, 0), tab["tp"], tab["t2_"])
+    w1d = (fx1 * R - 2 * _friction_torque(w1, T1, fx1 * R / 2)) / (2 * p["Iw"])
+    w2d = (fx2 * R - 2 * _friction_torque(w2, T2, fx2 * R / 2)) / (2 * p["Iw"])
     xd = ca.vertcat(v, vd, zd, zdd, thd, thdd, w1d, w2d, u1d, u2d, p1d, p2d)
-    slip1 = (v - w1 * R) / ca.fmax(v, V_STOP)
-    slip2 = (v - w2 * R) / ca.fmax(v, V_STOP)
-    y = ca.vertcat(fz1, fz2, fx1, fx2, slip1, slip2, cmd)
+    floor = ca.fmax(v, SLIP_FLOOR)
+    y = ca.vertcat(fz1, fz2, fx1, fx2, vs1 / floor, vs2 / floor, cmd)
     return xd, y
+
+
+def _friction_torque(omega, capacity, held):
+    """The brake's torque on a wheel (N·m, + against forward rotation): Coulomb
+    friction of ``capacity`` against a forward rotation; a wheel at rest (or, inside a
+    Runge-Kutta stage, past it) is held by whatever torque keeps it there (``held``, the
+    tyre's), up to the capacity (Karnopp's stick-slip model; a stop never turns a wheel
+    backwards)."""
+    return ca.if_else(omega > 0, capacity, ca.fmin(ca.fmax(held, -capacity), capacity))
 
 
 Y_NAMES = ("fz_f", "fz_r", "fx_f", "fx_r", "slip_f", "slip_r", "p_cmd")
@@ -291,22 +312,21 @@ def rhs_function() -> ca.Function:
                        ["xdot", "y"])
 
 
-@lru_cache(maxsize=1)
-def step_function() -> ca.Function:
-    """One RK4 step of DT with the ABS update: X = [x; mode; t; abs_on; high; low]."""
+def _step(X, P, h):
+    """One RK4 step of ``h`` with the ABS update: X = [x; mode; t; abs_on; high; low].
+    A wheel whose rotation would reverse within the step stops (the brake holds it,
+    :func:`_friction_torque`); a vehicle at rest stays there."""
     f = rhs_function()
-    X = ca.SX.sym("X", N_STATE + 6)
-    P = ca.SX.sym("P", len(_P_NAMES))
     x, mode, t = X[:N_STATE], X[N_STATE:N_STATE + 2], X[N_STATE + 2]
     abs_on, high, low = X[N_STATE + 3], X[N_STATE + 4], X[N_STATE + 5]
-    h = DT
     k1, y = f(t, x, mode, P)
     k2, _ = f(t + h / 2, x + h / 2 * k1, mode, P)
     k3, _ = f(t + h / 2, x + h / 2 * k2, mode, P)
     k4, _ = f(t + h, x + h * k3, mode, P)
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    moving = x[1] > V_STOP
-    xn = ca.if_else(moving, xn, x)                    # stopped: frozen
+    for i in (6, 7):
+        xn[i] = ca.if_else(x[i] * xn[i] < 0, 0.0, xn[i])
+    xn = ca.if_else(x[1] > 0, xn, x)                  # at rest: held
     new_modes = []
     for i, slip in enumerate((y[4], y[5])):
         md = mode[i]
@@ -314,8 +334,24 @@ def step_function() -> ca.Function:
                                                       ca.if_else(md > 1.5, 1.0, md)))
         new_modes.append(ca.if_else(ca.logic_and(abs_on > 0.5, x[1] > ABS_MIN_SPEED),
                                     nxt, 0.0))
-    Xn = ca.vertcat(xn, *new_modes, t + h, abs_on, high, low)
-    return ca.Function("stop_step", [X, P], [Xn, y])
+    return ca.vertcat(xn, *new_modes, t + h, abs_on, high, low), y
+
+
+@lru_cache(maxsize=1)
+def step_function() -> ca.Function:
+    """One step of DT: (X, P) -> (X next, outputs at X)."""
+    X = ca.SX.sym("X", N_STATE + 6)
+    P = ca.SX.sym("P", len(_P_NAMES))
+    return ca.Function("stop_step", [X, P], list(_step(X, P, DT)))
+
+
+@lru_cache(maxsize=1)
+def partial_step_function() -> ca.Function:
+    """One step of a given length h <= DT (the last, to the stop): (X, P, h) -> X."""
+    X = ca.SX.sym("X", N_STATE + 6)
+    P = ca.SX.sym("P", len(_P_NAMES))
+    h = ca.SX.sym("h")
+    return ca.Function("stop_partial_step", [X, P, h], [_step(X, P, h)[0]])
 
 
 CHUNK = 512             # steps per compiled call (the stop is checked between calls)
@@ -364,9 +400,9 @@ class StopResult:
 def simulate_stop(vehicle: StopVehicle, brakes: BrakeHardware, cmd: BrakeCommand,
                   speed: float, mu: float, tyre: MagicFormula = DRY,
                   t_end: float | None = None, stop_at_lock: bool = False) -> StopResult:
-    """Simulate a stop from ``speed`` (m/s) on friction ``mu``; ``t_end`` defaults to a
-    horizon long enough to stop at a third of the friction. ``stop_at_lock``: end the
-    run once a wheel has locked."""
+    """Simulate a stop from ``speed`` (m/s) on friction ``mu`` to rest; ``t_end``
+    defaults to a horizon long enough to stop at a third of the friction.
+    ``stop_at_lock``: end the run once a wheel has locked."""
     if t_end is None:
         t_end = cmd.reaction_time + cmd.build_up_time + cmd.hold_time + \
             5 * brakes.time_constant + speed / (max(mu, 0.05) * G / 3) + 0.5
@@ -380,10 +416,44 @@ def simulate_stop(vehicle: StopVehicle, brakes: BrakeHardware, cmd: BrakeCommand
         xs.append(Xc.full())
         ys.append(Yc.full())
         X = xs[-1][:, -1]
-        if X[1] <= V_STOP or (stop_at_lock and ys[-1][4:6].max() > LOCK_SLIP):
+        if X[1] <= 0 or (stop_at_lock and ys[-1][4:6].max() > LOCK_SLIP):
             break
-    Xs = np.hstack(xs)[:, :-1]                   # the state at the start of each step
-    return _result(Xs, np.hstack(ys), vehicle)
+    Xs, Ys = np.hstack(xs), np.hstack(ys)        # Xs[:, k + 1] after step k, at Ys[:, k]
+    at_rest = np.nonzero(Xs[1] <= 0)[0]
+    if at_rest.size:                             # the stop: the last step cut to v = 0
+        k = at_rest[0]
+        Xs = np.hstack([Xs[:, :k], _to_rest(Xs[:, k - 1], P)[:, None]])
+        Ys = np.hstack([Ys[:, :k], _outputs(Xs[:, -1], P)[:, None]])
+    else:
+        Xs = Xs[:, :-1]                          # the state at the start of each step
+    return _result(Xs, Ys, vehicle, stopped=bool(at_rest.size))
+
+
+def _to_rest(X0: np.ndarray, P: np.ndarray, tol: float = 1e-7) -> np.ndarray:
+    """The state at v = 0 from the step's start X0 (v > 0; a full step of DT passes
+    it): the step's length found by the secant method on v(h) (smooth within a step),
+    then v set to zero exactly."""
+    step = partial_step_function()
+
+    def v_after(h):
+        return float(step(X0, P, h)[1])
+    lo, v_lo, hi, v_hi = 0.0, float(X0[1]), DT, v_after(DT)
+    h = DT * v_lo / (v_lo - v_hi)
+    for _ in range(20):
+        v = v_after(h)
+        if abs(v) < tol:
+            break
+        lo, v_lo, hi, v_hi = (h, v, hi, v_hi) if v > 0 else (lo, v_lo, h, v)
+        h = lo + (hi - lo) * v_lo / (v_lo - v_hi)        # regula falsi, bracketed
+    X = np.array(step(X0, P, h)).ravel()
+    X[1] = 0.0
+    X[6:8] = np.maximum(X[6:8], 0.0)
+    return X
+
+
+def _outputs(X: np.ndarray, P: np.ndarray) -> np.ndarray:
+    return np.array(rhs_function()(X[N_STATE + 2], X[:N_STATE], X[N_STATE:N_STATE + 2],
+                                   P)[1]).ravel()
 
 
 def initial_state(vehicle: StopVehicle, speed: float, cmd: BrakeCommand) -> np.ndarray:
@@ -395,29 +465,17 @@ def initial_state(vehicle: StopVehicle, speed: float, cmd: BrakeCommand) -> np.n
     return x0
 
 
-def _result(Xs: np.ndarray, Ys: np.ndarray, vehicle: StopVehicle) -> StopResult:
+def _result(Xs: np.ndarray, Ys: np.ndarray, vehicle: StopVehicle,
+            stopped: bool) -> StopResult:
     states = {k: Xs[i] for i, k in enumerate(STATE_NAMES)}
     t = Xs[N_STATE + 2]
     outputs = {k: Ys[i] for i, k in enumerate(Y_NAMES)}
-    v = states["v"]
-    stopped = np.nonzero(v <= V_STOP)[0]
-    if stopped.size:
-        k = stopped[0]
-        fx = outputs["fx_f"][max(k - 1, 0)] + outputs["fx_r"][max(k - 1, 0)]
-        a = max(fx / vehicle.mass, 0.05 * G)
-        distance = float(states["s"][k] + max(v[k], 0.0) ** 2 / (2 * a))
-        stop_time = float(t[k] + max(v[k], 0.0) / a)
-        keep = slice(0, k + 1)
-    else:
-        distance = stop_time = math.nan
-        keep = slice(None)
-    states = {k_: s_[keep] for k_, s_ in states.items()}
-    outputs = {k_: o_[keep] for k_, o_ in outputs.items()}
-    t = t[keep]
+    distance = float(states["s"][-1]) if stopped else math.nan
+    stop_time = float(t[-1]) if stopped else math.nan
     locks = {}
     for axle in ("front", "rear"):
         slip = outputs[f"slip_{axle[0]}"]
-        hit = np.nonzero((slip > LOCK_SLIP) & (states["v"] > 1.0))[0]
+        hit = np.nonzero((slip > LOCK_SLIP) & (states["v"] > LOCK_MIN_SPEED))[0]
         if hit.size:
             locks[axle] = float(t[hit[0]])
     return StopResult(t, states, outputs, distance, stop_time, locks, mass=vehicle.mass)

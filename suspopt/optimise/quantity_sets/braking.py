@@ -279,11 +279,7 @@ def _verify_distance(ctx, axle, state, z):
 
 def _verify_mfdd(ctx, axle, state, z):
     r = stop_at(ctx, state)
-    # the trace ends at V_STOP; its end point at rest closes it for slow starts, where
-    # 0.1·v0 lies below V_STOP
-    return bd.mfdd_from_trace(np.append(r.speed, 0.0) / KMH,
-                              np.append(r.states["s"], r.distance),
-                              ctx.input("braking.speed_kmh"))
+    return bd.mfdd_from_trace(r.speed / KMH, r.states["s"], ctx.input("braking.speed_kmh"))
 
 
 def _pressure_factor(ctx, state):
