@@ -297,3 +297,111 @@ def test_casadi_derivatives_against_finite_differences():
             e[k] = 1e-6
             fd[:, k] = (np.array(f(x0 + e)) - np.array(f(x0 - e))).ravel() / 2e-6
         assert np.allclose(exact, fd, rtol=1e-5, atol=1e-6), (x0, exact, fd)
+
+
+# -- a != b (issue 18 item 13) ------------------------------------------------------------
+# Everything above is seed 001's 50/50 minicar, where a = b: a mutant swapping them
+# survived. Here a front-heavy sedan, 60 % front, h/L = 0.204, against hand formulas
+# with a and b written out (Gillespie, "Fundamentals of Vehicle Dynamics", ch. 3:
+# W_f = W·c/L + (W/g)·(h/L)·D_x with c the CG-to-rear-axle distance, here b).
+M2, FF2, H2, L2 = 1500.0, 0.6, 0.55, 2.7
+A2, B2 = 1.08, 1.62          # m: CG to the front axle, CG to the rear axle
+
+
+def test_axle_distances_and_loads_front_heavy():
+    assert bb.axle_distances(FF2, L2) == pytest.approx((A2, B2))
+    f1, f2 = (float(f) for f in bb.normal_loads(M2, FF2, H2, L2, 0.0))
+    assert (f1, f2) == pytest.approx((M2 * G * 0.6, M2 * G * 0.4))
+    f1, f2 = (float(f) for f in bb.normal_loads(M2, FF2, H2, L2, 0.8))
+    assert f1 == pytest.approx(M2 * G * (1.62 + 0.55 * 0.8) / 2.7)        # 11 224 N
+    assert f2 == pytest.approx(M2 * G * (1.08 - 0.55 * 0.8) / 2.7)
+    # on a 6 % upgrade: W_f = W·(b·cos α - h·sin α)/L + m·j·g·h/L
+    al = math.atan(0.06)
+    f1, f2 = (float(f) for f in bb.normal_loads(M2, FF2, H2, L2, 0.5, al))
+    assert f1 == pytest.approx(M2 * G * (1.62 * math.cos(al) - 0.55 * math.sin(al)
+                                         + 0.55 * 0.5) / 2.7)
+    assert f2 == pytest.approx(M2 * G * (1.08 * math.cos(al) + 0.55 * math.sin(al)
+                                         - 0.55 * 0.5) / 2.7)
+
+
+@pytest.mark.parametrize("z,share", [(1.0, 0.803704), (0.3, 0.661111), (0.0, 0.6)])
+def test_ideal_share_front_heavy(z, share):
+    """(b + z·h)/L: the front's static share plus z·h/L; both axles at the friction
+    z at once (the ideal forces' split), and on the seed 001 parabola (Eq. 27)."""
+    assert float(bb.ideal_front_share(z, FF2, H2, L2)) == pytest.approx(share, abs=1e-6)
+    assert float(bb.ideal_front_share(z, FF2, H2, L2)) == pytest.approx((B2 + z * H2) / L2)
+    if z > 0:
+        f1, f2 = (float(f) for f in bb.ideal_forces(M2, z, FF2, H2, L2))
+        assert f1 / (f1 + f2) == pytest.approx(share, abs=1e-6)
+        assert f1 + f2 == pytest.approx(M2 * G * z)
+        assert (f1 + f2) ** 2 - M2 * G * (f1 * A2 / H2 - f2 * B2 / H2) == pytest.approx(
+            0.0, abs=1e-9 * (f1 + f2) ** 2)
+        assert float(bb.ideal_parabola_residual(f1, f2, M2, FF2, H2, L2)) == pytest.approx(
+            0.0, abs=1e-9 * (f1 + f2) ** 2)
+
+
+@pytest.mark.parametrize("share,first,j_front,j_rear", [
+    # front: μ·b/(β·L - μ·h); rear: μ·a/((1-β)·L + μ·h), μ = 1
+    (0.75, "rear", 1.62 / (0.75 * 2.7 - 0.55), 1.08 / (0.25 * 2.7 + 0.55)),
+    (0.85, "front", 1.62 / (0.85 * 2.7 - 0.55), 1.08 / (0.15 * 2.7 + 0.55))])
+def test_lock_limits_front_heavy(share, first, j_front, j_rear):
+    """Lock decelerations, order, margin and efficiency by hand: β = 0.75 locks the rear
+    at 0.8816 g (the ideal share at μ = 1 is 0.8037), β = 0.85 the front at 0.9284 g."""
+    assert float(bb.front_lock_decel_g(share, 1.0, FF2, H2, L2)) == pytest.approx(j_front)
+    assert float(bb.rear_lock_decel_g(share, 1.0, FF2, H2, L2)) == pytest.approx(j_rear)
+    assert float(bb.max_decel_g(share, 1.0, FF2, H2, L2)) == pytest.approx(min(j_front, j_rear))
+    assert bb.locking_order(share, 1.0, FF2, H2, L2) == (1 if first == "front" else -1)
+    margin = share - (1.62 + 0.55) / 2.7
+    assert float(bb.front_lock_margin(share, 1.0, FF2, H2, L2)) == pytest.approx(margin)
+    assert (margin > 0) == (first == "front")
+    assert float(bb.braking_efficiency(share, 1.0, FF2, H2, L2)) == pytest.approx(
+        min(j_front, j_rear))
+    # and a brute-force search of the loads agrees
+    jf = _lock_by_search(share, 1.0, FF2, H2, L2, 0.0, "front")
+    jr = _lock_by_search(share, 1.0, FF2, H2, L2, 0.0, "rear")
+    assert (jf, jr) == pytest.approx((j_front, j_rear), rel=1e-6)
+
+
+def test_lock_limits_front_heavy_on_a_grade():
+    """On a 5 % downgrade (α < 0): β·(j - sin α)·L = μ·(b·cos α - h·sin α + h·j) and
+    (1-β)·(j - sin α)·L = μ·(a·cos α + h·sin α - h·j), solved by hand for j."""
+    al, share, mu = math.atan(-0.05), 0.78, 0.7
+    c, s = math.cos(al), math.sin(al)
+    jf = (share * 2.7 * s + mu * (1.62 * c - 0.55 * s)) / (share * 2.7 - mu * 0.55)
+    jr = ((1 - share) * 2.7 * s + mu * (1.08 * c + 0.55 * s)) / ((1 - share) * 2.7 + mu * 0.55)
+    assert float(bb.front_lock_decel_g(share, mu, FF2, H2, L2, al)) == pytest.approx(jf)
+    assert float(bb.rear_lock_decel_g(share, mu, FF2, H2, L2, al)) == pytest.approx(jr)
+    assert float(bb.max_decel_g(share, mu, FF2, H2, L2, al)) == pytest.approx(min(jf, jr))
+    assert float(bb.braking_efficiency(share, mu, FF2, H2, L2, al)) == pytest.approx(
+        min(jf, jr) / (mu * c + s))
+
+
+def test_capsize_and_lock_lines_front_heavy():
+    """Capsizing at j = a/h = 1.9636 g; seed 000's lock lines with a ≠ b (front lock
+    F_x1 = μ·(m·g·b + h·(F_x1 + F_x2))/L, rear lock F_x2 = μ·(m·g·a - h·(F_x1 + F_x2))/L)
+    cross at the ideal forces."""
+    assert float(bb.capsize_decel_g(FF2, H2, L2)) == pytest.approx(1.08 / 0.55)
+    fwd, rev = bb.capsize_forces(M2, FF2, H2, L2)
+    assert (fwd, rev) == pytest.approx((M2 * G * 1.08 / 0.55, M2 * G * 1.62 / 0.55))
+    mu, w = 0.8, M2 * G
+    for f1 in (2000.0, 6000.0):
+        front, rear = (float(x) for x in bb.lock_lines(mu, M2, FF2, H2, L2, f1))
+        assert f1 == pytest.approx(mu * (w * B2 + H2 * (f1 + front)) / L2)
+        assert rear == pytest.approx(mu * (w * A2 - H2 * (f1 + rear)) / L2)
+    f1, f2 = (float(f) for f in bb.ideal_forces(M2, mu, FF2, H2, L2))
+    front, rear = (float(x) for x in bb.lock_lines(mu, M2, FF2, H2, L2, f1))
+    assert front == pytest.approx(f2) and rear == pytest.approx(f2)
+
+
+def test_wheel_torques_and_rear_ratio_front_heavy():
+    """Per wheel T = R·β·m·a/2 + I_w·a/R front and R·(1-β)·m·a/2 + I_w·a/R rear; the
+    rear pressure ratio their quotient over the torque coefficients' (by hand, β = 0.7,
+    1500 kg, R = 0.33 m, I_w = 1.2 kg m², 0.9 g, K = 650 / 320 N·m/MPa)."""
+    acc = 0.9 * G
+    t1 = 0.33 * 0.7 * 1500 * acc / 2 + 1.2 * acc / 0.33
+    t2 = 0.33 * 0.3 * 1500 * acc / 2 + 1.2 * acc / 0.33
+    assert float(bs.wheel_torque_for_decel(acc, 0.7, 1500.0, 0.33, 1.2)) == pytest.approx(t1)
+    assert float(bs.wheel_torque_for_decel(acc, 0.3, 1500.0, 0.33, 1.2)) == pytest.approx(t2)
+    ratio = (t2 / 320e-6) / (t1 / 650e-6)
+    assert float(bs.rear_pressure_ratio(0.7, 1500.0, 0.33, 1.2, 650e-6, 320e-6)) == \
+        pytest.approx(ratio)

@@ -156,3 +156,49 @@ def test_nlp_derivatives_against_finite_differences(tmp_path):
         assert grad[k] == pytest.approx((fp[0] - fm[0]) / 2e-6, rel=1e-5, abs=1e-8)
         np.testing.assert_allclose(jac[:, k], (gp - gm) / 2e-6, rtol=1e-5, atol=1e-7)
     assert np.abs(jac[:, :len(problem.variables)]).max() > 1e-3
+
+
+def test_braking_quantities_of_a_front_heavy_state(tmp_path):
+    """The quantity set on a state with a ≠ b (the example's laden state moved to 60 %
+    front, CG 450 mm: a = 0.94 m, b = 1.41 m), against hand formulas: the ideal share
+    (b + h·μ)/L, the margin at μ_max per load state, the lock limit μ·a/((1-β)·L + μ·h)
+    (rear first at β = 0.60 < 0.791), the distance of the ramp-then-constant profile,
+    the capsize a/h and the front line pressure of Eq. 29."""
+    import numpy as np
+
+    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.quantities import resolve
+    from suspopt.study.loader import load_study
+
+    text = EXAMPLE.replace("[load_states.laden]\nmass_kg = 700.0\nfront_fraction = 0.50\n"
+                           "cg_height_mm = 350.0",
+                           "[load_states.laden]\nmass_kg = 700.0\nfront_fraction = 0.60\n"
+                           "cg_height_mm = 450.0")
+    assert "front_fraction = 0.60" in text
+    f = tmp_path / "study.toml"
+    f.write_text(text)
+    problem = load_study(f).problem()
+    ctx = NumericContext(problem, problem.values(),
+                         {a: am.hardpoints for a, am in problem.axles.items()})
+
+    def q(name):
+        return np.ravel(np.asarray(resolve(name, tuple(problem.axles), problem.states)
+                                   .evaluate(ctx), float))
+    a, b, h, L, share, g = 0.94, 1.41, 0.45, 2.35, 0.60, 9.80665
+    ideal = (b + h * 1.0) / L                                    # 0.7915 at mu_max = 1
+    assert q("braking.front_lock_margin@laden")[0] == pytest.approx(share - ideal)
+    margins = q("braking.front_lock_margin")                     # laden, unladen
+    assert sorted(margins) == pytest.approx(sorted([share - ideal,
+                                                    share - (1.175 + 0.35) / L]))
+    j = a / ((1 - share) * L + h)                                # rear lock at mu = 1
+    assert j < b / (share * L - h)
+    assert q("braking.max_decel_g@laden")[0] == pytest.approx(j)
+    assert q("braking.efficiency@laden")[0] == pytest.approx(j)
+    v, tb, lag = 100 / 3.6, 0.2, 0.06
+    dist = v * lag + v * tb - j * g * tb ** 2 / 6 + (v - j * g * tb / 2) ** 2 / (2 * j * g) \
+        - j * g * lag ** 2 / 2
+    assert q("braking.distance_m@laden")[0] == pytest.approx(dist)
+    assert q("braking.capsize_decel_g@laden")[0] == pytest.approx(a / h)
+    torque = 0.343 * share * 700 * j * g / 2 + 1.0 * j * g / 0.343
+    assert q("braking.line_pressure_bar@laden")[0] == pytest.approx(
+        torque / (2 * 0.3 * 2 * 962e-6 * 0.119) / 1e5)

@@ -18,7 +18,8 @@ V100 = 100 / 3.6
 
 def minicar(anti_dive=0.0779, **kw):
     """Seed 001 minicar laden: 700 kg, a = b = 1175 mm, h = 350 mm; ride rates 12.61 /
-    16.99 N/mm, wheel damping 0.82 / 1.08 N s/mm per wheel (Tables 19-20); I_yy ~ 785."""
+    16.99 N/mm (Table 18), wheel damping 0.82 / 1.08 N s/mm per wheel (Table 21);
+    I_yy ~ 785."""
     args = dict(mass=700.0, front_fraction=0.5, cg_height=0.35, wheelbase=2.35,
                 pitch_inertia=785.0, ride_rate_front=2 * 12.61e3,
                 ride_rate_rear=2 * 16.99e3, damping_front=2 * 820.0,
