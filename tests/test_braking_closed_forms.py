@@ -405,3 +405,80 @@ def test_wheel_torques_and_rear_ratio_front_heavy():
     ratio = (t2 / 320e-6) / (t1 / 650e-6)
     assert float(bs.rear_pressure_ratio(0.7, 1500.0, 0.33, 1.2, 650e-6, 320e-6)) == \
         pytest.approx(ratio)
+
+
+@pytest.mark.parametrize("grade_pct", [8.0, -8.0])
+def test_capsize_on_a_grade(grade_pct):
+    """The rear wheels lift (F_z2 = 0) at j = (a·cos α + h·sin α)/h: on an 8 % upgrade
+    later, downhill sooner (Gillespie's grade loads, by hand), and the normal loads give
+    zero there."""
+    al = math.atan(grade_pct / 100)
+    j = (1.08 * math.cos(al) + 0.55 * math.sin(al)) / 0.55
+    assert float(bb.capsize_decel_g(FF2, H2, L2, al)) == pytest.approx(j)
+    assert (j > 1.08 / 0.55) == (grade_pct > 0)
+    assert float(bb.normal_loads(M2, FF2, H2, L2, j, al)[1]) == pytest.approx(0.0, abs=1e-9)
+
+
+# -- survivors of a mutation run (mutmut over brake_balance/brake_sizing) -------------------
+def test_front_lock_with_a_small_denominator():
+    """β·L - μ·h below 1 m (β = 0.5 on the minicar at μ = 1: 0.825 m): the front lock
+    line μ·b/(β·L - μ·h) = 1.4242 g still holds (a threshold of 1 on the denominator
+    survived every test)."""
+    assert float(bb.front_lock_decel_g(0.5, 1.0, FF, H, L)) == pytest.approx(1.175 / 0.825)
+    assert float(bb.front_lock_decel_g(0.5, 1.0, FF, H, L)) == pytest.approx(
+        _lock_by_search(0.5, 1.0, FF, H, L, 0.0, "front"), rel=1e-6)
+    # and where the front never locks (β·L <= μ·h) it is infinite
+    assert math.isinf(float(bb.front_lock_decel_g(0.1, 1.0, FF, H, L)))
+
+
+def test_at_the_ideal_share_both_axles_lock_together():
+    """At exactly the ideal share (the margin 0.0) both lock at j = μ: the maximum is μ
+    (not a placeholder), the order is a tie (0), and the derivative is the front lock
+    line's, as documented."""
+    for mu in (1.0, 0.6):
+        share = float(bb.ideal_front_share(mu, FF2, H2, L2))
+        assert float(bb.front_lock_margin(share, mu, FF2, H2, L2)) == 0.0
+        assert float(bb.max_decel_g(share, mu, FF2, H2, L2)) == pytest.approx(mu)
+        assert bb.locking_order(share, mu, FF2, H2, L2) == 0
+    x = ca.SX.sym("x")
+    share = float(bb.ideal_front_share(1.0, FF2, H2, L2))
+    d = ca.Function("d", [x], [ca.jacobian(bb.max_decel_g(x, 1.0, FF2, H2, L2), x)])
+    df = ca.Function("df", [x], [ca.jacobian(bb.front_lock_decel_g(x, 1.0, FF2, H2, L2), x)])
+    assert float(d(share)) == pytest.approx(float(df(share)))
+    # d/dβ of μ·b/(β·L - μ·h) = -μ·b·L/(β·L - μ·h)²
+    assert float(d(share)) == pytest.approx(-1.62 * 2.7 / (share * 2.7 - 0.55) ** 2)
+
+
+def test_ideal_decel_level_by_default():
+    """μ·cos α + sin α, and μ on the level when no grade is given."""
+    assert float(bb.ideal_decel_g(0.8)) == pytest.approx(0.8)
+    assert float(bb.ideal_decel_g(0.8, math.atan(0.1))) == pytest.approx(
+        (0.8 + 0.1) / math.sqrt(1.01))
+
+
+def test_seed000_parabola_on_a_grade():
+    """Seed 000 on a grade: its ideal forces F_x1 = μ_x·(m·g/l)·(b·cos α - h·μ_x), F_x2 =
+    μ_x·(m·g/l)·(a·cos α + h·μ_x) (μ_x < 0 braking; the h·sin α terms dropped as small)
+    lie on its parabola (F_x1 + F_x2)² + m·g·cos²α·(F_x1·a/h - F_x2·b/h) = 0."""
+    al = math.atan(0.12)
+    for mu in (0.3, 0.9):
+        mux = -mu
+        f1 = mux * M2 * G / L2 * (B2 * math.cos(al) - H2 * mux)
+        f2 = mux * M2 * G / L2 * (A2 * math.cos(al) + H2 * mux)
+        r = float(bb.ideal_parabola_residual(-f1, -f2, M2, FF2, H2, L2, al))
+        assert abs(r) < 1e-9 * (f1 + f2) ** 2
+        assert abs(float(bb.ideal_parabola_residual(-1.1 * f1, -f2, M2, FF2, H2, L2, al))) \
+            > 1e-3 * f1 ** 2
+
+
+def test_brake_hydraulics_with_a_booster():
+    """Eq. 30 with a vacuum booster of gain 3: the master-cylinder force is 450 N × 4 × 3
+    = 5400 N, the bore sqrt(4·5400/(π·57 bar)) = 34.73 mm, and back to 450 N."""
+    assert float(bs.master_cylinder_force(450.0, 4.0, 3.0)) == pytest.approx(5400.0)
+    assert float(bs.master_cylinder_force(450.0, 4.0)) == pytest.approx(1800.0)
+    D = float(bs.master_cylinder_bore(57e5, 450.0, 4.0, 3.0))
+    assert D == pytest.approx(math.sqrt(4 * 5400.0 / (math.pi * 57e5)))
+    assert D * 1000 == pytest.approx(34.73, abs=0.01)
+    assert float(bs.pedal_force(57e5, D, 4.0, 3.0)) == pytest.approx(450.0)
+    assert float(bs.pedal_force(57e5, 0.020, 4.0, 3.0)) == pytest.approx(
+        57e5 * math.pi * 0.02 ** 2 / 4 / 12.0)

@@ -351,3 +351,18 @@ def test_carcass_damping_at_standstill():
         u = vs / v * sigma
         assert float(tl.deflection_rate(v, vs, u, sigma, tc)) == pytest.approx(0.0, abs=1e-12)
         assert float(tl.transient_slip(u, 0.0, sigma, tc)) == pytest.approx(vs / v)
+
+
+@pytest.mark.parametrize("v,vs,u", [(20.0, 2.0, 0.01), (3.0, -0.5, 0.05), (-4.0, 0.3, 0.0)])
+def test_carcass_and_contact_balance_at_speed(v, vs, u):
+    """Out of the steady state, at speed: the deflection rate makes the carcass force
+    c_x·(u + t_c·u') equal to the slipping contact's C_Fκ·(V_sx - u')/|V| (the two
+    elements in series, C_Fκ = c_x·σ), and the force the Magic Formula gets is that
+    transient slip's (the definition of the model, not its code)."""
+    from suspopt.dynamics import tyre_longitudinal as tl
+
+    sigma, tc = 0.3, 0.003
+    ud = float(tl.deflection_rate(v, vs, u, sigma, tc))
+    kappa = float(tl.transient_slip(u, ud, sigma, tc))
+    assert (u + tc * ud) / sigma == pytest.approx((vs - ud) / abs(v), rel=1e-12)
+    assert kappa == pytest.approx((vs - ud) / abs(v), rel=1e-12)
