@@ -482,3 +482,56 @@ def test_brake_hydraulics_with_a_booster():
     assert float(bs.pedal_force(57e5, D, 4.0, 3.0)) == pytest.approx(450.0)
     assert float(bs.pedal_force(57e5, 0.020, 4.0, 3.0)) == pytest.approx(
         57e5 * math.pi * 0.02 ** 2 / 4 / 12.0)
+
+
+def _profile_time(V, v_end, a, t_r, t_b, lag, dt=1e-5):
+    """Independent reference: the time at which the lagged ramp profile's speed falls
+    to v_end (the same integration as :func:`_profile_distance`)."""
+    t = np.arange(0.0, 30.0, dt)
+    ramp = a * np.clip((t - t_r) / t_b, 0, 1) if t_b > 0 else a * (t >= t_r)
+    if lag > 0:
+        e = math.exp(-dt / lag)
+        out = np.empty_like(ramp)
+        acc = 0.0
+        for i, r in enumerate(ramp):
+            acc = r + (acc - r) * e
+            out[i] = acc
+        ramp = out
+    v = V - np.concatenate([[0.0], np.cumsum((ramp[1:] + ramp[:-1]) / 2 * dt)])
+    k = np.argmax(v <= v_end)
+    return float(np.interp(v_end, [v[k], v[k - 1]], [t[k], t[k - 1]]))
+
+
+@pytest.mark.parametrize("V,v_end,a,t_r,t_b,lag", [(27.78, 0.0, 7.0, 1.0, 0.4, 0.0),
+                                                   (27.78, 12.0, 9.0, 0.3, 0.2, 0.06),
+                                                   (25.0, 24.0, 9.81, 0.5, 0.4, 0.0),
+                                                   (5.0, 0.0, 9.81, 0.0, 2.0, 0.0)])
+def test_time_with_build_up_against_integration(V, v_end, a, t_r, t_b, lag):
+    """Time to a speed with reaction, build-up and lag, ending after the build-up or
+    inside it (25 -> 24 m/s within a 0.4 s ramp at 9.81 m/s²; 5 m/s stopped inside a 2 s
+    one), against the integrated profile."""
+    dt = 1e-4 if lag else 1e-5
+    assert float(bd.time_to_speed(V, v_end, a, t_r, t_b, lag)) == pytest.approx(
+        _profile_time(V, v_end, a, t_r, t_b, lag, dt), abs=2e-4)
+
+
+def test_mfdd_with_lag_and_defaults():
+    """R13-H MFDD of the lagged profile against the integrated profile's distances at
+    0.8·v0 and 0.1·v0 (the lag settled and the build-up over before 0.8·v0, as the
+    closed form's lag needs); a plain constant deceleration by default."""
+    V, a = 100 / 3.6, 7.5
+    assert float(bd.mfdd(V, a)) == pytest.approx(a)
+    for t_r, t_b, lag in ((0.3, 0.2, 0.06), (0.0, 0.5, 0.03)):
+        sb = _profile_distance(V, 0.8 * V, a, t_r, t_b, lag, dt=1e-4)
+        se = _profile_distance(V, 0.1 * V, a, t_r, t_b, lag, dt=1e-4)
+        ref = ((0.8 * V) ** 2 - (0.1 * V) ** 2) / (2 * (se - sb))
+        assert float(bd.mfdd(V, a, t_r, t_b, lag)) == pytest.approx(ref, rel=2e-4)
+
+
+def test_distance_resisted_plain_and_without_drag():
+    """By default no reaction, ramp, drag or rolling: V²/(2a); rolling resistance alone
+    adds f·g to the deceleration, to any end speed: (V² - v²)/(2·(a + f·g))."""
+    V = 27.78
+    assert float(bd.distance_resisted(V, 0.0, 6.0, 700.0)) == pytest.approx(V ** 2 / 12.0)
+    got = float(bd.distance_resisted(V, 5.0, 6.0, 700.0, rolling=0.01))
+    assert got == pytest.approx((V ** 2 - 25.0) / (2 * (6.0 + 0.01 * G)))

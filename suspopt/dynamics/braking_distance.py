@@ -81,14 +81,10 @@ def mfdd_from_trace(speed_kmh, distance_m, v0_kmh):
 
 # -- with drag, rolling resistance and grade ----------------------------------------------
 def _coast(v1, v2, acc0, k):
-    """Distance and time for v1 -> v2 under dv/dt = -(acc0 + k v²) (acc0 > 0, k >= 0)."""
+    """Distance for v1 -> v2 under dv/dt = -(acc0 + k v²) (acc0 > 0, k >= 0)."""
     kk = _guard(k)
     s_drag = ca.log((acc0 + kk * v1 ** 2) / (acc0 + kk * v2 ** 2)) / (2 * kk)
-    r = ca.sqrt(kk / acc0)
-    t_drag = (ca.atan(v1 * r) - ca.atan(v2 * r)) / ca.sqrt(acc0 * kk)
-    small = k < 1e-9
-    return (ca.if_else(small, (v1 ** 2 - v2 ** 2) / (2 * acc0), s_drag),
-            ca.if_else(small, (v1 - v2) / acc0, t_drag))
+    return ca.if_else(k < 1e-9, (v1 ** 2 - v2 ** 2) / (2 * acc0), s_drag)
 
 
 def resistance_decel(speed, mass, drag_area=0.0, air_density=1.2, rolling=0.0, grade=0.0):
@@ -116,7 +112,7 @@ def distance_resisted(speed, speed_end, brake_decel, mass, reaction_time=0.0,
                         ca.tan(ca.atan(speed * r) - ca.sqrt(_guard(a0 * k)) * reaction_time)
                         / r)
     v_r = ca.if_else(k < 1e-9, speed - a0 * reaction_time, v_drag)
-    s_coast, _ = _coast(speed, v_r, _guard(a0), k)
+    s_coast = _coast(speed, v_r, _guard(a0), k)
     s_r = ca.if_else(k < 1e-9, speed * reaction_time - a0 * reaction_time ** 2 / 2,
                      ca.if_else(a0 < 1e-9, ca.log(1 + k * speed * reaction_time) / _guard(k),
                                 s_coast))
@@ -136,5 +132,5 @@ def distance_resisted(speed, speed_end, brake_decel, mass, reaction_time=0.0,
         k4 = f(t + h, v + h * k3)
         s = s + h * (v + h / 6 * (k1 + k2 + k3))       # exact for the RK4 stage velocities
         v = v + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    s_b, _ = _coast(v, speed_end, a0 + brake_decel, k)
+    s_b = _coast(v, speed_end, a0 + brake_decel, k)
     return s + s_b
