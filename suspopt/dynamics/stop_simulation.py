@@ -315,7 +315,8 @@ def rhs_function() -> ca.Function:
 def _step(X, P, h):
     """One RK4 step of ``h`` with the ABS update: X = [x; mode; t; abs_on; high; low].
     A wheel whose rotation would reverse within the step stops (the brake holds it,
-    :func:`_friction_torque`); a vehicle at rest stays there."""
+    :func:`_friction_torque`; a stop never turns a wheel backwards); a vehicle at rest
+    stays there."""
     f = rhs_function()
     x, mode, t = X[:N_STATE], X[N_STATE:N_STATE + 2], X[N_STATE + 2]
     abs_on, high, low = X[N_STATE + 3], X[N_STATE + 4], X[N_STATE + 5]
@@ -325,7 +326,7 @@ def _step(X, P, h):
     k4, _ = f(t + h, x + h * k3, mode, P)
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     for i in (6, 7):
-        xn[i] = ca.if_else(x[i] * xn[i] < 0, 0.0, xn[i])
+        xn[i] = ca.fmax(xn[i], 0.0)
     xn = ca.if_else(x[1] > 0, xn, x)                  # at rest: held
     new_modes = []
     for i, slip in enumerate((y[4], y[5])):
@@ -431,8 +432,8 @@ def simulate_stop(vehicle: StopVehicle, brakes: BrakeHardware, cmd: BrakeCommand
 
 def _to_rest(X0: np.ndarray, P: np.ndarray, tol: float = 1e-7) -> np.ndarray:
     """The state at v = 0 from the step's start X0 (v > 0; a full step of DT passes
-    it): the step's length found by the secant method on v(h) (smooth within a step),
-    then v set to zero exactly."""
+    it): the step's length found by regula falsi on v(h) (smooth within a step), then
+    v set to zero exactly."""
     step = partial_step_function()
 
     def v_after(h):
@@ -447,7 +448,6 @@ def _to_rest(X0: np.ndarray, P: np.ndarray, tol: float = 1e-7) -> np.ndarray:
         h = lo + (hi - lo) * v_lo / (v_lo - v_hi)        # regula falsi, bracketed
     X = np.array(step(X0, P, h)).ravel()
     X[1] = 0.0
-    X[6:8] = np.maximum(X[6:8], 0.0)
     return X
 
 
