@@ -504,11 +504,11 @@ def _profile_time(V, v_end, a, t_r, t_b, lag, dt=1e-5):
 
 @pytest.mark.parametrize("V,v_end,a,t_r,t_b,lag", [(27.78, 0.0, 7.0, 1.0, 0.4, 0.0),
                                                    (27.78, 12.0, 9.0, 0.3, 0.2, 0.06),
-                                                   (25.0, 24.0, 9.81, 0.5, 0.4, 0.0),
+                                                   (25.0, 24.5, 9.81, 0.5, 0.4, 0.0),
                                                    (5.0, 0.0, 9.81, 0.0, 2.0, 0.0)])
 def test_time_with_build_up_against_integration(V, v_end, a, t_r, t_b, lag):
     """Time to a speed with reaction, build-up and lag, ending after the build-up or
-    inside it (25 -> 24 m/s within a 0.4 s ramp at 9.81 m/s²; 5 m/s stopped inside a 2 s
+    inside it (25 -> 24.5 m/s within a 0.4 s ramp at 9.81 m/s²; 5 m/s stopped inside a 2 s
     one), against the integrated profile."""
     dt = 1e-4 if lag else 1e-5
     assert float(bd.time_to_speed(V, v_end, a, t_r, t_b, lag)) == pytest.approx(
@@ -535,3 +535,25 @@ def test_distance_resisted_plain_and_without_drag():
     assert float(bd.distance_resisted(V, 0.0, 6.0, 700.0)) == pytest.approx(V ** 2 / 12.0)
     got = float(bd.distance_resisted(V, 5.0, 6.0, 700.0, rolling=0.01))
     assert got == pytest.approx((V ** 2 - 25.0) / (2 * (6.0 + 0.01 * G)))
+
+    # in the ramp: half a metre per second off within a 0.4 s build-up to 9.81 m/s²
+    assert float(bd.distance_to_speed(V, V - 0.5, 9.81, 0.5, 0.4)) == pytest.approx(
+        _profile_distance(V, V - 0.5, 9.81, 0.5, 0.4, 0.0), abs=2e-4)
+    # drag at the default air density is drag at 1.2 kg/m³
+    assert float(bd.distance_resisted(V, 0.0, 6.0, 700.0, 0.5, 0.2, 0.69)) == pytest.approx(
+        float(bd.distance_resisted(V, 0.0, 6.0, 700.0, 0.5, 0.2, 0.69, 1.2)))
+
+
+def test_distance_resisted_without_drag_by_hand():
+    """No drag, rolling resistance 0.01 on a 5 % upgrade (A = f·g·cos α + g·sin α),
+    1 s reaction, a 0.3 s build-up of 6 m/s², to 2 m/s: piecewise constant and linear
+    decelerations, each phase by hand."""
+    V, t_r, t_b, b, v_end = 27.78, 1.0, 0.3, 6.0, 2.0
+    al = math.atan(0.05)
+    A = 0.01 * G * math.cos(al) + G * math.sin(al)
+    v1, s1 = V - A * t_r, V * t_r - A * t_r ** 2 / 2                  # coasting
+    v2 = v1 - A * t_b - b * t_b / 2                                    # the build-up
+    s2 = v1 * t_b - A * t_b ** 2 / 2 - b * t_b ** 2 / 6
+    s3 = (v2 ** 2 - v_end ** 2) / (2 * (A + b))                        # full braking
+    got = float(bd.distance_resisted(V, v_end, b, 700.0, t_r, t_b, 0.0, 1.2, 0.01, al))
+    assert got == pytest.approx(s1 + s2 + s3, rel=1e-9)
