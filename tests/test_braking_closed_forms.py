@@ -521,6 +521,8 @@ def test_mfdd_with_lag_and_defaults():
     closed form's lag needs); a plain constant deceleration by default."""
     V, a = 100 / 3.6, 7.5
     assert float(bd.mfdd(V, a)) == pytest.approx(a)
+    assert float(bd.mfdd(10.0, 9.81)) == pytest.approx(9.81)    # (a 1 s ramp would reach
+    # into its band)
     for t_r, t_b, lag in ((0.3, 0.2, 0.06), (0.0, 0.5, 0.03)):
         sb = _profile_distance(V, 0.8 * V, a, t_r, t_b, lag, dt=1e-4)
         se = _profile_distance(V, 0.1 * V, a, t_r, t_b, lag, dt=1e-4)
@@ -546,9 +548,9 @@ def test_distance_resisted_plain_and_without_drag():
 
 def test_distance_resisted_without_drag_by_hand():
     """No drag, rolling resistance 0.01 on a 5 % upgrade (A = f·g·cos α + g·sin α),
-    1 s reaction, a 0.3 s build-up of 6 m/s², to 2 m/s: piecewise constant and linear
+    0.8 s reaction, a 0.3 s build-up of 6 m/s², to 2 m/s: piecewise constant and linear
     decelerations, each phase by hand."""
-    V, t_r, t_b, b, v_end = 27.78, 1.0, 0.3, 6.0, 2.0
+    V, t_r, t_b, b, v_end = 27.78, 0.8, 0.3, 6.0, 2.0
     al = math.atan(0.05)
     A = 0.01 * G * math.cos(al) + G * math.sin(al)
     v1, s1 = V - A * t_r, V * t_r - A * t_r ** 2 / 2                  # coasting
