@@ -297,3 +297,265 @@ def test_casadi_derivatives_against_finite_differences():
             e[k] = 1e-6
             fd[:, k] = (np.array(f(x0 + e)) - np.array(f(x0 - e))).ravel() / 2e-6
         assert np.allclose(exact, fd, rtol=1e-5, atol=1e-6), (x0, exact, fd)
+
+
+# -- a != b (issue 18 item 13) ------------------------------------------------------------
+# Everything above is seed 001's 50/50 minicar, where a = b: a mutant swapping them
+# survived. Here a front-heavy sedan, 60 % front, h/L = 0.204, against hand formulas
+# with a and b written out (Gillespie, "Fundamentals of Vehicle Dynamics", ch. 3:
+# W_f = W·c/L + (W/g)·(h/L)·D_x with c the CG-to-rear-axle distance, here b).
+M2, FF2, H2, L2 = 1500.0, 0.6, 0.55, 2.7
+A2, B2 = 1.08, 1.62          # m: CG to the front axle, CG to the rear axle
+
+
+def test_axle_distances_and_loads_front_heavy():
+    assert bb.axle_distances(FF2, L2) == pytest.approx((A2, B2))
+    f1, f2 = (float(f) for f in bb.normal_loads(M2, FF2, H2, L2, 0.0))
+    assert (f1, f2) == pytest.approx((M2 * G * 0.6, M2 * G * 0.4))
+    f1, f2 = (float(f) for f in bb.normal_loads(M2, FF2, H2, L2, 0.8))
+    assert f1 == pytest.approx(M2 * G * (1.62 + 0.55 * 0.8) / 2.7)        # 11 224 N
+    assert f2 == pytest.approx(M2 * G * (1.08 - 0.55 * 0.8) / 2.7)
+    # on a 6 % upgrade: W_f = W·(b·cos α - h·sin α)/L + m·j·g·h/L
+    al = math.atan(0.06)
+    f1, f2 = (float(f) for f in bb.normal_loads(M2, FF2, H2, L2, 0.5, al))
+    assert f1 == pytest.approx(M2 * G * (1.62 * math.cos(al) - 0.55 * math.sin(al)
+                                         + 0.55 * 0.5) / 2.7)
+    assert f2 == pytest.approx(M2 * G * (1.08 * math.cos(al) + 0.55 * math.sin(al)
+                                         - 0.55 * 0.5) / 2.7)
+
+
+@pytest.mark.parametrize("z,share", [(1.0, 0.803704), (0.3, 0.661111), (0.0, 0.6)])
+def test_ideal_share_front_heavy(z, share):
+    """(b + z·h)/L: the front's static share plus z·h/L; both axles at the friction
+    z at once (the ideal forces' split), and on the seed 001 parabola (Eq. 27)."""
+    assert float(bb.ideal_front_share(z, FF2, H2, L2)) == pytest.approx(share, abs=1e-6)
+    assert float(bb.ideal_front_share(z, FF2, H2, L2)) == pytest.approx((B2 + z * H2) / L2)
+    if z > 0:
+        f1, f2 = (float(f) for f in bb.ideal_forces(M2, z, FF2, H2, L2))
+        assert f1 / (f1 + f2) == pytest.approx(share, abs=1e-6)
+        assert f1 + f2 == pytest.approx(M2 * G * z)
+        assert (f1 + f2) ** 2 - M2 * G * (f1 * A2 / H2 - f2 * B2 / H2) == pytest.approx(
+            0.0, abs=1e-9 * (f1 + f2) ** 2)
+        assert float(bb.ideal_parabola_residual(f1, f2, M2, FF2, H2, L2)) == pytest.approx(
+            0.0, abs=1e-9 * (f1 + f2) ** 2)
+
+
+@pytest.mark.parametrize("share,first,j_front,j_rear", [
+    # front: μ·b/(β·L - μ·h); rear: μ·a/((1-β)·L + μ·h), μ = 1
+    (0.75, "rear", 1.62 / (0.75 * 2.7 - 0.55), 1.08 / (0.25 * 2.7 + 0.55)),
+    (0.85, "front", 1.62 / (0.85 * 2.7 - 0.55), 1.08 / (0.15 * 2.7 + 0.55))])
+def test_lock_limits_front_heavy(share, first, j_front, j_rear):
+    """Lock decelerations, order, margin and efficiency by hand: β = 0.75 locks the rear
+    at 0.8816 g (the ideal share at μ = 1 is 0.8037), β = 0.85 the front at 0.9284 g."""
+    assert float(bb.front_lock_decel_g(share, 1.0, FF2, H2, L2)) == pytest.approx(j_front)
+    assert float(bb.rear_lock_decel_g(share, 1.0, FF2, H2, L2)) == pytest.approx(j_rear)
+    assert float(bb.max_decel_g(share, 1.0, FF2, H2, L2)) == pytest.approx(min(j_front, j_rear))
+    assert bb.locking_order(share, 1.0, FF2, H2, L2) == (1 if first == "front" else -1)
+    margin = share - (1.62 + 0.55) / 2.7
+    assert float(bb.front_lock_margin(share, 1.0, FF2, H2, L2)) == pytest.approx(margin)
+    assert (margin > 0) == (first == "front")
+    assert float(bb.braking_efficiency(share, 1.0, FF2, H2, L2)) == pytest.approx(
+        min(j_front, j_rear))
+    # and a brute-force search of the loads agrees
+    jf = _lock_by_search(share, 1.0, FF2, H2, L2, 0.0, "front")
+    jr = _lock_by_search(share, 1.0, FF2, H2, L2, 0.0, "rear")
+    assert (jf, jr) == pytest.approx((j_front, j_rear), rel=1e-6)
+
+
+def test_lock_limits_front_heavy_on_a_grade():
+    """On a 5 % downgrade (α < 0): β·(j - sin α)·L = μ·(b·cos α - h·sin α + h·j) and
+    (1-β)·(j - sin α)·L = μ·(a·cos α + h·sin α - h·j), solved by hand for j."""
+    al, share, mu = math.atan(-0.05), 0.78, 0.7
+    c, s = math.cos(al), math.sin(al)
+    jf = (share * 2.7 * s + mu * (1.62 * c - 0.55 * s)) / (share * 2.7 - mu * 0.55)
+    jr = ((1 - share) * 2.7 * s + mu * (1.08 * c + 0.55 * s)) / ((1 - share) * 2.7 + mu * 0.55)
+    assert float(bb.front_lock_decel_g(share, mu, FF2, H2, L2, al)) == pytest.approx(jf)
+    assert float(bb.rear_lock_decel_g(share, mu, FF2, H2, L2, al)) == pytest.approx(jr)
+    assert float(bb.max_decel_g(share, mu, FF2, H2, L2, al)) == pytest.approx(min(jf, jr))
+    assert float(bb.braking_efficiency(share, mu, FF2, H2, L2, al)) == pytest.approx(
+        min(jf, jr) / (mu * c + s))
+
+
+def test_capsize_and_lock_lines_front_heavy():
+    """Capsizing at j = a/h = 1.9636 g; seed 000's lock lines with a ≠ b (front lock
+    F_x1 = μ·(m·g·b + h·(F_x1 + F_x2))/L, rear lock F_x2 = μ·(m·g·a - h·(F_x1 + F_x2))/L)
+    cross at the ideal forces."""
+    assert float(bb.capsize_decel_g(FF2, H2, L2)) == pytest.approx(1.08 / 0.55)
+    fwd, rev = bb.capsize_forces(M2, FF2, H2, L2)
+    assert (fwd, rev) == pytest.approx((M2 * G * 1.08 / 0.55, M2 * G * 1.62 / 0.55))
+    mu, w = 0.8, M2 * G
+    for f1 in (2000.0, 6000.0):
+        front, rear = (float(x) for x in bb.lock_lines(mu, M2, FF2, H2, L2, f1))
+        assert f1 == pytest.approx(mu * (w * B2 + H2 * (f1 + front)) / L2)
+        assert rear == pytest.approx(mu * (w * A2 - H2 * (f1 + rear)) / L2)
+    f1, f2 = (float(f) for f in bb.ideal_forces(M2, mu, FF2, H2, L2))
+    front, rear = (float(x) for x in bb.lock_lines(mu, M2, FF2, H2, L2, f1))
+    assert front == pytest.approx(f2) and rear == pytest.approx(f2)
+
+
+def test_wheel_torques_and_rear_ratio_front_heavy():
+    """Per wheel T = R·β·m·a/2 + I_w·a/R front and R·(1-β)·m·a/2 + I_w·a/R rear; the
+    rear pressure ratio their quotient over the torque coefficients' (by hand, β = 0.7,
+    1500 kg, R = 0.33 m, I_w = 1.2 kg m², 0.9 g, K = 650 / 320 N·m/MPa)."""
+    acc = 0.9 * G
+    t1 = 0.33 * 0.7 * 1500 * acc / 2 + 1.2 * acc / 0.33
+    t2 = 0.33 * 0.3 * 1500 * acc / 2 + 1.2 * acc / 0.33
+    assert float(bs.wheel_torque_for_decel(acc, 0.7, 1500.0, 0.33, 1.2)) == pytest.approx(t1)
+    assert float(bs.wheel_torque_for_decel(acc, 0.3, 1500.0, 0.33, 1.2)) == pytest.approx(t2)
+    ratio = (t2 / 320e-6) / (t1 / 650e-6)
+    assert float(bs.rear_pressure_ratio(0.7, 1500.0, 0.33, 1.2, 650e-6, 320e-6)) == \
+        pytest.approx(ratio)
+
+
+@pytest.mark.parametrize("grade_pct", [8.0, -8.0])
+def test_capsize_on_a_grade(grade_pct):
+    """The rear wheels lift (F_z2 = 0) at j = (a·cos α + h·sin α)/h: on an 8 % upgrade
+    later, downhill sooner (Gillespie's grade loads, by hand), and the normal loads give
+    zero there."""
+    al = math.atan(grade_pct / 100)
+    j = (1.08 * math.cos(al) + 0.55 * math.sin(al)) / 0.55
+    assert float(bb.capsize_decel_g(FF2, H2, L2, al)) == pytest.approx(j)
+    assert (j > 1.08 / 0.55) == (grade_pct > 0)
+    assert float(bb.normal_loads(M2, FF2, H2, L2, j, al)[1]) == pytest.approx(0.0, abs=1e-9)
+
+
+# -- survivors of a mutation run (mutmut over brake_balance/brake_sizing) -------------------
+def test_front_lock_with_a_small_denominator():
+    """β·L - μ·h below 1 m (β = 0.5 on the minicar at μ = 1: 0.825 m): the front lock
+    line μ·b/(β·L - μ·h) = 1.4242 g still holds (a threshold of 1 on the denominator
+    survived every test)."""
+    assert float(bb.front_lock_decel_g(0.5, 1.0, FF, H, L)) == pytest.approx(1.175 / 0.825)
+    assert float(bb.front_lock_decel_g(0.5, 1.0, FF, H, L)) == pytest.approx(
+        _lock_by_search(0.5, 1.0, FF, H, L, 0.0, "front"), rel=1e-6)
+    # and where the front never locks (β·L <= μ·h) it is infinite
+    assert math.isinf(float(bb.front_lock_decel_g(0.1, 1.0, FF, H, L)))
+
+
+def test_at_the_ideal_share_both_axles_lock_together():
+    """At exactly the ideal share (the margin 0.0) both lock at j = μ: the maximum is μ
+    (not a placeholder), the order is a tie (0), and the derivative is the front lock
+    line's, as documented."""
+    for mu in (1.0, 0.6):
+        share = float(bb.ideal_front_share(mu, FF2, H2, L2))
+        assert float(bb.front_lock_margin(share, mu, FF2, H2, L2)) == 0.0
+        assert float(bb.max_decel_g(share, mu, FF2, H2, L2)) == pytest.approx(mu)
+        assert bb.locking_order(share, mu, FF2, H2, L2) == 0
+    x = ca.SX.sym("x")
+    share = float(bb.ideal_front_share(1.0, FF2, H2, L2))
+    d = ca.Function("d", [x], [ca.jacobian(bb.max_decel_g(x, 1.0, FF2, H2, L2), x)])
+    df = ca.Function("df", [x], [ca.jacobian(bb.front_lock_decel_g(x, 1.0, FF2, H2, L2), x)])
+    assert float(d(share)) == pytest.approx(float(df(share)))
+    # d/dβ of μ·b/(β·L - μ·h) = -μ·b·L/(β·L - μ·h)²
+    assert float(d(share)) == pytest.approx(-1.62 * 2.7 / (share * 2.7 - 0.55) ** 2)
+
+
+def test_ideal_decel_level_by_default():
+    """μ·cos α + sin α, and μ on the level when no grade is given."""
+    assert float(bb.ideal_decel_g(0.8)) == pytest.approx(0.8)
+    assert float(bb.ideal_decel_g(0.8, math.atan(0.1))) == pytest.approx(
+        (0.8 + 0.1) / math.sqrt(1.01))
+
+
+def test_seed000_parabola_on_a_grade():
+    """Seed 000 on a grade: its ideal forces F_x1 = μ_x·(m·g/l)·(b·cos α - h·μ_x), F_x2 =
+    μ_x·(m·g/l)·(a·cos α + h·μ_x) (μ_x < 0 braking; the h·sin α terms dropped as small)
+    lie on its parabola (F_x1 + F_x2)² + m·g·cos²α·(F_x1·a/h - F_x2·b/h) = 0."""
+    al = math.atan(0.12)
+    for mu in (0.3, 0.9):
+        mux = -mu
+        f1 = mux * M2 * G / L2 * (B2 * math.cos(al) - H2 * mux)
+        f2 = mux * M2 * G / L2 * (A2 * math.cos(al) + H2 * mux)
+        r = float(bb.ideal_parabola_residual(-f1, -f2, M2, FF2, H2, L2, al))
+        assert abs(r) < 1e-9 * (f1 + f2) ** 2
+        assert abs(float(bb.ideal_parabola_residual(-1.1 * f1, -f2, M2, FF2, H2, L2, al))) \
+            > 1e-3 * f1 ** 2
+
+
+def test_brake_hydraulics_with_a_booster():
+    """Eq. 30 with a vacuum booster of gain 3: the master-cylinder force is 450 N × 4 × 3
+    = 5400 N, the bore sqrt(4·5400/(π·57 bar)) = 34.73 mm, and back to 450 N."""
+    assert float(bs.master_cylinder_force(450.0, 4.0, 3.0)) == pytest.approx(5400.0)
+    assert float(bs.master_cylinder_force(450.0, 4.0)) == pytest.approx(1800.0)
+    D = float(bs.master_cylinder_bore(57e5, 450.0, 4.0, 3.0))
+    assert D == pytest.approx(math.sqrt(4 * 5400.0 / (math.pi * 57e5)))
+    assert D * 1000 == pytest.approx(34.73, abs=0.01)
+    assert float(bs.pedal_force(57e5, D, 4.0, 3.0)) == pytest.approx(450.0)
+    assert float(bs.pedal_force(57e5, 0.020, 4.0, 3.0)) == pytest.approx(
+        57e5 * math.pi * 0.02 ** 2 / 4 / 12.0)
+
+
+def _profile_time(V, v_end, a, t_r, t_b, lag, dt=1e-5):
+    """Independent reference: the time at which the lagged ramp profile's speed falls
+    to v_end (the same integration as :func:`_profile_distance`)."""
+    t = np.arange(0.0, 30.0, dt)
+    ramp = a * np.clip((t - t_r) / t_b, 0, 1) if t_b > 0 else a * (t >= t_r)
+    if lag > 0:
+        e = math.exp(-dt / lag)
+        out = np.empty_like(ramp)
+        acc = 0.0
+        for i, r in enumerate(ramp):
+            acc = r + (acc - r) * e
+            out[i] = acc
+        ramp = out
+    v = V - np.concatenate([[0.0], np.cumsum((ramp[1:] + ramp[:-1]) / 2 * dt)])
+    k = np.argmax(v <= v_end)
+    return float(np.interp(v_end, [v[k], v[k - 1]], [t[k], t[k - 1]]))
+
+
+@pytest.mark.parametrize("V,v_end,a,t_r,t_b,lag", [(27.78, 0.0, 7.0, 1.0, 0.4, 0.0),
+                                                   (27.78, 12.0, 9.0, 0.3, 0.2, 0.06),
+                                                   (25.0, 24.5, 9.81, 0.5, 0.4, 0.0),
+                                                   (5.0, 0.0, 9.81, 0.0, 2.0, 0.0)])
+def test_time_with_build_up_against_integration(V, v_end, a, t_r, t_b, lag):
+    """Time to a speed with reaction, build-up and lag, ending after the build-up or
+    inside it (25 -> 24.5 m/s within a 0.4 s ramp at 9.81 m/s²; 5 m/s stopped inside a 2 s
+    one), against the integrated profile."""
+    dt = 1e-4 if lag else 1e-5
+    assert float(bd.time_to_speed(V, v_end, a, t_r, t_b, lag)) == pytest.approx(
+        _profile_time(V, v_end, a, t_r, t_b, lag, dt), abs=2e-4)
+
+
+def test_mfdd_with_lag_and_defaults():
+    """R13-H MFDD of the lagged profile against the integrated profile's distances at
+    0.8·v0 and 0.1·v0 (the lag settled and the build-up over before 0.8·v0, as the
+    closed form's lag needs); a plain constant deceleration by default."""
+    V, a = 100 / 3.6, 7.5
+    assert float(bd.mfdd(V, a)) == pytest.approx(a)
+    assert float(bd.mfdd(10.0, 9.81)) == pytest.approx(9.81)    # (a 1 s ramp would reach
+    # into its band)
+    for t_r, t_b, lag in ((0.3, 0.2, 0.06), (0.0, 0.5, 0.03)):
+        sb = _profile_distance(V, 0.8 * V, a, t_r, t_b, lag, dt=1e-4)
+        se = _profile_distance(V, 0.1 * V, a, t_r, t_b, lag, dt=1e-4)
+        ref = ((0.8 * V) ** 2 - (0.1 * V) ** 2) / (2 * (se - sb))
+        assert float(bd.mfdd(V, a, t_r, t_b, lag)) == pytest.approx(ref, rel=2e-4)
+
+
+def test_distance_resisted_plain_and_without_drag():
+    """By default no reaction, ramp, drag or rolling: V²/(2a); rolling resistance alone
+    adds f·g to the deceleration, to any end speed: (V² - v²)/(2·(a + f·g))."""
+    V = 27.78
+    assert float(bd.distance_resisted(V, 0.0, 6.0, 700.0)) == pytest.approx(V ** 2 / 12.0)
+    got = float(bd.distance_resisted(V, 5.0, 6.0, 700.0, rolling=0.01))
+    assert got == pytest.approx((V ** 2 - 25.0) / (2 * (6.0 + 0.01 * G)))
+
+    # in the ramp: half a metre per second off within a 0.4 s build-up to 9.81 m/s²
+    assert float(bd.distance_to_speed(V, V - 0.5, 9.81, 0.5, 0.4)) == pytest.approx(
+        _profile_distance(V, V - 0.5, 9.81, 0.5, 0.4, 0.0), abs=2e-4)
+    # drag at the default air density is drag at 1.2 kg/m³
+    assert float(bd.distance_resisted(V, 0.0, 6.0, 700.0, 0.5, 0.2, 0.69)) == pytest.approx(
+        float(bd.distance_resisted(V, 0.0, 6.0, 700.0, 0.5, 0.2, 0.69, 1.2)))
+
+
+def test_distance_resisted_without_drag_by_hand():
+    """No drag, rolling resistance 0.01 on a 5 % upgrade (A = f·g·cos α + g·sin α),
+    0.8 s reaction, a 0.3 s build-up of 6 m/s², to 2 m/s: piecewise constant and linear
+    decelerations, each phase by hand."""
+    V, t_r, t_b, b, v_end = 27.78, 0.8, 0.3, 6.0, 2.0
+    al = math.atan(0.05)
+    A = 0.01 * G * math.cos(al) + G * math.sin(al)
+    v1, s1 = V - A * t_r, V * t_r - A * t_r ** 2 / 2                  # coasting
+    v2 = v1 - A * t_b - b * t_b / 2                                    # the build-up
+    s2 = v1 * t_b - A * t_b ** 2 / 2 - b * t_b ** 2 / 6
+    s3 = (v2 ** 2 - v_end ** 2) / (2 * (A + b))                        # full braking
+    got = float(bd.distance_resisted(V, v_end, b, 700.0, t_r, t_b, 0.0, 1.2, 0.01, al))
+    assert got == pytest.approx(s1 + s2 + s3, rel=1e-9)
