@@ -27,9 +27,10 @@ import casadi as ca
 import numpy as np
 
 from ..errors import InputError, KinematicsError
+from ..geometry import names as N
 from ..kinematics.batched import evaluate
 from ..kinematics.compiled import compiled
-from ..kinematics.solver import TOL_MM, CornerSolver, _compiled_parts
+from ..kinematics.solver import SINGULAR_COND, TOL_MM, CornerSolver, _compiled_parts
 from ..kinematics.metrics import METRICS
 from ..optimise.nlp import solve
 from ..optimise.problem import DesignVariable, Problem
@@ -46,6 +47,33 @@ OK = "ok"
 #: from their study values (RMS and largest, in the variables' units)
 SOLVER_COLUMNS = ("solver.objective", "solver.iterations", "moves.rms", "moves.max_abs")
 FAILED = "failed"          # the geometry cannot reach a position, or a model is undefined
+
+#: quantities of several values (one per load state) whose registry entry declares no
+#: ``parts`` yet: their verification reports the smallest (the margin holds for every
+#: state exactly when the smallest part is >= 0). A declared ``parts`` wins.
+UNDECLARED_PARTS = {"braking.front_lock_margin": "smallest"}
+
+
+def reduction(ref) -> str | None:
+    """How a quantity of several values becomes its one reported number: "largest",
+    "smallest" (as the verification and the report reduce it), None for one value."""
+    return ref.quantity.parts or UNDECLARED_PARTS.get(ref.quantity.pattern)
+
+
+def reduce_parts(ref, v):
+    """``v`` (every part of ``ref``; CasADi or numbers) as its one reported value."""
+    parts = reduction(ref)
+    size = v.numel() if isinstance(v, (ca.MX, ca.SX, ca.DM)) else np.asarray(v).size
+    if size <= 1:
+        return v
+    if parts is None:
+        raise InputError(f"{ref.name!r} has {size} values and no declared reduction "
+                         "(largest or smallest): it cannot be one sweep column",
+                         key="sweep.quantities")
+    if isinstance(v, (ca.MX, ca.SX, ca.DM)):
+        return ca.mmax(v) if parts == "largest" else ca.mmin(v)
+    v = np.asarray(v, float)
+    return np.max(v, axis=0) if parts == "largest" else np.min(v, axis=0)
 
 
 def analysis_study(study: Study) -> Study:
@@ -93,11 +121,7 @@ class Analyser:
             ref = resolve(name, axles, states)
             v = ref.evaluate(ctx, 0.0)
             v = v if isinstance(v, ca.MX) else ca.MX(v)
-            if ref.quantity.parts == "largest":
-                v = ca.mmax(v)
-            elif ref.quantity.parts == "smallest":
-                v = ca.mmin(v)
-            vals.append(v)
+            vals.append(reduce_parts(ref, v))
         # a quantity whose graph is large (the full-car spectral ride model) stays an MX
         # graph; the rest is expanded to SX and compiled
         sizes = [ca.Function("size", ca.symvar(v), [v]).n_nodes() if ca.symvar(v) else 0
@@ -142,13 +166,17 @@ class Analyser:
         # each axle's design-state parameter vector, as a function of the swept values
         self.curve_axles = sorted({c.split(".")[0] for c in self.curve_names},
                                   key=list(prob.axles).index)
-        self.p_axles = list(dict.fromkeys(self.axle_order + self.curve_axles))
+        # every axle: the swept inputs may move any corner's points, and each design's
+        # geometry is checked as `suspopt run` checks it
+        self.p_axles = list(dict.fromkeys(self.axle_order + self.curve_axles
+                                          + list(prob.axles)))
         self.P = ca.Function("sweep_p", [xs], [ctx.p(a, "") for a in self.p_axles])
         try:
             self.P = self.P.expand()
         except RuntimeError:
             pass
         self._curve_fns = {a: self._curve_function(a) for a in self.curve_axles}
+        self._jacobians = {a: self._design_jacobian(a) for a in self.p_axles}
         self._maps = {}
 
     def _curve_function(self, axle: str) -> ca.Function:
@@ -161,6 +189,13 @@ class Analyser:
         sens = m.sensitivity_values(q, z, p)
         f = ca.Function("sweep_curves", [q, z, p], [m.station_metrics(names)(q, z, p, *sens)])
         return compiled(f)
+
+    def _design_jacobian(self, axle: str) -> ca.Function:
+        """The closure's Jacobian at the design position (q = 0), dense, of p."""
+        m = self.problem.axles[axle].model
+        p = ca.SX.sym("p", len(m.layout))
+        J = m.residual(ca.SX.zeros(6), 0.0, 0.0, p)[1]
+        return ca.Function("sweep_design_jacobian", [p], [ca.densify(J)])
 
     def _map(self, f: ca.Function, n: int) -> ca.Function:
         key = (f.name(), id(f), n)
@@ -184,15 +219,24 @@ class Analyser:
             zs = np.unique(np.concatenate([self.stations.get(a, np.zeros(0)),
                                            self.travel if a in self.curve_axles else []]))
             Q, bad = self._poses(a, P[a], zs)
+            bad |= self._suspect(a, P[a])
+            # a suspect design is built and solved alone, the way `suspopt run` reads
+            # it: the hardpoint checks, the design-position checks, the careful
+            # continuation; each either passes or names what is wrong
             for j in np.nonzero(bad)[0]:
                 if status[j] != OK:
                     continue
                 try:
                     hp = self.problem.axles[a].hardpoints_at(self.values(X[j]),
                                                              self.problem.states[0])
-                    Q[:, :, j] = CornerSolver(hp).solve(zs).q
+                    solver = CornerSolver(hp)
+                    if np.any(zs != 0):
+                        Q[:, :, j] = solver.solve(zs).q
                 except (KinematicsError, InputError) as err:
-                    status[j], error[j] = FAILED, f"{a}: {err.reason}"
+                    status[j], error[j] = FAILED, f"{a}: {_reason(err)}"
+                    continue
+                if not np.all(np.isfinite(Q[:, :, j])):
+                    status[j], error[j] = FAILED, f"{a}: the poses are not finite"
             poses[a] = (zs, Q)
         args = [D]
         for a in self.axle_order:
@@ -225,19 +269,62 @@ class Analyser:
             curves[failed] = np.nan
         return Batch(list(ids), status, error, out, curves)
 
+    def _suspect(self, axle: str, P: np.ndarray) -> np.ndarray:
+        """Designs that may fail the checks `suspopt run` applies to a corner, screened
+        at once: the hardpoint file's plausibility rules (geometry.hardpoints) on every
+        design's points, a singular or non-finite closure Jacobian at the design position.
+        The screen only selects; each selected design is then checked by those rules
+        themselves (a false alarm costs one design's careful solve, never a verdict)."""
+        hp = self.problem.axles[axle].hardpoints
+        m = self.problem.axles[axle].model
+        lay, t, B = hp.layout, hp.type, P.shape[1]
+        pts = {n: P[3 * i:3 * i + 3].T for i, n in enumerate(m.point_names)}   # B x 3
+        bad = ~np.all(np.isfinite(P[:3 * len(m.point_names)]), axis=0)  # (NaN: unknown
+                                                                         # scalars are fine)
+        dist = lambda a, b: np.linalg.norm(pts[a] - pts[b], axis=1)  # noqa: E731
+        req = np.array([pts[n] for n in N.REQUIRED[t] if n in pts])
+        bad |= np.linalg.norm(req.max(axis=0) - req.min(axis=0), axis=1) < N.MIN_SPAN_MM
+        for a, b in N.DISTINCT_PAIRS[t]:
+            if a in pts and b in pts:
+                bad |= dist(a, b) < N.COINCIDENT_MM
+        wc = pts["wheel_center"]
+        for n in N.KNUCKLE[t]:
+            bad |= dist(n, "wheel_center") > N.UPRIGHT_REACH_MM
+        for upper, lower, _ in lay.above:
+            bad |= pts[upper][:, 2] <= pts[lower][:, 2]
+        if lay.ground_above:
+            radius = P[m.layout.names.index("loaded_radius_mm")]
+            bad |= wc[:, 2] - radius >= pts[lay.ground_above][:, 2]
+        for n in ("spindle",) + tuple(lay.body):
+            bad |= -hp.side_sign * (pts[n][:, 1] - wc[:, 1]) <= 0
+        if lay.checks:                      # the type's own rules, one design at a time
+            for j in np.nonzero(~bad)[0]:
+                try:
+                    for check in lay.checks:
+                        check({n: v[j] for n, v in pts.items()}, hp.side_sign)
+                except InputError:
+                    bad[j] = True
+        J = evaluate(self._map(self._jacobians[axle], B), P)[0]
+        J = J.reshape(J.shape[0], B, -1).transpose(1, 0, 2)
+        fin = np.all(np.isfinite(J), axis=(1, 2))
+        bad |= ~fin
+        if fin.any():
+            bad[fin] |= _cond_1(J[fin]) > SINGULAR_COND / J.shape[1]
+        return bad
+
     def _poses(self, axle: str, P: np.ndarray, zs: np.ndarray):
         """Poses (6 x len(zs) x B) of every design by the compiled continuation from the
-        design position (q = 0 at z = 0 by construction), and which designs failed it."""
+        design position (q = 0 at z = 0 by construction), and which designs failed it
+        (a dead point at the design position, no closure, a branch jump, not finite)."""
         B = P.shape[1]
         m = self.problem.axles[axle].model
         fast = _compiled_parts(m)
         Q = np.zeros((6, len(zs), B))
-        bad = np.zeros(B, bool)
+        b0 = np.sign(evaluate(self._map(m.branch, B), np.zeros((6, B)), 0.0, P)[0])
+        bad = np.any(b0 == 0, axis=0) | ~np.all(np.isfinite(b0), axis=0)
         if not np.any(zs != 0):
             return Q, bad
         nu = 3 if m.type.coupled else 2
-        b0 = np.sign(evaluate(self._map(m.branch, B), np.zeros((6, B)), 0.0, P)[0])
-        bad |= np.any(b0 == 0, axis=0)
         for sel in (np.nonzero(zs > 0)[0], np.nonzero(zs < 0)[0][::-1]):
             n = len(sel)
             if n == 0:
@@ -259,6 +346,21 @@ class Analyser:
 METRICS_INDEX = {name: k for k, name in enumerate(METRICS)}
 
 
+def _cond_1(J: np.ndarray) -> np.ndarray:
+    """1-norm condition numbers of a stack of square matrices (inf where singular): a
+    cheap bound on the 2-norm one (cond_2 <= n cond_1), half the cost of the SVD."""
+    try:
+        Ji = np.linalg.inv(J)
+    except np.linalg.LinAlgError:
+        return np.array([_cond_1(j[None])[0] for j in J]) if len(J) > 1 else np.array([np.inf])
+    return np.abs(J).sum(axis=1).max(axis=1) * np.abs(Ji).sum(axis=1).max(axis=1)
+
+
+def _reason(err) -> str:
+    """An error's reason with its key (``hardpoints.uca_outer: must be above ...``)."""
+    return f"{err.key}: {err.reason}" if err.key else err.reason
+
+
 def single_point(study: Study, plan: Plan, values) -> tuple[dict, dict]:
     """One design analysed alone, the plain way: the point's own study and problem, the
     continuation solver on its corners and each quantity evaluated numerically -- what a
@@ -275,12 +377,7 @@ def single_point(study: Study, plan: Plan, values) -> tuple[dict, dict]:
     for name in plan.quantities:
         ref = resolve(name, axles, problem.states)
         v = ref.quantity.fn(ctx, ref.axle, ref.state, 0.0, *ref._extra)
-        v = np.asarray(v, float)
-        if ref.quantity.parts == "largest":
-            v = np.max(v, axis=0)
-        elif ref.quantity.parts == "smallest":
-            v = np.min(v, axis=0)
-        out[name] = float(v)
+        out[name] = float(np.asarray(reduce_parts(ref, np.asarray(v, float)), float).ravel()[0])
     curves = {}
     if plan.curves:
         z = plan.travel()

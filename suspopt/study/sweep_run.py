@@ -17,6 +17,7 @@ only the points not stored yet (the plan's digest must match the store's).
 
 from __future__ import annotations
 
+import hashlib
 import math
 import os
 import threading
@@ -28,10 +29,11 @@ import numpy as np
 
 from ..atomic import OutputSet
 from ..errors import InputError
+from ..inputs import read_text
 from .loader import Study, load_study
 from .sweep_eval import evaluator, output_names
 from .sweep_points import Plan
-from .sweep_store import STORE, Store
+from .sweep_store import STORE, Store, StoreError, check_path
 
 CSV, CURVES_CSV, PARQUET, PLOTS_JSON = ("sweep.csv", "sweep_curves.csv", "sweep.parquet",
                                         "plots.json")
@@ -44,10 +46,11 @@ def _evaluator(spec: dict):
     key = spec["digest"]
     if key not in _EVALUATORS:
         study = load_study(spec["study_file"])
-        if study.sha256 != spec["study_sha256"]:
-            raise InputError("the study file changed since the sweep started",
-                             file=spec["study_file"])
-        meta = {k: v for k, v in spec.items() if k not in ("digest", "bounds")}
+        changed = changed_inputs(spec["inputs"], input_digests(study))
+        if changed:
+            raise InputError(f"{changed} changed since the sweep started (every point must "
+                             "see the same inputs)", file=spec["study_file"])
+        meta = {k: v for k, v in spec.items() if k not in ("digest", "bounds", "inputs")}
         for k in ("paths", "quantities", "curves"):
             meta[k] = tuple(meta[k])
         meta["travel_mm"] = tuple(meta["travel_mm"]) if meta["travel_mm"] else None
@@ -56,6 +59,44 @@ def _evaluator(spec: dict):
         _EVALUATORS.clear()                  # one sweep at a time per worker
         _EVALUATORS[key] = evaluator(study, plan)
     return _EVALUATORS[key]
+
+
+def input_files(study: Study) -> dict[str, str]:
+    """Every file the study reads, by what it is: the study, each axle's hardpoint file
+    (and the table it imports), each target's curve."""
+    files = {"study": study.file}
+    for axle, hp in study.hardpoints.items():
+        for k, f in enumerate(hp.sources):
+            files[f"axle.{axle}.hardpoints" + (" import" if k else "")] = str(f)
+    for k, t in enumerate(study.spec.targets):
+        if t.curve:
+            files[f"targets[{k}].curve"] = str(study.base / t.curve)
+    return files
+
+
+def input_digests(study: Study) -> dict[str, list[str]]:
+    """what -> [file, SHA-256 of its text] for every file the study reads."""
+    out = {}
+    for what, f in input_files(study).items():
+        try:
+            text = read_text(f)
+        except InputError:                   # gone or unreadable now: differs from any
+            text = "\0unreadable"
+        out[what] = [f, hashlib.sha256(text.encode("utf-8")).hexdigest()]
+    return out
+
+
+def changed_inputs(before: dict, now: dict) -> str | None:
+    """The first input that differs between two :func:`input_digests`, said as a phrase,
+    else None."""
+    for what in dict.fromkeys(list(before) + list(now)):
+        a, b = before.get(what), now.get(what)
+        if a is None or b is None:
+            return f"the study's inputs ({what} {'added' if a is None else 'removed'})"
+        if a[1] != b[1]:
+            return f"{b[0]!r} ({what})" if a[0] == b[0] else \
+                f"{what} ({a[0]!r}, now {b[0]!r})"
+    return None
 
 
 #: one batch at a time per process: a Dask worker runs tasks on several threads, and
@@ -74,12 +115,18 @@ def run_batch(spec: dict, ids, X):
         return b, time.perf_counter() - t0, os.getpid()
 
 
-def worker_spec(plan: Plan) -> dict:
+def worker_spec(plan: Plan, study: Study) -> dict:
     spec = plan.meta()
     spec["digest"] = plan.digest()
+    spec["inputs"] = input_digests(study)
     spec["bounds"] = [plan.points.min(axis=0).tolist(), plan.points.max(axis=0).tolist()] \
         if plan.n else []
     return spec
+
+
+class SweepStopped(InputError):
+    """The sweep could not go on (the cluster or the workers lost, the store unwritable):
+    what was committed is kept and ``--resume`` continues."""
 
 
 @dataclass
@@ -100,38 +147,47 @@ class SweepOutcome:
 
 
 def prepare(study: Study, plan: Plan, out_dir, *, resume: bool = False):
-    """The outputs checked and the store opened before any work: (outputs, files, store,
-    the point ids still to compute)."""
-    outs = OutputSet(inputs=[study.file] + [f for hp in study.hardpoints.values()
-                                            for f in hp.sources])
+    """The outputs checked, and an existing store checked and opened (``resume``),
+    before any work; nothing is written. Returns (outputs, files, the store's path, its
+    meta, the open store or None for a new one)."""
+    outs = OutputSet(inputs=list(input_files(study).values()))
     folder = outs.add_folder(out_dir, key="out")
     files = {k: outs.add(folder / k, key="out") for k in (CSV, PARQUET, PLOTS_JSON)}
     if plan.curves:
         files[CURVES_CSV] = outs.add(folder / CURVES_CSV, key="out")
     path = folder / STORE
     meta = {"digest": plan.digest(), "study_file": study.file, "study": study.name,
-            "study_sha256": study.sha256, "mode": plan.mode, "method": plan.method,
+            "study_sha256": study.sha256, "inputs": input_digests(study),
+            "mode": plan.mode, "method": plan.method,
             "paths": list(plan.paths), "units": plan.units,
             "outputs": output_names(study, plan), "curves": list(plan.curves),
             "travel": plan.travel().tolist(), "n_points": plan.n,
             "pareto": list(plan.pareto) if plan.pareto else None}
-    if path.exists():
-        if not resume:
-            raise InputError(f"{str(path)!r} holds a sweep already: --resume continues it, "
-                             "or choose another --out", key="out")
-        store = Store(path)
-        if store.meta().get("digest") != meta["digest"]:
-            store.close()
+    check_path(path)
+    if not path.exists():
+        return outs, files, path, meta, None
+    if not resume:
+        raise InputError(f"{str(path)!r} holds a sweep already: --resume continues it, "
+                         "or choose another --out", key="out")
+    store = Store(path)
+    try:
+        held = store.meta()
+        if "inputs" not in held:
+            raise InputError(f"{str(path)!r} was written by an older suspopt that did not "
+                             "record the study's input files: it cannot be resumed safely",
+                             key="resume")
+        changed = changed_inputs(held["inputs"], meta["inputs"])
+        if changed:
+            raise InputError(f"{changed} changed since the sweep in {str(path)!r} started: "
+                             "resuming would mix two designs (restore it, or choose another "
+                             "--out)", key="resume")
+        if held.get("digest") != meta["digest"]:
             raise InputError(f"{str(path)!r} holds another sweep (other study, points or "
                              "columns): it cannot be resumed with this one", key="resume")
-    else:
-        folder.mkdir(parents=True, exist_ok=True)
-        store = Store(path, create=True)
-        if not store.meta():
-            store.start(meta)
-    done = store.done()
-    todo = [i for i in range(plan.n) if i not in done]
-    return outs, files, store, todo
+    except BaseException:
+        store.close()
+        raise
+    return outs, files, path, meta, store
 
 
 def batches(plan: Plan, todo: list[int], workers: int) -> list[list[int]]:
@@ -155,29 +211,49 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
               dask: str | None = None, resume: bool = False, progress=None,
               plots: bool = True) -> SweepOutcome:
     """Run (or resume) the sweep, commit every batch as it finishes, then export
-    sweep.csv, sweep.parquet, the curves and the plots. ``progress(done, total)``."""
+    sweep.csv, sweep.parquet, the curves and the plots. ``progress(done, total)``.
+
+    Nothing is written before the workers (or the Dask scheduler) are reached. Every
+    point not in the store is computed, wherever the gaps are. A sweep that cannot go
+    on (the cluster or every worker lost, the store unwritable) stops with one
+    :class:`SweepStopped` saying how many points are committed: ``--resume`` continues."""
     t0 = time.perf_counter()
-    outs, files, store, todo = prepare(study, plan, out_dir, resume=resume)
-    folder = store.path.parent
+    outs, files, path, meta, store = prepare(study, plan, out_dir, resume=resume)
+    folder = path.parent
+    warnings: list = []
+    busy: dict = {}
     try:
         workers = workers or default_workers()
-        spec = worker_spec(plan)
-        jobs = batches(plan, todo, 1 if dask is None and workers == 1 else workers)
-        done = plan.n - len(todo)
-        if progress:
-            progress(done, plan.n)
-        busy: dict = {}
-        warnings: list = []
-        for ids, (batch, secs, pid) in _execute(spec, plan, jobs, workers, dask, warnings):
-            busy[pid] = busy.get(pid, 0.0) + secs
-            store.commit(batch, plan.points[ids], secs)
-            done += len(ids)
+        spec = worker_spec(plan, study)
+        with _executor(spec, plan, workers, dask, warnings) as ex:   # reached first
+            if store is None:
+                folder.mkdir(parents=True, exist_ok=True)
+                store = Store.create(path, meta)
+            done_ids = store.done()
+            todo = [i for i in range(plan.n) if i not in done_ids]
+            jobs = batches(plan, todo, 1 if dask is None and workers == 1 else workers)
+            done = plan.n - len(todo)
             if progress:
                 progress(done, plan.n)
+            try:
+                for ids, (batch, secs, pid) in ex.results(jobs):
+                    busy[pid] = busy.get(pid, 0.0) + secs
+                    store.commit(batch, plan.points[ids], secs)
+                    done += len(ids)
+                    if progress:
+                        progress(done, plan.n)
+            except StoreError as err:
+                raise SweepStopped(f"{err.reason}: {store.count()} of {plan.n} points are "
+                                   "committed; --resume continues once it can write",
+                                   file=err.file, key=err.key) from None
+            except _Lost as err:
+                raise SweepStopped(f"{err}: {store.count()} of {plan.n} points are "
+                                   "committed; --resume continues", key=ex.key) from None
         frame = store.frame()
         curves = store.curves() if plan.curves else None
     finally:
-        store.close()
+        if store is not None:
+            store.close()
     outcome = SweepOutcome(folder, plan.n, len(todo), frame,
                            busy_s=max(busy.values(), default=0.0), warnings=warnings)
     _export(outcome, plan, outs, files, curves, plots)
@@ -189,53 +265,219 @@ def default_workers() -> int:
     return max(1, min(os.cpu_count() or 1, 8))
 
 
-def _execute(spec, plan: Plan, jobs, workers: int, dask: str | None, warnings: list):
-    """(ids, (batch, seconds)) for every job, in the order they finish."""
+class _Lost(Exception):
+    """The executor cannot finish the jobs (said as one phrase)."""
+
+
+def _executor(spec, plan: Plan, workers: int, dask, warnings: list):
     if dask is not None:
-        yield from _on_dask(spec, plan, jobs, dask, warnings)
-    elif workers <= 1:
+        return _Dask(spec, plan, dask, warnings)
+    if workers <= 1:
+        return _InProcess(spec, plan)
+    return _Pool(spec, plan, workers)
+
+
+class _InProcess:
+    key = "workers"
+
+    def __init__(self, spec, plan):
+        self.spec, self.plan = spec, plan
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def results(self, jobs):
         for ids in jobs:
-            yield ids, run_batch(spec, ids, plan.points[ids])
-    else:
+            yield ids, run_batch(self.spec, ids, self.plan.points[ids])
+
+
+class _Pool(_InProcess):
+    """Spawned local worker processes. Each watches its parent and exits when it dies
+    (a killed sweep leaves no idle workers behind), and holds /dev/null, not the
+    parent's terminal or pipes, as its standard streams."""
+
+    def __init__(self, spec, plan, workers: int):
+        super().__init__(spec, plan)
+        self.workers = workers
+        self.pool = None
+
+    def __enter__(self):
         import multiprocessing as mp
-        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=workers,
-                                 mp_context=mp.get_context("spawn")) as pool:
-            pending = {pool.submit(run_batch, spec, ids, plan.points[ids]): ids
-                       for ids in jobs}
-            while pending:
-                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for f in finished:
-                    yield pending.pop(f), f.result()
+        self.pool = ProcessPoolExecutor(max_workers=self.workers,
+                                        mp_context=mp.get_context("spawn"),
+                                        initializer=worker_init, initargs=(os.getpid(),))
+        return self
+
+    def __exit__(self, exc_type, *_):
+        if exc_type is None:
+            self.pool.shutdown(wait=True)
+            return False
+        # stopping early: running batches are not waited for
+        procs = list((getattr(self.pool, "_processes", None) or {}).values())
+        self.pool.shutdown(wait=False, cancel_futures=True)
+        for p in procs:
+            if p.is_alive():
+                p.terminate()
+        for p in procs:
+            p.join(timeout=5)
+        return False
+
+    def results(self, jobs):
+        from concurrent.futures import FIRST_COMPLETED, wait
+        from concurrent.futures.process import BrokenProcessPool
+
+        pending = {self.pool.submit(run_batch, self.spec, ids, self.plan.points[ids]): ids
+                   for ids in jobs}
+        while pending:
+            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for f in finished:
+                ids = pending.pop(f)
+                try:
+                    result = f.result()
+                except BrokenProcessPool:
+                    raise _Lost("a worker process died (killed, or out of memory) while "
+                                f"evaluating points {ids[0]}-{ids[-1]}") from None
+                yield ids, result
 
 
-def _on_dask(spec, plan: Plan, jobs, address: str, warnings: list):
-    try:
-        from dask.distributed import Client, as_completed
-    except ImportError:
-        raise InputError("--dask needs dask.distributed (pip install 'dask[distributed]')",
-                         key="dask") from None
-    try:
-        client = address if not isinstance(address, str) else Client(address, timeout="10s")
-    except (OSError, TimeoutError, ValueError) as err:
-        raise InputError(f"cannot reach the Dask scheduler {address!r}: {err}",
-                         key="dask") from None
-    own = isinstance(address, str)
-    try:
-        threaded = {w: n for w, n in client.nthreads().items() if n > 1}
+def worker_init(parent: int) -> None:
+    """A local worker's start: exit when the sweep process ``parent`` dies, and let go
+    of its standard streams."""
+    try:                                     # Linux: the kernel kills us with the parent
+        import ctypes
+        import signal as _signal
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        libc.prctl(PR_SET_PDEATHSIG, int(_signal.SIGKILL), 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:               # the parent died before prctl
+        os._exit(0)
+
+    def watch():                             # elsewhere (and as a second line): poll
+        while True:
+            time.sleep(WATCH_S)
+            if os.getppid() != parent:
+                os._exit(0)
+    threading.Thread(target=watch, name="suspopt-parent-watch", daemon=True).start()
+    fd = os.open(os.devnull, os.O_RDWR)
+    for std in (0, 1, 2):
+        os.dup2(fd, std)
+    os.close(fd)
+
+
+WATCH_S = 0.5            # a local worker checks this often whether its sweep is alive
+DASK_IDLE_S = 60.0       # a Dask sweep with no worker for this long stops (one line)
+DASK_POLL_S = 1.0
+
+
+class _Dask:
+    """The jobs on a Dask cluster. The connection is made on entering (nothing is
+    written before); losing the scheduler, or having no worker for DASK_IDLE_S while
+    jobs wait, is :class:`_Lost`."""
+
+    key = "dask"
+
+    def __init__(self, spec, plan, address, warnings):
+        self.spec, self.plan, self.address, self.warnings = spec, plan, address, warnings
+        self.client = None
+
+    def __enter__(self):
+        try:
+            from dask.distributed import Client
+        except ImportError:
+            raise InputError("--dask needs dask.distributed (pip install "
+                             "'dask[distributed]')", key="dask") from None
+        if not isinstance(self.address, str):           # a Client given (tests, API)
+            self.client, self.own = self.address, False
+        else:
+            try:
+                self.client = Client(self.address, timeout="10s")
+            except (OSError, TimeoutError, ValueError) as err:
+                raise InputError(f"cannot reach the Dask scheduler {self.address!r}: "
+                                 f"{_one_line(err)}", key="dask") from None
+            self.own = True
+        try:
+            threaded = {w: n for w, n in self.client.nthreads().items() if n > 1}
+        except (OSError, TimeoutError) as err:
+            self.__exit__(None)
+            raise InputError(f"cannot reach the Dask scheduler {self.address!r}: "
+                             f"{_one_line(err)}", key="dask") from None
         if threaded:
-            warnings.append(
+            self.warnings.append(
                 f"{len(threaded)} Dask worker(s) have several threads and run one batch "
                 "at a time each (CasADi and IPOPT are not shared between threads): start "
                 "them with --nthreads 1 --nworkers N to use every core")
-        futures = {client.submit(run_batch, spec, ids, plan.points[ids], pure=False): ids
-                   for ids in jobs}
-        for f in as_completed(futures):
-            yield futures[f], f.result()
-    finally:
-        if own:
-            client.close()
+        return self
+
+    def __exit__(self, *_):
+        if self.own and self.client is not None:
+            import contextlib
+            with contextlib.suppress(Exception):        # a lost scheduler: nothing to close
+                self.client.close(timeout=5)
+        return False
+
+    def results(self, jobs):
+        from dask.distributed import wait
+
+        client = self.client
+        futures = {client.submit(run_batch, self.spec, ids, self.plan.points[ids],
+                                 pure=False): ids for ids in jobs}
+        pending = set(futures)
+        idle_since = None
+        while pending:
+            try:
+                finished = wait(list(pending), timeout=DASK_POLL_S,
+                                return_when="FIRST_COMPLETED").done
+            except TimeoutError:
+                finished = set()
+            except Exception as err:                    # the comm closed under us
+                raise _Lost(f"the Dask scheduler was lost ({_one_line(err)})") from None
+            for f in finished:
+                pending.discard(f)
+                ids = futures[f]
+                if f.status == "cancelled":
+                    raise _Lost("the Dask scheduler was lost (the cluster cancelled the "
+                                "work)")
+                try:
+                    result = f.result()
+                except InputError:
+                    raise
+                except Exception as err:
+                    name = type(err).__name__
+                    if name in ("KilledWorker", "CancelledError", "FutureCancelledError",
+                                "CommClosedError") or isinstance(err, (OSError,
+                                                                        TimeoutError)):
+                        raise _Lost(f"the Dask cluster failed evaluating points "
+                                    f"{ids[0]}-{ids[-1]} ({name}: {_one_line(err)})") \
+                            from None
+                    raise
+                yield ids, result
+            if not pending or finished:
+                idle_since = None
+                continue
+            if client.status not in ("running", "newly-created"):
+                raise _Lost(f"the Dask scheduler was lost (client {client.status})")
+            try:
+                n = len(client.scheduler_info().get("workers", {}))
+            except Exception as err:
+                raise _Lost(f"the Dask scheduler was lost ({_one_line(err)})") from None
+            if n:
+                idle_since = None
+            else:
+                idle_since = idle_since or time.monotonic()
+                if time.monotonic() - idle_since > DASK_IDLE_S:
+                    raise _Lost(f"no Dask worker for {DASK_IDLE_S:g} s")
+
+
+def _one_line(err) -> str:
+    text = str(err).strip().splitlines()
+    return text[0] if text else type(err).__name__
 
 
 def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, plots):

@@ -19,6 +19,7 @@ len(curves) x stations).
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
 import time
 from pathlib import Path
@@ -44,17 +45,94 @@ CREATE TABLE IF NOT EXISTS curves (point_id INTEGER PRIMARY KEY, data BLOB NOT N
 """
 
 
+class StoreError(InputError):
+    """The store cannot be written (disk full, read-only, gone): every point committed
+    before is kept, and ``--resume`` continues once the cause is fixed."""
+
+
+def check_path(path: Path) -> None:
+    """A store's path must be a regular file inside its folder, or nothing yet: a
+    symbolic link (dangling or not) would put the store elsewhere, and SQLite cannot
+    keep a FIFO, a device or a folder."""
+    if path.is_symlink():
+        raise InputError("is a symbolic link: the sweep store must be a file in the output "
+                         "folder (remove the link, or choose another --out)", file=str(path),
+                         key="out")
+    if path.exists() and not path.is_file():
+        raise InputError("is not a regular file: it cannot be a sweep store", file=str(path),
+                         key="out")
+
+
 class Store:
     """A sweep's store (see the module docstring); one writer, any number of readers."""
 
     def __init__(self, path, *, create: bool = False):
         self.path = Path(path)
+        check_path(self.path)
         if not create and not self.path.exists():
             raise InputError(f"no sweep store {str(self.path)!r}", key="store")
-        self.db = sqlite3.connect(self.path, timeout=60, isolation_level=None)
-        self.db.execute("PRAGMA journal_mode=WAL")
-        self.db.execute("PRAGMA synchronous=FULL")   # a commit is on disk when it returns
-        self.db.executescript(_SCHEMA)
+        try:
+            self.db = sqlite3.connect(self.path, timeout=60, isolation_level=None)
+        except sqlite3.Error as err:
+            raise InputError(f"cannot open the sweep store: {err}", file=str(self.path),
+                             key="out") from None
+        try:
+            if create:
+                self.db.execute("PRAGMA journal_mode=WAL")
+                self.db.execute("PRAGMA synchronous=FULL")   # a commit is on disk when
+                self.db.executescript(_SCHEMA)                # it returns
+            else:                        # an existing file: read it before writing to it
+                tables = {r[0] for r in self.db.execute(
+                    "SELECT name FROM sqlite_master WHERE type = 'table'")}
+                if not {"meta", "points", "curves"} <= tables or not self.meta():
+                    raise InputError("is an SQLite database but not a sweep store (no "
+                                     "sweep's meta and points tables)", file=str(self.path),
+                                     key="out")
+                self.db.execute("PRAGMA synchronous=FULL")
+        except sqlite3.Error as err:
+            self.db.close()
+            what = "is not a sweep store (not an SQLite database)" \
+                if isinstance(err, sqlite3.DatabaseError) and "not a database" in str(err) \
+                else f"cannot read the sweep store: {err}"
+            raise InputError(what, file=str(self.path), key="out") from None
+        except InputError:
+            self.db.close()
+            raise
+        except ValueError:                  # a meta table whose values are not JSON
+            self.db.close()
+            raise InputError("is an SQLite database but not a sweep store (its meta table "
+                             "is not a sweep's)", file=str(self.path), key="out") from None
+
+    @classmethod
+    def create(cls, path, meta: dict) -> "Store":
+        """A new store holding ``meta``, made under a temporary name and linked into
+        place complete: ``path`` is either absent or a whole store, whenever a kill
+        comes (never a store without its meta)."""
+        path = Path(path)
+        check_path(path)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        for leftover in (tmp, tmp.with_name(tmp.name + "-wal"), tmp.with_name(tmp.name + "-shm")):
+            leftover.unlink(missing_ok=True)
+        try:
+            store = cls(tmp, create=True)
+            try:
+                store.start(meta)
+            finally:
+                store.close()               # the last connection: the WAL is merged
+            try:
+                os.link(tmp, path)          # fails if a store appeared meanwhile
+                tmp.unlink()
+            except FileExistsError:
+                raise InputError("holds a sweep already (it appeared while this one "
+                                 "started)", file=str(path), key="out") from None
+            except OSError:                 # no hard links on this file system
+                os.rename(tmp, path)
+        except OSError as err:
+            raise StoreError(f"cannot create the sweep store ({err.strerror or err})",
+                             file=str(path), key="out") from None
+        finally:
+            tmp.unlink(missing_ok=True)
+        return cls(path)
 
     def close(self) -> None:
         self.db.close()
@@ -65,9 +143,13 @@ class Store:
 
     def start(self, meta: dict) -> None:
         """Record what this store holds (a new store), in one transaction."""
-        with self._tx():
-            self.db.executemany("INSERT INTO meta VALUES (?, ?)",
-                                [(k, json.dumps(v)) for k, v in meta.items()])
+        try:
+            with self._tx():
+                self.db.executemany("INSERT INTO meta VALUES (?, ?)",
+                                    [(k, json.dumps(v)) for k, v in meta.items()])
+        except sqlite3.Error as err:
+            raise StoreError(f"cannot write the sweep store ({err})", file=str(self.path),
+                             key="out") from None
 
     # -- points ---------------------------------------------------------------------------
     def done(self) -> set[int]:
@@ -84,12 +166,16 @@ class Store:
                  np.asarray(o, "<f8").tobytes())
                 for i, s, e, x, o in zip(batch.ids, batch.status, batch.error, inputs,
                                          batch.outputs)]
-        with self._tx():
-            self.db.executemany("INSERT INTO points VALUES (?, ?, ?, ?, ?, ?, ?)", rows)
-            if batch.curves is not None:
-                self.db.executemany("INSERT INTO curves VALUES (?, ?)", [
-                    (int(i), np.asarray(c, "<f8").tobytes())
-                    for i, c in zip(batch.ids, batch.curves)])
+        try:
+            with self._tx():
+                self.db.executemany("INSERT INTO points VALUES (?, ?, ?, ?, ?, ?, ?)", rows)
+                if batch.curves is not None:
+                    self.db.executemany("INSERT INTO curves VALUES (?, ?)", [
+                        (int(i), np.asarray(c, "<f8").tobytes())
+                        for i, c in zip(batch.ids, batch.curves)])
+        except sqlite3.Error as err:
+            raise StoreError(f"cannot write the sweep store ({err})", file=str(self.path),
+                             key="out") from None
 
     def _tx(self):
         db = self.db
@@ -99,7 +185,10 @@ class Store:
                 db.execute("BEGIN IMMEDIATE")
 
             def __exit__(self, exc_type, *_):
-                db.execute("COMMIT" if exc_type is None else "ROLLBACK")
+                if exc_type is None:
+                    db.execute("COMMIT")
+                elif db.in_transaction:     # SQLite may have rolled back itself (full)
+                    db.execute("ROLLBACK")
         return _T()
 
     # -- reading --------------------------------------------------------------------------
