@@ -7,9 +7,14 @@ the pose sensitivities are the model's exact ones at the given poses, so no phys
 written twice. A batch of designs is then a handful of mapped calls: the parameter
 vectors, the compiled continuation path (tangent predictor and Newton per station,
 ``mapaccum``) over every design at once, the quantities, the curve metrics. A design
-whose path fails the closure or assembly-branch check is re-solved alone by the
-careful continuation, which either succeeds or says why the geometry cannot reach the
-travel (the point's recorded error).
+whose path fails the closure or assembly-branch check, or that a batched screen finds
+may break the checks ``suspopt run`` applies to a corner (the hardpoint file's
+plausibility rules, a singular or non-finite closure Jacobian or a dead point at the
+design position), is built and solved alone by the careful continuation, which either
+succeeds or says why the design is impossible (the point's recorded error): such a
+point is ``failed``, never ``ok`` with numbers of a linkage that cannot exist. A
+quantity of several values (one per load case or state) is reported as the one value
+the verification reports: its largest or smallest part (:func:`reduction`).
 
 :class:`Optimiser` solves one NLP per point, warm-started from the previous point of its
 batch (its neighbour in the plan's order). Swept study inputs become decision

@@ -12,7 +12,17 @@ workers, which must see the study files at the same paths.
 
 Only the parent process writes the store; a batch is committed in one transaction, so
 a sweep killed at any moment keeps every committed point once, and ``resume`` computes
-only the points not stored yet (the plan's digest must match the store's).
+every point not stored yet, wherever the gaps are (the plan's digest must match the
+store's, and every file the study reads -- the study, the hardpoint files and the tables
+they import, the curve CSVs -- must be unchanged: the store records their SHA-256, and a
+worker checks them again when it loads the study).
+
+Faults end in one line (:class:`SweepStopped`, exit 2) that says how many points are
+committed: the store unwritable (disk full), the Dask scheduler lost, no Dask worker for
+``DASK_IDLE_S``, a local worker process killed. Nothing is written before the Dask
+scheduler answers. Local workers die with the sweep process (PR_SET_PDEATHSIG on Linux,
+and a thread that polls the parent elsewhere) and hold /dev/null as their standard
+streams, so a killed sweep leaves no idle process holding its pipes.
 """
 
 from __future__ import annotations
