@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from suspopt.cli import main
@@ -27,7 +26,7 @@ from suspopt.study.schema import Sweep, SweepParameter
 from suspopt.study.sweep_eval import single_point
 from suspopt.study.sweep_points import make_plan
 from suspopt.study.sweep_run import SweepStopped, run_sweep
-from suspopt.study.sweep_store import Store, load
+from suspopt.study.sweep_store import Store
 
 ROOT = Path(__file__).resolve().parents[1]
 HP = ROOT / "hardpoints"
@@ -105,10 +104,9 @@ def test_impossible_geometries_are_failed_with_the_hardpoint_checks_reason(tmp_p
     assert df["status"].tolist() == ["failed", "failed", "ok"]
     src = (HP / "minicar_front.toml").read_text()
     line = next(x for x in src.splitlines() if x.startswith("uca_outer ="))
-    y_file = load_hardpoints(HP / "minicar_front.toml")
+    # the file's frame has the study's z (x and y may be mirrored): z maps one to one
+    assert load_hardpoints(HP / "minicar_front.toml").points["uca_outer"][2] == z0
     for k, z in enumerate((2000.0, -900.0)):
-        # the file is in the vehicle frame the hardpoint file uses: z maps one to one
-        assert y_file.points["uca_outer"][2] == z0
         bad = tmp_path / f"bad{k}.toml"
         x, y, _ = line.split("[")[1].split("]")[0].split(",")
         bad.write_text(src.replace(line, f"uca_outer = [{x}, {y}, {z}]"))
@@ -196,17 +194,18 @@ def _small(tmp_path, n=N_SMALL, workers=1, batch=2):
                f"axle.front.spring_rate_N_per_mm=20:40:{n}"]
 
 
-def test_a_dangling_store_symlink_is_refused(tmp_path, capsys):
+@pytest.mark.parametrize("name", ["sweep.sqlite", "sweep.sqlite-wal"])
+def test_a_dangling_store_symlink_is_refused(tmp_path, capsys, name):
     f, args = _small(tmp_path)
     out = tmp_path / "o"
     out.mkdir()
-    (out / "sweep.sqlite").symlink_to(tmp_path / "elsewhere" / "db.sqlite")
+    (out / name).symlink_to(tmp_path / "elsewhere" / "db.sqlite")
     for extra in ([], ["--resume"]):
         assert main(args + ["--out", str(out)] + extra) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "symbolic link" in err[0], err
     assert not (tmp_path / "elsewhere").exists()
-    assert sorted(p.name for p in out.iterdir()) == ["sweep.sqlite"]
+    assert sorted(p.name for p in out.iterdir()) == [name]
 
 
 @pytest.mark.parametrize("content", [b"not a database, just text\n" * 40, b"",

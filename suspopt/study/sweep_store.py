@@ -54,10 +54,12 @@ def check_path(path: Path) -> None:
     """A store's path must be a regular file inside its folder, or nothing yet: a
     symbolic link (dangling or not) would put the store elsewhere, and SQLite cannot
     keep a FIFO, a device or a folder."""
-    if path.is_symlink():
-        raise InputError("is a symbolic link: the sweep store must be a file in the output "
-                         "folder (remove the link, or choose another --out)", file=str(path),
-                         key="out")
+    for p in (path,) + tuple(path.with_name(path.name + s) for s in ("-wal", "-shm",
+                                                                       "-journal")):
+        if p.is_symlink():        # SQLite writes its journal through a link just as well
+            raise InputError("is a symbolic link: the sweep store must be a file in the "
+                             "output folder (remove the link, or choose another --out)",
+                             file=str(p), key="out")
     if path.exists() and not path.is_file():
         raise InputError("is not a regular file: it cannot be a sweep store", file=str(path),
                          key="out")
