@@ -182,6 +182,10 @@ class Analyser:
             pass
         self._curve_fns = {a: self._curve_function(a) for a in self.curve_axles}
         self._jacobians = {a: self._design_jacobian(a) for a in self.p_axles}
+        # the study's own corners (checked when it was loaded): a design equal to one
+        # needs no screening
+        self._p_study = dict(zip(self.p_axles, (np.asarray(v, float).ravel() for v in
+                                                evaluate(self.P, np.zeros(len(self.paths))))))
         self._maps = {}
 
     def _curve_function(self, axle: str) -> ca.Function:
@@ -280,6 +284,14 @@ class Analyser:
         design's points, a singular or non-finite closure Jacobian at the design position.
         The screen only selects; each selected design is then checked by those rules
         themselves (a false alarm costs one design's careful solve, never a verdict)."""
+        p0 = self._p_study[axle][:, None]
+        moved = ~np.all((P == p0) | (np.isnan(P) & np.isnan(p0)), axis=0)
+        bad = np.zeros(P.shape[1], bool)
+        if moved.any():
+            bad[moved] = self._screen(axle, P[:, moved])
+        return bad
+
+    def _screen(self, axle: str, P: np.ndarray) -> np.ndarray:
         hp = self.problem.axles[axle].hardpoints
         m = self.problem.axles[axle].model
         lay, t, B = hp.layout, hp.type, P.shape[1]
