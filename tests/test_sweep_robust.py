@@ -301,8 +301,9 @@ def test_resume_fills_exactly_the_gaps(tmp_path, whole_run):
 
 
 # -- item 12: Dask and local workers ---------------------------------------------------------
-def test_an_unreachable_dask_address_writes_nothing(tmp_path, capsys):
+def test_an_unreachable_dask_address_writes_nothing(tmp_path, capsys, monkeypatch):
     pytest.importorskip("dask.distributed")
+    monkeypatch.setattr(sweep_run, "DASK_CONNECT_S", 1.0)
     f, args = _small(tmp_path)
     out = tmp_path / "o"
     assert main(args + ["--out", str(out), "--dask", "tcp://127.0.0.1:9"]) == 2

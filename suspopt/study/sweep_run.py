@@ -382,6 +382,7 @@ def worker_init(parent: int) -> None:
 
 
 WATCH_S = 0.5            # a local worker checks this often whether its sweep is alive
+DASK_CONNECT_S = 10.0    # how long the scheduler has to answer
 DASK_IDLE_S = 60.0       # a Dask sweep with no worker for this long stops (one line)
 DASK_POLL_S = 1.0
 
@@ -407,7 +408,7 @@ class _Dask:
             self.client, self.own = self.address, False
         else:
             try:
-                self.client = Client(self.address, timeout="10s")
+                self.client = Client(self.address, timeout=f"{DASK_CONNECT_S:g}s")
             except (OSError, TimeoutError, ValueError) as err:
                 raise InputError(f"cannot reach the Dask scheduler {self.address!r}: "
                                  f"{_one_line(err)}", key="dask") from None
