@@ -397,6 +397,7 @@ class _Dask:
     def __init__(self, spec, plan, address, warnings):
         self.spec, self.plan, self.address, self.warnings = spec, plan, address, warnings
         self.client = None
+        self._muted: list = []
 
     def __enter__(self):
         try:
@@ -404,12 +405,14 @@ class _Dask:
         except ImportError:
             raise InputError("--dask needs dask.distributed (pip install "
                              "'dask[distributed]')", key="dask") from None
+        self._mute()
         if not isinstance(self.address, str):           # a Client given (tests, API)
             self.client, self.own = self.address, False
         else:
             try:
                 self.client = Client(self.address, timeout=f"{DASK_CONNECT_S:g}s")
             except (OSError, TimeoutError, ValueError) as err:
+                self.__exit__(None)
                 raise InputError(f"cannot reach the Dask scheduler {self.address!r}: "
                                  f"{_one_line(err)}", key="dask") from None
             self.own = True
@@ -427,11 +430,26 @@ class _Dask:
         return self
 
     def __exit__(self, *_):
-        if self.own and self.client is not None:
+        if getattr(self, "own", False) and self.client is not None:
             import contextlib
             with contextlib.suppress(Exception):        # a lost scheduler: nothing to close
                 self.client.close(timeout=5)
+        for logger, disabled in self._muted:
+            logger.disabled = disabled
+        self._muted = []
         return False
+
+    def _mute(self) -> None:
+        """The client's own logging off while it serves the sweep: a lost scheduler
+        makes distributed log reconnection tracebacks on stderr, and the sweep says
+        what happened in one line itself."""
+        import logging
+        names = [n for n in list(logging.Logger.manager.loggerDict)
+                 if n.split(".")[0] in ("distributed", "asyncio", "tornado")]
+        for n in dict.fromkeys(["distributed", "asyncio", "tornado"] + names):
+            logger = logging.getLogger(n)
+            self._muted.append((logger, logger.disabled))
+            logger.disabled = True
 
     def results(self, jobs):
         from dask.distributed import wait
@@ -449,27 +467,34 @@ class _Dask:
                 finished = set()
             except Exception as err:                    # the comm closed under us
                 raise _Lost(f"the Dask scheduler was lost ({_one_line(err)})") from None
+            progressed = False
             for f in finished:
-                pending.discard(f)
                 ids = futures[f]
                 if f.status == "cancelled":
                     raise _Lost("the Dask scheduler was lost (the cluster cancelled the "
                                 "work)")
                 try:
-                    result = f.result()
+                    # bounded: a result whose worker died before it was fetched is
+                    # computed again, and with no worker left it never comes
+                    result = f.result(timeout=DASK_POLL_S)
+                except TimeoutError:
+                    continue                            # still pending; checked below
                 except InputError:
                     raise
                 except Exception as err:
                     name = type(err).__name__
-                    if name in ("KilledWorker", "CancelledError", "FutureCancelledError",
+                    if name == "KilledWorker":             # the task killed its workers
+                        raise _Lost(f"Dask workers died evaluating points {ids[0]}-"
+                                    f"{ids[-1]} ({name})") from None
+                    if name in ("CancelledError", "FutureCancelledError",
                                 "CommClosedError") or isinstance(err, (OSError,
                                                                         TimeoutError)):
-                        raise _Lost(f"the Dask cluster failed evaluating points "
-                                    f"{ids[0]}-{ids[-1]} ({name}: {_one_line(err)})") \
-                            from None
+                        raise _Lost(f"the Dask scheduler was lost ({name})") from None
                     raise
+                pending.discard(f)
+                progressed = True
                 yield ids, result
-            if not pending or finished:
+            if not pending or progressed:
                 idle_since = None
                 continue
             if client.status not in ("running", "newly-created"):
