@@ -364,7 +364,7 @@ def worker_init(parent: int) -> None:
         libc = ctypes.CDLL(None, use_errno=True)
         PR_SET_PDEATHSIG = 1
         libc.prctl(PR_SET_PDEATHSIG, int(_signal.SIGKILL), 0, 0, 0)
-    except (OSError, AttributeError):
+    except Exception:                        # noqa: BLE001 (no prctl here: the thread)
         pass
     if os.getppid() != parent:               # the parent died before prctl
         os._exit(0)
