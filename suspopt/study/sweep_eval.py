@@ -53,16 +53,10 @@ OK = "ok"
 SOLVER_COLUMNS = ("solver.objective", "solver.iterations", "moves.rms", "moves.max_abs")
 FAILED = "failed"          # the geometry cannot reach a position, or a model is undefined
 
-#: quantities of several values (one per load state) whose registry entry declares no
-#: ``parts`` yet: their verification reports the smallest (the margin holds for every
-#: state exactly when the smallest part is >= 0). A declared ``parts`` wins.
-UNDECLARED_PARTS = {"braking.front_lock_margin": "smallest"}
-
-
 def reduction(ref) -> str | None:
     """How a quantity of several values becomes its one reported number: "largest",
     "smallest" (as the verification and the report reduce it), None for one value."""
-    return ref.quantity.parts or UNDECLARED_PARTS.get(ref.quantity.pattern)
+    return ref.quantity.parts
 
 
 def reduce_parts(ref, v):

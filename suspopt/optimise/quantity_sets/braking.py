@@ -384,7 +384,7 @@ for _q in (
              "top of mu_range: >= 0 when the front axle locks first for every μ in the range "
              "(every load state unless one is named)",
              lambda ctx, axle, state, z: _margins(ctx, state), verify=_verify_margin,
-             needs=_needs_stop),
+             needs=_needs_stop, parts="smallest"),
     Quantity("braking.distance_m", "m", "stopping distance from speed_kmh: reaction, linear "
              "build-up (and lag), then max_decel_g", lambda ctx, axle, state, z:
              _distance(ctx, state), verify=_verify_distance, needs=_needs_stop),
