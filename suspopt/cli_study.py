@@ -72,11 +72,25 @@ def cmd_run(args) -> int:
         print(f"suspopt: failed: the solver did not converge ({result.nlp.message})",
               file=sys.stderr)
     else:
-        failed = [t.name for t in result.targets.values() if not t.passed]
+        missed = result.soft_targets_missed
+        for name in missed:
+            print(f"suspopt: compromise: {_missed(result.targets[name])}", file=sys.stderr)
+        failed = [t.name for t in result.targets.values() if not t.passed
+                  and t.name not in missed]
         if failed:
             print(f"suspopt: failed: verification does not confirm {', '.join(failed)}",
                   file=sys.stderr)
     return 0 if result.ok else 1
+
+
+def _missed(t) -> str:
+    """One line: a soft target the converged design does not meet, and what holds it."""
+    what = (f"rms error {_g(t.verified)} {t.unit} > {_g(t.tolerance)}" if t.kind == "curve"
+            else f"{_g(t.verified)} {t.unit}, goal {_goal(t)}")
+    limits = ", ".join(f"{x['name']} ({x['bound']}{' bound' * (x['kind'] == 'variable bound')})"
+                       for x in t.limited_by or [])
+    return (f"{t.name} not met ({what}) at the converged solution"
+            + (f"; limited by {limits}" if limits else ""))
 
 
 def cmd_report(args) -> int:
@@ -124,15 +138,17 @@ def _summary(con, result, out: Path) -> None:
 
     n = result.nlp
     how = "convex rate layer, " if n.message.startswith("convex") else ""
-    t = Table(title=f"{literal(result.study.name)}: {n.status} — {how}{n.iterations} "
-                    f"iterations, {n.time_s:.2f} s", box=box.SIMPLE_HEAD)
-    for col in ("target", "goal", "predicted", "verified", "unit", "pass"):
+    t = Table(title=f"{literal(result.study.name)}: {result.status_text} — {how}"
+                    f"{n.iterations} iterations, {n.time_s:.2f} s", box=box.SIMPLE_HEAD)
+    for col in ("target", "goal", "predicted", "verified", "unit", "pass", "agrees"):
         t.add_column(col, justify="left" if col in ("target", "unit") else "right")
     for r in result.targets.values():
         over = f" over {r.over_travel_mm[0]:g}..{r.over_travel_mm[1]:g} mm" \
             if r.over_travel_mm else ""
+        agrees = {True: "yes", False: "[bold red]NO[/]",
+                  None: "not independently verified"}[r.agrees]
         t.add_row(literal(r.name + over), _goal(r), _g(r.predicted), _g(r.verified),
-                  literal(r.unit), "yes" if r.passed else "[bold red]NO[/]")
+                  literal(r.unit), "yes" if r.passed else "[bold red]NO[/]", agrees)
     con.print(t)
     if result.variables:
         v = Table(title="moves (hardpoints in ISO 8855 mm: x forward, y left, z up)",

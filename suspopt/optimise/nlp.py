@@ -53,6 +53,11 @@ class NlpResult:
     conflicts: list[str] = field(default_factory=list)
     objective: float = float("nan")
     starts: int = 1
+    #: the IPOPT solution itself (scaled decision vector and multipliers), None when no
+    #: IPOPT solve gave the result (an analysis, the convex rate layer)
+    x: np.ndarray | None = field(default=None, repr=False)
+    lam_g: np.ndarray | None = field(default=None, repr=False)
+    lam_x: np.ndarray | None = field(default=None, repr=False)
 
 
 @dataclass
@@ -76,13 +81,13 @@ class _Transcription:
 
 def _band(t) -> tuple[float, float]:
     """The bounds of a target's scaled constraint rows."""
-    s = t.scale
+    s, m = t.scale, t.nlp_margin
     if t.kind == "equal":
-        band = 1.0 - t.margin / s
+        band = 1.0 - m / s
         return -band, band
     if t.kind == "bounds":
-        return (-np.inf if t.lower is None else (t.lower + t.margin) / s,
-                np.inf if t.upper is None else (t.upper - t.margin) / s)
+        return (-np.inf if t.lower is None else (t.lower + m) / s,
+                np.inf if t.upper is None else (t.upper - m) / s)
     return -np.inf, 0.0                            # a minimax epigraph
 
 
@@ -345,10 +350,17 @@ def solve(problem: Problem, progress=None, start: dict[str, float] | None = None
              "primal_infeasibility": float(viol),
              "dual_infeasibility": float(hist["inf_du"][-1]) if hist["inf_du"] else None,
              "objective": fval})
+    _keep(result, sol, xopt)
     if failed:
         _diagnose(problem, tr, result, xopt)
     result.time_s = time.perf_counter() - t0
     return result
+
+
+def _keep(result: NlpResult, sol, x) -> None:
+    result.x = np.asarray(x, float).ravel()
+    result.lam_g = np.array(sol["lam_g"]).ravel()
+    result.lam_x = np.array(sol["lam_x"]).ravel()
 
 
 def _values(problem: Problem, xopt) -> dict[str, float]:
@@ -390,7 +402,13 @@ def _scattered_starts(problem: Problem, tr: _Transcription) -> list[np.ndarray]:
 
 def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> None:
     """Elastic re-solve: every target row gets slacks; what needs slack is in conflict,
-    with the satisfied targets that hold it back (largest multipliers)."""
+    with the satisfied targets that hold it back (largest multipliers).
+
+    The L1 slacks of one elastic solve may spread a violation over targets that only
+    ease it (a gain relaxed so a toe band that no move can meet misses by less), so each
+    target needing slack is also solved alone (the other targets' rows free): one that
+    needs slack alone cannot be met by any design within the bounds, and is named by
+    itself; the rest are diagnosed again without it."""
     target_rows = [(n, sl) for n, sl in tr.rows if n not in PHYSICS_ROWS]
     idx = np.concatenate([np.arange(sl.start, sl.stop) for _, sl in target_rows]) \
         if target_rows else np.array([], int)
@@ -401,42 +419,79 @@ def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> 
     relax = ca.mtimes(select, sn - sp)
     x = ca.vertcat(tr.x, sp, sn)
     f = ca.sum1(sp) + ca.sum1(sn) + 1e-6 * ca.sumsqr(tr.x[:tr.n_moves])
-    viol0 = _violation(tr, ca.Function("g", [tr.x, tr.p], [tr.g])(xopt, tr.p0))
-    s0 = np.zeros(m)
-    x0 = np.concatenate([xopt, s0 + viol0[idx], s0 + viol0[idx]])
+    g_of = ca.Function("g", [tr.x, tr.p], [tr.g])
     lbx = np.concatenate([tr.lbx, np.zeros(2 * m)])
     ubx = np.concatenate([tr.ubx, np.full(2 * m, np.inf)])
-    sol, stats = _ipopt(tr, problem, x0, f=f, g=tr.g + relax, x=x, lbx=lbx, ubx=ubx)
-    xs = np.array(sol["x"]).ravel()
-    slack = xs[tr.x.numel():tr.x.numel() + m] + xs[tr.x.numel() + m:]
-    lam = np.abs(np.array(sol["lam_g"]).ravel())
-    g_el = np.array(sol["g"]).ravel()
-    phys = _violation(tr, g_el)
-    closure_ok = all(phys[sl].max(initial=0) <= 1e-6 for n, sl in tr.rows
-                     if n in PHYSICS_ROWS)
-    violated, holding = [], []
-    pos = 0
-    for name, sl in target_rows:
-        n = sl.stop - sl.start
-        s = slack[pos:pos + n].max(initial=0.0)
-        if s > FEASIBLE:
-            violated.append((s, name))
-        elif lam[sl].max(initial=0.0) > 1e-6:
-            holding.append((lam[sl].max(), name))
-        pos += n
-    xe = xs[:tr.x.numel()]
+
+    def elastic(free=(), start=None):
+        """The elastic solve with the rows of the targets ``free`` unbounded: (x, per
+        target (name, largest slack, largest multiplier), physics kept, success)."""
+        lbg, ubg = tr.lbg.copy(), tr.ubg.copy()
+        for n, sl in target_rows:
+            if n in free:
+                lbg[sl], ubg[sl] = -np.inf, np.inf
+        x_start = xopt if start is None else start
+        viol0 = np.maximum(np.maximum(lbg - np.array(g_of(x_start, tr.p0)).ravel(), 0.0),
+                           np.array(g_of(x_start, tr.p0)).ravel() - ubg)
+        viol0 = np.maximum(viol0, 0.0)
+        x0 = np.concatenate([x_start, viol0[idx], viol0[idx]])
+        sol, stats = _ipopt(tr, problem, x0, f=f, g=tr.g + relax, x=x, lbx=lbx, ubx=ubx,
+                            lbg=lbg, ubg=ubg)
+        xs = np.array(sol["x"]).ravel()
+        slack = xs[tr.x.numel():tr.x.numel() + m] + xs[tr.x.numel() + m:]
+        lam = np.abs(np.array(sol["lam_g"]).ravel())
+        phys = _violation(tr, np.array(sol["g"]).ravel())
+        closure_ok = all(phys[sl].max(initial=0) <= 1e-6 for n, sl in tr.rows
+                         if n in PHYSICS_ROWS)
+        per, pos = [], 0
+        for name, sl in target_rows:
+            n = sl.stop - sl.start
+            per.append((name, slack[pos:pos + n].max(initial=0.0),
+                        lam[sl].max(initial=0.0)))
+            pos += n
+        return xs[:tr.x.numel()], per, closure_ok, stats
+
+    def split(per, free=()):
+        violated = [(s, n) for n, s, _ in per if s > FEASIBLE and n not in free]
+        holding = [(la, n) for n, s, la in per
+                   if s <= FEASIBLE and la > 1e-6 and n not in free]
+        return sorted(violated, reverse=True), holding
+
+    xe, per, closure_ok, stats = elastic()
+    violated, holding = split(per)
+    spec = {t.name: t for t in problem.targets}
     if violated and closure_ok and stats["success"]:
         result.status = "infeasible"
         result.values = _values(problem, xe)
         result.predicted = _predicted(problem, tr, xe)
-        missed = sorted(violated, reverse=True)
+        others = {n for n, _ in target_rows}
+        alone = []
+        for _, name in violated:                 # which of them no design can meet
+            _, per1, ok1, st1 = elastic(free=others - {name}, start=xe)
+            s1 = dict((n, s) for n, s, _ in per1)[name]
+            if ok1 and st1["success"] and s1 > FEASIBLE:
+                alone.append((s1, name))
+        if alone:
+            names_alone = {n for _, n in alone}
+            _, per2, ok2, st2 = elastic(free=names_alone, start=xe)
+            missed, holding = split(per2, names_alone) if ok2 and st2["success"] else ([], [])
+        else:
+            missed = violated
         held = [n for _, n in sorted(holding, reverse=True)[:3]]   # largest multipliers
-        result.conflicts = [n for _, n in missed] + held
-        spec = {t.name: t for t in problem.targets}
-        worst = ", ".join(f"{n} (misses by {s * spec[n].scale:.3g} {spec[n].unit})"
-                          for s, n in missed)
-        result.message = f"cannot meet {worst}" + (
-            f"; in conflict with {', '.join(held)}" if held else "")
+        result.conflicts = [n for _, n in sorted(alone, reverse=True)] + \
+            [n for _, n in missed] + (held if missed else [])
+        parts = []
+        if alone:
+            parts.append("cannot meet " + ", ".join(
+                f"{n} (no design within the variables' bounds reaches it: misses by "
+                f"{s * spec[n].scale:.3g} {spec[n].unit})"
+                for s, n in sorted(alone, reverse=True)))
+        if missed:
+            worst = ", ".join(f"{n} (misses by {s * spec[n].scale:.3g} {spec[n].unit})"
+                              for s, n in missed)
+            parts.append(("cannot also meet " if alone else "cannot meet ") + worst + (
+                f"; in conflict with {', '.join(held)}" if held else ""))
+        result.message = "; ".join(parts)
     elif not violated and closure_ok and stats["success"]:
         # the targets can all be met: the first solve stalled; restart from here
         sol2, stats2 = _ipopt(tr, problem, xe)
@@ -447,5 +502,70 @@ def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> 
             result.predicted = _predicted(problem, tr, x2)
             result.message = stats2["return_status"] + " (after an elastic restart)"
             result.iterations += stats["iter_count"] + stats2["iter_count"]
+            _keep(result, sol2, x2)
     else:
         result.message = f"IPOPT: {result.message}; no consistent design found"
+
+ACTIVE = 1e-5             # a scaled row or move this near its bound is active
+LIMIT_SHARE = 0.05        # a limit named carries at least 5 % of what holds the target
+
+
+def limited_by(problem: Problem, result: NlpResult, name: str) -> list[dict]:
+    """What holds target ``name`` (an equal or curve target: a term of the objective)
+    where it is at the converged solution: the active variable bounds and target bands
+    whose gradients carry its objective term's gradient.
+
+    In the tangent space of the physics rows (closure and sensitivities, always
+    active), the gradient of the target's term is split over the active constraints'
+    gradients (least squares); each constraint that pushes against its bound is named
+    with its share of what holds the target (at least LIMIT_SHARE), largest first."""
+    from scipy.linalg import null_space
+
+    if result.x is None or result.lam_g is None:
+        return []
+    tr = transcription(problem)
+    k, t = next((k, t) for k, t in enumerate(problem.targets) if t.name == name)
+    x = result.x
+    xs = ca.MX.sym("x", tr.x.numel())
+    vals = tr.predicted(xs)
+    v = (vals if isinstance(vals, (list, tuple)) else [vals])[k]
+    goal = t.curve_at(t.stations) if t.kind == "curve" else t.goal
+    term = ca.sumsqr((v - goal) / t.scale) / v.numel()
+    grad = np.array(ca.Function("grad", [xs], [ca.gradient(term, xs)])(x)).ravel()
+    g, jac = tr.derivatives["jac_g"](x, tr.p0)
+    g, jac = np.array(g).ravel(), np.array(ca.densify(jac))
+    phys = np.concatenate([np.arange(sl.start, sl.stop) for n, sl in tr.rows
+                           if n in ("closure", "sensitivity")] or [np.array([], int)])
+    Z = null_space(jac[phys]) if phys.size else np.eye(x.size)
+    cols, labels = [], []
+    for n, sl in tr.rows:
+        if n in ("closure", "sensitivity") or n == name:
+            continue
+        for i in range(sl.start, sl.stop):
+            for side, bound, sign in (("lower", tr.lbg[i], -1.0), ("upper", tr.ubg[i], 1.0)):
+                if np.isfinite(bound) and abs(g[i] - bound) <= ACTIVE * max(1.0, abs(bound)):
+                    cols.append(jac[i])
+                    labels.append((n, "assembly-branch guard" if n == "branch" else "target",
+                                   side, sign))
+    for j, var in enumerate(problem.variables):
+        for side, bound, sign in (("lower", tr.lbx[j], -1.0), ("upper", tr.ubx[j], 1.0)):
+            if abs(x[j] - bound) <= ACTIVE * max(1.0, abs(bound)):
+                e = np.zeros(x.size)
+                e[j] = 1.0
+                cols.append(e)
+                labels.append((var.path, "variable bound", side, sign))
+    r = Z.T @ grad
+    if not cols or np.linalg.norm(r) == 0:
+        return []
+    A = Z.T @ np.array(cols).T                     # reduced gradients of the active limits
+    c = np.linalg.lstsq(A, -r, rcond=None)[0]     # r + A c = 0, c >= 0 pushing outwards
+    push = {}
+    for cj, aj, (n, kind, side, sign) in zip(c, A.T, labels):
+        p = float(sign * cj * np.linalg.norm(aj))       # > 0: it holds the target back
+        if p > 0:
+            key = (n, kind, side)
+            push[key] = push.get(key, 0.0) + p         # a band's rows over travel: summed
+    total = sum(push.values())
+    out = {k: p / total for k, p in push.items() if p >= LIMIT_SHARE * total}
+    return [{"name": n, "kind": kind, "bound": side, "share": round(sh, 3)}
+            for (n, kind, side), sh in sorted(out.items(), key=lambda kv: -kv[1])]

@@ -18,6 +18,10 @@ from .inputs import InputSet, param_source
 from .quantities import QuantityRef
 
 
+#: the NLP's default margin inside a target's band, as a fraction of its scale
+DEFAULT_MARGIN = 1e-3
+
+
 @dataclass(frozen=True)
 class DesignVariable:
     path: str
@@ -68,6 +72,7 @@ class TargetSpec:
     curve: tuple[np.ndarray, np.ndarray] | None = None   # (travel_mm, value)
     key: str = ""                          # where it is in the study file (messages)
     margin: float = 0.0                    # the NLP keeps this far inside bounds/tolerance
+                                           # (0: DEFAULT_MARGIN, see nlp_margin)
 
     @property
     def unit(self) -> str:
@@ -76,6 +81,23 @@ class TargetSpec:
     @property
     def scale(self) -> float:
         return self.tolerance if self.kind in ("equal", "curve") else self.ref.quantity.scale
+
+    @property
+    def nlp_margin(self) -> float:
+        """How far inside its band the NLP holds the target: ``margin`` when given, else
+        DEFAULT_MARGIN of its scale (the tolerance, or the unit's nominal size), at most
+        a quarter of a two-sided band, so that an optimum on an edge verifies with room
+        rather than on the last digit."""
+        if self.margin:
+            return self.margin
+        if self.kind == "equal":
+            return DEFAULT_MARGIN * self.tolerance
+        if self.kind == "bounds":
+            m = DEFAULT_MARGIN * self.ref.quantity.scale
+            if self.lower is not None and self.upper is not None:
+                m = min(m, 0.25 * (self.upper - self.lower))
+            return m
+        return 0.0
 
     def curve_at(self, z) -> np.ndarray:
         return np.interp(z, *self.curve)

@@ -65,6 +65,17 @@ class Quantity:
     verify_rel_tol: float = 0.0       # a statistical verification's relative spread:
                                       # bounds and agreement are judged within it
     costly_hessian: bool = False      # IPOPT uses a quasi-Newton Hessian when it appears
+    #: whether the verification is a formulation of its own that can disagree with the
+    #: NLP's: None derives it (True exactly when a ``verify`` is given); a quantity whose
+    #: ``verify`` restates ``fn`` says False, and its targets report "not independently
+    #: verified" rather than an agreement that follows by construction
+    independent: bool | None = None
+
+    @property
+    def verified_independently(self) -> bool:
+        if self.independent is not None:
+            return self.independent
+        return self.verify is not None and self.verify is not self.fn
 
     @property
     def scale(self) -> float:
@@ -103,8 +114,16 @@ class QuantityRef:
         return self.quantity.fn(ctx, self.axle, self.state, z, *self._extra)
 
     def verify(self, ctx, z=0.0):
+        """The verification model's value (numeric context), the reported part."""
         f = self.quantity.verify or self.quantity.fn
-        v = f(ctx, self.axle, self.state, z, *self._extra)
+        return self._reported(f(ctx, self.axle, self.state, z, *self._extra))
+
+    def condensed(self, ctx, z=0.0):
+        """The condensed formula the NLP and the sweeps use, evaluated numerically (the
+        reported part): a sweep's value for this name."""
+        return self._reported(self.quantity.fn(ctx, self.axle, self.state, z, *self._extra))
+
+    def _reported(self, v):
         if self.quantity.parts == "largest":
             return np.max(np.asarray(v, float), axis=0)
         if self.quantity.parts == "smallest":
@@ -139,9 +158,13 @@ def register(q: Quantity) -> Quantity:
 
 
 def _metric_quantity(metric: str, unit: str, description: str) -> Quantity:
+    # independent: the verification re-solves the written and parsed-back file by the
+    # continuation solver (its own poses, and sensitivities by linear solves), where the
+    # NLP reads its pose and sensitivity variables; the pose-to-metric definitions are
+    # shared (checked against numpy references in the tests, not by the verification)
     return Quantity("{axle}." + metric, unit, description,
                     lambda ctx, axle, state, z: ctx.metric(axle, metric, z, state),
-                    over_travel=True)
+                    over_travel=True, independent=True)
 
 
 for _name, (_unit, _desc) in METRICS.items():

@@ -139,13 +139,13 @@ class RateLayer:
     def _constraints(self, t: TargetSpec, x):
         pattern, axle = t.ref.quantity.pattern, t.ref.axle
         state = self.problem.state(t.ref.state)
-        lo = None if t.lower is None else t.lower + t.margin
-        hi = None if t.upper is None else t.upper - t.margin
+        lo = None if t.lower is None else t.lower + t.nlp_margin
+        hi = None if t.upper is None else t.upper - t.nlp_margin
         out = []
         if pattern in AFFINE:
             q = (self._wheel_rate if "wheel_rate" in pattern else self._roll)(axle, state, x)
             if t.kind == "equal":
-                band = t.tolerance - t.margin
+                band = t.tolerance - t.nlp_margin
                 return [q >= t.goal - band, q <= t.goal + band]
             out += [q >= lo] if lo is not None else []
             out += [q <= hi] if hi is not None else []

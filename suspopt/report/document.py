@@ -122,8 +122,11 @@ def _summary(results, data, n_pass) -> Section:
     s = Section("summary", "Summary")
     n = results["solver"]
     how = n.get("message", "")
+    missed = results.get("soft_targets_missed") or []
+    status = results["status"] + (f" — a compromise: {', '.join(missed)} not met at the "
+                                  "converged solution" if missed else "")
     s.blocks.append(
-        f"Status: {results['status']} — {n_pass} of {len(t)} targets verified as met "
+        f"Status: {status} — {n_pass} of {len(t)} targets verified as met "
         f"({'every target met' if ok else 'NOT every target met'}). Solver: "
         f"{n.get('iterations')} iterations in {fmt(n.get('time_s'), 3)} s ({how}).")
     rows, cls = [], []
@@ -191,7 +194,8 @@ def _targets(results, data) -> Section | None:
         b = base.get(x["quantity"]) if not x.get("over_travel_mm") else None
         rows.append([x["name"], _where(x), _goal(x), fmt(b), fmt(x["predicted"]),
                      fmt(x["verified"]), x["unit"], PASS if x["pass"] else FAIL,
-                     "yes" if x["agrees"] else "NO"])
+                     {True: "yes", False: "NO"}.get(x["agrees"],
+                                                    "not independently verified")])
         cls.append("pass" if x["pass"] else "fail")
     blocks = [
         "Baseline: the design as given, verified the same way (design-position targets). "
@@ -199,13 +203,19 @@ def _targets(results, data) -> Section | None:
         "Verified: the independent evaluation of the written design (continuation solver "
         "at dense stations, time-domain simulations); a target over travel shows its "
         "worst station. 'Agrees' flags predicted and verified values more than 1 % of "
-        "the quantity's scale apart.",
+        "the quantity's scale apart; 'not independently verified': the verification "
+        "evaluates the NLP's own expression on the written design, so agreement would "
+        "follow by construction.",
         Table("Targets: predicted vs verified vs tolerance",
               ["target", "where", "goal", "baseline", "predicted", "verified",
                "unit", "result", "agrees"], rows,
               [False, False, True, True, True, True, False, False, False], cls)]
     msgs = [f"{x['name']}: {x['message']}" for x in t if x.get("message")]
     blocks += msgs
+    blocks += [f"{x['name']}: not met at the converged solution; limited by "
+               + ", ".join(f"{m['name']} ({m['bound']}, {fmt(100 * m['share'], 3)} %)"
+                           for m in x["limited_by"]) + "."
+               for x in t if x.get("limited_by")]
     return Section("targets", "Targets", blocks)
 
 

@@ -18,14 +18,16 @@ from ..atomic import OutputSet
 from ..dynamics.screw import size_warning
 from ..kinematics.plausibility import design_warnings
 from ..errors import InputError
-from ..optimise.nlp import NlpResult, solve
+from ..optimise.nlp import NlpResult, limited_by, solve
 from ..optimise.rates import NotConvex, RateLayer, warm_start
 from ..optimise.problem import Problem
 from .loader import Study
 from .report_data import REPORT_DATA, collect
-from .verify import optimised_hardpoints, read_back, verify
+from .verify import (NOT_INDEPENDENT, design_quantities, optimised_hardpoints, read_back,
+                     verify)
 
 RESULTS = "results.json"
+SOFT = ("equal", "curve")                    # targets the objective pulls to their goal
 REPORTS = ("report.html", "report.pdf")      # drawn by suspopt.report (a layer above)
 
 
@@ -56,10 +58,12 @@ class TargetResult:
     verified: float | None
     unit: str
     passed: bool
-    agrees: bool
+    agrees: bool | None                  # None: not independently verified
     over_travel_mm: list[float] | None = None
     verified_range: list[float] | None = None
     message: str = ""
+    verification: str = "independent"    # or "not independently verified"
+    limited_by: list[dict] | None = None  # a missed soft target: what holds it (nlp)
 
 
 @dataclass
@@ -75,10 +79,31 @@ class StudyResult:
     hardpoint_files: dict[str, str] = field(default_factory=dict)
     choices: dict | None = None         # [[choose]]: every alternative, and the chosen
     context: object = None              # the verification's numeric context (the report's)
+    #: every quantity by the condensed formulas of the NLP and the sweeps (``quantities``
+    #: holds the verification models' values under the same names)
+    predicted_quantities: dict[str, float | None] = field(default_factory=dict)
 
     @property
     def status(self) -> str:
         return self.nlp.status
+
+    @property
+    def soft_targets_missed(self) -> list[str]:
+        """The equal and curve targets a converged ("optimal") solve leaves unmet as
+        verified: the design is the best compromise the limits allow, not one that
+        meets what was asked."""
+        if self.status != "optimal":
+            return []
+        return [t.name for t in self.targets.values() if t.kind in SOFT and not t.passed]
+
+    @property
+    def status_text(self) -> str:
+        """The status as a reader should take it: "optimal", "compromise (N soft
+        target(s) missed)", "infeasible" or "failed"."""
+        missed = self.soft_targets_missed
+        if missed:
+            return f"compromise ({len(missed)} soft target{'s' * (len(missed) > 1)} missed)"
+        return self.status
 
     @property
     def ok(self) -> bool:
@@ -99,15 +124,20 @@ class StudyResult:
             "targets": [{"name": t.name, "quantity": t.quantity, "kind": t.kind,
                          "goal": t.goal, "tolerance": t.tolerance, "predicted": t.predicted,
                          "verified": t.verified, "unit": t.unit, "pass": t.passed,
-                         "agrees": t.agrees, "over_travel_mm": t.over_travel_mm,
-                         "verified_range": t.verified_range, "message": t.message}
+                         "agrees": t.agrees, "verification": t.verification,
+                         "over_travel_mm": t.over_travel_mm,
+                         "verified_range": t.verified_range, "message": t.message,
+                         **({"limited_by": t.limited_by} if t.limited_by is not None
+                            else {})}
                         for t in self.targets.values()],
+            "soft_targets_missed": self.soft_targets_missed,
             "solver": {"iterations": n.iterations, "time_s": n.time_s, "message": n.message,
                        "starts": n.starts, "objective": _num(n.objective), "kkt": n.kkt,
                        "history": n.history},
             "conflicts": n.conflicts,
             "warnings": self.warnings,
             "quantities": self.quantities,
+            "predicted_quantities": self.predicted_quantities,
             "inputs": {p: _num(v) for p, v in n.values.items()},
             "hardpoint_files": self.hardpoint_files,
             **({"choices": self.choices} if self.choices is not None else {}),
@@ -182,7 +212,10 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
         targets[t.name] = TargetResult(
             t.name, t.ref.name, t.kind, goal, t.tolerance, _num(nlp.predicted.get(t.name)),
             ver.value, t.unit, ver.passed, ver.agrees, over,
-            list(ver.range) if ver.range else None, ver.message)
+            list(ver.range) if ver.range else None, ver.message,
+            "independent" if t.ref.quantity.verified_independently else NOT_INDEPENDENT)
+        if nlp.status == "optimal" and t.kind in SOFT and not ver.passed:
+            targets[t.name].limited_by = limited_by(problem, nlp, t.name)
     warnings = []
     for a, am in problem.axles.items():                # the final design, as verified
         design = {k.split(".", 1)[1]: (float("nan") if v is None else v)
@@ -195,7 +228,8 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
                          nlp.values["adjuster.screw.pitch_mm"])
         warnings += [f"adjuster: {w}"] if w else []
     return StudyResult(study, problem, nlp, variables, targets, quantities, texts, warnings,
-                       context=ctx)
+                       context=ctx,
+                       predicted_quantities=design_quantities(problem, ctx, "condensed"))
 
 
 def _provenance(study: Study, axle: str, status: str) -> str:

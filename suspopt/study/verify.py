@@ -4,6 +4,10 @@ Each axle's optimised hardpoint file is serialised exactly as it will be written
 back into a fresh hardpoint set, and the continuation solver re-solves it over each
 target's dense verification stations. A target's ``verified`` value and ``pass`` come
 from that, never from the NLP.
+
+A quantity whose verification restates the NLP's own expression
+(:attr:`~suspopt.optimise.quantities.Quantity.verified_independently` false) cannot
+disagree with it: its targets' ``agrees`` is None, "not independently verified".
 """
 
 from __future__ import annotations
@@ -21,15 +25,17 @@ from ..optimise.quantities import names, resolve
 
 AGREEMENT = 0.01          # predicted and verified agree within 1 % of the quantity's scale
 BOUND_SLACK = 1e-6        # bounds hold to the solver's tolerance (x the quantity's scale)
+NOT_INDEPENDENT = "not independently verified"
 
 
 @dataclass
 class Verified:
     value: float | None
     passed: bool
-    agrees: bool
+    agrees: bool | None           # None: not independently verified (see the module)
     message: str = ""
     range: tuple[float, float] | None = None      # min and max over the stations
+
 
 
 def optimised_hardpoints(problem: Problem, values) -> dict[str, str]:
@@ -47,20 +53,31 @@ def read_back(problem: Problem, values, texts: dict[str, str]) -> NumericContext
 def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str, float],
            ctx: NumericContext | None = None
            ) -> tuple[dict[str, Verified], dict[str, float | None]]:
-    """Verify every target on the read-back files; also every quantity at design.
-    ``ctx``: the read-back context to use (its simulations are kept for the report)."""
+    """Verify every target on the read-back files; also every quantity at design, by
+    its verification model. ``ctx``: the read-back context to use (its simulations are
+    kept for the report)."""
     ctx = ctx or read_back(problem, values, texts)
     out = {t.name: _verify_target(t, ctx, predicted.get(t.name)) for t in problem.targets}
-    quantities = {}
+    return out, design_quantities(problem, ctx, "verify")
+
+
+def design_quantities(problem: Problem, ctx: NumericContext, model: str = "verify"
+                      ) -> dict[str, float | None]:
+    """Every quantity the study can evaluate, at design, on ``ctx``: by its
+    verification model (``model="verify"``: results.json's ``quantities``) or by the
+    condensed formula the NLP and the sweeps use (``"condensed"``:
+    ``predicted_quantities``). None where it is undefined."""
+    out = {}
     given = {i.path: i.value for i in problem.inputs}
     for name in names(tuple(problem.axles), given, problem.states):
         ref = resolve(name, tuple(problem.axles), problem.states)
         try:
-            v = float(ref.verify(ctx, 0.0))
+            v = np.asarray(getattr(ref, model)(ctx, 0.0), float).ravel()
         except KinematicsError:
-            v = float("nan")
-        quantities[name] = v if math.isfinite(v) else None
-    return out, quantities
+            v = np.array([math.nan])
+        # one number per name (a quantity still giving one per load state: undefined)
+        out[name] = float(v[0]) if v.size == 1 and math.isfinite(v[0]) else None
+    return out
 
 
 def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
@@ -91,4 +108,11 @@ def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
                              "disagree" if predicted is not None else "")
     if stat and agrees:
         msg = f"statistical verification (a random road): within {100 * stat:g} %"
+    if not t.ref.quantity.verified_independently:
+        # the NLP's own expression on the written file: its agreement follows by
+        # construction and proves nothing (None); a disagreement still says something
+        msg = "; ".join(m for m in (NOT_INDEPENDENT + ": the verification evaluates the "
+                                    "NLP's own expression on the written file", msg) if m)
+        return Verified(v, bool(passed), None if agrees else False, msg,
+                        (float(vals.min()), float(vals.max())))
     return Verified(v, bool(passed), bool(agrees), msg, (float(vals.min()), float(vals.max())))

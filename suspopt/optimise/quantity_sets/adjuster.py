@@ -100,13 +100,19 @@ def _needs(*extra):
 
 
 def _add(name, unit, description, verify=None, extra=()):
+    # the motor simulation integrates the closed form's own linear ODE under the same
+    # constant screw torque: its agreement follows by construction (issue 18, item 1)
+    simulated = getattr(verify, "simulated", False)
     register(Quantity(f"adjuster.{name}", unit, description,
                       lambda ctx, axle, state, z: model(ctx, state)[name],
-                      verify=verify, needs=_needs(*extra)))
+                      verify=verify, needs=_needs(*extra),
+                      independent=False if simulated else None))
 
 
-def _simulated(name):
-    return lambda ctx, axle, state, z: simulation(ctx, state)[name]
+def _simulated(name=None, fn=None):
+    f = fn or (lambda ctx, axle, state, z: simulation(ctx, state)[name])
+    f.simulated = True
+    return f
 
 
 _add("efficiency_raise", "-", "screw efficiency raising the load, tan λ / tan(λ + φ')",
@@ -127,8 +133,8 @@ _add("reduction_ratio", "-", "reduction ratio, motor to screw")
 _add("running_current_A", "A", "steady motor current while lifting, T_r / k_t",
      verify=_simulated("running_current_A"))
 _add("rated_current_ratio", "-", "running current / the motor's rated current",
-     verify=lambda ctx, axle, state, z: simulation(ctx, state)["running_current_A"]
-     / ctx.input("adjuster.motor.rated_current_A"))
+     verify=_simulated(fn=lambda ctx, axle, state, z: simulation(ctx, state)[
+         "running_current_A"] / ctx.input("adjuster.motor.rated_current_A")))
 _add("lift_time_s", "s", "time for the lift from rest at the supply voltage",
      verify=_simulated("lift_time_s"))
 _add("peak_current_A", "A", "start-up current peak", verify=_simulated("peak_current_A"))
@@ -137,6 +143,6 @@ _add("mean_power_W", "W", "mean electrical power over the lift",
      verify=_simulated("mean_power_W"))
 _add("energy_J", "J", "electrical energy of the lift", verify=_simulated("energy_J"))
 _add("required_power_W", "W", "seed 000: P_req = F_n / η_tot · s / t (motor shaft power)",
-     verify=lambda ctx, axle, state, z: ad.required_power_W(
+     verify=_simulated(fn=lambda ctx, axle, state, z: ad.required_power_W(
          float(load_N(ctx, state)), float(model(ctx, state)["efficiency_total"]),
-         ctx.input("adjuster.lift_mm"), simulation(ctx, state)["lift_time_s"]))
+         ctx.input("adjuster.lift_mm"), simulation(ctx, state)["lift_time_s"])))

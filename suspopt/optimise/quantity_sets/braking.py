@@ -422,9 +422,9 @@ for _q in (
              needs=_plus(_SIZED, "brakes.master_cylinder_bore_mm", "brakes.pedal_ratio")),
     Quantity("braking.fluid_volume_ratio", "-", "master-cylinder stroke volume over the "
              "callipers' take-up (>= 1 needed)", _fluid_ratio, verify=_as_float(_fluid_ratio),
-             needs=lambda axle, state: list(_FLUID)),
+             independent=False, needs=lambda axle, state: list(_FLUID)),
     Quantity("braking.capsize_decel_g", "g", "deceleration at which the rear wheels lift "
-             "off", _capsize, verify=_as_float(_capsize),
+             "off", _capsize, verify=_as_float(_capsize), independent=False,
              needs=lambda axle, state: [f"load_states.{state}.front_fraction",
                                         f"load_states.{state}.cg_height_mm",
                                         "vehicle.wheelbase_mm", "braking.grade_pct"]),
