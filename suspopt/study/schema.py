@@ -424,7 +424,8 @@ class Target(Strict):
     margin: float | None = Field(None, gt=0, description="the optimiser keeps this far "
                                  "inside min/max (or the tolerance), in the quantity's "
                                  "unit, so that a verification by a fuller model than the "
-                                 "NLP's can confirm the target")
+                                 "NLP's can confirm the target (default: 1e-3 of the "
+                                 "tolerance, or of the unit's nominal size inside min/max)")
 
     @model_validator(mode="after")
     def _kind(self):
