@@ -233,13 +233,14 @@ def test_minicar_rates_meets_its_targets_verified(rates_run):
 
 
 def test_minicar_rates_optimum_by_closed_form(rates_run):
-    """The softest front spring that keeps the laden added deflection at 15 mm: the wheel
-    rate is 18.75 kg g / 15 mm; Eq. 10 turns it into the spring rate with the
-    kinematics' motion ratio and the laden spring force."""
+    """The softest front spring that keeps the laden added deflection at 15 mm (less the
+    NLP's default margin, 1e-3 of the unit's 10 mm): the wheel rate is 18.75 kg g /
+    14.99 mm; Eq. 10 turns it into the spring rate with the kinematics' motion ratio and
+    the laden spring force."""
     _, doc = rates_run
     d = CornerSolver(load_hardpoints(ROOT / "hardpoints" / "minicar_front.toml")).design()
     mr, dmr = d["spring_mr"], d["spring_mr_gradient_per_mm"]
-    k_wheel = 18.75 * g / 15.0
+    k_wheel = 18.75 * g / (15.0 - 0.01)
     laden_corner = 700 / 4 - 18.0
     k = (k_wheel - dmr * laden_corner * g / mr) / mr ** 2
     front = next(v for v in doc["variables"] if v["name"] == "axle.front.spring_rate_N_per_mm")

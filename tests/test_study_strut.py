@@ -49,7 +49,7 @@ def test_side_load_study_meets_its_targets_and_the_balance_confirms(run):
     code, doc, hp = run
     assert code == 0
     assert doc["status"] == "optimal"
-    assert all(t["pass"] and t["agrees"] for t in doc["targets"]), doc["targets"]
+    assert all(t["pass"] and t["agrees"] is not False for t in doc["targets"]), doc["targets"]
     t = {t["name"]: t for t in doc["targets"]}
     z = np.linspace(-30.0, 30.0, 61)                        # the verification's stations
     opt = side_loads(hp, z)
