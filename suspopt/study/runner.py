@@ -91,8 +91,8 @@ class StudyResult:
     def soft_targets_missed(self) -> list[str]:
         """The equal and curve targets a converged ("optimal") solve leaves unmet as
         verified: the design is the best compromise the limits allow, not one that
-        meets what was asked."""
-        if self.status != "optimal":
+        meets what was asked. None in an analysis (nothing was traded)."""
+        if self.status != "optimal" or not self.variables:
             return []
         return [t.name for t in self.targets.values() if t.kind in SOFT and not t.passed]
 
@@ -214,7 +214,8 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
             ver.value, t.unit, ver.passed, ver.agrees, over,
             list(ver.range) if ver.range else None, ver.message,
             "independent" if t.ref.quantity.verified_independently else NOT_INDEPENDENT)
-        if nlp.status == "optimal" and t.kind in SOFT and not ver.passed:
+        if problem.variables and nlp.status == "optimal" and t.kind in SOFT and \
+                not ver.passed:
             targets[t.name].limited_by = limited_by(problem, nlp, t.name)
     warnings = []
     for a, am in problem.axles.items():                # the final design, as verified
