@@ -241,15 +241,19 @@ def compromise(tmp_path_factory):
     return d
 
 
-def test_a_missed_curve_is_a_compromise_with_what_limits_it(compromise, capsys):
-    out = compromise / "out"
-    code = main(["run", str(compromise / "s.toml"), "--out", str(out)])
-    cap = capsys.readouterr()
-    doc = json.loads((out / "results.json").read_text())
-    assert code == 1
+def test_a_missed_curve_is_a_compromise_with_what_limits_it(compromise):
+    from suspopt.cli_study import _missed
+    from suspopt.report.render import HTML, render
+    from suspopt.study.loader import load_study
+    from suspopt.study.runner import evaluate, report_data
+
+    r = evaluate(load_study(compromise / "s.toml"))
+    doc = r.to_json()
+    assert not r.ok
     assert doc["status"] == "optimal"                 # converged: DESIGN.md's meaning
     assert doc["soft_targets_missed"] == ["toe curve"]
-    assert "compromise" in cap.out and "compromise: toe curve not met" in cap.err
+    assert r.status_text.startswith("compromise")
+    assert _missed(r.targets["toe curve"]).startswith("toe curve not met (rms error")
     t = {x["name"]: x for x in doc["targets"]}
     toe = t["toe curve"]
     assert toe["pass"] is False and toe["verified"] > 0.5
@@ -261,17 +265,17 @@ def test_a_missed_curve_is_a_compromise_with_what_limits_it(compromise, capsys):
     active = {v["name"] for v in doc["variables"] if v["active"]}
     assert names <= active | {"front.rc_height_mm", "front.camber_gain_deg_per_mm"}
     assert sum(x["share"] for x in toe["limited_by"]) == pytest.approx(1.0, abs=0.01)
+    assert "limited_by" not in t["front.rc_height_mm"]
     # the roll centre parked on its edge verifies with room, not on the last digit
     rc = t["front.rc_height_mm"]
     assert rc["pass"] and 62.99 < rc["verified"] < 63.0 - 1e-3
-    assert "not met" in (out / "report.html").read_text()
+    html = render(doc, report_data(r), None, (HTML,))[HTML].decode()
+    assert "compromise" in html and "not met at the converged solution" in html
     # what limits it, limits it: without the roll-centre target the toe fits better
     (compromise / "free.toml").write_text(study_text(
         "sedan_macpherson_kinematics.toml", CURVE_CASE.split("[[targets]]\nquantity = "
                                                              '"front.rc_height_mm"')[0]
         + '[[targets]]\nquantity = "front.camber_gain_deg_per_mm"\nmax = -0.012\n'))
-    from suspopt.study.loader import load_study
-    from suspopt.study.runner import evaluate
     free = evaluate(load_study(compromise / "free.toml"))
     assert free.targets["toe curve"].verified < toe["verified"] - 0.1
 
