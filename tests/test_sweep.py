@@ -394,7 +394,9 @@ def test_goals_and_bounds_are_parameters_of_one_nlp(tmp_path, monkeypatch):
     for goal, low in ((70.0, -0.048), (80.0, -0.047), (75.0, -0.049)):
         r = nlp.solve(point_study(study, paths, [goal, low]).problem())
         assert r.status == "optimal"
-        assert r.predicted["front.camber_gain_deg_per_mm"] == pytest.approx(low, abs=1e-6)
+        # on the bound, the NLP's default margin inside it (1e-3 of 0.01 deg/mm)
+        assert r.predicted["front.camber_gain_deg_per_mm"] == pytest.approx(low + 1e-5,
+                                                                            abs=1e-6)
         assert abs(r.predicted["front.rc_height_mm"] - goal) <= 3.0 + 1e-7
     assert len(built) == 1
 
