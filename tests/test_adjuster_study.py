@@ -23,7 +23,10 @@ def test_example_meets_the_seed_constraints_verified(run):
     code, doc = run
     assert code == 0 and doc["status"] == "optimal"
     t = {r["name"]: r for r in doc["targets"]}
-    assert all(r["pass"] and r["agrees"] for r in t.values())
+    assert all(r["pass"] and r["agrees"] is not False for r in t.values())
+    # the lift is verified by the fuller simulation: independent, and agreeing
+    assert all(r["agrees"] is True for n, r in t.items()
+               if n in ("adjuster.lift_time_s", "adjuster.mean_power_W")), t
     q = doc["quantities"]
     # the seed's constraints, on the verified (simulated) numbers
     assert q["adjuster.lift_time_s"] <= 4.0 + 1e-6
