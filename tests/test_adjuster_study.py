@@ -202,14 +202,14 @@ def test_a_current_limit_is_verified_and_disagrees_visibly(tmp_path):
 
 def test_without_a_margin_the_fuller_verification_refuses_the_optimum(tmp_path, capsys):
     """The NLP's closed form holds the start load; the verified lift's load rises over
-    it, so an optimum on the lift-time limit with no margin fails its verification."""
+    it, so an optimum on the lift-time limit with only the default margin (1e-4 s) fails its verification."""
     f = tmp_path / "s.toml"
     f.write_text(CUSTOM.replace("{ROOT}", str(ROOT)).replace("margin_pct = 1.0\n", ""))
     code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
     doc = json.loads((tmp_path / "out" / "results.json").read_text())
     t = {r["name"]: r for r in doc["targets"]}["adjuster.lift_time_s"]
     assert code == 1 and not t["pass"]
-    assert t["predicted"] == pytest.approx(3.3, abs=1e-5) and t["verified"] > 3.3 + 1e-3
+    assert t["predicted"] == pytest.approx(3.3, abs=2e-4) and t["verified"] > 3.3 + 1e-3
     assert "verification does not confirm adjuster.lift_time_s" in capsys.readouterr().err
 
 
