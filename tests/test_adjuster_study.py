@@ -202,7 +202,8 @@ def test_a_current_limit_is_verified_and_disagrees_visibly(tmp_path):
 
 def test_without_a_margin_the_fuller_verification_refuses_the_optimum(tmp_path, capsys):
     """The NLP's closed form holds the start load; the verified lift's load rises over
-    it, so an optimum on the lift-time limit with only the default margin (1e-4 s) fails its verification."""
+    it, so an optimum on the lift-time limit with only the default margin (1e-4 s) fails
+    its verification."""
     f = tmp_path / "s.toml"
     f.write_text(CUSTOM.replace("{ROOT}", str(ROOT)).replace("margin_pct = 1.0\n", ""))
     code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
