@@ -65,7 +65,9 @@ class Target(_Open):
     verified: Num = None
     unit: str
     pass_: bool = Field(alias="pass")
-    agrees: bool
+    agrees: Optional[bool] = None         # null: not independently verified
+    verification: Optional[str] = None
+    limited_by: Optional[list[Any]] = None
     over_travel_mm: Optional[list[float]] = None
     verified_range: Optional[list[Num]] = None
     message: Optional[str] = ""
@@ -134,6 +136,8 @@ class Results(_Open):
     conflicts: Optional[list[str]] = None
     warnings: list[str] = []
     quantities: dict[str, Any] = {}       # a table; its values are the registry's
+    predicted_quantities: dict[str, Any] = {}
+    soft_targets_missed: Optional[list[str]] = None
     suspopt_version: str = ""
     study_sha256: str = ""
     choices: Optional[Choices] = None
