@@ -101,7 +101,9 @@ def parse_cli_param(text: str) -> SweepParameter:
         return SweepParameter(path=path.strip(),
                               values=[float(v) for v in spec.split(",") if v.strip()])
     except (ValueError, TypeError) as err:
-        why = str(err).splitlines()[-1] if "validation" in str(err) else str(err)
+        # pydantic: its first error's message (the text's last line is a help URL)
+        why = err.errors()[0]["msg"].removeprefix("Value error, ") \
+            if hasattr(err, "errors") else str(err)
         raise InputError(f"--param {text!r}: {why}", key="param") from None
 
 
