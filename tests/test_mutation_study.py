@@ -447,3 +447,187 @@ def test_a_pattern_registered_twice_is_refused():
         assert QUANTITIES["test.mutation_probe_mm"] is q
     finally:
         QUANTITIES.pop("test.mutation_probe_mm", None)
+
+
+class Travel:
+    """A metric linear in travel (1 + 0.1 z), so a value at the wrong station shows."""
+
+    def metric(self, axle, name, z, state):
+        return 1.0 + 0.1 * np.asarray(z, float)
+
+
+def test_a_single_verification_station_is_the_design_position():
+    t = metric_target("front.rc_height_mm", "bounds", lower=0.0, upper=10.0)
+    assert _verify_target(t, Travel(), 1.0).value == 1.0
+    t = metric_target("front.rc_height_mm", "bounds", stations=(-10.0, 10.0), lower=0.0,
+                      upper=10.0)
+    r = _verify_target(t, Travel(), 0.0)
+    assert r.range == (0.0, 2.0) and r.value == 0.0      # nearest to the lower bound
+
+
+def test_parts_report_their_largest_or_smallest_and_the_nlp_sees_them_all():
+    """A quantity of parts: fn gives per part (rows) and station (columns), here
+    [[1, 5], [3, 2]] + state offset; the reported largest is [3, 5], smallest [1, 2]."""
+    def fn(ctx, axle, state, z, *case):
+        base = np.array([[1.0, 5.0], [3.0, 2.0]]) + (10.0 if state == "laden" else 0.0)
+        return base + (100.0 if case else 0.0) + 1000.0 * np.max(np.abs(z))
+    z = np.array([0.0, 0.0])
+    big = QuantityRef("x", Quantity("x", "N", "", fn, parts="largest"), "front", "laden")
+    small = QuantityRef("x", Quantity("x", "N", "", fn, parts="smallest"), None, "")
+    case = QuantityRef("x", Quantity("x.{case}", "N", "", fn, parts="largest"), None, "",
+                       "cornering")
+    assert big.condensed(None, z).tolist() == [13.0, 15.0]
+    assert big.verify(None, z).tolist() == [13.0, 15.0]
+    assert big.evaluate(None, z).tolist() == [[11.0, 15.0], [13.0, 12.0]]
+    assert small.condensed(None, z).tolist() == [1.0, 2.0]
+    assert small.verify(None).tolist() == [1.0, 2.0]                  # z = 0 by default
+    assert small.condensed(None).tolist() == [1.0, 2.0]
+    assert case.condensed(None, z).tolist() == [103.0, 105.0]
+    plain = QuantityRef("y", Quantity("y", "N", "", lambda c, a, s, z: 7.0 + z), None, "")
+    assert plain.condensed(None) == 7.0 and plain.verify(None) == 7.0
+
+
+def test_which_targets_a_quantity_of_parts_can_hold():
+    """The largest part can be minimised or capped, the smallest maximised or floored."""
+    f = lambda c, a, s, z: 0.0                       # noqa: E731
+    big = Quantity("a", "N", "", f, parts="largest")
+    small = Quantity("b", "N", "", f, parts="smallest")
+    plain = Quantity("c", "N", "", f)
+    assert big.allows("minimise", None, None) and big.allows("bounds", None, 5.0)
+    assert not big.allows("bounds", 1.0, None) and not big.allows("maximise", None, None)
+    assert not big.allows("bounds", 1.0, 5.0) and not big.allows("equal", None, None)
+    assert small.allows("maximise", None, None) and small.allows("bounds", 1.0, None)
+    assert not small.allows("bounds", None, 5.0) and not small.allows("minimise", None, None)
+    assert all(plain.allows(k, 1.0, 5.0) for k in ("equal", "bounds", "minimise", "curve"))
+    assert (big.scale, plain.per_axle) == (100.0, False)
+    assert Quantity("{axle}.d", "deg", "", f).scale == 1.0
+    assert Quantity("e", "furlong", "", f).scale == 1.0            # not in the table
+
+
+def test_unit_scales_are_the_documented_nominal_sizes():
+    """README/DESIGN: a target is scaled by its unit's nominal size; the agreement window
+    (1 %) and the bound slack follow from it, so each is checked as written there."""
+    from suspopt.optimise.quantities import UNIT_SCALE
+    assert UNIT_SCALE == {
+        "mm": 10.0, "deg": 1.0, "deg/mm": 0.01, "deg/deg": 0.1, "%": 10.0, "-": 0.1,
+        "1/mm": 1e-4, "N/mm": 10.0, "N": 100.0, "m": 1.0, "Hz": 0.1, "s": 0.1,
+        "deg/g": 0.5, "N m/deg": 100.0, "A": 1.0, "W": 10.0, "J": 10.0, "m/s2": 0.1,
+        "N m": 1.0, "mm/s": 1.0}
+
+
+def test_resolve_names_axles_states_and_cases():
+    from suspopt.optimise.quantities import names
+    axles, states = ("front", "rear"), ("unladen", "laden")
+    r = resolve("rear.rc_height_mm@laden", axles, states)
+    assert (r.axle, r.state, r.case, r.quantity.pattern) == \
+        ("rear", "laden", None, "{axle}.rc_height_mm")
+    r = resolve("roll_gradient_deg_per_g", axles, states)
+    assert (r.axle, r.state, r.quantity.pattern) == (None, "", "roll_gradient_deg_per_g")
+    r = resolve("front.strut_side_load_N.cornering.outer@laden", axles, states)
+    assert (r.axle, r.state, r.case, r.quantity.pattern) == \
+        ("front", "laden", "cornering.outer", "{axle}.strut_side_load_N.{case}")
+    r = resolve("front.strut_side_load_N", axles, states)             # not a case
+    assert (r.case, r.quantity.pattern) == (None, "{axle}.strut_side_load_N")
+    refused = [
+        ("front.rc_height_mm@track", r"unknown load state 'track' in "
+         r"'front.rc_height_mm@track' \(the study has unladen, laden\)"),
+        ("middle.rc_height_mm", r"unknown quantity 'middle.rc_height_mm'"),
+        ("front.strut_side_load_N.", r"unknown quantity"),
+        ("front.rc_heigth_mm", r"did you mean 'front.rc_height_mm'\?"),
+        ("qqqqqqqq", r"see `suspopt check --quantities`"),
+    ]
+    for name, pattern in refused:
+        with pytest.raises(InputError, match=pattern) as e:
+            resolve(name, axles, states, file="s.toml", key="targets[0].quantity")
+        assert (e.value.file, e.value.key) == ("s.toml", "targets[0].quantity")
+    for name in ("rear.rc_height_mm", "rear.strut_side_load_N.cornering"):
+        with pytest.raises(InputError, match="names the rear axle, which the study does "
+                           "not have") as e:
+            resolve(name, ("front",), states, file="s.toml", key="k")
+        assert e.value.key == "k"
+    with pytest.raises(InputError, match=r"\(the study has no load states\)"):
+        resolve("front.rc_height_mm@x", axles, ())
+    listed = names(("front",))
+    assert "front.rc_height_mm" in listed and "rear.rc_height_mm" not in listed
+    assert "roll_gradient_deg_per_g" in listed and "front.strut_side_load_N.<case>" in listed
+
+
+def test_needs_and_cases_follow_the_given_inputs():
+    """A quantity needing inputs is listed only when they are given and finite; a
+    pattern needs one finite match; each load case (and the inner and outer wheel of one
+    with ay != 0) fills {case}."""
+    from suspopt.optimise.quantities import _given, names
+    vals = {"load_cases.a.ax_g": math.nan, "load_cases.b.ax_g": 0.3, "x": 1.0, "y": math.nan}
+    assert _given("load_cases.*.ax_g", vals) and _given("x", vals)
+    assert not _given("y", vals) and not _given("z", vals)
+    assert not _given("load_cases.*.ay_g", vals)
+    assert not _given("load_cases.*.ax_g", {"load_cases.a.ax_g": math.nan})
+    q = Quantity("n", "N", "", lambda c, a, s, z: 0.0, needs=lambda axle, state: [
+        f"load_states.{state}.mass_kg", "x"])
+    ref = QuantityRef("n", q, None, "")
+    assert ref.missing({"x": 1.0}, ("unladen",)) == ["load_states.unladen.mass_kg"]
+    assert ref.missing({"x": 1.0, "load_states.unladen.mass_kg": 900.0}, ("unladen",)) == []
+    at = QuantityRef("n@laden", q, None, "laden")
+    assert at.missing({"x": 1.0, "load_states.unladen.mass_kg": 900.0},
+                      ("unladen", "laden")) == ["load_states.laden.mass_kg"]
+    assert QuantityRef("p", Quantity("p", "N", "", q.fn), None, "").missing({}, ("",)) == []
+    from suspopt.study.loader import load_study
+    fv = load_study(STUDIES / "full_vehicle.toml")
+    p = fv.problem()
+    given = {i.path: i.value for i in p.inputs}
+    cases = [n for n in names(("front",), given, p.states)
+             if n.startswith("front.strut_side_load_N.")]
+    want = []
+    for c in ("static", "braking", "cornering", "brake_in_turn", "bump"):
+        want.append(c)
+        if given[f"load_cases.{c}.ay_g"] != 0.0:
+            want += [f"{c}.inner", f"{c}.outer"]
+    assert cases == [f"front.strut_side_load_N.{c}" for c in want]
+    assert len(want) > 5                                  # some case turns
+
+
+def test_a_plans_refusals_name_the_file_and_the_key(minicar):
+    from suspopt.study.sweep_points import goal_target, make_plan, point_study
+    # the first target's goal can be swept (index 0 is a target, not "none found")
+    g = "targets.front.camber_gain_deg_per_mm.equal"
+    assert goal_target(minicar, g) == (0, "equal")
+    assert goal_target(minicar, "targets.roll-centre migration.max") == (2, "max")
+    assert goal_target(minicar, "targets.nope.min") == (-1, "min")
+    assert goal_target(minicar, "targets.front.kpi_deg.tolerance") is None
+    plan = make_plan(minicar, sweep(mode="optimise", parameters=[dict(path=g, values=[
+        -0.06, -0.04])]))
+    assert plan.paths == (g,) and plan.units == {g: "deg/mm"}
+    s = point_study(minicar, plan.paths, [-0.06])
+    assert s.spec.targets[0].equal == -0.06 and minicar.spec.targets[0].equal == -0.05
+    rr = "axle.front.loaded_radius_mm"
+    cases = [
+        (dict(parameters=[]), "sweep.parameters",
+         "nothing to sweep: give [[sweep.parameters]] or --param"),
+        (dict(parameters=[dict(path=rr, values=[1.0]), dict(path=rr, values=[2.0])]),
+         "sweep.parameters[1].path", f"{rr!r} is swept twice"),
+        (dict(mode="optimise", parameters=[dict(path="targets.nope.min", values=[1.0])]),
+         "sweep.parameters[0].path", "no target named 'nope' (the study's targets: "
+         "'front.camber_gain_deg_per_mm', 'front.rc_height_mm', 'roll-centre migration'"),
+        (dict(parameters=[dict(path=g, values=[1.0])]), "sweep.parameters[0].path",
+         'a target\'s goal is swept in mode = "optimise" only (an analysis has no targets '
+         'to meet)'),
+        (dict(mode="optimise", parameters=[dict(path="targets.front.kpi_deg.min",
+                                                values=[1.0])]),
+         "sweep.parameters[0].path", "target 'front.kpi_deg' has no min to sweep"),
+        (dict(mode="optimise", parameters=[dict(path="axle.front.hardpoints.lca_front.z",
+                                                values=[1.0])]),
+         "sweep.parameters[0].path", "'axle.front.hardpoints.lca_front.z' is a decision "
+         "variable of the study: the optimiser moves it"),
+        (dict(pareto=["front.kpi_deg", "-solver.objective"]), "sweep.pareto[1]",
+         "'solver.objective' is not one of the sweep's columns"),
+        (dict(mode="optimise", travel_mm=[-10.0, 10.0]), "sweep.travel_mm",
+         'travel_mm (the curves) is for mode = "analyse"'),
+    ]
+    for kw, key, reason in cases:
+        with pytest.raises(InputError) as e:
+            make_plan(minicar, sweep(**kw))
+        assert (e.value.file, e.value.key) == (minicar.file, key), kw
+        assert e.value.reason.startswith(reason), e.value.reason
+    ok = make_plan(minicar, sweep(mode="optimise", pareto=["front.kpi_deg",
+                                                           "-solver.objective"]))
+    assert ok.pareto == ("front.kpi_deg", "-solver.objective")
