@@ -631,3 +631,22 @@ def test_a_plans_refusals_name_the_file_and_the_key(minicar):
     ok = make_plan(minicar, sweep(mode="optimise", pareto=["front.kpi_deg",
                                                            "-solver.objective"]))
     assert ok.pareto == ("front.kpi_deg", "-solver.objective")
+
+
+def test_a_point_of_a_study_with_alternatives_is_one_study():
+    """A sweep point is the study at those values: not its [[choose]] alternatives."""
+    from suspopt.study.loader import load_study
+    from suspopt.study.sweep_points import point_study
+    s = load_study(STUDIES / "height_adjuster.toml")
+    assert len(s.choices) > 1
+    p = point_study(s, ("axle.front.hardpoints.lca_front.x",), [1.0])
+    assert p.choices == [] and p.inputs.get("axle.front.hardpoints.lca_front.x").value == 1.0
+
+
+def test_a_column_missing_its_inputs_lists_them(minicar):
+    import re
+
+    from suspopt.study.sweep_points import make_plan
+    with pytest.raises(InputError) as e:
+        make_plan(minicar, sweep(quantities=["braking.distance_m"]))
+    assert re.fullmatch(r"'braking\.distance_m' needs [\w.*]+(, [\w.*]+)+", e.value.reason)
