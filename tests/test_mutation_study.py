@@ -467,9 +467,9 @@ def test_a_single_verification_station_is_the_design_position():
 
 def test_parts_report_their_largest_or_smallest_and_the_nlp_sees_them_all():
     """A quantity of parts: fn gives per part (rows) and station (columns), here
-    [[1, 5], [3, 2]] + state offset; the reported largest is [3, 5], smallest [1, 2]."""
+    [[1, 5], [3, 4]] + state offset; the reported largest is [3, 5], smallest [1, 4]."""
     def fn(ctx, axle, state, z, *case):
-        base = np.array([[1.0, 5.0], [3.0, 2.0]]) + (10.0 if state == "laden" else 0.0)
+        base = np.array([[1.0, 5.0], [3.0, 4.0]]) + (10.0 if state == "laden" else 0.0)
         return base + (100.0 if case else 0.0) + 1000.0 * np.max(np.abs(z))
     z = np.array([0.0, 0.0])
     big = QuantityRef("x", Quantity("x", "N", "", fn, parts="largest"), "front", "laden")
@@ -478,11 +478,12 @@ def test_parts_report_their_largest_or_smallest_and_the_nlp_sees_them_all():
                        "cornering")
     assert big.condensed(None, z).tolist() == [13.0, 15.0]
     assert big.verify(None, z).tolist() == [13.0, 15.0]
-    assert big.evaluate(None, z).tolist() == [[11.0, 15.0], [13.0, 12.0]]
-    assert small.condensed(None, z).tolist() == [1.0, 2.0]
-    assert small.verify(None).tolist() == [1.0, 2.0]                  # z = 0 by default
-    assert small.condensed(None).tolist() == [1.0, 2.0]
+    assert big.evaluate(None, z).tolist() == [[11.0, 15.0], [13.0, 14.0]]
+    assert small.condensed(None, z).tolist() == [1.0, 4.0]
+    assert small.verify(None).tolist() == [1.0, 4.0]                  # z = 0 by default
+    assert small.condensed(None).tolist() == [1.0, 4.0]
     assert case.condensed(None, z).tolist() == [103.0, 105.0]
+    assert case.verify(None, z).tolist() == [103.0, 105.0]
     plain = QuantityRef("y", Quantity("y", "N", "", lambda c, a, s, z: 7.0 + z), None, "")
     assert plain.condensed(None) == 7.0 and plain.verify(None) == 7.0
 
@@ -650,3 +651,14 @@ def test_a_column_missing_its_inputs_lists_them(minicar):
     with pytest.raises(InputError) as e:
         make_plan(minicar, sweep(quantities=["braking.distance_m"]))
     assert re.fullmatch(r"'braking\.distance_m' needs [\w.*]+(, [\w.*]+)+", e.value.reason)
+
+
+def test_a_restated_verification_still_reports_its_value_and_range():
+    fn = lambda ctx, axle, state, z: ctx.metric(None, "", z, state)    # noqa: E731
+    q = Quantity("r_mm", "mm", "", fn)
+    z = np.array([-5.0, 5.0])
+    t = TargetSpec("r", QuantityRef("r", q, None, ""), "bounds", z, z, lower=0.0, upper=9.0)
+    r = _verify_target(t, Ctx([2.0, 4.0]), 2.0)
+    assert (r.value, r.range, r.passed, r.agrees) == (2.0, (2.0, 4.0), True, None)
+    assert r.message == "not independently verified: the verification evaluates the NLP's " \
+        "own expression on the written file"
