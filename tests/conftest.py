@@ -1,4 +1,5 @@
 import os
+import stat
 from pathlib import Path
 
 import numpy as np
@@ -98,3 +99,22 @@ def example_run(tmp_path_factory):
             cache[name] = (code, json.loads((out / "results.json").read_text()), out)
         return cache[name]
     return run
+
+
+def snapshot(folder):
+    """Every entry below ``folder``: file bytes, link targets, folders."""
+    out = {}
+    for root, dirs, files in os.walk(folder):
+        for name in dirs + files:
+            p = os.path.join(root, name)
+            rel = os.path.relpath(p, folder)
+            if os.path.islink(p):
+                out[rel] = ("link", os.readlink(p))
+            elif os.path.isdir(p):
+                out[rel] = ("dir",)
+            elif not os.path.isfile(p):                    # a FIFO: opening it would block
+                out[rel] = ("special", stat.S_IFMT(os.lstat(p).st_mode))
+            else:
+                with open(p, "rb") as f:
+                    out[rel] = ("file", f.read())
+    return out

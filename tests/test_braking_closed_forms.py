@@ -433,7 +433,7 @@ def test_front_lock_with_a_small_denominator():
 
 def test_at_the_ideal_share_both_axles_lock_together():
     """At exactly the ideal share (the margin 0.0) both lock at j = μ: the maximum is μ
-    (not a placeholder), the order is a tie (0), and the derivative is the front lock
+    (not a stand-in value), the order is a tie (0), and the derivative is the front lock
     line's, as documented."""
     for mu in (1.0, 0.6):
         share = float(bb.ideal_front_share(mu, FF2, H2, L2))

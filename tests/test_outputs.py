@@ -17,31 +17,12 @@ import textwrap
 import matplotlib.figure
 import pytest
 
-from conftest import HP
+from conftest import HP, snapshot
 from suspopt.atomic import TEMP_PREFIX, OutputError, OutputSet, Terminated
 from suspopt.cli import main
 from suspopt.errors import InputError
 
 GOOD = HP / "minicar_front.toml"
-
-
-def snapshot(folder):
-    """Every entry below ``folder``: file bytes, link targets, folders."""
-    out = {}
-    for root, dirs, files in os.walk(folder):
-        for name in dirs + files:
-            p = os.path.join(root, name)
-            rel = os.path.relpath(p, folder)
-            if os.path.islink(p):
-                out[rel] = ("link", os.readlink(p))
-            elif os.path.isdir(p):
-                out[rel] = ("dir",)
-            elif not os.path.isfile(p):                    # a FIFO: opening it would block
-                out[rel] = ("special", stat.S_IFMT(os.lstat(p).st_mode))
-            else:
-                with open(p, "rb") as f:
-                    out[rel] = ("file", f.read())
-    return out
 
 
 def kinematics(capsys, *argv, hardpoints=GOOD):
@@ -436,18 +417,17 @@ def _folder_state(folder):
     return "new" if got == new else f"mixed: {got}"
 
 
-@pytest.mark.parametrize("exchange", [True, False], ids=["renameat2", "two-renames"])
-@pytest.mark.parametrize("step", ["journal", "exchanged", "aside", "renamed", "removed"])
+@pytest.mark.parametrize("exchange, step", [
+    (True, "journal"), (True, "exchanged"), (True, "removed"),
+    (False, "journal"), (False, "aside"), (False, "renamed"), (False, "removed")],
+    ids=lambda v: ("renameat2" if v else "two-renames") if isinstance(v, bool) else v)
 def test_a_run_killed_during_the_swap_leaves_old_or_new(tmp_path, step, exchange):
     """Killed (os._exit, no clean-up) at each step of the commit: the folder is wholly
     the old one or wholly the new one (never the five files mixed); the next run's
     recovery completes or rolls back and leaves nothing beside it; that run then
     commits. Before the swap a killed run is rolled back, after it completed."""
     from suspopt.atomic import _RENAMEAT2, recover
-    if exchange and _RENAMEAT2 is None:
-        pytest.skip("no renameat2 here")
-    if step in (("aside", "renamed") if exchange else ("exchanged",)):
-        pytest.skip("not a step of this way")
+    assert not exchange or _RENAMEAT2 is not None, "glibc's renameat2 (Linux) expected"
     folder = tmp_path / "out"
     folder.mkdir()
     for k, v in OLD.items():

@@ -15,29 +15,11 @@ import shutil
 import pytest
 from pypdf import PdfReader
 
-from conftest import HP, ROOT
+from conftest import HP, ROOT, snapshot
 from suspopt.cli import main
 
 TINY = ('[study]\nname = "tiny"\nmode = "analyse"\n[axle.front]\nhardpoints = "{hp}"\n'
         '[[targets]]\nquantity = "front.kpi_deg"\nmax = 25.0\n')
-
-
-def snapshot(folder):
-    out = {}
-    for root, dirs, files in os.walk(folder):
-        for name in dirs + files:
-            p = os.path.join(root, name)
-            rel = os.path.relpath(p, folder)
-            if os.path.islink(p):
-                out[rel] = ("link", os.readlink(p))
-            elif os.path.isdir(p):
-                out[rel] = ("dir",)
-            elif os.path.isfile(p):
-                with open(p, "rb") as f:
-                    out[rel] = ("file", f.read())
-            else:
-                out[rel] = ("special",)
-    return out
 
 
 def one_line(capsys, *patterns):

@@ -302,7 +302,6 @@ def test_resume_fills_exactly_the_gaps(tmp_path, whole_run):
 
 # -- item 12: Dask and local workers ---------------------------------------------------------
 def test_an_unreachable_dask_address_writes_nothing(tmp_path, capsys, monkeypatch):
-    pytest.importorskip("dask.distributed")
     monkeypatch.setattr(sweep_run, "DASK_CONNECT_S", 1.0)
     f, args = _small(tmp_path)
     out = tmp_path / "o"
@@ -316,7 +315,7 @@ def test_an_unreachable_dask_address_writes_nothing(tmp_path, capsys, monkeypatc
 
 
 def _cluster(n_workers):
-    distributed = pytest.importorskip("dask.distributed")
+    from dask import distributed               # a dependency: no skip
     return distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1,
                                     processes=False, protocol="tcp", host="127.0.0.1",
                                     dashboard_address=None)
@@ -415,7 +414,6 @@ def _alive(pid: int) -> bool:
     return "\nState:\tZ" not in status            # a zombie has exited
 
 
-@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs /proc (Linux)")
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM], ids=["KILL", "TERM"])
 def test_a_killed_sweeps_workers_exit_and_release_its_output(tmp_path, sig):
     """SIGKILL (or SIGTERM) of a `--workers 2` sweep while it runs: its worker processes

@@ -53,15 +53,9 @@ OK = "ok"
 SOLVER_COLUMNS = ("solver.objective", "solver.iterations", "moves.rms", "moves.max_abs")
 FAILED = "failed"          # the geometry cannot reach a position, or a model is undefined
 
-def reduction(ref) -> str | None:
-    """How a quantity of several values becomes its one reported number: "largest",
-    "smallest" (as the verification and the report reduce it), None for one value."""
-    return ref.quantity.parts
-
-
 def reduce_parts(ref, v):
     """``v`` (every part of ``ref``; CasADi or numbers) as its one reported value."""
-    parts = reduction(ref)
+    parts = ref.quantity.parts            # as the verification reduces it
     size = v.numel() if isinstance(v, (ca.MX, ca.SX, ca.DM)) else np.asarray(v).size
     if size <= 1:
         return v
