@@ -20,7 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from suspopt.cli import main  # noqa: E402
+from suspopt.cli.main import main  # noqa: E402
 from suspopt.report.document import Figure, build, load  # noqa: E402
 from suspopt.report.render import render_folder  # noqa: E402
 

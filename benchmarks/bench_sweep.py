@@ -38,11 +38,11 @@ from pathlib import Path
 
 import numpy as np
 
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.study.loader import load_study
-from suspopt.study.sweep_eval import single_point
-from suspopt.study.sweep_points import make_plan
-from suspopt.study.sweep_run import run_sweep
+from suspopt.study.sweep.evaluate import single_point
+from suspopt.study.sweep.points import make_plan
+from suspopt.study.sweep.run import run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 N = 10_000
@@ -174,7 +174,7 @@ def bench_kinematics_csv(tmp: Path) -> None:
 
 def bench_goal_sweep() -> None:
     from suspopt.optimise import nlp
-    from suspopt.study.sweep_points import point_study
+    from suspopt.study.sweep.points import point_study
 
     study = load_study(ROOT / "studies" / "minicar_front_kinematics_sweep.toml")
     plan = make_plan(study)

@@ -59,7 +59,7 @@ def refused(capsys, tmp_path, text, pattern, command="run"):
     untouched. ``pattern`` None: the text is valid after all (exit 0 or 1, no error)."""
     import re
 
-    from suspopt.cli import main
+    from suspopt.cli.main import main
 
     f = tmp_path / "study.toml"
     f.write_text(text)
@@ -88,7 +88,7 @@ def example_run(tmp_path_factory):
     (exit code, results.json, the output folder)."""
     import json
 
-    from suspopt.cli import main
+    from suspopt.cli.main import main
 
     cache = {}
 

@@ -6,7 +6,7 @@ import json
 import pytest
 
 from conftest import ROOT, refused, sub
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.dynamics.motor import CATALOGUE
 from suspopt.dynamics.screw import is_standard_trapezoidal, nearest_trapezoidal
 

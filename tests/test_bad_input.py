@@ -5,7 +5,7 @@ import re
 import pytest
 
 from conftest import DATA, HP
-from suspopt.cli import main
+from suspopt.cli.main import main
 
 GOOD = (HP / "minicar_front.toml").read_text()
 

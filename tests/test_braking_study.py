@@ -8,7 +8,7 @@ import re
 import pytest
 
 from conftest import ROOT, refused, sub
-from suspopt.cli import main
+from suspopt.cli.main import main
 
 EXAMPLE = (ROOT / "studies" / "minicar_brakes.toml").read_text().replace(
     '"../hardpoints/', f'"{ROOT}/hardpoints/')

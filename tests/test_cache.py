@@ -21,7 +21,7 @@ from conftest import HP, ROOT
 
 RUN = textwrap.dedent("""
     import json, sys
-    from suspopt.cli import main
+    from suspopt.cli.main import main
     from suspopt.kinematics.compiled import compile_log
     code = main(["kinematics", sys.argv[1], "--travel", "-20:20:10", "--rack", "0:5:5",
                  "--csv", sys.argv[2], "--quiet"])

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from conftest import HP
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.kinematics.metrics import METRICS
 
 

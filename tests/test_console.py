@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 from conftest import HP
-from suspopt.cli import main
+from suspopt.cli.main import main
 
 NAME = r"Evil [/] [bold]x[/bold] $\frac$ 50% {name}"
 

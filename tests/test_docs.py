@@ -3,7 +3,7 @@
 import shutil
 
 from conftest import ROOT
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.optimise.quantities import registry
 from suspopt.study.schema import StudyFile
 

@@ -1,4 +1,4 @@
-"""Hostile input files, through the shared reader (suspopt.inputs) and the command.
+"""Hostile input files, through the shared reader (suspopt.input_files) and the command.
 
 Every case: exit code 2, one stderr line naming the file, the key and the reason, no
 traceback, and the folder exactly as it was (inputs byte-identical, nothing written).
@@ -13,9 +13,9 @@ import sys
 import pytest
 
 from conftest import HP
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.errors import InputError
-from suspopt.inputs import MAX_BYTES, load_toml, read_text
+from suspopt.input_files import MAX_BYTES, load_toml, read_text
 
 GOOD = (HP / "minicar_front.toml").read_text()
 # the minicar's points as an [import] table: the TOML keeps [suspension] and [wheel]

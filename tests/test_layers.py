@@ -1,4 +1,5 @@
-"""The import direction of DESIGN.md holds (import-linter layers contract in pyproject)."""
+"""The import direction holds (import-linter layers contracts in pyproject) and no module
+imports in a circle, lazy imports inside functions included."""
 
 import os
 import shutil
@@ -19,7 +20,7 @@ def lint(root: Path):
 def test_data_flows_one_way():
     out = lint(ROOT)
     assert out.returncode == 0, out.stdout + out.stderr
-    assert "1 kept, 0 broken" in out.stdout
+    assert "2 kept, 0 broken" in out.stdout
 
 
 def test_an_upward_import_breaks_the_contract(tmp_path):

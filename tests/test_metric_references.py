@@ -483,7 +483,7 @@ def test_solver_refuses_non_finite_and_extreme_inputs(minicar, args, key):
 def test_design_on_a_dead_point_is_refused(capsys, tmp_path):
     # lower ball joint straight below the lower arm's pivot axis: the arm is vertical,
     # at its dead point, so the design position fixes no assembly branch
-    from suspopt.cli import main
+    from suspopt.cli.main import main
     from suspopt.errors import InputError
     from suspopt.geometry import save_hardpoints
     from geometries import parallel_equal_arms

@@ -268,7 +268,7 @@ def sweep(**kw):
 
 
 def test_a_grid_runs_the_first_parameter_slowest_and_a_list_side_by_side():
-    from suspopt.study.sweep_points import _points
+    from suspopt.study.sweep.points import _points
     params = [dict(path="a", values=[1.0, 2.0]), dict(path="b", range=[0.0, 1.0], steps=3)]
     pts = _points(sweep(parameters=params), "s.toml")
     assert pts.tolist() == [[1, 0], [1, 0.5], [1, 1], [2, 0], [2, 0.5], [2, 1]]
@@ -280,7 +280,7 @@ def test_a_grid_runs_the_first_parameter_slowest_and_a_list_side_by_side():
 def test_a_latin_hypercube_puts_one_sample_in_each_stratum():
     """LHS of 8 samples over [10, 20] x [-1, 1]: per parameter, each of the 8 equal
     slices of its range holds exactly one sample; the seed fixes the points."""
-    from suspopt.study.sweep_points import _points
+    from suspopt.study.sweep.points import _points
     sw = sweep(method="lhs", samples=8, seed=3, parameters=[
         dict(path="a", range=[10.0, 20.0]), dict(path="b", range=[-1.0, 1.0])])
     pts = _points(sw, "s")
@@ -294,7 +294,7 @@ def test_a_latin_hypercube_puts_one_sample_in_each_stratum():
 
 
 def test_a_grid_of_more_than_a_million_points_is_refused_a_million_is_not():
-    from suspopt.study.sweep_points import _points
+    from suspopt.study.sweep.points import _points
     big = [dict(path="a", range=[0.0, 1.0], steps=1001), dict(path="b", range=[0.0, 1.0],
                                                               steps=1000)]
     with pytest.raises(InputError) as e:
@@ -307,7 +307,7 @@ def test_a_grid_of_more_than_a_million_points_is_refused_a_million_is_not():
 
 
 def test_cli_params_parse_and_refuse_with_one_line():
-    from suspopt.study.sweep_points import parse_cli_param
+    from suspopt.study.sweep.points import parse_cli_param
     p = parse_cli_param("axle.front.loaded_radius_mm=250:270:5")
     assert (p.path, list(p.range), p.steps, p.values) == \
         ("axle.front.loaded_radius_mm", [250.0, 270.0], 5, None)
@@ -331,7 +331,7 @@ def test_cli_params_parse_and_refuse_with_one_line():
 
 
 def test_command_line_overrides_replace_the_files_sweep(minicar):
-    from suspopt.study.sweep_points import make_plan
+    from suspopt.study.sweep.points import make_plan
     base = sweep(parameters=[dict(path="axle.front.loaded_radius_mm", range=[250.0, 270.0],
                                   steps=3)])
     plan = make_plan(minicar, base)
@@ -354,7 +354,7 @@ def test_travel_and_digest(minicar):
     ignores the file's path and the batching, not the seed or a point."""
     import dataclasses
 
-    from suspopt.study.sweep_points import make_plan
+    from suspopt.study.sweep.points import make_plan
     plan = make_plan(minicar, sweep())
     assert plan.travel().shape == (0,) and plan.curves == ()
     curved = make_plan(minicar, sweep(travel_mm=[-30.0, 30.0], stations=7))
@@ -374,7 +374,7 @@ def test_default_columns_are_the_studys_quantities_less_the_time_domain_ones():
     unladen design state, braking, ride rates) and the weighted RMS; not the ride
     frequencies (analysis outputs); the kinematics-only minicar has no braking column."""
     from suspopt.study.loader import load_study
-    from suspopt.study.sweep_points import make_plan
+    from suspopt.study.sweep.points import make_plan
     fv = load_study(STUDIES / "full_vehicle.toml")
     cols = make_plan(fv, sweep(parameters=[dict(path="vehicle.wheelbase_mm",
                                                 values=[2500.0])])).quantities
@@ -387,7 +387,7 @@ def test_default_columns_are_the_studys_quantities_less_the_time_domain_ones():
 
 
 def test_explicit_columns_and_curves_are_checked(minicar):
-    from suspopt.study.sweep_points import make_plan
+    from suspopt.study.sweep.points import make_plan
     cols = make_plan(minicar, sweep(quantities=["front.kpi_deg", "front.rc_height_mm"]))
     assert cols.quantities == ("front.kpi_deg", "front.rc_height_mm")
     assert all(not c.startswith("braking.") for c in make_plan(minicar, sweep()).quantities)
@@ -416,7 +416,7 @@ def test_explicit_columns_and_curves_are_checked(minicar):
 
 def test_a_time_domain_output_is_no_sweep_column():
     from suspopt.study.loader import load_study
-    from suspopt.study.sweep_points import make_plan
+    from suspopt.study.sweep.points import make_plan
     fv = load_study(STUDIES / "full_vehicle.toml")
     with pytest.raises(InputError) as e:
         make_plan(fv, sweep(parameters=[dict(path="vehicle.wheelbase_mm", values=[2500.0])],
@@ -427,7 +427,7 @@ def test_a_time_domain_output_is_no_sweep_column():
 
 
 def test_a_point_study_keeps_units_and_descriptions_and_drops_the_alternatives(minicar):
-    from suspopt.study.sweep_points import point_study
+    from suspopt.study.sweep.points import point_study
     s = point_study(minicar, ("axle.front.loaded_radius_mm",), [255.0])
     new, old = s.inputs.get("axle.front.loaded_radius_mm"), \
         minicar.inputs.get("axle.front.loaded_radius_mm")
@@ -588,7 +588,7 @@ def test_needs_and_cases_follow_the_given_inputs():
 
 
 def test_a_plans_refusals_name_the_file_and_the_key(minicar):
-    from suspopt.study.sweep_points import goal_target, make_plan, point_study
+    from suspopt.study.sweep.points import goal_target, make_plan, point_study
     # the first target's goal can be swept (index 0 is a target, not "none found")
     g = "targets.front.camber_gain_deg_per_mm.equal"
     assert goal_target(minicar, g) == (0, "equal")
@@ -637,7 +637,7 @@ def test_a_plans_refusals_name_the_file_and_the_key(minicar):
 def test_a_point_of_a_study_with_alternatives_is_one_study():
     """A sweep point is the study at those values: not its [[choose]] alternatives."""
     from suspopt.study.loader import load_study
-    from suspopt.study.sweep_points import point_study
+    from suspopt.study.sweep.points import point_study
     s = load_study(STUDIES / "height_adjuster.toml")
     assert len(s.choices) > 1
     p = point_study(s, ("axle.front.hardpoints.lca_front.x",), [1.0])
@@ -647,7 +647,7 @@ def test_a_point_of_a_study_with_alternatives_is_one_study():
 def test_a_column_missing_its_inputs_lists_them(minicar):
     import re
 
-    from suspopt.study.sweep_points import make_plan
+    from suspopt.study.sweep.points import make_plan
     with pytest.raises(InputError) as e:
         make_plan(minicar, sweep(quantities=["braking.distance_m"]))
     assert re.fullmatch(r"'braking\.distance_m' needs [\w.*]+(, [\w.*]+)+", e.value.reason)

@@ -19,7 +19,7 @@ import pytest
 
 from conftest import HP, snapshot
 from suspopt.atomic import TEMP_PREFIX, OutputError, OutputSet, Terminated
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.errors import InputError
 
 GOOD = HP / "minicar_front.toml"
@@ -295,7 +295,7 @@ def test_keyboard_interrupt_while_writing_leaves_nothing(work):
 SIGTERM_CHILD = textwrap.dedent("""
     import sys, time
     import matplotlib.figure
-    from suspopt.cli import main
+    from suspopt.cli.main import main
 
     def savefig(self, f, **kw):        # half a plot written, then stuck until SIGTERM
         f.write(b"\\x89PNG partial")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import HP, all_hardpoint_files
-from suspopt.cli import MAX_POSITIONS, _join_negative_ranges, main, parse_range
+from suspopt.cli.main import MAX_POSITIONS, _join_negative_ranges, main, parse_range
 from suspopt.errors import InputError
 from suspopt.geometry import load_hardpoints, save_hardpoints
 from suspopt.kinematics.plausibility import RANGES, design_warnings, suspicious

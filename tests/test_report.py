@@ -14,7 +14,7 @@ import pytest
 from pypdf import PdfReader
 
 from conftest import ROOT
-from suspopt.cli import main
+from suspopt.cli.main import main
 
 STUDIES = sorted(p.name for p in (ROOT / "studies").glob("*.toml"))
 TITLES = {"summary": "Summary", "variables": "Decision variables", "targets": "Targets",

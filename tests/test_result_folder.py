@@ -16,7 +16,7 @@ import pytest
 from pypdf import PdfReader
 
 from conftest import HP, ROOT, snapshot
-from suspopt.cli import main
+from suspopt.cli.main import main
 
 TINY = ('[study]\nname = "tiny"\nmode = "analyse"\n[axle.front]\nhardpoints = "{hp}"\n'
         '[[targets]]\nquantity = "front.kpi_deg"\nmax = 25.0\n')

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, refused
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.dynamics import his, roll, springs
 from suspopt.dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
 from suspopt.geometry import load_hardpoints

@@ -6,7 +6,7 @@ import re
 import pytest
 
 from conftest import ROOT, append, refused, sub
-from suspopt.cli import main
+from suspopt.cli.main import main
 
 GOOD = (ROOT / "studies" / "minicar_front_kinematics.toml").read_text().replace(
     '"../hardpoints/', f'"{ROOT}/hardpoints/')

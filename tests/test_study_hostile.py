@@ -10,7 +10,7 @@ from types import SimpleNamespace
 import pytest
 
 from conftest import append, refused, sub
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.errors import InputError
 from suspopt.study.limits import target_names
 from test_study_bad_input import GOOD

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, refused, sub
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.dynamics.corner_loads import corner_forces
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.solver import CornerSolver

@@ -17,13 +17,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.study.loader import load_study
 from suspopt.study.schema import Sweep
-from suspopt.study.sweep_eval import Analyser, single_point
-from suspopt.study.sweep_points import make_plan, point_study
-from suspopt.study.sweep_run import run_sweep
-from suspopt.study.sweep_store import Store, load, load_curves
+from suspopt.study.sweep.evaluate import Analyser, single_point
+from suspopt.study.sweep.points import make_plan, point_study
+from suspopt.study.sweep.run import run_sweep
+from suspopt.study.sweep.store import Store, load, load_curves
 
 ROOT = Path(__file__).resolve().parents[1]
 HP = ROOT / "hardpoints"
@@ -213,7 +213,7 @@ def test_sigkill_then_resume_keeps_every_point_once(tmp_path):
     f = study_file(tmp_path, KILL_SWEEP)
     out = tmp_path / "killed"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-c", "import sys; from suspopt.cli import main; "
+    proc = subprocess.Popen([sys.executable, "-c", "import sys; from suspopt.cli.main import main; "
                              "sys.exit(main(sys.argv[1:]))", "sweep", str(f), "--out",
                              str(out), "--workers", "1", "--batch", "3", "--quiet",
                              "--no-plots"], env=env, stdout=subprocess.DEVNULL,
@@ -282,7 +282,7 @@ def test_batches_in_one_process_run_one_at_a_time(monkeypatch):
     same time: the evaluator's build and run are both inside the process's lock."""
     import threading
 
-    from suspopt.study import sweep_run
+    from suspopt.study.sweep import run as sweep_run
     inside, most = [0], [0]
     guard = threading.Lock()
 
@@ -420,7 +420,7 @@ def test_plots_and_index(tmp_path):
 
 
 def test_pareto_mask_against_brute_force():
-    from suspopt.study.sweep_plots import pareto_mask
+    from suspopt.study.sweep.plots import pareto_mask
     rng = np.random.default_rng(3)
     a, b = rng.normal(size=300), rng.normal(size=300)
     brute = np.array([not np.any((a <= a[k]) & (b <= b[k]) & ((a < a[k]) | (b < b[k])))

@@ -17,16 +17,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.errors import InputError
 from suspopt.geometry import load_hardpoints
-from suspopt.study import sweep_run, sweep_store
+from suspopt.study.sweep import run as sweep_run, store as sweep_store
 from suspopt.study.loader import load_study
 from suspopt.study.schema import Sweep, SweepParameter
-from suspopt.study.sweep_eval import single_point
-from suspopt.study.sweep_points import make_plan
-from suspopt.study.sweep_run import SweepStopped, run_sweep
-from suspopt.study.sweep_store import Store
+from suspopt.study.sweep.evaluate import single_point
+from suspopt.study.sweep.points import make_plan
+from suspopt.study.sweep.run import SweepStopped, run_sweep
+from suspopt.study.sweep.store import Store
 
 ROOT = Path(__file__).resolve().parents[1]
 HP = ROOT / "hardpoints"
@@ -422,7 +422,7 @@ def test_a_killed_sweeps_workers_exit_and_release_its_output(tmp_path, sig):
     f, args = _small(tmp_path, n=3000, workers=2, batch=1)
     out = tmp_path / "o"
     args += ["--out", str(out)]
-    proc = subprocess.Popen([sys.executable, "-c", "import sys; from suspopt.cli import main;"
+    proc = subprocess.Popen([sys.executable, "-c", "import sys; from suspopt.cli.main import main;"
                              " sys.exit(main(sys.argv[1:]))"] + args,
                             env=dict(os.environ, PYTHONPATH=str(ROOT)),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import DATA, HP, ROOT
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.solver import CornerSolver
 from test_suspension_types import camber_toe, rodrigues_np

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from suspopt.cli import main
+from suspopt.cli.main import main
 from suspopt.optimise.problem import TargetSpec
 from suspopt.optimise.quantities import Quantity, QuantityRef, resolve
 from suspopt.study.verify import _verify_target
@@ -143,8 +143,8 @@ def test_predicted_quantities_are_the_sweeps_condensed_values():
     from suspopt.study.loader import load_study
     from suspopt.study.runner import evaluate
     from suspopt.study.schema import Sweep
-    from suspopt.study.sweep_eval import Analyser
-    from suspopt.study.sweep_points import make_plan
+    from suspopt.study.sweep.evaluate import Analyser
+    from suspopt.study.sweep.points import make_plan
 
     study = load_study(STUDIES / "minicar_rates_sweep.toml")
     r = evaluate(study)
@@ -242,7 +242,7 @@ def compromise(tmp_path_factory):
 
 
 def test_a_missed_curve_is_a_compromise_with_what_limits_it(compromise):
-    from suspopt.cli_study import _missed
+    from suspopt.cli.study import _missed
     from suspopt.report.render import HTML, render
     from suspopt.study.loader import load_study
     from suspopt.study.runner import evaluate, report_data

@@ -14,7 +14,7 @@ import numpy as np
 from pydantic import Field, field_validator
 
 from ..errors import InputError
-from ..schema import Strict, parse_model
+from ..validation import Strict, parse_model
 from . import names as N
 from .layouts import LAYOUTS, PointLayout, unknown_type_message
 

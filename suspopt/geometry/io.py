@@ -26,7 +26,7 @@ import tomli_w
 
 from ..atomic import write_text
 from ..errors import InputError
-from ..inputs import load_toml, read_text
+from ..input_files import load_toml, read_text
 from . import names as N
 from .hardpoints import HardpointSet
 
@@ -69,7 +69,7 @@ def save_hardpoints(hp: HardpointSet, path: str | os.PathLike, frame: str | None
 def read_points_csv(path: str | os.PathLike, *, file: str | None = None,
                     key: str | None = None) -> dict[str, np.ndarray]:
     """Read a ``name,x,y,z`` table (header optional, ``#`` comments allowed); ``file``
-    and ``key`` say where its name was given (see :func:`suspopt.inputs.read_text`)."""
+    and ``key`` say where its name was given (see :func:`suspopt.input_files.read_text`)."""
     text = read_text(path, file=file, key=key)
     file = str(path)
     try:

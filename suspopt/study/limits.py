@@ -13,7 +13,7 @@ A value a chassis engineer could write passes; one that would overflow the scale
   tolerance is at least :data:`MIN_TOLERANCE` times it;
 - a variable's bounds (and those its ties move to) lie where its input is accepted: a
   hardpoint coordinate within 100 m of the origin, a field's own range and plausible range
-  (:data:`suspopt.schema.PLAUSIBLE`), else within :data:`MAX_MAGNITUDE` times the unit's
+  (:data:`suspopt.validation.PLAUSIBLE`), else within :data:`MAX_MAGNITUDE` times the unit's
   scale;
 - a target makes at most :data:`MAX_NLP_STATIONS` NLP stations and
   :data:`MAX_VERIFY_STATIONS` verification stations from ``[solver]`` spacings;
@@ -34,7 +34,7 @@ from pydantic import BaseModel
 from ..errors import InputError
 from ..geometry.hardpoints import MAX_COORDINATE_MM
 from ..optimise.quantities import UNIT_SCALE
-from ..schema import PLAUSIBLE
+from ..validation import PLAUSIBLE
 from .schema import StudyFile
 
 MAX_MAGNITUDE = 1e6       # x the unit's nominal scale: mm 10 km, deg 1e6, N 1e8 N

@@ -21,14 +21,14 @@ import numpy as np
 from ..dynamics.adjuster import PARAMETERS
 from ..errors import InputError, KinematicsError
 from ..geometry import HardpointSet, load_hardpoints
-from ..inputs import load_toml, read_text
+from ..input_files import load_toml, read_text
 from ..kinematics.model import AXES
 from ..kinematics.solver import CornerSolver
 from ..kinematics.reasons import never_defined
 from ..optimise.inputs import Input, InputSet, point_path
 from ..optimise.problem import AxleModel, Derived, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
-from ..schema import parse_model
+from ..validation import parse_model
 from . import limits
 from .schema import MAX_TRAVEL_MM, NOT_YET, READ_ONLY, Choices, StudyFile
 

@@ -20,7 +20,7 @@ from pydantic_core import PydanticUndefined
 from ..geometry.layouts import LAYOUTS
 from ..geometry.names import ADAMS
 from ..optimise.quantities import registry
-from ..schema import PLAUSIBLE
+from ..validation import PLAUSIBLE
 from .schema import StudyFile
 
 PAGES = {"study-file.md": "study_file_reference", "quantities.md": "quantity_reference",

@@ -1,7 +1,7 @@
 """The study file (DESIGN.md, "Study files"): one pydantic model per table.
 
 Unknown keys are refused with a "did you mean" hint, strings are never read as numbers
-and physical values outside their plausible range are refused (:mod:`suspopt.schema`).
+and physical values outside their plausible range are refused (:mod:`suspopt.validation`).
 Tables whose models have not arrived yet (``[ride]``, ``[sweep]`` ...) are
 refused by name rather than silently ignored.
 """
@@ -16,7 +16,7 @@ from typing import Annotated, Literal
 from pydantic import Field, ValidationError, field_validator, model_validator
 
 from ..dynamics.motor import CATALOGUE
-from ..schema import MAX_LABEL, Label, Strict, validation_error
+from ..validation import MAX_LABEL, Label, Strict, validation_error
 
 MAX_ALTERNATIVES = 1000         # [[choose]]: the product of the values' counts
 MAX_TRAVEL_MM = 500.0            # the widest wheel travel a target may ask for, ±mm

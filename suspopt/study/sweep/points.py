@@ -19,11 +19,11 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
-from ..optimise.quantities import names as quantity_names
-from ..optimise.quantities import resolve
-from .loader import Study
-from .schema import Sweep, SweepParameter
+from ...errors import InputError
+from ...optimise.quantities import names as quantity_names
+from ...optimise.quantities import resolve
+from ..loader import Study
+from ..schema import Sweep, SweepParameter
 
 GOAL_FIELDS = ("equal", "min", "max")
 DEFAULT_CURVES = ("camber_deg", "toe_deg", "rc_height_mm")
@@ -224,7 +224,7 @@ def _quantities(study: Study, problem, sw: Sweep, file) -> list[str]:
 
 
 def _curves(problem, sw: Sweep, file) -> list[str]:
-    from ..kinematics.metrics import METRICS
+    from ...kinematics.metrics import METRICS
     if sw.travel_mm is None:
         if sw.curves:
             raise InputError("curves need travel_mm = [a, b]", file=file, key="sweep.curves")
@@ -244,7 +244,7 @@ def point_study(study: Study, plan_paths, values) -> Study:
     ``suspopt run`` would read for that point."""
     import dataclasses
 
-    from ..optimise.inputs import Input, InputSet
+    from ...optimise.inputs import Input, InputSet
     over = dict(zip(plan_paths, (float(v) for v in values)))
     spec = study.spec
     goals = {p: goal_target(study, p) for p in over if p.startswith("targets.")}

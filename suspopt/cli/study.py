@@ -7,11 +7,11 @@ import math
 import sys
 from pathlib import Path
 
-from .console import console, literal
+from ..console import console, literal
 
 
 def _load(path):
-    from .study.loader import load_study
+    from ..study.loader import load_study
 
     study = load_study(path)
     for note in study.notes:
@@ -23,14 +23,14 @@ def cmd_check(args) -> int:
     study = _load(args.study)
     problem = study.problem()
     if study.spec.sweep is not None:           # its paths, columns and points too
-        from .study.sweep_points import make_plan
+        from ..study.sweep.points import make_plan
         make_plan(study)
     if args.inputs:
         for i in study.inputs:
             print(f"{i.path}\t{_g(i.value)}\t{i.unit}\t{i.description}")
         return 0
     if args.quantities:
-        from .optimise.quantities import names, resolve
+        from ..optimise.quantities import names, resolve
         given = {i.path: i.value for i in study.inputs}
         for name in names(tuple(problem.axles), given, problem.states):
             q = resolve(name, tuple(problem.axles), problem.states).quantity
@@ -46,9 +46,9 @@ def cmd_check(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from .study.runner import evaluate, output_set, write
+    from ..study.runner import evaluate, output_set, write
 
-    from .errors import InputError
+    from ..errors import InputError
 
     if args.out is not None and not args.out.strip():
         raise InputError("empty folder name (leave --out out for reports/<study name>)",
@@ -65,7 +65,7 @@ def cmd_run(args) -> int:
                 status.update(f"IPOPT iteration {k}: objective {f:.6g}, "
                               f"infeasibility {viol:.3g}")
             result = evaluate(study, progress=progress)
-    from .report.render import render
+    from ..report.render import render
     write(result, outs, files, render=render)
     for line in result.warnings:                   # suspicious, not wrong: exit unchanged
         print(f"suspopt: warning: {line}", file=sys.stderr)
@@ -100,12 +100,12 @@ def _missed(t) -> str:
 
 def cmd_report(args) -> int:
     """Rebuild report.html / report.pdf from a result folder, without solving."""
-    from .atomic import OutputSet
-    from .errors import InputError
-    from .report.render import HTML, PDF, render
+    from ..atomic import OutputSet
+    from ..errors import InputError
+    from ..report.render import HTML, PDF, render
 
-    from .atomic import recover
-    from .report.document import load
+    from ..atomic import recover
+    from ..report.document import load
 
     folder = Path(args.result_dir)
     if folder.is_dir():
@@ -141,7 +141,7 @@ def cmd_report(args) -> int:
 
 
 def cmd_schema(args) -> int:
-    from .study.schema import StudyFile
+    from ..study.schema import StudyFile
 
     doc = StudyFile.model_json_schema()
     doc["$schema"] = "https://json-schema.org/draft/2020-12/schema"

@@ -31,19 +31,19 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..errors import InputError, KinematicsError
-from ..geometry import names as N
-from ..kinematics.batched import evaluate
-from ..kinematics.compiled import compiled
-from ..kinematics.solver import SINGULAR_COND, TOL_MM, CornerSolver, _compiled_parts
-from ..kinematics.metrics import METRICS
-from ..optimise.nlp import solve
-from ..optimise.problem import DesignVariable, Problem
-from ..optimise.quantities import resolve
-from ..optimise.stations import POSE_SCALE, SENS_SCALE, NlpContext
-from ..kinematics.model import SENSITIVITIES
-from .loader import Study
-from .sweep_points import Plan, goal_target, point_study
+from ...errors import InputError, KinematicsError
+from ...geometry import names as N
+from ...kinematics.batched import evaluate
+from ...kinematics.compiled import compiled
+from ...kinematics.solver import SINGULAR_COND, TOL_MM, CornerSolver, _compiled_parts
+from ...kinematics.metrics import METRICS
+from ...optimise.nlp import solve
+from ...optimise.problem import DesignVariable, Problem
+from ...optimise.quantities import resolve
+from ...optimise.stations import POSE_SCALE, SENS_SCALE, NlpContext
+from ...kinematics.model import SENSITIVITIES
+from ..loader import Study
+from .points import Plan, goal_target, point_study
 
 HEAVY_NODES = 150       # MX nodes above which a quantity stays an MX graph: the full-car
                         # spectral ride model (300-400 nodes, millions of SX operations)
@@ -371,7 +371,7 @@ def single_point(study: Study, plan: Plan, values) -> tuple[dict, dict]:
     continuation solver on its corners and each quantity evaluated numerically -- what a
     loop over points would do (the reference the batched sweep must reproduce, and the
     benchmark's baseline). Returns ({quantity: value}, {curve: values over travel})."""
-    from ..optimise.numeric import NumericContext
+    from ...optimise.numeric import NumericContext
     pst = analysis_study(point_study(study, plan.paths, values))
     problem = pst.problem()
     vals = problem.values()

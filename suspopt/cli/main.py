@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .errors import InputError, SuspoptError
+from .. import __version__
+from ..errors import InputError, SuspoptError
 
 MAX_POSITIONS = 1_000_000
 MIN_STEP = 1e-6          # mm or deg
@@ -58,13 +58,13 @@ def parse_range(text: str, key: str) -> np.ndarray:
 
 
 def cmd_kinematics(args) -> int:
-    from .atomic import OutputSet
-    from .errors import KinematicsError
-    from .geometry import load_hardpoints
-    from .kinematics.axle import Axle
-    from .kinematics.plausibility import design_warnings
-    from .kinematics.types import suspension_type
-    from .tables import csv_bytes
+    from ..atomic import OutputSet
+    from ..errors import KinematicsError
+    from ..geometry import load_hardpoints
+    from ..kinematics.axle import Axle
+    from ..kinematics.plausibility import design_warnings
+    from ..kinematics.types import suspension_type
+    from ..tables import csv_bytes
 
     travel = parse_range(args.travel, "travel_mm") if args.travel is not None else None
     rack = parse_range(args.rack, "rack_mm") if args.rack is not None else None
@@ -105,7 +105,7 @@ def cmd_kinematics(args) -> int:
         if args.json:
             tx.write_text(args.json, json.dumps(result.to_json(), indent=2) + "\n")
         if args.plot:
-            from .report.kinematics_plot import plot_sheet
+            from ..report.kinematics_plot import plot_sheet
             plot_sheet(df, args.plot, tx=tx,
                        title=f"{hp.suspension.name} — {hp.suspension.side} corner")
     if not args.quiet:
@@ -117,8 +117,8 @@ def _print_tables(result) -> None:
     from rich import box
     from rich.table import Table
 
-    from .console import console, literal
-    from .kinematics.metrics import METRICS
+    from ..console import console, literal
+    from ..kinematics.metrics import METRICS
 
     hp, design, df, reasons = result.hardpoints, result.design, result.table, result.undefined
     con = console()
@@ -162,9 +162,9 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("--plot", metavar="FILE", help="write the plot sheet (.png/.pdf/.svg)")
     k.add_argument("--quiet", action="store_true", help="print nothing on success")
     k.set_defaults(func=cmd_kinematics)
-    from .cli_study import add_parsers
+    from .study import add_parsers
     add_parsers(sub)
-    from .cli_sweep import add_parsers as add_sweep
+    from .sweep import add_parsers as add_sweep
     add_sweep(sub)
     d = sub.add_parser("docs", help="regenerate the generated reference pages in docs/",
                        description="Write docs/reference/ (study file, quantities, "
@@ -182,7 +182,7 @@ def command_reference() -> str:
     import argparse
     import os
 
-    from .study.reference import GENERATED
+    from ..study.reference import GENERATED
 
     saved = os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = "90"               # the same wrapping on every terminal
@@ -203,7 +203,7 @@ def command_reference() -> str:
 
 
 def cmd_docs(args) -> int:
-    from .study.reference import stale_references, write_references
+    from ..study.reference import stale_references, write_references
 
     folder = Path(args.out)
     extra = {"command.md": command_reference()}
@@ -249,8 +249,8 @@ def _join_negative_ranges(argv: list[str]) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .atomic import Terminated
-    from .console import setup_streams, silence_stdout
+    from ..atomic import Terminated
+    from ..console import setup_streams, silence_stdout
 
     setup_streams()                          # LANG=C / ascii pipes: "?" rather than a crash
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -275,6 +275,3 @@ def main(argv: list[str] | None = None) -> int:
         print("suspopt: interrupted", file=sys.stderr)
         return 130
 
-
-if __name__ == "__main__":
-    sys.exit(main())

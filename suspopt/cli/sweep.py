@@ -6,14 +6,14 @@ import math
 import sys
 from pathlib import Path
 
-from .console import console, literal
-from .errors import InputError
+from ..console import console, literal
+from ..errors import InputError
 
 
 def cmd_sweep(args) -> int:
-    from .study.sweep_points import make_plan, parse_cli_param
-    from .study.sweep_run import run_sweep
-    from .study.loader import load_study
+    from ..study.sweep.points import make_plan, parse_cli_param
+    from ..study.sweep.run import run_sweep
+    from ..study.loader import load_study
 
     study = load_study(args.study)
     for note in study.notes:
@@ -68,7 +68,7 @@ def _summary(con, outcome, plan) -> None:
     from rich import box
     from rich.table import Table
 
-    from .study.sweep_plots import main_quantities
+    from ..study.sweep.plots import main_quantities
     df = outcome.frame
     ok = df[df["status"] == "ok"]
     t = Table(title=f"sweep: {outcome.total} points ({outcome.computed} computed now, "

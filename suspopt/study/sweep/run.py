@@ -37,13 +37,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atomic import OutputSet
-from ..errors import InputError
-from ..inputs import read_text
-from .loader import Study, load_study
-from .sweep_eval import evaluator, output_names
-from .sweep_points import Plan
-from .sweep_store import STORE, Store, StoreError, check_path
+from ...atomic import OutputSet
+from ...errors import InputError
+from ...input_files import read_text
+from ..loader import Study, load_study
+from .evaluate import evaluator, output_names
+from .points import Plan
+from .store import STORE, Store, StoreError, check_path
 
 CSV, CURVES_CSV, PARQUET, PLOTS_JSON = ("sweep.csv", "sweep_curves.csv", "sweep.parquet",
                                         "plots.json")
@@ -520,8 +520,8 @@ def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, p
     import io
     import json
 
-    from .sweep_plots import make_plots
-    from ..tables import csv_text
+    from .plots import make_plots
+    from ...tables import csv_text
     df = outcome.frame
     with outs.transaction() as tx:
         tx.write_text(files[CSV], csv_text(df.drop(columns=["elapsed_s"])))
