@@ -4,7 +4,7 @@
 
 Runs each study of ``studies/`` (``suspopt run``; with ``--sweeps`` also ``suspopt
 sweep`` on the sweep studies) once with the code at ``BASE_REV`` (checked out into a
-temporary git worktree; its outputs kept under ``.same-results/<sha>/`` so a second
+temporary git worktree; its outputs kept in the git folder, ``same-results/<sha>/``, so a second
 comparison against the same base reuses them) and once with the working tree, then
 compares the two ``results.json`` (and ``sweep.csv``) field by field. What may differ:
 timings, the version, the output paths. Numbers agree within ``--rtol`` (default 1e-6:
@@ -100,7 +100,9 @@ def main(argv: list[str] | None = None) -> int:
 
     sha = subprocess.run(["git", "rev-parse", args.base], cwd=ROOT, check=True,
                          capture_output=True, text=True).stdout.strip()
-    base_out = ROOT / ".same-results" / sha
+    common = subprocess.run(["git", "rev-parse", "--git-common-dir"], cwd=ROOT, check=True,
+                            capture_output=True, text=True).stdout.strip()
+    base_out = (ROOT / common).resolve() / "same-results" / sha   # shared by worktrees
     jobs = _studies(args.studies, args.sweeps)
     problems: list[str] = []
     with tempfile.TemporaryDirectory() as tmp:
