@@ -282,7 +282,7 @@ def test_batches_in_one_process_run_one_at_a_time(monkeypatch):
     same time: the evaluator's build and run are both inside the process's lock."""
     import threading
 
-    from suspopt.study.sweep import run as sweep_run
+    from suspopt.study.sweep import workers
     inside, most = [0], [0]
     guard = threading.Lock()
 
@@ -299,8 +299,8 @@ def test_batches_in_one_process_run_one_at_a_time(monkeypatch):
             busy()
             return ids
 
-    monkeypatch.setattr(sweep_run, "_evaluator", lambda spec: busy() or Fake())
-    threads = [threading.Thread(target=sweep_run.run_batch, args=({}, [k], [[0.0]]))
+    monkeypatch.setattr(workers, "_evaluator", lambda spec: busy() or Fake())
+    threads = [threading.Thread(target=workers.run_batch, args=({}, [k], [[0.0]]))
                for k in range(4)]
     for t in threads:
         t.start()

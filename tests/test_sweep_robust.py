@@ -20,7 +20,7 @@ import pytest
 from suspopt.cli.main import main
 from suspopt.errors import InputError
 from suspopt.geometry import load_hardpoints
-from suspopt.study.sweep import run as sweep_run, store as sweep_store
+from suspopt.study.sweep import executors, store as sweep_store, workers
 from suspopt.study.loader import load_study
 from suspopt.study.schema import Sweep, SweepParameter
 from suspopt.study.sweep.evaluate import single_point
@@ -175,12 +175,12 @@ def test_a_worker_refuses_inputs_changed_after_the_start(tmp_path):
     f = _copy_example(tmp_path)
     study = load_study(f)
     plan = _plan(study, "axle.front.spring_rate_N_per_mm", [20.0, 30.0])
-    spec = sweep_run.worker_spec(plan, study)
+    spec = workers.worker_spec(plan, study)
     hp = tmp_path / "hardpoints" / "minicar_front.toml"
     hp.write_text(hp.read_text().replace("88.7]", "90.7]", 1))
-    sweep_run._EVALUATORS.clear()
+    workers._EVALUATORS.clear()
     with pytest.raises(InputError, match="minicar_front.toml.*changed"):
-        sweep_run.run_batch(spec, [0, 1], plan.points)
+        workers.run_batch(spec, [0, 1], plan.points)
 
 
 # -- item 12: the store ----------------------------------------------------------------------
@@ -302,7 +302,7 @@ def test_resume_fills_exactly_the_gaps(tmp_path, whole_run):
 
 # -- item 12: Dask and local workers ---------------------------------------------------------
 def test_an_unreachable_dask_address_writes_nothing(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(sweep_run, "DASK_CONNECT_S", 1.0)
+    monkeypatch.setattr(executors, "DASK_CONNECT_S", 1.0)
     f, args = _small(tmp_path)
     out = tmp_path / "o"
     assert main(args + ["--out", str(out), "--dask", "tcp://127.0.0.1:9"]) == 2
@@ -325,7 +325,7 @@ def test_a_dask_cluster_without_workers_stops_with_one_line(tmp_path, monkeypatc
                                                              whole_run):
     """Every worker gone (here: none at all) while points wait: one line after
     DASK_IDLE_S saying how many points are committed, and --resume completes it."""
-    monkeypatch.setattr(sweep_run, "DASK_IDLE_S", 1.0)
+    monkeypatch.setattr(executors, "DASK_IDLE_S", 1.0)
     f, args = _small(tmp_path)
     out = tmp_path / "o"
     with _cluster(0) as cluster:
@@ -368,17 +368,17 @@ def test_a_lost_dask_scheduler_stops_with_one_line(tmp_path):
 
 def _dying_batch(spec, ids, X):
     """The task in a worker that dies (as if killed) on the batch holding point 16. (In
-    the spawned worker this module is imported afresh: sweep_run.run_batch is the real
+    the spawned worker this module is imported afresh: workers.run_batch is the real
     task there.)"""
     if 16 in ids:
         os._exit(9)
-    return sweep_run.run_batch(spec, ids, X)
+    return workers.run_batch(spec, ids, X)
 
 
 def test_a_dead_local_worker_stops_with_one_line(tmp_path, monkeypatch, capsys,
                                                  whole_run):
-    real = sweep_run.run_batch
-    monkeypatch.setattr(sweep_run, "run_batch", _dying_batch)
+    real = executors.run_batch
+    monkeypatch.setattr(executors, "run_batch", _dying_batch)
     f, args = _small(tmp_path, workers=2)
     out = tmp_path / "o"
     assert main(args + ["--out", str(out)]) == 2
@@ -388,7 +388,7 @@ def test_a_dead_local_worker_stops_with_one_line(tmp_path, monkeypatch, capsys,
     kept = store.count()
     store.close()
     assert f"{kept} of {N_SMALL} points" in err[0]
-    monkeypatch.setattr(sweep_run, "run_batch", real)
+    monkeypatch.setattr(executors, "run_batch", real)
     assert main(args + ["--out", str(out), "--resume"]) == 0
     _same_as_whole(out, whole_run)
 
