@@ -43,9 +43,10 @@ def _studies(names: list[str] | None, sweeps: bool) -> list[tuple[str, Path]]:
 
 def _run(tree: Path, verb: str, study: Path, out: Path) -> None:
     env = dict(os.environ, PYTHONPATH=str(tree))
-    cmd = [sys.executable, "-c", 
-           # the command's entry, before and after it became the package suspopt.cli
-           "import sys, suspopt.cli as c; m = c.main; sys.exit(getattr(m, 'main', m)())",
+    # the command's entry, before and after it became the package suspopt.cli
+    entry = ("import sys\ntry:\n    from suspopt.cli.main import main\n"
+             "except ImportError:\n    from suspopt.cli import main\nsys.exit(main())")
+    cmd = [sys.executable, "-c", entry,
            verb, str(study), "--out", str(out), "--quiet"]
     if verb == "run":
         cmd.insert(-1, "--force")
