@@ -7,6 +7,7 @@ import pytest
 from scipy.optimize import fsolve
 
 from geometries import planar_sla, side_view_planar
+from suspopt.kinematics.axle import Axle
 from suspopt.kinematics.solver import CornerSolver
 
 IC_X, IC_Z = -2000.0, 300.0        # side-view instant centre of side_view_planar (front)
@@ -82,7 +83,7 @@ def _fourbar_side(hp, travel):
 @pytest.mark.parametrize("phi_deg", [-3.0, 1.5, 4.0])
 def test_axle_roll_centre_in_roll_against_2d_fourbars(phi_deg):
     hp = planar_sla()
-    df = CornerSolver(hp).sweep(0.0, 0.0, phi_deg).table
+    df = Axle(hp).sweep(0.0, 0.0, phi_deg).table
     phi = math.radians(phi_deg)
     half = 770.0
     # left corner droops by half*tan(phi) for + roll; the right one (its mirror) bumps

@@ -74,8 +74,8 @@ def test_right_corner_is_the_mirror_of_the_left(name):
     left = solver(name)
     right = CornerSolver(left.hp.mirrored())
     travel, rack = np.linspace(-50, 50, 11), np.array([-20.0, 0.0, 20.0])
-    dl = left.sweep(travel, rack, 0.0).table
-    dr = right.sweep(travel, -rack, 0.0).table
+    dl = Axle(left).sweep(travel, rack, 0.0).table
+    dr = Axle(right).sweep(travel, -rack, 0.0).table
     # odd under mirroring: rack, yaw angle, and the roll derivative (+roll on the right
     # corner is -roll on the left one)
     odd = ("rack_mm", "road_wheel_angle_deg", "roll_camber_coeff", "contact_point_y_mm",
@@ -92,7 +92,7 @@ def test_right_corner_is_the_mirror_of_the_left(name):
 def test_parallel_equal_arms_closed_form():
     s = CornerSolver(parallel_equal_arms())
     z = np.linspace(-60, 60, 13)
-    df = s.sweep(z).table
+    df = Axle(s).sweep(z).table
     np.testing.assert_allclose(df["camber_deg"], 0.0, atol=1e-9)
     np.testing.assert_allclose(df["toe_deg"], 0.0, atol=1e-9)
     # parallelogram: track follows the 400 mm arm's circle
@@ -125,7 +125,7 @@ def test_planar_sla_instant_centre_closed_form():
     # d(half track)/dz = (z_ic - z_cp) / (y_wc - y_ic)
     assert d["camber_gain_deg_per_mm"] == pytest.approx(-np.degrees(1 / (770 - ic[0])), rel=1e-10)
     h = 1e-3
-    df = CornerSolver(hp).sweep(np.array([-h, h])).table
+    df = Axle(hp).sweep(np.array([-h, h])).table
     dtrack = (df["half_track_mm"][1] - df["half_track_mm"][0]) / (2 * h)
     assert dtrack == pytest.approx((ic[1] - cp[1]) / (770 - ic[0]), rel=1e-6)
 
@@ -152,7 +152,7 @@ def test_planar_macpherson_instant_centre_closed_form():
 def test_exact_derivatives_match_central_differences(name, z0):
     s = solver(name)
     h = 1e-3
-    df = s.sweep(np.array([z0 - h, z0, z0 + h])).table
+    df = Axle(s).sweep(np.array([z0 - h, z0, z0 + h])).table
     fd = lambda col: (df[col][2] - df[col][0]) / (2 * h)  # noqa: E731
     mid = df.iloc[1]
     assert mid["camber_gain_deg_per_mm"] == pytest.approx(fd("camber_deg"), rel=1e-6, abs=1e-9)
@@ -188,11 +188,11 @@ def _to_knuckle_frame(hp, q, X):
 def test_roll_camber_and_steer_gain_match_central_differences():
     s = solver("minicar_front.toml")
     h = 1e-4
-    df = s.sweep(0.0, 0.0, np.array([1.5 - h, 1.5, 1.5 + h])).table
+    df = Axle(s).sweep(0.0, 0.0, np.array([1.5 - h, 1.5, 1.5 + h])).table
     assert df["roll_camber_coeff"][1] == pytest.approx(
         (df["camber_deg"][2] - df["camber_deg"][0]) / (2 * h), rel=1e-6)
     h = 1e-3
-    df = s.sweep(10.0, np.array([20 - h, 20, 20 + h])).table
+    df = Axle(s).sweep(10.0, np.array([20 - h, 20, 20 + h])).table
     assert df["steer_gain_deg_per_mm"][1] == pytest.approx(
         (df["road_wheel_angle_deg"][2] - df["road_wheel_angle_deg"][0]) / (2 * h), rel=1e-6)
 
@@ -210,7 +210,7 @@ def test_seed001_front_design_position(minicar):
     assert abs(d["caster_deg"] - 3.79) > 0.3
     # 3.79 deg is reached only about 22 mm into bump, beyond the laden static deflection
     z = np.arange(0.0, 40.0, 0.5)
-    at = np.interp(3.79, CornerSolver(minicar).sweep(z).table["caster_deg"], z)
+    at = np.interp(3.79, Axle(minicar).sweep(z).table["caster_deg"], z)
     assert 20.0 < at < 24.0
     # closed form of the static steering axis (5L -> 5U) on the ground plane z = -384.51
     lo, up = np.array([-2957.1, 603.4, -172.9]), np.array([-2972.7, 543.2, 88.7])
@@ -220,7 +220,7 @@ def test_seed001_front_design_position(minicar):
 
 
 def test_seed001_front_over_the_stroke(minicar):
-    df = CornerSolver(minicar).sweep(np.arange(-50, 60.01, 2.5)).table
+    df = Axle(minicar).sweep(np.arange(-50, 60.01, 2.5)).table
     # "toe always positive and below 1 deg": the points dip to -0.0023 deg between 0 and
     # +8 mm of bump (bump steer -0.0012 deg/mm at design), invisible on the thesis' plots
     assert (df["toe_deg"] > -0.01).all() and (df["toe_deg"] < 1.0).all()
@@ -237,7 +237,7 @@ def test_seed001_front_over_the_stroke(minicar):
 def test_seed001_steering(minicar):
     # case 10: C-factor 53 mm/rev, steering wheel +-320 deg
     rack = 320 / 360 * 53
-    df = CornerSolver(minicar).sweep(0.0, np.array([-rack, rack])).table
+    df = Axle(minicar).sweep(0.0, np.array([-rack, rack])).table
     assert df["turning_circle_m"].min() == pytest.approx(11.0, abs=0.5)
     assert df["ackermann_pct"].min() == pytest.approx(90.0, abs=5.0)
     # rack to the right (-y) turns the wheels left: the left wheel is then inner
@@ -250,13 +250,13 @@ def test_seed001_steering(minicar):
 def test_seed001_outer_wheel_camber_in_roll(minicar):
     # "a camber of 1.5 deg of the external wheel is obtained at a 2 deg roll" (body
     # relative): roll -2 deg puts the left corner outside, in bump by 650 tan(2 deg)
-    df = CornerSolver(minicar).sweep(0.0, 0.0, -2.0).table
+    df = Axle(minicar).sweep(0.0, 0.0, -2.0).table
     body_camber = df["camber_deg"][0] + (-2.0)            # ground -> body frame
     assert df["wheel_travel_mm"][0] == pytest.approx(650 * math.tan(math.radians(2)), rel=1e-12)
     assert abs(body_camber) == pytest.approx(1.5, abs=0.2)
     # the same body travel in heave gives the same body camber (to 1e-5 deg: with toe,
     # rolling the spin axis about x does not subtract exactly phi from its inclination)
-    heave = CornerSolver(minicar).sweep(df["wheel_travel_mm"].to_numpy()).table
+    heave = Axle(minicar).sweep(df["wheel_travel_mm"].to_numpy()).table
     assert body_camber == pytest.approx(heave["camber_deg"][0], abs=1e-5)
 
 
@@ -375,7 +375,7 @@ def test_other_assembly_branch_is_detected_and_refused(minicar):
     _, ok, resid = s._newton(q_alt + 1e-6, z_alt, 0.0, z_alt, 0.0)
     assert resid < 1e-9 and not ok
     # while the sweep from the design position stays on the design branch
-    df = s.sweep(np.array([z_alt])).table
+    df = Axle(s).sweep(np.array([z_alt])).table
     assert abs(df["toe_deg"][0]) < 1.0 and abs(np.degrees(theta2)) > 20
 
 
@@ -397,7 +397,7 @@ def test_spring_and_damper_carriers_match_central_differences(minicar, body):
     s = CornerSolver(hp)
     h = 1e-3
     z = np.array([30 - h, 30, 30 + h])
-    df = s.sweep(z).table
+    df = Axle(s).sweep(z).table
     for what in ("spring", "damper"):
         fd = (df[f"{what}_length_mm"][2] - df[f"{what}_length_mm"][0]) / (2 * h)
         assert df[f"{what}_mr"][1] == pytest.approx(-fd, rel=1e-7)
@@ -437,7 +437,7 @@ def test_tierod_arm_angle_closed_form(minicar):
     s = CornerSolver(minicar)
     assert s.design()["tierod_arm_angle_deg"] == pytest.approx(expected, abs=1e-9)
     # seed 001 design rule: between 20 and 160 deg over the steering range
-    df = s.sweep(0.0, np.linspace(-47.1, 47.1, 9)).table
+    df = Axle(s).sweep(0.0, np.linspace(-47.1, 47.1, 9)).table
     assert df["tierod_arm_angle_deg"].between(20, 160).all()
 
 

@@ -17,7 +17,8 @@ from conftest import HP, cayley_np, knuckle_np
 from geometries import planar_macpherson, planar_sla, side_view_planar
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.metrics import METRICS
-from suspopt.kinematics.solver import TOL_MM, CornerSolver
+from suspopt.kinematics.continuation import TOL_MM
+from suspopt.kinematics.solver import CornerSolver
 
 EZ = np.array([0.0, 0.0, 1.0])
 FILES = ["minicar_front.toml", "sedan_macpherson_front.toml",
@@ -415,7 +416,7 @@ def test_fast_path_rejects_a_path_on_another_branch(minicar):
     q_alt, z_alt = _other_tierod_branch(minicar)
     U = np.vstack([z_alt + np.array([0.5, 1.0, 1.5]), np.zeros(3)])
     # the fast path from there converges (tiny residual) but on the other branch: refused
-    acc = s._fast["accumulator"](3)
+    acc = s.model.batched.accumulator(3)
     _, Y = acc(np.concatenate([q_alt, [z_alt, 0.0]]), U, ca.repmat(ca.DM(s.p), 1, 3))
     Y = np.array(Y)
     assert Y[6].max() < TOL_MM                          # a genuine closure ...

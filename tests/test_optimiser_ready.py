@@ -7,6 +7,7 @@ import pytest
 
 from suspopt.geometry import load_hardpoints, save_hardpoints
 from suspopt.kinematics.model import model_for
+from suspopt.kinematics.axle import Axle
 from suspopt.kinematics.solver import CornerSolver
 
 STATIONS = (-40.0, -20.0, 20.0, 40.0)          # travel stations with closure constraints
@@ -78,9 +79,9 @@ def test_ipopt_moves_hardpoints_to_kinematic_targets(minicar, tmp_path):
     assert d["rc_height_mm"] == pytest.approx(75.0, abs=1e-6)
     assert abs(d["bump_steer_deg_per_mm"]) <= 0.002 + 1e-9
     h = 1e-3
-    fd = s.sweep(np.array([-h, h])).table
+    fd = Axle(s).sweep(np.array([-h, h])).table
     assert (fd["camber_deg"][1] - fd["camber_deg"][0]) / (2 * h) == pytest.approx(-0.050, abs=1e-6)
     assert abs((fd["toe_deg"][1] - fd["toe_deg"][0]) / (2 * h)) <= 0.002 + 1e-6
     # the closure stations: the continuation sweep respects the toe band there
-    df = s.sweep(np.array(STATIONS)).table
+    df = Axle(s).sweep(np.array(STATIONS)).table
     assert (df["toe_deg"].abs() <= TOE_BAND + 1e-7).all()

@@ -11,6 +11,7 @@ import pytest
 from conftest import ROOT, knuckle_np
 from suspopt.cli import main
 from suspopt.geometry import load_hardpoints
+from suspopt.kinematics.axle import Axle
 from suspopt.kinematics.solver import CornerSolver
 
 STUDIES = ROOT / "studies"
@@ -90,7 +91,7 @@ def test_example_study_meets_its_targets_and_verification_confirms(runs, name):
             continue
         a, b = t["over_travel_mm"]
         z = np.linspace(a, b, 161)
-        col = CornerSolver(hp).sweep(z).table[t["quantity"].split(".", 1)[1]]
+        col = Axle(hp).sweep(z).table[t["quantity"].split(".", 1)[1]]
         assert col.min() >= t["min"] - 1e-3 and col.max() <= t["max"] + 1e-3, t
 
 
@@ -271,12 +272,12 @@ def test_curve_target_least_squares(tmp_path):
     # the RMS error over 1 mm stations, recomputed here from the written file
     hp = load_hardpoints(tmp_path / "out" / doc["hardpoint_files"]["front"])
     z = np.arange(-40.0, 40.01, 1.0)
-    toe = CornerSolver(hp).sweep(z).table["toe_deg"].to_numpy()
+    toe = Axle(hp).sweep(z).table["toe_deg"].to_numpy()
     rms = float(np.sqrt(np.mean((toe - 0.0015 * z) ** 2)))
     assert t["verified"] == pytest.approx(rms, abs=1e-9)
     assert rms <= 0.01
     base = CornerSolver(load_hardpoints(ROOT / "hardpoints" / "minicar_front.toml"))
-    before = base.sweep(z).table["toe_deg"].to_numpy()
+    before = Axle(base).sweep(z).table["toe_deg"].to_numpy()
     assert rms < 0.5 * np.sqrt(np.mean((before - 0.0015 * z) ** 2))   # it did fit
 
 
@@ -468,7 +469,7 @@ max = 120.0
     hp = load_hardpoints(tmp_path / "out" / doc["hardpoint_files"]["front"])
     z = np.linspace(-20.0, 20.0, 81)
     def worst(h):
-        return CornerSolver(h).sweep(z).table["rc_height_mm"].min()
+        return Axle(h).sweep(z).table["rc_height_mm"].min()
     best = worst(hp)
     assert best == pytest.approx(t["verified"], abs=0.05)
     base = worst(load_hardpoints(ROOT / "hardpoints" / "sedan_macpherson_front.toml"))

@@ -139,7 +139,7 @@ def test_arm_lengths_held_in_bump_and_roll(hp):
 def test_transverse_trailing_arm_keeps_camber_and_toe_and_follows_body_roll():
     hp = trailing_arm()
     s = CornerSolver(hp)
-    df = s.sweep(np.linspace(-80, 80, 17)).table
+    df = Axle(s).sweep(np.linspace(-80, 80, 17)).table
     assert np.abs(df["camber_deg"]).max() < 1e-9          # no camber change in bump
     assert np.abs(df["toe_deg"]).max() < 1e-9             # nor toe
     assert abs(s.design()["camber_gain_deg_per_mm"]) < 1e-12
@@ -147,10 +147,10 @@ def test_transverse_trailing_arm_keeps_camber_and_toe_and_follows_body_roll():
     # camber to the ground equals the body roll (seed 003): the left wheel leans with
     # the body, top inboard as the left side rises
     roll = np.linspace(-6, 6, 13)
-    df = s.sweep(0.0, 0.0, roll).table
+    df = Axle(s).sweep(0.0, 0.0, roll).table
     np.testing.assert_allclose(df["camber_deg"], -roll, atol=1e-9)
     assert s.design()["roll_camber_coeff"] == pytest.approx(-1.0, abs=1e-12)
-    right = CornerSolver(hp.mirrored()).sweep(0.0, 0.0, roll).table
+    right = Axle(hp.mirrored()).sweep(0.0, 0.0, roll).table
     np.testing.assert_allclose(right["camber_deg"], roll, atol=1e-9)
     # the roll centre of a trailing arm is on the ground, by both constructions
     assert abs(s.design()["rc_height_mm"]) < 1e-9
@@ -177,7 +177,7 @@ def _about_axis(hp, a, b, z):
 def test_semi_trailing_arm_camber_and_toe_against_rotation_about_its_axis(hp):
     s = CornerSolver(hp)
     travel = np.linspace(-80, 80, 17)
-    df = s.sweep(travel).table
+    df = Axle(s).sweep(travel).table
     a0 = hp["spindle"] - hp["wheel_center"]
     a0 = a0 / np.linalg.norm(a0)
     for z, cam, toe in zip(travel, df["camber_deg"], df["toe_deg"]):
@@ -225,7 +225,7 @@ def test_five_link_placed_as_a_double_wishbone_reproduces_its_curves():
 def test_twist_beam_symmetric_travel_keeps_camber_and_toe():
     hp = twist_beam()
     s = CornerSolver(hp)
-    df = s.sweep(np.linspace(-80, 80, 17)).table
+    df = Axle(s).sweep(np.linspace(-80, 80, 17)).table
     assert np.abs(df["camber_deg"]).max() < 1e-9
     assert np.abs(df["toe_deg"]).max() < 1e-9
     # the arm turns about the bushing line: the wheel centre stays on its circle in the
@@ -260,7 +260,7 @@ def test_twist_beam_opposite_rotation_camber_against_the_rigid_beam_closed_form(
     h0 = d0["half_track_mm"]
     heave, rt = 0.5 * (z1 + z2), 0.5 * (z1 - z2)
     phi = math.atan(-rt / h0)
-    df = s.sweep(heave, 0.0, math.degrees(phi)).table
+    df = Axle(s).sweep(heave, 0.0, math.degrees(phi)).table
     a0 = hp["spindle"] - hp["wheel_center"]
     a0 = a0 / np.linalg.norm(a0)
     cam, toe = camber_toe(roll_x(phi) @ (R1 @ a0))   # to the ground: the body rolled
@@ -315,7 +315,7 @@ def test_twist_beam_real_roll_is_the_twist_to_second_order():
         z = -h0 * math.tan(phi)
         th = brentq(lambda t: _twist_rotation(hp, t)[1] - z, -0.5, 0.5, xtol=1e-15)
         cam = camber_toe(roll_x(phi) @ _twist_rotation(hp, th)[0] @ a0)[0]
-        got = s.sweep(0.0, 0.0, phi_deg).table["camber_deg"].iloc[0]
+        got = Axle(s).sweep(0.0, 0.0, phi_deg).table["camber_deg"].iloc[0]
         assert got == pytest.approx(cam, abs=0.01)
 
 
@@ -341,7 +341,7 @@ def test_semi_trailing_roll_centre_two_constructions_agree():
     # it to where the axis pierces its front-view plane: the kinematic (velocity) and
     # geometric (pole) roll centres coincide when the CP is below the wheel centre
     hp = trailing_arm((330, 260, 290), (410, 507, 270), "semi_trailing_arm")
-    df = CornerSolver(hp).sweep(np.linspace(-60, 60, 7)).table
+    df = Axle(hp).sweep(np.linspace(-60, 60, 7)).table
     assert df["rc_height_mm"].iloc[3] == pytest.approx(df["rc_height_geometric_mm"].iloc[3],
                                                        abs=1e-9)
     assert 50 < df["rc_height_mm"].iloc[3] < 300

@@ -11,6 +11,7 @@ import pytest
 from conftest import DATA, HP, ROOT
 from suspopt.cli import main
 from suspopt.geometry import load_hardpoints
+from suspopt.kinematics.axle import Axle
 from suspopt.kinematics.solver import CornerSolver
 from test_suspension_types import camber_toe, rodrigues_np
 
@@ -57,7 +58,7 @@ def test_new_type_study_runs_end_to_end(kind, tmp_path, capsys):
         assert gain == pytest.approx(-0.025, abs=1e-3)
     else:
         # camber gain by central differences of re-solved poses (not the exact derivative)
-        df = CornerSolver(hp).sweep(np.array([-0.5, 0.5])).table
+        df = Axle(hp).sweep(np.array([-0.5, 0.5])).table
         gain = (df["camber_deg"].iloc[1] - df["camber_deg"].iloc[0]) / 1.0
         assert gain == pytest.approx(-0.035, abs=1e-3)
         assert d["rc_height_mm"] == pytest.approx(90.0, abs=3.0)

@@ -37,7 +37,7 @@ from __future__ import annotations
 import casadi as ca
 
 from ..kinematics.metrics import contact_point
-from ..kinematics.templates import EY, unit
+from ..kinematics.primitives import EY, unit
 
 #: moment rows are divided by this lever (mm) so that both halves of the system are in N
 MOMENT_SCALE_MM = 1000.0

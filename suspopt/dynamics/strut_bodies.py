@@ -36,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
+from ..geometry.layouts import MACPHERSON
 
 #: the unknowns, in the order of the linear system, with their sizes
 UNKNOWNS = (("lca_front_pivot", 3), ("lca_rear_pivot", 3), ("ball_joint", 3),
@@ -149,7 +150,7 @@ def corner_state(solver) -> dict:
     """The fixed points and vehicle data of a solved corner (numpy), checked: a missing
     wheelbase or CG height is an :class:`InputError` naming it."""
     m = solver.model
-    if m.kind != "macpherson":
+    if m.type.layout is not MACPHERSON:
         raise InputError("the strut loads need a MacPherson corner", file=solver.hp.file,
                          key="suspension.type")
     P, V = m.layout.unpack(np.asarray(solver.p, float).ravel())

@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from ..geometry.layouts import MACPHERSON
 from ..kinematics.batched import evaluate
 from ..kinematics.compiled import compiled
 from ..kinematics.metrics import design_values
@@ -63,7 +64,7 @@ def strut_function(model, outputs=tuple(OUTPUTS), mirror: bool = False) -> ca.Fu
     g, vehicle mass kg, static front share, unsprung corner mass kg), then
     :data:`ROD_INPUTS` (mm, mm, -) if a rod output is asked for. ``mirror``: the load
     case's lateral acceleration is applied reversed (the turn the other way)."""
-    if model.kind != "macpherson":
+    if model.type.layout is not MACPHERSON:
         raise InputError("the strut balance needs a MacPherson corner",
                          key="suspension.type")
     rod = any(o in ROD_OUTPUTS for o in outputs)
@@ -132,7 +133,7 @@ def checked_inputs(hp, cases: dict, vehicle: dict, rod: dict | None = None):
     non-finite value (the hardpoint set's CG height or wheelbase, a vehicle or rod entry,
     a case's acceleration) is an :class:`InputError` naming it, never NaN loads.
     Returns ``(case rows, vehicle row, rod row)``."""
-    if hp.type != "macpherson":
+    if hp.layout is not MACPHERSON:
         raise InputError(f"the strut loads need a MacPherson corner (this is a {hp.type})",
                          file=hp.file, key="suspension.type")
     for k in ("cg_height_mm", "wheelbase_mm"):

@@ -5,8 +5,8 @@ from .hardpoints import HardpointSet, SpringInfo, SuspensionInfo, VehicleInfo, W
 from .io import (load_hardpoints, read_points_csv, rename_points, save_hardpoints,
                  write_points_csv)
 from .layouts import LAYOUTS, PointLayout
-from .names import ADAMS, REQUIRED
+from .names import ADAMS
 
 __all__ = ["FRAMES", "from_iso", "to_iso", "HardpointSet", "SpringInfo", "SuspensionInfo",
            "VehicleInfo", "WheelInfo", "load_hardpoints", "read_points_csv", "rename_points",
-           "save_hardpoints", "write_points_csv", "ADAMS", "REQUIRED", "LAYOUTS", "PointLayout"]
+           "save_hardpoints", "write_points_csv", "ADAMS", "LAYOUTS", "PointLayout"]

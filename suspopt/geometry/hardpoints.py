@@ -7,16 +7,15 @@ Points are held in ISO 8855 (x forward, y left, z up), mm, whatever frame the fi
 from __future__ import annotations
 
 import difflib
-import math
 from typing import Literal
 
 import numpy as np
 from pydantic import Field, field_validator
 
 from ..errors import InputError
-from ..schema import Strict, parse_model
+from ..schema import Strict
 from . import names as N
-from .layouts import LAYOUTS, PointLayout, unknown_type_message
+from .layouts import COINCIDENT_MM, LAYOUTS, PointLayout, unknown_type_message
 
 MAX_COORDINATE_MM = 100_000.0    # 100 m: beyond, a digit or the unit is wrong
 
@@ -72,8 +71,9 @@ class VehicleInfo(Strict):
 class HardpointSet:
     """One corner's hardpoints (ISO 8855, mm) with its metadata.
 
-    Build with :func:`suspopt.geometry.io.load_hardpoints` or :meth:`from_dict`; the
-    constructor validates everything and raises :class:`InputError` on bad data.
+    Read one with :func:`suspopt.geometry.io.load_hardpoints` (files and their parsed
+    structure are :mod:`.io`'s); the constructor validates everything and raises
+    :class:`InputError` on bad data.
     """
 
     def __init__(self, suspension: SuspensionInfo, wheel: WheelInfo,
@@ -85,6 +85,8 @@ class HardpointSet:
         self.vehicle = vehicle or VehicleInfo()
         self.file: str | None = None        # where it was read from, for error messages
         self.imported: str | None = None    # the CSV an [import] table pulled in
+        #: its type's point layout (the name resolved once, here)
+        self.layout: PointLayout = LAYOUTS[suspension.type]
         self.points = {k: np.asarray(v, dtype=float).copy() for k, v in points.items()}
         for v in self.points.values():
             v.flags.writeable = False
@@ -94,11 +96,6 @@ class HardpointSet:
     @property
     def type(self) -> str:
         return self.suspension.type
-
-    @property
-    def layout(self) -> PointLayout:
-        """The point layout of its suspension type."""
-        return LAYOUTS[self.type]
 
     @property
     def spring_carrier(self) -> str:
@@ -121,8 +118,8 @@ class HardpointSet:
 
     def point_names(self) -> tuple[str, ...]:
         """The kinematically used points, required then optional present, in order."""
-        opt = tuple(n for n in N.OPTIONAL[self.type] if n in self.points)
-        return N.REQUIRED[self.type] + opt
+        opt = tuple(n for n in self.layout.optional if n in self.points)
+        return self.layout.required + opt
 
     def replace(self, points: dict[str, np.ndarray] | None = None, **meta) -> "HardpointSet":
         """A copy with some points (ISO 8855 mm) and/or metadata tables replaced."""
@@ -146,115 +143,44 @@ class HardpointSet:
         return (f"HardpointSet({self.suspension.name!r}, {self.type}, "
                 f"{self.suspension.side}, {len(self.points)} points)")
 
-    # -- construction from plain data -------------------------------------------------
-    @classmethod
-    def from_dict(cls, data: dict, *, file: str | None = None) -> "HardpointSet":
-        """Build from the parsed TOML structure (points in the declared frame)."""
-        from .frames import to_iso
-
-        if not isinstance(data, dict):
-            raise InputError("expected a table", file=file)
-        allowed = {"suspension", "wheel", "spring", "vehicle", "hardpoints", "import"}
-        for key in data:
-            if key not in allowed:
-                raise InputError(f"unknown table (expected one of {sorted(allowed)})",
-                                 file=file, key=key)
-        for key in ("suspension", "wheel"):
-            if key not in data:
-                raise InputError("missing table", file=file, key=f"[{key}]")
-        susp = parse_model(SuspensionInfo, data["suspension"], "suspension", file)
-        wheel = parse_model(WheelInfo, data["wheel"], "wheel", file)
-        spring = parse_model(SpringInfo, data.get("spring", {}), "spring", file)
-        vehicle = parse_model(VehicleInfo, data.get("vehicle", {}), "vehicle", file)
-        raw = data.get("hardpoints", {})
-        if not isinstance(raw, dict):
-            raise InputError("must be a table of [x, y, z] points", file=file, key="hardpoints")
-        raw = {name: _parse_xyz(xyz, f"hardpoints.{name}", file) for name, xyz in raw.items()}
-        if "import" in data:
-            from .io import imported_points
-
-            raw = imported_points(data["import"], raw, susp.side, file)
-        elif not raw:
-            raise InputError("missing table", file=file, key="[hardpoints]")
-        points = {name: to_iso(xyz, susp.frame) for name, xyz in raw.items()}
-        try:
-            return cls(susp, wheel, points, spring=spring, vehicle=vehicle)
-        except InputError as err:
-            raise err.located(file=file) from None
-
-    def to_dict(self, frame: str | None = None) -> dict:
-        """The TOML structure, points in ``frame`` (default: the frame it was read in)."""
-        from .frames import from_iso
-
-        frame = frame or self.suspension.frame
-        out = {"suspension": self.suspension.model_copy(update={"frame": frame}).model_dump(),
-               "wheel": self.wheel.model_dump(exclude_none=True)}
-        for key, table in (("spring", self.spring), ("vehicle", self.vehicle)):
-            d = table.model_dump(exclude_none=True, exclude_defaults=True)
-            if d:
-                out[key] = d
-        out["hardpoints"] = {k: [round(float(c), 6) for c in from_iso(v, frame)]
-                             for k, v in self.points.items()}
-        return out
-
-
-def _parse_xyz(xyz, key, file) -> np.ndarray:
-    if not isinstance(xyz, (list, tuple)) or len(xyz) != 3:
-        raise InputError("a point must be a list [x, y, z] of three numbers (mm)",
-                         file=file, key=key)
-    for c in xyz:
-        if isinstance(c, bool) or not isinstance(c, (int, float)):
-            raise InputError(f"coordinate {c!r} is not a number", file=file, key=key)
-        # compare before any float conversion: a huge integer overflows it
-        if isinstance(c, float) and not math.isfinite(c):
-            raise InputError(f"coordinate {c} is not finite", file=file, key=key)
-        if abs(c) > MAX_COORDINATE_MM:
-            text = f"{c:.3g}" if isinstance(c, float) or abs(c) < 1e300 else \
-                f"with {len(str(abs(c)))} digits"
-            raise InputError(f"coordinate {text} is not plausible: a hardpoint lies within "
-                             f"{MAX_COORDINATE_MM / 1e3:g} m of the origin (mm expected)",
-                             file=file, key=key)
-    return np.array(xyz, dtype=float)
-
 
 def _validate_points(hp: HardpointSet) -> None:
     """Check the set is complete, finite and physically plausible."""
-    t = hp.type
+    t, lay = hp.type, hp.layout
     for name, v in hp.points.items():
         if v.shape != (3,) or not np.all(np.isfinite(v)):
             raise InputError("coordinates must be three finite numbers", key=f"hardpoints.{name}")
-    missing = [n for n in N.REQUIRED[t] if n not in hp.points]
+    missing = [n for n in lay.required if n not in hp.points]
     if missing:
-        known = set(N.REQUIRED[t]) | set(N.OPTIONAL[t])
+        known = set(lay.required) | set(lay.optional)
         extras = [n for n in hp.points if n not in known]
         hints = [f"{close[0]!r} for {m!r}?" for m in missing
                  if (close := difflib.get_close_matches(m, extras, n=1, cutoff=0.75))]
         hint = f" (a typo? {'; '.join(hints)})" if hints else ""
         raise InputError(f"missing point(s) for a {t} corner: {', '.join(missing)}{hint}",
                          key="hardpoints")
-    req = np.array([hp.points[n] for n in N.REQUIRED[t]])
+    req = np.array([hp.points[n] for n in lay.required])
     span = float(np.linalg.norm(req.max(axis=0) - req.min(axis=0)))
     if span < N.MIN_SPAN_MM:
         raise InputError(f"the points span only {span:.3g} mm: suspopt reads millimetres "
                          "(are they in metres?)", key="hardpoints")
-    for a, b in N.DISTINCT_PAIRS[t]:
+    for a, b in lay.distinct:
         if a in hp.points and b in hp.points:
             d = float(np.linalg.norm(hp.points[a] - hp.points[b]))
-            if d < N.COINCIDENT_MM:
+            if d < COINCIDENT_MM:
                 raise InputError(f"coincides with {b} (distance {d:.2g} mm): the joint "
                                  "pair must define a link or an axis", key=f"hardpoints.{a}")
     if ("damper_upper" in hp.points) != ("damper_lower" in hp.points):
         raise InputError("give both damper_upper and damper_lower, or neither",
                          key="hardpoints")
     wc = hp.points["wheel_center"]
-    for name in N.KNUCKLE[t]:
+    for name in lay.knuckle:
         d = float(np.linalg.norm(hp.points[name] - wc))
         if d > N.UPRIGHT_REACH_MM:
             raise InputError(
                 f"knuckle point is {d:.0f} mm from wheel_center, farther than a plausible "
                 f"upright ({N.UPRIGHT_REACH_MM:.0f} mm): the table is inconsistent "
                 "(points in different frames or a wrong digit?)", key=f"hardpoints.{name}")
-    lay = hp.layout
     for upper, lower, why in lay.above:
         if hp.points[upper][2] <= hp.points[lower][2]:
             raise InputError(f"must be above {lower}: {why}", key=f"hardpoints.{upper}")

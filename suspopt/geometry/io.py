@@ -27,8 +27,14 @@ import tomli_w
 from ..atomic import write_text
 from ..errors import InputError
 from ..inputs import load_toml, read_text
+from ..schema import parse_model
 from . import names as N
-from .hardpoints import HardpointSet
+from .frames import from_iso, to_iso
+from .hardpoints import (MAX_COORDINATE_MM, HardpointSet, SpringInfo, SuspensionInfo,
+                         VehicleInfo, WheelInfo)
+
+#: the tables of a hardpoint file
+TABLES = ("suspension", "wheel", "spring", "vehicle", "hardpoints", "import")
 
 
 def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
@@ -40,7 +46,7 @@ def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
         # relative to the TOML, not resolved (a symlink loop is the reader's to report)
         imp = dict(imp, csv=os.path.abspath(Path(path).parent / imp["csv"]))
         data = dict(data, **{"import": imp})
-    hp = HardpointSet.from_dict(data, file=file)
+    hp = hardpoints_from_dict(data, file=file)
     hp.file = file
     if isinstance(imp, dict) and isinstance(imp.get("csv"), str):
         hp.imported = imp["csv"]
@@ -49,14 +55,79 @@ def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
 
 def hardpoints_toml(hp: HardpointSet, frame: str | None = None) -> str:
     """The TOML text of ``hp`` (points in ``frame``, default the frame it was read in)."""
-    return tomli_w.dumps(hp.to_dict(frame))
+    return tomli_w.dumps(hardpoints_to_dict(hp, frame))
 
 
 def hardpoints_from_toml(text: str, file: str) -> HardpointSet:
     """Parse and validate hardpoint TOML text (as :func:`load_hardpoints` a file)."""
-    hp = HardpointSet.from_dict(tomllib.loads(text), file=file)
+    hp = hardpoints_from_dict(tomllib.loads(text), file=file)
     hp.file = file
     return hp
+
+
+def hardpoints_from_dict(data: dict, *, file: str | None = None) -> HardpointSet:
+    """A hardpoint set from the parsed TOML structure (points in the declared frame)."""
+    if not isinstance(data, dict):
+        raise InputError("expected a table", file=file)
+    allowed = set(TABLES)
+    for key in data:
+        if key not in allowed:
+            raise InputError(f"unknown table (expected one of {sorted(allowed)})",
+                             file=file, key=key)
+    for key in ("suspension", "wheel"):
+        if key not in data:
+            raise InputError("missing table", file=file, key=f"[{key}]")
+    susp = parse_model(SuspensionInfo, data["suspension"], "suspension", file)
+    wheel = parse_model(WheelInfo, data["wheel"], "wheel", file)
+    spring = parse_model(SpringInfo, data.get("spring", {}), "spring", file)
+    vehicle = parse_model(VehicleInfo, data.get("vehicle", {}), "vehicle", file)
+    raw = data.get("hardpoints", {})
+    if not isinstance(raw, dict):
+        raise InputError("must be a table of [x, y, z] points", file=file, key="hardpoints")
+    raw = {name: _parse_xyz(xyz, f"hardpoints.{name}", file) for name, xyz in raw.items()}
+    if "import" in data:
+        raw = imported_points(data["import"], raw, susp.side, file)
+    elif not raw:
+        raise InputError("missing table", file=file, key="[hardpoints]")
+    points = {name: to_iso(xyz, susp.frame) for name, xyz in raw.items()}
+    try:
+        return HardpointSet(susp, wheel, points, spring=spring, vehicle=vehicle)
+    except InputError as err:
+        raise err.located(file=file) from None
+
+
+def hardpoints_to_dict(hp: HardpointSet, frame: str | None = None) -> dict:
+    """The TOML structure of ``hp``, points in ``frame`` (default: the frame it was read
+    in)."""
+    frame = frame or hp.suspension.frame
+    out = {"suspension": hp.suspension.model_copy(update={"frame": frame}).model_dump(),
+           "wheel": hp.wheel.model_dump(exclude_none=True)}
+    for key, table in (("spring", hp.spring), ("vehicle", hp.vehicle)):
+        d = table.model_dump(exclude_none=True, exclude_defaults=True)
+        if d:
+            out[key] = d
+    out["hardpoints"] = {k: [round(float(c), 6) for c in from_iso(v, frame)]
+                         for k, v in hp.points.items()}
+    return out
+
+
+def _parse_xyz(xyz, key, file) -> np.ndarray:
+    if not isinstance(xyz, (list, tuple)) or len(xyz) != 3:
+        raise InputError("a point must be a list [x, y, z] of three numbers (mm)",
+                         file=file, key=key)
+    for c in xyz:
+        if isinstance(c, bool) or not isinstance(c, (int, float)):
+            raise InputError(f"coordinate {c!r} is not a number", file=file, key=key)
+        # compare before any float conversion: a huge integer overflows it
+        if isinstance(c, float) and not math.isfinite(c):
+            raise InputError(f"coordinate {c} is not finite", file=file, key=key)
+        if abs(c) > MAX_COORDINATE_MM:
+            text = f"{c:.3g}" if isinstance(c, float) or abs(c) < 1e300 else \
+                f"with {len(str(abs(c)))} digits"
+            raise InputError(f"coordinate {text} is not plausible: a hardpoint lies within "
+                             f"{MAX_COORDINATE_MM / 1e3:g} m of the origin (mm expected)",
+                             file=file, key=key)
+    return np.array(xyz, dtype=float)
 
 
 def save_hardpoints(hp: HardpointSet, path: str | os.PathLike, frame: str | None = None,
@@ -100,8 +171,6 @@ def write_points_csv(hp: HardpointSet, path: str | os.PathLike, names: str = "su
                      frame: str | None = None) -> None:
     """Write the points as a ``name,x,y,z`` table (mm, in ``frame``, default the file's),
     with suspopt names or Adams/Car names (``hpl_``/``hpr_`` by side)."""
-    from .frames import from_iso
-
     frame = frame or hp.suspension.frame
     if names == "adams":
         prefix = {"left": "hpl_", "right": "hpr_"}[hp.suspension.side]

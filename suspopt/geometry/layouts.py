@@ -2,9 +2,9 @@
 
 This is the *data* half of a suspension type (the kinematics half, closure constraints,
 steering axis and the rest, lives in :mod:`suspopt.kinematics.types`, one module per
-type, each naming its layout here). It lives in geometry because the hardpoint loader
-validates a file before any kinematics exists, and geometry must not import
-kinematics; a test checks that both registries name the same types.
+type, each holding its layout from here). It lives in geometry because the hardpoint
+loader validates a file before any kinematics exists, and geometry must not import
+kinematics; the kinematics registry refuses to load unless it names the same types.
 
 Each :class:`PointLayout` declares the required and optional points, the points rigid
 with the wheel carrier (within a plausible upright size of the wheel centre), the
@@ -197,10 +197,6 @@ TWIST_BEAM = PointLayout(
 #: every layout, by type name (the order of the error message listing them)
 LAYOUTS: dict[str, PointLayout] = {lay.name: lay for lay in (
     DOUBLE_WISHBONE, MACPHERSON, FIVE_LINK, SEMI_TRAILING_ARM, TRAILING_ARM, TWIST_BEAM)}
-
-
-def layout(name: str) -> PointLayout:
-    return LAYOUTS[name]
 
 
 def unknown_type_message(name: str) -> str:

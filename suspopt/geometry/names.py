@@ -1,18 +1,10 @@
-"""Hardpoint names: the suspopt set per suspension type, and the Adams/Car-style aliases."""
+"""Hardpoint names: the plausibility limits every layout's points are checked against,
+and the Adams/Car-style aliases. Each type's own point lists are its
+:class:`~.layouts.PointLayout`'s."""
 
-from . import layouts as _L
-
-# Per type, from the layouts (:mod:`.layouts`, the one place the point lists live).
-COMMON = _L.COMMON
-REQUIRED = {n: lay.required for n, lay in _L.LAYOUTS.items()}
-OPTIONAL = {n: lay.optional for n, lay in _L.LAYOUTS.items()}
-# Points rigidly attached to the knuckle (upright), per type: they must lie within a
-# plausible upright size of the wheel centre.
-KNUCKLE = {n: lay.knuckle for n, lay in _L.LAYOUTS.items()}
+# Points rigid with the knuckle (a layout's ``knuckle``) lie within a plausible upright
+# size of the wheel centre.
 UPRIGHT_REACH_MM = 500.0
-# Pairs of points that define an axis or a link: they must not coincide.
-DISTINCT_PAIRS = {n: lay.distinct for n, lay in _L.LAYOUTS.items()}
-COINCIDENT_MM = _L.COINCIDENT_MM
 MIN_SPAN_MM = 50.0        # a corner smaller than this was written in metres
 
 # Adams/Car template names (without the hpl_/hpr_ side prefix) -> suspopt names.

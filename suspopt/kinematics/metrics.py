@@ -18,7 +18,8 @@ import math
 
 import casadi as ca
 
-from .templates import EZ, Corner, unit
+from .primitives import EZ, unit
+from .templates import Corner
 
 DEG = 180.0 / math.pi
 OMEGA_AT_INFINITY = 1e-12      # rad/mm: knuckle rotation rate below which an IC is at infinity

@@ -29,9 +29,11 @@ import casadi as ca
 import numpy as np
 
 from ..geometry import HardpointSet
+from .continuation import BatchedCorner
 from .metrics import (METRICS, SCALAR_PARAMS, corner_metrics, roll_travel,
                       sensitivity_residuals, sensitivity_solution)
 from .templates import Corner
+from .types import SuspensionType, suspension_type
 
 NEWTON_ITERATIONS = 2     # per station after the tangent predictor, in the fast path
 CSE = {"cse": True}       # common-subexpression elimination: ~20 % fewer operations
@@ -43,7 +45,7 @@ SENSITIVITIES = ("qz", "qzz", "qr")    # dq/dz, d2q/dz2, dq/drack (see .metrics)
 class Options:
     """The structure of a corner model: what is chosen when the model is built."""
 
-    kind: str                      # a registered type (:mod:`.types`)
+    type: SuspensionType           # a registered type (:mod:`.types`)
     side_sign: float               # +1 left corner, -1 right
     point_names: tuple[str, ...]
     spring_lower_body: str = "lca"
@@ -53,7 +55,7 @@ class Options:
 
     @classmethod
     def of(cls, hp: HardpointSet) -> "Options":
-        return cls(hp.type, hp.side_sign, hp.point_names(), hp.spring_carrier, hp.suspension.axle,
+        return cls(suspension_type(hp.type), hp.side_sign, hp.point_names(), hp.spring_carrier, hp.suspension.axle,
                    hp.vehicle.brakes, hp.spring.free_length_mm is not None)
 
 
@@ -113,7 +115,7 @@ class ParamLayout:
 class KinematicModel:
     def __init__(self, options: Options):
         self.options = o = options
-        self.kind, self.side_sign = o.kind, o.side_sign
+        self.type, self.side_sign = o.type, o.side_sign
         self.point_names = o.point_names
         self.layout = ParamLayout(o.point_names)
 
@@ -122,8 +124,7 @@ class KinematicModel:
         w = ca.SX.sym("w")         # other wheel's travel - this one's (coupled types)
         p = ca.SX.sym("p", len(self.layout))
         P, V = self.layout.unpack(p)
-        corner = Corner(o.kind, P, q, rack, o.side_sign, o.spring_lower_body, w)
-        self.type = corner.type
+        corner = Corner(o.type, P, q, rack, o.side_sign, o.spring_lower_body, w)
 
         def heave(e):              # both wheels together: w = 0
             return ca.substitute(e, w, ca.SX(0))
@@ -187,6 +188,12 @@ class KinematicModel:
         out = ca.vertcat(qk, ca.norm_inf(rk), self.branch(qk, u[1], p))
         self.step = ca.Function("step", [state, u, p], [ca.vertcat(qk, u), out], CSE)
 
+    @cached_property
+    def batched(self) -> BatchedCorner:
+        """The compiled numeric functions (continuation paths, metric tables), built on
+        first use."""
+        return BatchedCorner(self)
+
     def pack(self, hp: HardpointSet) -> np.ndarray:
         """The parameter vector p of a hardpoint set."""
         return self.layout.pack(hp)
@@ -226,7 +233,7 @@ class KinematicModel:
         """Positions of the moving points (ISO 8855 mm) at pose q, by name."""
         P, _ = self.layout.unpack(p)
         o = self.options
-        return Corner(o.kind, P, q, rack, o.side_sign, o.spring_lower_body).moving_points()
+        return Corner(o.type, P, q, rack, o.side_sign, o.spring_lower_body).moving_points()
 
 
 @lru_cache(maxsize=32)

@@ -1,10 +1,11 @@
 """Continuation solver: sweeps of wheel travel, rack travel and body roll.
 
 The fast path runs a whole continuation path (tangent predictor + Newton per station)
-as one compiled ``mapaccum`` call. Every station's closure residual and assembly-branch
-signs are checked afterwards; a path that fails them is re-solved by a careful
-continuation with step halving, which either succeeds or locates the position the
-geometry cannot reach, and says so.
+as one compiled call (:mod:`.continuation`, the same one the sweeps run over batches of
+designs). Every station's closure residual and assembly-branch signs are checked
+afterwards; a path that fails them is re-solved by a careful continuation with step
+halving, which either succeeds or locates the position the geometry cannot reach, and
+says so. The full-factorial sweep with the axle metrics is :meth:`.axle.Axle.sweep`.
 """
 
 from __future__ import annotations
@@ -12,23 +13,18 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
 import pandas as pd
 
 from ..errors import InputError, KinematicsError
 from ..geometry import HardpointSet
-from .batched import BySize, evaluate
-from .compiled import compiled
+from .batched import evaluate
+from .continuation import TOL_MM
 from .metrics import METRICS
 from .model import KinematicModel, model_for
-from .types import TYPES
 
-TOL_MM = 1e-10            # closure residual accepted (link-length error, mm)
 MIN_STEP = 1e-4           # smallest continuation step (mm) before giving up
 INPUT_COLUMNS = ("travel_mm", "rack_mm", "roll_deg", "wheel_travel_mm")
-#: assembly-branch indicator names by type (from the registry)
-BRANCH_NAMES = {name: t.branch_names for name, t in TYPES.items()}
 SINGULAR_COND = 1e12      # design Jacobian condition number of a linkage that does not
                           # fix the knuckle
 
@@ -53,7 +49,7 @@ class CornerSolver:
         self.model: KinematicModel = model_for(hp)
         m = self.model
         self.p = m.pack(hp)
-        self._fast = _compiled_parts(m)
+        self._compiled = m.batched
         self._design = None
         self.branch0 = np.sign(np.array(m.branch(np.zeros(6), 0.0, self.p)).ravel())
         J0 = np.array(m.residual(np.zeros(6), 0.0, 0.0, self.p)[1])
@@ -95,7 +91,7 @@ class CornerSolver:
         if not np.any(f != 0):
             return t
         n = len(t)
-        return t + evaluate(self._fast["roll_travel"](n), np.radians(f), self.p)[0].ravel()
+        return t + evaluate(self._compiled.roll_travel(n), np.radians(f), self.p)[0].ravel()
 
     def _solve(self, t, r, f) -> Solution:
         zt = self._wheel_travel(t, f)
@@ -162,16 +158,11 @@ class CornerSolver:
         """The compiled continuation through stations U (rows travel, rack and, on a
         coupled type, w); (None, None) unless every station closes on the design
         branch."""
-        n = U.shape[1]
-        acc = self._fast["accumulator"](n)
         start = [z0, r0, w0] if self.model.type.coupled else [z0, r0]
-        _, Y = evaluate(acc, np.concatenate([q0, start]), U, self.p)
-        res = Y[6]
-        signs = np.sign(Y[7:])
-        if not np.all(np.isfinite(Y)) or res.max() > TOL_MM or \
-                np.any(signs != self.branch0[:, None]):
+        Q, worst, ok = self._compiled.paths(np.concatenate([q0, start]), U, self.p, self.branch0)
+        if not ok[0]:
             return None, None
-        return Y[:6], float(res.max())
+        return Q[:, :, 0], float(worst[0])
 
     def _careful_path(self, q0, z0, r0, U, what, w0=0.0):
         """Python continuation with step halving; raises where the geometry fails."""
@@ -276,16 +267,10 @@ class CornerSolver:
     def metrics(self, sol: Solution) -> pd.DataFrame:
         """Metric table of solved stations (DESIGN.md column names)."""
         n = sol.q.shape[1]
-        M, = evaluate(self._fast["metrics"](n), sol.q, sol.wheel_travel_mm, sol.rack_mm,
+        M, = evaluate(self._compiled.metrics(n), sol.q, sol.wheel_travel_mm, sol.rack_mm,
                       np.radians(sol.roll_deg), self.p)
         data = np.vstack([sol.travel_mm, sol.rack_mm, sol.roll_deg, sol.wheel_travel_mm, M])
         return pd.DataFrame(data.T, columns=INPUT_COLUMNS + tuple(METRICS))
-
-    def sweep(self, travel_mm=0.0, rack_mm=0.0, roll_deg=0.0):
-        """Full-factorial sweep with the axle metrics: see :meth:`.axle.Axle.sweep`."""
-        from .axle import Axle
-
-        return Axle(self).sweep(travel_mm, rack_mm, roll_deg)
 
     def design(self) -> dict[str, float]:
         """Metrics at the design position."""
@@ -296,29 +281,6 @@ class CornerSolver:
 
     def points(self, q, rack=0.0) -> dict[str, np.ndarray]:
         """Positions (ISO 8855 mm) of the moving points at pose q."""
-        out = np.array(self._fast["points"](q, rack, self.p)).reshape(-1, 3)
-        return dict(zip(self._fast["point_names"], out))
-
-
-def _compiled_parts(m: KinematicModel) -> dict:
-    """Compiled step/metrics plus helpers, built once per model (kept on the model)."""
-    if getattr(m, "_numeric_parts", None) is not None:
-        return m._numeric_parts
-
-    step = compiled(m.step)
-    metrics = compiled(m.metrics)
-    q, r = ca.SX.sym("q", 6), ca.SX.sym("r")
-    p = ca.SX.sym("p", len(m.layout))
-    moving = m.moving_points_expr(q, r, p)
-    parts = {
-        "accumulator": BySize(lambda n: step.mapaccum("path", n, [0], [0])),
-        # the parameters (the last input) shared by every station, not repeated
-        "metrics": BySize(lambda n: metrics.map("metrics", "serial", n, [4], [])),
-        "roll_travel": BySize(lambda n: m.roll_travel.map("roll_travel", "serial", n,
-                                                           [1], [])),
-        "points": ca.Function("points", [q, r, p], [ca.vertcat(*moving.values())]),
-        "point_names": tuple(moving),
-    }
-    m._numeric_parts = parts
-    return parts
+        out = np.array(self._compiled.points(q, rack, self.p)).reshape(-1, 3)
+        return dict(zip(self._compiled.point_names, out))
 

@@ -6,81 +6,28 @@ and Cayley (Gibbs) rotation parameters g, so that a knuckle point X (design posi
 moves to ``c + t + R(g) (X - c)`` with c the design wheel centre. Cayley parameters are
 rational in g (no trigonometry, smooth through zero), singular only at a half turn.
 
-Every function here takes CasADi SX (or numbers) and returns SX: the same expressions
-serve the numeric solver and, with hardpoints as decision variables, the optimiser.
+Everything here takes CasADi SX (or numbers) and returns SX: the same expressions
+serve the numeric solver and, with hardpoints as decision variables, the optimiser. The
+shared vector math is in :mod:`.primitives`.
 """
 
 from __future__ import annotations
 
 import casadi as ca
 
-EX = ca.DM([1.0, 0.0, 0.0])
-EY = ca.DM([0.0, 1.0, 0.0])
-EZ = ca.DM([0.0, 0.0, 1.0])
-
-
-def skew(v):
-    return ca.vertcat(ca.horzcat(0, -v[2], v[1]),
-                      ca.horzcat(v[2], 0, -v[0]),
-                      ca.horzcat(-v[1], v[0], 0))
-
-
-def cayley(g):
-    """Rotation matrix of Cayley parameters g (|g| = tan(angle/2))."""
-    S = skew(g)
-    return ca.DM.eye(3) + 2.0 / (1.0 + ca.dot(g, g)) * (S + S @ S)
-
-
-def unit(v):
-    return v / ca.norm_2(v)
-
-
-def rodrigues(axis, angle):
-    """Rotation by ``angle`` (rad) about the unit vector ``axis``."""
-    K = skew(axis)
-    return ca.DM.eye(3) + ca.sin(angle) * K + (1 - ca.cos(angle)) * (K @ K)
-
-
-def link(a, b, a0, b0):
-    """Length-keeping residual (mm) of a link a-b whose design ends are a0-b0.
-
-    (|a-b|^2 - L^2) / (2L) is smooth, equals the length error to first order and
-    keeps the Jacobian well scaled.
-    """
-    L2 = ca.sumsqr(a0 - b0)
-    return (ca.sumsqr(a - b) - L2) / (2.0 * ca.sqrt(L2))
-
-
-def arm_rotation(foot_a, foot_b, outer0, outer):
-    """Rotation (3x3) of an arm about its pivot axis foot_a-foot_b that carries the
-    outer joint from outer0 to outer (the outer joint is on the arm's circle)."""
-    a = unit(foot_b - foot_a)
-    r0 = outer0 - foot_a
-    r1 = outer - foot_a
-    r0p = r0 - ca.dot(r0, a) * a
-    r1p = r1 - ca.dot(r1, a) * a
-    angle = ca.atan2(ca.dot(ca.cross(r0p, r1p), a), ca.dot(r0p, r1p))
-    return rodrigues(a, angle)
-
-
-def perpendicular_pair(k):
-    """Two unit vectors spanning the plane normal to the unit vector k."""
-    e1 = unit(ca.cross(k, EX))
-    return e1, ca.cross(k, e1)
+from .primitives import EY, cayley
 
 
 class Corner:
     """Positions of every moving point of one corner, for pose q, rack travel and
     hardpoints P (a dict name -> SX 3-vector, ISO 8855, design position). What differs
-    by type is asked of the registered type (:mod:`.types`); ``w`` is the other wheel's
-    travel minus this one's (mm), which only a coupled type (twist beam) uses."""
+    by type is asked of its type ``stype`` (a :class:`~.types.SuspensionType`); ``w`` is
+    the other wheel's travel minus this one's (mm), which only a coupled type (twist
+    beam) uses."""
 
-    def __init__(self, kind: str, P: dict, q, rack, side_sign: float,
+    def __init__(self, stype, P: dict, q, rack, side_sign: float,
                  spring_lower_body: str = "lca", w=0.0):
-        from .types import suspension_type
-
-        self.kind = kind
-        self.type = suspension_type(kind)
+        self.type = stype
         self.P = P
         self.s = side_sign
         self.t = q[0:3]

@@ -21,6 +21,7 @@ import numpy as np
 from ..dynamics.adjuster import PARAMETERS
 from ..errors import InputError, KinematicsError
 from ..geometry import HardpointSet, load_hardpoints
+from ..geometry.layouts import MACPHERSON
 from ..inputs import load_toml, read_text
 from ..kinematics.model import AXES
 from ..kinematics.solver import CornerSolver
@@ -472,7 +473,7 @@ def _strut_seats(spec: StudyFile, hps: dict[str, HardpointSet], file: str
     if st is None:
         return ()
     hp = hps.get(st.axle)
-    if hp is None or hp.type != "macpherson":
+    if hp is None or hp.layout is not MACPHERSON:
         why = "the study has no such axle" if hp is None else f"it is a {hp.type} corner"
         raise InputError(f"[strut] describes the {st.axle} axle's MacPherson strut, but "
                          f"{why}", file=file, key="strut.axle")

@@ -22,9 +22,7 @@ from ..dynamics import full_car
 from ..dynamics.comfort import comfort_label
 from ..dynamics.strut_loads import both_directions, inclination_sweep
 from ..errors import KinematicsError, SuspoptError
-from ..geometry.layouts import layout
 from ..kinematics.axle import Axle
-from ..kinematics.types import suspension_type
 from ..optimise.numeric import NumericContext
 from ..optimise.quantities import resolve
 from ..optimise.quantity_sets import adjuster as q_adjuster
@@ -138,7 +136,7 @@ def _vehicle(study, problem) -> str:
 def _links(hp) -> list[list[str]]:
     """The point pairs drawn as lines: the layout's links and axes, the wheel-carrier
     points joined to the wheel centre, and the spring/damper axes."""
-    lay = layout(hp.type)
+    lay = hp.layout
     pairs = {tuple(p) for p in lay.distinct}
     pairs |= {("wheel_center", k) for k in lay.knuckle if k != "wheel_center"}
     pairs |= {("spring_upper", "spring_lower"), ("damper_upper", "damper_lower"),
@@ -153,7 +151,7 @@ def _axle(axle, hps, problem, notes) -> dict:
            "points": {d: {k: [round(float(c), 4) for c in v]
                           for k, v in hps[d][axle].points.items()} for d in DESIGNS},
            "sweeps": {}}
-    steered = suspension_type(base.type).steered
+    steered = problem.axles[axle].model.type.steered
     sweeps = {"travel": [np.linspace(-TRAVEL_MM, TRAVEL_MM, 41), 0.0, 0.0],
               "roll": [0.0, 0.0, np.linspace(-ROLL_DEG, ROLL_DEG, 17)]}
     if steered and axle == "front":       # a rear "rack" is a rear-steer actuator: not drawn

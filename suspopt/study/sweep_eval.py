@@ -33,9 +33,10 @@ import numpy as np
 
 from ..errors import InputError, KinematicsError
 from ..geometry import names as N
+from ..geometry.layouts import COINCIDENT_MM
 from ..kinematics.batched import evaluate
 from ..kinematics.compiled import compiled
-from ..kinematics.solver import SINGULAR_COND, TOL_MM, CornerSolver, _compiled_parts
+from ..kinematics.solver import SINGULAR_COND, CornerSolver
 from ..kinematics.metrics import METRICS
 from ..optimise.nlp import solve
 from ..optimise.problem import DesignVariable, Problem
@@ -282,18 +283,18 @@ class Analyser:
     def _screen(self, axle: str, P: np.ndarray) -> np.ndarray:
         hp = self.problem.axles[axle].hardpoints
         m = self.problem.axles[axle].model
-        lay, t, B = hp.layout, hp.type, P.shape[1]
+        lay, B = hp.layout, P.shape[1]
         pts = {n: P[3 * i:3 * i + 3].T for i, n in enumerate(m.point_names)}   # B x 3
         bad = ~np.all(np.isfinite(P[:3 * len(m.point_names)]), axis=0)  # (NaN: unknown
                                                                          # scalars are fine)
         dist = lambda a, b: np.linalg.norm(pts[a] - pts[b], axis=1)  # noqa: E731
-        req = np.array([pts[n] for n in N.REQUIRED[t] if n in pts])
+        req = np.array([pts[n] for n in lay.required if n in pts])
         bad |= np.linalg.norm(req.max(axis=0) - req.min(axis=0), axis=1) < N.MIN_SPAN_MM
-        for a, b in N.DISTINCT_PAIRS[t]:
+        for a, b in lay.distinct:
             if a in pts and b in pts:
-                bad |= dist(a, b) < N.COINCIDENT_MM
+                bad |= dist(a, b) < COINCIDENT_MM
         wc = pts["wheel_center"]
-        for n in N.KNUCKLE[t]:
+        for n in lay.knuckle:
             bad |= dist(n, "wheel_center") > N.UPRIGHT_REACH_MM
         for upper, lower, _ in lay.above:
             bad |= pts[upper][:, 2] <= pts[lower][:, 2]
@@ -322,29 +323,20 @@ class Analyser:
         design position (q = 0 at z = 0 by construction), and which designs failed it
         (a dead point at the design position, no closure, a branch jump, not finite)."""
         B = P.shape[1]
-        m = self.problem.axles[axle].model
-        fast = _compiled_parts(m)
+        corner = self.problem.axles[axle].model.batched
         Q = np.zeros((6, len(zs), B))
-        b0 = np.sign(evaluate(self._map(m.branch, B), np.zeros((6, B)), 0.0, P)[0])
+        b0 = corner.branch_signs(P)
         bad = np.any(b0 == 0, axis=0) | ~np.all(np.isfinite(b0), axis=0)
         if not np.any(zs != 0):
             return Q, bad
-        nu = 3 if m.type.coupled else 2
+        nu = corner.n_inputs
         for sel in (np.nonzero(zs > 0)[0], np.nonzero(zs < 0)[0][::-1]):
-            n = len(sel)
-            if n == 0:
+            if len(sel) == 0:
                 continue
-            key = ("path", axle, n, B)
-            if key not in self._maps:
-                self._maps[key] = fast["accumulator"](n).map(B)
-            U = np.zeros((nu, n * B))
-            U[0] = np.tile(zs[sel], B)
-            _, Y = evaluate(self._maps[key], np.zeros((6 + nu, B)), U, np.repeat(P, n, axis=1))
-            Y = Y.reshape(-1, B, n)
-            Q[:, sel, :] = Y[:6].transpose(0, 2, 1)
-            signs = np.sign(Y[7:])
-            bad |= ~np.all(np.isfinite(Y), axis=(0, 2)) | (Y[6].max(axis=1) > TOL_MM) | \
-                np.any(signs != b0[:, :, None], axis=(0, 2))
+            U = np.zeros((nu, len(sel)))
+            U[0] = zs[sel]
+            Q[:, sel, :], _, ok = corner.paths(np.zeros((6 + nu, B)), U, P, b0)
+            bad |= ~ok
         return Q, bad
 
 

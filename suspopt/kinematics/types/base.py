@@ -11,8 +11,8 @@ from abc import ABC, abstractmethod
 
 import casadi as ca
 
-from ...geometry.layouts import LAYOUTS, PointLayout
-from ..templates import EZ, link, unit
+from ...geometry.layouts import PointLayout
+from ..primitives import EZ, link, unit
 
 #: metrics of the steering axis (NaN on a type without one)
 STEERING_AXIS_METRICS = ("caster_deg", "kpi_deg", "scrub_radius_mm", "mechanical_trail_mm",
@@ -23,16 +23,21 @@ STEERING_METRICS = ("steer_gain_deg_per_mm", "steering_ratio", "tierod_arm_angle
 
 
 class SuspensionType(ABC):
-    """Base of the registered types: the kinematics of one layout of points."""
+    """Base of the registered types: the kinematics of one layout of points. A type
+    holds its layout (:attr:`layout`, the data half in :mod:`suspopt.geometry.layouts`)
+    and is named after it."""
 
-    name: str = ""
+    layout: PointLayout
     branch_names: tuple[str, ...] = ()
     steered: bool = True       # a tie rod whose inner end the rack moves
     coupled: bool = False      # the closure involves the other corner's travel (``C.w``)
 
     @property
-    def layout(self) -> PointLayout:
-        return LAYOUTS[self.name]
+    def name(self) -> str:
+        return self.layout.name
+
+    def __repr__(self) -> str:               # stable: a model's options are digested
+        return f"<suspension type {self.name}>"
 
     @property
     def never(self) -> dict[str, str]:

@@ -3,7 +3,8 @@ outer ball joint, and a tie rod. Steering axis lca_outer -> uca_outer."""
 
 from __future__ import annotations
 
-from ..templates import arm_rotation, link
+from ...geometry.layouts import DOUBLE_WISHBONE
+from ..primitives import arm_rotation, link
 from .base import SuspensionType, arm_side, plane_line, tie_rod_closure, tie_rod_indicator
 
 ARMS = {"lca": ("lca_front", "lca_rear", "lca_outer"),
@@ -11,7 +12,7 @@ ARMS = {"lca": ("lca_front", "lca_rear", "lca_outer"),
 
 
 class DoubleWishbone(SuspensionType):
-    name = "double_wishbone"
+    layout = DOUBLE_WISHBONE
     branch_names = ("lower arm", "upper arm", "tie rod")
 
     def closure(self, C):

@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ...geometry.layouts import FIVE_LINKS
-from ..templates import link, skew, unit
+from ...geometry.layouts import FIVE_LINK, FIVE_LINKS
+from ..primitives import link, skew, unit
 from .base import (STEERING_AXIS_METRICS, SuspensionType, arm_side, plane_line,
                    tie_rod_closure, tie_rod_indicator)
 
@@ -33,7 +33,7 @@ def crossing_point(a0, a1, b0, b1):
 
 
 class FiveLink(SuspensionType):
-    name = "five_link"
+    layout = FIVE_LINK
     branch_names = ("lower links", "upper links", "toe link")
 
     @property

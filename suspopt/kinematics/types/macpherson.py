@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ..templates import link, perpendicular_pair, unit
+from ...geometry.layouts import MACPHERSON
+from ..primitives import link, perpendicular_pair, unit
 from .base import SuspensionType, arm_side, plane_line, tie_rod_closure, tie_rod_indicator
 
 
 class MacPherson(SuspensionType):
-    name = "macpherson"
+    layout = MACPHERSON
     branch_names = ("lower arm", "strut", "tie rod")
 
     def closure(self, C):

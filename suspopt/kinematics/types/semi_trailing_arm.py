@@ -4,9 +4,10 @@ and toe change. Same points and model as :mod:`.trailing_arm`."""
 
 from __future__ import annotations
 
+from ...geometry.layouts import SEMI_TRAILING_ARM
 from .trailing_arm import TrailingArm
 
 
 class SemiTrailingArm(TrailingArm):
-    name = "semi_trailing_arm"
+    layout = SEMI_TRAILING_ARM
     branch_names = ("semi-trailing arm",)

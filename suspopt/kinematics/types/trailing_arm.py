@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ..templates import perpendicular_pair, unit
+from ...geometry.layouts import TRAILING_ARM
+from ..primitives import perpendicular_pair, unit
 from .base import SuspensionType, arm_angle_indicator, axis_pierce
 
 
 class TrailingArm(SuspensionType):
-    name = "trailing_arm"
+    layout = TRAILING_ARM
     branch_names = ("trailing arm",)
     steered = False
     has_steering_axis = False

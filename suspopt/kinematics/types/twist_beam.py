@@ -26,7 +26,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ..templates import EY, cayley, unit
+from ...geometry.layouts import TWIST_BEAM
+from ..primitives import EY, cayley, unit
 from .base import SuspensionType, arm_angle_indicator, axis_pierce
 
 
@@ -37,7 +38,7 @@ def twist_point(P):
 
 
 class TwistBeam(SuspensionType):
-    name = "twist_beam"
+    layout = TWIST_BEAM
     branch_names = ("trailing arm",)
     steered = False
     coupled = True

@@ -20,7 +20,6 @@ from ...dynamics import quarter_car, roll, springs
 from ...dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
 from ...dynamics.vehicle import sprung_corner_mass_kg
 from ...errors import KinematicsError
-from ...kinematics.types import suspension_type
 from ..quantities import Quantity, register
 
 RAMP_G = np.linspace(0.0, 0.2, 5)           # the verification ramp's lateral accelerations
@@ -160,10 +159,10 @@ def ramp(ctx, state) -> "RollRamp":
         axles = {}
         for a in ("front", "rear"):
             solver = ctx.solver(a, s)
-            kind = ctx.hardpoints[a].type
-            if suspension_type(kind).coupled:
+            if solver.model.type.coupled:
                 raise KinematicsError(f"the roll ramp solves each corner on its own; a "
-                                      f"{kind} axle couples them: not verified")
+                                      f"{solver.model.type.name} axle couples them: not "
+                                      "verified")
             zs = np.arange(-RAMP_TRAVEL_MM, RAMP_TRAVEL_MM + 0.5, 1.0)
             table = solver.metrics(solver.solve(zs))
             x = float(table["contact_point_x_mm"][np.argmin(np.abs(zs))])
