@@ -384,15 +384,15 @@ def test_output_folder_holding_the_input(tmp_path):
 
 CRASH = textwrap.dedent("""
     import os, sys
-    import suspopt.atomic as atomic
+    import suspopt.atomic.swap as swap
     from suspopt.atomic import OutputSet
     folder, step, exchange = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
     if not exchange:
-        atomic._exchange = lambda a, b: False          # the two-rename fall-back
+        swap._exchange = lambda a, b: False            # the two-rename fall-back
     def crash(name):
         if name == step:
             os._exit(9)                                # as SIGKILL: no clean-up runs
-    atomic._crash_point = crash
+    swap._crash_point = crash
     outs = OutputSet()
     f = outs.add_folder(folder, key="out", whole=True)
     outs.discard(os.path.join(f, "stale.toml"))
@@ -426,7 +426,8 @@ def test_a_run_killed_during_the_swap_leaves_old_or_new(tmp_path, step, exchange
     the old one or wholly the new one (never the five files mixed); the next run's
     recovery completes or rolls back and leaves nothing beside it; that run then
     commits. Before the swap a killed run is rolled back, after it completed."""
-    from suspopt.atomic import _RENAMEAT2, recover
+    from suspopt.atomic import recover
+    from suspopt.atomic.swap import _RENAMEAT2
     assert not exchange or _RENAMEAT2 is not None, "glibc's renameat2 (Linux) expected"
     folder = tmp_path / "out"
     folder.mkdir()
