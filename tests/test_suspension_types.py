@@ -373,3 +373,60 @@ def test_five_link_spring_seat_on_a_link_moves_with_the_link():
     # the motion ratio is the exact derivative of that length
     fd = -(df["spring_length_mm"].iloc[7] - df["spring_length_mm"].iloc[5]) / 20.0
     assert df["spring_mr"].iloc[6] == pytest.approx(fd, abs=2e-4)
+
+
+# -- a new type is one local addition: a layout, a type class, its registry line ----------
+def test_a_throw_away_type_added_in_one_place_solves_to_its_closed_form(monkeypatch):
+    """A sliding pillar (Morgan): the knuckle slides without turning along a body-fixed
+    pillar leaning inboard by alpha in front view. Its layout and kinematics are written
+    here and registered with one line each; the corner then loads, solves and sweeps,
+    and matches the closed forms: camber and toe constant (the knuckle does not turn),
+    track change -2 z tan(alpha) (the wheel slides inboard as it rises), and the spring
+    along the pillar compresses by z / cos(alpha): motion ratio 1 / cos(alpha)."""
+    import casadi as ca
+
+    from suspopt.geometry.layouts import PointLayout
+    from suspopt.kinematics.primitives import perpendicular_pair, unit
+    from suspopt.kinematics.types import SuspensionType
+
+    pillar = ("pillar_bottom", "pillar_top")
+    layout = PointLayout(
+        "sliding_pillar", pillar + ("wheel_center", "spindle", "spring_upper", "spring_lower"),
+        (), knuckle=("spindle", "spring_lower"), body=pillar,
+        distinct=(pillar, ("wheel_center", "spindle"), ("spring_upper", "spring_lower")),
+        carriers=("knuckle",), above=(("pillar_top", "pillar_bottom", "a pillar"),))
+
+    class SlidingPillar(SuspensionType):
+        branch_names = ("pillar",)
+        steered = False
+        has_steering_axis = False
+
+        def closure(self, C):
+            e = unit(C.P["pillar_top"] - C.P["pillar_bottom"])
+            e1, e2 = perpendicular_pair(e)
+            return [ca.dot(C.t, e1), ca.dot(C.t, e2)] + [1000.0 * C.g[i] for i in range(3)]
+
+        def branch_indicators(self, C):
+            e = unit(C.P["pillar_top"] - C.P["pillar_bottom"])
+            return [ca.dot(C.R @ e, e)]
+
+    SlidingPillar.layout = layout
+    monkeypatch.setitem(LAYOUTS, layout.name, layout)
+    monkeypatch.setitem(TYPES, layout.name, SlidingPillar())
+
+    alpha, camber = math.radians(8.0), math.radians(1.5)
+    e = np.array([0.0, -math.sin(alpha), math.cos(alpha)])
+    bottom = np.array([0.0, 620.0, 150.0])
+    hp = corner("sliding_pillar", {
+        "pillar_bottom": bottom, "pillar_top": bottom + 300 * e,
+        "wheel_center": (0, 700, 300), "spindle": (0, 600, 300 + 100 * math.tan(camber)),
+        "spring_lower": bottom + 40 * e, "spring_upper": bottom + 290 * e})
+    z = np.linspace(-60.0, 60.0, 7)
+    t = Axle(hp).sweep(z).table
+    assert t["camber_deg"].to_numpy() == pytest.approx(np.full(7, 1.5), abs=1e-9)
+    assert t["toe_deg"].to_numpy() == pytest.approx(np.zeros(7), abs=1e-9)
+    assert t["track_change_mm"].to_numpy() == pytest.approx(-2 * z * math.tan(alpha),
+                                                            abs=1e-8)
+    assert t["spring_mr"].to_numpy() == pytest.approx(np.full(7, 1 / math.cos(alpha)),
+                                                      rel=1e-9)
+    assert math.isnan(t["kpi_deg"].iloc[0])          # no steering axis: NaN, as declared
