@@ -55,8 +55,9 @@ class Options:
 
     @classmethod
     def of(cls, hp: HardpointSet) -> "Options":
-        return cls(suspension_type(hp.type), hp.side_sign, hp.point_names(), hp.spring_carrier, hp.suspension.axle,
-                   hp.vehicle.brakes, hp.spring.free_length_mm is not None)
+        """The structure of ``hp``: its type name turned into its type, here only."""
+        return cls(suspension_type(hp.type), hp.side_sign, hp.point_names(), hp.spring_carrier,
+                   hp.suspension.axle, hp.vehicle.brakes, hp.spring.free_length_mm is not None)
 
 
 @dataclass(frozen=True)
