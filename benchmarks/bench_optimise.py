@@ -38,8 +38,9 @@ from scipy.optimize import fsolve, minimize
 from suspopt.errors import KinematicsError
 from suspopt.kinematics.metrics import METRICS
 from suspopt.kinematics.compiled import native_enabled
-from suspopt.optimise import nlp
-from suspopt.optimise.nlp import MOVE_WEIGHT, solve
+from suspopt.optimise import transcription
+from suspopt.optimise.nlp import solve
+from suspopt.optimise.transcription import MOVE_WEIGHT
 from suspopt.optimise.numeric import NumericContext
 from suspopt.study.loader import load_study
 
@@ -221,7 +222,7 @@ def timed(problem, cold: bool):
     best, res = np.inf, None
     for _ in range(3):
         if cold:
-            nlp._CACHE.clear()
+            transcription.CACHE.clear()
         t = time.perf_counter()
         res = solve(problem)
         best = min(best, time.perf_counter() - t)

@@ -173,7 +173,7 @@ def bench_kinematics_csv(tmp: Path) -> None:
 
 
 def bench_goal_sweep() -> None:
-    from suspopt.optimise import nlp
+    from suspopt.optimise import nlp, transcription
     from suspopt.study.sweep.points import point_study
 
     study = load_study(ROOT / "studies" / "minicar_front_kinematics_sweep.toml")
@@ -183,12 +183,12 @@ def bench_goal_sweep() -> None:
     def run(rebuild: bool):
         """The sweep's solves, each warm-started from the last optimum (as a sweep
         batch does); the NLP built once, or anew for every point."""
-        nlp._CACHE.clear()
+        transcription.CACHE.clear()
         start, status = None, []
         t = time.perf_counter()
         for p in problems:
             if rebuild:
-                nlp._CACHE.clear()
+                transcription.CACHE.clear()
             r = nlp.solve(p, start=start)
             if r.status == "optimal":
                 start = {v.path: r.values[v.path] for v in p.variables}

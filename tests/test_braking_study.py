@@ -134,7 +134,7 @@ def test_nlp_derivatives_against_finite_differences(tmp_path):
     import casadi as ca
     import numpy as np
 
-    from suspopt.optimise.nlp import transcribe
+    from suspopt.optimise.transcription import transcribe
     from suspopt.study.loader import load_study
 
     f = tmp_path / "study.toml"

@@ -10,7 +10,7 @@ import pytest
 
 from conftest import ROOT
 from suspopt.errors import InputError, KinematicsError
-from suspopt.optimise.problem import TargetSpec
+from suspopt.optimise.targets import KINDS, Bounds, Curve, target_kind
 from suspopt.optimise.quantities import (QUANTITIES, Quantity, QuantityRef, register,
                                          resolve)
 from suspopt.study.verify import _verify_target
@@ -41,7 +41,7 @@ class Failing:
 def metric_target(name, kind, stations=(0.0,), **kw):
     ref = resolve(name, ("front",), ("design",))
     z = np.asarray(stations, float)
-    return TargetSpec(name, ref, kind, z, z, **kw)
+    return target_kind(kind)(name, ref, z, z, **kw)
 
 
 def own_target(kind, unit="mm", stations=(0.0,), **qkw):
@@ -52,7 +52,7 @@ def own_target(kind, unit="mm", stations=(0.0,), **qkw):
     z = np.asarray(stations, float)
 
     def make(**kw):
-        return TargetSpec("q", QuantityRef("q", q, None, ""), kind, z, z, **kw)
+        return target_kind(kind)("q", QuantityRef("q", q, None, ""), z, z, **kw)
     return make
 
 
@@ -118,7 +118,7 @@ def test_a_curve_passes_on_its_rms_and_agrees_within_1_percent_of_its_tolerance(
     ref = resolve("front.toe_deg", ("front",), ("design",))
 
     def curve(tol):
-        return TargetSpec("c", ref, "curve", z, z, tolerance=tol,
+        return Curve("c", ref, z, z, tolerance=tol,
                           curve=(z, np.zeros(3)))
     ctx = Ctx([0.03, -0.03, 0.03])
     r = _verify_target(curve(0.04), ctx, 0.03)
@@ -494,12 +494,15 @@ def test_which_targets_a_quantity_of_parts_can_hold():
     big = Quantity("a", "N", "", f, parts="largest")
     small = Quantity("b", "N", "", f, parts="smallest")
     plain = Quantity("c", "N", "", f)
-    assert big.allows("minimise", None, None) and big.allows("bounds", None, 5.0)
-    assert not big.allows("bounds", 1.0, None) and not big.allows("maximise", None, None)
-    assert not big.allows("bounds", 1.0, 5.0) and not big.allows("equal", None, None)
-    assert small.allows("maximise", None, None) and small.allows("bounds", 1.0, None)
-    assert not small.allows("bounds", None, 5.0) and not small.allows("minimise", None, None)
-    assert all(plain.allows(k, 1.0, 5.0) for k in ("equal", "bounds", "minimise", "curve"))
+    def holds(q, kind, lower, upper):
+        return target_kind(kind).holds(q.parts, lower, upper)
+    assert holds(big, "minimise", None, None) and holds(big, "bounds", None, 5.0)
+    assert not holds(big, "bounds", 1.0, None) and not holds(big, "maximise", None, None)
+    assert not holds(big, "bounds", 1.0, 5.0) and not holds(big, "equal", None, None)
+    assert small.parts == "smallest" and holds(small, "maximise", None, None)
+    assert holds(small, "bounds", 1.0, None)
+    assert not holds(small, "bounds", None, 5.0) and not holds(small, "minimise", None, None)
+    assert all(holds(plain, k, 1.0, 5.0) for k in KINDS)
     assert (big.scale, plain.per_axle) == (100.0, False)
     assert Quantity("{axle}.d", "deg", "", f).scale == 1.0
     assert Quantity("e", "furlong", "", f).scale == 1.0            # not in the table
@@ -657,7 +660,7 @@ def test_a_restated_verification_still_reports_its_value_and_range():
     fn = lambda ctx, axle, state, z: ctx.metric(None, "", z, state)    # noqa: E731
     q = Quantity("r_mm", "mm", "", fn)
     z = np.array([-5.0, 5.0])
-    t = TargetSpec("r", QuantityRef("r", q, None, ""), "bounds", z, z, lower=0.0, upper=9.0)
+    t = Bounds("r", QuantityRef("r", q, None, ""), z, z, lower=0.0, upper=9.0)
     r = _verify_target(t, Ctx([2.0, 4.0]), 2.0)
     assert (r.value, r.range, r.passed, r.agrees) == (2.0, (2.0, 4.0), True, None)
     assert r.message == "not independently verified: the verification evaluates the NLP's " \

@@ -112,7 +112,7 @@ def test_written_hardpoints_load_back_to_the_optimised_numbers(runs, name):
 
 
 def objective(doc, spec, values_at):
-    """The documented objective (suspopt.optimise.nlp): sum over equal targets of
+    """The documented objective (suspopt.optimise.transcription): sum over equal targets of
     ((v - goal) / tol)^2 (mean over stations) + 1e-3 sum of the squared scaled moves;
     None if a bound is violated at the NLP stations (the perturbation is infeasible)."""
     f = 0.0
@@ -409,7 +409,7 @@ def test_structured_derivatives_equal_casadis_own(name, tmp_path):
     assembled NLP, at a perturbed point with random multipliers."""
     import casadi as ca
 
-    from suspopt.optimise.nlp import transcribe
+    from suspopt.optimise.transcription import transcribe
     from suspopt.study.loader import load_study
 
     if name == "design example":

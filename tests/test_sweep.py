@@ -382,14 +382,14 @@ def test_goals_and_bounds_are_parameters_of_one_nlp(tmp_path, monkeypatch):
     (built once), and each optimum meets its own goal and bound: each camber-gain lower
     bound lies above the unbounded optima (-0.051 to -0.053 deg/mm), so the optimum
     sits on it; the roll centre is within its tolerance of each goal."""
-    from suspopt.optimise import nlp
+    from suspopt.optimise import nlp, transcription
     f = tmp_path / "opt.toml"
     f.write_text(KINEMATIC.replace("equal = -0.050\ntolerance = 0.002", "min = -0.050"))
     study = load_study(f)
     built = []
-    real = nlp.transcribe
-    monkeypatch.setattr(nlp, "transcribe", lambda p: built.append(p) or real(p))
-    nlp._CACHE.clear()
+    real = transcription.transcribe
+    monkeypatch.setattr(transcription, "transcribe", lambda p: built.append(p) or real(p))
+    transcription.CACHE.clear()
     paths = ["targets.front.rc_height_mm.equal", "targets.front.camber_gain_deg_per_mm.min"]
     for goal, low in ((70.0, -0.048), (80.0, -0.047), (75.0, -0.049)):
         r = nlp.solve(point_study(study, paths, [goal, low]).problem())

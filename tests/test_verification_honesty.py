@@ -19,7 +19,7 @@ import pytest
 
 from conftest import ROOT
 from suspopt.cli.main import main
-from suspopt.optimise.problem import TargetSpec
+from suspopt.optimise.targets import Bounds, target_kind
 from suspopt.optimise.quantities import Quantity, QuantityRef, resolve
 from suspopt.study.verify import _verify_target
 
@@ -50,7 +50,7 @@ class Ctx:
 
 def target(name, kind, **kw):
     ref = resolve(name, ("front",), ("design",))
-    return TargetSpec(name, ref, kind, np.array([0.0]), np.array([0.0]), **kw)
+    return target_kind(kind)(name, ref, np.array([0.0]), np.array([0.0]), **kw)
 
 
 def test_a_disagreement_of_005_deg_is_flagged_and_0005_is_not():
@@ -85,14 +85,14 @@ def test_a_verification_that_restates_the_nlp_expression_is_not_independent():
     assert not same.verified_independently and not restated.verified_independently
     assert own.verified_independently
     for q, agrees in ((same, None), (own, True)):
-        t = TargetSpec(q.pattern, QuantityRef(q.pattern, q, None, ""), "bounds",
-                       np.array([0.0]), np.array([0.0]), lower=0.0, upper=2.0)
+        t = Bounds(q.pattern, QuantityRef(q.pattern, q, None, ""), np.array([0.0]),
+                   np.array([0.0]), lower=0.0, upper=2.0)
         v = _verify_target(t, Ctx(1.0), 1.0)
         assert v.agrees is agrees and v.passed
         assert ("not independently verified" in v.message) is (agrees is None)
     # a restated verification that still disagrees (the written file differs): flagged
-    t = TargetSpec("x", QuantityRef("x", same, None, ""), "bounds", np.array([0.0]),
-                   np.array([0.0]), lower=0.0, upper=2.0)
+    t = Bounds("x", QuantityRef("x", same, None, ""), np.array([0.0]), np.array([0.0]),
+               lower=0.0, upper=2.0)
     assert _verify_target(t, Ctx(1.0), 1.5).agrees is False
 
 
@@ -168,7 +168,7 @@ def test_predicted_quantities_are_the_sweeps_condensed_values():
 
 # -- the NLP's band inside the user's -----------------------------------------------------
 def test_the_transcribed_bands_lie_inside_the_users(tmp_path):
-    from suspopt.optimise.nlp import transcription
+    from suspopt.optimise.transcription import transcription
     from suspopt.study.loader import load_study
 
     f = tmp_path / "s.toml"

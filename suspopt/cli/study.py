@@ -90,8 +90,9 @@ def cmd_run(args) -> int:
 
 def _missed(t) -> str:
     """One line: a soft target the converged design does not meet, and what holds it."""
-    what = (f"rms error {_g(t.verified)} {t.unit} > {_g(t.tolerance)}" if t.kind == "curve"
-            else f"{_g(t.verified)} {t.unit}, goal {_goal(t)}")
+    from ..optimise.targets import target_kind
+
+    what = target_kind(t.kind).shortfall_text(t.verified, t.unit, t.goal, t.tolerance, _g)
     limits = ", ".join(f"{x['name']} ({x['bound']}{' bound' * (x['kind'] == 'variable bound')})"
                        for x in t.limited_by or [])
     return (f"{t.name} not met ({what}) at the converged solution"
@@ -154,6 +155,8 @@ def _summary(con, result, out: Path) -> None:
     from rich import box
     from rich.table import Table
 
+    from ..optimise.targets import target_kind
+
     n = result.nlp
     how = "convex rate layer, " if n.message.startswith("convex") else ""
     if result.study.spec.study.mode == "analyse" and n.status == "optimal":
@@ -168,7 +171,8 @@ def _summary(con, result, out: Path) -> None:
             if r.over_travel_mm else ""
         agrees = {True: "yes", False: "[bold red]NO[/]",
                   None: "not independently verified"}[r.agrees]
-        t.add_row(literal(r.name + over), _goal(r), _g(r.predicted), _g(r.verified),
+        t.add_row(literal(r.name + over), target_kind(r.kind).goal_text(r.goal, r.tolerance),
+                  _g(r.predicted), _g(r.verified),
                   literal(r.unit), "yes" if r.passed else "[bold red]NO[/]", agrees)
     con.print(t)
     if result.variables:
@@ -195,17 +199,6 @@ def _summary(con, result, out: Path) -> None:
     files = [literal(f) for f in result.hardpoint_files.values()] + [
         "results.json", "report_data.json", "report.html", "report.pdf"]
     con.print(f"written: {literal(out)}/ ({', '.join(files)})")
-
-
-def _goal(r) -> str:
-    if r.kind == "equal":
-        return f"{_g(r.goal)} ± {_g(r.tolerance)}"
-    if r.kind == "bounds":
-        lo, hi = r.goal
-        return f"[{_g(lo) if lo is not None else '-inf'}, {_g(hi) if hi is not None else 'inf'}]"
-    if r.kind == "curve":
-        return f"curve, rms ≤ {_g(r.tolerance)}"
-    return r.kind
 
 
 def _g(v) -> str:

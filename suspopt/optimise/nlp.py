@@ -1,18 +1,5 @@
-"""Transcription of a :class:`~.problem.Problem` into one CasADi NLP, and its IPOPT solve.
-
-Decision vector: the scaled moves of the design variables; at every (axle, travel
-station) a target needs, the knuckle pose and the pose sensitivities its metrics need
-(:mod:`.stations`); one epigraph variable per minimax target. Constraints: kinematic
-closure and the sensitivity equations at every station (equalities), the
-assembly-branch guards (every station keeps the baseline's branch), and the targets
-(bands scaled by their tolerance or their unit's nominal size). Objective: the targets'
-goal terms plus a small penalty on the moves, so that among equally good designs the one
-nearest the baseline is chosen. Exact first and second derivatives: the Hessian by the
-chain rule through the stations.
-
-The targets' goals are the NLP's parameters and their bounds its constraint bounds, so
-problems that differ only in what they ask (a sweep over a target's goal or bound) share
-one transcription and one IPOPT instance.
+"""The IPOPT solve of a :class:`~.problem.Problem`'s transcription (:mod:`.transcription`),
+read back by name; multi-start, and what holds a target at the optimum.
 
 A problem with no feasible point is re-solved elastically (targets relaxed with
 slacks, closure and bounds kept) to name the targets in conflict.
@@ -21,9 +8,7 @@ slacks, closure and bounds kept) to name the targets in conflict.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import time
-from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -31,11 +16,11 @@ import numpy as np
 
 from ..errors import KinematicsError
 from .problem import Problem
-from .stations import NlpContext, derivatives, initial_blocks
+from .stations import initial_blocks
+from .transcription import (PHYSICS_ROWS, Transcription, cached, problem_key,
+                            station_values, transcription, violation)
 
-MOVE_WEIGHT = 1e-3        # objective weight of the squared scaled moves
 FEASIBLE = 1e-6           # largest scaled violation of a feasible point
-PHYSICS_ROWS = ("closure", "sensitivity", "branch")   # never relaxed by the diagnosis
 
 
 @dataclass
@@ -58,117 +43,6 @@ class NlpResult:
     x: np.ndarray | None = field(default=None, repr=False)
     lam_g: np.ndarray | None = field(default=None, repr=False)
     lam_x: np.ndarray | None = field(default=None, repr=False)
-
-
-@dataclass
-class _Transcription:
-    x: ca.MX
-    f: ca.MX
-    g: ca.MX
-    lbg: np.ndarray
-    ubg: np.ndarray
-    lbx: np.ndarray
-    ubx: np.ndarray
-    x0: np.ndarray
-    rows: list[tuple[str, slice]]                 # (target name or a physics row, g rows)
-    p: ca.MX                                      # the equal targets' goals
-    p0: np.ndarray                                # ... their values for this problem
-    predicted: ca.Function                        # x -> every target's station values
-    n_moves: int
-    blocks: list[tuple[str, str, list, ca.MX]]    # (axle, "q" or a sensitivity, stations, sym)
-    derivatives: dict = field(default_factory=dict)   # grad_f, jac_g, hess_lag (structured)
-
-
-def _band(t) -> tuple[float, float]:
-    """The bounds of a target's scaled constraint rows."""
-    s, m = t.scale, t.nlp_margin
-    if t.kind == "equal":
-        band = 1.0 - m / s
-        return -band, band
-    if t.kind == "bounds":
-        return (-np.inf if t.lower is None else (t.lower + m) / s,
-                np.inf if t.upper is None else (t.upper - m) / s)
-    return -np.inf, 0.0                            # a minimax epigraph
-
-
-def _goals(problem: Problem) -> np.ndarray:
-    return np.array([t.goal for t in problem.targets if t.kind == "equal"], float)
-
-
-def transcribe(problem: Problem) -> _Transcription:
-    nv = len(problem.variables)
-    xs = ca.MX.sym("xs", nv)
-    goals = ca.MX.sym("goals", len(_goals(problem)))
-    ctx = NlpContext(problem, xs)
-    g, lbg, ubg, rows = [], [], [], []
-    f = MOVE_WEIGHT * ca.sumsqr(xs) if nv else ca.MX(0)
-    epi = []
-    values = []
-    k_goal = 0
-
-    def add(name, expr, lo, hi):
-        start = sum(e.numel() for e in g)
-        g.append(expr)
-        n = expr.numel()
-        lbg.extend(np.broadcast_to(lo, n))
-        ubg.extend(np.broadcast_to(hi, n))
-        rows.append((name, slice(start, start + n)))
-
-    for t in problem.targets:
-        v = ca.vertcat(*(t.ref.evaluate(ctx, z) for z in t.stations))
-        values.append(v)
-        s = t.scale
-        n = v.numel()
-        if t.kind == "equal":
-            goal = goals[k_goal]
-            k_goal += 1
-            add(t.name, (v - goal) / s, *_band(t))
-            f += ca.sumsqr((v - goal) / s) / n
-        elif t.kind == "bounds":
-            add(t.name, v / s, *_band(t))
-        elif t.kind == "curve":
-            f += ca.sumsqr((v - t.curve_at(t.stations)) / s) / n
-        else:
-            sign = 1.0 if t.kind == "minimise" else -1.0
-            if n == 1:
-                f += sign * t.weight * v / s
-            else:                                  # minimax: an epigraph variable
-                e = ca.MX.sym(f"epi{len(epi)}")
-                epi.append(e)
-                add(t.name, sign * v / s - e, *_band(t))
-                f += t.weight * e
-
-    # the stations: poses, sensitivities, closure and branch guards; then the metrics
-    stations, holders, vals = ctx.assemble(add)
-    if holders:
-        out = ca.graph_substitute([f] + g + values, holders, vals)
-        f, g, values = out[0], out[1:1 + len(g)], out[1 + len(g):]
-    g = ca.vertcat(*g)
-    blocks = [b for st in stations for b in st.blocks]
-    x = ca.vertcat(xs, *(ca.vec(b[3]) for b in blocks), *epi)
-    derivs = derivatives(x, goals, f, g, stations)
-    # f, g and the values in x alone: the station outputs are the mapped function
-    phis, phi_values = [st.PHI for st in stations], [st.phi_value for st in stations]
-    out = ca.graph_substitute([f, g] + values, phis, phi_values) if phis else [f, g] + values
-    f, g, values = out[0], out[1], out[2:]
-    x0 = np.concatenate([np.zeros(nv)] + initial_blocks(problem, blocks, problem.values())
-                        + [np.zeros(len(epi))])
-    lbx = np.concatenate([[(v.lower - v.baseline) / v.scale for v in problem.variables],
-                          np.full(x.numel() - nv, -np.inf)])
-    ubx = np.concatenate([[(v.upper - v.baseline) / v.scale for v in problem.variables],
-                          np.full(x.numel() - nv, np.inf)])
-    predicted = ca.Function("predicted", [x], values or [ca.MX(0)])
-    tr = _Transcription(x, f, g, np.array(lbg, float), np.array(ubg, float),
-                        lbx, ubx, x0, rows, goals, _goals(problem), predicted, nv,
-                        blocks, derivs)
-    if epi:                                       # start each epigraph at its extreme
-        k = 0
-        for t, val in zip(problem.targets, _station_values(tr, x0)):
-            if t.kind in ("minimise", "maximise") and len(t.stations) > 1:
-                sign = 1.0 if t.kind == "minimise" else -1.0
-                tr.x0[x.numel() - len(epi) + k] = np.max(sign * val / t.scale)
-                k += 1
-    return tr
 
 
 class _Progress(ca.Callback):
@@ -215,56 +89,6 @@ class _Progress(ca.Callback):
         return [0]
 
 
-def _violation(tr: _Transcription, g) -> np.ndarray:
-    g = np.asarray(g, float).ravel()
-    return np.maximum(np.maximum(tr.lbg - g, g - tr.ubg), 0.0)
-
-
-def problem_key(problem: Problem) -> str:
-    """A digest of everything the NLP is made from, but the targets' goals and bounds
-    (its parameters and constraint bounds): equal digests, equal NLPs."""
-    parts = [
-        [(i.path, i.value) for i in problem.inputs],
-        [(v.path, v.baseline, v.lower, v.upper, v.tie) for v in problem.variables],
-        [(t.name, t.ref.name, t.kind, t.stations.tolist(), t.tolerance, t.lower is None,
-          t.upper is None, t.margin, t.weight,
-          None if t.curve is None else [c.tolist() for c in t.curve])
-         for t in problem.targets],
-        [(a, repr(am.model.options), am.model.pack(am.hardpoints).tolist())
-         for a, am in problem.axles.items()],
-        problem.states, problem.max_iterations, problem.tolerance,
-        [d.outputs for d in problem.derived],
-        sorted((k, repr(v)) for k, v in problem.settings.items())]
-    return hashlib.sha256(repr(parts).encode()).hexdigest()
-
-
-_CACHE: OrderedDict = OrderedDict()       # (problem key, what) -> transcription or solver
-CACHE_SIZE = 32
-
-
-def _cached(key, build):
-    """Built once per problem in this process: multi-start, the elastic diagnosis and
-    sweeps solve the same NLP again, and building it costs as much as solving it."""
-    if key not in _CACHE:
-        _CACHE[key] = build()
-        while len(_CACHE) > CACHE_SIZE:
-            _CACHE.popitem(last=False)
-    _CACHE.move_to_end(key)
-    return _CACHE[key]
-
-
-def transcription(problem: Problem) -> _Transcription:
-    """The problem's transcription (cached by :func:`problem_key`), with its own goals
-    and target bounds."""
-    tr = _cached((problem_key(problem), "transcription"), lambda: transcribe(problem))
-    lbg, ubg = tr.lbg.copy(), tr.ubg.copy()
-    spans = dict(tr.rows)
-    for t in problem.targets:
-        if t.name in spans:
-            lbg[spans[t.name]], ubg[spans[t.name]] = _band(t)
-    return dataclasses.replace(tr, lbg=lbg, ubg=ubg, p0=_goals(problem))
-
-
 def _solver(key, x, p, f, g, problem: Problem, derivs=None):
     def build():
         hook = _Progress(x.numel(), g.numel())
@@ -282,10 +106,10 @@ def _solver(key, x, p, f, g, problem: Problem, derivs=None):
         else:                          # inlined SX: slower to build, ~10x faster to run
             opts["expand"] = True
         return ca.nlpsol("suspopt", "ipopt", {"x": x, "p": p, "f": f, "g": g}, opts), hook
-    return _cached(key, build)
+    return cached(key, build)
 
 
-def _ipopt(tr: _Transcription, problem: Problem, x0, progress=None, f=None, g=None,
+def _ipopt(tr: Transcription, problem: Problem, x0, progress=None, f=None, g=None,
            x=None, lbx=None, ubx=None, lbg=None, ubg=None):
     own = f is None and x is None and g is None      # the transcription's own NLP
     x = tr.x if x is None else x
@@ -332,7 +156,7 @@ def solve(problem: Problem, progress=None, start: dict[str, float] | None = None
         sol, stats = _ipopt(tr, problem, x0, progress if x0 is first else None)
         iterations += stats["iter_count"]
         xopt = np.array(sol["x"]).ravel()
-        viol = _violation(tr, sol["g"]).max(initial=0.0)
+        viol = violation(tr, sol["g"]).max(initial=0.0)
         ok = stats["success"] and viol <= FEASIBLE
         cand = (not ok, float(sol["f"]), xopt, sol, stats, viol)
         if best is None or cand[:2] < best[:2]:
@@ -369,18 +193,11 @@ def _values(problem: Problem, xopt) -> dict[str, float]:
     return problem.values(moved)
 
 
-def _predicted(problem: Problem, tr: _Transcription, x) -> dict[str, float]:
+def _predicted(problem: Problem, tr: Transcription, x) -> dict[str, float]:
     return {t.name: t.reduce(v, t.stations)
-            for t, v in zip(problem.targets, _station_values(tr, x))}
+            for t, v in zip(problem.targets, station_values(tr, x))}
 
-
-def _station_values(tr: _Transcription, x) -> list[np.ndarray]:
-    """Every target's values at its NLP stations, at x."""
-    vals = tr.predicted(x)
-    return [np.array(v).ravel() for v in (vals if isinstance(vals, (list, tuple)) else [vals])]
-
-
-def _scattered_starts(problem: Problem, tr: _Transcription) -> list[np.ndarray]:
+def _scattered_starts(problem: Problem, tr: Transcription) -> list[np.ndarray]:
     """Multi-start points: moves scattered over half the bounds (seeded), poses by the
     continuation solver at each scattered design; starts it cannot assemble are skipped."""
     rng = np.random.default_rng(problem.seed)
@@ -400,7 +217,7 @@ def _scattered_starts(problem: Problem, tr: _Transcription) -> list[np.ndarray]:
     return out
 
 
-def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> None:
+def _diagnose(problem: Problem, tr: Transcription, result: NlpResult, xopt) -> None:
     """Elastic re-solve: every target row gets slacks; what needs slack is in conflict,
     with the satisfied targets that hold it back (largest multipliers).
 
@@ -440,7 +257,7 @@ def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> 
         xs = np.array(sol["x"]).ravel()
         slack = xs[tr.x.numel():tr.x.numel() + m] + xs[tr.x.numel() + m:]
         lam = np.abs(np.array(sol["lam_g"]).ravel())
-        phys = _violation(tr, np.array(sol["g"]).ravel())
+        phys = violation(tr, np.array(sol["g"]).ravel())
         closure_ok = all(phys[sl].max(initial=0) <= 1e-6 for n, sl in tr.rows
                          if n in PHYSICS_ROWS)
         per, pos = [], 0
@@ -496,7 +313,7 @@ def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> 
         # the targets can all be met: the first solve stalled; restart from here
         sol2, stats2 = _ipopt(tr, problem, xe)
         x2 = np.array(sol2["x"]).ravel()
-        if stats2["success"] and _violation(tr, sol2["g"]).max(initial=0) <= FEASIBLE:
+        if stats2["success"] and violation(tr, sol2["g"]).max(initial=0) <= FEASIBLE:
             result.status = "optimal"
             result.values = _values(problem, x2)
             result.predicted = _predicted(problem, tr, x2)
@@ -506,12 +323,13 @@ def _diagnose(problem: Problem, tr: _Transcription, result: NlpResult, xopt) -> 
     else:
         result.message = f"IPOPT: {result.message}; no consistent design found"
 
+
 ACTIVE = 1e-5             # a scaled row or move this near its bound is active
 LIMIT_SHARE = 0.05        # a limit named carries at least 5 % of what holds the target
 
 
 def limited_by(problem: Problem, result: NlpResult, name: str) -> list[dict]:
-    """What holds target ``name`` (an equal or curve target: a term of the objective)
+    """What holds target ``name`` (a soft target: its pull is a term of the objective)
     where it is at the converged solution: the active variable bounds and target bands
     whose gradients carry its objective term's gradient.
 
@@ -529,8 +347,7 @@ def limited_by(problem: Problem, result: NlpResult, name: str) -> list[dict]:
     xs = ca.MX.sym("x", tr.x.numel())
     vals = tr.predicted(xs)
     v = (vals if isinstance(vals, (list, tuple)) else [vals])[k]
-    goal = t.curve_at(t.stations) if t.kind == "curve" else t.goal
-    term = ca.sumsqr((v - goal) / t.scale) / v.numel()
+    term = t.pull(v)
     grad = np.array(ca.Function("grad", [xs], [ca.gradient(term, xs)])(x)).ravel()
     g, jac = tr.derivatives["jac_g"](x, tr.p0)
     g, jac = np.array(g).ravel(), np.array(ca.densify(jac))

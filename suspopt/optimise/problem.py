@@ -1,8 +1,9 @@
 """The optimisation problem described, before it is transcribed: named decision
-variables with bounds and ties, targets on named quantities, the axles' corner models.
+variables with bounds and ties, targets on named quantities (:mod:`.targets`), the
+axles' corner models.
 
-The study layer builds a :class:`Problem` from a study file; :mod:`.nlp` transcribes and
-solves it; the result is read back by the same names.
+The study layer builds a :class:`Problem` from a study file; :mod:`.transcription`
+transcribes it and :mod:`.nlp` solves it; the result is read back by the same names.
 """
 
 from __future__ import annotations
@@ -15,11 +16,7 @@ import numpy as np
 from ..geometry import HardpointSet
 from ..kinematics.model import AXES, KinematicModel, model_for
 from .inputs import InputSet, param_source
-from .quantities import QuantityRef
-
-
-#: the NLP's default margin inside a target's band, as a fraction of its scale
-DEFAULT_MARGIN = 1e-3
+from .targets import Target
 
 
 @dataclass(frozen=True)
@@ -49,81 +46,6 @@ class Derived:
 
     def apply(self, get) -> dict:
         return dict(zip(self.outputs, self.fn(get)))
-
-
-@dataclass(frozen=True)
-class TargetSpec:
-    """A goal on a quantity, over a set of wheel-travel stations (0 = design).
-
-    ``kind``: "equal" (goal +- tolerance), "bounds" (lower/upper), "minimise",
-    "maximise" (weight), "curve" (goal values at the stations, RMS tolerance).
-    """
-
-    name: str
-    ref: QuantityRef
-    kind: str
-    stations: np.ndarray                   # NLP stations (mm)
-    verify_stations: np.ndarray            # verification stations (mm)
-    goal: float | None = None
-    tolerance: float | None = None
-    lower: float | None = None
-    upper: float | None = None
-    weight: float = 1.0
-    curve: tuple[np.ndarray, np.ndarray] | None = None   # (travel_mm, value)
-    key: str = ""                          # where it is in the study file (messages)
-    margin: float = 0.0                    # the NLP keeps this far inside bounds/tolerance
-                                           # (0: DEFAULT_MARGIN, see nlp_margin)
-
-    @property
-    def unit(self) -> str:
-        return self.ref.quantity.unit
-
-    @property
-    def scale(self) -> float:
-        return self.tolerance if self.kind in ("equal", "curve") else self.ref.quantity.scale
-
-    @property
-    def nlp_margin(self) -> float:
-        """How far inside its band the NLP holds the target: ``margin`` when given, else
-        DEFAULT_MARGIN of its scale (the tolerance, or the unit's nominal size), at most
-        a quarter of a two-sided band, so that an optimum on an edge verifies with room
-        rather than on the last digit."""
-        if self.margin:
-            return self.margin
-        if self.kind == "equal":
-            return DEFAULT_MARGIN * self.tolerance
-        if self.kind == "bounds":
-            m = DEFAULT_MARGIN * self.ref.quantity.scale
-            if self.lower is not None and self.upper is not None:
-                m = min(m, 0.25 * (self.upper - self.lower))
-            return m
-        return 0.0
-
-    def curve_at(self, z) -> np.ndarray:
-        return np.interp(z, *self.curve)
-
-    def reduce(self, values, z) -> float:
-        """The one number a target reports from its values at travels ``z``: the value
-        farthest from its goal (equal), the one nearest to (or past) a bound, the
-        extreme that is optimised, or the RMS deviation from a curve."""
-        v = np.atleast_1d(np.asarray(values, float))
-        if v.size == 1 and self.kind != "curve":
-            return float(v[0])
-        if self.kind == "equal":
-            return float(v[np.argmax(np.abs(v - self.goal))])
-        if self.kind == "minimise":
-            return float(v.max())
-        if self.kind == "maximise":
-            return float(v.min())
-        if self.kind == "curve":
-            return float(np.sqrt(np.mean((v - self.curve_at(z)) ** 2)))
-        margins = []
-        if self.lower is not None:
-            margins.append((v - self.lower, v))
-        if self.upper is not None:
-            margins.append((self.upper - v, v))
-        m, vals = min(margins, key=lambda mv: mv[0].min())
-        return float(vals[np.argmin(m)])
 
 
 @dataclass
@@ -168,7 +90,7 @@ class Problem:
     axles: dict[str, AxleModel]
     states: tuple[str, ...]                # load states; the first is the design state
     variables: list[DesignVariable]
-    targets: list[TargetSpec]
+    targets: list[Target]
     max_iterations: int = 300
     tolerance: float = 1e-9
     multi_start: int = 1

@@ -88,15 +88,6 @@ class Quantity:
     def per_axle(self) -> bool:
         return "{axle}" in self.pattern
 
-    def allows(self, kind: str, lower, upper) -> bool:
-        """Whether a target of this kind can hold it (a largest part may be minimised
-        or bounded above, a smallest maximised or bounded below)."""
-        if self.parts == "largest":
-            return kind == "minimise" or (kind == "bounds" and lower is None)
-        if self.parts == "smallest":
-            return kind == "maximise" or (kind == "bounds" and upper is None)
-        return True
-
 
 @dataclass(frozen=True)
 class QuantityRef:

@@ -30,9 +30,11 @@ import cvxpy as cp
 import numpy as np
 
 from ..dynamics import springs
-from .nlp import MOVE_WEIGHT, NlpResult
+from .nlp import NlpResult
 from .numeric import NumericContext
-from .problem import Problem, TargetSpec
+from .problem import Problem
+from .targets import Bounds, Target
+from .transcription import MOVE_WEIGHT
 from .quantity_sets import ride
 
 RATE_PATHS = re.compile(r"^axle\.(front|rear)\.(spring_rate_N_per_mm|arb_N_m_per_deg)$")
@@ -83,14 +85,15 @@ class RateLayer:
                 self.targets.append(t)
 
     # -- what can be written convexly ---------------------------------------------------------
-    def _unsupported(self, t: TargetSpec) -> str | None:
+    def _unsupported(self, t: Target) -> str | None:
         pattern = t.ref.quantity.pattern
         if len(t.stations) != 1 or t.stations[0] != 0.0:
             return "over travel"
         if pattern in AFFINE:
-            return None if t.kind in ("bounds", "equal", "minimise", "maximise") else t.kind
-        if pattern in ON_WHEEL_RATE | COUPLED:
-            return None if t.kind == "bounds" else f"a {t.kind} target on a non-affine quantity"
+            return None if t.convex else t.kind
+        if pattern in ON_WHEEL_RATE | COUPLED:       # a band through a monotone map only
+            return None if isinstance(t, Bounds) else \
+                f"a {t.kind} target on a non-affine quantity"
         return "not a rate quantity"
 
     # -- affine maps read off the quantities -------------------------------------------------
@@ -158,17 +161,13 @@ class RateLayer:
             raise NotConvex(f"a deflection bound of {bound:g} mm under {m:g} kg")
         return m * springs.G / bound, not upper               # deflection falls with rate
 
-    def _constraints(self, t: TargetSpec, x):
+    def _constraints(self, t: Target, x):
         pattern, axle = t.ref.quantity.pattern, t.ref.axle
         state = self.problem.state(t.ref.state)
-        lo = None if t.lower is None else t.lower + t.nlp_margin
-        hi = None if t.upper is None else t.upper - t.nlp_margin
+        lo, hi = t.interval()
         out = []
         if pattern in AFFINE:
             q = (self._wheel_rate if "wheel_rate" in pattern else self._roll)(axle, state, x)
-            if t.kind == "equal":
-                band = t.tolerance - t.nlp_margin
-                return [q >= t.goal - band, q <= t.goal + band]
             out += [q >= lo] if lo is not None else []
             out += [q <= hi] if hi is not None else []
             return out
@@ -283,15 +282,12 @@ class RateLayer:
         cons = [x >= [v.lower for v in self.vars], x <= [v.upper for v in self.vars]]
         for t in self.targets:
             cons += self._constraints(t, x)
-            if t.kind in ("minimise", "maximise", "equal"):
+            if t.in_objective:
                 state = self.problem.state(t.ref.state)
                 pattern = t.ref.quantity.pattern
                 q = (self._wheel_rate if "wheel_rate" in pattern else self._roll)(
                     t.ref.axle, state, x)
-                if t.kind == "equal":
-                    obj += cp.square((q - t.goal) / t.scale)
-                else:
-                    obj += (1.0 if t.kind == "minimise" else -1.0) * t.weight * q / t.scale
+                obj += t.convex_objective(q, cp.square)
         prob = cp.Problem(cp.Minimize(obj), cons)
         conic = not prob.is_qp()
         if conic:

@@ -16,6 +16,7 @@ from functools import partial
 from pathlib import Path
 from typing import Callable
 
+from ..optimise.targets import target_kind
 from . import figures as F
 from .style import FAIL, PASS, fmt, fmt_mm, signed
 
@@ -70,16 +71,7 @@ def load(result_dir) -> tuple[dict, dict]:
 
 def _goal(t) -> str:
     """The goal as the study file gives it (its digits, not a table's)."""
-    k = t["kind"]
-    if k == "equal":
-        return f"{t['goal']:g} ± {t['tolerance']:g}"
-    if k == "bounds":
-        lo, hi = t["goal"]
-        return f"[{'−∞' if lo is None else format(lo, 'g')}, " \
-               f"{'∞' if hi is None else format(hi, 'g')}]"
-    if k == "curve":
-        return f"curve, RMS ≤ {t['tolerance']:g}"
-    return k
+    return target_kind(t["kind"]).goal_text(t["goal"], t.get("tolerance"))
 
 
 def _where(t) -> str:
@@ -283,12 +275,10 @@ def _bands(results, axle) -> dict:
         if "@" in q or not q.startswith(axle + "."):
             continue
         col = q.split(".", 1)[1]
-        if t["kind"] == "equal":
-            lo, hi = t["goal"] - t["tolerance"], t["goal"] + t["tolerance"]
-        elif t["kind"] == "bounds":
-            lo, hi = t["goal"]
-        else:
+        band = target_kind(t["kind"]).record_band(t["goal"], t.get("tolerance"))
+        if band is None:
             continue
+        lo, hi = band
         o = t.get("over_travel_mm") or [0.0, 0.0]
         out.setdefault(col, []).append((o[0], o[1], lo, hi, "target"))
     return out

@@ -19,6 +19,7 @@ from typing import Any, Literal, Optional, Union
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ..errors import InputError
+from ..optimise.targets import KINDS
 
 MAX_JSON_BYTES = 256 << 20          # a full-vehicle report_data.json is about 1 MB
 Num = Optional[float]
@@ -58,7 +59,7 @@ class _Open(BaseModel):
 class Target(_Open):
     name: str
     quantity: str
-    kind: Literal["equal", "bounds", "curve", "minimise", "maximise"]
+    kind: Literal[tuple(KINDS)]
     goal: Union[float, list[Num], str, None] = None
     tolerance: Num = None
     predicted: Num = None
@@ -74,13 +75,9 @@ class Target(_Open):
 
     @model_validator(mode="after")
     def check_shape(self):
-        if self.kind == "equal" and not (isinstance(self.goal, float) and
-                                         self.tolerance is not None):
-            raise ValueError("an equal target needs a number goal and a tolerance")
-        if self.kind == "bounds" and not (isinstance(self.goal, list) and len(self.goal) == 2):
-            raise ValueError("a bounds target's goal is [lower, upper]")
-        if self.kind == "curve" and self.tolerance is None:
-            raise ValueError("a curve target needs a tolerance")
+        problem = KINDS[self.kind].record_problem(self.goal, self.tolerance)
+        if problem:
+            raise ValueError(problem)
         if self.over_travel_mm is not None and len(self.over_travel_mm) != 2:
             raise ValueError("over_travel_mm is [from, to]")
         return self

@@ -26,8 +26,9 @@ from ..kinematics.model import AXES
 from ..kinematics.solver import CornerSolver
 from ..kinematics.reasons import never_defined
 from ..optimise.inputs import Input, InputSet, point_path
-from ..optimise.problem import AxleModel, Derived, DesignVariable, Problem, TargetSpec
+from ..optimise.problem import AxleModel, Derived, DesignVariable, Problem
 from ..optimise.quantities import resolve
+from ..optimise.targets import Bounds, Target, target_kind
 from ..validation import parse_model
 from . import limits
 from .schema import MAX_TRAVEL_MM, NOT_YET, READ_ONLY, Choices, StudyFile
@@ -176,7 +177,7 @@ class Study:
         return inp
 
     # -- targets --------------------------------------------------------------------------
-    def _targets(self, axles) -> list[TargetSpec]:
+    def _targets(self, axles) -> list[Target]:
         s = self.spec.solver
         out = []
         names = limits.target_names(self.spec.targets, self._limit_quantities(),
@@ -186,7 +187,7 @@ class Study:
             named = () if self.states == (IMPLICIT_STATE,) else self.states
             ref = resolve(t.quantity, tuple(axles), named, file=self.file,
                           key=f"{key}.quantity")
-            if not ref.quantity.allows(t.kind, t.min, t.max):
+            if not target_kind(t.kind).holds(ref.quantity.parts, t.min, t.max):
                 what = "largest" if ref.quantity.parts == "largest" else "smallest"
                 goal = "minimise it or give it a max" if what == "largest" else \
                     "maximise it or give it a min"
@@ -229,10 +230,10 @@ class Study:
                 verify = _grid(a, b, s.verify_spacing_mm)
             else:
                 stations = verify = np.array([0.0])
-            out.append(TargetSpec(
-                names[k], ref, t.kind, stations, verify, goal=t.equal, tolerance=t.tolerance,
-                lower=t.min, upper=t.max, weight=t.minimise or t.maximise or 1.0,
-                curve=curve, key=key, margin=t.margin or 0.0))
+            out.append(target_kind(t.kind).make(
+                names[k], ref, stations, verify, goal=t.equal, tolerance=t.tolerance,
+                lower=t.min, upper=t.max, weight=t.minimise or t.maximise, curve=curve,
+                key=key, margin=t.margin))
         return out + self._adjuster_limits(names[len(out):])
 
     #: the limits the verification's fuller lift model judges (``margin_pct`` applies)
@@ -271,7 +272,7 @@ class Study:
             rows.append(("bore_clearance_mm", lim.bore_clearance_mm, None))
         return rows
 
-    def _adjuster_limits(self, names: list[str]) -> list[TargetSpec]:
+    def _adjuster_limits(self, names: list[str]) -> list[Target]:
         """``[adjuster.limits]``: seed 000's constraints as bound targets (``names``:
         theirs, unique among all targets)."""
         out, zero = [], np.array([0.0])
@@ -279,8 +280,8 @@ class Study:
         for (q, lo, hi), name in zip(self._limit_rows(), names):
             ref = resolve(f"adjuster.{q}", tuple(self.hardpoints), ())
             margin = 0.01 * pct * abs(hi) if q in self.LIFT_LIMITS and hi else 0.0
-            out.append(TargetSpec(name, ref, "bounds", zero, zero, lower=lo, upper=hi,
-                                  key=f"adjuster.limits.{q}", margin=margin))
+            out.append(Bounds(name, ref, zero, zero, lower=lo, upper=hi,
+                              key=f"adjuster.limits.{q}", margin=margin))
         return out
 
     def _curve(self, rel: str, ref, key):

@@ -21,13 +21,13 @@ from ..errors import InputError
 from ..optimise.nlp import NlpResult, limited_by, solve
 from ..optimise.rates import NotConvex, RateLayer, warm_start
 from ..optimise.problem import Problem
+from ..optimise.targets import target_kind
 from .loader import Study
 from .report_data import REPORT_DATA, collect
 from .verify import (NOT_INDEPENDENT, design_quantities, optimised_hardpoints, read_back,
                      verify)
 
 RESULTS = "results.json"
-SOFT = ("equal", "curve")                    # targets the objective pulls to their goal
 REPORTS = ("report.html", "report.pdf")      # drawn by suspopt.report (a layer above)
 
 
@@ -89,12 +89,13 @@ class StudyResult:
 
     @property
     def soft_targets_missed(self) -> list[str]:
-        """The equal and curve targets a converged ("optimal") solve leaves unmet as
+        """The soft targets (equal, curve) a converged ("optimal") solve leaves unmet as
         verified: the design is the best compromise the limits allow, not one that
         meets what was asked. None in an analysis (nothing was traded)."""
         if self.status != "optimal" or not self.variables:
             return []
-        return [t.name for t in self.targets.values() if t.kind in SOFT and not t.passed]
+        return [t.name for t in self.targets.values()
+                if target_kind(t.kind).soft and not t.passed]
 
     @property
     def status_text(self) -> str:
@@ -206,16 +207,14 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
     targets = {}
     for t in problem.targets:
         ver = verified[t.name]
-        goal = {"equal": t.goal, "bounds": [t.lower, t.upper], "curve": "curve",
-                "minimise": "minimise", "maximise": "maximise"}[t.kind]
+        goal = t.goal_record()
         over = [float(t.stations[0]), float(t.stations[-1])] if len(t.stations) > 1 else None
         targets[t.name] = TargetResult(
             t.name, t.ref.name, t.kind, goal, t.tolerance, _num(nlp.predicted.get(t.name)),
             ver.value, t.unit, ver.passed, ver.agrees, over,
             list(ver.range) if ver.range else None, ver.message,
             "independent" if t.ref.quantity.verified_independently else NOT_INDEPENDENT)
-        if problem.variables and nlp.status == "optimal" and t.kind in SOFT and \
-                not ver.passed:
+        if problem.variables and nlp.status == "optimal" and t.soft and not ver.passed:
             targets[t.name].limited_by = limited_by(problem, nlp, t.name)
     warnings = []
     for a, am in problem.axles.items():                # the final design, as verified

@@ -20,11 +20,10 @@ import numpy as np
 from ..errors import KinematicsError
 from ..geometry.io import hardpoints_from_toml, hardpoints_toml
 from ..optimise.numeric import NumericContext
-from ..optimise.problem import Problem, TargetSpec
+from ..optimise.problem import Problem
 from ..optimise.quantities import names, resolve
+from ..optimise.targets import AGREEMENT, Target
 
-AGREEMENT = 0.01          # predicted and verified agree within 1 % of the quantity's scale
-BOUND_SLACK = 1e-6        # bounds hold to the solver's tolerance (x the quantity's scale)
 NOT_INDEPENDENT = "not independently verified"
 
 
@@ -80,7 +79,7 @@ def design_quantities(problem: Problem, ctx: NumericContext, model: str = "verif
     return out
 
 
-def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
+def _verify_target(t: Target, ctx, predicted) -> Verified:
     zs = t.verify_stations
     try:
         vals = np.asarray(t.ref.verify(ctx, zs if len(zs) > 1 else 0.0), float).ravel()
@@ -92,19 +91,8 @@ def _verify_target(t: TargetSpec, ctx, predicted) -> Verified:
     scale = t.ref.quantity.scale
     stat = t.ref.quantity.verify_rel_tol      # a statistical verification's own spread
     fuller = t.ref.quantity.model_rel_tol     # a fuller verification model's allowance
-    if t.kind == "equal":
-        passed = abs(v - t.goal) <= t.tolerance * (1 + 1e-9) + stat * abs(t.goal)
-    elif t.kind == "bounds":
-        eps = BOUND_SLACK * scale
-        passed = (t.lower is None or vals.min() >= t.lower - eps - stat * abs(t.lower)) and \
-            (t.upper is None or vals.max() <= t.upper + eps + stat * abs(t.upper))
-    elif t.kind == "curve":
-        passed = v <= t.tolerance
-    else:
-        passed = predicted is not None and abs(v - predicted) <= max(
-            AGREEMENT * scale, (stat + fuller) * abs(predicted))
-    agrees = predicted is not None and abs(v - predicted) <= max(AGREEMENT * (
-        t.tolerance if t.kind == "curve" else scale), (stat + fuller) * abs(predicted))
+    passed = t.passes(v, vals, predicted, stat, fuller)
+    agrees = t.agrees(v, predicted, stat + fuller)
     msg = "" if agrees else (f"prediction {predicted:.6g} and verification {v:.6g} "
                              "disagree" if predicted is not None else "")
     if stat and agrees:
