@@ -10,9 +10,9 @@ import pytest
 
 from conftest import ROOT
 from suspopt.errors import InputError, KinematicsError
-from suspopt.optimise.targets import KINDS, Bounds, Curve, target_kind
 from suspopt.optimise.quantities import (QUANTITIES, Quantity, QuantityRef, register,
                                          resolve)
+from suspopt.optimise.targets import KINDS, Bounds, Curve, target_kind
 from suspopt.study.verify import _verify_target
 
 STUDIES = ROOT / "studies"

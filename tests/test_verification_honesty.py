@@ -19,8 +19,8 @@ import pytest
 
 from conftest import ROOT
 from suspopt.cli.main import main
-from suspopt.optimise.targets import Bounds, target_kind
 from suspopt.optimise.quantities import Quantity, QuantityRef, resolve
+from suspopt.optimise.targets import Bounds, target_kind
 from suspopt.study.verify import _verify_target
 
 STUDIES = ROOT / "studies"
