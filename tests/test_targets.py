@@ -15,8 +15,12 @@ import pytest
 from conftest import ROOT
 from suspopt.geometry import load_hardpoints
 from suspopt.optimise import nlp
+from suspopt.optimise.inputs import Input, InputSet
 from suspopt.optimise.numeric import NumericContext
-from suspopt.optimise.targets import DEFAULT_MARGIN, KINDS, Target, target_kind
+from suspopt.optimise.problem import DesignVariable, Problem
+from suspopt.optimise.quantities import Quantity, QuantityRef
+from suspopt.optimise.targets import DEFAULT_MARGIN, KINDS, Minimise, Target, target_kind
+from suspopt.optimise.transcription import transcription
 from suspopt.study.loader import load_study
 from suspopt.study.verify import optimised_hardpoints, read_back, verify
 
@@ -130,3 +134,26 @@ def test_a_new_kind_is_one_class_solved_and_verified(tmp_path, at_travel):
     assert v.value == pytest.approx(at, abs=1e-9)
     assert not t.passes(goal + 1.01 * TOL, None, None, 0.0, 0.0)
     assert t.goal_text(t.goal_record(), TOL) == f"{goal:g} ± 0.05 at 15 mm"
+
+
+def test_each_epigraph_starts_at_its_own_targets_extreme():
+    """Two minimax targets on x (mm, scale 10), started at x = 2: the largest of
+    [x, -x] at the design alone (one station, two parts) and x - 5 at two stations. Their
+    epigraphs start at max(2, -2)/10 = 0.2 and (2 - 5)/10 = -0.3, each its own target's
+    (not the second's value in the first's place). The optimum of |x| + (x - 5) on
+    [1, 3] is the lower bound, x = 1."""
+    plain = lambda ctx, axle, state, z: ctx.input("x") - 5.0                # noqa: E731
+    both = lambda ctx, axle, state, z: ca.vertcat(ctx.input("x"), -ctx.input("x"))  # noqa
+    largest = Quantity("abs_x", "mm", "", both, parts="largest")
+    shifted = Quantity("x_minus_5", "mm", "", plain)
+    one, two = np.array([0.0]), np.array([0.0, 1.0])
+    problem = Problem(InputSet([Input("x", 2.0, "mm", "")]), {}, ("design",),
+                      [DesignVariable("x", 2.0, 1.0, 3.0, "mm")],
+                      [Minimise("abs", QuantityRef("abs_x", largest, None, ""), one, one),
+                       Minimise("shift", QuantityRef("x_minus_5", shifted, None, ""), two,
+                                two)])
+    tr = transcription(problem)
+    assert tr.x0[-2:] == pytest.approx([0.2, -0.3], abs=1e-12)
+    r = nlp.solve(problem)
+    assert r.status == "optimal" and r.values["x"] == pytest.approx(1.0, abs=1e-6)
+    assert r.predicted == pytest.approx({"abs": 1.0, "shift": -4.0}, abs=1e-6)

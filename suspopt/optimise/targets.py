@@ -7,8 +7,8 @@ its goal as results.json holds it and as a person reads it. The optimiser, the
 verification, the study's results, the report and the command line all ask the class.
 
 Adding a kind is one subclass here, named by its ``kind=`` (the string results.json
-carries): ``class AtLevel(Target, kind="at_level")``; the study file's key for it is
-declared in the study schema (docs/extending.md).
+carries), e.g. ``class AtTravel(Target, kind="at_travel")`` (tests/test_targets.py);
+a study file names it by a key of the study schema's ``[[targets]]``.
 """
 
 from __future__ import annotations

@@ -20,7 +20,8 @@ the verification reports: its largest or smallest part (:func:`reduction`).
 batch (its neighbour in the plan's order). Swept study inputs become decision
 variables held fixed by their bounds, and swept target goals and bounds are the NLP's
 parameters and constraint bounds, so every point reuses one transcription and one
-IPOPT instance (:mod:`suspopt.optimise.nlp` caches it by the problem's digest).
+IPOPT instance (:mod:`suspopt.optimise.transcription` caches it by the problem's
+digest).
 """
 
 from __future__ import annotations
