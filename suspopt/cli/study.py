@@ -46,7 +46,9 @@ def cmd_check(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from ..study.runner import evaluate, output_set, write
+    from ..report.render import render
+    from ..study.result_folder import ResultFolder
+    from ..study.runner import evaluate
 
     from ..errors import InputError
 
@@ -55,7 +57,7 @@ def cmd_run(args) -> int:
                          key="out")
     study = _load(args.study)
     out = Path(args.out) if args.out is not None else Path("reports") / study.name
-    outs, files = output_set(study, out, force=args.force)   # checked before solving
+    folder = ResultFolder(study, out, force=args.force, render=render)  # checked first
     con = None if args.quiet else console()
     if con is None:
         result = evaluate(study)
@@ -65,8 +67,7 @@ def cmd_run(args) -> int:
                 status.update(f"IPOPT iteration {k}: objective {f:.6g}, "
                               f"infeasibility {viol:.3g}")
             result = evaluate(study, progress=progress)
-    from ..report.render import render
-    write(result, outs, files, render=render)
+    folder.record(result)
     for line in result.warnings:                   # suspicious, not wrong: exit unchanged
         print(f"suspopt: warning: {line}", file=sys.stderr)
     if con is not None:
@@ -105,7 +106,7 @@ def cmd_report(args) -> int:
     from ..report.render import HTML, PDF, render
 
     from ..atomic import recover
-    from ..report.document import load
+    from ..report.contents import load
 
     folder = Path(args.result_dir)
     if folder.is_dir():

@@ -1,4 +1,5 @@
-"""The report's figures, drawn with matplotlib from the stored report data.
+"""The report's figures, drawn with matplotlib from the stored report data (its typed
+parts, :mod:`suspopt.documents.report_data`).
 
 Every function returns a :class:`matplotlib.figure.Figure` (no pyplot state); the
 document saves it as SVG for the HTML and as PDF for the PDF, both vector. Baseline
@@ -114,20 +115,20 @@ def kinematics(curves: dict, kind: str, bands: dict) -> Figure | None:
     return fig
 
 
-def geometry(axle: dict) -> Figure:
+def geometry(axle) -> Figure:
     """Front (y-z), side (x-z), top (x-y) views and a 3D view of one corner."""
     fig = _fig(6.6)
     grid = fig.add_gridspec(2, 2, left=0.1, right=0.98, bottom=0.08, top=0.95, wspace=0.3,
                             hspace=0.3)
     views = (("front view (from ahead)", 1, 2, grid[0, 0]), ("side view (from the left)", 0, 2,
              grid[0, 1]), ("top view", 0, 1, grid[1, 0]))
-    R = axle.get("loaded_radius_mm") or 0.0
+    R = axle.loaded_radius_mm or 0.0
     for title, i, j, cell in views:
         ax = fig.add_subplot(cell)
         for d in ("baseline", "optimised"):
-            pts = {k: np.array(v) for k, v in axle["points"][d].items()}
+            pts = {k: np.array(v) for k, v in getattr(axle.points, d).items()}
             st = dict(DESIGNS_STYLE[d])
-            for a, b in axle["links"]:
+            for a, b in axle.links:
                 ax.plot([pts[a][i], pts[b][i]], [pts[a][j], pts[b][j]], color=st["color"],
                         ls=st["ls"], lw=st["lw"])
             xy = np.array(list(pts.values()))
@@ -143,7 +144,7 @@ def geometry(axle: dict) -> Figure:
                 ax.plot(wc[0] + R * np.cos(t), wc[2] + R * np.sin(t), color=st["color"],
                         lw=0.7, ls=st["ls"], alpha=0.6)
         if j == 2 and R:
-            ground = np.array(axle["points"]["baseline"]["wheel_center"])[2] - R
+            ground = np.array(axle.points.baseline["wheel_center"])[2] - R
             ax.axhline(ground, color="0.4", lw=0.8)
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(title, fontsize=8)
@@ -152,33 +153,33 @@ def geometry(axle: dict) -> Figure:
             ax.legend(fontsize=7, loc="best")
     ax = fig.add_subplot(grid[1, 1], projection="3d")
     for d in ("baseline", "optimised"):
-        pts = {k: np.array(v) for k, v in axle["points"][d].items()}
+        pts = {k: np.array(v) for k, v in getattr(axle.points, d).items()}
         st = DESIGNS_STYLE[d]
-        for a, b in axle["links"]:
+        for a, b in axle.links:
             ax.plot(*zip(pts[a], pts[b]), color=st["color"], ls=st["ls"], lw=st["lw"])
     ax.set_title("3D view (ISO 8855)", fontsize=8)
     for setl, n in ((ax.set_xlabel, "x"), (ax.set_ylabel, "y"), (ax.set_zlabel, "z")):
         setl(f"{n} [mm]", fontsize=7)
     ax.tick_params(labelsize=6)
     ax.locator_params(nbins=4)
-    xyz = np.array(list(axle["points"]["optimised"].values()))
+    xyz = np.array(list(axle.points.optimised.values()))
     ax.set_box_aspect(np.ptp(xyz, axis=0) + 1e-6)
     return fig
 
 
-def ride_frf(ride: dict) -> Figure:
+def ride_frf(ride) -> Figure:
     fig = _fig(4.6)
     axes = fig.subplots(2, 2)
     _layout(fig, 2, 2, left=0.75, gap_x=0.85)
-    f = ride["f_hz"]
+    f = ride.f_hz
     panels = (("driver_acceleration", "driver acceleration\n[(m/s²)/m]"),
               ("heave_acceleration", "body heave acceleration\n[(m/s²)/m]"),
               ("travel_fl", "front-left travel [m/m]"),
               ("tyre_load_fl", "front-left tyre load [N/m]"))
     for ax, (k, lab) in zip(axes.flat, panels):
         for d in ("baseline", "optimised"):
-            if k in ride["frf"][d]:
-                _plot(ax, f, ride["frf"][d][k], d)
+            if k in ride.frf.get(d, {}):
+                _plot(ax, f, ride.frf[d][k], d)
         ax.set_xscale("log")
         ax.set_yscale("log")
         _finish(ax, "frequency [Hz]", lab)
@@ -188,14 +189,14 @@ def ride_frf(ride: dict) -> Figure:
 
 def _three_panels(runs: dict, x: str, xlabel: str, panels) -> Figure:
     """Three traces side by side, baseline and optimised overlaid: ``runs`` maps each
-    design to its arrays, ``panels`` is ((key, axis label), ...)."""
+    design to its traces (a model), ``panels`` is ((field, axis label), ...)."""
     fig = _fig(2.8)
     axes = fig.subplots(1, 3)
     _layout(fig, 1, 3)
     for ax, (k, lab) in zip(axes, panels):
         for d in ("baseline", "optimised"):
             if d in runs:
-                _plot(ax, runs[d][x], runs[d][k], d)
+                _plot(ax, getattr(runs[d], x), getattr(runs[d], k), d)
         _finish(ax, xlabel, lab)
     axes[0].legend(fontsize=7)
     return fig
@@ -208,38 +209,38 @@ def ride_bump(bump: dict) -> Figure:
         ("tyre_load_fl_N", "front-left tyre load [N] (dynamic)")))
 
 
-def roll_ramp(roll: dict) -> Figure:
-    return _three_panels(roll["ramp"], "ay_g", "lateral acceleration [g]", (
+def roll_ramp(roll) -> Figure:
+    return _three_panels(roll.ramp, "ay_g", "lateral acceleration [g]", (
         ("roll_deg", "body roll [deg]"),
         ("camber_front_deg", "front outer camber to ground [deg]"),
         ("camber_rear_deg", "rear outer camber to ground [deg]")))
 
 
-def braking_parabola(b: dict) -> Figure:
+def braking_parabola(b) -> Figure:
     fig = _fig(5.0, 6.0)
     ax = fig.subplots()
     _layout(fig, 1, 1, left=0.75, bottom=0.75)
-    p = b["parabola"]
-    ax.plot(p["fx_front_N"], p["fx_rear_N"], color="k", lw=1.6, label="ideal braking")
-    fmax = max(p["fx_front_N"])
-    for (mu, ln), c in zip(b["lock_lines"].items(), CASE_COLOURS[2:]):
-        ax.plot(ln["fx_front_N"], ln["front_lock_N"], color=c, lw=0.9, ls="-.",
+    p = b.parabola
+    ax.plot(p.fx_front_N, p.fx_rear_N, color="k", lw=1.6, label="ideal braking")
+    fmax = max(p.fx_front_N)
+    for (mu, ln), c in zip(b.lock_lines.items(), CASE_COLOURS[2:]):
+        ax.plot(ln.fx_front_N, ln.front_lock_N, color=c, lw=0.9, ls="-.",
                 label=f"front lock, μ = {mu}")
-        ax.plot(ln["fx_front_N"], ln["rear_lock_N"], color=c, lw=0.9, ls=":",
+        ax.plot(ln.fx_front_N, ln.rear_lock_N, color=c, lw=0.9, ls=":",
                 label=f"rear lock, μ = {mu}")
     x = np.linspace(0, fmax, 10)
     for d in ("baseline", "optimised"):
-        s = b["share"][d]
+        s = b.share[d]
         _plot(ax, x, x * (1 - s) / s, d, label=f"{d} bias line ({100 * s:.1f} % front)")
     ax.set_xlim(0, 1.05 * fmax)
-    ax.set_ylim(0, 1.7 * max(p["fx_rear_N"]))
+    ax.set_ylim(0, 1.7 * max(p.fx_rear_N))
     _finish(ax, "front braking force F_x1 [N]", "rear braking force F_x2 [N]")
     fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=3, fontsize=6.5,
                frameon=False)
     return fig
 
 
-def braking_stop(b: dict) -> Figure:
+def braking_stop(b) -> Figure:
     fig = _fig(4.2)
     axes = fig.subplots(2, 2)
     _layout(fig, 2, 2)
@@ -248,35 +249,35 @@ def braking_stop(b: dict) -> Figure:
                                         ("distance_m", "distance [m]"),
                                         ("pitch_deg", "body pitch [deg]"))):
         for d in ("baseline", "optimised"):
-            _plot(ax, b["stop"][d]["t_s"], b["stop"][d][k], d)
+            _plot(ax, b.stop[d].t_s, getattr(b.stop[d], k), d)
         _finish(ax, "time [s]", lab)
     axes.flat[0].legend(fontsize=7)
     return fig
 
 
-def strut_travel(s: dict) -> Figure:
+def strut_travel(s) -> Figure:
     fig = _fig(3.4)
     ax = fig.subplots()
     _layout(fig, 1, 1, left=0.75)
-    for c, col in zip(s["cases"], cycle(CASE_COLOURS)):
+    for c, col in zip(s.cases, cycle(CASE_COLOURS)):
         for d in ("baseline", "optimised"):
             st = DESIGNS_STYLE[d]
-            ax.plot(s["travel_mm"], s["side_load_N"][d][c], color=col, ls=st["ls"],
+            ax.plot(s.travel_mm, s.side_load_N[d][c], color=col, ls=st["ls"],
                     lw=st["lw"], label=f"{c} ({d})")
     _finish(ax, "wheel travel [mm] (+ bump)", "top-mount side load [N]")
     ax.legend(fontsize=6.5, ncol=2)
     return fig
 
 
-def strut_inclination(s: dict) -> Figure:
+def strut_inclination(s) -> Figure:
     fig = _fig(3.0)
     ax = fig.subplots()
     _layout(fig, 1, 1, left=0.75)
-    inc = s["inclination"]
-    for c, col in zip(s["cases"], cycle(CASE_COLOURS)):
-        ax.plot(inc["deg"], inc["side_load_N"][c], color=col, lw=1.4, label=c)
-    if inc.get("design_deg") is not None:
-        ax.axvline(inc["design_deg"], color=DESIGNS_STYLE["optimised"]["color"], lw=0.9,
+    inc = s.inclination
+    for c, col in zip(s.cases, cycle(CASE_COLOURS)):
+        ax.plot(inc.deg, inc.side_load_N[c], color=col, lw=1.4, label=c)
+    if inc.design_deg is not None:
+        ax.axvline(inc.design_deg, color=DESIGNS_STYLE["optimised"]["color"], lw=0.9,
                    ls="--", label="optimised inclination")
     _finish(ax, "spring-axis inclination [deg] (+ lower seat outboard)",
             "side load at design [N]")
@@ -284,7 +285,7 @@ def strut_inclination(s: dict) -> Figure:
     return fig
 
 
-def adjuster_lift(a: dict) -> Figure:
+def adjuster_lift(a) -> Figure:
     fig = _fig(4.6)
     axes = fig.subplots(2, 2).ravel()
     _layout(fig, 2, 2, left=0.75, gap_x=0.95, bottom=0.0)
@@ -292,26 +293,27 @@ def adjuster_lift(a: dict) -> Figure:
                                    ("speed_rad_s", "motor speed [rad/s]"),
                                    ("load_N", "screw load [N]"))):
         for d in ("baseline", "optimised"):
-            if k in a["sim"][d]:
-                _plot(ax, a["sim"][d]["t"], a["sim"][d][k], d)
+            if k in a.sim.get(d, {}):
+                _plot(ax, a.sim[d]["t"], a.sim[d][k], d)
         _finish(ax, "time [s]", lab)
     axes[0].legend(fontsize=7)
     return fig
 
 
-def solver_history(history: list[dict]) -> Figure | None:
+def solver_history(history) -> Figure | None:
     if not history:
         return None
     fig = _fig(2.6)
     ax1, ax2 = fig.subplots(1, 2)
     _layout(fig, 1, 2, left=0.75, gap_x=0.85)
-    k = [h["iteration"] for h in history]
-    obj = np.array([np.nan if h["objective"] is None else h["objective"] for h in history])
+    k = [h.iteration for h in history]
+    obj = np.array([np.nan if h.objective is None else h.objective for h in history])
     ax1.plot(k, obj, color=DESIGNS_STYLE["optimised"]["color"], marker=".", ms=3)
     _finish(ax1, "IPOPT iteration", "objective [-]")
     for key, lab, c in (("inf_pr", "primal infeasibility", "#d62728"),
                         ("inf_du", "dual infeasibility", "#9467bd")):
-        v = np.array([np.nan if h[key] is None else max(h[key], 1e-16) for h in history])
+        v = np.array([np.nan if getattr(h, key) is None else max(getattr(h, key), 1e-16)
+                      for h in history])
         ax2.semilogy(k, v, color=c, marker=".", ms=3, label=lab)
     _finish(ax2, "IPOPT iteration", "infeasibility [-]")
     ax2.legend(fontsize=7)

@@ -23,7 +23,10 @@ import matplotlib
 matplotlib.use("Agg")
 import jinja2  # noqa: E402
 
-from .document import Document, Figure, build, load  # noqa: E402
+from pydantic import BaseModel  # noqa: E402
+
+from .contents import build, load  # noqa: E402
+from .document import Document, Figure  # noqa: E402
 
 HTML, PDF = "report.html", "report.pdf"
 TEMPLATES = Path(__file__).parent / "templates"
@@ -36,8 +39,12 @@ _DRAWN_MAX = 64
 def _cache_key(b: Figure, fmt: str) -> str:
     f = b.draw
     blob = json.dumps([b.key, f.func.__qualname__, f.args, fmt], sort_keys=True,
-                      default=str)
+                      default=_plain)
     return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def _plain(node):
+    return node.model_dump() if isinstance(node, BaseModel) else str(node)
 
 
 def _remember(key: str, value):
@@ -105,9 +112,11 @@ def _warn(reason: str) -> None:
     print(f"suspopt: warning: {reason}", file=sys.stderr)
 
 
-def render(results: dict, data: dict, result_dir=None, formats=(HTML, PDF),
+def render(results, data, result_dir=None, formats=(HTML, PDF),
            warn=_warn) -> dict:
-    """{file name: bytes} of the requested report files. A sweep plot that cannot be
+    """{file name: bytes} of the requested report files from the two documents
+    (:class:`~suspopt.documents.results.Results`, :class:`~suspopt.documents.
+    report_data.ReportData`). A sweep plot that cannot be
     embedded is left out with ``warn(reason)`` (by default a warning line on stderr)."""
     doc = build(results, data, result_dir, warn)
     with matplotlib.rc_context({"font.family": "DejaVu Sans", "font.size": 8,

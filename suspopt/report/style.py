@@ -45,3 +45,11 @@ def fmt_mm(v) -> str:
 def signed(v, digits: int = 4) -> str:
     text = fmt(v, digits)
     return text if text.startswith(("-", "—")) or text == "0" else "+" + text
+
+
+#: a unit as the registry spells it (ASCII) -> as a reader reads it
+_UNIT_TEXT = {"m/s2": "m/s²", "m/s^2": "m/s²", "kg cm2": "kg cm²", "m2": "m²"}
+
+
+def unit_text(unit: str) -> str:
+    return _UNIT_TEXT.get(unit, unit)

@@ -1,5 +1,7 @@
 """What the design report draws, computed once after the solve and stored beside
-``results.json`` (``report_data.json``), so ``suspopt report`` redraws without solving.
+``results.json`` (``report_data.json``, :mod:`suspopt.documents.report_data`), so
+``suspopt report`` redraws without solving. Each model section's producer is attached
+to its registration (:mod:`suspopt.documents.sections`).
 
 Everything here is evaluated for two designs, the study's *baseline* (every input as
 given) and the *optimised* one (the verification's context, on the written files read
@@ -17,6 +19,10 @@ import math
 
 import numpy as np
 
+from ..documents.base import finite
+from ..documents.report_data import (ADJUSTER, BRAKING, FORMAT, RIDE, ROLL, STRUT, AxleData,
+                                     ReportData)
+from ..documents.sections import SECTIONS
 from ..dynamics import brake_balance as bb
 from ..dynamics import full_car
 from ..dynamics.comfort import comfort_label
@@ -33,8 +39,6 @@ from ..optimise.quantity_sets import comfort as q_comfort
 from ..optimise.quantity_sets import ride as q_ride
 from ..optimise.quantity_sets.strut import case_names, load_cases
 
-REPORT_DATA = "report_data.json"
-FORMAT = 1
 MAX_POINTS = 400               # per trace: enough for a smooth curve, a small file
 DESIGNS = ("baseline", "optimised")
 #: kinematic curves (column, which sweeps)
@@ -64,7 +68,7 @@ def _f(v):
 
 
 def collect(problem, study, values_opt: dict, ctx_opt: NumericContext, quantities: dict
-            ) -> dict:
+            ) -> ReportData:
     """The report's data document for a solved and verified study."""
     values_base = problem.values()
     s0 = problem.states[0]
@@ -73,31 +77,37 @@ def collect(problem, study, values_opt: dict, ctx_opt: NumericContext, quantitie
     ctxs = {"baseline": NumericContext(problem, values_base, hps["baseline"]),
             "optimised": ctx_opt}
     vals = {"baseline": values_base, "optimised": values_opt}
-    doc = {"format": FORMAT, "notes": [],
-           "date": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-           "study_file": str(study.file), "vehicle": _vehicle(study, problem),
-           "design_state": s0, "axles": {}}
-    for axle in problem.axles:
-        doc["axles"][axle] = _axle(axle, hps, problem, doc["notes"])
-    doc["baseline_quantities"] = _baseline(problem, ctxs["baseline"])
+    notes: list[str] = []
+    axles = {axle: AxleData.model_validate(finite(_axle(axle, hps, problem, notes)))
+             for axle in problem.axles}
+    baseline = _baseline(problem, ctxs["baseline"])
     have = {k for k, v in quantities.items() if v is not None}
-    for name, fn, needs in (("ride", _ride, "ride.weighted_rms_m_s2"),
-                            ("roll", _roll, "roll_gradient_deg_per_g"),
-                            ("braking", _braking, "braking.distance_m"),
-                            ("adjuster", _adjuster, "adjuster.lift_time_s")):
-        if needs not in have:
+    parts = {}
+    for key, section in SECTIONS.items():
+        if section.needs is not None and section.needs not in have:
             continue
         try:
-            doc[name] = fn(ctxs, vals, problem)
+            part = section.produce(ctxs, vals, problem, study)
         except (SuspoptError, ValueError, RuntimeError, ArithmeticError) as err:
-            doc["notes"].append(f"{name}: not drawn ({err})")
-    strut = getattr(study.spec, "strut", None)
-    if strut is not None and strut.axle in problem.axles:
-        try:
-            doc["strut"] = _strut(strut.axle, ctxs, vals, hps, problem)
-        except (SuspoptError, ValueError, RuntimeError) as err:
-            doc["notes"].append(f"strut: not drawn ({err})")
-    return doc
+            notes.append(f"{key}: not drawn ({err})")
+            continue
+        if part is not None:
+            parts[key] = section.model.model_validate(finite(part))
+    return ReportData(
+        format=FORMAT, notes=notes,
+        date=_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        study_file=str(study.file), vehicle=_vehicle(study, problem), design_state=s0,
+        axles=axles, baseline_quantities=baseline,
+        units=_units(problem, [*quantities, *baseline]), **parts)
+
+
+def _units(problem, names) -> dict[str, str]:
+    """Every quantity's unit, from the registry (the report labels its values by it)."""
+    out = {}
+    for n in names:
+        if n not in out:
+            out[n] = resolve(n, tuple(problem.axles), problem.states).quantity.unit
+    return out
 
 
 #: quantities the report shows before → after besides the targets'
@@ -186,7 +196,8 @@ def _sweep(hp, kind, t, r, f):
 
 
 # -- ride ------------------------------------------------------------------------------
-def _ride(ctxs, vals, problem) -> dict:
+@RIDE.producer
+def _ride(ctxs, vals, problem, study) -> dict:
     speed = vals["optimised"]["ride.speed_kmh"]
     f = np.geomspace(*FRF_HZ)
     out = {"speed_kmh": speed, "f_hz": _arr(f), "frf": {}, "modes": {}, "bump": {},
@@ -216,7 +227,8 @@ def _ride(ctxs, vals, problem) -> dict:
     return out
 
 
-def _roll(ctxs, vals, problem) -> dict:
+@ROLL.producer
+def _roll(ctxs, vals, problem, study) -> dict:
     out = {"ramp": {}}
     for d, ctx in ctxs.items():
         r = q_ride.ramp(ctx, "")
@@ -230,7 +242,8 @@ def _roll(ctxs, vals, problem) -> dict:
 
 
 # -- braking ---------------------------------------------------------------------------
-def _braking(ctxs, vals, problem) -> dict:
+@BRAKING.producer
+def _braking(ctxs, vals, problem, study) -> dict:
     s0 = problem.states[0]
     v = vals["optimised"]
     m, ff = v[f"load_states.{s0}.mass_kg"], v[f"load_states.{s0}.front_fraction"]
@@ -257,7 +270,14 @@ def _braking(ctxs, vals, problem) -> dict:
 
 
 # -- strut -------------------------------------------------------------------------------
-def _strut(axle, ctxs, vals, hps, problem) -> dict:
+@STRUT.producer
+def _strut(ctxs, vals, problem, study) -> dict | None:
+    """The side load of the study's ``[strut]`` axle (none without one)."""
+    strut = getattr(study.spec, "strut", None)
+    if strut is None or strut.axle not in problem.axles:
+        return None
+    axle = strut.axle
+    hps = {d: ctx.hardpoints for d, ctx in ctxs.items()}
     # a case with a lateral acceleration as its inner and its outer wheel
     names = case_names(vals["optimised"])
     cases = [c for c in names if f"{c}.inner" not in names]
@@ -301,7 +321,8 @@ def _strut(axle, ctxs, vals, hps, problem) -> dict:
 
 
 # -- adjuster ----------------------------------------------------------------------------
-def _adjuster(ctxs, vals, problem) -> dict:
+@ADJUSTER.producer
+def _adjuster(ctxs, vals, problem, study) -> dict:
     out = {"kind": problem.settings["adjuster"]["kind"], "sim": {}, "model": {}}
     for d, ctx in ctxs.items():
         sim = q_adjuster.simulation(ctx, "")

@@ -43,7 +43,7 @@ from ...input_files import read_text
 from ..loader import Study, load_study
 from .evaluate import evaluator, output_names
 from .points import Plan
-from .store import STORE, Store, StoreError, check_path
+from .store import STORE, Case, Store, StoreError, check_path
 
 CSV, CURVES_CSV, PARQUET, PLOTS_JSON = ("sweep.csv", "sweep_curves.csv", "sweep.parquet",
                                         "plots.json")
@@ -248,7 +248,7 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
             try:
                 for ids, (batch, secs, pid) in ex.results(jobs):
                     busy[pid] = busy.get(pid, 0.0) + secs
-                    store.commit(batch, plan.points[ids], secs)
+                    store.record(Case(batch, plan.points[ids], secs))
                     done += len(ids)
                     if progress:
                         progress(done, plan.n)

@@ -22,6 +22,7 @@ import json
 import os
 import sqlite3
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -65,8 +66,20 @@ def check_path(path: Path) -> None:
                          key="out")
 
 
+@dataclass
+class Case:
+    """A finished batch of points, the store's case: the batch (ids, status, error,
+    outputs, curves), its points' inputs (rows in the meta's paths' order) and the
+    batch's time."""
+    batch: object
+    inputs: np.ndarray
+    elapsed_s: float
+
+
 class Store:
-    """A sweep's store (see the module docstring); one writer, any number of readers."""
+    """A sweep's store (see the module docstring); one writer, any number of readers.
+    The sweep's recorder (:class:`suspopt.documents.recorder.Recorder`): a case per
+    finished batch."""
 
     def __init__(self, path, *, create: bool = False):
         self.path = Path(path)
@@ -160,10 +173,11 @@ class Store:
     def count(self) -> int:
         return self.db.execute("SELECT count(*) FROM points").fetchone()[0]
 
-    def commit(self, batch, inputs: np.ndarray, elapsed_s: float) -> None:
+    def record(self, case: Case) -> None:
         """A finished batch's points, all in one transaction (all of them or none)."""
+        batch, inputs = case.batch, case.inputs
         now = time.time()
-        per = elapsed_s / max(len(batch.ids), 1)
+        per = case.elapsed_s / max(len(batch.ids), 1)
         rows = [(int(i), s, e, per, now, np.asarray(x, "<f8").tobytes(),
                  np.asarray(o, "<f8").tobytes())
                 for i, s, e, x, o in zip(batch.ids, batch.status, batch.error, inputs,

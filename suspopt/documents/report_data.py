@@ -1,0 +1,211 @@
+"""``report_data.json``: what the design report draws, computed once after the solve
+(baseline and optimised design) and stored beside ``results.json``, so that
+``suspopt report`` redraws without solving. The study writes it through these models;
+the report reads it back through them.
+
+Its fixed part (the corners' points and kinematic sweeps, the baseline's quantities
+and every quantity's unit) is :class:`ReportData`; each model section (ride, roll,
+braking, strut, adjuster, ...) is registered in :mod:`.sections` with its model here,
+and is present only when the study evaluates that model.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Literal, Optional
+
+from pydantic import Field, model_validator
+
+from .base import Document, Num, parse, read_json
+from .sections import SECTIONS, register
+
+REPORT_DATA = "report_data.json"
+FORMAT = 1
+Design = Literal["baseline", "optimised"]
+Series = list[Num]                    # a trace: at most MAX_POINTS numbers, null: undefined
+Pair = dict[Design, Num]
+
+
+# -- the fixed part ----------------------------------------------------------------------
+class Points(Document):
+    baseline: dict[str, list[float]]
+    optimised: dict[str, list[float]]
+
+    @model_validator(mode="after")
+    def check_xyz(self):
+        for design in (self.baseline, self.optimised):
+            for name, p in design.items():
+                if len(p) != 3:
+                    raise ValueError(f"point {name[:80]!r} is not [x, y, z]")
+        if set(self.baseline) - set(self.optimised):
+            raise ValueError("every baseline point has an optimised one")
+        return self
+
+
+class AxleData(Document):
+    name: str
+    type: str
+    side: str
+    loaded_radius_mm: Num = None
+    links: list[list[str]] = []          # point pairs drawn as lines
+    points: Points
+    #: sweep kind -> design -> column -> trace ("x": travel_mm, rack_mm or roll_deg)
+    sweeps: dict[Literal["travel", "roll", "rack"], dict[Design, dict[str, Series]]]
+
+
+def described(model: type[Document], field: str) -> tuple[str, str]:
+    """(label, unit) of a section's own value, as its model declares them."""
+    f = model.model_fields[field]
+    return f.description or field, (f.json_schema_extra or {}).get("unit", "")
+
+
+class ReportData(Document):
+    format: int = FORMAT
+    notes: list[str] = []               # parts left out, and why
+    date: str = ""
+    study_file: str = ""                # as given on the command line
+    vehicle: str = ""
+    design_state: str = ""
+    axles: dict[str, AxleData] = {}
+    baseline_quantities: dict[str, Num] = {}
+    #: the unit of every quantity in results.json and baseline_quantities (the registry's)
+    units: dict[str, str] = {}
+    # then each model section the study evaluates (:mod:`.sections`), under its key
+
+    def section(self, key: str):
+        """A model section's part (typed), or None when the study does not have it."""
+        part = (self.model_extra or {}).get(key)
+        return part if isinstance(part, SECTIONS[key].model) else None
+
+    def text(self) -> str:
+        return json.dumps(self.dump(), allow_nan=False) + "\n"
+
+    @classmethod
+    def of(cls, doc, file) -> "ReportData":
+        """``doc`` read as report data, every model section typed by its model."""
+        data = parse(cls, doc, file)
+        for key, s in SECTIONS.items():
+            if doc.get(key) is not None:
+                data.model_extra[key] = parse(s.model, doc[key], file, at=key)
+        return data
+
+    @classmethod
+    def read(cls, folder) -> "ReportData":
+        path = Path(folder) / REPORT_DATA
+        return cls.of(read_json(path), path)
+
+
+# -- the model sections, in the report's order -------------------------------------------
+class Mode(Document):
+    kind: str
+    frequency_hz: Num = None
+    damping_ratio: Num = None
+
+
+class Bump(Document):
+    t_s: Series
+    driver_acc_m_s2: Series
+    travel_fl_mm: Series
+    travel_rl_mm: Series
+    tyre_load_fl_N: Series
+
+
+class Ride(Document):
+    speed_kmh: Num = None
+    f_hz: Series = []
+    frf: dict[Design, dict[str, Series]] = {}       # output -> |H(f)| per metre of road
+    modes: dict[Design, list[Mode]]
+    bump: Optional[dict[Design, Bump]] = Field(None, exclude_if=lambda v: v is None)
+    weighted_rms_m_s2: Pair = Field(description="ISO 2631-1 Wk-weighted RMS at the driver "
+                                   "(spectral)", json_schema_extra={"unit": "m/s2"})
+    comfort: dict[Design, str] = Field(description="ISO 2631-1 comfort")
+
+
+class Ramp(Document):
+    ay_g: Series = []
+    roll_deg: Series = []
+    pitch_deg: Series = []
+    roll_gradient_deg_per_g: Num = Field(None, description="roll gradient (roll ramp)",
+                                         json_schema_extra={"unit": "deg/g"})
+    lltd_front: Num = Field(None, description="front lateral load transfer (roll ramp)",
+                            json_schema_extra={"unit": "-"})
+    camber_front_deg: Series = []
+    camber_rear_deg: Series = []
+
+
+class Roll(Document):
+    ramp: dict[Design, Ramp]
+
+
+class Parabola(Document):
+    mu: Series
+    fx_front_N: Series
+    fx_rear_N: Series
+
+
+class LockLine(Document):
+    fx_front_N: Series
+    front_lock_N: Series
+    rear_lock_N: Series
+
+
+class Stop(Document):
+    t_s: Series = []
+    speed_kmh: Series = []
+    decel_g: Series = []
+    pitch_deg: Series = []
+    distance_m: Series = []
+    stop_distance_m: Num = Field(None, description="stopping distance (stop simulation)",
+                                 json_schema_extra={"unit": "m"})
+    first_lock: Optional[str] = Field(None, description="first axle to lock")
+
+
+class Braking(Document):
+    state: str = ""
+    mass_kg: Num = None
+    mu: Num = None
+    speed_kmh: Num = None
+    parabola: Optional[Parabola] = None
+    lock_lines: dict[str, LockLine] = {}            # by μ
+    share: Pair = Field(description="front share of the braking force",
+                        json_schema_extra={"unit": "-"})
+    stop: dict[Design, Stop]
+
+
+class Inclination(Document):
+    offset_mm: Num = None
+    deg: Series = []
+    side_load_N: dict[str, Series] = {}             # by load case
+    design_deg: Num = None
+
+
+class Strut(Document):
+    axle: str
+    cases: list[str]
+    travel_mm: list[float]
+    side_load_N: dict[Design, dict[str, Series]]
+    inclination: Inclination
+
+    @model_validator(mode="after")
+    def check_cases(self):
+        if not self.travel_mm:
+            raise ValueError("travel_mm is empty")
+        for d in self.side_load_N.values():
+            for c in self.cases:
+                if len(d.get(c, ())) != len(self.travel_mm) or all(v is None for v in d[c]):
+                    raise ValueError(f"side_load_N of {c!r} is not one value per travel")
+        return self
+
+
+class Adjuster(Document):
+    kind: str
+    sim: dict[Design, dict[str, Series]] = {}       # the lift simulation's traces
+    model: dict[Design, dict[str, Num]]             # the closed form's values
+
+
+RIDE = register("ride", Ride, needs="ride.weighted_rms_m_s2")
+ROLL = register("roll", Roll, needs="roll_gradient_deg_per_g")
+BRAKING = register("braking", Braking, needs="braking.distance_m")
+STRUT = register("strut", Strut)
+ADJUSTER = register("adjuster", Adjuster, needs="adjuster.lift_time_s")
