@@ -21,7 +21,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from suspopt.cli.main import main  # noqa: E402
-from suspopt.report.document import Figure, build, load  # noqa: E402
+from suspopt.report.contents import build, load  # noqa: E402
+from suspopt.report.document import Figure  # noqa: E402
 from suspopt.report.render import render_folder  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -104,20 +104,20 @@ def test_force_replaces_it_and_an_analyse_run_says_analysed(analysed):
 
 
 def test_the_same_study_replaces_its_own_results(analysed, tiny):
-    """Checked before solving (output_set), as the run does: its own folder is accepted
+    """Checked before solving (the ResultFolder made), as the run does: its own folder is accepted
     (by name and study file), also with the study edited."""
     from suspopt.study.loader import load_study
-    from suspopt.study.runner import output_set
+    from suspopt.study.result_folder import ResultFolder
 
     _, _, out = analysed
     study = load_study(tiny)
-    output_set(study, out)                          # no InputError
+    ResultFolder(study, out)                        # no InputError
     edited = tiny.parent / "tiny_copy.toml"         # same name, another file, other text
     edited.write_text(tiny.read_text() + "# edited\n")
     from suspopt.errors import InputError
     with pytest.raises(InputError, match="another study"):
-        output_set(load_study(edited), out)
-    output_set(load_study(edited), out, force=True)
+        ResultFolder(load_study(edited), out)
+    ResultFolder(load_study(edited), out, force=True)
 
 
 # -- item 12: --out -------------------------------------------------------------------------
@@ -199,7 +199,7 @@ def test_a_plot_the_sweep_did_not_write_is_refused(folder, capsys, tmp_path, cas
     assert main(["report", str(folder), "--html", "--quiet"]) == 2
     one_line(capsys, "plots.json")
     assert snapshot(folder) == before
-    from suspopt.report.document import load
+    from suspopt.report.contents import load
     from suspopt.report.render import HTML, render
     results, data = load(folder)
     warned = []
@@ -212,13 +212,14 @@ def test_a_plot_the_sweep_did_not_write_is_refused(folder, capsys, tmp_path, cas
 
 # -- item 12: long names in the PDF ----------------------------------------------------------
 def test_a_5000_character_target_name_lays_out(analysed):
-    from suspopt.report.document import load
+    from suspopt.report.contents import load
     from suspopt.report.render import PDF, render
 
     results, data = load(analysed[2])
-    t = results["targets"][0]
-    results["targets"] += [dict(t, name="w" * 5000), dict(t, name=" ".join(["word"] * 1000))]
-    results["description"] = "a long description " * 500
+    t = results.targets[0]
+    results.targets += [t.model_copy(update={"name": "w" * 5000}),
+                        t.model_copy(update={"name": " ".join(["word"] * 1000)})]
+    results.description = "a long description " * 500
     blob = render(results, data, None, (PDF,))[PDF]
     import io
     text = " ".join(p.extract_text() for p in PdfReader(io.BytesIO(blob)).pages)

@@ -148,7 +148,7 @@ def test_predicted_quantities_are_the_sweeps_condensed_values():
 
     study = load_study(STUDIES / "minicar_rates_sweep.toml")
     r = evaluate(study)
-    doc = r.to_json()
+    doc = r.document().dump()
     assert set(doc["predicted_quantities"]) == set(doc["quantities"])
     path = "axle.front.spring_rate_N_per_mm"
     v0 = study.inputs.get(path).value
@@ -245,10 +245,11 @@ def test_a_missed_curve_is_a_compromise_with_what_limits_it(compromise):
     from suspopt.cli.study import _missed
     from suspopt.report.render import HTML, render
     from suspopt.study.loader import load_study
-    from suspopt.study.runner import evaluate, report_data
+    from suspopt.study.result_folder import report_data
+    from suspopt.study.runner import evaluate
 
     r = evaluate(load_study(compromise / "s.toml"))
-    doc = r.to_json()
+    doc = r.document().dump()
     assert not r.ok
     assert doc["status"] == "optimal"                 # converged: DESIGN.md's meaning
     assert doc["soft_targets_missed"] == ["toe curve"]
@@ -269,7 +270,7 @@ def test_a_missed_curve_is_a_compromise_with_what_limits_it(compromise):
     # the roll centre parked on its edge verifies with room, not on the last digit
     rc = t["front.rc_height_mm"]
     assert rc["pass"] and 62.99 < rc["verified"] < 63.0 - 1e-3
-    html = render(doc, report_data(r), None, (HTML,))[HTML].decode()
+    html = render(r.document(), report_data(r), None, (HTML,))[HTML].decode()
     assert "compromise" in html and "not met at the converged solution" in html
     # what limits it, limits it: without the roll-centre target the toe fits better
     (compromise / "free.toml").write_text(study_text(

@@ -93,7 +93,7 @@ def _missed(t) -> str:
     """One line: a soft target the converged design does not meet, and what holds it."""
     what = (f"rms error {_g(t.verified)} {t.unit} > {_g(t.tolerance)}" if t.kind == "curve"
             else f"{_g(t.verified)} {t.unit}, goal {_goal(t)}")
-    limits = ", ".join(f"{x['name']} ({x['bound']}{' bound' * (x['kind'] == 'variable bound')})"
+    limits = ", ".join(f"{x.name} ({x.bound}{' bound' * (x.kind == 'variable bound')})"
                        for x in t.limited_by or [])
     return (f"{t.name} not met ({what}) at the converged solution"
             + (f"; limited by {limits}" if limits else ""))
