@@ -32,7 +32,7 @@ def run(tmp_path_factory):
     """(the StudyResult, the folder) of the tiny study, recorded with the reports, a
     throw-away section registered: a producer, a builder, nothing else."""
     from suspopt.report.document import Section, Table
-    from suspopt.report.render import render
+    from suspopt.report.render import HTML, render
     from suspopt.study.loader import load_study
     from suspopt.study.result_folder import ResultFolder
     from suspopt.study.runner import evaluate
@@ -55,7 +55,8 @@ def run(tmp_path_factory):
     try:
         study = load_study(study_file)
         result = evaluate(study)
-        folder = ResultFolder(study, base / "out", render=render)
+        folder = ResultFolder(study, base / "out",        # the HTML alone: quicker
+                              render=lambda r, d, f: render(r, d, f, (HTML,)))
         folder.record(result)
         folder.close()
         yield result, base / "out", folder
