@@ -40,7 +40,7 @@ from .digests import changed_inputs, input_digests, input_files
 from .evaluate import output_names
 from .executors import Lost, default_workers, executor
 from .points import Plan
-from .store import STORE, Store, StoreError, check_path
+from .store import STORE, Case, Store, StoreError, check_path
 from .workers import worker_spec
 
 CSV, CURVES_CSV, PARQUET, PLOTS_JSON = ("sweep.csv", "sweep_curves.csv", "sweep.parquet",
@@ -161,7 +161,7 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
             try:
                 for ids, (batch, secs, pid) in ex.results(jobs):
                     busy[pid] = busy.get(pid, 0.0) + secs
-                    store.commit(batch, plan.points[ids], secs)
+                    store.record(Case(batch, plan.points[ids], secs))
                     done += len(ids)
                     if progress:
                         progress(done, plan.n)
