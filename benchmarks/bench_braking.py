@@ -19,33 +19,37 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from suspopt.dynamics import brake_balance as bb
-from suspopt.dynamics import stop_simulation as sim
+from suspopt.dynamics.stop.brakes import (BrakeCommand, BrakeHardware, line_pressure_for_decel,
+                                          with_share)
+from suspopt.dynamics.stop.equations import N_STATE, params_vector, rhs_function
+from suspopt.dynamics.stop.simulate import initial_state, simulate_stop
+from suspopt.dynamics.vehicle import AxleData, Vehicle
 from suspopt.dynamics.tyre_longitudinal import DRY
 
 REPEATS = 20
 
 
 def setup():
-    veh = sim.StopVehicle(mass=700.0, front_fraction=0.5, cg_height=0.35, wheelbase=2.35,
-                          pitch_inertia=750.0, ride_rate_front=2 * 12.61e3,
-                          ride_rate_rear=2 * 16.99e3, damping_front=2 * 820.0,
-                          damping_rear=2 * 1080.0, anti_dive_slope=0.0779,
-                          wheel_radius=0.343, wheel_inertia=1.0)
+    veh = Vehicle(700.0, 0.5, 0.35, 2.35, pitch_inertia_kg_m2=750.0,
+                  front=AxleData(wheel_rate_N_per_m=12.61e3, damping_N_s_per_m=820.0,
+                                 anti_slope=0.0779),
+                  rear=AxleData(wheel_rate_N_per_m=16.99e3, damping_N_s_per_m=1080.0),
+                  wheel_radius_m=0.343, wheel_inertia_kg_m2=1.0)
     share = 0.659
-    hw = sim.with_share(veh, sim.BrakeHardware(time_constant=0.06), share)
+    hw = with_share(veh, BrakeHardware(time_constant=0.06), share)
     j = float(bb.max_decel_g(share, 1.0, 0.5, 0.35, 2.35))
-    cmd = sim.BrakeCommand(sim.line_pressure_for_decel(j, share, veh, hw), 0.0, 0.2)
+    cmd = BrakeCommand(line_pressure_for_decel(j, share, veh, hw), 0.0, 0.2)
     return veh, hw, cmd
 
 
 def suspopt_stop(veh, hw, cmd):
-    return sim.simulate_stop(veh, hw, cmd, 100 / 3.6, 1.0)
+    return simulate_stop(veh, hw, cmd, 100 / 3.6, 1.0)
 
 
 def scipy_stop(veh, hw, cmd, method):
-    f = sim.rhs_function()
-    P = sim.params_vector(veh, hw, DRY, 1.0, cmd)
-    x0 = sim.initial_state(veh, 100 / 3.6, cmd)[:sim.N_STATE]
+    f = rhs_function()
+    P = params_vector(veh, hw, DRY, 1.0, cmd)
+    x0 = initial_state(veh, 100 / 3.6, cmd)[:N_STATE]
     mode = np.zeros(2)
 
     def rhs(t, x):

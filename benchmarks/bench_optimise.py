@@ -40,7 +40,7 @@ from suspopt.kinematics.metrics import METRICS
 from suspopt.kinematics.compiled import native_enabled
 from suspopt.optimise import nlp
 from suspopt.optimise.nlp import MOVE_WEIGHT, solve
-from suspopt.optimise.numeric import NumericContext
+from suspopt.optimise.numeric import numeric_context
 from suspopt.study.loader import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -155,8 +155,7 @@ class FsolveContext:
 
 
 def suspopt_context(problem, values):
-    hps = {a: am.hardpoints_at(values, problem.states[0]) for a, am in problem.axles.items()}
-    return NumericContext(problem, values, hps)
+    return numeric_context(problem, values)
 
 
 def baseline(problem, make_context):

@@ -24,23 +24,30 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import eig
 
-from suspopt.dynamics import full_car as fc, road
+from suspopt.dynamics import road
+from suspopt.dynamics.full_car import model
+from suspopt.dynamics.full_car.modal import modes
+from suspopt.dynamics.full_car.time_response import bump_response, state_space, time_grid
+from suspopt.dynamics.vehicle import AxleData, Seat, Vehicle
 
-PARAMS = {
-    "7-DOF sedan": fc.RideParams(
-        sprung_mass_kg=1400.0, pitch_inertia_kg_m2=2100.0, roll_inertia_kg_m2=500.0,
-        a_m=1.2, b_m=1.5, track_front_m=1.55, track_rear_m=1.53,
-        wheel_rate_front_N_per_m=25e3, wheel_rate_rear_N_per_m=28e3,
-        damping_front_N_s_per_m=2200.0, damping_rear_N_s_per_m=2000.0,
-        tyre_rate_front_N_per_m=220e3, tyre_rate_rear_N_per_m=230e3,
-        unsprung_mass_front_kg=40.0, unsprung_mass_rear_kg=35.0,
-        arb_front_N_m_per_rad=30e3, arb_rear_N_m_per_rad=10e3,
-        driver_x_m=0.25, driver_y_m=0.37),
-}
-PARAMS["8-DOF sedan + seat"] = fc.RideParams(
-    **{**PARAMS["7-DOF sedan"].__dict__,
-       "seat": fc.Seat(mass_kg=80.0, stiffness_N_per_m=60e3, damping_N_s_per_m=800.0,
-                       x_m=0.25, y_m=0.37)})
+
+def sedan(seat=None):
+    """A 1400 kg body (less the seat) with a = 1.2 m, b = 1.5 m: the whole vehicle's
+    mass and front share from it and the unsprung corners."""
+    front = AxleData(track_m=1.55, unsprung_mass_kg=40.0, wheel_rate_N_per_m=25e3,
+                     tyre_rate_N_per_m=220e3, damping_N_s_per_m=2200.0, bar_N_m_per_rad=30e3)
+    rear = AxleData(track_m=1.53, unsprung_mass_kg=35.0, wheel_rate_N_per_m=28e3,
+                    tyre_rate_N_per_m=230e3, damping_N_s_per_m=2000.0, bar_N_m_per_rad=10e3)
+    sprung = 1400.0 + (0.0 if seat is None else seat.mass_kg)
+    mass = sprung + 2 * (40.0 + 35.0)
+    return Vehicle(mass, (sprung * 1.5 / 2.7 + 80.0) / mass, 0.5, 2.7, front, rear,
+                   roll_inertia_kg_m2=500.0, pitch_inertia_kg_m2=2100.0, seat=seat,
+                   driver_x_m=0.25, driver_y_m=0.37)
+
+
+PARAMS = {"7-DOF sedan": sedan(),
+          "8-DOF sedan + seat": sedan(Seat(mass_kg=80.0, stiffness_N_per_m=60e3,
+                                           damping_N_s_per_m=800.0, x_m=0.25, y_m=0.37))}
 
 SPEED_KMH, T_END, DT = 30.0, 10.0, 1e-3
 
@@ -55,7 +62,7 @@ def best_of(fn, repeats=5):
 
 
 def baseline_modes(p):
-    M, C, K, _, _ = (np.array(X, dtype=float) for X in fc.matrices(p))
+    M, C, K, _, _ = (np.array(X, dtype=float) for X in model.matrices(p))
     n = M.shape[0]
     A = np.block([[np.zeros((n, n)), np.eye(n)],
                   [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
@@ -66,7 +73,7 @@ def baseline_modes(p):
 
 def ivp_run(p, bump, rtol, atol, max_step, method):
     """solve_ivp of the same linear model; outputs on the same grid."""
-    A, B, Cy, Dy = fc.state_space(p)
+    A, B, Cy, Dy = state_space(p)
     V = SPEED_KMH / 3.6
     L = float(p.wheelbase_m)
     eps = 1e-6
@@ -77,7 +84,7 @@ def ivp_run(p, bump, rtol, atol, max_step, method):
         rd = (bump(x + eps) - bump(x - eps)) / (2 * eps) * V
         return np.concatenate([r, rd])
 
-    res = fc.time_grid(V, L, T_END, DT)
+    res = time_grid(V, L, T_END, DT)
     grid = res[0] * np.arange(int(np.floor(T_END / res[0] + 1e-9)) + 1)
     sol = solve_ivp(lambda t, x: A @ x + B @ u(t), (0.0, grid[-1]), np.zeros(A.shape[0]),
                     t_eval=grid, rtol=rtol, atol=atol, max_step=max_step, method=method)
@@ -94,16 +101,16 @@ def main():
           f"{'err suspopt':>11s} {'err ivp':>8s}")
     worst = np.inf
     for name, p in PARAMS.items():
-        fc.bump_response(p, SPEED_KMH, bump, t_end_s=T_END, dt_max_s=DT)   # warm caches
-        t_modes, ms = best_of(lambda: fc.modes(p))
+        bump_response(p, SPEED_KMH, bump, t_end_s=T_END, dt_max_s=DT)   # warm caches
+        t_modes, ms = best_of(lambda: modes(p))
         t_eig, ref_f = best_of(lambda: baseline_modes(p))
         assert np.allclose(sorted(m.natural_frequency_hz for m in ms), ref_f, rtol=1e-9)
-        t_ours, run = best_of(lambda: fc.bump_response(p, SPEED_KMH, bump, t_end_s=T_END,
+        t_ours, run = best_of(lambda: bump_response(p, SPEED_KMH, bump, t_end_s=T_END,
                                                        dt_max_s=DT))
         t_ivp, (y_ivp, nfev) = best_of(lambda: ivp_run(p, bump, 1e-6, 1e-9, 5e-3, "RK45"),
                                        repeats=2)
         y_ref, _ = ivp_run(p, bump, 1e-11, 1e-13, 1e-3, "DOP853")
-        n = p.n_dof
+        n = model.n_dof(p)
         ours = np.column_stack([run.heave_acc_m_s2, run.travel_m, run.tyre_load_N])
         cols = [0] + list(range(n, n + 8))
         scale = np.abs(y_ref[:, cols]).max(axis=0)

@@ -116,13 +116,13 @@ def test_the_load_over_the_lift_from_the_corner():
     from scipy.optimize import brentq
 
     from suspopt.dynamics import adjuster as ad
-    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.numeric import numeric_context
     from suspopt.optimise.quantity_sets import adjuster as qa
     from suspopt.study.loader import load_study
 
     study = load_study(STUDY)
     pr = study.problem()
-    ctx = NumericContext(pr, pr.values(), {a: am.hardpoints for a, am in pr.axles.items()})
+    ctx = numeric_context(pr)
     f = qa.load_over_lift(ctx, "laden")
     w = (1100 * 0.62 / 2 - 35) * 9.80665
     k = pr.values()["axle.front.spring_rate_N_per_mm"]

@@ -166,7 +166,7 @@ def test_braking_quantities_of_a_front_heavy_state(tmp_path):
     the capsize a/h and the front line pressure of Eq. 29."""
     import numpy as np
 
-    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.numeric import numeric_context
     from suspopt.optimise.quantities import resolve
     from suspopt.study.loader import load_study
 
@@ -178,8 +178,7 @@ def test_braking_quantities_of_a_front_heavy_state(tmp_path):
     f = tmp_path / "study.toml"
     f.write_text(text)
     problem = load_study(f).problem()
-    ctx = NumericContext(problem, problem.values(),
-                         {a: am.hardpoints for a, am in problem.axles.items()})
+    ctx = numeric_context(problem)
 
     def q(name):
         return np.ravel(np.asarray(resolve(name, tuple(problem.axles), problem.states)

@@ -559,14 +559,13 @@ def test_comfort_spectral_and_time_domain_agree_on_the_study(tmp_path):
     """The NLP's spectral RMS values and the verification's random-road run (a minute
     of seed 001's class-D road at 90 km/h) agree within the run's sampling spread; the
     empirical inertias are seed 001's Table 24 values (Eq. 24-25, 700 kg laden)."""
-    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.numeric import numeric_context
     from suspopt.optimise.quantities import resolve
     from suspopt.optimise.quantity_sets import comfort
 
     problem = _study(tmp_path, STUDY.read_text()).problem()
-    ctx = NumericContext(problem, problem.values(),
-                         {a: am.hardpoints for a, am in problem.axles.items()})
-    p = comfort.ride_params(ctx, "laden")
+    ctx = numeric_context(problem)
+    p = comfort.vehicle_of(ctx, "laden")
     assert p.roll_inertia_kg_m2 == pytest.approx(180.0, rel=0.01)          # Table 24
     assert p.pitch_inertia_kg_m2 == pytest.approx(0.1425 * 700 * 2.35 * 3.2, rel=1e-12)
     for name in ("ride.weighted_rms_m_s2@laden", "front.suspension_travel_rms_mm@laden",
@@ -579,7 +578,7 @@ def test_comfort_optimal_damping_is_a_minimum(tmp_path):
     """Dampers for the least weighted RMS at the driver: IPOPT's optimum (quasi-Newton:
     the spectral Hessian is costly) is not improved by moving the free damper either way,
     and the time-domain verification confirms the value."""
-    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.numeric import numeric_context
     from suspopt.study.runner import evaluate
 
     text = STUDY.read_text()
@@ -595,7 +594,7 @@ def test_comfort_optimal_damping_is_a_minimum(tmp_path):
     t = problem.targets[0]
 
     def rms(**moves):
-        return float(t.ref.evaluate(NumericContext(problem, {**values, **moves}, hps)))
+        return float(t.ref.evaluate(numeric_context(problem, {**values, **moves}, hps)))
     best = rms()
     for path in ("axle.front.damping_N_s_per_m", "axle.rear.damping_N_s_per_m"):
         c = values[path]
@@ -608,8 +607,8 @@ def test_the_study_vehicle_from_python(tmp_path):
     unsprung, 200 N/mm tyres), Table 24's roll inertia, the kinematics' track and RC."""
     v = _study(tmp_path, STUDY.read_text()).vehicle("laden")
     assert v.sprung_corner_mass_kg("front") == pytest.approx(157.0)
-    assert v.front.unsprung_mass_kg == 18.0 and v.rear.tyre_rate_N_per_mm == 200.0
+    assert v.front.unsprung_mass_kg == 18.0 and v.rear.tyre_rate_N_per_m == 200e3
     assert v.roll_inertia_kg_m2 == pytest.approx(180.0, rel=0.01)
-    assert v.front.track_mm == pytest.approx(1300.0, abs=1e-6)
-    assert v.front.rc_height_mm == pytest.approx(99.35, abs=0.05)
-    assert v.front.bar_N_m_per_deg == 75.0
+    assert v.front.track_m == pytest.approx(1.3, abs=1e-9)
+    assert v.front.rc_height_m == pytest.approx(0.09935, abs=5e-5)
+    assert v.front.bar_N_m_per_rad == pytest.approx(75.0 * 180 / math.pi, rel=1e-15)

@@ -9,28 +9,30 @@ from scipy.integrate import solve_ivp
 
 from suspopt.dynamics import brake_balance as bb
 from suspopt.dynamics import braking_distance as bd
-from suspopt.dynamics import stop_simulation as sim
+from suspopt.dynamics.stop.brakes import (BrakeCommand, BrakeHardware,
+                                          line_pressure_for_decel, with_share)
+from suspopt.dynamics.stop.equations import (ABS_MIN_SPEED, LOCK_SLIP, MIN_LAG, N_STATE,
+                                             StopConditions, params_vector, rhs_function)
+from suspopt.dynamics.stop.simulate import initial_state, lock_test, simulate_stop
+from suspopt.dynamics.vehicle import AxleData, Vehicle
 from suspopt.dynamics.tyre_longitudinal import DRY
 
 G = 9.80665            # the project's standard gravity (the seeds round it to 9.81)
 V100 = 100 / 3.6
 
 
-def minicar(anti_dive=0.0779, **kw):
+def minicar(anti_dive=0.0779, mass=700.0, pitch_inertia=785.0, drag_area=0.0):
     """Seed 001 minicar laden: 700 kg, a = b = 1175 mm, h = 350 mm; ride rates 12.61 /
-    16.99 N/mm (Table 18), wheel damping 0.82 / 1.08 N s/mm per wheel (Table 21);
-    I_yy ~ 785."""
-    args = dict(mass=700.0, front_fraction=0.5, cg_height=0.35, wheelbase=2.35,
-                pitch_inertia=785.0, ride_rate_front=2 * 12.61e3,
-                ride_rate_rear=2 * 16.99e3, damping_front=2 * 820.0,
-                damping_rear=2 * 1080.0, anti_dive_slope=anti_dive, wheel_radius=0.343,
-                wheel_inertia=1.0)
-    args.update(kw)
-    return sim.StopVehicle(**args)
+    16.99 N/mm per wheel (Table 18: the tyre in series, a ride rate as a whole), wheel
+    damping 0.82 / 1.08 N s/mm per wheel (Table 21); I_yy ~ 785."""
+    front = AxleData(wheel_rate_N_per_m=12.61e3, damping_N_s_per_m=820.0, anti_slope=anti_dive)
+    rear = AxleData(wheel_rate_N_per_m=16.99e3, damping_N_s_per_m=1080.0)
+    return Vehicle(mass, 0.5, 0.35, 2.35, front, rear, pitch_inertia_kg_m2=pitch_inertia,
+                   wheel_radius_m=0.343, wheel_inertia_kg_m2=1.0, drag_area_m2=drag_area)
 
 
 def hardware(veh, share, lag=0.06):
-    return sim.with_share(veh, sim.BrakeHardware(time_constant=lag), share)
+    return with_share(veh, BrakeHardware(time_constant=lag), share)
 
 
 def test_magic_formula_peak_is_mu_fz():
@@ -47,9 +49,9 @@ def test_ideal_non_locking_stop_reproduces_the_closed_form(t_r, t_b, lag):
     spin-down make the rest), and holds the demanded deceleration."""
     veh, share, j = minicar(), 0.70, 0.6
     hw = hardware(veh, share, lag)
-    p = sim.line_pressure_for_decel(j, share, veh, hw)
-    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, t_r, t_b), V100, 1.0)
-    closed = float(bd.stopping_distance(V100, j * G, t_r, t_b, max(lag, sim.MIN_LAG)))
+    p = line_pressure_for_decel(j, share, veh, hw)
+    r = simulate_stop(veh, hw, BrakeCommand(p, t_r, t_b), V100, 1.0)
+    closed = float(bd.stopping_distance(V100, j * G, t_r, t_b, max(lag, MIN_LAG)))
     assert r.distance == pytest.approx(closed, rel=5e-3)
     assert not r.locks
     mid = np.argmin(abs(r.speed - V100 / 2))
@@ -57,19 +59,20 @@ def test_ideal_non_locking_stop_reproduces_the_closed_form(t_r, t_b, lag):
     # the front share of the tyre force is the design's (rear delivery ratio)
     share_sim = r.outputs["fx_f"][mid] / (r.outputs["fx_f"][mid] + r.outputs["fx_r"][mid])
     assert share_sim == pytest.approx(share, abs=2e-3)
-    t_closed = float(bd.time_to_speed(V100, 0.0, j * G, t_r, t_b, max(lag, sim.MIN_LAG)))
+    t_closed = float(bd.time_to_speed(V100, 0.0, j * G, t_r, t_b, max(lag, MIN_LAG)))
     assert r.stop_time == pytest.approx(t_closed, rel=5e-3)
 
 
 def test_stop_with_drag_and_rolling_resistance():
     """Drag and rolling resistance against the closed form + RK4 of
     :func:`distance_resisted` with the same brake deceleration."""
-    veh = minicar(drag_area=0.69, rolling=0.006)
+    veh = minicar(drag_area=0.69)
     share, j = 0.70, 0.5
     hw = hardware(veh, share, 0.0)
-    p = sim.line_pressure_for_decel(j, share, veh, hw)
-    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.5, 0.3), V100, 1.0)
-    closed = float(bd.distance_resisted(V100, 0.0, j * G, veh.mass, 0.5 + sim.MIN_LAG, 0.3,
+    p = line_pressure_for_decel(j, share, veh, hw)
+    r = simulate_stop(veh, hw, BrakeCommand(p, 0.5, 0.3), V100, 1.0,
+                      conditions=StopConditions(rolling=0.006))
+    closed = float(bd.distance_resisted(V100, 0.0, j * G, veh.mass_kg, 0.5 + MIN_LAG, 0.3,
                                         0.69, 1.2, 0.006))
     assert r.distance == pytest.approx(closed, rel=5e-3)
     assert r.distance < float(bd.stopping_distance(V100, j * G, 0.5, 0.3)) - 1.0
@@ -83,17 +86,17 @@ def test_steady_load_transfer_is_the_closed_forms():
     for ad in (0.0, 0.15):
         veh = minicar(anti_dive=ad)
         hw = hardware(veh, 0.7)
-        p = sim.line_pressure_for_decel(0.7, 0.7, veh, hw)
-        r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.2), V100, 1.0)
+        p = line_pressure_for_decel(0.7, 0.7, veh, hw)
+        r = simulate_stop(veh, hw, BrakeCommand(p, 0.0, 0.2), V100, 1.0)
         k = np.argmin(abs(r.speed - V100 / 3))
         fx = r.outputs["fx_f"][k] + r.outputs["fx_r"][k]
-        static = veh.mass * G * 0.5
+        static = veh.mass_kg * G * 0.5
         assert r.outputs["fz_f"][k] - static == pytest.approx(fx * 0.35 / 2.35, rel=2e-3)
         assert r.outputs["fz_r"][k] - static == pytest.approx(-fx * 0.35 / 2.35, rel=2e-3)
         # the springs carry what the linkage does not: δ1 - δ2 = L·θ
         f1, f2 = r.outputs["fx_f"][k], r.outputs["fx_r"][k]
-        d1 = (fx * 0.35 / 2.35 - f1 * ad) / veh.ride_rate_front
-        d2 = (-fx * 0.35 / 2.35 + f2 * veh.anti_lift_slope) / veh.ride_rate_rear
+        d1 = (fx * 0.35 / 2.35 - f1 * ad) / (2 * veh.front.ride_rate_N_per_m)
+        d2 = (-fx * 0.35 / 2.35 + f2 * veh.rear.anti_slope) / (2 * veh.rear.ride_rate_N_per_m)
         assert r.pitch_deg[k] == pytest.approx(math.degrees((d1 - d2) / 2.35), rel=5e-3)
         pitches.append(r.pitch_deg[k])
     assert pitches[1] < pitches[0] and pitches[0] > 0          # nose down, less with anti
@@ -107,10 +110,10 @@ def test_lock_test_finds_the_closed_form_limit(share, mu, grade_pct):
     """A slowly rising pressure: the first axle to lock is the closed forms' and at the
     deceleration its lock line gives (within 1 %), on the level and on grades."""
     gr = math.atan(grade_pct / 100)
-    veh = minicar(grade=gr)
+    veh = minicar()
     hw = hardware(veh, share)
     j = float(bb.max_decel_g(share, mu, 0.5, 0.35, 2.35, gr))
-    lt = sim.lock_test(veh, hw, share, V100, mu, j)
+    lt = lock_test(veh, hw, share, V100, mu, j, conditions=StopConditions(grade=gr))
     assert lt.axle == ("front" if bb.locking_order(share, mu, 0.5, 0.35, 2.35) > 0 else "rear")
     assert lt.decel_g == pytest.approx(j, rel=0.01)
 
@@ -121,11 +124,11 @@ def test_rear_biased_set_up_locks_the_rear_first_on_low_mu():
     veh = minicar()
     for share, first in ((0.50, "rear"), (0.70, "front")):
         hw = hardware(veh, share)
-        p = sim.line_pressure_for_decel(0.3, share, veh, hw)
-        r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.2), V100, 0.3)
+        p = line_pressure_for_decel(0.3, share, veh, hw)
+        r = simulate_stop(veh, hw, BrakeCommand(p, 0.0, 0.2), V100, 0.3)
         assert r.first_lock == first, r.locks
         k = int(np.searchsorted(r.t, r.locks[first]))
-        assert r.outputs[f"slip_{first[0]}"][k:].max() > sim.LOCK_SLIP
+        assert r.outputs[f"slip_{first[0]}"][k:].max() > LOCK_SLIP
         other = "front" if first == "rear" else "rear"
         assert other not in r.locks or r.locks[other] > r.locks[first]
 
@@ -136,13 +139,13 @@ def test_abs_keeps_the_wheels_turning():
     locked and the stop is shorter, yet not shorter than a stop at μ·g from the start."""
     veh = minicar()
     hw = hardware(veh, 0.70)
-    p = sim.line_pressure_for_decel(0.9, 0.70, veh, hw)
-    locked = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.2), V100, 0.5)
-    anti = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.2, abs=True), V100, 0.5)
+    p = line_pressure_for_decel(0.9, 0.70, veh, hw)
+    locked = simulate_stop(veh, hw, BrakeCommand(p, 0.0, 0.2), V100, 0.5)
+    anti = simulate_stop(veh, hw, BrakeCommand(p, 0.0, 0.2, abs=True), V100, 0.5)
     assert "front" in locked.locks
     moving = anti.speed > 2.0
     for a in "fr":
-        assert np.mean(anti.outputs[f"slip_{a}"][moving] > sim.LOCK_SLIP) < 0.02
+        assert np.mean(anti.outputs[f"slip_{a}"][moving] > LOCK_SLIP) < 0.02
     assert anti.distance < locked.distance
     assert anti.distance > float(bd.stopping_distance(V100, 0.5 * G))
 
@@ -152,11 +155,11 @@ def test_rk4_against_scipy_on_the_same_equations():
     side: the distance to 3 m/s agrees to a centimetre."""
     veh = minicar()
     hw = hardware(veh, 0.7)
-    cmd = sim.BrakeCommand(sim.line_pressure_for_decel(0.8, 0.7, veh, hw), 0.2, 0.2)
-    r = sim.simulate_stop(veh, hw, cmd, V100, 1.0)
-    f = sim.rhs_function()
-    P = sim.params_vector(veh, hw, DRY, 1.0, cmd)
-    x0 = sim.initial_state(veh, V100, cmd)[:sim.N_STATE]
+    cmd = BrakeCommand(line_pressure_for_decel(0.8, 0.7, veh, hw), 0.2, 0.2)
+    r = simulate_stop(veh, hw, cmd, V100, 1.0)
+    f = rhs_function()
+    P = params_vector(veh, hw, DRY, 1.0, cmd)
+    x0 = initial_state(veh, V100, cmd)[:N_STATE]
     ev = lambda t, x: x[1] - 3.0  # noqa: E731
     ev.terminal = True
     sol = solve_ivp(lambda t, x: np.array(f(t, x, [0, 0], P)[0]).ravel(), (0, 10), x0,
@@ -174,8 +177,8 @@ def test_seed001_straight_line_braking_simulated():
     veh = minicar(mass=625.0, pitch_inertia=0.1425 * 625 * 2.35 * 3.2)
     share = float(bb.ideal_front_share(1.0, 0.5, 0.35, 2.35))
     hw = hardware(veh, share)
-    p = sim.line_pressure_for_decel(1.0, share, veh, hw)
-    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.4, abs=True), 25.0, 1.0)
+    p = line_pressure_for_decel(1.0, share, veh, hw)
+    r = simulate_stop(veh, hw, BrakeCommand(p, 0.0, 0.4, abs=True), 25.0, 1.0)
     assert r.distance == pytest.approx(37.0, abs=2.0)
     assert not r.locks
 
@@ -186,27 +189,27 @@ def test_torque_table():
     30 % above 0.8 MPa) gives the deceleration and split of the wheels' torque balance
     a·(m + 4·I_w/R²) = 2·(T1 + T2)/R."""
     veh = minicar()
-    lin = sim.BrakeHardware(time_constant=0.06)
-    table = sim.BrakeHardware(time_constant=0.06, torque_table=(
+    lin = BrakeHardware(time_constant=0.06)
+    table = BrakeHardware(time_constant=0.06, torque_table=(
         (0.0, 5e6), (0.0, 650e-6 * 5e6), (0.0, 320e-6 * 5e6)))
-    cmd = sim.BrakeCommand(1.2e6, 0.0, 0.2)
-    a = sim.simulate_stop(veh, lin, cmd, V100, 1.0)
-    b = sim.simulate_stop(veh, table, cmd, V100, 1.0)
+    cmd = BrakeCommand(1.2e6, 0.0, 0.2)
+    a = simulate_stop(veh, lin, cmd, V100, 1.0)
+    b = simulate_stop(veh, table, cmd, V100, 1.0)
     assert b.distance == pytest.approx(a.distance, abs=1e-9)
     p = np.array([0.0, 0.8e6, 8e6])
-    valve = sim.BrakeHardware(time_constant=0.06, torque_table=(
+    valve = BrakeHardware(time_constant=0.06, torque_table=(
         tuple(p), tuple(650e-6 * p), (0.0, 320e-6 * 0.8e6, 320e-6 * (0.8e6 + 0.3 * 7.2e6))))
     p_line = 1.0e6
     t1, t2 = 650e-6 * p_line, 320e-6 * (0.8e6 + 0.3 * 0.2e6)
     acc = 2 * (t1 + t2) / 0.343 / (700.0 + 4 * 1.0 / 0.343 ** 2)
-    r = sim.simulate_stop(veh, valve, sim.BrakeCommand(p_line, 0.0, 0.2), V100, 1.0)
+    r = simulate_stop(veh, valve, BrakeCommand(p_line, 0.0, 0.2), V100, 1.0)
     mid = np.argmin(abs(r.speed - V100 / 2))
     assert r.decel_g[mid] * G == pytest.approx(acc, rel=5e-3)
     f1 = 2 * (t1 - 1.0 * acc / 0.343) / 0.343
     assert r.outputs["fx_f"][mid] == pytest.approx(f1, rel=5e-3)
     assert valve.pressure(valve.torque(3.7e6, "rear"), "rear") == pytest.approx(3.7e6)
     with pytest.raises(ValueError, match="sets the brake split"):
-        sim.with_share(veh, valve, 0.7)
+        with_share(veh, valve, 0.7)
 
 
 # -- the end of the stop (issue 18 item 10) -------------------------------------------------
@@ -228,13 +231,13 @@ def test_a_stop_runs_to_rest_with_the_impulse_of_its_brakes(t_r, t_b, lag):
     holds without chatter to the end."""
     veh, share, j = minicar(), 0.70, 0.6
     hw = hardware(veh, share, lag)
-    p = sim.line_pressure_for_decel(j, share, veh, hw)
-    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, t_r, t_b), V100, 1.0)
+    p = line_pressure_for_decel(j, share, veh, hw)
+    r = simulate_stop(veh, hw, BrakeCommand(p, t_r, t_b), V100, 1.0)
     assert abs(r.speed[-1]) * 3.6 < 0.01 and r.speed.min() >= 0
-    t_closed = float(bd.time_to_speed(V100, 0.0, j * G, t_r, t_b, max(lag, sim.MIN_LAG)))
+    t_closed = float(bd.time_to_speed(V100, 0.0, j * G, t_r, t_b, max(lag, MIN_LAG)))
     assert r.stop_time == pytest.approx(t_closed, rel=1e-6)
     assert r.t[-1] == r.stop_time and r.states["s"][-1] == r.distance
-    closed = float(bd.stopping_distance(V100, j * G, t_r, t_b, max(lag, sim.MIN_LAG)))
+    closed = float(bd.stopping_distance(V100, j * G, t_r, t_b, max(lag, MIN_LAG)))
     assert closed < r.distance < 1.003 * closed
     tv, turns, least = _chatter(r, 1.0)
     assert tv < 1e-4 and least > 0.59
@@ -248,9 +251,9 @@ def test_a_locked_stop_slides_to_rest_on_the_locked_friction():
     and the rest of the stop v²/(2·μ_slide·g) long."""
     veh = minicar()
     hw = hardware(veh, 0.65)
-    p = 2.5 * sim.line_pressure_for_decel(1.0, 0.65, veh, hw)
+    p = 2.5 * line_pressure_for_decel(1.0, 0.65, veh, hw)
     mu = 0.8
-    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.0, 0.2), V100, mu)
+    r = simulate_stop(veh, hw, BrakeCommand(p, 0.0, 0.2), V100, mu)
     assert set(r.locks) == {"front", "rear"} and max(r.locks.values()) < 0.3
     k = int(np.searchsorted(r.t, 1.5))
     assert np.all(r.states["omega_f"][k:] == 0) and np.all(r.states["omega_r"][k:] == 0)
@@ -268,11 +271,12 @@ def test_energy_of_the_stop():
     ½·4·I_w·(V/R)² it is the brakes' heat 2·∫T·ω dt (T from the calliper pressure) plus
     the tyres' slip work ∫F_x·(V - ω·R) dt plus the resistances' (trapezoidal rule over
     the 2 ms trace, to 1e-6)."""
-    veh = minicar(drag_area=0.69, rolling=0.006)
+    veh = minicar(drag_area=0.69)
     hw = hardware(veh, 0.7)
-    p = sim.line_pressure_for_decel(0.5, 0.7, veh, hw)
-    r = sim.simulate_stop(veh, hw, sim.BrakeCommand(p, 0.5, 0.3), V100, 1.0)
-    v, t, R = r.speed, r.t, veh.wheel_radius
+    p = line_pressure_for_decel(0.5, 0.7, veh, hw)
+    r = simulate_stop(veh, hw, BrakeCommand(p, 0.5, 0.3), V100, 1.0,
+                      conditions=StopConditions(rolling=0.006))
+    v, t, R = r.speed, r.t, veh.wheel_radius_m
     fx = r.outputs["fx_f"] + r.outputs["fx_r"]
     resist = 0.5 * 1.2 * 0.69 * v ** 2 + 0.006 * 700 * G
     ke0 = 0.5 * 700 * V100 ** 2
@@ -281,7 +285,7 @@ def test_energy_of_the_stop():
     heat = np.trapezoid(2 * hw.torque(r.states["p_f"], "front") * wf
                         + 2 * hw.torque(r.states["p_r"], "rear") * wr, t)
     slip = np.trapezoid(r.outputs["fx_f"] * (v - wf * R) + r.outputs["fx_r"] * (v - wr * R), t)
-    total = ke0 + 0.5 * 4 * veh.wheel_inertia * (V100 / R) ** 2
+    total = ke0 + 0.5 * 4 * veh.wheel_inertia_kg_m2 * (V100 / R) ** 2
     assert heat + slip + np.trapezoid(resist * v, t) == pytest.approx(total, rel=1e-6)
     assert heat > 0.8 * total and slip > 0
 
@@ -290,15 +294,16 @@ def full_vehicle_optimum():
     """studies/full_vehicle.toml's optimum, unladen (the stop of its report): seed 003's
     sedan, 1849 kg, 55 % front, CG 550 mm, front share 0.762, ABS, drag and rolling
     resistance; ride rates, dampers and anti-dive/lift slopes as its kinematics give."""
-    veh = sim.StopVehicle(mass=1849.22, front_fraction=0.55, cg_height=0.55,
-                          wheelbase=2.72043, pitch_inertia=3476.8, ride_rate_front=40616.0,
-                          ride_rate_rear=34481.0, damping_front=4000.0, damping_rear=5000.0,
-                          anti_dive_slope=0.0701, anti_lift_slope=-0.0316, wheel_radius=0.34,
-                          wheel_inertia=1.0, drag_area=0.68, rolling=0.01)
+    veh = Vehicle(1849.22, 0.55, 0.55, 2.72043, pitch_inertia_kg_m2=3476.8,
+                  front=AxleData(wheel_rate_N_per_m=40616.0 / 2, damping_N_s_per_m=2000.0,
+                                 anti_slope=0.0701),
+                  rear=AxleData(wheel_rate_N_per_m=34481.0 / 2, damping_N_s_per_m=2500.0,
+                                anti_slope=-0.0316),
+                  wheel_radius_m=0.34, wheel_inertia_kg_m2=1.0, drag_area_m2=0.68)
     share = 0.7622
     hw = hardware(veh, share)
     j = float(bb.max_decel_g(share, 1.0, 0.55, 0.55, 2.72043))
-    return veh, hw, sim.BrakeCommand(sim.line_pressure_for_decel(j, share, veh, hw), 0.0,
+    return veh, hw, BrakeCommand(line_pressure_for_decel(j, share, veh, hw), 0.0,
                                      0.2, abs=True)
 
 
@@ -310,15 +315,15 @@ def test_the_full_vehicle_abs_stop_comes_to_rest_without_chatter():
     points, 0.85 g of total variation in the last 0.5 s where there were 24 and 13.7 g),
     and the distance between the closed forms at μ·g with drag and at 0.9·μ·g."""
     veh, hw, cmd = full_vehicle_optimum()
-    r = sim.simulate_stop(veh, hw, cmd, V100, 1.0)
+    r = simulate_stop(veh, hw, cmd, V100, 1.0, conditions=StopConditions(rolling=0.01))
     assert abs(r.speed[-1]) * 3.6 < 0.01
     assert _chatter(r, 1.0)[2] > 0.5
     tv, turns, least = _chatter(r, 0.5)
     assert tv < 2.0 and turns <= 12 and least > 0.5
-    assert float(bd.distance_resisted(V100, 0.0, G, veh.mass, 0.06, 0.2, 0.68, 1.2, 0.01)) \
+    assert float(bd.distance_resisted(V100, 0.0, G, veh.mass_kg, 0.06, 0.2, 0.68, 1.2, 0.01)) \
         < r.distance < float(bd.stopping_distance(V100, 0.9 * G, 0.0, 0.2, 0.06))
     # the ABS rests below its speed: the front pressure only rises there
-    slow = r.speed < sim.ABS_MIN_SPEED - 0.1
+    slow = r.speed < ABS_MIN_SPEED - 0.1
     assert np.all(np.diff(r.states["p_f"][slow]) >= -1e-6)
 
 

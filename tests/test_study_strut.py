@@ -300,7 +300,7 @@ def test_the_verification_is_not_the_condensed_balance(tmp_path, monkeypatch):
     numpy balance's values (both turn directions, the largest over the travel)."""
     import suspopt.dynamics.strut as strut
     import suspopt.dynamics.strut_loads as strut_loads
-    from suspopt.optimise.numeric import NumericContext
+    from suspopt.optimise.numeric import NumericContext, numeric_context
     from suspopt.optimise.quantities import resolve
     from suspopt.study.loader import load_study
 
@@ -315,7 +315,7 @@ def test_the_verification_is_not_the_condensed_balance(tmp_path, monkeypatch):
     monkeypatch.setattr(strut, "strut_balance", refused)
     monkeypatch.setattr(strut_loads, "strut_balance", refused)
     monkeypatch.setattr(NumericContext, "station", refused)
-    ctx = NumericContext(problem, vals, hps)
+    ctx = numeric_context(problem, vals, hps)
     z = np.array([-30.0, 0.0, 30.0])
     ref = side_loads(hps["front"], z)
     axles = tuple(problem.axles)

@@ -16,8 +16,6 @@ from dataclasses import dataclass
 from ..errors import InputError
 from ..kinematics.model import AXES
 
-AXLES = ("front", "rear")
-
 
 @dataclass(frozen=True)
 class Input:

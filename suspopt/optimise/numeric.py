@@ -1,5 +1,6 @@
 """Numeric evaluation of quantities: the counterpart of the NLP's context.
 
+:class:`NumericContext` implements :class:`~.context.VerifyContext`:
 ``metric`` and ``station`` answer from the continuation solver run on given hardpoint
 sets (for the verification: the optimised files read back), over any array of wheel
 travels, so a target over travel is checked at dense stations rather than the NLP's.
@@ -15,7 +16,23 @@ from ..kinematics.solver import CornerSolver
 from .problem import Problem
 
 
+def numeric_context(problem: Problem, values: dict[str, float] | None = None,
+                    hardpoints: dict[str, HardpointSet] | None = None) -> "NumericContext":
+    """The numeric context of a design, the one way to build one: ``values`` every
+    input (default: the problem's own, its variables at their baselines);
+    ``hardpoints`` per axle (default: each axle's corner at those values in the design
+    state; the verification passes the optimised files as read back)."""
+    values = problem.values() if values is None else values
+    if hardpoints is None:
+        hardpoints = {a: am.hardpoints_at(values, problem.states[0])
+                      for a, am in problem.axles.items()}
+    return NumericContext(problem, values, hardpoints)
+
+
 class NumericContext:
+    """The numeric :class:`~.context.VerifyContext` (build it with
+    :func:`numeric_context`)."""
+
     def __init__(self, problem: Problem, values: dict[str, float],
                  hardpoints: dict[str, HardpointSet]):
         self.problem = problem

@@ -1,8 +1,8 @@
 """The quantity registry: every output a target can name, declared once.
 
-A :class:`Quantity` is a function of an *evaluation context* that offers
-``ctx.metric(axle, name, z, state)`` (a corner metric at wheel travel ``z``) and
-``ctx.input(path)``. The optimiser's context answers with CasADi expressions of the
+A :class:`Quantity` is a function of an *evaluation context*
+(:class:`~.context.Context`) that offers ``ctx.metric(axle, name, z, state)`` (a corner
+metric at wheel travel ``z``) and ``ctx.input(path)``. The optimiser's context answers with CasADi expressions of the
 decision variables (poses at the travel stations held by closure constraints); the
 verification context answers with numbers from the continuation solver run on the
 optimised hardpoint files read back. So a quantity is written once and serves both,
@@ -28,9 +28,9 @@ from typing import Callable
 
 import numpy as np
 
+from ..axles import AXLES
 from ..errors import InputError
 from ..kinematics.metrics import METRICS
-from .inputs import AXLES
 
 #: nominal magnitude per unit: targets are scaled by it so that mm, deg and N compare
 UNIT_SCALE = {"mm": 10.0, "deg": 1.0, "deg/mm": 0.01, "deg/deg": 0.1, "%": 10.0, "-": 0.1,
@@ -54,7 +54,7 @@ class Quantity:
     pattern: str
     unit: str
     description: str
-    fn: Callable                      # fn(ctx, axle, state, z) -> value (z: travel, mm)
+    fn: Callable                      # fn(ctx: Context, axle, state, z) -> value (z: mm)
     over_travel: bool = False         # meaningful at wheel-travel stations
     verify: Callable | None = None    # independent evaluation, when not fn itself
     needs: Callable | None = None     # needs(axle, state) -> input paths that must be given

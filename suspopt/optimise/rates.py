@@ -29,9 +29,10 @@ import time
 import cvxpy as cp
 import numpy as np
 
+from ..axles import AXLES
 from ..dynamics import springs
 from .nlp import MOVE_WEIGHT, NlpResult
-from .numeric import NumericContext
+from .numeric import numeric_context
 from .problem import Problem, TargetSpec
 from .quantity_sets import ride
 
@@ -71,9 +72,7 @@ class RateLayer:
         self._maps: dict = {}
         self.linearised = False
         self._at = np.array([v.baseline for v in self.vars])
-        hps = {a: am.hardpoints_at(self.values, problem.states[0])
-               for a, am in problem.axles.items()}
-        self.ctx = NumericContext(problem, dict(self.values), hps)
+        self.ctx = numeric_context(problem, dict(self.values))
         self.targets = []
         for t in problem.targets:
             reason = self._unsupported(t)
@@ -188,7 +187,7 @@ class RateLayer:
     def _roll_terms(self, state, x, linear: bool):
         lt = ride._load_transfer(self.ctx, state)
         A = lt.m_s * springs.G * lt.arm_mm / 1000            # N m per rad of roll, per g
-        k = {a: self._series(a, state, x, linear) for a in ("front", "rear")}
+        k = {a: self._series(a, state, x, linear) for a in AXLES}
         return lt, A, A * math.pi / 180, k
 
     def _roll_gradient(self, state, x, lo, hi):
@@ -209,10 +208,10 @@ class RateLayer:
         lt, A, Ad, k = self._roll_terms(state, x, True)
         base_phi = lt.roll_deg_per_g
         S = k["front"] + k["rear"]
-        t = {a: float(ride._track(self.ctx, a)) / 1000 for a in ("front", "rear")}
+        t = {a: float(ride._track(self.ctx, a)) / 1000 for a in AXLES}
         G = {a: lt.transfer_N[a] * t[a] - float(lt.k_axle[a]) * base_phi
-             for a in ("front", "rear")}
-        scaled = {a: (k[a] * A + G[a] * (S - Ad)) / t[a] for a in ("front", "rear")}
+             for a in AXLES}
+        scaled = {a: (k[a] * A + G[a] * (S - Ad)) / t[a] for a in AXLES}
         out = [S >= Ad * (1 + 1e-6)]
         for c, sign in ((lo, 1.0), (hi, -1.0)):
             if c is not None:
@@ -225,8 +224,8 @@ class RateLayer:
         compliances 1/k_wX <= (1/beta)/k_wY + c0, c0 = 1/(beta·k_tY) - 1/k_tX; for c0 <= 0
         k_wX >= beta·k_wY/(1 - beta·d·k_wY), d = -c0, which is convex in k_wY."""
         out = []
-        for alpha, (X, Y) in ((lo, ("rear", "front")),
-                              (None if hi is None else 1 / hi, ("front", "rear"))):
+        for alpha, (X, Y) in ((lo, AXLES[::-1]),
+                              (None if hi is None else 1 / hi, AXLES)):
             if alpha is None:
                 continue
             m = {a: float(ride._corner_mass(self.ctx, a, state)) for a in (X, Y)}
@@ -303,7 +302,7 @@ class RateLayer:
         return prob, x, "Clarabel" if conic else "OSQP"
 
     def _predicted(self, values) -> dict[str, float]:
-        ctx = NumericContext(self.problem, values, self.ctx.hardpoints)
+        ctx = numeric_context(self.problem, values, self.ctx.hardpoints)
         return {t.name: float(t.ref.evaluate(ctx, 0.0)) for t in self.problem.targets}
 
 

@@ -53,7 +53,8 @@ class StationFunction:
 
 
 class NlpContext:
-    """Evaluation context of the quantities inside the NLP (see :mod:`.quantities`).
+    """Evaluation context of the quantities inside the NLP (a :class:`~.context.Context`,
+    see :mod:`.quantities`).
 
     A metric asked for at (axle, state, travel) is a stand-in symbol first; once every
     target has asked, :meth:`assemble` evaluates all of an axle's stations in one

@@ -77,14 +77,11 @@ class Study:
 
     def vehicle(self, state: str = ""):
         """The study's vehicle at a load state (:class:`suspopt.dynamics.vehicle.Vehicle`,
-        numbers from the baseline design), for use from Python."""
-        from ..optimise.numeric import NumericContext
+        SI, numbers from the baseline design), for use from Python."""
+        from ..optimise.numeric import numeric_context
         from ..optimise.quantity_sets.comfort import vehicle_of
 
-        problem = self.problem()
-        ctx = NumericContext(problem, problem.values(),
-                             {a: am.hardpoints for a, am in problem.axles.items()})
-        return vehicle_of(ctx, state)
+        return vehicle_of(numeric_context(self.problem()), state)
 
     def settings(self) -> dict:
         """The non-numeric settings the quantity sets read (:attr:`Problem.settings`)."""
@@ -330,10 +327,9 @@ class Study:
         """Every target must have a value at the study's own design (the optimiser
         cannot start from NaN: a wheel rate without a spring rate, an instant centre
         at infinity)."""
-        from ..optimise.numeric import NumericContext
+        from ..optimise.numeric import numeric_context
 
-        ctx = NumericContext(problem, problem.values(),
-                             {a: am.hardpoints for a, am in problem.axles.items()})
+        ctx = numeric_context(problem)
         for t in problem.targets:
             zs = t.stations if len(t.stations) > 1 else 0.0
             try:

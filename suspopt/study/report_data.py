@@ -18,14 +18,15 @@ import math
 import numpy as np
 
 from ..dynamics import brake_balance as bb
-from ..dynamics import full_car
 from ..dynamics.comfort import comfort_label
+from ..dynamics.full_car.frequency_response import track_frf
+from ..dynamics.full_car.modal import modes
 from ..dynamics.strut_loads import both_directions, inclination_sweep
 from ..errors import KinematicsError, SuspoptError
 from ..geometry.layouts import layout
 from ..kinematics.axle import Axle
 from ..kinematics.types import suspension_type
-from ..optimise.numeric import NumericContext
+from ..optimise.numeric import NumericContext, numeric_context
 from ..optimise.quantities import resolve
 from ..optimise.quantity_sets import adjuster as q_adjuster
 from ..optimise.quantity_sets import braking as q_braking
@@ -70,7 +71,7 @@ def collect(problem, study, values_opt: dict, ctx_opt: NumericContext, quantitie
     s0 = problem.states[0]
     hps = {"baseline": {a: am.hardpoints_at(values_base, s0) for a, am in problem.axles.items()},
            "optimised": ctx_opt.hardpoints}
-    ctxs = {"baseline": NumericContext(problem, values_base, hps["baseline"]),
+    ctxs = {"baseline": numeric_context(problem, values_base, hps["baseline"]),
             "optimised": ctx_opt}
     vals = {"baseline": values_base, "optimised": values_opt}
     doc = {"format": FORMAT, "notes": [],
@@ -193,13 +194,13 @@ def _ride(ctxs, vals, problem) -> dict:
            "weighted_rms_m_s2": {}, "comfort": {}}
     aw = resolve("ride.weighted_rms_m_s2", tuple(problem.axles), problem.states).quantity
     for d, ctx in ctxs.items():
-        p = q_comfort.ride_params(ctx, "")
-        frf = full_car.track_frf(p, speed / 3.6, f, "left")
+        p = q_comfort.vehicle_of(ctx, "")
+        frf = track_frf(p, speed / 3.6, f, "left")
         out["frf"][d] = {k: _arr(np.hypot(*(np.asarray(c, float).ravel() for c in frf[k])))
                          for k in FRF_OUTPUTS if k in frf}
         out["modes"][d] = [{"kind": m.kind, "frequency_hz": _f(m.natural_frequency_hz),
                             "damping_ratio": _f(m.damping_ratio)}
-                           for m in full_car.modes(p)]
+                           for m in modes(p)]
         a = float(aw.fn(ctx, None, "", 0.0))          # the spectral integral (the NLP's)
         out["weighted_rms_m_s2"][d] = _f(a)
         out["comfort"][d] = comfort_label(a)

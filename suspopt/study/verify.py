@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import KinematicsError
 from ..geometry.io import hardpoints_from_toml, hardpoints_toml
-from ..optimise.numeric import NumericContext
+from ..optimise.numeric import NumericContext, numeric_context
 from ..optimise.problem import Problem, TargetSpec
 from ..optimise.quantities import names, resolve
 
@@ -47,7 +47,7 @@ def optimised_hardpoints(problem: Problem, values) -> dict[str, str]:
 def read_back(problem: Problem, values, texts: dict[str, str]) -> NumericContext:
     """The numeric context on the optimised files as written and parsed back."""
     hps = {a: hardpoints_from_toml(t, f"{a}_optimised.toml") for a, t in texts.items()}
-    return NumericContext(problem, values, hps)
+    return numeric_context(problem, values, hps)
 
 
 def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str, float],

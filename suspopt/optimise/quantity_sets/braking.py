@@ -32,12 +32,16 @@ from dataclasses import replace
 import casadi as ca
 import numpy as np
 
+from ...axles import AXLES, AxleName
 from ...dynamics import brake_balance as bb
 from ...dynamics import brake_sizing as bs
 from ...dynamics import braking_distance as bd
-from ...dynamics import springs
-from ...dynamics import stop_simulation as sim
 from ...dynamics import vehicle as vehicle_data
+from ...dynamics.stop.brakes import (BrakeCommand, BrakeHardware, line_pressure_for_decel,
+                                     with_share)
+from ...dynamics.stop.equations import StopConditions
+from ...dynamics.stop.simulate import LockTest, StopResult, lock_test, simulate_stop
+from ...dynamics.vehicle import AxleData, Vehicle
 from ...dynamics.tyre_longitudinal import MagicFormula
 from ..quantities import Quantity, register
 from . import ride
@@ -86,13 +90,13 @@ def _wheel_torque(ctx, state, axle, decel_g):
     """Brake torque per wheel (N·m) for a steady stop at ``decel_g``: R·F_axle/2 plus
     the wheel's spin-down I_w·a/R."""
     share = ctx.input("brakes.front_share")
-    return bs.wheel_torque_for_decel(decel_g * bb.G, share if axle == "front" else 1 - share,
+    return bs.wheel_torque_for_decel(decel_g * bb.G, share if axle == AxleName.FRONT else 1 - share,
                                      _state(ctx, state)[0],
                                      ctx.input("braking.rolling_radius_mm") / 1000,
                                      ctx.input("braking.wheel_inertia_kg_m2"))
 
 
-def _line_pressure(ctx, state, axle="front"):
+def _line_pressure(ctx, state, axle=AxleName.FRONT):
     """Pressure (bar) at the callipers of ``axle`` at the predicted limit."""
     return _wheel_torque(ctx, state, axle, _max_decel(ctx, state)) \
         / _torque_per_pa(ctx, axle) / 1e5
@@ -126,16 +130,17 @@ def _finite(x) -> bool:
     return x is not None and math.isfinite(x)
 
 
-def _ride_rate(ctx, state, axle):
-    """Per wheel (N/mm): given, or the axle's kinematic wheel rate in series with its
-    tyre rate, or None."""
+def _ride_rates(ctx, state, axle):
+    """Per wheel (N/mm): (wheel rate, tyre rate) for the stop's ride rate (the two in
+    series): [braking]'s ride rate as a whole (the tyre's not known apart), or the
+    axle's kinematic wheel rate and its tyre rate (not known: NaN); None without
+    either."""
     r = ctx.input(f"braking.{axle}_ride_rate_N_per_mm")
     if _finite(r):
-        return r
+        return r, math.nan
     if axle in ctx.problem.axles and _finite(ctx.input(f"axle.{axle}.spring_rate_N_per_mm")):
-        kw = float(ride.wheel_rate(ctx, axle, state))
-        kt = ctx.input(f"axle.{axle}.tyre_rate_N_per_mm")
-        return float(springs.series_rate(kw, kt)) if _finite(kt) else kw
+        return float(ride.wheel_rate(ctx, axle, state)), ctx.input(
+            f"axle.{axle}.tyre_rate_N_per_mm")
     return None
 
 
@@ -158,55 +163,62 @@ def _anti(ctx, state, axle, key, metric):
     return 0.0
 
 
-def stop_vehicle(ctx, state) -> sim.StopVehicle:
+def stop_vehicle(ctx, state) -> Vehicle:
     """The stop simulation's vehicle at a load state, from the study's inputs (numeric
     context). Ride rates: the ride set's wheel rate at the load state in series with
     the tyre (or [braking]'s). An axle without ride rate takes the other's (the steady
-    loads, which decide the locking, do not depend on them); without any damping, a damping ratio
-    of 0.3 of each axle's bounce."""
+    loads, which decide the locking, do not depend on them); without any damping, a
+    damping ratio of 0.3 of each axle's bounce."""
     m, ff, h, L = _state(ctx, state)
     share = ctx.input("brakes.front_share")
-    rates = {a: _ride_rate(ctx, state, a) for a in ("front", "rear")}
-    damp = {a: _damping(ctx, a) for a in ("front", "rear")}
-    for a, o in (("front", "rear"), ("rear", "front")):
-        rates[a] = rates[a] if rates[a] is not None else rates[o]
-        damp[a] = damp[a] if damp[a] is not None else damp[o]
-    if rates["front"] is None:
+    rates = {a: _ride_rates(ctx, state, a) for a in AXLES}
+    damp = {a: _damping(ctx, a) for a in AXLES}
+    for a in AXLES:
+        rates[a] = rates[a] if rates[a] is not None else rates[a.other]
+        damp[a] = damp[a] if damp[a] is not None else damp[a.other]
+    if rates[AxleName.FRONT] is None:
         raise ValueError("no ride rate for the stop simulation")    # refused at load
-    corner = {"front": m * ff / 2, "rear": m * (1 - ff) / 2}
-    k = {a: rates[a] * 1000 for a in rates}                          # N/m per wheel
+    axles = {a: AxleData.from_study_units(wheel_rate_N_per_mm=rates[a][0],
+                                          tyre_rate_N_per_mm=rates[a][1]) for a in AXLES}
+    corner = {a: vehicle_data.axle_mass_kg(m, ff, a) / 2 for a in AXLES}
     c = {a: damp[a] if damp[a] is not None else
-         2 * DEFAULT_DAMPING_RATIO * math.sqrt(k[a] * corner[a]) for a in k}
+         2 * DEFAULT_DAMPING_RATIO * math.sqrt(axles[a].ride_rate_N_per_m * corner[a])
+         for a in AXLES}
     iy = ctx.input(f"load_states.{ctx.problem.state(state)}.pitch_inertia_kg_m2")
     if not _finite(iy):
         length = ctx.input("vehicle.overall_length_mm")
         length = length if _finite(length) else LENGTH_PER_WHEELBASE * L * 1000
         iy = vehicle_data.pitch_inertia_kg_m2(m, L * 1000, length)
-    ad = _anti(ctx, state, "front", "anti_dive_pct", "anti_dive_pct")
-    al = _anti(ctx, state, "rear", "anti_lift_pct", "anti_lift_pct")
-    tan1, tan2 = sim.anti_slopes(ad, al, share, h, L)
-    return sim.StopVehicle(
-        mass=m, front_fraction=ff, cg_height=h, wheelbase=L, pitch_inertia=iy,
-        ride_rate_front=2 * k["front"], ride_rate_rear=2 * k["rear"],
-        damping_front=2 * c["front"], damping_rear=2 * c["rear"],
-        anti_dive_slope=tan1, anti_lift_slope=tan2,
-        wheel_radius=ctx.input("braking.rolling_radius_mm") / 1000,
-        wheel_inertia=ctx.input("braking.wheel_inertia_kg_m2"),
-        drag_area=ctx.input("braking.drag_area_m2"),
-        air_density=ctx.input("braking.air_density_kg_per_m3"),
-        rolling=ctx.input("braking.rolling_resistance"), grade=float(_grade(ctx)))
+    slopes = vehicle_data.anti_slopes(
+        _anti(ctx, state, AxleName.FRONT, "anti_dive_pct", "anti_dive_pct"),
+        _anti(ctx, state, AxleName.REAR, "anti_lift_pct", "anti_lift_pct"), share, h, L)
+    front, rear = (replace(axles[a], damping_N_s_per_m=c[a], anti_slope=t)
+                   for a, t in zip(AXLES, slopes))
+    return Vehicle(mass_kg=m, front_fraction=ff, cg_height_m=h, wheelbase_m=L,
+                   front=front, rear=rear, pitch_inertia_kg_m2=iy,
+                   wheel_radius_m=ctx.input("braking.rolling_radius_mm") / 1000,
+                   wheel_inertia_kg_m2=ctx.input("braking.wheel_inertia_kg_m2"),
+                   drag_area_m2=ctx.input("braking.drag_area_m2"))
 
 
-def stop_hardware(ctx, vehicle) -> sim.BrakeHardware:
+def stop_conditions(ctx) -> StopConditions:
+    """The stop's grade, air density and rolling resistance, from [braking]."""
+    return StopConditions(grade=float(_grade(ctx)),
+                          air_density=ctx.input("braking.air_density_kg_per_m3"),
+                          rolling=ctx.input("braking.rolling_resistance"))
+
+
+def stop_hardware(ctx, vehicle) -> BrakeHardware:
     """Torque per pressure from the sizing (else the given coefficients, else seed 000's
     CarSim 650/320 N·m/MPa), the rear delivery ratio realising the front share."""
     k = {}
-    for axle, default in (("front", 650.0), ("rear", 320.0)):
+    for axle, default in zip(AXLES, (650.0, 320.0)):
         coeff = ctx.input(f"brakes.{axle}_torque_N_m_per_MPa")
         sized = float(_torque_per_pa(ctx, axle))           # NaN without the sizing
         k[axle] = sized if _finite(sized) else (coeff if _finite(coeff) else default) * 1e-6
-    hw = sim.BrakeHardware(k["front"], k["rear"], 1.0, ctx.input("brakes.time_constant_s"))
-    return sim.with_share(vehicle, hw, ctx.input("brakes.front_share"))
+    hw = BrakeHardware(k[AxleName.FRONT], k[AxleName.REAR], 1.0,
+                       ctx.input("brakes.time_constant_s"))
+    return with_share(vehicle, hw, ctx.input("brakes.front_share"))
 
 
 def _tyre(ctx) -> MagicFormula:
@@ -217,33 +229,36 @@ def _tyre(ctx) -> MagicFormula:
 
 def _setup(ctx, state):
     v = stop_vehicle(ctx, state)
-    return v, stop_hardware(ctx, v), _tyre(ctx), ctx.input("brakes.front_share")
+    return v, stop_hardware(ctx, v), _tyre(ctx), ctx.input("brakes.front_share"), \
+        stop_conditions(ctx)
 
 
-def lock_test_at(ctx, state, mu) -> sim.LockTest:
+def lock_test_at(ctx, state, mu) -> LockTest:
     """The lock test at a load state and friction, once per verification context. From
     the study's speed, or 100 km/h if that is lower (the lock must come before the stop;
     the quasi-static limit does not depend on speed)."""
     def build():
-        v, hw, tyre, share = _setup(ctx, state)
-        j = float(bb.max_decel_g(share, mu, v.front_fraction, v.cg_height, v.wheelbase,
-                                 v.grade))
+        v, hw, tyre, share, cond = _setup(ctx, state)
+        j = float(bb.max_decel_g(share, mu, v.front_fraction, v.cg_height_m, v.wheelbase_m,
+                                 cond.grade))
         speed = max(ctx.input("braking.speed_kmh"), LOCK_TEST_KMH) * KMH
-        return replace(sim.lock_test(v, hw, share, speed, float(mu), j, tyre), result=None)
+        return replace(lock_test(v, hw, share, speed, float(mu), j, tyre, conditions=cond),
+                       result=None)
     return ctx.memo(("braking.lock", ctx.problem.state(state), float(mu)), build)
 
 
-def stop_at(ctx, state, fraction=1.0) -> sim.StopResult:
+def stop_at(ctx, state, fraction=1.0) -> StopResult:
     """The study's stop, the driver asking for ``fraction`` of the predicted limit (its
     tyres' part: the grade's is gravity's), once per verification context."""
     def build():
-        v, hw, tyre, share = _setup(ctx, state)
+        v, hw, tyre, share, cond = _setup(ctx, state)
         speed, t_r, t_b, _ = _stop_args(ctx)
         j = float(_max_decel(ctx, state)) * fraction
-        p = sim.line_pressure_for_decel(j - math.sin(v.grade), share, v, hw)
-        cmd = sim.BrakeCommand(pressure=p, reaction_time=t_r, build_up_time=t_b,
-                               abs=ctx.input("braking.abs") > 0.5)
-        return sim.simulate_stop(v, hw, cmd, speed, ctx.input("braking.mu"), tyre)
+        p = line_pressure_for_decel(j - math.sin(cond.grade), share, v, hw)
+        cmd = BrakeCommand(pressure=p, reaction_time=t_r, build_up_time=t_b,
+                           abs=ctx.input("braking.abs") > 0.5)
+        return simulate_stop(v, hw, cmd, speed, ctx.input("braking.mu"), tyre,
+                             conditions=cond)
     return ctx.memo(("braking.stop", ctx.problem.state(state), fraction), build)
 
 
@@ -266,7 +281,7 @@ def _verify_margin(ctx, axle, state, z):
         for mu in np.linspace(lo, hi, VERIFY_MU_SAMPLES if hi > lo else 1):
             m_mu = float(bb.front_lock_margin(share, mu, ff, h, L))
             seen = lock_test_at(ctx, s, mu).axle
-            if seen != ("front" if m_mu >= 0 else "rear"):
+            if seen != (AxleName.FRONT if m_mu >= 0 else AxleName.REAR):
                 margin = -abs(margin) if margin != 0 else -1e-3
                 break
         out.append(margin)
@@ -315,9 +330,9 @@ def _pedal(ctx, state, pressure_bar):
 def _fluid_ratio(ctx, axle, state, z):
     b = "brakes."
     area = {a: ctx.input(f"{b}{a}_pistons") * ctx.input(f"{b}{a}_piston_area_mm2") * 1e-6
-            for a in ("front", "rear")}
-    dv_p = bs.caliper_volume(ctx.input(b + "caliper_clearance_mm") / 1000, area["front"],
-                             area["rear"])
+            for a in AXLES}
+    dv_p = bs.caliper_volume(ctx.input(b + "caliper_clearance_mm") / 1000, area[AxleName.FRONT],
+                             area[AxleName.REAR])
     dv_mc = bs.master_cylinder_volume(ctx.input(b + "master_cylinder_bore_mm") / 1000,
                                       ctx.input(b + "pedal_travel_mm") / 1000,
                                       ctx.input(b + "pedal_ratio"))
@@ -325,7 +340,7 @@ def _fluid_ratio(ctx, axle, state, z):
 
 
 def _rear_ratio(ctx, axle, state, z):
-    return _line_pressure(ctx, state, "rear") / _line_pressure(ctx, state)
+    return _line_pressure(ctx, state, AxleName.REAR) / _line_pressure(ctx, state)
 
 
 def _verify_rear_ratio(ctx, axle, state, z):
@@ -370,7 +385,7 @@ def _plus(needs, *paths):
     return lambda axle, state: needs(axle, state) + list(paths)
 
 
-_SIZED = _sizing("front")
+_SIZED = _sizing(AxleName.FRONT)
 _PEDAL = ("brakes.pedal_force_N", "brakes.pedal_ratio")
 _FLUID = ("brakes.front_piston_area_mm2", "brakes.rear_piston_area_mm2",
           "brakes.caliper_clearance_mm", "brakes.master_cylinder_bore_mm",
@@ -397,24 +412,25 @@ for _q in (
              verify=_verify_mfdd, needs=_needs_stop),
     Quantity("braking.line_pressure_bar", "bar", "front line pressure at the predicted "
              "limit", lambda ctx, axle, state, z: _line_pressure(ctx, state),
-             verify=_verify_pressure("front"), needs=_SIZED),
+             verify=_verify_pressure(AxleName.FRONT), needs=_SIZED),
     Quantity("braking.rear_line_pressure_bar", "bar", "rear calliper pressure at the "
-             "predicted limit", lambda ctx, axle, state, z: _line_pressure(ctx, state, "rear"),
-             verify=_verify_pressure("rear"), needs=_sizing("front", "rear")),
+             "predicted limit",
+             lambda ctx, axle, state, z: _line_pressure(ctx, state, AxleName.REAR),
+             verify=_verify_pressure(AxleName.REAR), needs=_sizing(*AXLES)),
     Quantity("braking.rear_pressure_ratio", "-", "rear calliper pressure over the line's "
              "for the front share (a proportioning valve gives <= 1; any deceleration)",
-             _rear_ratio, verify=_verify_rear_ratio, needs=_sizing("front", "rear")),
+             _rear_ratio, verify=_verify_rear_ratio, needs=_sizing(*AXLES)),
     Quantity("braking.master_cylinder_bore_mm", "mm", "master-cylinder bore giving the "
              "line pressure from the pedal force and leverage",
              lambda ctx, axle, state, z: _bore(ctx, state, _line_pressure(ctx, state)),
              verify=lambda ctx, axle, state, z: float(_bore(
-                 ctx, state, _verify_pressure("front")(ctx, axle, state, z))),
+                 ctx, state, _verify_pressure(AxleName.FRONT)(ctx, axle, state, z))),
              needs=_plus(_SIZED, *_PEDAL)),
     Quantity("braking.pedal_force_N", "N", "pedal force for the line pressure with the "
              "given master cylinder", lambda ctx, axle, state, z:
              _pedal(ctx, state, _line_pressure(ctx, state)),
              verify=lambda ctx, axle, state, z: float(_pedal(
-                 ctx, state, _verify_pressure("front")(ctx, axle, state, z))),
+                 ctx, state, _verify_pressure(AxleName.FRONT)(ctx, axle, state, z))),
              needs=_plus(_SIZED, "brakes.master_cylinder_bore_mm", "brakes.pedal_ratio")),
     Quantity("braking.fluid_volume_ratio", "-", "master-cylinder stroke volume over the "
              "callipers' take-up (>= 1 needed)", _fluid_ratio, verify=_as_float(_fluid_ratio),

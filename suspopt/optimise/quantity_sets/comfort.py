@@ -3,17 +3,24 @@ suspension travel and dynamic tyre load RMS on an ISO 8608 road at a speed, per 
 state; the full vehicle's modes and its run over the speed bump.
 
 In the NLP the RMS values are the 7-DOF (8 with a seat) model's spectral integrals
-(:func:`suspopt.dynamics.full_car.spectral_rms`, CasADi expressions of the rates, masses
-and kinematics); the verification runs the same vehicle in the time domain over a seeded
-random realisation of the road (statistical: the two agree to a few per cent for the
-default minute of road), and the bump run and the modes are analysis outputs.
+(:func:`suspopt.dynamics.full_car.frequency_response.spectral_rms`, CasADi
+expressions of the rates, masses and kinematics); the verification runs the same
+vehicle in the time domain over a seeded random realisation of the road (statistical:
+the two agree to a few per cent for the default minute of road), and the bump run and
+the modes are analysis outputs.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ...dynamics import full_car, vehicle
+from ...axles import AXLES, AxleName
+from ...dynamics import vehicle
+from ...dynamics.full_car.frequency_response import spectral_rms
+from ...dynamics.full_car.modal import mode_of_kind, modes
+from ...dynamics.full_car.time_response import bump_response, random_road_response
+from ...dynamics.road import SpeedBump
+from ...dynamics.vehicle import AxleData, Seat, Vehicle
 from ...errors import InputError
 from ..quantities import Quantity, register
 from . import ride
@@ -22,7 +29,7 @@ SKIP_S = 2.0           # the random-road run's start-up, left out of its statist
 #: the random-road run's sampling spread against the spectral value: a minute of road
 #: keeps RMS estimates within about 5 % (tests: 0.3-4.7 % over seeds)
 STATISTICAL = 0.05
-CORNER = {"front": 0, "rear": 2}                # the left corner of each axle
+CORNER = dict(zip(AXLES, (0, 2)))                # the left corner of each axle
 
 
 def _frequencies(ctx) -> int:
@@ -52,13 +59,14 @@ def _inertias(ctx, s, track_mm):
     return ixx, iyy
 
 
-def vehicle_of(ctx, state) -> vehicle.Vehicle:
-    """The study's vehicle at a load state: masses, CG, inertias and per-axle rates,
-    tracks, bars (and HIS) and roll centres from the kinematics."""
+def vehicle_of(ctx, state) -> Vehicle:
+    """The study's vehicle at a load state, the ride model's record: masses, CG,
+    inertias and per-axle rates, tracks, bars (and HIS) and roll centres from the
+    kinematics, the driver's place and seat."""
     s = ctx.problem.state(state)
 
     def axle(a):
-        return vehicle.Axle(
+        return AxleData.from_study_units(
             track_mm=ride._track(ctx, a),
             unsprung_mass_kg=ctx.input(f"axle.{a}.unsprung_mass_kg"),
             wheel_rate_N_per_mm=ride.wheel_rate(ctx, a, state),
@@ -67,38 +75,33 @@ def vehicle_of(ctx, state) -> vehicle.Vehicle:
             bar_N_m_per_deg=ride.bar_stiffness(ctx, a) + ride._his_rates(ctx, a)[1],
             rc_height_mm=ctx.metric(a, "rc_height_mm", 0.0, ""),
             loaded_radius_mm=ctx.input(f"axle.{a}.loaded_radius_mm"))
-    front, rear = axle("front"), axle("rear")
-    ixx, iyy = _inertias(ctx, s, front.track_mm)
-    return vehicle.Vehicle(ctx.input(f"load_states.{s}.mass_kg"),
-                           ctx.input(f"load_states.{s}.front_fraction"),
-                           ctx.input(f"load_states.{s}.cg_height_mm"),
-                           ctx.input("vehicle.wheelbase_mm"), front, rear,
-                           roll_inertia_kg_m2=ixx, pitch_inertia_kg_m2=iyy)
-
-
-def ride_params(ctx, state) -> full_car.RideParams:
-    """The study's vehicle at a load state as the full-car ride model."""
+    front, rear = (axle(a) for a in AXLES)
+    ixx, iyy = _inertias(ctx, s, ride._track(ctx, AxleName.FRONT))
     x, y = ctx.input("ride.driver_x_mm") / 1000, ctx.input("ride.driver_y_mm") / 1000
     seat = None
     if ride._given(ctx, "ride.seat.mass_kg"):
-        seat = full_car.Seat(ctx.input("ride.seat.mass_kg"),
-                             ctx.input("ride.seat.stiffness_N_per_m"),
-                             ctx.input("ride.seat.damping_N_s_per_m"), x, y)
-    return full_car.RideParams.from_vehicle(vehicle_of(ctx, state), seat=seat,
-                                            driver_x_m=x, driver_y_m=y)
+        seat = Seat(ctx.input("ride.seat.mass_kg"), ctx.input("ride.seat.stiffness_N_per_m"),
+                    ctx.input("ride.seat.damping_N_s_per_m"), x, y)
+    return Vehicle.from_study_units(
+        mass_kg=ctx.input(f"load_states.{s}.mass_kg"),
+        front_fraction=ctx.input(f"load_states.{s}.front_fraction"),
+        cg_height_mm=ctx.input(f"load_states.{s}.cg_height_mm"),
+        wheelbase_mm=ctx.input("vehicle.wheelbase_mm"), front=front, rear=rear,
+        roll_inertia_kg_m2=ixx, pitch_inertia_kg_m2=iyy, seat=seat, driver_x_m=x,
+        driver_y_m=y)
 
 
 def _spectral(ctx, state):
     s = ctx.problem.state(state)
-    return ctx.memo(("ride_spectral", s), lambda: full_car.spectral_rms(
-        ride_params(ctx, state), ctx.input("ride.speed_kmh") / 3.6,
+    return ctx.memo(("ride_spectral", s), lambda: spectral_rms(
+        vehicle_of(ctx, state), ctx.input("ride.speed_kmh") / 3.6,
         ctx.input("ride.road_gd_n0_m3"), np.geomspace(0.3, 40.0, _frequencies(ctx))))
 
 
 def _random_run(ctx, state):
     s = ctx.problem.state(state)
-    return ctx.memo(("ride_random_road", s), lambda: full_car.random_road_response(
-        ride_params(ctx, state), ctx.input("ride.speed_kmh"),
+    return ctx.memo(("ride_random_road", s), lambda: random_road_response(
+        vehicle_of(ctx, state), ctx.input("ride.speed_kmh"),
         ctx.input("ride.road_gd_n0_m3"), seed=int(_seed(ctx)),
         t_end_s=ctx.input("ride.duration_s"), comfort_skip_s=SKIP_S))
 
@@ -113,22 +116,20 @@ def _run_std(run, column, k):
 
 
 def _bump_run(ctx, state):
-    from ...dynamics.road import SpeedBump
-
     s = ctx.problem.state(state)
     bump = SpeedBump(length_m=ctx.input("ride.bump.length_mm") / 1000,
                      height_m=ctx.input("ride.bump.height_mm") / 1000)
     speed = ctx.input("ride.bump.speed_kmh")
     t_end = max(4.0, (ctx.input("vehicle.wheelbase_mm") / 1000 + bump.length_m) / (
         speed / 3.6) + 3.0)
-    return ctx.memo(("ride_bump", s), lambda: full_car.bump_response(
-        ride_params(ctx, state), speed, bump, t_end_s=t_end))
+    return ctx.memo(("ride_bump", s), lambda: bump_response(
+        vehicle_of(ctx, state), speed, bump, t_end_s=t_end))
 
 
 def _mode(ctx, state, kind):
     s = ctx.problem.state(state)
-    ms = ctx.memo(("ride_modes", s), lambda: full_car.modes(ride_params(ctx, state)))
-    return full_car.mode_of_kind(ms, kind).natural_frequency_hz
+    ms = ctx.memo(("ride_modes", s), lambda: modes(vehicle_of(ctx, state)))
+    return mode_of_kind(ms, kind).natural_frequency_hz
 
 
 _VEHICLE = ("unsprung_mass_kg", "spring_rate_N_per_mm", "tyre_rate_N_per_mm",
@@ -136,7 +137,7 @@ _VEHICLE = ("unsprung_mass_kg", "spring_rate_N_per_mm", "tyre_rate_N_per_mm",
 
 
 def _needs(axle, state):
-    paths = [f"axle.{a}.{k}" for a in ("front", "rear") for k in _VEHICLE]
+    paths = [f"axle.{a}.{k}" for a in AXLES for k in _VEHICLE]
     paths += [f"load_states.{state}.mass_kg", "vehicle.wheelbase_mm", "ride.speed_kmh"]
     return paths
 

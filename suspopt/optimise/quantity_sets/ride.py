@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from ...axles import AXLES, AxleName
 from ...dynamics import his as his_
 from ...dynamics import quarter_car, roll, springs
 from ...dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
@@ -134,7 +135,7 @@ def _load_transfer(ctx, state):
                      tyre_roll_stiffness=tyre_roll_stiffness(ctx, a),
                      rc_height_mm=ctx.metric(a, "rc_height_mm", 0.0, ""),
                      loaded_radius_mm=ctx.input(f"axle.{a}.loaded_radius_mm"))
-             for a in ("front", "rear")}
+             for a in AXLES}
     return roll.LoadTransfer(ctx.input(f"load_states.{s}.mass_kg"),
                              ctx.input(f"load_states.{s}.front_fraction"),
                              ctx.input(f"load_states.{s}.cg_height_mm"),
@@ -146,9 +147,9 @@ def _pitch(ctx, state, anti):
     return roll.pitch_gradient_deg_per_g(
         ctx.input(f"load_states.{s}.mass_kg"), ctx.input(f"load_states.{s}.cg_height_mm"),
         ctx.input("vehicle.wheelbase_mm"),
-        [wheel_rate(ctx, a, state) for a in ("front", "rear")],
-        [ctx.input(f"axle.{a}.tyre_rate_N_per_mm") for a in ("front", "rear")],
-        [ctx.metric(a, m, 0.0, state) for a, m in zip(("front", "rear"), anti)])
+        [wheel_rate(ctx, a, state) for a in AXLES],
+        [ctx.input(f"axle.{a}.tyre_rate_N_per_mm") for a in AXLES],
+        [ctx.metric(a, m, 0.0, state) for a, m in zip(AXLES, anti)])
 
 
 # -- verification: the lateral-acceleration ramp on the re-solved kinematics -------------
@@ -158,7 +159,7 @@ def ramp(ctx, state) -> "RollRamp":
 
     def build():
         axles = {}
-        for a in ("front", "rear"):
+        for a in AXLES:
             solver = ctx.solver(a, s)
             kind = ctx.hardpoints[a].type
             if suspension_type(kind).coupled:
@@ -184,7 +185,7 @@ def _needs_axle(*keys):
 
 
 def _needs_both(*keys):
-    return lambda axle, state: [f"axle.{a}.{k}" for a in ("front", "rear") for k in keys] + [
+    return lambda axle, state: [f"axle.{a}.{k}" for a in AXLES for k in keys] + [
         f"load_states.{state}.mass_kg", "vehicle.wheelbase_mm"]
 
 
@@ -202,10 +203,12 @@ register(Quantity("{axle}.ride_frequency_hz", "Hz", "sqrt(ride rate / sprung cor
                   ride_frequency, verify=quarter_car_frequency, needs=_needs_axle(*_RIDE)))
 register(Quantity("ride_frequency_ratio", "-", "rear / front ride frequency (verified by "
                   "the quarter cars' body modes)",
-                  lambda ctx, axle, state, z: ride_frequency(ctx, "rear", state)
-                  / ride_frequency(ctx, "front", state),
-                  verify=lambda ctx, axle, state, z: quarter_car_frequency(ctx, "rear", state)
-                  / quarter_car_frequency(ctx, "front", state), needs=_needs_both(*_RIDE)))
+                  lambda ctx, axle, state, z: ride_frequency(ctx, AxleName.REAR, state)
+                  / ride_frequency(ctx, AxleName.FRONT, state),
+                  verify=lambda ctx, axle, state, z:
+                  quarter_car_frequency(ctx, AxleName.REAR, state)
+                  / quarter_car_frequency(ctx, AxleName.FRONT, state),
+                  needs=_needs_both(*_RIDE)))
 register(Quantity("{axle}.static_deflection_mm", "mm", "sprung corner weight / wheel rate",
                   lambda ctx, axle, state, z: springs.static_deflection_mm(
                       _corner_mass(ctx, axle, state), wheel_rate(ctx, axle, state)),

@@ -371,12 +371,10 @@ def single_point(study: Study, plan: Plan, values) -> tuple[dict, dict]:
     continuation solver on its corners and each quantity evaluated numerically -- what a
     loop over points would do (the reference the batched sweep must reproduce, and the
     benchmark's baseline). Returns ({quantity: value}, {curve: values over travel})."""
-    from ...optimise.numeric import NumericContext
+    from ...optimise.numeric import numeric_context
     pst = analysis_study(point_study(study, plan.paths, values))
     problem = pst.problem()
-    vals = problem.values()
-    hps = {a: am.hardpoints_at(vals, problem.states[0]) for a, am in problem.axles.items()}
-    ctx = NumericContext(problem, vals, hps)
+    ctx = numeric_context(problem)
     axles = tuple(problem.axles)
     out = {}
     for name in plan.quantities:
