@@ -12,10 +12,11 @@ from suspopt.dynamics import braking_distance as bd
 from suspopt.dynamics.stop.brakes import (BrakeCommand, BrakeHardware,
                                           line_pressure_for_decel, with_share)
 from suspopt.dynamics.stop.equations import (ABS_MIN_SPEED, LOCK_SLIP, MIN_LAG, N_STATE,
-                                             StopConditions, params_vector, rhs_function)
+                                             P_NAMES, StopConditions, params_vector,
+                                             rhs_function)
 from suspopt.dynamics.stop.simulate import initial_state, lock_test, simulate_stop
-from suspopt.dynamics.vehicle import AxleData, Vehicle
 from suspopt.dynamics.tyre_longitudinal import DRY
+from suspopt.dynamics.vehicle import AxleData, Vehicle
 
 G = 9.80665            # the project's standard gravity (the seeds round it to 9.81)
 V100 = 100 / 3.6
@@ -371,3 +372,24 @@ def test_carcass_and_contact_balance_at_speed(v, vs, u):
     kappa = float(tl.transient_slip(u, ud, sigma, tc))
     assert (u + tc * ud) / sigma == pytest.approx((vs - ud) / abs(v), rel=1e-12)
     assert kappa == pytest.approx((vs - ud) / abs(v), rel=1e-12)
+
+
+def test_the_stop_reads_the_vehicle_record():
+    """The one vehicle record (SI, per corner) feeds the stop: each axle's ride rate
+    for both wheels is 2·k_w·k_t/(k_w + k_t) (wheel and tyre in series, written out
+    here), its damping 2·c per corner, the anti slopes front and rear, the CG and
+    wheelbase in metres, the grade and resistances from the conditions."""
+    veh = Vehicle(700.0, 0.5, 0.35, 2.35, pitch_inertia_kg_m2=785.0,
+                  front=AxleData(wheel_rate_N_per_m=14e3, tyre_rate_N_per_m=200e3,
+                                 damping_N_s_per_m=820.0, anti_slope=0.07),
+                  rear=AxleData(wheel_rate_N_per_m=18e3, tyre_rate_N_per_m=210e3,
+                                damping_N_s_per_m=1080.0, anti_slope=-0.03),
+                  wheel_radius_m=0.343, drag_area_m2=0.6)
+    hw = hardware(veh, 0.7)
+    P = dict(zip(P_NAMES, params_vector(veh, hw, DRY, 0.9, BrakeCommand(1e6),
+                                        StopConditions(grade=0.1, rolling=0.01))))
+    assert P["k1"] == pytest.approx(2 * 14e3 * 200e3 / 214e3, rel=1e-14)
+    assert P["k2"] == pytest.approx(2 * 18e3 * 210e3 / 228e3, rel=1e-14)
+    assert (P["c1"], P["c2"], P["tan1"], P["tan2"]) == (1640.0, 2160.0, 0.07, -0.03)
+    assert (P["h"], P["L"], P["R"], P["cxs"]) == (0.35, 2.35, 0.343, 0.6)
+    assert (P["grade"], P["f"], P["rho"], P["mu"]) == (0.1, 0.01, 1.2, 0.9)

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import casadi as ca
 
+from ..axles import AXLES
 from .springs import G
 from .vehicle import axle_mass_kg
 
@@ -35,7 +36,7 @@ def axle_loads(ax_g, ay_g, vertical_factor, mass_kg, front_fraction, cg_height_m
     transfer, and the lateral transfer (the outer corner gains it, the inner loses it)."""
     W = mass_kg * G
     long_transfer = -W * ax_g * cg_height_mm / wheelbase_mm
-    static = G * axle_mass_kg(mass_kg, front_fraction, "front" if front else "rear")
+    static = G * axle_mass_kg(mass_kg, front_fraction, AXLES[0 if front else 1])
     Fz = vertical_factor * static + (long_transfer if front else -long_transfer)
     return Fz, lltd * W * ay_g * cg_height_mm / track_mm
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 
+from ..axles import AXLES, AxleName
 from .springs import G
 
 DEG = math.pi / 180
@@ -79,7 +80,7 @@ class LoadTransfer:
         """``axles``: {"front"|"rear": dict(track_mm, unsprung_mass_kg, roll_stiffness
         (N·m/deg, springs + bar + HIS), rc_height_mm, loaded_radius_mm, and
         tyre_roll_stiffness (N·m/deg; absent: rigid tyres))}."""
-        f, r = axles["front"], axles["rear"]
+        f, r = (axles[a] for a in AXLES)
         mu_f, mu_r = 2 * f["unsprung_mass_kg"], 2 * r["unsprung_mass_kg"]
         self.m_sf = mass_kg * front_fraction - mu_f
         self.m_sr = mass_kg * (1 - front_fraction) - mu_r
@@ -94,12 +95,12 @@ class LoadTransfer:
                        else series_roll_stiffness(ax["roll_stiffness"],
                                                   ax["tyre_roll_stiffness"])
                        for a, ax in axles.items()}               # N·m/deg, to the ground
-        k = self.k_axle["front"] + self.k_axle["rear"]
+        k = self.k_axle[AxleName.FRONT] + self.k_axle[AxleName.REAR]
         self.roll_deg_per_g = roll_gradient_deg_per_g(self.m_s, self.arm_mm, k)
         phi = self.roll_deg_per_g                               # deg per g
         self.transfer_N = {}
-        for name, ax, m_s_axle, m_u in (("front", f, self.m_sf, mu_f),
-                                        ("rear", r, self.m_sr, mu_r)):
+        for name, ax, m_s_axle, m_u in zip(AXLES, (f, r), (self.m_sf, self.m_sr),
+                                           (mu_f, mu_r)):
             moment = self.k_axle[name] * phi + G * (m_s_axle * ax["rc_height_mm"]
                                                       + m_u * ax["loaded_radius_mm"]) / 1000
             self.transfer_N[name] = moment / (ax["track_mm"] / 1000)
@@ -107,7 +108,8 @@ class LoadTransfer:
     @property
     def lltd_front(self):
         """Front share of the total lateral load transfer (forces)."""
-        return self.transfer_N["front"] / (self.transfer_N["front"] + self.transfer_N["rear"])
+        t = self.transfer_N
+        return t[AxleName.FRONT] / (t[AxleName.FRONT] + t[AxleName.REAR])
 
 
 def pitch_gradient_deg_per_g(mass_kg, cg_height_mm, wheelbase_mm, wheel_rates_N_per_mm,

@@ -28,10 +28,11 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from ..axles import AXLES, AxleName
 from .springs import G
 
-CORNERS = (("front", "left", 1.0), ("front", "right", -1.0),
-           ("rear", "left", 1.0), ("rear", "right", -1.0))
+CORNERS = tuple((axle, side, sign) for axle in AXLES
+                for side, sign in (("left", 1.0), ("right", -1.0)))
 
 
 @dataclass(frozen=True)
@@ -93,7 +94,7 @@ class RampResult:
 
     @property
     def lltd_front(self) -> float:
-        f, r = self.load_transfer_N_per_g("front"), self.load_transfer_N_per_g("rear")
+        f, r = (self.load_transfer_N_per_g(a) for a in AXLES)
         return f / (f + r)
 
     def camber_to_ground_deg_per_g(self, axle: str, side: str = "right") -> float:
@@ -123,17 +124,18 @@ class RollRamp:
         self.axles = axles
         mu = {a: ax.unsprung_mass_kg for a, ax in axles.items()}
         self.m = mass_kg
-        m_sf = mass_kg * front_fraction - 2 * mu["front"]
-        m_sr = mass_kg * (1 - front_fraction) - 2 * mu["rear"]
+        m_sf = mass_kg * front_fraction - 2 * mu[AxleName.FRONT]
+        m_sr = mass_kg * (1 - front_fraction) - 2 * mu[AxleName.REAR]
         self.m_s = m_sf + m_sr
-        corner_mass = {"front": m_sf / 2, "rear": m_sr / 2}
+        corner_mass = dict(zip(AXLES, (m_sf / 2, m_sr / 2)))
         col = {a: ax.curves.columns for a, ax in axles.items()}
         z0 = {a: int(np.argmin(np.abs(ax.curves.travel))) for a, ax in axles.items()}
         ground = {a: col[a]["cp_z"][z0[a]] for a in axles}
-        self.ground = 0.5 * (ground["front"] + ground["rear"])      # body-frame road height
+        # the body-frame road height
+        self.ground = 0.5 * (ground[AxleName.FRONT] + ground[AxleName.REAR])
         wc_h = {a: col[a]["wc_z"][z0[a]] - ground[a] for a in axles}
         h_s = (mass_kg * cg_height_mm - 2 * sum(mu[a] * wc_h[a] for a in mu)) / self.m_s
-        x_f, x_r = axles["front"].curves.x_mm, axles["rear"].curves.x_mm
+        x_f, x_r = axles[AxleName.FRONT].curves.x_mm, axles[AxleName.REAR].curves.x_mm
         # the sprung CG where its weight splits as the axle loads say
         self.c_s = np.array([x_f + (x_r - x_f) * m_sr / self.m_s, 0.0, self.ground + h_s])
         self._build(corner_mass)
@@ -178,7 +180,7 @@ class RollRamp:
             twist = (rel[a, "left"] - rel[a, "right"]) / t                    # rad
             pot += 0.5 * ax.bar_N_m_per_deg * 180 / np.pi * 1000 * twist ** 2
         x = ca.vertcat(T, ang, z, d)
-        g = ca.vertcat(*g_vert, g_lat["front"], g_lat["rear"])
+        g = ca.vertcat(*g_vert, *(g_lat[a] for a in AXLES))
         self._rigid = np.array([not self.axles[a].tyre_rate_N_per_mm for a, _, _ in CORNERS])
         self._solver = ca.nlpsol("ramp", "ipopt", {"x": x, "p": ca.vertcat(ay, f0),
                                                    "f": pot / 1000, "g": g},
@@ -216,7 +218,7 @@ class RollRamp:
         keys = [(a, s) for a, s, _ in CORNERS]
         travel = {k: X[:, 5 + i] for i, k in enumerate(keys)}
         fz = {k: lam[:, i] for i, k in enumerate(keys)}
-        fy = {"front": lam[:, 4], "rear": lam[:, 5]}
+        fy = dict(zip(AXLES, (lam[:, 4], lam[:, 5])))
         return RampResult(ay_g, np.degrees(X[:, 2]), np.degrees(X[:, 3]), travel, fz, fy,
                           {k: cam[:, i] for i, k in enumerate(keys)},
                           {k: X[:, 9 + i] for i, k in enumerate(keys)})

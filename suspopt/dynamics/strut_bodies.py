@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..axles import AxleName
 from ..errors import InputError
 
 #: the unknowns, in the order of the linear system, with their sizes
@@ -159,7 +160,7 @@ def corner_state(solver) -> dict:
     P = {k: np.asarray(v, float) for k, v in P.items()}
     cp0 = contact_point(P["wheel_center"], P["spindle"], V["loaded_radius_mm"])
     return {"P": P, "V": V, "half_track_mm": m.side_sign * cp0[1], "side_sign": m.side_sign,
-            "front": m.options.axle == "front", "inboard": m.options.brakes == "inboard",
+            "front": m.options.axle == AxleName.FRONT, "inboard": m.options.brakes == "inboard",
             "damper_length_mm": float(np.linalg.norm(P["strut_top"] - P["strut_lower"]))}
 
 

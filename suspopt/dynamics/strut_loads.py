@@ -15,6 +15,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
+from ..axles import AxleName
 from ..errors import InputError
 from ..kinematics.batched import evaluate
 from ..kinematics.compiled import compiled
@@ -79,7 +80,7 @@ def strut_function(model, outputs=tuple(OUTPUTS), mirror: bool = False) -> ca.Fu
     F_cp, F_wc, Fz = corner_forces(
         a[0], ay, a[2], a[3], a[4], V["cg_height_mm"], V["wheelbase_mm"], 2 * half_track,
         V["brake_front_fraction"], V["drive_front_fraction"], a[5], s,
-        front=o.axle == "front", brakes_inboard=o.brakes == "inboard")
+        front=o.axle == AxleName.FRONT, brakes_inboard=o.brakes == "inboard")
     b = strut_balance(pts, F_cp, F_wc, s)
     side = smooth_norm(b["rod_top"])
     val = {"side_load_N": side,

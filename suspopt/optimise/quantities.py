@@ -2,12 +2,12 @@
 
 A :class:`Quantity` is a function of an *evaluation context*
 (:class:`~.context.Context`) that offers ``ctx.metric(axle, name, z, state)`` (a corner
-metric at wheel travel ``z``) and ``ctx.input(path)``. The optimiser's context answers with CasADi expressions of the
-decision variables (poses at the travel stations held by closure constraints); the
-verification context answers with numbers from the continuation solver run on the
-optimised hardpoint files read back. So a quantity is written once and serves both,
-and a quantity whose verification must be a different computation (a simulation
-against a condensed formula) gives its own ``verify``.
+metric at wheel travel ``z``) and ``ctx.input(path)``. The optimiser's context answers
+with CasADi expressions of the decision variables (poses at the travel stations held by
+closure constraints); the verification context answers with numbers from the
+continuation solver run on the optimised hardpoint files read back. So a quantity is
+written once and serves both, and a quantity whose verification must be a different
+computation (a simulation against a condensed formula) gives its own ``verify``.
 
 Adding a quantity is one :func:`register` call in a module of
 :mod:`suspopt.optimise.quantity_sets` (one module per model family: ride, braking,

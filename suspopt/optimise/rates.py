@@ -29,7 +29,7 @@ import time
 import cvxpy as cp
 import numpy as np
 
-from ..axles import AXLES
+from ..axles import AXLES, AxleName
 from ..dynamics import springs
 from .nlp import MOVE_WEIGHT, NlpResult
 from .numeric import numeric_context
@@ -193,13 +193,13 @@ class RateLayer:
     def _roll_gradient(self, state, x, lo, hi):
         """phi = A / (S - A·DEG) in deg/g (S in N m/deg): bounds on S."""
         _, A, Ad, k = self._roll_terms(state, x, False)
-        S = k["front"] + k["rear"]
+        S = k[AxleName.FRONT] + k[AxleName.REAR]
         out = [S >= Ad * (1 + 1e-6)]
         if hi is not None:
             out.append(S >= Ad + A / hi)
         if lo is not None:
             _, _, _, kl = self._roll_terms(state, x, True)
-            out.append(kl["front"] + kl["rear"] <= Ad + A / lo)
+            out.append(kl[AxleName.FRONT] + kl[AxleName.REAR] <= Ad + A / lo)
         return out
 
     def _lltd(self, state, x, lo, hi):
@@ -207,7 +207,7 @@ class RateLayer:
         (K_a linearised)."""
         lt, A, Ad, k = self._roll_terms(state, x, True)
         base_phi = lt.roll_deg_per_g
-        S = k["front"] + k["rear"]
+        S = k[AxleName.FRONT] + k[AxleName.REAR]
         t = {a: float(ride._track(self.ctx, a)) / 1000 for a in AXLES}
         G = {a: lt.transfer_N[a] * t[a] - float(lt.k_axle[a]) * base_phi
              for a in AXLES}
@@ -215,7 +215,8 @@ class RateLayer:
         out = [S >= Ad * (1 + 1e-6)]
         for c, sign in ((lo, 1.0), (hi, -1.0)):
             if c is not None:
-                out.append(sign * ((1 - c) * scaled["front"] - c * scaled["rear"]) >= 0)
+                out.append(sign * ((1 - c) * scaled[AxleName.FRONT]
+                                   - c * scaled[AxleName.REAR]) >= 0)
         return out
 
     def _ratio(self, state, x, lo, hi):
