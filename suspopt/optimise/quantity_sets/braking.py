@@ -41,8 +41,9 @@ from ...dynamics.stop.brakes import (BrakeCommand, BrakeHardware, line_pressure_
                                      with_share)
 from ...dynamics.stop.equations import StopConditions
 from ...dynamics.stop.simulate import LockTest, StopResult, lock_test, simulate_stop
-from ...dynamics.vehicle import AxleData, Vehicle
 from ...dynamics.tyre_longitudinal import MagicFormula
+from ...dynamics.vehicle import AxleData, Vehicle
+from ..context import Context
 from ..quantities import Quantity, register
 from . import ride
 
@@ -163,7 +164,7 @@ def _anti(ctx, state, axle, key, metric):
     return 0.0
 
 
-def stop_vehicle(ctx, state) -> Vehicle:
+def stop_vehicle(ctx: Context, state) -> Vehicle:
     """The stop simulation's vehicle at a load state, from the study's inputs (numeric
     context). Ride rates: the ride set's wheel rate at the load state in series with
     the tyre (or [braking]'s). An axle without ride rate takes the other's (the steady
@@ -201,14 +202,14 @@ def stop_vehicle(ctx, state) -> Vehicle:
                    drag_area_m2=ctx.input("braking.drag_area_m2"))
 
 
-def stop_conditions(ctx) -> StopConditions:
+def stop_conditions(ctx: Context) -> StopConditions:
     """The stop's grade, air density and rolling resistance, from [braking]."""
     return StopConditions(grade=float(_grade(ctx)),
                           air_density=ctx.input("braking.air_density_kg_per_m3"),
                           rolling=ctx.input("braking.rolling_resistance"))
 
 
-def stop_hardware(ctx, vehicle) -> BrakeHardware:
+def stop_hardware(ctx: Context, vehicle) -> BrakeHardware:
     """Torque per pressure from the sizing (else the given coefficients, else seed 000's
     CarSim 650/320 N·m/MPa), the rear delivery ratio realising the front share."""
     k = {}
@@ -233,7 +234,7 @@ def _setup(ctx, state):
         stop_conditions(ctx)
 
 
-def lock_test_at(ctx, state, mu) -> LockTest:
+def lock_test_at(ctx: Context, state, mu) -> LockTest:
     """The lock test at a load state and friction, once per verification context. From
     the study's speed, or 100 km/h if that is lower (the lock must come before the stop;
     the quasi-static limit does not depend on speed)."""
@@ -247,7 +248,7 @@ def lock_test_at(ctx, state, mu) -> LockTest:
     return ctx.memo(("braking.lock", ctx.problem.state(state), float(mu)), build)
 
 
-def stop_at(ctx, state, fraction=1.0) -> StopResult:
+def stop_at(ctx: Context, state, fraction=1.0) -> StopResult:
     """The study's stop, the driver asking for ``fraction`` of the predicted limit (its
     tyres' part: the grade's is gravity's), once per verification context."""
     def build():

@@ -22,6 +22,7 @@ from ...dynamics.full_car.time_response import bump_response, random_road_respon
 from ...dynamics.road import SpeedBump
 from ...dynamics.vehicle import AxleData, Seat, Vehicle
 from ...errors import InputError
+from ..context import Context
 from ..quantities import Quantity, register
 from . import ride
 
@@ -59,7 +60,7 @@ def _inertias(ctx, s, track_mm):
     return ixx, iyy
 
 
-def vehicle_of(ctx, state) -> Vehicle:
+def vehicle_of(ctx: Context, state) -> Vehicle:
     """The study's vehicle at a load state, the ride model's record: masses, CG,
     inertias and per-axle rates, tracks, bars (and HIS) and roll centres from the
     kinematics, the driver's place and seat."""

@@ -22,6 +22,7 @@ from ...dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
 from ...dynamics.vehicle import sprung_corner_mass_kg
 from ...errors import KinematicsError
 from ...kinematics.types import suspension_type
+from ..context import VerifyContext
 from ..quantities import Quantity, register
 
 RAMP_G = np.linspace(0.0, 0.2, 5)           # the verification ramp's lateral accelerations
@@ -153,7 +154,7 @@ def _pitch(ctx, state, anti):
 
 
 # -- verification: the lateral-acceleration ramp on the re-solved kinematics -------------
-def ramp(ctx, state) -> "RollRamp":
+def ramp(ctx: VerifyContext, state) -> RollRamp:
     """The roll ramp of a load state on the numeric context's (re-solved) corners."""
     s = _state(ctx, state)
 
