@@ -401,8 +401,12 @@ def test_vehicle_record_from_study_units():
 
 
 def test_bad_parameters_are_refused():
-    with pytest.raises(InputError, match="mass_kg"):
+    with pytest.raises(InputError, match="no sprung body"):
         modal.modes(_sedan(body_kg=-1.0))
+    heavy = _sedan()          # 858 kg on the front axle: 900 kg of unsprung corners
+    with pytest.raises(InputError, match="outside the axles"):
+        modal.modes(dataclasses.replace(heavy, front=dataclasses.replace(
+            heavy.front, unsprung_mass_kg=450.0)))
     with pytest.raises(InputError, match="front.bar_N_m_per_rad"):
         modal.modes(_sedan(front=dict(bar_N_m_per_rad=-5.0)))
     with pytest.raises(InputError, match="seat.mass_kg"):

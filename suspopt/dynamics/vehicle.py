@@ -166,10 +166,6 @@ class Vehicle:
         return self.mass_kg - 2 * (self.front.unsprung_mass_kg + self.rear.unsprung_mass_kg)
 
     @property
-    def cg_from_front_m(self):
-        return self.wheelbase_m * (1 - self.front_fraction)
-
-    @property
     def body(self):
         """(mass, a, b) of the ride model's body: the sprung mass less the seat's, and
         the sprung mass's CG from the front and rear axles (the whole vehicle's CG

@@ -90,8 +90,12 @@ def check(v: Vehicle) -> Vehicle:
     # the body: what the unsprung corners (and the seat) leave of each axle's load
     mass, a, b = v.body
     if not any(_symbolic(x) for x in (mass, a, b)):
-        refuse("mass_kg", mass, "positive")
-        refuse("front_fraction", min(a, b), "positive")
+        if not mass > 0:
+            raise InputError(f"leaves no sprung body: {mass} kg past the unsprung corners "
+                             "and the seat", key="mass_kg")
+        if not min(a, b) > 0:
+            raise InputError(f"puts the sprung CG outside the axles (a = {a} m, b = {b} m)",
+                             key="front_fraction")
     return v
 
 
