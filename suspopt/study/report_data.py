@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from ..axles import AxleName
 from ..dynamics import brake_balance as bb
 from ..dynamics.comfort import comfort_label
 from ..dynamics.full_car.frequency_response import track_frf
@@ -157,7 +158,7 @@ def _axle(axle, hps, problem, notes) -> dict:
     steered = suspension_type(base.type).steered
     sweeps = {"travel": [np.linspace(-TRAVEL_MM, TRAVEL_MM, 41), 0.0, 0.0],
               "roll": [0.0, 0.0, np.linspace(-ROLL_DEG, ROLL_DEG, 17)]}
-    if steered and axle == "front":       # a rear "rack" is a rear-steer actuator: not drawn
+    if steered and axle == AxleName.FRONT:       # a rear "rack" is a rear-steer actuator: not drawn
         sweeps["rack"] = [0.0, np.linspace(-RACK_MM, RACK_MM, 25), 0.0]
     for kind, (t, r, f) in sweeps.items():
         curves = {}
@@ -225,8 +226,8 @@ def _roll(ctxs, vals, problem) -> dict:
                           "pitch_deg": _arr(r.pitch_deg),
                           "roll_gradient_deg_per_g": _f(r.roll_gradient_deg_per_g),
                           "lltd_front": _f(r.lltd_front),
-                          "camber_front_deg": _arr(r.camber_to_ground_deg["front", "right"]),
-                          "camber_rear_deg": _arr(r.camber_to_ground_deg["rear", "right"])}
+                          "camber_front_deg": _arr(r.camber_to_ground_deg[AxleName.FRONT, "right"]),
+                          "camber_rear_deg": _arr(r.camber_to_ground_deg[AxleName.REAR, "right"])}
     return out
 
 
