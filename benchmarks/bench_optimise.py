@@ -41,7 +41,7 @@ from suspopt.kinematics.compiled import native_enabled
 from suspopt.optimise import transcription
 from suspopt.optimise.nlp import solve
 from suspopt.optimise.transcription import MOVE_WEIGHT
-from suspopt.optimise.numeric import NumericContext
+from suspopt.optimise.numeric import numeric_context
 from suspopt.study.loader import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -156,8 +156,7 @@ class FsolveContext:
 
 
 def suspopt_context(problem, values):
-    hps = {a: am.hardpoints_at(values, problem.states[0]) for a, am in problem.axles.items()}
-    return NumericContext(problem, values, hps)
+    return numeric_context(problem, values)
 
 
 def baseline(problem, make_context):

@@ -19,17 +19,20 @@ import math
 
 import numpy as np
 
+from ..axles import AxleName
 from ..documents.base import finite
 from ..documents.report_data import (ADJUSTER, BRAKING, FORMAT, RIDE, ROLL, STRUT, AxleData,
                                      ReportData)
 from ..documents.sections import SECTIONS
 from ..dynamics import brake_balance as bb
-from ..dynamics import full_car
 from ..dynamics.comfort import comfort_label
+from ..dynamics.full_car.frequency_response import track_frf
+from ..dynamics.full_car.modal import modes
 from ..dynamics.strut_loads import both_directions, inclination_sweep
 from ..errors import KinematicsError, SuspoptError
 from ..kinematics.axle import Axle
-from ..optimise.numeric import NumericContext
+from ..optimise.context import VerifyContext
+from ..optimise.numeric import numeric_context
 from ..optimise.quantities import resolve
 from ..optimise.quantity_sets import adjuster as q_adjuster
 from ..optimise.quantity_sets import braking as q_braking
@@ -65,14 +68,14 @@ def _f(v):
     return v if math.isfinite(v) else None
 
 
-def collect(problem, study, values_opt: dict, ctx_opt: NumericContext, quantities: dict
+def collect(problem, study, values_opt: dict, ctx_opt: VerifyContext, quantities: dict
             ) -> ReportData:
     """The report's data document for a solved and verified study."""
     values_base = problem.values()
     s0 = problem.states[0]
     hps = {"baseline": {a: am.hardpoints_at(values_base, s0) for a, am in problem.axles.items()},
            "optimised": ctx_opt.hardpoints}
-    ctxs = {"baseline": NumericContext(problem, values_base, hps["baseline"]),
+    ctxs = {"baseline": numeric_context(problem, values_base, hps["baseline"]),
             "optimised": ctx_opt}
     vals = {"baseline": values_base, "optimised": values_opt}
     notes: list[str] = []
@@ -164,7 +167,7 @@ def _axle(axle, hps, problem, notes) -> dict:
     steered = problem.axles[axle].model.type.steered
     sweeps = {"travel": [np.linspace(-TRAVEL_MM, TRAVEL_MM, 41), 0.0, 0.0],
               "roll": [0.0, 0.0, np.linspace(-ROLL_DEG, ROLL_DEG, 17)]}
-    if steered and axle == "front":       # a rear "rack" is a rear-steer actuator: not drawn
+    if steered and axle == AxleName.FRONT:       # a rear "rack" is a rear-steer actuator: not drawn
         sweeps["rack"] = [0.0, np.linspace(-RACK_MM, RACK_MM, 25), 0.0]
     for kind, (t, r, f) in sweeps.items():
         curves = {}
@@ -202,13 +205,13 @@ def _ride(ctxs, vals, problem, study) -> dict:
            "weighted_rms_m_s2": {}, "comfort": {}}
     aw = resolve("ride.weighted_rms_m_s2", tuple(problem.axles), problem.states).quantity
     for d, ctx in ctxs.items():
-        p = q_comfort.ride_params(ctx, "")
-        frf = full_car.track_frf(p, speed / 3.6, f, "left")
+        p = q_comfort.vehicle_of(ctx, "")
+        frf = track_frf(p, speed / 3.6, f, "left")
         out["frf"][d] = {k: _arr(np.hypot(*(np.asarray(c, float).ravel() for c in frf[k])))
                          for k in FRF_OUTPUTS if k in frf}
         out["modes"][d] = [{"kind": m.kind, "frequency_hz": _f(m.natural_frequency_hz),
                             "damping_ratio": _f(m.damping_ratio)}
-                           for m in full_car.modes(p)]
+                           for m in modes(p)]
         a = float(aw.fn(ctx, None, "", 0.0))          # the spectral integral (the NLP's)
         out["weighted_rms_m_s2"][d] = _f(a)
         out["comfort"][d] = comfort_label(a)
@@ -234,8 +237,8 @@ def _roll(ctxs, vals, problem, study) -> dict:
                           "pitch_deg": _arr(r.pitch_deg),
                           "roll_gradient_deg_per_g": _f(r.roll_gradient_deg_per_g),
                           "lltd_front": _f(r.lltd_front),
-                          "camber_front_deg": _arr(r.camber_to_ground_deg["front", "right"]),
-                          "camber_rear_deg": _arr(r.camber_to_ground_deg["rear", "right"])}
+                          "camber_front_deg": _arr(r.camber_to_ground_deg[AxleName.FRONT, "right"]),
+                          "camber_rear_deg": _arr(r.camber_to_ground_deg[AxleName.REAR, "right"])}
     return out
 
 
