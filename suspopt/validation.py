@@ -2,63 +2,75 @@
 
 Every table a user writes (hardpoint files, study files) is a :class:`Strict` model:
 unknown keys are refused, strings are never coerced into numbers, ``inf``/``nan`` are
-refused, and a number outside the plausible range of its field (:data:`PLAUSIBLE`, by
-field name, so one name means one thing everywhere) is an error that says which typo it
-probably is. :func:`parse_model` turns a validation failure into one
+refused, and a number outside the plausible range of its field (its :class:`InputMeta`)
+is an error that says which typo it probably is. :func:`parse_model` turns a validation failure into one
 :class:`~suspopt.errors.InputError` line naming the file, the dotted key and the reason.
 """
 
 from __future__ import annotations
 
 import difflib
+from dataclasses import dataclass, replace
 from typing import Annotated
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, ValidationError, field_validator
 
 from .errors import InputError
 
-#: field name -> (lowest, highest plausible value, what a value outside usually is)
-PLAUSIBLE: dict[str, tuple[float, float, str]] = {
-    # [wheel], [spring], [vehicle] of hardpoint files; the same names in study files
-    "loaded_radius_mm": (100.0, 800.0, "a loaded tyre radius (mm)"),
-    "tyre_rate_N_per_mm": (20.0, 2000.0, "a tyre vertical rate (N/mm)"),
-    "rate_N_per_mm": (1.0, 1000.0, "a coil-spring rate (N/mm)"),
-    "spring_rate_N_per_mm": (1.0, 1000.0, "a coil-spring rate (N/mm)"),
-    "free_length_mm": (20.0, 1500.0, "a spring free length (mm)"),
-    "wheelbase_mm": (1000.0, 8000.0, "a wheelbase (mm)"),
-    "cg_height_mm": (100.0, 3000.0, "a centre-of-gravity height (mm)"),
-    "c_factor_mm_per_rev": (10.0, 200.0, "a rack travel per steering-wheel turn (mm/rev)"),
-    # study files (DESIGN.md, "Study files")
-    "mass_kg": (50.0, 60000.0, "a vehicle mass (kg)"),
-    "unsprung_mass_kg": (1.0, 500.0, "an unsprung corner mass (kg)"),
-    "damping_N_s_per_m": (10.0, 100000.0, "a wheel damping coefficient (N s/m)"),
-    "arb_N_m_per_deg": (0.0, 20000.0, "an anti-roll-bar roll stiffness (N m/deg)"),
-    "front_fraction": (0.0, 1.0, "a share of the weight (0 to 1)"),
-    "front_share": (0.0, 1.0, "a share of the braking force (0 to 1)"),
-    "speed_kmh": (1.0, 500.0, "a vehicle speed (km/h)"),
-    "mu": (0.05, 3.0, "a tyre-road friction coefficient"),
-    "reaction_time_s": (0.0, 10.0, "a driver reaction time (s)"),
-    "build_up_time_s": (0.0, 10.0, "a brake build-up time (s)"),
-    "ax_g": (-5.0, 5.0, "a longitudinal acceleration (g)"),
-    "ay_g": (-5.0, 5.0, "a lateral acceleration (g)"),
-    "vertical_factor": (0.0, 10.0, "a vertical load factor"),
-    "overall_length_mm": (1000.0, 25000.0, "a vehicle length (mm)"),
-    "roof_height_mm": (500.0, 5000.0, "a vehicle (roof) height (mm)"),
-    "lever_mm": (20.0, 1000.0, "an anti-roll-bar lever arm (mm)"),
-    "diameter_mm": (1.0, 200.0, "a diameter (mm)"),
-    "active_length_mm": (50.0, 3000.0, "an anti-roll-bar active length (mm)"),
-    "piston_radius_mm": (5.0, 150.0, "a cylinder bore radius (mm)"),
-    "rod_radius_mm": (1.0, 100.0, "a piston-rod radius (mm)"),
-    "accumulator_volume_l": (0.01, 50.0, "an accumulator volume (litres)"),
-    "precharge_bar": (0.5, 500.0, "a gas precharge pressure (bar)"),
-}
+@dataclass(frozen=True)
+class InputMeta:
+    """What a field of an input table is, declared on the field itself
+    (``Annotated[float | None, InputMeta("N/mm", "coil spring rate", ...)]``): the study
+    input registry, the plausibility check, the reference pages and the corner model's
+    parameter layout are generated from it.
+
+    ``what``: the one-line description ``suspopt check --inputs`` shows (``{name}``: the
+    key of its table, a load state's or load case's name); ``plausible``: (lowest,
+    highest plausible value, what a value outside usually is); ``corner``: the corner
+    file's ``table.field`` that gives the value when the study does not (the one of its
+    axle, or the one all corner files agree on) and that the corner model reads;
+    ``param``: on a corner-file field, the corner model's parameter it is; ``rate``: a
+    variable the convex rate layer can move; ``integer``: what it counts (a variable
+    cannot move it); ``when``: the input exists only when that other field is given;
+    ``default``: its value when the field is not given; ``name``: the path's last part
+    for an input computed by a method (decorate the method with the InputMeta: it
+    returns the value, :data:`ABSENT`, or for ``many`` a list of (path suffix, value,
+    description)).
+    """
+
+    unit: str = "-"
+    what: str = ""
+    plausible: tuple[float, float, str] | None = None
+    corner: str | None = None
+    param: str | None = None
+    rate: bool = False
+    integer: str | None = None
+    when: str | None = None
+    default: float | None = None
+    name: str | None = None
+    many: bool = False
+    registered: bool = True        # False: a checked field, not an input of its own
+
+    def __call__(self, method):
+        method.input_meta = replace(self, name=self.name or method.__name__)
+        return method
 
 
-def check_plausible(name: str, value: float) -> None:
-    """Raise ``ValueError`` if ``value`` is outside the plausible range of field ``name``."""
-    if name not in PLAUSIBLE or value is None:
+#: what an input-computing method returns when the study has no such input
+ABSENT = object()
+
+
+def input_meta(field) -> InputMeta | None:
+    """The :class:`InputMeta` of a pydantic field, if it has one."""
+    return next((m for m in field.metadata if isinstance(m, InputMeta)), None)
+
+
+def check_plausible(meta: InputMeta | None, name: str, value: float) -> None:
+    """Raise ``ValueError`` if ``value`` is outside the plausible range ``meta`` gives
+    field ``name``."""
+    if meta is None or meta.plausible is None or value is None:
         return
-    lo, hi, what = PLAUSIBLE[name]
+    lo, hi, what = meta.plausible
     if not lo <= value <= hi:
         hint = ""
         if value < lo and lo <= value * 1000 <= hi:
@@ -101,7 +113,7 @@ class Strict(BaseModel):
     @classmethod
     def _plausible(cls, v, info):
         if isinstance(v, (int, float)) and not isinstance(v, bool):
-            check_plausible(info.field_name, v)
+            check_plausible(input_meta(cls.model_fields[info.field_name]), info.field_name, v)
         return v
 
 

@@ -5,7 +5,7 @@ import shutil
 from conftest import ROOT
 from suspopt.cli.main import main
 from suspopt.optimise.quantities import registry
-from suspopt.study.schema import StudyFile
+from suspopt.study.schema.study import StudyFile
 
 REF = ROOT / "docs" / "reference"
 

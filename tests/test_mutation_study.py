@@ -171,7 +171,7 @@ def test_a_verification_that_cannot_solve_or_is_undefined_fails_with_its_reason(
 
 # -- limits: where an input is accepted ----------------------------------------------------
 @pytest.mark.parametrize("path,unit,domain", [
-    # the study file's own ranges (study/schema.py), with open ends where it says gt/lt
+    # the study file's own ranges (study/schema/), with open ends where it says gt/lt
     ("load_states.laden.front_fraction", "-", (0.0, 1.0, True, True)),    # dict entry
     ("adjuster.screw.collar_friction", "-", (0.0, 1.0, False, True)),    # nested model
     ("braking.rolling_radius_mm", "mm", (100.0, 800.0, True, False)),
@@ -261,7 +261,7 @@ def minicar():
 
 
 def sweep(**kw):
-    from suspopt.study.schema import Sweep, SweepParameter
+    from suspopt.study.schema.sweep import Sweep, SweepParameter
     params = kw.pop("parameters", [dict(path="axle.front.loaded_radius_mm",
                                         values=[250.0, 260.0])])
     return Sweep(parameters=[SweepParameter(**p) for p in params], **kw)

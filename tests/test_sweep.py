@@ -19,7 +19,7 @@ import pytest
 
 from suspopt.cli.main import main
 from suspopt.study.loader import load_study
-from suspopt.study.schema import Sweep
+from suspopt.study.schema.sweep import Sweep
 from suspopt.study.sweep.evaluate import Analyser, single_point
 from suspopt.study.sweep.points import make_plan, point_study
 from suspopt.study.sweep.run import run_sweep

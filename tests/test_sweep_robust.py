@@ -22,7 +22,7 @@ from suspopt.errors import InputError
 from suspopt.geometry import load_hardpoints
 from suspopt.study.sweep import run as sweep_run, store as sweep_store
 from suspopt.study.loader import load_study
-from suspopt.study.schema import Sweep, SweepParameter
+from suspopt.study.schema.sweep import Sweep, SweepParameter
 from suspopt.study.sweep.evaluate import single_point
 from suspopt.study.sweep.points import make_plan
 from suspopt.study.sweep.run import SweepStopped, run_sweep

@@ -142,7 +142,7 @@ max = 14.0
 def test_predicted_quantities_are_the_sweeps_condensed_values():
     from suspopt.study.loader import load_study
     from suspopt.study.runner import evaluate
-    from suspopt.study.schema import Sweep
+    from suspopt.study.schema.sweep import Sweep
     from suspopt.study.sweep.evaluate import Analyser
     from suspopt.study.sweep.points import make_plan
 

@@ -141,7 +141,7 @@ def cmd_report(args) -> int:
 
 
 def cmd_schema(args) -> int:
-    from ..study.schema import StudyFile
+    from ..study.schema.study import StudyFile
 
     doc = StudyFile.model_json_schema()
     doc["$schema"] = "https://json-schema.org/draft/2020-12/schema"

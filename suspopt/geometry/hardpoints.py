@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import difflib
 import math
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import Field, field_validator
 
 from ..errors import InputError
-from ..validation import Strict, parse_model
+from ..validation import InputMeta, Strict, parse_model
 from . import names as N
 from .layouts import LAYOUTS, PointLayout, unknown_type_message
 
@@ -44,29 +44,57 @@ class SuspensionInfo(Strict):
         return v
 
 
+#: plausible ranges of the corner's numbers (the study's fields of the same meaning too)
+LOADED_RADIUS = (100.0, 800.0, "a loaded tyre radius (mm)")
+TYRE_RATE = (20.0, 2000.0, "a tyre vertical rate (N/mm)")
+SPRING_RATE = (1.0, 1000.0, "a coil-spring rate (N/mm)")
+FREE_LENGTH = (20.0, 1500.0, "a spring free length (mm)")
+WHEELBASE = (1000.0, 8000.0, "a wheelbase (mm)")
+CG_HEIGHT = (100.0, 3000.0, "a centre-of-gravity height (mm)")
+C_FACTOR = (10.0, 200.0, "a rack travel per steering-wheel turn (mm/rev)")
+
+
 class WheelInfo(Strict):
     """The ``[wheel]`` table."""
 
-    loaded_radius_mm: float = Field(gt=0)
-    tyre_rate_N_per_mm: float | None = Field(default=None, gt=0)
+    loaded_radius_mm: Annotated[float, InputMeta(
+        "mm", plausible=LOADED_RADIUS, param="loaded_radius_mm")] = Field(gt=0)
+    tyre_rate_N_per_mm: Annotated[float | None, InputMeta(
+        "N/mm", plausible=TYRE_RATE)] = Field(default=None, gt=0)
 
 
 class SpringInfo(Strict):
     """The optional ``[spring]`` table: coil spring data for the wheel rate."""
 
-    rate_N_per_mm: float | None = Field(default=None, gt=0)
-    free_length_mm: float | None = Field(default=None, gt=0)
+    rate_N_per_mm: Annotated[float | None, InputMeta(
+        "N/mm", plausible=SPRING_RATE, param="spring_rate_N_per_mm")] = \
+        Field(default=None, gt=0)
+    free_length_mm: Annotated[float | None, InputMeta(
+        "mm", plausible=FREE_LENGTH, param="spring_free_length_mm")] = \
+        Field(default=None, gt=0)
 
 
 class VehicleInfo(Strict):
-    """The optional ``[vehicle]`` table: data the anti-features and steering metrics need."""
+    """The vehicle data the anti-features and steering metrics of a corner need. A
+    study gives them (its ``[vehicle]``, ``[brakes]`` and load states); an old corner
+    file's optional ``[vehicle]`` table is still read."""
 
-    wheelbase_mm: float | None = Field(default=None, gt=0)
-    cg_height_mm: float | None = Field(default=None, gt=0)
-    brake_front_fraction: float = Field(default=0.65, ge=0, le=1)
-    drive_front_fraction: float = Field(default=1.0, ge=0, le=1)
+    wheelbase_mm: Annotated[float | None, InputMeta(
+        "mm", plausible=WHEELBASE, param="wheelbase_mm")] = Field(default=None, gt=0)
+    cg_height_mm: Annotated[float | None, InputMeta(
+        "mm", plausible=CG_HEIGHT, param="cg_height_mm")] = Field(default=None, gt=0)
+    brake_front_fraction: Annotated[float, InputMeta(param="brake_front_fraction")] = \
+        Field(default=0.65, ge=0, le=1)
+    drive_front_fraction: Annotated[float, InputMeta(param="drive_front_fraction")] = \
+        Field(default=1.0, ge=0, le=1)
     brakes: Literal["outboard", "inboard"] = "outboard"
-    c_factor_mm_per_rev: float | None = Field(default=None, gt=0)
+    c_factor_mm_per_rev: Annotated[float | None, InputMeta(
+        "mm/rev", plausible=C_FACTOR, param="c_factor_mm_per_rev")] = \
+        Field(default=None, gt=0)
+
+
+#: the corner's tables (attributes of a :class:`HardpointSet`) that hold model parameters
+PARAM_TABLES = {"wheel": WheelInfo, "vehicle": VehicleInfo, "spring": SpringInfo}
 
 
 class HardpointSet:

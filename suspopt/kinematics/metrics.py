@@ -18,6 +18,8 @@ import math
 
 import casadi as ca
 
+from ..geometry.hardpoints import PARAM_TABLES
+from ..validation import input_meta
 from .templates import EZ, Corner, unit
 
 DEG = 180.0 / math.pi
@@ -64,10 +66,12 @@ METRICS = {
 }
 
 #: scalar parameters of a corner model, after its hardpoint coordinates (NaN where
-#: unknown); structural choices (axle, brakes, spring preload) are model options instead
-SCALAR_PARAMS = ("loaded_radius_mm", "wheelbase_mm", "cg_height_mm", "brake_front_fraction",
-                 "drive_front_fraction", "c_factor_mm_per_rev", "spring_rate_N_per_mm",
-                 "spring_free_length_mm")
+#: unknown): name -> the corner's (table, field) that holds it, as the corner tables'
+#: fields declare them (``InputMeta(param=...)``); structural choices (axle, brakes,
+#: spring preload) are model options instead
+SCALAR_PARAMS: dict[str, tuple[str, str]] = {
+    m.param: (table, name) for table, model in PARAM_TABLES.items()
+    for name, f in model.model_fields.items() if (m := input_meta(f)) is not None and m.param}
 
 
 def contact_point(wc, spin_inboard, loaded_radius):

@@ -66,7 +66,7 @@ class ParamLayout:
 
     @cached_property
     def names(self) -> tuple[str, ...]:
-        return tuple(f"{n}.{a}" for n in self.point_names for a in AXES) + SCALAR_PARAMS
+        return tuple(f"{n}.{a}" for n in self.point_names for a in AXES) + tuple(SCALAR_PARAMS)
 
     @cached_property
     def _index(self) -> dict[str, int]:
@@ -90,20 +90,20 @@ class ParamLayout:
 
     def pack(self, hp: HardpointSet) -> np.ndarray:
         """The parameter vector of a hardpoint set (NaN where a value is unknown)."""
-        v, s = hp.vehicle, hp.spring
-        nan = float("nan")
-        scalars = {
-            "loaded_radius_mm": hp.wheel.loaded_radius_mm,
-            "wheelbase_mm": v.wheelbase_mm or nan,
-            "cg_height_mm": v.cg_height_mm or nan,
-            "brake_front_fraction": v.brake_front_fraction,
-            "drive_front_fraction": v.drive_front_fraction,
-            "c_factor_mm_per_rev": v.c_factor_mm_per_rev or nan,
-            "spring_rate_N_per_mm": s.rate_N_per_mm or nan,
-            "spring_free_length_mm": s.free_length_mm or nan,
-        }
+        scalars = [getattr(getattr(hp, t), f) for t, f in SCALAR_PARAMS.values()]
         xyz = [hp.points[n] for n in self.point_names]
-        return np.concatenate(xyz + [np.array([scalars[k] for k in SCALAR_PARAMS])])
+        return np.concatenate(xyz + [np.array([np.nan if v is None else v for v in scalars],
+                                              float)])
+
+    def hardpoints(self, hp: HardpointSet, values: dict[str, float]) -> HardpointSet:
+        """``hp`` with every entry of p at ``values`` (by name; NaN: not known)."""
+        points = {n: np.array([values[f"{n}.{a}"] for a in AXES]) for n in self.point_names}
+        tables: dict[str, dict] = {}
+        for name, (t, f) in SCALAR_PARAMS.items():
+            v = values[name]
+            tables.setdefault(t, {})[f] = None if v != v else v
+        return hp.replace(points, **{t: getattr(hp, t).model_copy(update=u)
+                                     for t, u in tables.items()})
 
     def values(self, p) -> dict[str, float]:
         """Every entry of a numeric p by name."""

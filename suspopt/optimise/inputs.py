@@ -3,9 +3,11 @@ corner models read it.
 
 A path names one number (``axle.front.hardpoints.uca_front.z``, ISO 8855 mm whatever
 the hardpoint file's frame; ``axle.front.spring_rate_N_per_mm``; ``brakes.front_share``;
-``load_states.laden.cg_height_mm``). :func:`param_source` says which path feeds each
-entry of an axle model's parameter vector, so the optimiser and the numeric evaluation
-build ``p`` the same way; a variable is any input, moved by the optimiser.
+``load_states.laden.cg_height_mm``; built with :data:`suspopt.optimise.paths.paths`).
+The study layer makes them from its schema's declarations (:mod:`suspopt.study.registry`),
+including which path feeds each entry of an axle model's parameter vector, so the
+optimiser and the numeric evaluation build ``p`` the same way; a variable is any input,
+moved by the optimiser.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import difflib
 from dataclasses import dataclass
 
 from ..errors import InputError
-from ..kinematics.model import AXES
+from ..validation import InputMeta
 
 AXLES = ("front", "rear")
 
@@ -25,6 +27,12 @@ class Input:
     value: float          # the study's (baseline) value
     unit: str
     description: str
+    meta: InputMeta | None = None   # its declaration (range, role), see suspopt.validation
+
+    @property
+    def rate(self) -> bool:
+        """A spring rate or bar stiffness: a variable of the convex rate layer."""
+        return self.meta is not None and self.meta.rate
 
 
 class InputSet:
@@ -60,26 +68,3 @@ class InputSet:
             hint = f"known under {head}: {', '.join(same[:16])}" \
                 if same else "see `suspopt check --inputs`"
         raise InputError(f"unknown input path {path!r} ({hint})", file=file, key=key)
-
-
-def point_path(axle: str, point: str, axis: str) -> str:
-    return f"axle.{axle}.hardpoints.{point}.{axis}"
-
-
-def param_source(axle: str, param: str, state: str) -> str:
-    """The input path that feeds entry ``param`` of an axle model's parameter vector at
-    load state ``state`` (see :class:`suspopt.kinematics.model.ParamLayout`)."""
-    if "." in param:                                  # a hardpoint coordinate
-        point, axis = param.split(".")
-        assert axis in AXES
-        return point_path(axle, point, axis)
-    return {
-        "loaded_radius_mm": f"axle.{axle}.loaded_radius_mm",
-        "spring_rate_N_per_mm": f"axle.{axle}.spring_rate_N_per_mm",
-        "spring_free_length_mm": f"axle.{axle}.spring_free_length_mm",
-        "wheelbase_mm": "vehicle.wheelbase_mm",
-        "c_factor_mm_per_rev": "vehicle.c_factor_mm_per_rev",
-        "drive_front_fraction": "vehicle.drive_front_share",
-        "brake_front_fraction": "brakes.front_share",
-        "cg_height_mm": f"load_states.{state}.cg_height_mm",
-    }[param]

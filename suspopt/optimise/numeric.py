@@ -12,6 +12,7 @@ import numpy as np
 from ..geometry import HardpointSet
 from ..kinematics.batched import evaluate
 from ..kinematics.solver import CornerSolver
+from .paths import paths
 from .problem import Problem
 
 
@@ -40,7 +41,7 @@ class NumericContext:
         state = self.problem.state(state)
         if (axle, state) not in self._solvers:
             hp = self.hardpoints[axle]
-            cg = self.values[f"load_states.{state}.cg_height_mm"]
+            cg = self.values[paths.load_state(state).cg_height_mm]
             if cg == cg and cg != hp.vehicle.cg_height_mm:     # another load state's CG
                 hp = hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": cg}))
             self._solvers[axle, state] = CornerSolver(hp)

@@ -13,8 +13,8 @@ from typing import Callable
 import numpy as np
 
 from ..geometry import HardpointSet
-from ..kinematics.model import AXES, KinematicModel, model_for
-from .inputs import InputSet, param_source
+from ..kinematics.model import KinematicModel, model_for
+from .inputs import InputSet
 from .quantities import QuantityRef
 
 
@@ -129,10 +129,12 @@ class TargetSpec:
 @dataclass
 class AxleModel:
     """One axle of the study: its corner's hardpoints as the study reads them (overrides
-    applied) and the corner model."""
+    applied), the corner model, and ``source(param, state)``: the input path that feeds
+    each entry of the model's parameter vector (the study's declarations say)."""
 
     name: str
     hardpoints: HardpointSet
+    source: Callable[[str, str], str]
     model: KinematicModel = field(init=False)
 
     def __post_init__(self):
@@ -140,26 +142,14 @@ class AxleModel:
 
     def param_paths(self, state: str) -> list[str]:
         """The input path of each entry of the model's parameter vector."""
-        return [param_source(self.name, n, state) for n in self.model.layout.names]
+        return [self.source(n, state) for n in self.model.layout.names]
 
     def hardpoints_at(self, values: dict[str, float], state: str) -> HardpointSet:
         """The corner with every input at ``values`` (points ISO 8855 mm), as a
         hardpoint set: what the optimised file holds and the verification reads."""
-        hp = self.hardpoints
-        v = dict(zip(self.model.layout.names, (values[p] for p in self.param_paths(state))))
-        points = {n: np.array([v[f"{n}.{a}"] for a in AXES]) for n in self.model.point_names}
-        nan_none = lambda x: None if x != x else x  # noqa: E731  (NaN: not known)
-        spring = hp.spring.model_copy(update={
-            "rate_N_per_mm": nan_none(v["spring_rate_N_per_mm"]),
-            "free_length_mm": nan_none(v["spring_free_length_mm"])})
-        vehicle = hp.vehicle.model_copy(update={
-            "wheelbase_mm": nan_none(v["wheelbase_mm"]),
-            "cg_height_mm": nan_none(v["cg_height_mm"]),
-            "brake_front_fraction": v["brake_front_fraction"],
-            "drive_front_fraction": v["drive_front_fraction"],
-            "c_factor_mm_per_rev": nan_none(v["c_factor_mm_per_rev"])})
-        wheel = hp.wheel.model_copy(update={"loaded_radius_mm": v["loaded_radius_mm"]})
-        return hp.replace(points, spring=spring, vehicle=vehicle, wheel=wheel)
+        layout = self.model.layout
+        return layout.hardpoints(self.hardpoints, dict(zip(
+            layout.names, (values[p] for p in self.param_paths(state)))))
 
 
 @dataclass

@@ -23,7 +23,6 @@ equal targets; so both solve the same problem and must agree.
 from __future__ import annotations
 
 import math
-import re
 import time
 
 import cvxpy as cp
@@ -32,10 +31,10 @@ import numpy as np
 from ..dynamics import springs
 from .nlp import MOVE_WEIGHT, NlpResult
 from .numeric import NumericContext
+from .paths import paths
 from .problem import Problem, TargetSpec
 from .quantity_sets import ride
 
-RATE_PATHS = re.compile(r"^axle\.(front|rear)\.(spring_rate_N_per_mm|arb_N_m_per_deg)$")
 AFFINE = {"{axle}.wheel_rate_N_per_mm", "{axle}.roll_stiffness_N_m_per_deg"}
 ON_WHEEL_RATE = {"{axle}.ride_rate_N_per_mm", "{axle}.ride_frequency_hz",
                  "{axle}.static_deflection_mm", "{axle}.added_deflection_mm",
@@ -47,10 +46,6 @@ class NotConvex(Exception):
     """The study is not a rate problem (the reason names the variable or target)."""
 
 
-def is_rate_path(path: str) -> bool:
-    return bool(RATE_PATHS.match(path))
-
-
 class RateLayer:
     """A study's rate sub-problem at its baseline geometry (see the module docstring).
 
@@ -59,10 +54,10 @@ class RateLayer:
 
     def __init__(self, problem: Problem, *, partial: bool = False):
         self.problem = problem
-        self.vars = [v for v in problem.variables if is_rate_path(v.path)]
+        self.vars = [v for v in problem.variables if problem.inputs.get(v.path).rate]
         if not partial:
             for v in problem.variables:
-                if not is_rate_path(v.path):
+                if not problem.inputs.get(v.path).rate:
                     raise NotConvex(f"{v.path} is not a spring rate or bar stiffness")
         for v in self.vars:
             if v.tie:
@@ -143,13 +138,13 @@ class RateLayer:
         (wheel rate bound, whether it is an upper bound on the wheel rate)."""
         ctx = self.ctx
         m = float(ride._corner_mass(ctx, axle, state))
-        kt = ctx.input(f"axle.{axle}.tyre_rate_N_per_mm")
+        kt = ctx.input(paths.axle(axle).tyre_rate_N_per_mm)
         if pattern.endswith("ride_rate_N_per_mm"):
             return springs.wheel_rate_for_ride_rate(bound, kt), upper
         if pattern.endswith("ride_frequency_hz"):
             return springs.wheel_rate_for_ride_rate(springs.rate_for_frequency(bound, m), kt), upper
         if pattern.endswith("damping_ratio"):               # decreasing in the ride rate
-            c = ctx.input(f"axle.{axle}.damping_N_s_per_m")
+            c = ctx.input(paths.axle(axle).damping_N_s_per_m)
             ride_rate = (c / (2 * bound)) ** 2 / m / 1000
             return springs.wheel_rate_for_ride_rate(ride_rate, kt), not upper
         if pattern.endswith("added_deflection_mm"):
@@ -230,7 +225,7 @@ class RateLayer:
             if alpha is None:
                 continue
             m = {a: float(ride._corner_mass(self.ctx, a, state)) for a in (X, Y)}
-            kt = {a: self.ctx.input(f"axle.{a}.tyre_rate_N_per_mm") for a in (X, Y)}
+            kt = {a: self.ctx.input(paths.axle(a).tyre_rate_N_per_mm) for a in (X, Y)}
             beta = alpha ** 2 * m[X] / m[Y]
             c0 = 1 / (beta * kt[Y]) - 1 / kt[X]
             if c0 > 0:
@@ -310,7 +305,7 @@ class RateLayer:
 def warm_start(problem: Problem) -> dict[str, float] | None:
     """The rate variables' optimum of the rate targets at the baseline geometry, to start
     IPOPT from in a study where hardpoints move too (None when there is nothing to do)."""
-    if not any(is_rate_path(v.path) for v in problem.variables):
+    if not any(problem.inputs.get(v.path).rate for v in problem.variables):
         return None
     try:
         layer = RateLayer(problem, partial=True)

@@ -13,7 +13,7 @@ A value a chassis engineer could write passes; one that would overflow the scale
   tolerance is at least :data:`MIN_TOLERANCE` times it;
 - a variable's bounds (and those its ties move to) lie where its input is accepted: a
   hardpoint coordinate within 100 m of the origin, a field's own range and plausible range
-  (:data:`suspopt.validation.PLAUSIBLE`), else within :data:`MAX_MAGNITUDE` times the unit's
+  (its field's :class:`~suspopt.validation.InputMeta`), else within :data:`MAX_MAGNITUDE` times the unit's
   scale;
 - a target makes at most :data:`MAX_NLP_STATIONS` NLP stations and
   :data:`MAX_VERIFY_STATIONS` verification stations from ``[solver]`` spacings;
@@ -26,16 +26,13 @@ from __future__ import annotations
 
 import math
 import re
-import typing
 
 import annotated_types as at
-from pydantic import BaseModel
 
 from ..errors import InputError
 from ..geometry.hardpoints import MAX_COORDINATE_MM
 from ..optimise.quantities import UNIT_SCALE
-from ..validation import PLAUSIBLE
-from .schema import StudyFile
+from .registry import declaration
 
 MAX_MAGNITUDE = 1e6       # x the unit's nominal scale: mm 10 km, deg 1e6, N 1e8 N
 MIN_TOLERANCE = 1e-6      # x the scale: the bound slack the verification judges with
@@ -76,38 +73,6 @@ def station_count(a: float, b: float, step: float, *, limit: int, what: str, tar
 
 
 # -- variables --------------------------------------------------------------------------
-def _submodel(annotation):
-    """The model a field leads to, and whether a name (a dict key, a list entry's name)
-    comes first in a path: ``dict[str, LoadState]`` -> (LoadState, True)."""
-    origin = typing.get_origin(annotation)
-    args = typing.get_args(annotation)
-    if origin in (dict, list):
-        inner = args[-1] if args else None
-        return (inner if isinstance(inner, type) and issubclass(inner, BaseModel) else None,
-                True)
-    for a in args or (annotation,):
-        if isinstance(a, type) and issubclass(a, BaseModel):
-            return a, False
-    return None, False
-
-
-def _field_at(path: str):
-    """The schema field that gives the input ``path`` (None for derived inputs)."""
-    parts = path.split(".")
-    if parts[0] == "axle" and len(parts) > 3 and parts[2] == "strut":
-        parts = ["strut"] + parts[3:]            # [strut] numbers live under their axle
-    model, i, field = StudyFile, 0, None
-    while i < len(parts):
-        field = model.model_fields.get(parts[i]) if model is not None else None
-        if field is None:
-            return None
-        i += 1
-        model, named = _submodel(field.annotation)
-        if named:
-            i += 1
-    return field
-
-
 def input_domain(path: str, unit: str) -> tuple[float, float, bool, bool, str]:
     """Where the input ``path`` is accepted: (low, high, low open, high open, why)."""
     parts = path.split(".")
@@ -117,7 +82,7 @@ def input_domain(path: str, unit: str) -> tuple[float, float, bool, bool, str]:
     limit = MAX_MAGNITUDE * _scale(unit)
     lo, hi, lo_open, hi_open, why = -limit, limit, False, False, \
         f"{MAX_MAGNITUDE:g} x the scale of {unit}"
-    field = _field_at(path)
+    meta, field = declaration(path) or (None, None)
     for m in field.metadata if field is not None else ():
         if isinstance(m, (at.Gt, at.Ge)):
             v = float(m.gt if isinstance(m, at.Gt) else m.ge)
@@ -127,9 +92,8 @@ def input_domain(path: str, unit: str) -> tuple[float, float, bool, bool, str]:
             v = float(m.lt if isinstance(m, at.Lt) else m.le)
             if v <= hi:
                 hi, hi_open, why = v, isinstance(m, at.Lt), "the study file's range"
-    name = parts[-1]
-    if name in PLAUSIBLE:
-        plo, phi, what = PLAUSIBLE[name]
+    if meta is not None and meta.plausible is not None:
+        plo, phi, what = meta.plausible
         if plo > lo:
             lo, lo_open, why = plo, False, f"plausible for {what}"
         if phi < hi:

@@ -20,8 +20,8 @@ from pydantic_core import PydanticUndefined
 from ..geometry.layouts import LAYOUTS
 from ..geometry.names import ADAMS
 from ..optimise.quantities import registry
-from ..validation import PLAUSIBLE
-from .schema import StudyFile
+from ..validation import input_meta
+from .schema.study import StudyFile
 
 PAGES = {"study-file.md": "study_file_reference", "quantities.md": "quantity_reference",
          "hardpoint-points.md": "hardpoint_reference"}
@@ -84,8 +84,9 @@ def _range(name: str, field) -> str:
             if getattr(m, attr, None) is not None:
                 hi = f"{sign} {getattr(m, attr):g}"
     parts = [p for p in (lo, hi) if p]
-    if name in PLAUSIBLE:
-        a, b, _ = PLAUSIBLE[name]
+    meta = input_meta(field)
+    if meta is not None and meta.plausible is not None:
+        a, b, _ = meta.plausible
         parts.append(f"plausible {a:g} to {b:g}")
     return ", ".join(parts)
 

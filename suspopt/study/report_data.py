@@ -26,6 +26,7 @@ from ..geometry.layouts import layout
 from ..kinematics.axle import Axle
 from ..kinematics.types import suspension_type
 from ..optimise.numeric import NumericContext
+from ..optimise.paths import paths
 from ..optimise.quantities import resolve
 from ..optimise.quantity_sets import adjuster as q_adjuster
 from ..optimise.quantity_sets import braking as q_braking
@@ -187,7 +188,7 @@ def _sweep(hp, kind, t, r, f):
 
 # -- ride ------------------------------------------------------------------------------
 def _ride(ctxs, vals, problem) -> dict:
-    speed = vals["optimised"]["ride.speed_kmh"]
+    speed = vals["optimised"][paths.ride.speed_kmh]
     f = np.geomspace(*FRF_HZ)
     out = {"speed_kmh": speed, "f_hz": _arr(f), "frf": {}, "modes": {}, "bump": {},
            "weighted_rms_m_s2": {}, "comfort": {}}
@@ -233,21 +234,21 @@ def _roll(ctxs, vals, problem) -> dict:
 def _braking(ctxs, vals, problem) -> dict:
     s0 = problem.states[0]
     v = vals["optimised"]
-    m, ff = v[f"load_states.{s0}.mass_kg"], v[f"load_states.{s0}.front_fraction"]
-    h, L = v[f"load_states.{s0}.cg_height_mm"] / 1000, v["vehicle.wheelbase_mm"] / 1000
-    mus = np.linspace(0.0, max(1.2, v["braking.mu_max"]), 61)
+    m, ff = v[paths.load_state(s0).mass_kg], v[paths.load_state(s0).front_fraction]
+    h, L = v[paths.load_state(s0).cg_height_mm] / 1000, v[paths.vehicle.wheelbase_mm] / 1000
+    mus = np.linspace(0.0, max(1.2, v[paths.braking.mu_max]), 61)
     f1, f2 = (np.asarray(x, float) for x in bb.ideal_forces(m, mus, ff, h, L))
     lines = {}
-    for mu in sorted({v["braking.mu_min"], v["braking.mu"], v["braking.mu_max"]}):
+    for mu in sorted({v[paths.braking.mu_min], v[paths.braking.mu], v[paths.braking.mu_max]}):
         x = np.linspace(0.0, mu * m * bb.G * 1.05, 40)
         front, rear = (np.asarray(y, float) for y in bb.lock_lines(mu, m, ff, h, L, x))
         lines[f"{mu:g}"] = {"fx_front_N": _arr(x), "front_lock_N": _arr(front),
                             "rear_lock_N": _arr(rear)}
-    out = {"state": s0, "mass_kg": m, "mu": v["braking.mu"], "speed_kmh": v["braking.speed_kmh"],
+    out = {"state": s0, "mass_kg": m, "mu": v[paths.braking.mu], "speed_kmh": v[paths.braking.speed_kmh],
            "parabola": {"mu": _arr(mus), "fx_front_N": _arr(f1), "fx_rear_N": _arr(f2)},
            "lock_lines": lines, "share": {}, "stop": {}}
     for d, ctx in ctxs.items():
-        out["share"][d] = vals[d]["brakes.front_share"]
+        out["share"][d] = vals[d][paths.brakes.front_share]
         r = q_braking.stop_at(ctx, "")
         out["stop"][d] = {"t_s": _arr(r.t), "speed_kmh": _arr(np.asarray(r.speed) * 3.6),
                           "decel_g": _arr(r.decel_g), "pitch_deg": _arr(r.pitch_deg),
@@ -282,20 +283,20 @@ def _strut(axle, ctxs, vals, hps, problem) -> dict:
                 out["travel_mm"] = _arr(zs * 0.5)
     s0 = problem.states[0]
     v = vals["optimised"]
-    spec = both_directions({c: {k: v[f"load_cases.{c}.{k}"] for k in
+    spec = both_directions({c: {k: v[paths.load_case(c)[k]] for k in
                                 ("ax_g", "ay_g", "vertical_factor")}
                             for c in load_cases(v)}, problem.axles[axle].hardpoints.side_sign)
-    veh = {"mass_kg": v[f"load_states.{s0}.mass_kg"],
-           "front_fraction": v[f"load_states.{s0}.front_fraction"],
-           "unsprung_mass_kg": v[f"axle.{axle}.unsprung_mass_kg"]}
-    offset = v.get(f"axle.{axle}.strut.spring_offset_mm", 0.0)
+    veh = {"mass_kg": v[paths.load_state(s0).mass_kg],
+           "front_fraction": v[paths.load_state(s0).front_fraction],
+           "unsprung_mass_kg": v[paths.axle(axle).unsprung_mass_kg]}
+    offset = v.get(paths.axle(axle).strut.spring_offset_mm, 0.0)
     offset = offset if offset == offset else 0.0
     df = inclination_sweep(hps["optimised"][axle], spec, veh, range(-20, 31, 2), offset)
     out["inclination"] = {"offset_mm": offset, "deg": _arr(sorted(set(df["inclination_deg"])))}
     out["inclination"]["side_load_N"] = {
         c: _arr(df[df["case"] == c].sort_values("inclination_deg")["side_load_N"])
         for c in cases}
-    beta = v.get(f"axle.{axle}.strut.spring_inclination_deg")
+    beta = v.get(paths.axle(axle).strut.spring_inclination_deg)
     out["inclination"]["design_deg"] = _f(beta) if beta is not None else None
     return out
 

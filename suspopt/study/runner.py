@@ -19,6 +19,7 @@ from ..dynamics.screw import size_warning
 from ..kinematics.plausibility import design_warnings
 from ..errors import InputError
 from ..optimise.nlp import NlpResult, limited_by, solve
+from ..optimise.paths import paths
 from ..optimise.rates import NotConvex, RateLayer, warm_start
 from ..optimise.problem import Problem
 from .loader import Study
@@ -225,8 +226,8 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
         warnings += [f"{a}: {w}" for w in design_warnings(hp, design)]
     adj = problem.settings.get("adjuster")
     if adj and adj["kind"] == "trapezoidal":
-        w = size_warning(nlp.values["adjuster.screw.diameter_mm"],
-                         nlp.values["adjuster.screw.pitch_mm"])
+        w = size_warning(nlp.values[paths.adjuster.screw.diameter_mm],
+                         nlp.values[paths.adjuster.screw.pitch_mm])
         warnings += [f"adjuster: {w}"] if w else []
     return StudyResult(study, problem, nlp, variables, targets, quantities, texts, warnings,
                        context=ctx,

@@ -31,17 +31,18 @@ from ...dynamics import screw as sc
 from ...dynamics.springs import G, spring_force_N
 from ...dynamics.vehicle import sprung_corner_mass_kg
 from ...errors import KinematicsError
+from ..paths import paths
 from ..quantities import Quantity, register
 
 #: model parameter -> study input path
-PATHS = {k: f"adjuster.{k}" for k in ("load_N", "lift_mm", "supply_voltage_V",
+PATHS = {k: paths.adjuster[k] for k in ("load_N", "lift_mm", "supply_voltage_V",
                                       "reduction", "reduction_efficiency",
                                       "damper_tube_diameter_mm")}
-PATHS |= {k: f"adjuster.screw.{k}" for k in ("diameter_mm", "pitch_mm", "starts",
+PATHS |= {k: paths.adjuster.screw[k] for k in ("diameter_mm", "pitch_mm", "starts",
                                              "friction", "wall_mm", "ball_diameter_mm",
                                              "collar_friction", "collar_diameter_mm")}
-PATHS["screw_inertia_kg_cm2"] = "adjuster.screw.inertia_kg_cm2"
-PATHS |= {k: f"adjuster.motor.{k}" for k in (
+PATHS["screw_inertia_kg_cm2"] = paths.adjuster.screw.inertia_kg_cm2
+PATHS |= {k: paths.adjuster.motor[k] for k in (
     "k_t_N_m_per_A", "k_e_V_s_per_rad", "resistance_ohm", "inductance_mH",
     "inertia_kg_cm2", "no_load_current_A", "rated_current_A", "rated_power_W")}
 #: what every adjuster quantity needs (the load is checked at load: given, or its corner)
@@ -54,14 +55,14 @@ def _settings(ctx) -> dict:
 
 def _corner_kg(ctx, axle: str, state: str):
     s = ctx.problem.state(state)
-    return sprung_corner_mass_kg(ctx.input(f"load_states.{s}.mass_kg"),
-                                 ctx.input(f"load_states.{s}.front_fraction"), axle,
-                                 ctx.input(f"axle.{axle}.unsprung_mass_kg"))
+    return sprung_corner_mass_kg(ctx.input(paths.load_state(s).mass_kg),
+                                 ctx.input(paths.load_state(s).front_fraction), axle,
+                                 ctx.input(paths.axle(axle).unsprung_mass_kg))
 
 
 def load_N(ctx, state: str):
     """The screw's axial load at load state ``state`` (the start of the lift), N."""
-    given = ctx.input("adjuster.load_N")
+    given = ctx.input(paths.adjuster.load_N)
     axle = _settings(ctx)["axle"]
     if axle is None:
         return given
@@ -85,9 +86,9 @@ def load_over_lift(ctx, state: str) -> np.ndarray | None:
     if axle is None:
         return None
     w = float(_corner_kg(ctx, axle, state)) * G
-    k = float(ctx.input(f"axle.{axle}.spring_rate_N_per_mm"))
+    k = float(ctx.input(paths.axle(axle).spring_rate_N_per_mm))
     comp = w / k if math.isfinite(k) and k > 0 else 0.0
-    lift = float(ctx.input("adjuster.lift_mm"))
+    lift = float(ctx.input(paths.adjuster.lift_mm))
     mr0 = float(ctx.metric(axle, "spring_mr", 0.0, state))
     zg = np.linspace(5.0, -(1.3 * lift / mr0 + 10.0), 33)
     length = CubicSpline(zg[::-1], ctx.metric(axle, "spring_length_mm", zg, state)[::-1])
@@ -129,7 +130,7 @@ def simulation(ctx, state: str) -> dict:
     def run():
         p = {k: float(v) for k, v in parameters(ctx, state).items()}
         return ad.simulate(kind, p, load=load_over_lift(ctx, state),
-                           current_limit_A=float(ctx.input("adjuster.current_limit_A")))
+                           current_limit_A=float(ctx.input(paths.adjuster.current_limit_A)))
     return ctx.memo(("simulation", ctx.problem.state(state)), run)
 
 
@@ -180,10 +181,10 @@ def _simulated(name):
 def _verify_eta_total(ctx, state):
     """Screw (thread force balance, with the collar) × reduction efficiency."""
     up, _, f, _, lead = _balance(ctx, state)
-    collar = f * ctx.input("adjuster.screw.collar_friction") * 0.5e-3 * \
-        ctx.input("adjuster.screw.collar_diameter_mm")
+    collar = f * ctx.input(paths.adjuster.screw.collar_friction) * 0.5e-3 * \
+        ctx.input(paths.adjuster.screw.collar_diameter_mm)
     return f * 1e-3 * lead / (2 * math.pi * (up + collar)) * \
-        ctx.input("adjuster.reduction_efficiency")
+        ctx.input(paths.adjuster.reduction_efficiency)
 
 
 def _verify_required(ctx, state, time_s):
@@ -201,7 +202,7 @@ _add("efficiency_total", "-", "screw (with collar) × reduction efficiency",
 _add("lead_angle_deg", "deg", "screw lead angle")
 _add("friction_angle_deg", "deg", "virtual friction angle atan(μ / cos α_n)")
 _add("bore_clearance_mm", "mm", "screw bore (minor diameter − 2 walls) − damper tube "
-     "diameter", extra=("adjuster.damper_tube_diameter_mm",))
+     "diameter", extra=(paths.adjuster.damper_tube_diameter_mm,))
 _add("load_N", "N", "screw axial load at the start of the lift: the corner's static "
      "spring force, or as given")
 _add("screw_torque_N_m", "N m", "screw torque raising the load (with the collar)")
@@ -213,7 +214,7 @@ _add("running_current_A", "A", "motor current while lifting: the closed form's s
      verify=_simulated("running_current_A"), fuller=True)
 _add("rated_current_ratio", "-", "running current / the motor's rated current",
      verify=lambda ctx, axle, state, z: simulation(ctx, state)["running_current_A"]
-     / ctx.input("adjuster.motor.rated_current_A"), fuller=True)
+     / ctx.input(paths.adjuster.motor.rated_current_A), fuller=True)
 _add("lift_time_s", "s", "time for the lift from rest at the supply voltage",
      verify=_simulated("lift_time_s"), fuller=True)
 _add("peak_current_A", "A", "start-up current peak", verify=_simulated("peak_current_A"),
@@ -234,7 +235,7 @@ _add("required_power_spec_W", "W", "seed 000's sizing P_req = F_n / η_tot · s 
      "design achieves (required_power_W uses the achieved lift time)",
      fn=lambda ctx, axle, state, z: ad.required_power_W(
          model(ctx, state)["load_N"], model(ctx, state)["efficiency_total"],
-         ctx.input("adjuster.lift_mm"), ctx.input("adjuster.actuation_time_s")),
+         ctx.input(paths.adjuster.lift_mm), ctx.input(paths.adjuster.actuation_time_s)),
      verify=lambda ctx, axle, state, z: _verify_required(
-         ctx, state, ctx.input("adjuster.actuation_time_s")),
-     extra=("adjuster.actuation_time_s",), fuller=True)
+         ctx, state, ctx.input(paths.adjuster.actuation_time_s)),
+     extra=(paths.adjuster.actuation_time_s,), fuller=True)

@@ -39,6 +39,7 @@ from ...dynamics import springs
 from ...dynamics import stop_simulation as sim
 from ...dynamics import vehicle as vehicle_data
 from ...dynamics.tyre_longitudinal import MagicFormula
+from ..paths import paths
 from ..quantities import Quantity, register
 from . import ride
 
@@ -52,21 +53,21 @@ LOCK_TEST_KMH = 100.0                  # lowest start speed of a lock test
 # -- the inputs ---------------------------------------------------------------------------
 def _state(ctx, state):
     s = ctx.problem.state(state)
-    return (ctx.input(f"load_states.{s}.mass_kg"),
-            ctx.input(f"load_states.{s}.front_fraction"),
-            ctx.input(f"load_states.{s}.cg_height_mm") / 1000,
-            ctx.input("vehicle.wheelbase_mm") / 1000)
+    return (ctx.input(paths.load_state(s).mass_kg),
+            ctx.input(paths.load_state(s).front_fraction),
+            ctx.input(paths.load_state(s).cg_height_mm) / 1000,
+            ctx.input(paths.vehicle.wheelbase_mm) / 1000)
 
 
 def _grade(ctx):
-    return ca.atan(ctx.input("braking.grade_pct") / 100)
+    return ca.atan(ctx.input(paths.braking.grade_pct) / 100)
 
 
 def _balance(ctx, state, mu=None):
     """(share, μ, front fraction, h, L, grade) for the brake-balance functions."""
     _, ff, h, L = _state(ctx, state)
-    mu = ctx.input("braking.mu") if mu is None else mu
-    return ctx.input("brakes.front_share"), mu, ff, h, L, _grade(ctx)
+    mu = ctx.input(paths.braking.mu) if mu is None else mu
+    return ctx.input(paths.brakes.front_share), mu, ff, h, L, _grade(ctx)
 
 
 def _max_decel(ctx, state):
@@ -85,11 +86,11 @@ def _torque_per_pa(ctx, axle):
 def _wheel_torque(ctx, state, axle, decel_g):
     """Brake torque per wheel (N·m) for a steady stop at ``decel_g``: R·F_axle/2 plus
     the wheel's spin-down I_w·a/R."""
-    share = ctx.input("brakes.front_share")
+    share = ctx.input(paths.brakes.front_share)
     return bs.wheel_torque_for_decel(decel_g * bb.G, share if axle == "front" else 1 - share,
                                      _state(ctx, state)[0],
-                                     ctx.input("braking.rolling_radius_mm") / 1000,
-                                     ctx.input("braking.wheel_inertia_kg_m2"))
+                                     ctx.input(paths.braking.rolling_radius_mm) / 1000,
+                                     ctx.input(paths.braking.wheel_inertia_kg_m2))
 
 
 def _line_pressure(ctx, state, axle="front"):
@@ -99,8 +100,8 @@ def _line_pressure(ctx, state, axle="front"):
 
 
 def _stop_args(ctx):
-    return (ctx.input("braking.speed_kmh") * KMH, ctx.input("braking.reaction_time_s"),
-            ctx.input("braking.build_up_time_s"), ctx.input("brakes.time_constant_s"))
+    return (ctx.input(paths.braking.speed_kmh) * KMH, ctx.input(paths.braking.reaction_time_s),
+            ctx.input(paths.braking.build_up_time_s), ctx.input(paths.brakes.time_constant_s))
 
 
 def _distance(ctx, state):
@@ -116,7 +117,7 @@ def _mfdd(ctx, state):
 def _margins(ctx, state):
     def one(s):
         share, _, ff, h, L, _ = _balance(ctx, s)
-        return bb.front_lock_margin(share, ctx.input("braking.mu_max"), ff, h, L)
+        return bb.front_lock_margin(share, ctx.input(paths.braking.mu_max), ff, h, L)
     states = [state] if state else list(ctx.problem.states)
     return ca.vertcat(*(one(s) for s in states))
 
@@ -129,27 +130,27 @@ def _finite(x) -> bool:
 def _ride_rate(ctx, state, axle):
     """Per wheel (N/mm): given, or the axle's kinematic wheel rate in series with its
     tyre rate, or None."""
-    r = ctx.input(f"braking.{axle}_ride_rate_N_per_mm")
+    r = ctx.input(paths.braking[f"{axle}_ride_rate_N_per_mm"])
     if _finite(r):
         return r
-    if axle in ctx.problem.axles and _finite(ctx.input(f"axle.{axle}.spring_rate_N_per_mm")):
+    if axle in ctx.problem.axles and _finite(ctx.input(paths.axle(axle).spring_rate_N_per_mm)):
         kw = float(ride.wheel_rate(ctx, axle, state))
-        kt = ctx.input(f"axle.{axle}.tyre_rate_N_per_mm")
+        kt = ctx.input(paths.axle(axle).tyre_rate_N_per_mm)
         return float(springs.series_rate(kw, kt)) if _finite(kt) else kw
     return None
 
 
 def _damping(ctx, axle):
-    d = ctx.input(f"braking.{axle}_damping_N_s_per_m")
+    d = ctx.input(paths.braking[f"{axle}_damping_N_s_per_m"])
     if _finite(d):
         return d
-    if axle in ctx.problem.axles and _finite(ctx.input(f"axle.{axle}.damping_N_s_per_m")):
-        return ctx.input(f"axle.{axle}.damping_N_s_per_m")
+    if axle in ctx.problem.axles and _finite(ctx.input(paths.axle(axle).damping_N_s_per_m)):
+        return ctx.input(paths.axle(axle).damping_N_s_per_m)
     return None
 
 
 def _anti(ctx, state, axle, key, metric):
-    v = ctx.input(f"braking.{key}")
+    v = ctx.input(paths.braking[key])
     if _finite(v):
         return v
     if axle in ctx.problem.axles:
@@ -165,7 +166,7 @@ def stop_vehicle(ctx, state) -> sim.StopVehicle:
     loads, which decide the locking, do not depend on them); without any damping, a damping ratio
     of 0.3 of each axle's bounce."""
     m, ff, h, L = _state(ctx, state)
-    share = ctx.input("brakes.front_share")
+    share = ctx.input(paths.brakes.front_share)
     rates = {a: _ride_rate(ctx, state, a) for a in ("front", "rear")}
     damp = {a: _damping(ctx, a) for a in ("front", "rear")}
     for a, o in (("front", "rear"), ("rear", "front")):
@@ -177,9 +178,9 @@ def stop_vehicle(ctx, state) -> sim.StopVehicle:
     k = {a: rates[a] * 1000 for a in rates}                          # N/m per wheel
     c = {a: damp[a] if damp[a] is not None else
          2 * DEFAULT_DAMPING_RATIO * math.sqrt(k[a] * corner[a]) for a in k}
-    iy = ctx.input(f"load_states.{ctx.problem.state(state)}.pitch_inertia_kg_m2")
+    iy = ctx.input(paths.load_state(ctx.problem.state(state)).pitch_inertia_kg_m2)
     if not _finite(iy):
-        length = ctx.input("vehicle.overall_length_mm")
+        length = ctx.input(paths.vehicle.overall_length_mm)
         length = length if _finite(length) else LENGTH_PER_WHEELBASE * L * 1000
         iy = vehicle_data.pitch_inertia_kg_m2(m, L * 1000, length)
     ad = _anti(ctx, state, "front", "anti_dive_pct", "anti_dive_pct")
@@ -190,11 +191,11 @@ def stop_vehicle(ctx, state) -> sim.StopVehicle:
         ride_rate_front=2 * k["front"], ride_rate_rear=2 * k["rear"],
         damping_front=2 * c["front"], damping_rear=2 * c["rear"],
         anti_dive_slope=tan1, anti_lift_slope=tan2,
-        wheel_radius=ctx.input("braking.rolling_radius_mm") / 1000,
-        wheel_inertia=ctx.input("braking.wheel_inertia_kg_m2"),
-        drag_area=ctx.input("braking.drag_area_m2"),
-        air_density=ctx.input("braking.air_density_kg_per_m3"),
-        rolling=ctx.input("braking.rolling_resistance"), grade=float(_grade(ctx)))
+        wheel_radius=ctx.input(paths.braking.rolling_radius_mm) / 1000,
+        wheel_inertia=ctx.input(paths.braking.wheel_inertia_kg_m2),
+        drag_area=ctx.input(paths.braking.drag_area_m2),
+        air_density=ctx.input(paths.braking.air_density_kg_per_m3),
+        rolling=ctx.input(paths.braking.rolling_resistance), grade=float(_grade(ctx)))
 
 
 def stop_hardware(ctx, vehicle) -> sim.BrakeHardware:
@@ -202,22 +203,22 @@ def stop_hardware(ctx, vehicle) -> sim.BrakeHardware:
     CarSim 650/320 N·m/MPa), the rear delivery ratio realising the front share."""
     k = {}
     for axle, default in (("front", 650.0), ("rear", 320.0)):
-        coeff = ctx.input(f"brakes.{axle}_torque_N_m_per_MPa")
+        coeff = ctx.input(paths.brakes[f"{axle}_torque_N_m_per_MPa"])
         sized = float(_torque_per_pa(ctx, axle))           # NaN without the sizing
         k[axle] = sized if _finite(sized) else (coeff if _finite(coeff) else default) * 1e-6
-    hw = sim.BrakeHardware(k["front"], k["rear"], 1.0, ctx.input("brakes.time_constant_s"))
-    return sim.with_share(vehicle, hw, ctx.input("brakes.front_share"))
+    hw = sim.BrakeHardware(k["front"], k["rear"], 1.0, ctx.input(paths.brakes.time_constant_s))
+    return sim.with_share(vehicle, hw, ctx.input(paths.brakes.front_share))
 
 
 def _tyre(ctx) -> MagicFormula:
-    return MagicFormula(ctx.input("braking.tyre_B"), ctx.input("braking.tyre_C"),
-                        ctx.input("braking.tyre_E"),
-                        ctx.input("braking.relaxation_length_mm") / 1000)
+    return MagicFormula(ctx.input(paths.braking.tyre_B), ctx.input(paths.braking.tyre_C),
+                        ctx.input(paths.braking.tyre_E),
+                        ctx.input(paths.braking.relaxation_length_mm) / 1000)
 
 
 def _setup(ctx, state):
     v = stop_vehicle(ctx, state)
-    return v, stop_hardware(ctx, v), _tyre(ctx), ctx.input("brakes.front_share")
+    return v, stop_hardware(ctx, v), _tyre(ctx), ctx.input(paths.brakes.front_share)
 
 
 def lock_test_at(ctx, state, mu) -> sim.LockTest:
@@ -228,7 +229,7 @@ def lock_test_at(ctx, state, mu) -> sim.LockTest:
         v, hw, tyre, share = _setup(ctx, state)
         j = float(bb.max_decel_g(share, mu, v.front_fraction, v.cg_height, v.wheelbase,
                                  v.grade))
-        speed = max(ctx.input("braking.speed_kmh"), LOCK_TEST_KMH) * KMH
+        speed = max(ctx.input(paths.braking.speed_kmh), LOCK_TEST_KMH) * KMH
         return replace(sim.lock_test(v, hw, share, speed, float(mu), j, tyre), result=None)
     return ctx.memo(("braking.lock", ctx.problem.state(state), float(mu)), build)
 
@@ -242,23 +243,23 @@ def stop_at(ctx, state, fraction=1.0) -> sim.StopResult:
         j = float(_max_decel(ctx, state)) * fraction
         p = sim.line_pressure_for_decel(j - math.sin(v.grade), share, v, hw)
         cmd = sim.BrakeCommand(pressure=p, reaction_time=t_r, build_up_time=t_b,
-                               abs=ctx.input("braking.abs") > 0.5)
-        return sim.simulate_stop(v, hw, cmd, speed, ctx.input("braking.mu"), tyre)
+                               abs=ctx.input(paths.braking.abs) > 0.5)
+        return sim.simulate_stop(v, hw, cmd, speed, ctx.input(paths.braking.mu), tyre)
     return ctx.memo(("braking.stop", ctx.problem.state(state), fraction), build)
 
 
 # -- verifications ------------------------------------------------------------------------
 def _verify_max_decel(ctx, axle, state, z):
-    return lock_test_at(ctx, state, ctx.input("braking.mu")).decel_g
+    return lock_test_at(ctx, state, ctx.input(paths.braking.mu)).decel_g
 
 
 def _verify_efficiency(ctx, axle, state, z):
     return _verify_max_decel(ctx, axle, state, z) / \
-        float(bb.ideal_decel_g(ctx.input("braking.mu"), _grade(ctx)))
+        float(bb.ideal_decel_g(ctx.input(paths.braking.mu), _grade(ctx)))
 
 
 def _verify_margin(ctx, axle, state, z):
-    lo, hi = ctx.input("braking.mu_min"), ctx.input("braking.mu_max")
+    lo, hi = ctx.input(paths.braking.mu_min), ctx.input(paths.braking.mu_max)
     out = []
     for s in ([state] if state else list(ctx.problem.states)):
         share, _, ff, h, L, _ = _balance(ctx, s)
@@ -279,7 +280,7 @@ def _verify_distance(ctx, axle, state, z):
 
 def _verify_mfdd(ctx, axle, state, z):
     r = stop_at(ctx, state)
-    return bd.mfdd_from_trace(r.speed / KMH, r.states["s"], ctx.input("braking.speed_kmh"))
+    return bd.mfdd_from_trace(r.speed / KMH, r.states["s"], ctx.input(paths.braking.speed_kmh))
 
 
 def _pressure_factor(ctx, state):
@@ -288,7 +289,7 @@ def _pressure_factor(ctx, state):
     read where the speed has halved)."""
     r = stop_at(ctx, state, 0.8)
     j_pred = 0.8 * float(_max_decel(ctx, state))
-    v0 = ctx.input("braking.speed_kmh") * KMH
+    v0 = ctx.input(paths.braking.speed_kmh) * KMH
     j_sim = float(np.interp(-0.5 * v0, -r.speed, r.decel_g))
     return j_pred / j_sim
 
@@ -333,8 +334,8 @@ def _verify_rear_ratio(ctx, axle, state, z):
     (from the sizing) scaled by how far the simulated rear/front force ratio at 80 % of
     the limit is from (1-β)/β (the rear force is proportional to its pressure)."""
     r = stop_at(ctx, state, 0.8)
-    share = ctx.input("brakes.front_share")
-    v0 = ctx.input("braking.speed_kmh") * KMH
+    share = ctx.input(paths.brakes.front_share)
+    v0 = ctx.input(paths.braking.speed_kmh) * KMH
     f1, f2 = (float(np.interp(-0.5 * v0, -r.speed, r.outputs[k])) for k in ("fx_f", "fx_r"))
     hw = stop_hardware(ctx, stop_vehicle(ctx, state))
     return hw.rear_ratio * (1 - share) / share * f1 / f2
@@ -352,16 +353,16 @@ def _as_float(fn):
 
 # -- what each needs ----------------------------------------------------------------------
 def _needs_stop(axle, state):
-    return [f"load_states.{state}.mass_kg", f"load_states.{state}.front_fraction",
-            f"load_states.{state}.cg_height_mm", "vehicle.wheelbase_mm",
-            "brakes.front_share", "braking.mu", "braking.speed_kmh"]
+    return [paths.load_state(state).mass_kg, paths.load_state(state).front_fraction,
+            paths.load_state(state).cg_height_mm, paths.vehicle.wheelbase_mm,
+            paths.brakes.front_share, paths.braking.mu, paths.braking.speed_kmh]
 
 
 def _sizing(*axles):
     def needs(axle, state):
-        out = _needs_stop(axle, state) + ["brakes.pad_mu"]
+        out = _needs_stop(axle, state) + [paths.brakes.pad_mu]
         for a in axles:
-            out += [f"brakes.{a}_piston_area_mm2", f"brakes.{a}_effective_radius_mm"]
+            out += [paths.brakes[f"{a}_piston_area_mm2"], paths.brakes[f"{a}_effective_radius_mm"]]
         return out
     return needs
 
@@ -371,10 +372,10 @@ def _plus(needs, *paths):
 
 
 _SIZED = _sizing("front")
-_PEDAL = ("brakes.pedal_force_N", "brakes.pedal_ratio")
-_FLUID = ("brakes.front_piston_area_mm2", "brakes.rear_piston_area_mm2",
-          "brakes.caliper_clearance_mm", "brakes.master_cylinder_bore_mm",
-          "brakes.pedal_travel_mm", "brakes.pedal_ratio")
+_PEDAL = (paths.brakes.pedal_force_N, paths.brakes.pedal_ratio)
+_FLUID = (paths.brakes.front_piston_area_mm2, paths.brakes.rear_piston_area_mm2,
+          paths.brakes.caliper_clearance_mm, paths.brakes.master_cylinder_bore_mm,
+          paths.brakes.pedal_travel_mm, paths.brakes.pedal_ratio)
 
 for _q in (
     Quantity("braking.max_decel_g", "g", "deceleration at braking.mu before the first axle "
@@ -415,14 +416,14 @@ for _q in (
              _pedal(ctx, state, _line_pressure(ctx, state)),
              verify=lambda ctx, axle, state, z: float(_pedal(
                  ctx, state, _verify_pressure("front")(ctx, axle, state, z))),
-             needs=_plus(_SIZED, "brakes.master_cylinder_bore_mm", "brakes.pedal_ratio")),
+             needs=_plus(_SIZED, paths.brakes.master_cylinder_bore_mm, paths.brakes.pedal_ratio)),
     Quantity("braking.fluid_volume_ratio", "-", "master-cylinder stroke volume over the "
              "callipers' take-up (>= 1 needed)", _fluid_ratio, verify=_as_float(_fluid_ratio),
              independent=False, needs=lambda axle, state: list(_FLUID)),
     Quantity("braking.capsize_decel_g", "g", "deceleration at which the rear wheels lift "
              "off", _capsize, verify=_as_float(_capsize), independent=False,
-             needs=lambda axle, state: [f"load_states.{state}.front_fraction",
-                                        f"load_states.{state}.cg_height_mm",
-                                        "vehicle.wheelbase_mm", "braking.grade_pct"]),
+             needs=lambda axle, state: [paths.load_state(state).front_fraction,
+                                        paths.load_state(state).cg_height_mm,
+                                        paths.vehicle.wheelbase_mm, paths.braking.grade_pct]),
 ):
     register(_q)

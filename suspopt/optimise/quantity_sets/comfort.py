@@ -15,6 +15,7 @@ import numpy as np
 
 from ...dynamics import full_car, vehicle
 from ...errors import InputError
+from ..paths import paths
 from ..quantities import Quantity, register
 from . import ride
 
@@ -32,23 +33,24 @@ def _frequencies(ctx) -> int:
 def _inertias(ctx, s, track_mm):
     """Given, or seed 001's empirical formulas (whole vehicle) from the roof height and
     the overall length."""
-    pre = f"load_states.{s}."
-    m = ctx.input(pre + "mass_kg")
-    for name, needs in (("roll", "vehicle.roof_height_mm"),
-                        ("pitch", "vehicle.overall_length_mm")):
-        if not (ride._given(ctx, f"{pre}{name}_inertia_kg_m2") or ride._given(ctx, needs)):
-            raise InputError(f"the ride model needs {pre}{name}_inertia_kg_m2 or {needs} "
-                             "(seed 001's empirical inertia)", key=f"{pre}{name}_inertia_kg_m2")
-    if ride._given(ctx, pre + "roll_inertia_kg_m2"):
-        ixx = ctx.input(pre + "roll_inertia_kg_m2")
+    pre = paths.load_state(s)
+    m = ctx.input(pre.mass_kg)
+    for name, needs in (("roll", paths.vehicle.roof_height_mm),
+                        ("pitch", paths.vehicle.overall_length_mm)):
+        inertia = pre[f"{name}_inertia_kg_m2"]
+        if not (ride._given(ctx, inertia) or ride._given(ctx, needs)):
+            raise InputError(f"the ride model needs {inertia} or {needs} "
+                             "(seed 001's empirical inertia)", key=inertia)
+    if ride._given(ctx, pre.roll_inertia_kg_m2):
+        ixx = ctx.input(pre.roll_inertia_kg_m2)
     else:
-        ixx = vehicle.roll_inertia_kg_m2(m, ctx.input("vehicle.roof_height_mm"),
-                                         ctx.input(pre + "cg_height_mm"), track_mm)
-    if ride._given(ctx, pre + "pitch_inertia_kg_m2"):
-        iyy = ctx.input(pre + "pitch_inertia_kg_m2")
+        ixx = vehicle.roll_inertia_kg_m2(m, ctx.input(paths.vehicle.roof_height_mm),
+                                         ctx.input(pre.cg_height_mm), track_mm)
+    if ride._given(ctx, pre.pitch_inertia_kg_m2):
+        iyy = ctx.input(pre.pitch_inertia_kg_m2)
     else:
-        iyy = vehicle.pitch_inertia_kg_m2(m, ctx.input("vehicle.wheelbase_mm"),
-                                          ctx.input("vehicle.overall_length_mm"))
+        iyy = vehicle.pitch_inertia_kg_m2(m, ctx.input(paths.vehicle.wheelbase_mm),
+                                          ctx.input(paths.vehicle.overall_length_mm))
     return ixx, iyy
 
 
@@ -60,30 +62,30 @@ def vehicle_of(ctx, state) -> vehicle.Vehicle:
     def axle(a):
         return vehicle.Axle(
             track_mm=ride._track(ctx, a),
-            unsprung_mass_kg=ctx.input(f"axle.{a}.unsprung_mass_kg"),
+            unsprung_mass_kg=ctx.input(paths.axle(a).unsprung_mass_kg),
             wheel_rate_N_per_mm=ride.wheel_rate(ctx, a, state),
-            tyre_rate_N_per_mm=ctx.input(f"axle.{a}.tyre_rate_N_per_mm"),
-            damping_N_s_per_m=ctx.input(f"axle.{a}.damping_N_s_per_m"),
+            tyre_rate_N_per_mm=ctx.input(paths.axle(a).tyre_rate_N_per_mm),
+            damping_N_s_per_m=ctx.input(paths.axle(a).damping_N_s_per_m),
             bar_N_m_per_deg=ride.bar_stiffness(ctx, a) + ride._his_rates(ctx, a)[1],
             rc_height_mm=ctx.metric(a, "rc_height_mm", 0.0, ""),
-            loaded_radius_mm=ctx.input(f"axle.{a}.loaded_radius_mm"))
+            loaded_radius_mm=ctx.input(paths.axle(a).loaded_radius_mm))
     front, rear = axle("front"), axle("rear")
     ixx, iyy = _inertias(ctx, s, front.track_mm)
-    return vehicle.Vehicle(ctx.input(f"load_states.{s}.mass_kg"),
-                           ctx.input(f"load_states.{s}.front_fraction"),
-                           ctx.input(f"load_states.{s}.cg_height_mm"),
-                           ctx.input("vehicle.wheelbase_mm"), front, rear,
+    return vehicle.Vehicle(ctx.input(paths.load_state(s).mass_kg),
+                           ctx.input(paths.load_state(s).front_fraction),
+                           ctx.input(paths.load_state(s).cg_height_mm),
+                           ctx.input(paths.vehicle.wheelbase_mm), front, rear,
                            roll_inertia_kg_m2=ixx, pitch_inertia_kg_m2=iyy)
 
 
 def ride_params(ctx, state) -> full_car.RideParams:
     """The study's vehicle at a load state as the full-car ride model."""
-    x, y = ctx.input("ride.driver_x_mm") / 1000, ctx.input("ride.driver_y_mm") / 1000
+    x, y = ctx.input(paths.ride.driver_x_mm) / 1000, ctx.input(paths.ride.driver_y_mm) / 1000
     seat = None
-    if ride._given(ctx, "ride.seat.mass_kg"):
-        seat = full_car.Seat(ctx.input("ride.seat.mass_kg"),
-                             ctx.input("ride.seat.stiffness_N_per_m"),
-                             ctx.input("ride.seat.damping_N_s_per_m"), x, y)
+    if ride._given(ctx, paths.ride.seat.mass_kg):
+        seat = full_car.Seat(ctx.input(paths.ride.seat.mass_kg),
+                             ctx.input(paths.ride.seat.stiffness_N_per_m),
+                             ctx.input(paths.ride.seat.damping_N_s_per_m), x, y)
     return full_car.RideParams.from_vehicle(vehicle_of(ctx, state), seat=seat,
                                             driver_x_m=x, driver_y_m=y)
 
@@ -91,16 +93,16 @@ def ride_params(ctx, state) -> full_car.RideParams:
 def _spectral(ctx, state):
     s = ctx.problem.state(state)
     return ctx.memo(("ride_spectral", s), lambda: full_car.spectral_rms(
-        ride_params(ctx, state), ctx.input("ride.speed_kmh") / 3.6,
-        ctx.input("ride.road_gd_n0_m3"), np.geomspace(0.3, 40.0, _frequencies(ctx))))
+        ride_params(ctx, state), ctx.input(paths.ride.speed_kmh) / 3.6,
+        ctx.input(paths.ride.road_gd_n0_m3), np.geomspace(0.3, 40.0, _frequencies(ctx))))
 
 
 def _random_run(ctx, state):
     s = ctx.problem.state(state)
     return ctx.memo(("ride_random_road", s), lambda: full_car.random_road_response(
-        ride_params(ctx, state), ctx.input("ride.speed_kmh"),
-        ctx.input("ride.road_gd_n0_m3"), seed=int(_seed(ctx)),
-        t_end_s=ctx.input("ride.duration_s"), comfort_skip_s=SKIP_S))
+        ride_params(ctx, state), ctx.input(paths.ride.speed_kmh),
+        ctx.input(paths.ride.road_gd_n0_m3), seed=int(_seed(ctx)),
+        t_end_s=ctx.input(paths.ride.duration_s), comfort_skip_s=SKIP_S))
 
 
 def _seed(ctx) -> int:
@@ -116,10 +118,10 @@ def _bump_run(ctx, state):
     from ...dynamics.road import SpeedBump
 
     s = ctx.problem.state(state)
-    bump = SpeedBump(length_m=ctx.input("ride.bump.length_mm") / 1000,
-                     height_m=ctx.input("ride.bump.height_mm") / 1000)
-    speed = ctx.input("ride.bump.speed_kmh")
-    t_end = max(4.0, (ctx.input("vehicle.wheelbase_mm") / 1000 + bump.length_m) / (
+    bump = SpeedBump(length_m=ctx.input(paths.ride.bump.length_mm) / 1000,
+                     height_m=ctx.input(paths.ride.bump.height_mm) / 1000)
+    speed = ctx.input(paths.ride.bump.speed_kmh)
+    t_end = max(4.0, (ctx.input(paths.vehicle.wheelbase_mm) / 1000 + bump.length_m) / (
         speed / 3.6) + 3.0)
     return ctx.memo(("ride_bump", s), lambda: full_car.bump_response(
         ride_params(ctx, state), speed, bump, t_end_s=t_end))
@@ -136,9 +138,9 @@ _VEHICLE = ("unsprung_mass_kg", "spring_rate_N_per_mm", "tyre_rate_N_per_mm",
 
 
 def _needs(axle, state):
-    paths = [f"axle.{a}.{k}" for a in ("front", "rear") for k in _VEHICLE]
-    paths += [f"load_states.{state}.mass_kg", "vehicle.wheelbase_mm", "ride.speed_kmh"]
-    return paths
+    out = [paths.axle(a)[k] for a in ("front", "rear") for k in _VEHICLE]
+    out += [paths.load_state(state).mass_kg, paths.vehicle.wheelbase_mm, paths.ride.speed_kmh]
+    return out
 
 
 register(Quantity(

@@ -21,6 +21,7 @@ from ...dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
 from ...dynamics.vehicle import sprung_corner_mass_kg
 from ...errors import KinematicsError
 from ...kinematics.types import suspension_type
+from ..paths import paths
 from ..quantities import Quantity, register
 
 RAMP_G = np.linspace(0.0, 0.2, 5)           # the verification ramp's lateral accelerations
@@ -38,21 +39,21 @@ def _state(ctx, state):
 
 def _corner_mass(ctx, axle, state):
     s = _state(ctx, state)
-    return sprung_corner_mass_kg(ctx.input(f"load_states.{s}.mass_kg"),
-                                 ctx.input(f"load_states.{s}.front_fraction"), axle,
-                                 ctx.input(f"axle.{axle}.unsprung_mass_kg"))
+    return sprung_corner_mass_kg(ctx.input(paths.load_state(s).mass_kg),
+                                 ctx.input(paths.load_state(s).front_fraction), axle,
+                                 ctx.input(paths.axle(axle).unsprung_mass_kg))
 
 
 def _his_rates(ctx, axle):
     """(heave wheel rate N/mm, roll stiffness N m/deg) of the axle's HIS, or zeros."""
-    pre = f"axle.{axle}.his."
-    if not _given(ctx, pre + "piston_radius_mm"):
+    pre = paths.axle(axle).his
+    if not _given(ctx, pre.piston_radius_mm):
         return 0.0, 0.0
-    mr = ctx.input(pre + "motion_ratio") if _given(ctx, pre + "motion_ratio") \
+    mr = ctx.input(pre.motion_ratio) if _given(ctx, pre.motion_ratio) \
         else ctx.metric(axle, "damper_mr", 0.0, "")
-    return his_.his_rates(*(ctx.input(pre + k) for k in (
+    return his_.his_rates(*(ctx.input(pre[k]) for k in (
         "piston_radius_mm", "rod_radius_mm", "accumulator_volume_l", "precharge_bar",
-        "liquid_volume_l")), mr, _track(ctx, axle), ctx.input(pre + "polytropic_index"))
+        "liquid_volume_l")), mr, _track(ctx, axle), ctx.input(pre.polytropic_index))
 
 
 def _track(ctx, axle):
@@ -63,12 +64,12 @@ def _spring_wheel_rate(ctx, axle, state):
     """The coil spring's wheel rate at the load state (F_s from its corner weight); the
     kinematic metric (free-length preload) when the study gives no load-state mass."""
     s = _state(ctx, state)
-    if not (_given(ctx, f"load_states.{s}.mass_kg")
-            and _given(ctx, f"axle.{axle}.unsprung_mass_kg")):
+    if not (_given(ctx, paths.load_state(s).mass_kg)
+            and _given(ctx, paths.axle(axle).unsprung_mass_kg)):
         return ctx.metric(axle, "wheel_rate_N_per_mm", 0.0, state)
     mr = ctx.metric(axle, "spring_mr", 0.0, "")
     f_s = springs.spring_force_N(_corner_mass(ctx, axle, state), mr)
-    return springs.wheel_rate(ctx.input(f"axle.{axle}.spring_rate_N_per_mm"), mr, f_s,
+    return springs.wheel_rate(ctx.input(paths.axle(axle).spring_rate_N_per_mm), mr, f_s,
                               ctx.metric(axle, "spring_mr_gradient_per_mm", 0.0, ""))
 
 
@@ -78,7 +79,7 @@ def wheel_rate(ctx, axle, state, z=0.0):
 
 def ride_rate(ctx, axle, state, z=0.0):
     return springs.series_rate(wheel_rate(ctx, axle, state),
-                               ctx.input(f"axle.{axle}.tyre_rate_N_per_mm"))
+                               ctx.input(paths.axle(axle).tyre_rate_N_per_mm))
 
 
 def ride_frequency(ctx, axle, state, z=0.0):
@@ -91,26 +92,26 @@ def quarter_car_frequency(ctx, axle, state, z=0.0):
     (sprung and unsprung masses, wheel and tyre rates: an eigenproblem, not the series
     formula)."""
     return quarter_car.two_dof_natural_frequencies_hz(
-        _corner_mass(ctx, axle, state), ctx.input(f"axle.{axle}.unsprung_mass_kg"),
+        _corner_mass(ctx, axle, state), ctx.input(paths.axle(axle).unsprung_mass_kg),
         1000 * wheel_rate(ctx, axle, state),
-        1000 * ctx.input(f"axle.{axle}.tyre_rate_N_per_mm"))[0]
+        1000 * ctx.input(paths.axle(axle).tyre_rate_N_per_mm))[0]
 
 
 def bar_stiffness(ctx, axle):
     """The axle's anti-roll bar roll stiffness, N m/deg (0 without a bar)."""
-    pre = f"axle.{axle}."
-    if _given(ctx, pre + "arb_N_m_per_deg"):
-        return ctx.input(pre + "arb_N_m_per_deg")
-    if not _given(ctx, pre + "bar.lever_mm"):
+    pre = paths.axle(axle)
+    if _given(ctx, pre.arb_N_m_per_deg):
+        return ctx.input(pre.arb_N_m_per_deg)
+    if not _given(ctx, pre.bar.lever_mm):
         return 0.0
-    if _given(ctx, pre + "bar.torsional_rate_N_m_per_rad"):
-        k = ctx.input(pre + "bar.torsional_rate_N_m_per_rad")
+    if _given(ctx, pre.bar.torsional_rate_N_m_per_rad):
+        k = ctx.input(pre.bar.torsional_rate_N_m_per_rad)
     else:
-        k = roll.bar_torsional_rate(ctx.input(pre + "bar.diameter_mm"),
-                                    ctx.input(pre + "bar.active_length_mm"),
-                                    ctx.input(pre + "bar.shear_modulus_MPa"))
-    return roll.bar_roll_stiffness(k, ctx.input(pre + "bar.lever_mm"),
-                                   ctx.input(pre + "bar.installation_ratio"), _track(ctx, axle))
+        k = roll.bar_torsional_rate(ctx.input(pre.bar.diameter_mm),
+                                    ctx.input(pre.bar.active_length_mm),
+                                    ctx.input(pre.bar.shear_modulus_MPa))
+    return roll.bar_roll_stiffness(k, ctx.input(pre.bar.lever_mm),
+                                   ctx.input(pre.bar.installation_ratio), _track(ctx, axle))
 
 
 def roll_stiffness(ctx, axle, state, z=0.0):
@@ -122,32 +123,32 @@ def roll_stiffness(ctx, axle, state, z=0.0):
 
 def tyre_roll_stiffness(ctx, axle, state="", z=0.0):
     """The axle's two tyres as vertical springs: tyre rate·t²/2, N m/deg."""
-    return roll.tyre_roll_stiffness(ctx.input(f"axle.{axle}.tyre_rate_N_per_mm"),
+    return roll.tyre_roll_stiffness(ctx.input(paths.axle(axle).tyre_rate_N_per_mm),
                                     _track(ctx, axle))
 
 
 def _load_transfer(ctx, state):
     s = _state(ctx, state)
     axles = {a: dict(track_mm=_track(ctx, a),
-                     unsprung_mass_kg=ctx.input(f"axle.{a}.unsprung_mass_kg"),
+                     unsprung_mass_kg=ctx.input(paths.axle(a).unsprung_mass_kg),
                      roll_stiffness=roll_stiffness(ctx, a, state),
                      tyre_roll_stiffness=tyre_roll_stiffness(ctx, a),
                      rc_height_mm=ctx.metric(a, "rc_height_mm", 0.0, ""),
-                     loaded_radius_mm=ctx.input(f"axle.{a}.loaded_radius_mm"))
+                     loaded_radius_mm=ctx.input(paths.axle(a).loaded_radius_mm))
              for a in ("front", "rear")}
-    return roll.LoadTransfer(ctx.input(f"load_states.{s}.mass_kg"),
-                             ctx.input(f"load_states.{s}.front_fraction"),
-                             ctx.input(f"load_states.{s}.cg_height_mm"),
-                             ctx.input("vehicle.wheelbase_mm"), axles)
+    return roll.LoadTransfer(ctx.input(paths.load_state(s).mass_kg),
+                             ctx.input(paths.load_state(s).front_fraction),
+                             ctx.input(paths.load_state(s).cg_height_mm),
+                             ctx.input(paths.vehicle.wheelbase_mm), axles)
 
 
 def _pitch(ctx, state, anti):
     s = _state(ctx, state)
     return roll.pitch_gradient_deg_per_g(
-        ctx.input(f"load_states.{s}.mass_kg"), ctx.input(f"load_states.{s}.cg_height_mm"),
-        ctx.input("vehicle.wheelbase_mm"),
+        ctx.input(paths.load_state(s).mass_kg), ctx.input(paths.load_state(s).cg_height_mm),
+        ctx.input(paths.vehicle.wheelbase_mm),
         [wheel_rate(ctx, a, state) for a in ("front", "rear")],
-        [ctx.input(f"axle.{a}.tyre_rate_N_per_mm") for a in ("front", "rear")],
+        [ctx.input(paths.axle(a).tyre_rate_N_per_mm) for a in ("front", "rear")],
         [ctx.metric(a, m, 0.0, state) for a, m in zip(("front", "rear"), anti)])
 
 
@@ -167,25 +168,25 @@ def ramp(ctx, state) -> "RollRamp":
             zs = np.arange(-RAMP_TRAVEL_MM, RAMP_TRAVEL_MM + 0.5, 1.0)
             table = solver.metrics(solver.solve(zs))
             x = float(table["contact_point_x_mm"][np.argmin(np.abs(zs))])
-            curves = CornerCurves.from_table(table, x, ctx.input(f"axle.{a}.loaded_radius_mm"))
-            axles[a] = RampAxle(curves, ctx.input(f"axle.{a}.spring_rate_N_per_mm"),
-                                ctx.input(f"axle.{a}.unsprung_mass_kg"),
+            curves = CornerCurves.from_table(table, x, ctx.input(paths.axle(a).loaded_radius_mm))
+            axles[a] = RampAxle(curves, ctx.input(paths.axle(a).spring_rate_N_per_mm),
+                                ctx.input(paths.axle(a).unsprung_mass_kg),
                                 bar_stiffness(ctx, a) + _his_rates(ctx, a)[1],
-                                ctx.input(f"axle.{a}.tyre_rate_N_per_mm"))
-        return RollRamp(axles, ctx.input(f"load_states.{s}.mass_kg"),
-                        ctx.input(f"load_states.{s}.front_fraction"),
-                        ctx.input(f"load_states.{s}.cg_height_mm")).run(RAMP_G)
+                                ctx.input(paths.axle(a).tyre_rate_N_per_mm))
+        return RollRamp(axles, ctx.input(paths.load_state(s).mass_kg),
+                        ctx.input(paths.load_state(s).front_fraction),
+                        ctx.input(paths.load_state(s).cg_height_mm)).run(RAMP_G)
     return ctx.memo(("roll_ramp", s), build)
 
 
 def _needs_axle(*keys):
-    return lambda axle, state: [f"axle.{axle}.{k}" for k in keys] + [
-        f"load_states.{state}.mass_kg"]
+    return lambda axle, state: [paths.axle(axle)[k] for k in keys] + [
+        paths.load_state(state).mass_kg]
 
 
 def _needs_both(*keys):
-    return lambda axle, state: [f"axle.{a}.{k}" for a in ("front", "rear") for k in keys] + [
-        f"load_states.{state}.mass_kg", "vehicle.wheelbase_mm"]
+    return lambda axle, state: [paths.axle(a)[k] for a in ("front", "rear") for k in keys] + [
+        paths.load_state(state).mass_kg, paths.vehicle.wheelbase_mm]
 
 
 _MASS = ("unsprung_mass_kg", "spring_rate_N_per_mm")
@@ -194,7 +195,7 @@ _RIDE = _MASS + ("tyre_rate_N_per_mm",)
 register(Quantity("{axle}.wheel_rate_N_per_mm", "N/mm",
                   "spring rate·MR² + F_s·dMR/dz (+ HIS heave), F_s the load state's static "
                   "spring force (the kinematic metric without load-state masses)", wheel_rate,
-                  needs=lambda axle, state: [f"axle.{axle}.spring_rate_N_per_mm"]))
+                  needs=lambda axle, state: [paths.axle(axle).spring_rate_N_per_mm]))
 register(Quantity("{axle}.ride_rate_N_per_mm", "N/mm", "wheel rate and tyre rate in series",
                   ride_rate, needs=_needs_axle(*_RIDE)))
 register(Quantity("{axle}.ride_frequency_hz", "Hz", "sqrt(ride rate / sprung corner mass)/2π "
@@ -219,7 +220,7 @@ register(Quantity("{axle}.added_deflection_mm", "mm",
 register(Quantity("{axle}.damping_ratio", "-",
                   "damping / (2·sqrt(ride rate · sprung corner mass))",
                   lambda ctx, axle, state, z: springs.damping_ratio(
-                      ctx.input(f"axle.{axle}.damping_N_s_per_m"), ride_rate(ctx, axle, state),
+                      ctx.input(paths.axle(axle).damping_N_s_per_m), ride_rate(ctx, axle, state),
                       _corner_mass(ctx, axle, state)),
                   needs=_needs_axle(*_RIDE, "damping_N_s_per_m")))
 register(Quantity("{axle}.roll_stiffness_N_m_per_deg", "N m/deg",
@@ -229,7 +230,7 @@ register(Quantity("{axle}.roll_stiffness_N_m_per_deg", "N m/deg",
 register(Quantity("{axle}.tyre_roll_stiffness_N_m_per_deg", "N m/deg",
                   "the tyres' roll stiffness: tyre rate·track²/2 (in series with the "
                   "suspension's in the roll gradient and LLTD)", tyre_roll_stiffness,
-                  needs=lambda axle, state: [f"axle.{axle}.tyre_rate_N_per_mm"]))
+                  needs=lambda axle, state: [paths.axle(axle).tyre_rate_N_per_mm]))
 register(Quantity("roll_gradient_deg_per_g", "deg/g",
                   "m_s·g·h / (K_f + K_r - m_s·g·h), h the sprung CG above the roll axis, "
                   "K_a each axle's suspension roll stiffness in series with its tyres'; "

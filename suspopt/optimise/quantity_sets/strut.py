@@ -26,7 +26,7 @@ from ...dynamics.spring_axis import spring_axis_angles, spring_clearance
 from ...dynamics.strut_bodies import body_loads
 from ...dynamics.strut_loads import strut_function
 from ...kinematics.model import AXES
-from ..inputs import point_path
+from ..paths import paths
 from ..quantities import Quantity, register
 from ..stations import StationFunction
 
@@ -55,16 +55,16 @@ def case_names(values) -> list[str]:
     out = []
     for c in load_cases(values):
         out.append(c)
-        if values.get(f"load_cases.{c}.ay_g", 0.0) not in (0.0, None):
+        if values.get(paths.load_case(c).ay_g, 0.0) not in (0.0, None):
             out += [f"{c}.{d}" for d in DIRECTIONS]
     return out
 
 
 def _case_paths(axle, state, case, rod=False):
-    paths = [f"load_cases.{case}.ax_g", f"load_cases.{case}.ay_g",
-             f"load_cases.{case}.vertical_factor", f"load_states.{state}.mass_kg",
-             f"load_states.{state}.front_fraction", f"axle.{axle}.unsprung_mass_kg"]
-    return paths + ([f"axle.{axle}.strut.{k}" for k in ROD] if rod else [])
+    out = [paths.load_case(case).ax_g, paths.load_case(case).ay_g,
+           paths.load_case(case).vertical_factor, paths.load_state(state).mass_kg,
+           paths.load_state(state).front_fraction, paths.axle(axle).unsprung_mass_kg]
+    return out + ([paths.axle(axle).strut[k] for k in ROD] if rod else [])
 
 
 def parts(ctx, axle, state, case=None) -> list[tuple[str, str, bool]]:
@@ -82,7 +82,7 @@ def parts(ctx, axle, state, case=None) -> list[tuple[str, str, bool]]:
     out = []
     for st in states:
         for c, side in picks:
-            ay = pr.inputs.get(f"load_cases.{c}.ay_g").value
+            ay = pr.inputs.get(paths.load_case(c).ay_g).value
             if ay == 0.0:
                 out.append((st, c, False))
                 continue
@@ -119,7 +119,7 @@ def _by_bodies(output, rod):
                               "unsprung_mass_kg"),
                              (ctx.input(p) for p in _case_paths(axle, st, c))))
                 v["ay_g"] = -v["ay_g"] if m else v["ay_g"]
-                r = {k: ctx.input(f"axle.{axle}.strut.{k}") for k in ROD} if rod else None
+                r = {k: ctx.input(paths.axle(axle).strut[k]) for k in ROD} if rod else None
                 return body_loads(ctx.solver(axle, st), ctx.poses(axle, zs, st), [v], r)
             b = ctx.memo(("strut_bodies", axle, st, c, m, rod, zs.tobytes()), solve)
             rows.append(b[output][0])
@@ -130,17 +130,17 @@ def _by_bodies(output, rod):
 
 def _macpherson(axle):
     # only a MacPherson corner has a top mount: elsewhere this path does not exist
-    return [point_path(axle, "strut_top", "x")]
+    return [paths.axle(axle).hardpoint("strut_top").x]
 
 
 def _vehicle(axle, state):
-    return _macpherson(axle) + ["vehicle.wheelbase_mm", f"load_states.{state}.cg_height_mm",
-                                f"load_states.{state}.mass_kg", f"axle.{axle}.unsprung_mass_kg"]
+    return _macpherson(axle) + [paths.vehicle.wheelbase_mm, paths.load_state(state).cg_height_mm,
+                                paths.load_state(state).mass_kg, paths.axle(axle).unsprung_mass_kg]
 
 
 def _needs_cases(rod):
     def needs(axle, state, case=None):
-        out = _vehicle(axle, state) + ([f"axle.{axle}.strut.{k}" for k in ROD] if rod else [])
+        out = _vehicle(axle, state) + ([paths.axle(axle).strut[k] for k in ROD] if rod else [])
         if case is None:
             return out + ["load_cases.*.ax_g"]
         c, _, side = case.partition(".")
@@ -150,7 +150,7 @@ def _needs_cases(rod):
 
 
 def _point(ctx, axle, name):
-    return ca.vertcat(*(ctx.input(point_path(axle, name, a)) for a in AXES))
+    return ca.vertcat(*(ctx.input(paths.axle(axle).hardpoint(name).axis(a)) for a in AXES))
 
 
 def _side_sign(ctx, axle):
@@ -172,13 +172,13 @@ def _angles(ctx, axle):
 
 
 def _clearance(ctx, axle, state, z):
-    pre = f"axle.{axle}.strut."
+    pre = paths.axle(axle).strut
     pts = [_point(ctx, axle, n) for n in
            ("strut_top", "strut_lower", "spring_upper", "spring_lower")]
     lo, gd = spring_clearance(*pts, _side_sign(ctx, axle),
-                              ctx.input(pre + "spring_inner_diameter_mm"),
-                              ctx.input(pre + "damper_body_diameter_mm"),
-                              ctx.input(pre + "guide_below_top_mm"))
+                              ctx.input(pre.spring_inner_diameter_mm),
+                              ctx.input(pre.damper_body_diameter_mm),
+                              ctx.input(pre.guide_below_top_mm))
     return _numeric(ca.vertcat(lo, gd))
 
 
@@ -215,6 +215,6 @@ register(Quantity(
     "radial room between the coil's inside and the damper body, smallest of the lower "
     "seat and the rod guide (negative: they clash)", _clearance, parts="smallest",
     needs=lambda axle, state: _macpherson(axle) + [
-        f"axle.{axle}.strut.{k}" for k in ("spring_inner_diameter_mm",
+        paths.axle(axle).strut[k] for k in ("spring_inner_diameter_mm",
                                            "damper_body_diameter_mm",
                                            "guide_below_top_mm")]))

@@ -23,7 +23,7 @@ from ...errors import InputError
 from ...optimise.quantities import names as quantity_names
 from ...optimise.quantities import resolve
 from ..loader import Study
-from ..schema import Sweep, SweepParameter
+from ..schema.sweep import Sweep, SweepParameter
 
 GOAL_FIELDS = ("equal", "min", "max")
 DEFAULT_CURVES = ("camber_deg", "toe_deg", "rc_height_mm")

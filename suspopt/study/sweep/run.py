@@ -40,6 +40,7 @@ import numpy as np
 from ...atomic import OutputSet
 from ...errors import InputError
 from ...input_files import read_text
+from ...optimise.paths import paths
 from ..loader import Study, load_study
 from .evaluate import evaluator, output_names
 from .points import Plan
@@ -77,7 +78,7 @@ def input_files(study: Study) -> dict[str, str]:
     files = {"study": study.file}
     for axle, hp in study.hardpoints.items():
         for k, f in enumerate(hp.sources):
-            files[f"axle.{axle}.hardpoints" + (" import" if k else "")] = str(f)
+            files[paths.axle(axle).hardpoints + (" import" if k else "")] = str(f)
     for k, t in enumerate(study.spec.targets):
         if t.curve:
             files[f"targets[{k}].curve"] = str(study.base / t.curve)
