@@ -16,6 +16,7 @@ from ..kinematics.model import AXES
 from ..kinematics.reasons import never_defined
 from ..kinematics.solver import CornerSolver
 from ..optimise.inputs import Input
+from ..optimise.paths import Point, paths
 from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
 from . import limits
@@ -123,7 +124,7 @@ class _Build:
         for k, box in enumerate(self.spec.packaging):
             key = f"packaging[{k}].point"
             for a, lo, hi in zip(AXES, box.lower, box.upper):
-                path = f"{box.point}.{a}"
+                path = Point(box.point).axis(a)
                 self.inputs.get(path, file=self.file, key=key)
                 out[path] = (lo, hi, f"packaging[{k}]")
         return out
@@ -240,7 +241,7 @@ class _Build:
             ref = resolve(f"adjuster.{q}", tuple(self.hardpoints), ())
             margin = 0.01 * pct * abs(hi) if q in self.LIFT_LIMITS and hi else 0.0
             out.append(TargetSpec(name, ref, "bounds", zero, zero, lower=lo, upper=hi,
-                                  key=f"adjuster.limits.{q}", margin=margin))
+                                  key=paths.adjuster.limits[q], margin=margin))
         return out
 
     def _curve(self, rel: str, ref, key):

@@ -145,7 +145,7 @@ def _needs_cases(rod):
             return out + ["load_cases.*.ax_g"]
         c, _, side = case.partition(".")
         # an unknown direction names a path no study has
-        return out + [f"load_cases.{c if side in ('',) + DIRECTIONS else case}.ax_g"]
+        return out + [paths.load_case(c if side in ('',) + DIRECTIONS else case).ax_g]
     return needs
 
 

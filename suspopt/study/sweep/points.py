@@ -244,7 +244,7 @@ def point_study(study: Study, plan_paths, values) -> Study:
     ``suspopt run`` would read for that point."""
     import dataclasses
 
-    from ...optimise.inputs import Input, InputSet
+    from ...optimise.inputs import InputSet
     over = dict(zip(plan_paths, (float(v) for v in values)))
     spec = study.spec
     goals = {p: goal_target(study, p) for p in over if p.startswith("targets.")}
@@ -254,6 +254,6 @@ def point_study(study: Study, plan_paths, values) -> Study:
         for p, (k, fld) in goals.items():
             targets[k] = targets[k].model_copy(update={fld: over.pop(p)})
         spec = spec.model_copy(update={"targets": targets})
-    inputs = InputSet([Input(i.path, over.get(i.path, i.value), i.unit, i.description)
+    inputs = InputSet([dataclasses.replace(i, value=over.get(i.path, i.value))
                        for i in study.inputs])
     return dataclasses.replace(study, spec=spec, inputs=inputs, choices=[])

@@ -1,0 +1,166 @@
+"""Issue 19, "each input declared once": a study input is one field of the schema
+(suspopt/study/schema/), and the registry, the plausibility check, the variable bounds,
+the corner model's parameter sources and the path builder follow from it."""
+
+from __future__ import annotations
+
+import ast
+import textwrap
+from pathlib import Path
+from typing import Annotated, Literal
+
+import pytest
+from pydantic import Field
+
+from suspopt.errors import InputError
+from suspopt.optimise.paths import paths
+from suspopt.validation import InputMeta
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = Path(__file__).parent / "data"
+
+
+def test_a_new_input_kind_is_one_field(tmp_path, monkeypatch):
+    """A throw-away bushing rate, declared as one field of a subclassed [axle] table:
+    it is an input with its unit and description, its plausible range refuses a typo
+    and bounds a variable, and a variable can name it."""
+    from suspopt.study import loader, registry
+    from suspopt.study.limits import input_domain
+    from suspopt.study.schema.axle import AxleData
+    from suspopt.study.schema.study import StudyFile
+
+    class BushedAxle(AxleData):
+        bushing_radial_N_per_mm: Annotated[float | None, InputMeta(
+            "N/mm", "lower arm front bushing radial rate",
+            plausible=(50.0, 50000.0, "a bushing radial rate (N/mm)"))] = Field(None)
+
+    class BushedStudy(StudyFile):
+        axle: dict[Literal["front", "rear"], BushedAxle] = Field(default_factory=dict)
+
+    monkeypatch.setattr(loader, "StudyFile", BushedStudy)
+    monkeypatch.setattr(registry, "StudyFile", BushedStudy)
+    registry.patterns.cache_clear()
+    try:
+        path = paths.axle("front").bushing_radial_N_per_mm
+        assert path == "axle.front.bushing_radial_N_per_mm"
+        assert input_domain(path, "N/mm")[:2] == (50.0, 50000.0)
+        study = tmp_path / "s.toml"
+
+        def write(rate, variable=True):
+            study.write_text(textwrap.dedent(f"""\
+                [study]
+                name = "bushed"
+                [axle.front]
+                hardpoints = "{ROOT / 'hardpoints' / 'minicar_front.toml'}"
+                bushing_radial_N_per_mm = {rate}
+                """) + (textwrap.dedent(f"""\
+                [[variables]]
+                path = "{path}"
+                range = [-100.0, 100.0]
+                """) if variable else ""))
+            return loader.load_study(study)
+
+        s = write(1200.0)
+        inp = s.inputs.get(path)
+        assert (inp.value, inp.unit, inp.description) == \
+            (1200.0, "N/mm", "lower arm front bushing radial rate")
+        var, = s.problem().variables
+        assert (var.path, var.lower, var.upper, var.unit) == (path, 1100.0, 1300.0, "N/mm")
+        with pytest.raises(InputError) as e:          # N/m for N/mm: the range says so
+            write(1.2e6, variable=False)
+        assert e.value.key == "axle.front.bushing_radial_N_per_mm"
+        assert "not plausible for a bushing radial rate" in e.value.reason
+        with pytest.raises(InputError) as e:          # the variable would leave the range
+            s2 = write(100.0)
+            s2.problem()
+        assert "outside [50, 50000]" in e.value.reason
+    finally:
+        registry.patterns.cache_clear()
+
+
+def _old_listing(name: str) -> set[str]:
+    """``suspopt check --inputs`` of a study as the hand-written catalogue made it
+    (loader._inputs before issue 19), one line per input."""
+    return set((DATA / "inputs" / f"{name}.tsv").read_text().splitlines())
+
+
+@pytest.mark.parametrize("name", ["full_vehicle", "height_adjuster", "minicar_brakes",
+                                  "sedan_macpherson_sideload"])
+def test_generated_inputs_are_the_hand_written_catalogues(name, capsys):
+    """Path, value, unit and description of every input, as the 170-line catalogue
+    that the declarations replace listed them (order aside)."""
+    from suspopt.cli.main import main
+
+    assert main(["check", str(ROOT / "studies" / f"{name}.toml"), "--inputs"]) == 0
+    assert set(capsys.readouterr().out.splitlines()) == _old_listing(name)
+
+
+def _built_paths():
+    """Every path the package builds with ``paths`` from names alone (attribute
+    chains; a computed key ``[k]`` is checked where it is used), as a pattern."""
+    out = []
+    for file in (ROOT / "suspopt").rglob("*.py"):
+        tree = ast.parse(file.read_text())
+        parents = {c: p for p in ast.walk(tree) for c in ast.iter_child_nodes(p)}
+        for node in ast.walk(tree):
+            if not (isinstance(node, ast.Name) and node.id == "paths"):
+                continue
+            parts, cur = ["paths"], node
+            while isinstance(parents.get(cur), (ast.Attribute, ast.Call)):
+                up = parents[cur]
+                if isinstance(up, ast.Attribute):
+                    parts.append(up.attr)
+                elif up.func is cur:
+                    parts.append("()")
+                else:
+                    break
+                cur = up
+            if len(parts) > 1 and not isinstance(parents.get(cur), ast.Subscript):
+                out.append((file.relative_to(ROOT), node.lineno, parts[1:]))
+    return out
+
+
+TABLES = ("prefix", "strut", "his", "bar", "bump", "seat", "screw", "motor", "limits")
+
+
+def test_every_path_the_package_builds_is_declared():
+    from suspopt.study.registry import patterns
+
+    keyed = {"axle": "axle.*", "load_state": "load_states.*", "load_case": "load_cases.*"}
+    declared = {p for p, _, _ in patterns()}
+    checked = 0
+    for file, line, parts in _built_paths():
+        if parts[-1] in TABLES or "hardpoint" in parts or parts[-1] == "()":
+            continue                     # a table itself, or a point (checked below)
+        head, rest = parts[0], [p for p in parts[1:] if p != "()"]
+        pattern = ".".join([keyed.get(head, head)] + rest)
+        if head == "axle" and rest == ["hardpoints"]:
+            continue                     # the corner file's key, not a number
+        assert pattern in declared, f"{file}:{line}: {pattern} is not a declared input"
+        checked += 1
+    assert checked > 100
+    assert paths.axle("rear").hardpoint("uca_front").z == "axle.rear.hardpoints.uca_front.z"
+    with pytest.raises(ValueError):
+        paths.axle("rear").hardpoint("uca_front").axis("w")
+
+
+def test_corner_model_parameters_come_from_their_declarations():
+    """Each corner-model parameter is fed by the input declared with its corner-file
+    field: the mapping the hand-written param_source held."""
+    from suspopt.kinematics.metrics import SCALAR_PARAMS
+    from suspopt.study.registry import param_source
+
+    assert {p: param_source("rear", p, "laden") for p in SCALAR_PARAMS} == {
+        "loaded_radius_mm": "axle.rear.loaded_radius_mm",
+        "spring_rate_N_per_mm": "axle.rear.spring_rate_N_per_mm",
+        "spring_free_length_mm": "axle.rear.spring_free_length_mm",
+        "wheelbase_mm": "vehicle.wheelbase_mm",
+        "c_factor_mm_per_rev": "vehicle.c_factor_mm_per_rev",
+        "drive_front_fraction": "vehicle.drive_front_share",
+        "brake_front_fraction": "brakes.front_share",
+        "cg_height_mm": "load_states.laden.cg_height_mm"}
+    assert list(SCALAR_PARAMS) == [                # the parameter vector's order
+        "loaded_radius_mm", "wheelbase_mm", "cg_height_mm", "brake_front_fraction",
+        "drive_front_fraction", "c_factor_mm_per_rev", "spring_rate_N_per_mm",
+        "spring_free_length_mm"]
+    assert param_source("front", "uca_front.z", "x") == "axle.front.hardpoints.uca_front.z"
