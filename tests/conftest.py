@@ -24,16 +24,56 @@ def knuckle_np(hp, q, X):
     return c + q[:3] + cayley_np(q[3:]) @ (np.asarray(X) - c)
 
 
+#: the vehicle data of each shipped corner file's examples (the corner files carried it
+#: in a [vehicle] table until it moved to the studies, issue 19)
+VEHICLE = {
+    "generic_double_wishbone_front.toml": dict(wheelbase_mm=2700.0, cg_height_mm=520.0,
+                                               brake_front_fraction=0.68,
+                                               drive_front_fraction=0.0,
+                                               c_factor_mm_per_rev=48.0),
+    "generic_macpherson_front.toml": dict(wheelbase_mm=2650.0, cg_height_mm=540.0,
+                                          brake_front_fraction=0.70, drive_front_fraction=1.0,
+                                          c_factor_mm_per_rev=50.0),
+    "generic_multilink_rear.toml": dict(wheelbase_mm=2800.0, cg_height_mm=540.0,
+                                        brake_front_fraction=0.68, drive_front_fraction=0.0),
+    "generic_semi_trailing_rear.toml": dict(wheelbase_mm=2570.0, cg_height_mm=520.0,
+                                            brake_front_fraction=0.70,
+                                            drive_front_fraction=0.0),
+    "generic_twist_beam_rear.toml": dict(wheelbase_mm=2600.0, cg_height_mm=530.0,
+                                         brake_front_fraction=0.70, drive_front_fraction=1.0),
+    "minicar_front.toml": dict(wheelbase_mm=2350.0, cg_height_mm=350.0,
+                               brake_front_fraction=0.65, drive_front_fraction=0.0,
+                               c_factor_mm_per_rev=53.0),
+    "minicar_rear.toml": dict(wheelbase_mm=2350.0, cg_height_mm=350.0,
+                              brake_front_fraction=0.65, drive_front_fraction=0.0,
+                              c_factor_mm_per_rev=53.0),
+    "sedan_macpherson_front.toml": dict(wheelbase_mm=2720.43, drive_front_fraction=1.0),
+    "sedan_multilink_rear.toml": dict(wheelbase_mm=2720.43, cg_height_mm=550.0,
+                                      brake_front_fraction=0.70, drive_front_fraction=1.0),
+}
+
+
+def corner(name: str):
+    """A shipped corner file with its examples' vehicle data (what a study gives it)."""
+    from suspopt.geometry import load_hardpoints
+    from suspopt.geometry.hardpoints import VehicleInfo
+    return load_hardpoints(HP / name).replace(vehicle=VehicleInfo(**VEHICLE[name]))
+
+
+def old_corner_text(name: str) -> str:
+    """A shipped corner file as an old one: its vehicle data in a [vehicle] table."""
+    table = "\n".join(f"{k} = {v}" for k, v in VEHICLE[name].items())
+    return (HP / name).read_text() + f"\n[vehicle]\n{table}\n"
+
+
 @pytest.fixture(scope="session")
 def minicar():
-    from suspopt.geometry import load_hardpoints
-    return load_hardpoints(HP / "minicar_front.toml")
+    return corner("minicar_front.toml")
 
 
 @pytest.fixture(scope="session")
 def sedan():
-    from suspopt.geometry import load_hardpoints
-    return load_hardpoints(HP / "sedan_macpherson_front.toml")
+    return corner("sedan_macpherson_front.toml")
 
 
 def all_hardpoint_files():

@@ -104,10 +104,9 @@ def test_axle_roll_centre_in_roll_against_2d_fourbars(phi_deg):
 
 # -- Ackermann: both conventions ----------------------------------------------------------
 def _minicar_axle():
-    from conftest import HP
-    from suspopt.geometry import load_hardpoints
+    from conftest import corner
     from suspopt.kinematics.axle import Axle
-    return Axle(load_hardpoints(HP / "minicar_front.toml"))
+    return Axle(corner("minicar_front.toml"))
 
 
 def test_ackermann_both_conventions_closed_form():

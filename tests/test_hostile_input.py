@@ -12,12 +12,12 @@ import sys
 
 import pytest
 
-from conftest import HP
+from conftest import old_corner_text
 from suspopt.cli.main import main
 from suspopt.errors import InputError
 from suspopt.input_files import MAX_BYTES, load_toml, read_text
 
-GOOD = (HP / "minicar_front.toml").read_text()
+GOOD = old_corner_text("minicar_front.toml")   # with the [vehicle] table old files have
 # the minicar's points as an [import] table: the TOML keeps [suspension] and [wheel]
 HEAD, POINTS = GOOD.split("[hardpoints]")
 CSV_ROWS = "name,x,y,z\n" + "".join(

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import HP, knuckle_np
+from conftest import HP, corner, knuckle_np
 from geometries import parallel_equal_arms, planar_macpherson, planar_sla
 from suspopt.errors import InputError, KinematicsError
 from suspopt.geometry import load_hardpoints
@@ -17,7 +17,7 @@ FILES = ["minicar_front.toml", "sedan_macpherson_front.toml",
 
 
 def solver(name):
-    return CornerSolver(load_hardpoints(HP / name))
+    return CornerSolver(corner(name))
 
 
 # -- conservation: every link keeps its length, the strut axis keeps the top mount ---------

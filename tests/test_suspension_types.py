@@ -9,6 +9,7 @@ import pytest
 from scipy.optimize import brentq
 
 from conftest import HP, knuckle_np
+from conftest import corner as shipped_corner
 from suspopt.geometry import HardpointSet, SuspensionInfo, VehicleInfo, WheelInfo, load_hardpoints
 from suspopt.geometry.layouts import FIVE_LINKS, LAYOUTS
 from suspopt.kinematics.axle import Axle
@@ -68,7 +69,7 @@ def test_geometry_layouts_and_kinematics_types_name_the_same_types():
 
 @pytest.mark.parametrize("kind", list(NEW_FILES))
 def test_shipped_new_type_files_solve_and_explain_every_nan(kind):
-    hp = load_hardpoints(HP / NEW_FILES[kind])
+    hp = shipped_corner(NEW_FILES[kind])
     assert hp.type == kind
     res = Axle(hp).sweep(np.linspace(-60, 60, 13), 0.0, np.array([-3.0, 0.0, 3.0]))
     assert res.max_residual_mm < 1e-9
