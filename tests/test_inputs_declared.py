@@ -9,6 +9,7 @@ import textwrap
 from pathlib import Path
 from typing import Annotated, Literal
 
+import numpy as np
 import pytest
 from pydantic import Field
 
@@ -120,7 +121,7 @@ def _built_paths():
     return out
 
 
-TABLES = ("prefix", "strut", "his", "bar", "bump", "seat", "screw", "motor", "limits")
+TABLES = ("strut", "his", "bar", "bump", "seat", "screw", "motor", "limits")
 
 
 def test_every_path_the_package_builds_is_declared():
@@ -164,3 +165,53 @@ def test_corner_model_parameters_come_from_their_declarations():
         "drive_front_fraction", "c_factor_mm_per_rev", "spring_rate_N_per_mm",
         "spring_free_length_mm"]
     assert param_source("front", "uca_front.z", "x") == "axle.front.hardpoints.uca_front.z"
+
+
+# -- vehicle data lives in the study -------------------------------------------------------
+def test_vehicle_data_lives_in_the_study_and_old_corner_files_are_read(tmp_path):
+    """The shipped corner files carry no [vehicle] table; a study gives the data (a study
+    without load states its CG height too); an old corner file's [vehicle] table still
+    gives what the study leaves out, and a study's [vehicle] wins over it."""
+    from conftest import VEHICLE, corner, old_corner_text
+    from suspopt.kinematics.solver import CornerSolver
+    from suspopt.study.loader import load_study
+
+    for f in (ROOT / "hardpoints").glob("*.toml"):
+        assert "[vehicle]" not in f.read_text(), f
+    (tmp_path / "old.toml").write_text(old_corner_text("minicar_front.toml"))
+    shipped = ROOT / "hardpoints" / "minicar_front.toml"
+
+    def load(vehicle: str, hp: Path):
+        study = tmp_path / "s.toml"
+        study.write_text(f'[study]\nname = "v"\n{vehicle}\n[axle.front]\nhardpoints = "{hp}"\n')
+        s = load_study(study)
+        return s, {i.path: i.value for i in s.inputs}
+
+    old, v_old = load("", tmp_path / "old.toml")
+    given = "[vehicle]\nwheelbase_mm = 2350.0\ncg_height_mm = 350.0\n" \
+            "c_factor_mm_per_rev = 53.0\ndrive_front_share = 0.0\n[brakes]\nfront_share = 0.65\n"
+    new, v_new = load(given, shipped)
+    want = {"vehicle.wheelbase_mm": 2350.0, "vehicle.c_factor_mm_per_rev": 53.0,
+            "vehicle.drive_front_share": 0.0, "brakes.front_share": 0.65,
+            "load_states.design.cg_height_mm": 350.0}
+    assert {k: v_old[k] for k in want} == want == {k: v_new[k] for k in want}
+    assert VEHICLE["minicar_front.toml"]["wheelbase_mm"] == 2350.0
+    # the corner the model reads holds the study's data: anti-dive and steering as the
+    # old file's own, and as the shipped file given that data directly
+    designs = [CornerSolver(s.problem().axles["front"].hardpoints).design() for s in (old, new)]
+    designs.append(CornerSolver(corner("minicar_front.toml")).design())
+    for metric in ("anti_dive_pct", "steering_ratio"):
+        values = [d[metric] for d in designs]
+        assert np.isfinite(values[0]) and values == pytest.approx([values[0]] * 3, rel=1e-12)
+    _, v = load("[vehicle]\nwheelbase_mm = 2400.0\n", tmp_path / "old.toml")
+    assert v["vehicle.wheelbase_mm"] == 2400.0                 # the study's wins
+    _, v = load("", shipped)                                    # no vehicle data at all
+    assert np.isnan(v["vehicle.wheelbase_mm"]) and np.isnan(v["load_states.design.cg_height_mm"])
+
+
+def test_a_cg_height_with_load_states_is_refused(tmp_path, capsys):
+    from conftest import refused
+    text = (ROOT / "studies" / "minicar_rates.toml").read_text().replace(
+        "[vehicle]\n", "[vehicle]\ncg_height_mm = 350.0\n", 1)
+    refused(capsys, tmp_path, text, r"vehicle\.cg_height_mm: with \[load_states\], each load "
+            "state gives its own", command="check")

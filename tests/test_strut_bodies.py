@@ -6,13 +6,12 @@ refused by name (never NaN loads)."""
 import numpy as np
 import pytest
 
-from conftest import HP
+from conftest import corner
 from suspopt.dynamics.spring_axis import inclined_spring_seats, spring_clearance
 from suspopt.dynamics.strut_bodies import RANK, body_loads, solve_bodies
 from suspopt.dynamics.strut_loads import (both_directions, inclination_sweep,
                                           side_load_table)
 from suspopt.errors import InputError
-from suspopt.geometry import load_hardpoints
 from suspopt.kinematics import CornerSolver
 
 # a planar front view (x = 0 plane, y outboard, z up): horizontal lower arm, its pivot
@@ -84,7 +83,7 @@ ROD = dict(guide_below_top_mm=150.0, guide_spacing_mm=120.0, friction_coefficien
 
 @pytest.fixture(scope="module")
 def sedan():
-    hp = load_hardpoints(HP / "sedan_macpherson_front.toml")
+    hp = corner("sedan_macpherson_front.toml")
     return hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": 550.0}))
 
 
@@ -121,7 +120,7 @@ def test_both_directions_names_inner_and_outer():
 # -- item 9: a missing input is an error naming it -----------------------------------------
 
 def test_missing_cg_height_is_an_error_naming_it():
-    hp = load_hardpoints(HP / "sedan_macpherson_front.toml")       # no CG height
+    hp = corner("sedan_macpherson_front.toml")          # no CG height
     with pytest.raises(InputError, match=r"sedan_macpherson_front\.toml: "
                                          r"vehicle\.cg_height_mm: missing"):
         side_load_table(hp, {"static": {}}, VEHICLE, [0.0])

@@ -1,88 +1,64 @@
 """Study input paths, built by name instead of by hand: ``paths.axle("front").
 spring_rate_N_per_mm`` is ``"axle.front.spring_rate_N_per_mm"``,
 ``paths.axle(a).hardpoint("uca_front").z`` is ``"axle.<a>.hardpoints.uca_front.z"``,
-``paths.load_state(s).cg_height_mm`` is ``"load_states.<s>.cg_height_mm"``.
+``paths.load_state(s).cg_height_mm`` is ``"load_states.<s>.cg_height_mm"``,
+``paths.axle(a).strut.guide_spacing_mm``, ``paths.brakes[f"{axle}_pistons"]``.
 
-The tables keyed by a name (an axle, a load state, a load case, a point) and the nested
-tables are methods and attributes here; a key of a table is any attribute (or ``[key]``
-for a computed one). Which keys exist is the study schema's business
-(:mod:`suspopt.study.schema`, listed by ``suspopt check --inputs``); a test checks that
-every path the package builds is one it declares.
+A path is a ``str``; its attributes (and ``[key]`` for a computed key) are the paths
+below it, so a new key or a new nested table needs nothing here. Which paths exist is
+the study schema's business (:mod:`suspopt.study.schema`, listed by ``suspopt check
+--inputs``); a test checks that every path the package builds is one it declares.
 """
 
 from __future__ import annotations
 
 
-class Table:
-    """A table of study inputs: its keys are attributes, its path is :attr:`prefix`."""
+class InputPath(str):
+    """A dotted study input path; ``.key`` and ``[key]`` are the paths below it."""
 
-    __slots__ = ("prefix",)
-    #: nested tables: attribute -> the table's class
-    tables: dict[str, type["Table"]] = {}
+    __slots__ = ()
 
-    def __init__(self, prefix: str):
-        self.prefix = prefix
-
-    def __getattr__(self, key: str) -> str:
+    def __getattr__(self, key: str) -> "InputPath":
         if key.startswith("_"):
             raise AttributeError(key)
-        cls = type(self).tables.get(key)
-        return cls(f"{self.prefix}.{key}") if cls is not None else f"{self.prefix}.{key}"
+        return InputPath(f"{self}.{key}")
 
-    def __getitem__(self, key: str) -> str:
-        return f"{self.prefix}.{key}"
+    def __getitem__(self, key):
+        """``[key]``: the path below (an int or a slice indexes the text, as a str)."""
+        if isinstance(key, str):
+            return InputPath(f"{self}.{key}")
+        return str.__getitem__(self, key)
 
-    def __repr__(self) -> str:
-        return f"<inputs {self.prefix}>"
+    def hardpoint(self, name: str) -> "InputPath":
+        """A point of an axle's corner: ``.x``, ``.y``, ``.z`` or ``.axis(a)`` below it."""
+        return InputPath(f"{self}.hardpoints.{name}")
 
-
-class Point(Table):
-    """A hardpoint's coordinates, ISO 8855 mm: ``.x``, ``.y``, ``.z`` or ``.axis(a)``."""
-
-    def axis(self, a: str) -> str:
+    def axis(self, a: str) -> "InputPath":
         if a not in ("x", "y", "z"):
             raise ValueError(f"no axis {a!r}")
-        return f"{self.prefix}.{a}"
-
-
-class Axle(Table):
-    """``axle.<axle>``: its rates and masses, ``.bar``, ``.his``, ``.strut`` and its
-    corner's points by :meth:`hardpoint`."""
-
-    tables = {"bar": Table, "his": Table, "strut": Table}
-
-    def hardpoint(self, name: str) -> Point:
-        return Point(f"{self.prefix}.hardpoints.{name}")
-
-
-class Ride(Table):
-    tables = {"bump": Table, "seat": Table}
-
-
-class Adjuster(Table):
-    tables = {"screw": Table, "motor": Table, "limits": Table}
+        return InputPath(f"{self}.{a}")
 
 
 class Paths:
-    """The root of the study's input paths."""
+    """The root of the study's input paths: the tables keyed by a name are methods."""
 
-    vehicle = Table("vehicle")
-    brakes = Table("brakes")
-    braking = Table("braking")
-    ride = Ride("ride")
-    adjuster = Adjuster("adjuster")
-
-    @staticmethod
-    def axle(axle: str) -> Axle:
-        return Axle(f"axle.{axle}")
+    vehicle = InputPath("vehicle")
+    brakes = InputPath("brakes")
+    braking = InputPath("braking")
+    ride = InputPath("ride")
+    adjuster = InputPath("adjuster")
 
     @staticmethod
-    def load_state(state: str) -> Table:
-        return Table(f"load_states.{state}")
+    def axle(axle: str) -> InputPath:
+        return InputPath(f"axle.{axle}")
 
     @staticmethod
-    def load_case(case: str) -> Table:
-        return Table(f"load_cases.{case}")
+    def load_state(state: str) -> InputPath:
+        return InputPath(f"load_states.{state}")
+
+    @staticmethod
+    def load_case(case: str) -> InputPath:
+        return InputPath(f"load_cases.{case}")
 
 
 paths = Paths()

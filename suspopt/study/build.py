@@ -16,7 +16,7 @@ from ..kinematics.model import AXES
 from ..kinematics.reasons import never_defined
 from ..kinematics.solver import CornerSolver
 from ..optimise.inputs import Input
-from ..optimise.paths import Point, paths
+from ..optimise.paths import InputPath, paths
 from ..optimise.problem import AxleModel, DesignVariable, Problem, TargetSpec
 from ..optimise.quantities import resolve
 from . import limits
@@ -124,7 +124,7 @@ class _Build:
         for k, box in enumerate(self.spec.packaging):
             key = f"packaging[{k}].point"
             for a, lo, hi in zip(AXES, box.lower, box.upper):
-                path = Point(box.point).axis(a)
+                path = InputPath(box.point).axis(a)
                 self.inputs.get(path, file=self.file, key=key)
                 out[path] = (lo, hi, f"packaging[{k}]")
         return out

@@ -91,7 +91,7 @@ def _walk(model: BaseModel, prefix: str, ctx: Context, out: list[Input]) -> None
         if value is ABSENT:
             continue
         if meta.many:
-            out += [Input(p, _number(v), meta.unit, what, meta) for p, v, what in value]
+            out += [Input(str(p), _number(v), meta.unit, what, meta) for p, v, what in value]
         elif isinstance(value, BaseModel):
             _walk(value, f"{prefix}{meta.name}.", ctx, out)
         else:
@@ -207,7 +207,7 @@ def param_source(axle: str, param: str, state: str) -> str:
     declared with the corner-file field of the parameter."""
     if "." in param:
         point, axis = param.split(".")
-        return paths.axle(axle).hardpoint(point).axis(axis)
+        return str(paths.axle(axle).hardpoint(point).axis(axis))
     pattern = _param_patterns()[param].split(".")
     keys = iter((axle,) if pattern[0] == "axle" else (state,))
     return ".".join(next(keys) if p == "*" else p for p in pattern)

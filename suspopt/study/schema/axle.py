@@ -174,7 +174,7 @@ class Strut(Strict):
 
     def input_prefix(self, ctx) -> str | None:
         """Its inputs are its axle's (none when the study has no such axle)."""
-        return paths.axle(self.axle).strut.prefix if self.axle in ctx.hps else None
+        return paths.axle(self.axle).strut if self.axle in ctx.hps else None
 
     @InputMeta("mm", "spring seat to seat (the hardpoint file's)")
     def spring_seat_distance_mm(self, ctx):
