@@ -3,8 +3,9 @@
 Every table a user writes (hardpoint files, study files) is a :class:`Strict` model:
 unknown keys are refused, strings are never coerced into numbers, ``inf``/``nan`` are
 refused, and a number outside the plausible range of its field (its :class:`InputMeta`)
-is an error that says which typo it probably is. :func:`parse_model` turns a validation failure into one
-:class:`~suspopt.errors.InputError` line naming the file, the dotted key and the reason.
+is an error that says which typo it probably is. :func:`parse_model` turns a validation
+failure into one :class:`~suspopt.errors.InputError` line naming the file, the dotted
+key and the reason.
 """
 
 from __future__ import annotations
@@ -34,8 +35,9 @@ class InputMeta:
     cannot move it); ``when``: the input exists only when that other field is given;
     ``default``: its value when the field is not given; ``name``: the path's last part
     for an input computed by a method (decorate the method with the InputMeta: it
-    returns the value, :data:`ABSENT`, or for ``many`` a list of (path suffix, value,
-    description)).
+    returns the value, :data:`ABSENT`, a table of inputs, or for ``many`` a list of
+    (path, value, description)); ``registered`` False: a checked field that feeds
+    another input rather than being one.
     """
 
     unit: str = "-"
@@ -49,7 +51,7 @@ class InputMeta:
     default: float | None = None
     name: str | None = None
     many: bool = False
-    registered: bool = True        # False: a checked field, not an input of its own
+    registered: bool = True
 
     def __call__(self, method):
         method.input_meta = replace(self, name=self.name or method.__name__)

@@ -5,7 +5,7 @@ A declared field's value is the study's, else its declared ``default``, else its
 corner file's (``corner``: the one of its axle in an ``[axle.<axle>]`` table, the one
 all corner files agree on elsewhere), else NaN. A method decorated with an InputMeta
 computes an input (a method with a field's name gives that field's input); a ClassVar
-InputMeta is an input the study does not set (a corner file's). :func:`param_sources`
+InputMeta is an input the study does not set (a corner file's). :func:`param_source`
 says which input feeds each parameter of the corner model, from the same declarations.
 """
 
