@@ -546,8 +546,6 @@ def test_ramp_refuses_a_coupled_axle(tmp_path):
 
     text = STUDY.read_text().replace("minicar_rear.toml", "generic_twist_beam_rear.toml")
     text = text.replace('description = "', 'mode = "analyse"\ndescription = "', 1)
-    text = text.replace("wheelbase_mm = 2350.0", "wheelbase_mm = 2350.0\ndrive_front_share = 0.0")
-    text = text.replace("[axle.front]", "[brakes]\nfront_share = 0.65\n\n[axle.front]", 1)
     result = evaluate(_study(tmp_path, text))
     t = result.targets["roll_gradient_deg_per_g@laden"]
     assert t.verified is None and not t.passed

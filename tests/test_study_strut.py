@@ -178,6 +178,8 @@ def test_a_free_lower_seat_cancels_the_side_load(tmp_path):
     f = tmp_path / "seat.toml"
     f.write_text(f'''[study]
 name = "seat"
+[vehicle]
+wheelbase_mm = 2720.43
 [load_states.laden]
 mass_kg = 1849.22
 front_fraction = 0.55
@@ -218,6 +220,8 @@ def test_every_load_state_and_both_directions_in_the_nlp_and_the_verification(tm
     f.write_text(f'''[study]
 name = "states"
 mode = "analyse"
+[vehicle]
+wheelbase_mm = 2720.43
 [load_states.laden]
 mass_kg = 1849.22
 front_fraction = 0.55
