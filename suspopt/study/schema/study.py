@@ -110,13 +110,6 @@ class StudyFile(Strict):
                                  f"{self.adjuster.axle}.unsprung_mass_kg")
         return self
 
-    @model_validator(mode="after")
-    def _one_cg(self):
-        if self.load_states and self.vehicle.cg_height_mm is not None:
-            raise ValueError("vehicle.cg_height_mm: with [load_states], each load state "
-                             "gives its own cg_height_mm")
-        return self
-
     @InputMeta("mm", "CG height (from [vehicle] or the hardpoint files)",
                corner="vehicle.cg_height_mm",
                name=paths.load_state(IMPLICIT_STATE).cg_height_mm)
@@ -142,6 +135,13 @@ class StudyFile(Strict):
         names = [c.name for c in self.load_cases]
         if len(set(names)) != len(names):
             raise ValueError(f"load case names must be unique (got {names})")
+        return self
+
+    @model_validator(mode="after")
+    def _one_cg(self):
+        if self.load_states and self.vehicle.cg_height_mm is not None:
+            raise ValueError("vehicle.cg_height_mm: with [load_states], each load state "
+                             "gives its own cg_height_mm")
         return self
 
 
