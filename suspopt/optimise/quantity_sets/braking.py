@@ -44,6 +44,7 @@ from ...dynamics.stop.simulate import LockTest, StopResult, lock_test, simulate_
 from ...dynamics.tyre_longitudinal import MagicFormula
 from ...dynamics.vehicle import AxleData, Vehicle
 from ..context import Context
+from ..paths import paths
 from ..quantities import Quantity, register
 from . import ride
 
@@ -57,21 +58,21 @@ LOCK_TEST_KMH = 100.0                  # lowest start speed of a lock test
 # -- the inputs ---------------------------------------------------------------------------
 def _state(ctx, state):
     s = ctx.problem.state(state)
-    return (ctx.input(f"load_states.{s}.mass_kg"),
-            ctx.input(f"load_states.{s}.front_fraction"),
-            ctx.input(f"load_states.{s}.cg_height_mm") / 1000,
-            ctx.input("vehicle.wheelbase_mm") / 1000)
+    return (ctx.input(paths.load_state(s).mass_kg),
+            ctx.input(paths.load_state(s).front_fraction),
+            ctx.input(paths.load_state(s).cg_height_mm) / 1000,
+            ctx.input(paths.vehicle.wheelbase_mm) / 1000)
 
 
 def _grade(ctx):
-    return ca.atan(ctx.input("braking.grade_pct") / 100)
+    return ca.atan(ctx.input(paths.braking.grade_pct) / 100)
 
 
 def _balance(ctx, state, mu=None):
     """(share, μ, front fraction, h, L, grade) for the brake-balance functions."""
     _, ff, h, L = _state(ctx, state)
-    mu = ctx.input("braking.mu") if mu is None else mu
-    return ctx.input("brakes.front_share"), mu, ff, h, L, _grade(ctx)
+    mu = ctx.input(paths.braking.mu) if mu is None else mu
+    return ctx.input(paths.brakes.front_share), mu, ff, h, L, _grade(ctx)
 
 
 def _max_decel(ctx, state):
@@ -93,8 +94,8 @@ def _wheel_torque(ctx, state, axle, decel_g):
     share = ctx.input("brakes.front_share")
     return bs.wheel_torque_for_decel(decel_g * bb.G, share if axle == AxleName.FRONT else 1 - share,
                                      _state(ctx, state)[0],
-                                     ctx.input("braking.rolling_radius_mm") / 1000,
-                                     ctx.input("braking.wheel_inertia_kg_m2"))
+                                     ctx.input(paths.braking.rolling_radius_mm) / 1000,
+                                     ctx.input(paths.braking.wheel_inertia_kg_m2))
 
 
 def _line_pressure(ctx, state, axle=AxleName.FRONT):
@@ -104,8 +105,8 @@ def _line_pressure(ctx, state, axle=AxleName.FRONT):
 
 
 def _stop_args(ctx):
-    return (ctx.input("braking.speed_kmh") * KMH, ctx.input("braking.reaction_time_s"),
-            ctx.input("braking.build_up_time_s"), ctx.input("brakes.time_constant_s"))
+    return (ctx.input(paths.braking.speed_kmh) * KMH, ctx.input(paths.braking.reaction_time_s),
+            ctx.input(paths.braking.build_up_time_s), ctx.input(paths.brakes.time_constant_s))
 
 
 def _distance(ctx, state):
@@ -121,7 +122,7 @@ def _mfdd(ctx, state):
 def _margins(ctx, state):
     def one(s):
         share, _, ff, h, L, _ = _balance(ctx, s)
-        return bb.front_lock_margin(share, ctx.input("braking.mu_max"), ff, h, L)
+        return bb.front_lock_margin(share, ctx.input(paths.braking.mu_max), ff, h, L)
     states = [state] if state else list(ctx.problem.states)
     return ca.vertcat(*(one(s) for s in states))
 
@@ -136,26 +137,26 @@ def _ride_rates(ctx, state, axle):
     series): [braking]'s ride rate as a whole (the tyre's not known apart), or the
     axle's kinematic wheel rate and its tyre rate (not known: NaN); None without
     either."""
-    r = ctx.input(f"braking.{axle}_ride_rate_N_per_mm")
+    r = ctx.input(paths.braking[f"{axle}_ride_rate_N_per_mm"])
     if _finite(r):
         return r, math.nan
-    if axle in ctx.problem.axles and _finite(ctx.input(f"axle.{axle}.spring_rate_N_per_mm")):
+    if axle in ctx.problem.axles and _finite(ctx.input(paths.axle(axle).spring_rate_N_per_mm)):
         return float(ride.wheel_rate(ctx, axle, state)), ctx.input(
-            f"axle.{axle}.tyre_rate_N_per_mm")
+            paths.axle(axle).tyre_rate_N_per_mm)
     return None
 
 
 def _damping(ctx, axle):
-    d = ctx.input(f"braking.{axle}_damping_N_s_per_m")
+    d = ctx.input(paths.braking[f"{axle}_damping_N_s_per_m"])
     if _finite(d):
         return d
-    if axle in ctx.problem.axles and _finite(ctx.input(f"axle.{axle}.damping_N_s_per_m")):
-        return ctx.input(f"axle.{axle}.damping_N_s_per_m")
+    if axle in ctx.problem.axles and _finite(ctx.input(paths.axle(axle).damping_N_s_per_m)):
+        return ctx.input(paths.axle(axle).damping_N_s_per_m)
     return None
 
 
 def _anti(ctx, state, axle, key, metric):
-    v = ctx.input(f"braking.{key}")
+    v = ctx.input(paths.braking[key])
     if _finite(v):
         return v
     if axle in ctx.problem.axles:
@@ -187,7 +188,7 @@ def stop_vehicle(ctx: Context, state) -> Vehicle:
          for a in AXLES}
     iy = ctx.input(f"load_states.{ctx.problem.state(state)}.pitch_inertia_kg_m2")
     if not _finite(iy):
-        length = ctx.input("vehicle.overall_length_mm")
+        length = ctx.input(paths.vehicle.overall_length_mm)
         length = length if _finite(length) else LENGTH_PER_WHEELBASE * L * 1000
         iy = vehicle_data.pitch_inertia_kg_m2(m, L * 1000, length)
     slopes = vehicle_data.anti_slopes(
@@ -214,7 +215,7 @@ def stop_hardware(ctx: Context, vehicle) -> BrakeHardware:
     CarSim 650/320 N·m/MPa), the rear delivery ratio realising the front share."""
     k = {}
     for axle, default in zip(AXLES, (650.0, 320.0)):
-        coeff = ctx.input(f"brakes.{axle}_torque_N_m_per_MPa")
+        coeff = ctx.input(paths.brakes[f"{axle}_torque_N_m_per_MPa"])
         sized = float(_torque_per_pa(ctx, axle))           # NaN without the sizing
         k[axle] = sized if _finite(sized) else (coeff if _finite(coeff) else default) * 1e-6
     hw = BrakeHardware(k[AxleName.FRONT], k[AxleName.REAR], 1.0,
@@ -223,9 +224,9 @@ def stop_hardware(ctx: Context, vehicle) -> BrakeHardware:
 
 
 def _tyre(ctx) -> MagicFormula:
-    return MagicFormula(ctx.input("braking.tyre_B"), ctx.input("braking.tyre_C"),
-                        ctx.input("braking.tyre_E"),
-                        ctx.input("braking.relaxation_length_mm") / 1000)
+    return MagicFormula(ctx.input(paths.braking.tyre_B), ctx.input(paths.braking.tyre_C),
+                        ctx.input(paths.braking.tyre_E),
+                        ctx.input(paths.braking.relaxation_length_mm) / 1000)
 
 
 def _setup(ctx, state):
@@ -265,16 +266,16 @@ def stop_at(ctx: Context, state, fraction=1.0) -> StopResult:
 
 # -- verifications ------------------------------------------------------------------------
 def _verify_max_decel(ctx, axle, state, z):
-    return lock_test_at(ctx, state, ctx.input("braking.mu")).decel_g
+    return lock_test_at(ctx, state, ctx.input(paths.braking.mu)).decel_g
 
 
 def _verify_efficiency(ctx, axle, state, z):
     return _verify_max_decel(ctx, axle, state, z) / \
-        float(bb.ideal_decel_g(ctx.input("braking.mu"), _grade(ctx)))
+        float(bb.ideal_decel_g(ctx.input(paths.braking.mu), _grade(ctx)))
 
 
 def _verify_margin(ctx, axle, state, z):
-    lo, hi = ctx.input("braking.mu_min"), ctx.input("braking.mu_max")
+    lo, hi = ctx.input(paths.braking.mu_min), ctx.input(paths.braking.mu_max)
     out = []
     for s in ([state] if state else list(ctx.problem.states)):
         share, _, ff, h, L, _ = _balance(ctx, s)
@@ -295,7 +296,7 @@ def _verify_distance(ctx, axle, state, z):
 
 def _verify_mfdd(ctx, axle, state, z):
     r = stop_at(ctx, state)
-    return bd.mfdd_from_trace(r.speed / KMH, r.states["s"], ctx.input("braking.speed_kmh"))
+    return bd.mfdd_from_trace(r.speed / KMH, r.states["s"], ctx.input(paths.braking.speed_kmh))
 
 
 def _pressure_factor(ctx, state):
@@ -304,7 +305,7 @@ def _pressure_factor(ctx, state):
     read where the speed has halved)."""
     r = stop_at(ctx, state, 0.8)
     j_pred = 0.8 * float(_max_decel(ctx, state))
-    v0 = ctx.input("braking.speed_kmh") * KMH
+    v0 = ctx.input(paths.braking.speed_kmh) * KMH
     j_sim = float(np.interp(-0.5 * v0, -r.speed, r.decel_g))
     return j_pred / j_sim
 
@@ -349,8 +350,8 @@ def _verify_rear_ratio(ctx, axle, state, z):
     (from the sizing) scaled by how far the simulated rear/front force ratio at 80 % of
     the limit is from (1-β)/β (the rear force is proportional to its pressure)."""
     r = stop_at(ctx, state, 0.8)
-    share = ctx.input("brakes.front_share")
-    v0 = ctx.input("braking.speed_kmh") * KMH
+    share = ctx.input(paths.brakes.front_share)
+    v0 = ctx.input(paths.braking.speed_kmh) * KMH
     f1, f2 = (float(np.interp(-0.5 * v0, -r.speed, r.outputs[k])) for k in ("fx_f", "fx_r"))
     hw = stop_hardware(ctx, stop_vehicle(ctx, state))
     return hw.rear_ratio * (1 - share) / share * f1 / f2
@@ -368,16 +369,16 @@ def _as_float(fn):
 
 # -- what each needs ----------------------------------------------------------------------
 def _needs_stop(axle, state):
-    return [f"load_states.{state}.mass_kg", f"load_states.{state}.front_fraction",
-            f"load_states.{state}.cg_height_mm", "vehicle.wheelbase_mm",
-            "brakes.front_share", "braking.mu", "braking.speed_kmh"]
+    return [paths.load_state(state).mass_kg, paths.load_state(state).front_fraction,
+            paths.load_state(state).cg_height_mm, paths.vehicle.wheelbase_mm,
+            paths.brakes.front_share, paths.braking.mu, paths.braking.speed_kmh]
 
 
 def _sizing(*axles):
     def needs(axle, state):
-        out = _needs_stop(axle, state) + ["brakes.pad_mu"]
+        out = _needs_stop(axle, state) + [paths.brakes.pad_mu]
         for a in axles:
-            out += [f"brakes.{a}_piston_area_mm2", f"brakes.{a}_effective_radius_mm"]
+            out += [paths.brakes[f"{a}_piston_area_mm2"], paths.brakes[f"{a}_effective_radius_mm"]]
         return out
     return needs
 
@@ -438,8 +439,8 @@ for _q in (
              independent=False, needs=lambda axle, state: list(_FLUID)),
     Quantity("braking.capsize_decel_g", "g", "deceleration at which the rear wheels lift "
              "off", _capsize, verify=_as_float(_capsize), independent=False,
-             needs=lambda axle, state: [f"load_states.{state}.front_fraction",
-                                        f"load_states.{state}.cg_height_mm",
-                                        "vehicle.wheelbase_mm", "braking.grade_pct"]),
+             needs=lambda axle, state: [paths.load_state(state).front_fraction,
+                                        paths.load_state(state).cg_height_mm,
+                                        paths.vehicle.wheelbase_mm, paths.braking.grade_pct]),
 ):
     register(_q)

@@ -23,6 +23,7 @@ from ...dynamics.road import SpeedBump
 from ...dynamics.vehicle import AxleData, Seat, Vehicle
 from ...errors import InputError
 from ..context import Context
+from ..paths import paths
 from ..quantities import Quantity, register
 from . import ride
 
@@ -40,23 +41,24 @@ def _frequencies(ctx) -> int:
 def _inertias(ctx, s, track_mm):
     """Given, or seed 001's empirical formulas (whole vehicle) from the roof height and
     the overall length."""
-    pre = f"load_states.{s}."
-    m = ctx.input(pre + "mass_kg")
-    for name, needs in (("roll", "vehicle.roof_height_mm"),
-                        ("pitch", "vehicle.overall_length_mm")):
-        if not (ride._given(ctx, f"{pre}{name}_inertia_kg_m2") or ride._given(ctx, needs)):
-            raise InputError(f"the ride model needs {pre}{name}_inertia_kg_m2 or {needs} "
-                             "(seed 001's empirical inertia)", key=f"{pre}{name}_inertia_kg_m2")
-    if ride._given(ctx, pre + "roll_inertia_kg_m2"):
-        ixx = ctx.input(pre + "roll_inertia_kg_m2")
+    pre = paths.load_state(s)
+    m = ctx.input(pre.mass_kg)
+    for name, needs in (("roll", paths.vehicle.roof_height_mm),
+                        ("pitch", paths.vehicle.overall_length_mm)):
+        inertia = pre[f"{name}_inertia_kg_m2"]
+        if not (ride._given(ctx, inertia) or ride._given(ctx, needs)):
+            raise InputError(f"the ride model needs {inertia} or {needs} "
+                             "(seed 001's empirical inertia)", key=inertia)
+    if ride._given(ctx, pre.roll_inertia_kg_m2):
+        ixx = ctx.input(pre.roll_inertia_kg_m2)
     else:
-        ixx = vehicle.roll_inertia_kg_m2(m, ctx.input("vehicle.roof_height_mm"),
-                                         ctx.input(pre + "cg_height_mm"), track_mm)
-    if ride._given(ctx, pre + "pitch_inertia_kg_m2"):
-        iyy = ctx.input(pre + "pitch_inertia_kg_m2")
+        ixx = vehicle.roll_inertia_kg_m2(m, ctx.input(paths.vehicle.roof_height_mm),
+                                         ctx.input(pre.cg_height_mm), track_mm)
+    if ride._given(ctx, pre.pitch_inertia_kg_m2):
+        iyy = ctx.input(pre.pitch_inertia_kg_m2)
     else:
-        iyy = vehicle.pitch_inertia_kg_m2(m, ctx.input("vehicle.wheelbase_mm"),
-                                          ctx.input("vehicle.overall_length_mm"))
+        iyy = vehicle.pitch_inertia_kg_m2(m, ctx.input(paths.vehicle.wheelbase_mm),
+                                          ctx.input(paths.vehicle.overall_length_mm))
     return ixx, iyy
 
 
@@ -69,13 +71,13 @@ def vehicle_of(ctx: Context, state) -> Vehicle:
     def axle(a):
         return AxleData.from_study_units(
             track_mm=ride._track(ctx, a),
-            unsprung_mass_kg=ctx.input(f"axle.{a}.unsprung_mass_kg"),
+            unsprung_mass_kg=ctx.input(paths.axle(a).unsprung_mass_kg),
             wheel_rate_N_per_mm=ride.wheel_rate(ctx, a, state),
-            tyre_rate_N_per_mm=ctx.input(f"axle.{a}.tyre_rate_N_per_mm"),
-            damping_N_s_per_m=ctx.input(f"axle.{a}.damping_N_s_per_m"),
+            tyre_rate_N_per_mm=ctx.input(paths.axle(a).tyre_rate_N_per_mm),
+            damping_N_s_per_m=ctx.input(paths.axle(a).damping_N_s_per_m),
             bar_N_m_per_deg=ride.bar_stiffness(ctx, a) + ride._his_rates(ctx, a)[1],
             rc_height_mm=ctx.metric(a, "rc_height_mm", 0.0, ""),
-            loaded_radius_mm=ctx.input(f"axle.{a}.loaded_radius_mm"))
+            loaded_radius_mm=ctx.input(paths.axle(a).loaded_radius_mm))
     front, rear = (axle(a) for a in AXLES)
     ixx, iyy = _inertias(ctx, s, ride._track(ctx, AxleName.FRONT))
     x, y = ctx.input("ride.driver_x_mm") / 1000, ctx.input("ride.driver_y_mm") / 1000
@@ -84,9 +86,9 @@ def vehicle_of(ctx: Context, state) -> Vehicle:
         seat = Seat(ctx.input("ride.seat.mass_kg"), ctx.input("ride.seat.stiffness_N_per_m"),
                     ctx.input("ride.seat.damping_N_s_per_m"), x, y)
     return Vehicle.from_study_units(
-        mass_kg=ctx.input(f"load_states.{s}.mass_kg"),
-        front_fraction=ctx.input(f"load_states.{s}.front_fraction"),
-        cg_height_mm=ctx.input(f"load_states.{s}.cg_height_mm"),
+        mass_kg=ctx.input(paths.load_state(s).mass_kg),
+        front_fraction=ctx.input(paths.load_state(s).front_fraction),
+        cg_height_mm=ctx.input(paths.load_state(s).cg_height_mm),
         wheelbase_mm=ctx.input("vehicle.wheelbase_mm"), front=front, rear=rear,
         roll_inertia_kg_m2=ixx, pitch_inertia_kg_m2=iyy, seat=seat, driver_x_m=x,
         driver_y_m=y)
@@ -118,10 +120,10 @@ def _run_std(run, column, k):
 
 def _bump_run(ctx, state):
     s = ctx.problem.state(state)
-    bump = SpeedBump(length_m=ctx.input("ride.bump.length_mm") / 1000,
-                     height_m=ctx.input("ride.bump.height_mm") / 1000)
-    speed = ctx.input("ride.bump.speed_kmh")
-    t_end = max(4.0, (ctx.input("vehicle.wheelbase_mm") / 1000 + bump.length_m) / (
+    bump = SpeedBump(length_m=ctx.input(paths.ride.bump.length_mm) / 1000,
+                     height_m=ctx.input(paths.ride.bump.height_mm) / 1000)
+    speed = ctx.input(paths.ride.bump.speed_kmh)
+    t_end = max(4.0, (ctx.input(paths.vehicle.wheelbase_mm) / 1000 + bump.length_m) / (
         speed / 3.6) + 3.0)
     return ctx.memo(("ride_bump", s), lambda: bump_response(
         vehicle_of(ctx, state), speed, bump, t_end_s=t_end))
@@ -138,9 +140,9 @@ _VEHICLE = ("unsprung_mass_kg", "spring_rate_N_per_mm", "tyre_rate_N_per_mm",
 
 
 def _needs(axle, state):
-    paths = [f"axle.{a}.{k}" for a in AXLES for k in _VEHICLE]
-    paths += [f"load_states.{state}.mass_kg", "vehicle.wheelbase_mm", "ride.speed_kmh"]
-    return paths
+    out = [paths.axle(a)[k] for a in AXLES for k in _VEHICLE]
+    out += [paths.load_state(state).mass_kg, paths.vehicle.wheelbase_mm, paths.ride.speed_kmh]
+    return out
 
 
 register(Quantity(
