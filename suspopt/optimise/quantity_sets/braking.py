@@ -91,8 +91,9 @@ def _torque_per_pa(ctx, axle):
 def _wheel_torque(ctx, state, axle, decel_g):
     """Brake torque per wheel (N·m) for a steady stop at ``decel_g``: R·F_axle/2 plus
     the wheel's spin-down I_w·a/R."""
-    share = ctx.input("brakes.front_share")
-    return bs.wheel_torque_for_decel(decel_g * bb.G, share if axle == AxleName.FRONT else 1 - share,
+    share = ctx.input(paths.brakes.front_share)
+    return bs.wheel_torque_for_decel(decel_g * bb.G,
+                                     share if axle == AxleName.FRONT else 1 - share,
                                      _state(ctx, state)[0],
                                      ctx.input(paths.braking.rolling_radius_mm) / 1000,
                                      ctx.input(paths.braking.wheel_inertia_kg_m2))
@@ -172,7 +173,7 @@ def stop_vehicle(ctx: Context, state) -> Vehicle:
     loads, which decide the locking, do not depend on them); without any damping, a
     damping ratio of 0.3 of each axle's bounce."""
     m, ff, h, L = _state(ctx, state)
-    share = ctx.input("brakes.front_share")
+    share = ctx.input(paths.brakes.front_share)
     rates = {a: _ride_rates(ctx, state, a) for a in AXLES}
     damp = {a: _damping(ctx, a) for a in AXLES}
     for a in AXLES:
@@ -186,7 +187,7 @@ def stop_vehicle(ctx: Context, state) -> Vehicle:
     c = {a: damp[a] if damp[a] is not None else
          2 * DEFAULT_DAMPING_RATIO * math.sqrt(axles[a].ride_rate_N_per_m * corner[a])
          for a in AXLES}
-    iy = ctx.input(f"load_states.{ctx.problem.state(state)}.pitch_inertia_kg_m2")
+    iy = ctx.input(paths.load_state(ctx.problem.state(state)).pitch_inertia_kg_m2)
     if not _finite(iy):
         length = ctx.input(paths.vehicle.overall_length_mm)
         length = length if _finite(length) else LENGTH_PER_WHEELBASE * L * 1000
@@ -198,16 +199,16 @@ def stop_vehicle(ctx: Context, state) -> Vehicle:
                    for a, t in zip(AXLES, slopes))
     return Vehicle(mass_kg=m, front_fraction=ff, cg_height_m=h, wheelbase_m=L,
                    front=front, rear=rear, pitch_inertia_kg_m2=iy,
-                   wheel_radius_m=ctx.input("braking.rolling_radius_mm") / 1000,
-                   wheel_inertia_kg_m2=ctx.input("braking.wheel_inertia_kg_m2"),
-                   drag_area_m2=ctx.input("braking.drag_area_m2"))
+                   wheel_radius_m=ctx.input(paths.braking.rolling_radius_mm) / 1000,
+                   wheel_inertia_kg_m2=ctx.input(paths.braking.wheel_inertia_kg_m2),
+                   drag_area_m2=ctx.input(paths.braking.drag_area_m2))
 
 
 def stop_conditions(ctx: Context) -> StopConditions:
     """The stop's grade, air density and rolling resistance, from [braking]."""
     return StopConditions(grade=float(_grade(ctx)),
-                          air_density=ctx.input("braking.air_density_kg_per_m3"),
-                          rolling=ctx.input("braking.rolling_resistance"))
+                          air_density=ctx.input(paths.braking.air_density_kg_per_m3),
+                          rolling=ctx.input(paths.braking.rolling_resistance))
 
 
 def stop_hardware(ctx: Context, vehicle) -> BrakeHardware:
@@ -219,8 +220,8 @@ def stop_hardware(ctx: Context, vehicle) -> BrakeHardware:
         sized = float(_torque_per_pa(ctx, axle))           # NaN without the sizing
         k[axle] = sized if _finite(sized) else (coeff if _finite(coeff) else default) * 1e-6
     hw = BrakeHardware(k[AxleName.FRONT], k[AxleName.REAR], 1.0,
-                       ctx.input("brakes.time_constant_s"))
-    return with_share(vehicle, hw, ctx.input("brakes.front_share"))
+                       ctx.input(paths.brakes.time_constant_s))
+    return with_share(vehicle, hw, ctx.input(paths.brakes.front_share))
 
 
 def _tyre(ctx) -> MagicFormula:
@@ -231,7 +232,7 @@ def _tyre(ctx) -> MagicFormula:
 
 def _setup(ctx, state):
     v = stop_vehicle(ctx, state)
-    return v, stop_hardware(ctx, v), _tyre(ctx), ctx.input("brakes.front_share"), \
+    return v, stop_hardware(ctx, v), _tyre(ctx), ctx.input(paths.brakes.front_share), \
         stop_conditions(ctx)
 
 
@@ -243,7 +244,7 @@ def lock_test_at(ctx: Context, state, mu) -> LockTest:
         v, hw, tyre, share, cond = _setup(ctx, state)
         j = float(bb.max_decel_g(share, mu, v.front_fraction, v.cg_height_m, v.wheelbase_m,
                                  cond.grade))
-        speed = max(ctx.input("braking.speed_kmh"), LOCK_TEST_KMH) * KMH
+        speed = max(ctx.input(paths.braking.speed_kmh), LOCK_TEST_KMH) * KMH
         return replace(lock_test(v, hw, share, speed, float(mu), j, tyre, conditions=cond),
                        result=None)
     return ctx.memo(("braking.lock", ctx.problem.state(state), float(mu)), build)
@@ -258,8 +259,8 @@ def stop_at(ctx: Context, state, fraction=1.0) -> StopResult:
         j = float(_max_decel(ctx, state)) * fraction
         p = line_pressure_for_decel(j - math.sin(cond.grade), share, v, hw)
         cmd = BrakeCommand(pressure=p, reaction_time=t_r, build_up_time=t_b,
-                           abs=ctx.input("braking.abs") > 0.5)
-        return simulate_stop(v, hw, cmd, speed, ctx.input("braking.mu"), tyre,
+                           abs=ctx.input(paths.braking.abs) > 0.5)
+        return simulate_stop(v, hw, cmd, speed, ctx.input(paths.braking.mu), tyre,
                              conditions=cond)
     return ctx.memo(("braking.stop", ctx.problem.state(state), fraction), build)
 
@@ -388,10 +389,10 @@ def _plus(needs, *paths):
 
 
 _SIZED = _sizing(AxleName.FRONT)
-_PEDAL = ("brakes.pedal_force_N", "brakes.pedal_ratio")
-_FLUID = ("brakes.front_piston_area_mm2", "brakes.rear_piston_area_mm2",
-          "brakes.caliper_clearance_mm", "brakes.master_cylinder_bore_mm",
-          "brakes.pedal_travel_mm", "brakes.pedal_ratio")
+_PEDAL = (paths.brakes.pedal_force_N, paths.brakes.pedal_ratio)
+_FLUID = (paths.brakes.front_piston_area_mm2, paths.brakes.rear_piston_area_mm2,
+          paths.brakes.caliper_clearance_mm, paths.brakes.master_cylinder_bore_mm,
+          paths.brakes.pedal_travel_mm, paths.brakes.pedal_ratio)
 
 for _q in (
     Quantity("braking.max_decel_g", "g", "deceleration at braking.mu before the first axle "
@@ -433,7 +434,7 @@ for _q in (
              _pedal(ctx, state, _line_pressure(ctx, state)),
              verify=lambda ctx, axle, state, z: float(_pedal(
                  ctx, state, _verify_pressure(AxleName.FRONT)(ctx, axle, state, z))),
-             needs=_plus(_SIZED, "brakes.master_cylinder_bore_mm", "brakes.pedal_ratio")),
+             needs=_plus(_SIZED, paths.brakes.master_cylinder_bore_mm, paths.brakes.pedal_ratio)),
     Quantity("braking.fluid_volume_ratio", "-", "master-cylinder stroke volume over the "
              "callipers' take-up (>= 1 needed)", _fluid_ratio, verify=_as_float(_fluid_ratio),
              independent=False, needs=lambda axle, state: list(_FLUID)),

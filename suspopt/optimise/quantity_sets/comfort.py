@@ -80,16 +80,17 @@ def vehicle_of(ctx: Context, state) -> Vehicle:
             loaded_radius_mm=ctx.input(paths.axle(a).loaded_radius_mm))
     front, rear = (axle(a) for a in AXLES)
     ixx, iyy = _inertias(ctx, s, ride._track(ctx, AxleName.FRONT))
-    x, y = ctx.input("ride.driver_x_mm") / 1000, ctx.input("ride.driver_y_mm") / 1000
+    x, y = ctx.input(paths.ride.driver_x_mm) / 1000, ctx.input(paths.ride.driver_y_mm) / 1000
     seat = None
-    if ride._given(ctx, "ride.seat.mass_kg"):
-        seat = Seat(ctx.input("ride.seat.mass_kg"), ctx.input("ride.seat.stiffness_N_per_m"),
-                    ctx.input("ride.seat.damping_N_s_per_m"), x, y)
+    if ride._given(ctx, paths.ride.seat.mass_kg):
+        seat = Seat(ctx.input(paths.ride.seat.mass_kg),
+                    ctx.input(paths.ride.seat.stiffness_N_per_m),
+                    ctx.input(paths.ride.seat.damping_N_s_per_m), x, y)
     return Vehicle.from_study_units(
         mass_kg=ctx.input(paths.load_state(s).mass_kg),
         front_fraction=ctx.input(paths.load_state(s).front_fraction),
         cg_height_mm=ctx.input(paths.load_state(s).cg_height_mm),
-        wheelbase_mm=ctx.input("vehicle.wheelbase_mm"), front=front, rear=rear,
+        wheelbase_mm=ctx.input(paths.vehicle.wheelbase_mm), front=front, rear=rear,
         roll_inertia_kg_m2=ixx, pitch_inertia_kg_m2=iyy, seat=seat, driver_x_m=x,
         driver_y_m=y)
 
@@ -97,16 +98,16 @@ def vehicle_of(ctx: Context, state) -> Vehicle:
 def _spectral(ctx, state):
     s = ctx.problem.state(state)
     return ctx.memo(("ride_spectral", s), lambda: spectral_rms(
-        vehicle_of(ctx, state), ctx.input("ride.speed_kmh") / 3.6,
-        ctx.input("ride.road_gd_n0_m3"), np.geomspace(0.3, 40.0, _frequencies(ctx))))
+        vehicle_of(ctx, state), ctx.input(paths.ride.speed_kmh) / 3.6,
+        ctx.input(paths.ride.road_gd_n0_m3), np.geomspace(0.3, 40.0, _frequencies(ctx))))
 
 
 def _random_run(ctx, state):
     s = ctx.problem.state(state)
     return ctx.memo(("ride_random_road", s), lambda: random_road_response(
-        vehicle_of(ctx, state), ctx.input("ride.speed_kmh"),
-        ctx.input("ride.road_gd_n0_m3"), seed=int(_seed(ctx)),
-        t_end_s=ctx.input("ride.duration_s"), comfort_skip_s=SKIP_S))
+        vehicle_of(ctx, state), ctx.input(paths.ride.speed_kmh),
+        ctx.input(paths.ride.road_gd_n0_m3), seed=int(_seed(ctx)),
+        t_end_s=ctx.input(paths.ride.duration_s), comfort_skip_s=SKIP_S))
 
 
 def _seed(ctx) -> int:

@@ -140,14 +140,14 @@ def _load_transfer(ctx, state):
     return roll.LoadTransfer(ctx.input(paths.load_state(s).mass_kg),
                              ctx.input(paths.load_state(s).front_fraction),
                              ctx.input(paths.load_state(s).cg_height_mm),
-                             ctx.input("vehicle.wheelbase_mm"), axles)
+                             ctx.input(paths.vehicle.wheelbase_mm), axles)
 
 
 def _pitch(ctx, state, anti):
     s = _state(ctx, state)
     return roll.pitch_gradient_deg_per_g(
         ctx.input(paths.load_state(s).mass_kg), ctx.input(paths.load_state(s).cg_height_mm),
-        ctx.input("vehicle.wheelbase_mm"),
+        ctx.input(paths.vehicle.wheelbase_mm),
         [wheel_rate(ctx, a, state) for a in AXLES],
         [ctx.input(paths.axle(a).tyre_rate_N_per_mm) for a in AXLES],
         [ctx.metric(a, m, 0.0, state) for a, m in zip(AXLES, anti)])
@@ -187,7 +187,7 @@ def _needs_axle(*keys):
 
 def _needs_both(*keys):
     return lambda axle, state: [paths.axle(a)[k] for a in AXLES for k in keys] + [
-        paths.load_state(state).mass_kg, "vehicle.wheelbase_mm"]
+        paths.load_state(state).mass_kg, paths.vehicle.wheelbase_mm]
 
 
 _MASS = ("unsprung_mass_kg", "spring_rate_N_per_mm")
