@@ -99,8 +99,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--studies", nargs="*", help="study stems (default: all)")
     parser.add_argument("--sweeps", action="store_true", help="also the sweep studies")
     parser.add_argument("--rtol", type=float, default=1e-6)
+    parser.add_argument("--ignore", nargs="*", default=[], metavar="KEY",
+                        help="more keys to leave out (e.g. study_sha256 when the study "
+                             "files themselves changed)")
     args = parser.parse_args(argv)
 
+    IGNORED.update(args.ignore)
     sha = subprocess.run(["git", "rev-parse", args.base], cwd=ROOT, check=True,
                          capture_output=True, text=True).stdout.strip()
     common = subprocess.run(["git", "rev-parse", "--git-common-dir"], cwd=ROOT, check=True,

@@ -1,4 +1,4 @@
-"""``results.json`` (docs/, DESIGN.md fix its fields): written by ``suspopt run`` through
+"""``results.json`` (its fields: docs/getting-started.md): written by ``suspopt run`` through
 these models and read back by the report through them. A run's variables and targets
 *are* these records (``result.targets[name].verified``), so the study and the report
 share one definition of each."""

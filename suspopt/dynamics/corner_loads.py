@@ -4,8 +4,8 @@ A load case is a steady state of the whole vehicle: longitudinal acceleration ``
 (+ forward; braking is negative), lateral acceleration ``ay_g`` (+ toward +y, to the
 left, ISO 8855: a left-hand turn) and a vertical load factor ``n`` (1 at rest; a bump
 is a factor above 1 on every weight). The tyre forces of one corner follow from rigid
-steady load transfer, written here in its minimal form (the braking issue's
-``braking.py`` had not landed when this was written):
+steady load transfer, in its minimal form (rigid: no pitch, no anti-features; the
+braking quantities' stop model adds those):
 
 * axle static load ``n M g f`` (front, ``f`` the static front share) or ``n M g (1 - f)``;
 * longitudinal transfer ``-M g ax h / L`` onto the front axle (off the rear);

@@ -1,7 +1,7 @@
 """Steady-state roll and pitch: roll stiffness, anti-roll bar, roll gradient, lateral
 load transfer (LLTD), pitch gradients with the anti-features of the kinematics.
 
-Linear, small-angle (DESIGN.md's ``roll_gradient_deg_per_g``): each axle's suspension
+Linear, small-angle (``roll_gradient_deg_per_g``, docs/conventions.md): each axle's suspension
 roll stiffness (springs + bar + HIS) in series with its tyres' (tyre rate·t²/2), the
 tyres' roll of the elastic moment only; floats or CasADi symbols alike. Lengths in mm
 at the interface, stiffnesses in N·m/deg at the interface (N·m/rad inside), masses in
@@ -26,7 +26,7 @@ def wheel_pair_roll_stiffness(wheel_rate_N_per_mm, track_mm):
 
 def tyre_roll_stiffness(tyre_rate_N_per_mm, track_mm):
     """Roll stiffness of an axle's two tyres as vertical springs at the contact points:
-    k_t·t²/2 per rad, returned per deg (DESIGN.md ``<axle>.tyre_roll_stiffness``)."""
+    k_t·t²/2 per rad, returned per deg (``<axle>.tyre_roll_stiffness``, docs/reference/quantities.md)."""
     return wheel_pair_roll_stiffness(tyre_rate_N_per_mm, track_mm)
 
 
@@ -119,7 +119,7 @@ def pitch_gradient_deg_per_g(mass_kg, cg_height_mm, wheelbase_mm, wheel_rates_N_
     corners; the linkage reacts ``anti_pct`` of it at each axle, the springs the rest,
     the tyres all of it. ``wheel_rates``/``tyre_rates``/``anti_pct``: (front, rear); for
     braking the front anti-dive and the rear anti-lift, for traction the front anti-lift
-    and the rear anti-squat (DESIGN.md metrics)."""
+    and the rear anti-squat (docs/conventions.md, anti-features)."""
     dF = mass_kg * G * cg_height_mm / wheelbase_mm / 2          # per corner, N
     dz = sum(dF * ((1 - a / 100) / kw + 1 / kt)
              for kw, kt, a in zip(wheel_rates_N_per_mm, tyre_rates_N_per_mm, anti_pct))

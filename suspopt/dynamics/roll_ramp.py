@@ -16,7 +16,7 @@ equilibrium minimises
 under those constraints (IPOPT, exact derivatives through the splines), and the
 constraints' multipliers are the road's reactions: every tyre's vertical load and each
 axle's lateral force. Springs carry the load state's static corner weight at the
-design position (DESIGN.md's F_s), the tyres the static reactions of the same pose (a
+design position (F_s of docs/conventions.md), the tyres the static reactions of the same pose (a
 first solve with the tyres held rigid). Turn to the left (+y): the right-hand corners
 are outside, positive roll puts the right side down.
 """

@@ -1,4 +1,4 @@
-"""Springs and vertical rates of one corner (seed 001, Eqs. 7-10; DESIGN.md quantities).
+"""Springs and vertical rates of one corner (seed 001, Eqs. 7-10; docs/conventions.md, motion ratio and wheel rate).
 
 Every function takes floats or CasADi symbols alike, so the same expression serves the
 NLP and the numeric evaluation. Rates are in N/mm, masses in kg, lengths in mm.

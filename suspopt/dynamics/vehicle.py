@@ -28,7 +28,7 @@ def axle_mass_kg(mass_kg, front_fraction, axle: str):
 
 
 def sprung_corner_mass_kg(mass_kg, front_fraction, axle: str, unsprung_corner_kg):
-    """Sprung mass over one corner: axle static mass / 2 - unsprung corner mass (DESIGN.md)."""
+    """Sprung mass over one corner: axle static mass / 2 - unsprung corner mass (docs/conventions.md)."""
     return axle_mass_kg(mass_kg, front_fraction, axle) / 2 - unsprung_corner_kg
 
 
@@ -55,7 +55,7 @@ def yaw_inertia_kg_m2(mass_kg, wheelbase_mm, length_mm):
 def anti_slopes(anti_dive_pct, anti_lift_pct, share, cg_height, wheelbase):
     """tan θ of the front and rear side-view force lines from the anti-dive and
     (rear, braking) anti-lift percentages, which count them against the load transfer
-    of each axle's braking share: AD = 100·β·(L/h)·tan θ1 (DESIGN.md's metrics).
+    of each axle's braking share: AD = 100·β·(L/h)·tan θ1 (docs/conventions.md, anti-features).
     ``cg_height`` and ``wheelbase`` in one length unit."""
     return (anti_dive_pct / 100 * cg_height / (wheelbase * max(share, 1e-6)),
             anti_lift_pct / 100 * cg_height / (wheelbase * max(1 - share, 1e-6)))

@@ -30,7 +30,7 @@ WHEEL = ("wheel_center", "spindle")
 
 @dataclass(frozen=True)
 class PointLayout:
-    """The points of one suspension type (names in DESIGN.md's style, ISO 8855 mm)."""
+    """The points of one suspension type (names as docs/hardpoints.md lists them, ISO 8855 mm)."""
 
     name: str
     required: tuple[str, ...]

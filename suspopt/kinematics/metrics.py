@@ -1,4 +1,4 @@
-"""Metric expressions of one corner (DESIGN.md, "Metric definitions and sign conventions").
+"""Metric expressions of one corner (docs/conventions.md: definitions and sign conventions).
 
 All quantities are CasADi expressions of the pose q, travel z, rack travel, body roll
 and the hardpoint/vehicle parameters. Derivatives come from the exact constraint
@@ -7,7 +7,7 @@ Jacobian: dq/dz = -J_q^-1 J_z (implicit function theorem), never finite differen
 Ground-referenced quantities (scrub, trail, roll-centre and instant-centre heights)
 are measured from the horizontal ground plane through the *current* contact point: the
 tyre stays on the road as the body moves. At the design position this is the
-contact-point plane of DESIGN.md. The velocity-based ("kinematic") roll centre and the
+contact-point plane of docs/conventions.md. The velocity-based ("kinematic") roll centre and the
 instant centres use the velocity of the knuckle point that coincides with the current
 contact point.
 """

@@ -265,7 +265,7 @@ class CornerSolver:
 
     # -- metrics --------------------------------------------------------------------------
     def metrics(self, sol: Solution) -> pd.DataFrame:
-        """Metric table of solved stations (DESIGN.md column names)."""
+        """Metric table of solved stations (the column names of docs/reference/quantities.md)."""
         n = sol.q.shape[1]
         M, = evaluate(self._compiled.metrics(n), sol.q, sol.wheel_travel_mm, sol.rack_mm,
                       np.radians(sol.roll_deg), self.p)

@@ -59,7 +59,7 @@ def _where(t) -> str:
 
 def status_label(results) -> str:
     """The status as a reader should read it: an analyse-mode run solved nothing, so it
-    is "analysed" (``results.json`` keeps the solver's ``optimal``, DESIGN.md)."""
+    is "analysed" (``results.json`` keeps the solver's ``optimal``, docs/getting-started.md)."""
     if results.mode == "analyse" and results.status == "optimal":
         return "analysed"
     return results.status

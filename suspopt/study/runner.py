@@ -73,7 +73,7 @@ class StudyResult:
         return self.status == "optimal" and all(t.passed for t in self.targets.values())
 
     def document(self) -> Results:
-        """The ``results.json`` document (docs/, DESIGN.md)."""
+        """The ``results.json`` document (docs/getting-started.md)."""
         n = self.nlp
         return Results(
             study=self.study.name, description=self.study.spec.study.description,

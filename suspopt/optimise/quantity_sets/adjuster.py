@@ -1,4 +1,4 @@
-"""``adjuster.*``: the electromechanical ride-height adjuster (DESIGN.md quantity table).
+"""``adjuster.*``: the electromechanical ride-height adjuster (docs/reference/quantities.md).
 
 The NLP evaluates the condensed model (:func:`suspopt.dynamics.adjuster.closed_form`) on
 the study's ``adjuster.*`` inputs: the screw's axial load held at its value at the start

@@ -1,4 +1,4 @@
-"""Braking quantities (DESIGN.md ``braking.*``), per load state (``@state``).
+"""Braking quantities (``braking.*`` in docs/reference/quantities.md), per load state (``@state``).
 
 Predicted by the closed forms of :mod:`suspopt.dynamics.brake_balance`,
 :mod:`~suspopt.dynamics.braking_distance` and :mod:`~suspopt.dynamics.brake_sizing`

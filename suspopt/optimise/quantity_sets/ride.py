@@ -1,4 +1,4 @@
-"""Ride, roll and pitch quantities (DESIGN.md "Quantity names"), per load state.
+"""Ride, roll and pitch quantities (docs/reference/quantities.md), per load state.
 
 Condensed relations of :mod:`suspopt.dynamics` on the kinematics' motion ratios, roll
 centres, tracks and anti-features; in the NLP they are CasADi expressions of the rates,

@@ -210,7 +210,7 @@ class Store:
     # -- reading --------------------------------------------------------------------------
     def frame(self):
         """Every stored point as a DataFrame: point_id, status, error, elapsed_s, the swept
-        paths, the outputs (DESIGN.md's sweep.csv columns, and the timing)."""
+        paths, the outputs (sweep.csv's columns, docs/examples.md, and the timing)."""
         import pandas as pd
         m = self.meta()
         paths, outs = m["paths"], m["outputs"]
