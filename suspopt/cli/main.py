@@ -77,13 +77,17 @@ def cmd_kinematics(args) -> int:
                          key="travel_mm/rack_mm/roll_deg")
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError("plot file must end in .png, .pdf or .svg", key="plot")
+    if (args.hardpoints is None) == (args.study is None):
+        raise InputError("give a hardpoint file or --study STUDY" + (
+            ", not both" if args.study else ""), key="hardpoints")
     # every output is checked before the work, and they are committed together after it
-    outs = OutputSet(inputs=[args.hardpoints])
+    outs = OutputSet(inputs=[args.hardpoints or args.study])
     for path, key in ((args.csv, "csv"), (args.json, "json"), (args.plot, "plot")):
         if path is not None:
             outs.add(path, key=key)
 
-    hp = load_hardpoints(args.hardpoints)
+    hp = load_hardpoints(args.hardpoints) if args.study is None else \
+        _study_corner(args.study, args.axle)
     for source in hp.sources:                 # an imported CSV is an input too
         outs.add_input(source)
     if rack is not None and np.any(rack != 0) and not suspension_type(hp.type).steered:
@@ -111,6 +115,18 @@ def cmd_kinematics(args) -> int:
     if not args.quiet:
         _print_tables(result)
     return 0
+
+
+def _study_corner(study_file: str, axle: str):
+    """The study's corner of ``axle`` at the study's design (its inputs, the design load
+    state): the hardpoint file with the vehicle data the study gives."""
+    from ..study.loader import load_study
+
+    problem = load_study(study_file).problem()
+    if axle not in problem.axles:
+        raise InputError(f"the study has no {axle} axle (it has "
+                         f"{', '.join(problem.axles)})", file=study_file, key="axle")
+    return problem.axles[axle].hardpoints_at(problem.values(), problem.states[0])
 
 
 def _print_tables(result) -> None:
@@ -152,7 +168,12 @@ def build_parser() -> argparse.ArgumentParser:
     k = sub.add_parser("kinematics", help="kinematic sweep of a hardpoint file",
                        description="Solve a corner over wheel travel, rack travel and/or body "
                                    "roll (full factorial) and report the metrics (docs/conventions.md).")
-    k.add_argument("hardpoints", help="hardpoint TOML file")
+    k.add_argument("hardpoints", nargs="?", help="hardpoint TOML file (or --study)")
+    k.add_argument("--study", metavar="STUDY", help="solve this study's corner instead, "
+                   "with the study's vehicle data (wheelbase, CG height, brake and drive "
+                   "shares, c-factor: what the anti-features and steering metrics need)")
+    k.add_argument("--axle", choices=("front", "rear"), default="front",
+                   help="the study's axle (with --study; default front)")
     k.add_argument("--travel", metavar="A:B:STEP", help="wheel travel, mm, + bump "
                    "(default -50:50:10 when no sweep is given)")
     k.add_argument("--rack", metavar="A:B:STEP", help="rack travel, mm, + toward the left")

@@ -1,0 +1,44 @@
+"""``suspopt kinematics --study``: a study's corner with the study's vehicle data, which
+a shipped corner file no longer carries (vehicle data lives in the study)."""
+
+import csv
+
+import pytest
+
+from conftest import ROOT
+from suspopt.cli.main import main
+
+STUDY = ROOT / "studies" / "minicar_front_kinematics.toml"
+
+
+def test_the_study_gives_the_steering_and_anti_features_their_vehicle_data(tmp_path, capsys):
+    out = tmp_path / "k.csv"
+    assert main(["kinematics", "--study", str(STUDY), "--rack", "48", "--travel", "0",
+                 "--csv", str(out), "--quiet"]) == 0, capsys.readouterr().err
+    (row,) = list(csv.DictReader(out.open()))
+    # seed 001: the minicar front at its 48 mm of rack gives about 90 % Ackermann (the
+    # ideal inner angle for the actual outer one); its c-factor is the study's
+    assert float(row["ackermann_ideal_inner_pct"]) == pytest.approx(90.0, abs=0.5)
+    assert row["anti_dive_pct"] not in ("", "nan")
+    alone = tmp_path / "alone.csv"
+    assert main(["kinematics", str(ROOT / "hardpoints" / "minicar_front.toml"), "--rack", "48",
+                 "--travel", "0", "--csv", str(alone), "--quiet"]) == 0
+    (row,) = list(csv.DictReader(alone.open()))
+    assert row["anti_dive_pct"] in ("", "nan")          # the corner file alone: undefined
+
+
+@pytest.mark.parametrize("argv,pattern", [
+    ([], "hardpoints: give a hardpoint file or --study STUDY$"),
+    ([str(ROOT / "hardpoints" / "minicar_front.toml"), "--study", str(STUDY)],
+     "hardpoints: give a hardpoint file or --study STUDY, not both$"),
+    (["--study", str(STUDY), "--axle", "rear"],
+     "minicar_front_kinematics.toml: axle: the study has no rear axle \\(it has front\\)$"),
+])
+def test_kinematics_study_refusals_are_one_line(argv, pattern, tmp_path, capsys):
+    import re
+
+    out = tmp_path / "k.csv"
+    assert main(["kinematics", *argv, "--csv", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and re.search(pattern, err[0]), err
+    assert not out.exists()
