@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
+from ..axles import AXLES
 from ..errors import InputError, SuspoptError
 
 MAX_POSITIONS = 1_000_000
@@ -172,7 +173,7 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("--study", metavar="STUDY", help="solve this study's corner instead, "
                    "with the study's vehicle data (wheelbase, CG height, brake and drive "
                    "shares, c-factor: what the anti-features and steering metrics need)")
-    k.add_argument("--axle", choices=("front", "rear"), default="front",
+    k.add_argument("--axle", choices=[str(a) for a in AXLES], default=str(AXLES[0]),
                    help="the study's axle (with --study; default front)")
     k.add_argument("--travel", metavar="A:B:STEP", help="wheel travel, mm, + bump "
                    "(default -50:50:10 when no sweep is given)")

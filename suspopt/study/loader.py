@@ -17,6 +17,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from ..axles import AXLES
 from ..errors import InputError
 from ..geometry import HardpointSet, load_hardpoints
 from ..geometry.layouts import MACPHERSON
@@ -172,7 +173,7 @@ def _strut_seats(spec: StudyFile, hps: dict[str, HardpointSet], file: str
 def _check_stop(spec: StudyFile, inputs: InputSet, file: str) -> None:
     """The stop simulation that verifies ``braking.*`` pitches on the axles' ride rates:
     one must be given in [braking] or follow from an axle's spring rate."""
-    for axle in ("front", "rear"):
+    for axle in AXLES:
         if getattr(spec.braking, f"{axle}_ride_rate_N_per_mm") is not None:
             return
         path = paths.axle(axle).spring_rate_N_per_mm

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from functools import partial
 
+from ...axles import AXLES
 from ...documents.report_data import (ADJUSTER, BRAKING, RIDE, ROLL, STRUT, Braking, Ramp,
                                       Ride, Stop, described)
 from .. import figures as F
@@ -47,7 +48,7 @@ def ride(results, data, r) -> Section:
                     f"verification's time-domain run on a random road gives "
                     f"{fmt(_q(results, 'ride.weighted_rms_m_s2'))} "
                     f"{_unit(data, 'ride.weighted_rms_m_s2')} for the optimised design.")
-    rows += _qrows(results, data, [f"{a}.{q}" for a in ("front", "rear")
+    rows += _qrows(results, data, [f"{a}.{q}" for a in AXLES
                                    for q in ("ride_frequency_hz", "damping_ratio")])
     s.blocks.append(Table("Ride comfort and frequencies (baseline, optimised)", COLUMNS,
                           rows, NUMERIC))
