@@ -1,4 +1,5 @@
 import os
+import re
 import stat
 from pathlib import Path
 
@@ -53,32 +54,77 @@ def append(text):
     return lambda s: s + "\n" + text + "\n"
 
 
-def refused(capsys, tmp_path, text, pattern, command="run"):
-    """Run ``suspopt <command>`` on a study with ``text``: exit 2 with one stderr line
-    naming the file and matching ``pattern``, no traceback, nothing written, the input
-    untouched. ``pattern`` None: the text is valid after all (exit 0 or 1, no error)."""
-    import re
+def refused(capsys, folder, argv, pattern, *, named=None, code=2, literal=False):
+    """Run ``suspopt *argv``: exit ``code`` with one stderr line, no traceback, naming
+    ``named`` (a path, or a tuple of texts one of which must appear) and matching
+    ``pattern`` (a regex; ``literal``: a plain substring), and ``folder`` exactly as it
+    was: inputs byte-identical, nothing written, no temporary left. Returns the line."""
+    from suspopt.cli.main import main
+
+    before = snapshot(folder)
+    got = main([str(a) for a in argv])
+    err = capsys.readouterr().err
+    assert got == code, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    if named is not None:
+        names = named if isinstance(named, tuple) else (named,)
+        assert any(str(n) in lines[0] for n in names), lines[0]
+    assert (pattern in lines[0]) if literal else re.search(pattern, lines[0]), lines[0]
+    assert snapshot(folder) == before
+    return lines[0]
+
+
+def study_refused(capsys, tmp_path, text, pattern, command="run"):
+    """``refused`` for a study with ``text`` (``suspopt check`` or ``run``), naming the
+    study file (or its hardpoints). ``pattern`` None: the text is valid after all (exit 0
+    or 1, no error)."""
+    f = tmp_path / "study.toml"
+    f.write_text(text)
+    argv = [command, f] + (["--out", tmp_path / "out"] if command == "run" else []) + ["--quiet"]
+    if pattern is None:
+        from suspopt.cli.main import main
+
+        code = main([str(a) for a in argv])
+        err = capsys.readouterr().err
+        assert code in (0, 1) and "error" not in err, err
+        return None
+    return refused(capsys, tmp_path, argv, pattern, named=(f, "hardpoints"))
+
+
+def kinematics_argv(hardpoints, folder, *argv, outputs=("csv", "json", "png")):
+    """``suspopt kinematics`` on ``hardpoints`` writing ``out.<ext>`` into ``folder``."""
+    outs = {"csv": "--csv", "json": "--json", "png": "--plot"}
+    return (["kinematics", hardpoints, *argv]
+            + [a for ext in outputs for a in (outs[ext], folder / f"out.{ext}")] + ["--quiet"])
+
+
+def run_kinematics(capsys, folder, hardpoints, *argv, outputs=("csv", "json", "png")):
+    """Run ``kinematics_argv``: (exit code, stderr, the sorted entries of ``folder`` it
+    created or changed, temporaries included)."""
+    from suspopt.cli.main import main
+
+    before = snapshot(folder)
+    code = main([str(a) for a in kinematics_argv(hardpoints, folder, *argv, outputs=outputs)])
+    err = capsys.readouterr().err
+    after = snapshot(folder)
+    return code, err, sorted(k for k, v in after.items() if before.get(k) != v)
+
+
+def run_study(folder, text, *argv, name="study.toml"):
+    """Run the study ``text`` (written to ``folder/name``) into ``folder/out``: (exit code,
+    results.json or None, the output folder)."""
+    import json
 
     from suspopt.cli.main import main
 
-    f = tmp_path / "study.toml"
+    f = folder / name
     f.write_text(text)
-    before = sorted(p.name for p in tmp_path.iterdir())
-    argv = [command, str(f)] + (["--out", str(tmp_path / "out"), "--quiet"]
-                                if command == "run" else ["--quiet"])
-    code = main(argv)
-    err = capsys.readouterr().err
-    if pattern is None:
-        assert code in (0, 1) and "error" not in err, err
-        return None
-    assert code == 2, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in err, err
-    assert str(f) in lines[0] or "hardpoints" in lines[0], lines[0]
-    assert re.search(pattern, lines[0]), lines[0]
-    assert sorted(p.name for p in tmp_path.iterdir()) == before
-    assert f.read_text() == text
-    return lines[0]
+    out = folder / "out"
+    code = main(["run", str(f), "--out", str(out), "--quiet", *map(str, argv)])
+    doc = json.loads((out / "results.json").read_text()) if (out / "results.json").exists() \
+        else None
+    return code, doc, out
 
 
 @pytest.fixture(scope="session")

@@ -7,7 +7,7 @@ its goal as results.json holds it and as a person reads it. The optimiser, the
 verification, the study's results, the report and the command line all ask the class.
 
 Adding a kind is one subclass here, named by its ``kind=`` (the string results.json
-carries), e.g. ``class AtTravel(Target, kind="at_travel")`` (tests/test_targets.py);
+carries), e.g. ``class AtTravel(Target, kind="at_travel")`` (tests/optimise/test_targets.py);
 a study file names it by a key of the study schema's ``[[targets]]``.
 """
 

@@ -17,19 +17,11 @@ import textwrap
 import matplotlib.figure
 import pytest
 
-from conftest import HP, snapshot
+from conftest import HP, kinematics_argv, refused, run_kinematics, snapshot
 from suspopt.atomic import TEMP_PREFIX, OutputError, OutputSet, Terminated
-from suspopt.cli.main import main
 from suspopt.errors import InputError
 
 GOOD = HP / "minicar_front.toml"
-
-
-def kinematics(capsys, *argv, hardpoints=GOOD):
-    code = main(["kinematics", str(hardpoints), "--travel", "0:10:10", "--quiet",
-                 *map(str, argv)])
-    cap = capsys.readouterr()
-    return code, cap.err
 
 
 def one_line(err, pattern):
@@ -48,34 +40,33 @@ def work(tmp_path):
     return tmp_path
 
 
-def refused(capsys, work, pattern, *argv, code=2, hardpoints=None):
-    before = snapshot(work)
-    got, err = kinematics(capsys, *argv, hardpoints=hardpoints or work / "in.toml")
-    assert got == code, err
-    line = one_line(err, pattern)
-    assert snapshot(work) == before
-    return line
+def kin(work, *argv, hardpoints=None):
+    """The kinematics command on ``work/in.toml`` (or ``hardpoints``), only the outputs
+    ``argv`` names."""
+    return kinematics_argv(hardpoints or work / "in.toml", work, "--travel", "0:10:10", *argv,
+                           outputs=())
 
 
 # -- targets that must not be replaced -----------------------------------------------
 
 def test_output_is_the_input(capsys, work):
-    refused(capsys, work, "in.toml: --csv: is an input of this run", "--csv", work / "in.toml")
+    refused(capsys, work, kin(work, "--csv", work / "in.toml"),
+            "in.toml: --csv: is an input of this run", literal=True)
     assert (work / "in.toml").read_bytes() == GOOD.read_bytes()
 
 
 def test_output_is_a_link_to_the_input(capsys, work):
     os.symlink("in.toml", work / "alias.csv")
-    refused(capsys, work, "alias.csv: --json: is an input of this run",
-            "--json", work / "alias.csv")
+    refused(capsys, work, kin(work, "--json", work / "alias.csv"),
+            "alias.csv: --json: is an input of this run", literal=True)
 
 
 def test_output_is_the_imported_csv(capsys, work):
     (work / "points.csv").write_text("name,x,y,z\n")
     text = GOOD.read_text() + '\n[import]\ncsv = "points.csv"\n'
     (work / "in.toml").write_text(text)
-    refused(capsys, work, "points.csv: --csv: is an input of this run",
-            "--csv", work / "points.csv")
+    refused(capsys, work, kin(work, "--csv", work / "points.csv"),
+            "points.csv: --csv: is an input of this run", literal=True)
 
 
 def test_device_is_refused_and_stays_a_device(capsys, work):
@@ -87,8 +78,8 @@ def test_device_is_refused_and_stays_a_device(capsys, work):
     else:
         device = "/dev/null"
     before = os.stat(device)
-    line = refused(capsys, work, f"{device}: --csv: is a character device, not a regular file",
-                   "--csv", device)
+    line = refused(capsys, work, kin(work, "--csv", device),
+                   f"{device}: --csv: is a character device, not a regular file", literal=True)
     assert "leave the option out" in line
     after = os.stat(device)
     assert stat.S_ISCHR(after.st_mode) and after.st_rdev == before.st_rdev
@@ -97,50 +88,54 @@ def test_device_is_refused_and_stays_a_device(capsys, work):
 
 def test_fifo_is_refused_without_blocking(capsys, work):
     os.mkfifo(work / "pipe")
-    refused(capsys, work, "pipe: --json: is a FIFO, not a regular file", "--json", work / "pipe")
+    refused(capsys, work, kin(work, "--json", work / "pipe"),
+            "pipe: --json: is a FIFO, not a regular file", literal=True)
 
 
 def test_same_file_for_two_outputs(capsys, work):
-    refused(capsys, work, "x.out: --json: is the same file as another output of this run",
-            "--csv", work / "x.out", "--json", work / "x.out")
+    refused(capsys, work, kin(work, "--csv", work / "x.out", "--json", work / "x.out"),
+            "x.out: --json: is the same file as another output of this run", literal=True)
 
 
 def test_same_file_for_two_outputs_through_a_link(capsys, work):
     os.symlink("old.csv", work / "link.csv")
-    refused(capsys, work, "old.csv: --json: is the same file as another output of this run",
-            "--csv", work / "link.csv", "--json", work / "old.csv")
+    refused(capsys, work, kin(work, "--csv", work / "link.csv", "--json", work / "old.csv"),
+            "old.csv: --json: is the same file as another output of this run", literal=True)
 
 
 def test_same_file_for_two_outputs_through_a_hard_link(capsys, work):
     os.link(work / "old.csv", work / "twin.csv")
-    refused(capsys, work, "twin.csv: --json: is the same file as another output of this run",
-            "--csv", work / "old.csv", "--json", work / "twin.csv")
+    refused(capsys, work, kin(work, "--csv", work / "old.csv", "--json", work / "twin.csv"),
+            "twin.csv: --json: is the same file as another output of this run", literal=True)
 
 
 def test_folder_given_as_the_file(capsys, work):
     (work / "sub").mkdir()
-    refused(capsys, work, "sub: --csv: is a folder; give a file name", "--csv", work / "sub")
+    refused(capsys, work, kin(work, "--csv", work / "sub"),
+            "sub: --csv: is a folder; give a file name", literal=True)
 
 
 def test_trailing_slash_names_a_folder(capsys, work):
     # realpath would drop the slash and write a file called "new"
-    refused(capsys, work, "new/: --csv: names a folder; give a file name",
-            "--csv", f"{work}/new/")
+    refused(capsys, work, kin(work, "--csv", f"{work}/new/"),
+            "new/: --csv: names a folder; give a file name", literal=True)
 
 
 def test_parent_is_a_file(capsys, work):
     # no folder can be written here, whoever runs it (root included)
-    refused(capsys, work, "--plot: output folder", "--plot", work / "old.csv" / "p.png")
+    refused(capsys, work, kin(work, "--plot", work / "old.csv" / "p.png"),
+            "--plot: output folder", literal=True)
 
 
 def test_missing_folder(capsys, work):
-    refused(capsys, work, "does not exist", "--csv", work / "no" / "such" / "k.csv")
+    refused(capsys, work, kin(work, "--csv", work / "no" / "such" / "k.csv"),
+            "does not exist", literal=True)
 
 
 def test_folder_the_kernel_refuses(capsys, work):
     # /proc accepts no new files even for root: a real refusal, not a permission bit
-    refused(capsys, work, "/proc/k.csv: --csv: cannot write in folder '/proc'",
-            "--csv", "/proc/k.csv")
+    refused(capsys, work, kin(work, "--csv", "/proc/k.csv"),
+            "/proc/k.csv: --csv: cannot write in folder '/proc'", literal=True)
     assert not os.path.exists("/proc/k.csv")
 
 
@@ -154,7 +149,8 @@ def test_read_only_file_system(capsys, work, monkeypatch):
         return real_open(path, flags, *a, **k)
 
     monkeypatch.setattr(os, "open", open_)
-    line = refused(capsys, work, "--json: cannot write in folder", "--json", work / "k.json")
+    line = refused(capsys, work, kin(work, "--json", work / "k.json"),
+                   "--json: cannot write in folder", literal=True)
     assert line.endswith("Read-only file system")
 
 
@@ -163,8 +159,10 @@ def test_read_only_file_system(capsys, work, monkeypatch):
 def test_name_at_the_length_limit_works(capsys, tmp_path):
     limit = os.pathconf(tmp_path, "PC_NAME_MAX")
     names = {"csv": "c" * limit, "json": "j" * (limit - 5) + ".json"}
-    code, err = kinematics(capsys, "--csv", tmp_path / names["csv"],
-                           "--json", tmp_path / names["json"])
+    code, err = run_kinematics(capsys, tmp_path, GOOD, "--travel", "0:10:10",
+                               "--csv", tmp_path / names["csv"],
+                               "--json", tmp_path / names["json"],
+                               outputs=())[:2]
     assert code == 0, err
     assert sorted(os.listdir(tmp_path)) == sorted(names.values())
     assert json.loads((tmp_path / names["json"]).read_text())["metrics"]["kpi_deg"] > 0
@@ -172,14 +170,16 @@ def test_name_at_the_length_limit_works(capsys, tmp_path):
 
 def test_name_over_the_length_limit_is_refused(capsys, work):
     limit = os.pathconf(work, "PC_NAME_MAX")
-    refused(capsys, work, f"file name is {limit + 1} bytes, over the limit of {limit}",
-            "--csv", work / ("c" * (limit + 1)))
+    refused(capsys, work, kin(work, "--csv", work / ("c" * (limit + 1))),
+            f"file name is {limit + 1} bytes, over the limit of {limit}", literal=True)
 
 
 def test_symlinked_output_is_written_through(capsys, work):
     os.symlink("old.csv", work / "latest.csv")
     os.symlink("new.csv", work / "dangling.json")
-    code, err = kinematics(capsys, "--csv", work / "latest.csv", "--json", work / "dangling.json")
+    code, err = run_kinematics(capsys, work, GOOD, "--travel", "0:10:10",
+                               "--csv", work / "latest.csv", "--json", work / "dangling.json",
+                               outputs=())[:2]
     assert code == 0 and err == ""
     assert os.readlink(work / "latest.csv") == "old.csv"          # the link stays a link
     assert (work / "old.csv").read_text().startswith("travel_mm,")
@@ -193,7 +193,9 @@ def test_modes_replaced_keeps_its_own_new_gets_the_umask(capsys, work):
     os.chmod(work / "old.csv", 0o640)
     umask = os.umask(0o027)
     try:
-        assert kinematics(capsys, "--csv", work / "old.csv", "--json", work / "k.json")[0] == 0
+        assert run_kinematics(capsys, work, GOOD, "--travel", "0:10:10",
+                              "--csv", work / "old.csv", "--json", work / "k.json",
+                              outputs=())[0] == 0
     finally:
         os.umask(umask)
     assert stat.S_IMODE(os.stat(work / "old.csv").st_mode) == 0o640
@@ -209,17 +211,17 @@ def _enospc(*a, **k):
 
 def test_plot_failing_after_csv_and_json_were_staged(capsys, work, monkeypatch):
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", _enospc)
-    line = refused(capsys, work, "k.png: --plot: could not write: No space left on device",
-                   "--csv", work / "old.csv", "--json", work / "k.json",
-                   "--plot", work / "k.png")
+    line = refused(capsys, work, kin(work, "--csv", work / "old.csv", "--json", work / "k.json",
+                                     "--plot", work / "k.png"),
+                   "k.png: --plot: could not write: No space left on device", literal=True)
     assert "no output was changed" in line
 
 
 def test_disk_full_at_fsync(capsys, work, monkeypatch):
     # delayed-allocation file systems report a full disk when the data is flushed
     monkeypatch.setattr(os, "fsync", _enospc)
-    refused(capsys, work, "k.csv: --csv: could not write: No space left on device",
-            "--csv", work / "k.csv", "--json", work / "old.csv")
+    refused(capsys, work, kin(work, "--csv", work / "k.csv", "--json", work / "old.csv"),
+            "k.csv: --csv: could not write: No space left on device", literal=True)
 
 
 def test_rename_failing_part_way_puts_everything_back(capsys, work, monkeypatch):
@@ -233,8 +235,8 @@ def test_rename_failing_part_way_puts_everything_back(capsys, work, monkeypatch)
         return real_replace(src, dst)
 
     monkeypatch.setattr(os, "replace", replace)
-    line = refused(capsys, work, "--json: could not move the output into place",
-                   "--csv", work / "old.csv", "--json", work / "k.json")
+    line = refused(capsys, work, kin(work, "--csv", work / "old.csv", "--json", work / "k.json"),
+                   "--json: could not move the output into place", literal=True)
     assert "Input/output error" in line and len(calls) >= 3      # the CSV was put back
 
 

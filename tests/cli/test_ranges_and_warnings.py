@@ -5,20 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from conftest import HP, all_hardpoint_files
-from suspopt.cli.main import MAX_POSITIONS, _join_negative_ranges, main, parse_range
+from conftest import HP, all_hardpoint_files, run_kinematics
+from suspopt.cli.main import MAX_POSITIONS, _join_negative_ranges, parse_range
 from suspopt.errors import InputError
 from suspopt.geometry import load_hardpoints, save_hardpoints
 from suspopt.kinematics.plausibility import RANGES, design_warnings, suspicious
 from suspopt.kinematics.solver import CornerSolver
-
-
-def run(capsys, tmp_path, *argv):
-    before = sorted(p.name for p in tmp_path.iterdir())
-    code = main(["kinematics", *map(str, argv), "--csv", str(tmp_path / "out.csv"),
-                 "--quiet"])
-    err = capsys.readouterr().err
-    return code, err, sorted(p.name for p in tmp_path.iterdir()) != before
 
 
 @pytest.mark.parametrize("arg,pattern", [
@@ -35,7 +27,8 @@ def run(capsys, tmp_path, *argv):
 ])
 def test_hostile_ranges(capsys, tmp_path, arg, pattern):
     import re
-    code, err, wrote = run(capsys, tmp_path, HP / "minicar_front.toml", arg)
+    code, err, wrote = run_kinematics(capsys, tmp_path, HP / "minicar_front.toml", arg,
+                                      outputs=("csv",))
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and not wrote, err
     assert "Traceback" not in err and re.search(pattern, lines[0]), lines[0]
@@ -118,7 +111,7 @@ def test_a_pivot_axis_through_the_ball_joint_warns_and_still_succeeds(capsys, tm
                       "lca_rear": np.array([-200.0, 740.0, 150.0])})
     f = tmp_path / "bad.toml"
     save_hardpoints(bad, f)
-    code, err, wrote = run(capsys, tmp_path, f, "--travel", "0")
+    code, err, wrote = run_kinematics(capsys, tmp_path, f, "--travel", "0", outputs=("csv",))
     assert code == 0 and wrote
     lines = err.strip().splitlines()
     assert [ln.split(" = ")[0] for ln in lines] == [
@@ -190,3 +183,26 @@ def test_rolled_failure_names_the_failing_station(minicar):
     # several roll angles: the message names the one that fails, not the first
     err = _failure(minicar, 240.0, 0.0, np.array([0.0, 1.0, 3.0]))
     assert "travel +240.00 mm at roll +3.00 deg needs wheel travel" in err.reason
+
+
+@pytest.mark.parametrize("spec,pattern", [("10:0:5", "B must not be below A"),
+                                          ("0:10:0", "STEP must be positive"),
+                                          ("a:b:c", "expected A:B:STEP"),
+                                          ("0:10", "expected A:B:STEP"),
+                                          ("0:inf:1", "finite")])
+def test_bad_range(capsys, tmp_path, spec, pattern):
+    code, err, written = run_kinematics(capsys, tmp_path, HP / "minicar_front.toml",
+                                        "--travel", spec)
+    assert code == 2 and written == [] and "--travel: " in err and pattern in err
+
+
+def test_roll_beyond_45_deg(capsys, tmp_path):
+    code, err, written = run_kinematics(capsys, tmp_path, HP / "minicar_front.toml",
+                                        "--roll", "0:50:10")
+    assert code == 2 and written == [] and "--roll: roll angles must be within" in err
+
+
+def test_too_many_positions(capsys, tmp_path):
+    code, err, written = run_kinematics(capsys, tmp_path, HP / "minicar_front.toml", "--travel",
+                             "0:999:0.5", "--rack", "0:999:0.5")
+    assert code == 2 and written == [] and "more than 1000000" in err

@@ -559,3 +559,13 @@ def test_distance_resisted_without_drag_by_hand():
     s3 = (v2 ** 2 - v_end ** 2) / (2 * (A + b))                        # full braking
     got = float(bd.distance_resisted(V, v_end, b, 700.0, t_r, t_b, 0.0, 1.2, 0.01, al))
     assert got == pytest.approx(s1 + s2 + s3, rel=1e-9)
+
+
+def test_resistance_deceleration_by_hand():
+    """½·ρ·CxS·V²/m + f·g·cos α + g·sin α at 25 m/s, 1000 kg, 0.7 m², ρ 1.2, f 0.01, 5 %
+    (and only the drag term by default)."""
+    g, al = 9.80665, math.atan(0.05)
+    assert float(bd.resistance_decel(25.0, 1000.0, 0.7, 1.2, 0.01, al)) == pytest.approx(
+        0.5 * 1.2 * 0.7 * 625.0 / 1000.0 + 0.01 * g * math.cos(al) + g * math.sin(al))
+    assert float(bd.resistance_decel(25.0, 1000.0)) == 0.0
+    assert float(bd.resistance_decel(25.0, 1000.0, 0.7)) == pytest.approx(0.2625)

@@ -9,7 +9,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from conftest import ROOT, refused
+from conftest import ROOT, study_refused
 from suspopt.cli.main import main
 from suspopt.dynamics import his, roll, springs
 from suspopt.dynamics.roll_ramp import CornerCurves, RampAxle, RollRamp
@@ -458,7 +458,7 @@ BAD = [
 @pytest.mark.parametrize("name,edit,pattern", BAD, ids=[b[0] for b in BAD])
 def test_bad_rates_study(capsys, tmp_path, name, edit, pattern):
     text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
-    refused(capsys, tmp_path, edit(text), pattern, "check")
+    study_refused(capsys, tmp_path, edit(text), pattern, "check")
 
 
 # -- the convex rate layer -------------------------------------------------------------------
@@ -612,3 +612,30 @@ def test_the_study_vehicle_from_python(tmp_path):
     assert v.front.track_m == pytest.approx(1.3, abs=1e-9)
     assert v.front.rc_height_m == pytest.approx(0.09935, abs=5e-5)
     assert v.front.bar_N_m_per_rad == pytest.approx(75.0 * 180 / math.pi, rel=1e-15)
+
+
+# -- seed 001's spring relations, terms left out --------------------------------------
+@pytest.mark.parametrize("kw", [{}, {"spring_force_N": 2000.0},
+                                {"mr_gradient_per_mm": 1e-3}])
+def test_seed001_eq10_terms_left_out(kw):
+    """Seed 001 Eq. 10, k_w = (k_s + k_bush)·MR² + F·dMR/dz: what is not given is zero
+    (no bushing; the preload term needs both the force and the gradient), so 30 N/mm at
+    MR 0.6 is 10.8 N/mm at the wheel and back."""
+    assert springs.wheel_rate(30.0, 0.6, **kw) == pytest.approx(30.0 * 0.36)
+    assert springs.spring_rate_for_wheel_rate(10.8, 0.6, **kw) == pytest.approx(30.0)
+    # and with every term (Table 18 rear: 22.79 N/mm, the digest's recomputation)
+    assert springs.spring_rate_for_wheel_rate(18.57, 0.639, 2122.0, 6.5e-4, 19.31) == \
+        pytest.approx((18.57 - 6.5e-4 * 2122.0) / 0.639 ** 2 - 19.31)
+
+
+def test_ride_rate_inverse_and_damping_ratio():
+    """Seed 001 Table 18: the wheel rate 18.57 N/mm in series with a 200 N/mm tyre is the
+    ride rate 16.99, and back; a damping ratio c/(2·sqrt(k·m)) by hand (Table 21's
+    820 N s/m on 13.46 N/mm and 157 kg: 0.282)."""
+    assert springs.wheel_rate_for_ride_rate(springs.series_rate(18.57, 200.0), 200.0) == \
+        pytest.approx(18.57)
+    assert springs.wheel_rate_for_ride_rate(16.99, 200.0) == pytest.approx(
+        16.99 * 200.0 / (200.0 - 16.99))
+    assert springs.damping_ratio(820.0, 13.46, 157.0) == pytest.approx(
+        820.0 / (2 * (13460.0 * 157.0) ** 0.5))
+    assert springs.damping_ratio(820.0, 13.46, 157.0) == pytest.approx(0.2820, abs=1e-4)

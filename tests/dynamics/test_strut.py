@@ -17,6 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from conftest import HP
 from geometries import planar_macpherson
+from references import points_np, reference_balance
 from suspopt.dynamics.corner_loads import G, corner_forces
 from suspopt.dynamics.spring_axis import (inclined_spring_seats, spring_axis_angles,
                                           spring_clearance)
@@ -44,42 +45,6 @@ def _solved(hp, z):
     return s, q
 
 
-def _points_np(hp, s, q):
-    """Current positions from the solver's points and a numpy contact point."""
-    P = dict(hp.points)
-    P.update(s.points(q))
-    wc = P["wheel_center"]
-    a = (P["spindle"] - wc) / np.linalg.norm(P["spindle"] - wc)
-    down = -(np.array([0, 0, 1.0]) - a[2] * a)
-    P["contact_point"] = wc + hp.wheel.loaded_radius_mm * down / np.linalg.norm(down)
-    return P
-
-
-def _reference_balance(P, Fc, Fw, side):
-    """Numpy, 8 unknowns: F_B (3), f_T, f_S, F_D (3); six equilibrium equations, the
-    lower arm's zero moment about its pivot axis and the rod's zero axial force."""
-    unit = lambda v: v / np.linalg.norm(v)  # noqa: E731
-    a = unit(P["lca_rear"] - P["lca_front"])
-    n_arm = np.cross(a, P["lca_outer"] - P["lca_front"])
-    t = unit(P["tierod_inner"] - P["tierod_outer"])
-    s = unit(P["spring_lower"] - P["spring_upper"])
-    u = unit(P["strut_top"] - P["strut_lower"])
-    A = np.zeros((8, 8))
-    rhs = np.zeros(8)
-    for j, (f, at) in enumerate([(np.eye(3)[k], P["lca_outer"]) for k in range(3)]
-                                + [(t, P["tierod_outer"]), (s, P["spring_lower"])]
-                                + [(np.eye(3)[k], P["strut_top"]) for k in range(3)]):
-        A[:3, j] = f
-        A[3:6, j] = np.cross(at, f) / 1000.0
-    A[6, :3] = n_arm / np.linalg.norm(n_arm)
-    A[7, 5:] = u
-    rhs[:3] = -(Fc + Fw)
-    rhs[3:6] = -(np.cross(P["contact_point"], Fc) + np.cross(P["wheel_center"], Fw)) / 1000.0
-    x = np.linalg.solve(A, rhs)
-    return {"ball_joint": x[:3], "tierod": x[3] * t, "spring": x[4] * s, "rod_top": x[5:],
-            "spring_compression_N": x[4]}
-
-
 LOADS = [(np.array([0.0, 0.0, 4500.0]), np.zeros(3)),                 # static
          (np.array([-3600.0, 0.0, 6400.0]), np.array([190.0, 0.0, -490.0])),  # braking
          (np.array([0.0, 1500.0, 2200.0]), np.array([0.0, -340.0, -490.0]))]  # cornering
@@ -90,7 +55,7 @@ LOADS = [(np.array([0.0, 0.0, 4500.0]), np.zeros(3)),                 # static
 def test_balance_closes_and_matches_an_independent_formulation(name, z):
     hp = load_hardpoints(HP / f"{name}.toml")
     s, q = _solved(hp, z)
-    P = _points_np(hp, s, q)
+    P = points_np(hp, s, q)
     f = _balance(s.model)
     for Fc, Fw in LOADS:
         out = [np.array(v).ravel() for v in f(q, s.p, Fc, Fw)]
@@ -112,7 +77,7 @@ def test_balance_closes_and_matches_an_independent_formulation(name, z):
             - np.cross(P["lca_outer"], FB)
         assert np.linalg.norm(M_arm) < 1e-9 * scale * 1000.0
         assert np.linalg.norm(r["top_mount"] - FD - FS) < 1e-9 * scale
-        ref = _reference_balance(P, Fc, Fw, hp.side_sign)
+        ref = reference_balance(P, Fc, Fw, hp.side_sign)
         for k in ("ball_joint", "tierod", "spring", "rod_top"):
             assert np.allclose(r[k], ref[k], atol=1e-8 * scale, rtol=0), k
 
@@ -163,7 +128,7 @@ def test_spring_and_top_mount_forces_by_virtual_work(name):
     carries the rod alone): F_ext . dr + f_S dL_s + F_T . dD = 0."""
     hp = load_hardpoints(HP / f"{name}.toml")
     s, q = _solved(hp, 20.0)
-    P = _points_np(hp, s, q)
+    P = points_np(hp, s, q)
     Fc, Fw = LOADS[1]
     r = dict(zip(VECTORS + ("spring_compression_N",),
                  (np.array(v).ravel() for v in _balance(s.model)(q, s.p, Fc, Fw))))
@@ -390,14 +355,14 @@ def test_side_load_table_rows_are_the_balance_at_each_case(sedan):
     df = side_load_table(hp, cases, veh, z)
     s = CornerSolver(hp)
     sol = s.solve(z)
-    half_track = abs(_points_np(hp, s, np.zeros(6))["contact_point"][1])
+    half_track = abs(points_np(hp, s, np.zeros(6))["contact_point"][1])
     for (name, c) in cases.items():
         for k, zk in enumerate(z):
-            P = _points_np(hp, s, sol.q[:, k])
+            P = points_np(hp, s, sol.q[:, k])
             Fc, Fw, Fz = (np.array(v).ravel() for v in corner_forces(
                 c["ax_g"], c["ay_g"], 1.0, 1849.22, 0.55, 550.0, 2720.43, 2 * half_track,
                 hp.vehicle.brake_front_fraction, 1.0, 49.5, 1.0, True))
-            ref = _reference_balance(P, Fc, Fw, 1.0)
+            ref = reference_balance(P, Fc, Fw, 1.0)
             row = df[(df.case == name) & (df.travel_mm == zk)].iloc[0]
             assert row.side_load_N == pytest.approx(np.linalg.norm(ref["rod_top"]), abs=0.11)
             assert row.spring_force_N == pytest.approx(ref["spring_compression_N"], rel=1e-9)

@@ -1,23 +1,15 @@
-"""Bad input: one line naming file, key and reason; exit code 2; nothing written."""
+"""Hardpoint files the geometry refuses: one line naming the file, the key and the reason;
+exit code 2; nothing written. Read through `suspopt kinematics` (and, for the types beyond
+the double wishbone and the MacPherson, `suspopt check` of a study that names the file).
+The reader's own refusals (kind of file, size, encoding) are in tests/test_input_files.py."""
 
 import re
 
 import pytest
 
-from conftest import DATA, HP
-from suspopt.cli.main import main
+from conftest import DATA, HP, kinematics_argv, refused, run_kinematics
 
 GOOD = (HP / "minicar_front.toml").read_text()
-
-
-def run(capsys, tmp_path, *argv):
-    outs = {k: tmp_path / f"out.{k}" for k in ("csv", "json", "png")}
-    code = main(["kinematics", *map(str, argv), "--csv", str(outs["csv"]), "--json",
-                 str(outs["json"]), "--plot", str(outs["png"]), "--quiet"])
-    err = capsys.readouterr().err
-    written = [p.name for p in outs.values() if p.exists()]
-    leftovers = [p.name for p in tmp_path.iterdir() if p.name.startswith(".out")]
-    return code, err, written + leftovers
 
 
 def variant(tmp_path, text, name="case.toml"):
@@ -69,7 +61,7 @@ CASES = [
 @pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
 def test_bad_hardpoint_file(capsys, tmp_path, name, edit, pattern):
     f = variant(tmp_path, edit(GOOD))
-    code, err, written = run(capsys, tmp_path, f)
+    code, err, written = run_kinematics(capsys, tmp_path, f)
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
@@ -80,76 +72,145 @@ def test_bad_hardpoint_file(capsys, tmp_path, name, edit, pattern):
 
 
 def test_inconsistent_seed001_rear_table(capsys, tmp_path):
-    code, err, written = run(capsys, tmp_path, DATA / "minicar_rear_as_printed.toml")
+    code, err, written = run_kinematics(capsys, tmp_path, DATA / "minicar_rear_as_printed.toml")
     assert code == 2 and written == []
     assert "minicar_rear_as_printed.toml" in err
     assert re.search(r"knuckle point is 2\d\d\d mm from wheel_center.*upright", err)
 
 
-def test_failed_run_leaves_earlier_results_alone(capsys, tmp_path):
-    old = tmp_path / "out.csv"
-    old.write_text("earlier results\n")
-    code = main(["kinematics", str(HP / "minicar_front.toml"), "--travel", "0:400:50",
-                 "--csv", str(old), "--quiet"])
-    assert code == 2 and old.read_text() == "earlier results\n"
-    assert [p.name for p in tmp_path.iterdir()] == ["out.csv"]
-
-
-def test_unreachable_roll_names_travel_and_roll(capsys, tmp_path):
-    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--roll", "0:40:10")
-    assert code == 2 and written == []
-    assert re.search(r"--travel/--roll: travel \+0\.00 mm at roll \+\d+\.00 deg needs wheel "
-                     r"travel -\d+\.\d+ mm, out of reach", err), err
-
-
 def test_missing_file(capsys, tmp_path):
-    code, err, written = run(capsys, tmp_path, tmp_path / "nope.toml")
+    code, err, written = run_kinematics(capsys, tmp_path, tmp_path / "nope.toml")
     assert code == 2 and "nope.toml: file not found" in err and written == []
 
 
-def test_unreachable_travel(capsys, tmp_path):
-    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--travel", "0:400:50")
-    assert code == 2 and written == []
-    assert len(err.strip().splitlines()) == 1
-    assert re.search(r"--travel: wheel travel \+\d+\.\d+ mm, out of reach", err)
-    assert "minicar_front.toml" in err
+# -- hostile values -------------------------------------------------------------------------
+EDITS = [
+    ("nested too deeply", lambda s: s.replace('side = "left"', 'side = "left"\nnotes = '
+                                              + "[" * 5000 + "]" * 5000),
+     r"malformed TOML: arrays or tables nested too deeply"),
+    ("integer beyond any float", lambda s: s.replace("343.0", "1" + "0" * 400),
+     r"wheel\.loaded_radius_mm: a 401-digit integer is not a plausible value"),
+    ("integer beyond Python's conversion", lambda s: s.replace("343.0", "1" * 5000),
+     r"malformed TOML: Exceeds the limit \(4300 digits\)"),
+    ("huge integer coordinate", lambda s: s.replace("[2843.9, -231.5, -197.1]",
+                                                    "[2843, -231, " + "9" * 40 + "]"),
+     r"hardpoints\.lca_front: coordinate 1e\+40 is not plausible: a hardpoint lies within "
+     r"100 m of the origin"),
+    ("huge integer coordinate in list", lambda s: s.replace("[2843.9, -231.5, -197.1]",
+                                                            "[2843, -231, " + "9" * 320 + "]"),
+     r"hardpoints\.lca_front\[2\]: a 320-digit integer is not a plausible value"),
+    ("coordinate 1e300", lambda s: s.replace("[2843.9, -231.5, -197.1]", "[2843.9, -231.5, 1e300]"),
+     r"hardpoints\.lca_front: coordinate 1e\+300 is not plausible"),
+    ("radius 1e400 (inf)", lambda s: s.replace("343.0", "1e400"),
+     r"wheel\.loaded_radius_mm: must be a finite number"),
+    ("radius 1e308", lambda s: s.replace("343.0", "1e308"),
+     r"wheel\.loaded_radius_mm: 1e\+308 is not plausible for a loaded tyre radius"),
+    ("spring rate 1e308", lambda s: s + "\n[spring]\nrate_N_per_mm = 1e308\n",
+     r"spring\.rate_N_per_mm: 1e\+308 is not plausible for a coil-spring rate"),
+    ("tyre rate as text", lambda s: s.replace("200.0", '"200"'),
+     r"wheel\.tyre_rate_N_per_mm: '200' is text, not a number"),
+    ("radius 1000 mm", lambda s: s.replace("343.0", "1000.0"),
+     r"wheel\.loaded_radius_mm: 1000 is not plausible for a loaded tyre radius \(mm\): "
+     r"expected 100 to 800"),
+    ("radius as text", lambda s: s.replace("343.0", '"343.0"'),
+     r"wheel\.loaded_radius_mm: '343\.0' is text, not a number"),
+    ("radius as boolean", lambda s: s.replace("343.0", "true"),
+     r"wheel\.loaded_radius_mm: true is not a number"),
+    ("radius as list", lambda s: s.replace("343.0", "[343.0]"),
+     r"wheel\.loaded_radius_mm: expected a number, got a list"),
+    ("wheelbase 1e308", lambda s: s.replace("wheelbase_mm = 2350.0", "wheelbase_mm = 1e308"),
+     r"vehicle\.wheelbase_mm: 1e\+308 is not plausible for a wheelbase"),
+    ("spring rate inf", lambda s: s + "\n[spring]\nrate_N_per_mm = inf\n",
+     r"spring\.rate_N_per_mm: must be a finite number"),
+    ("spring rate nan", lambda s: s + "\n[spring]\nrate_N_per_mm = nan\n",
+     r"spring\.rate_N_per_mm: must be a finite number"),
+    ("spring rate in N/m", lambda s: s + "\n[spring]\nrate_N_per_mm = 32900.0\n",
+     r"spring\.rate_N_per_mm: 32900 is not plausible for a coil-spring rate .*in N/m\?"),
+    ("c-factor 1e308", lambda s: s.replace("= 53.0", "= 1e308"),
+     r"vehicle\.c_factor_mm_per_rev: 1e\+308 is not plausible"),
+    ("cg height in metres", lambda s: s.replace("= 350.0", "= 0.35"),
+     r"vehicle\.cg_height_mm: 0\.35 is not plausible .*in metres\?"),
+]
 
 
-def test_unreachable_rack(capsys, tmp_path):
-    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--rack", "0:200:20")
-    assert code == 2 and written == []
-    assert re.search(r"--rack: rack travel \+\d+\.\d+ mm, out of reach", err)
+@pytest.mark.parametrize("name,edit,pattern", EDITS, ids=[e[0] for e in EDITS])
+def test_hostile_values(capsys, tmp_path, name, edit, pattern):
+    f = tmp_path / "case.toml"
+    f.write_text(edit(GOOD))
+    refused(capsys, tmp_path, kinematics_argv(f, tmp_path),
+            pattern, named=f)
 
 
-@pytest.mark.parametrize("spec,pattern", [("10:0:5", "B must not be below A"),
-                                          ("0:10:0", "STEP must be positive"),
-                                          ("a:b:c", "expected A:B:STEP"),
-                                          ("0:10", "expected A:B:STEP"),
-                                          ("0:inf:1", "finite")])
-def test_bad_range(capsys, tmp_path, spec, pattern):
-    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--travel", spec)
-    assert code == 2 and written == [] and "--travel: " in err and pattern in err
+# -- the suspension types beyond the double wishbone and the MacPherson ---------------
+def _edit(name, old, new):
+    text = (HP / name).read_text()
+    assert old in text, old
+    return text.replace(old, new)
 
 
-def test_roll_beyond_45_deg(capsys, tmp_path):
-    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--roll", "0:50:10")
-    assert code == 2 and written == [] and "--roll: roll angles must be within" in err
+BAD = [
+    ("coincident links",
+     lambda: _edit("generic_multilink_rear.toml",
+                   "upper_rear_inner = [-170.0, 460.0, 420.0]\n"
+                   "upper_rear_outer = [-60.0, 700.0, 440.0]",
+                   "upper_rear_inner = [120.0, 450.0, 440.0]\n"
+                   "upper_rear_outer = [40.0, 700.0, 450.0]"),
+     r"hardpoints\.upper_rear_inner: the upper_rear link coincides with the upper_front link"),
+    ("coincident links reversed",
+     lambda: _edit("generic_multilink_rear.toml",
+                   "lower_rear_inner = [-110.0, 380.0, 200.0]\n"
+                   "lower_rear_outer = [-40.0, 750.0, 180.0]",
+                   "lower_rear_inner = [70.0, 740.0, 190.0]\n"
+                   "lower_rear_outer = [260.0, 400.0, 210.0]"),
+     r"hardpoints\.lower_rear_inner: .*coincides with the lower_front link"),
+    ("zero-length revolute axis",
+     lambda: _edit("generic_semi_trailing_rear.toml",
+                   "arm_pivot_outer = [410.3, 507.3, 285.0]",
+                   "arm_pivot_outer = [330.0, 260.0, 290.0]"),
+     r"hardpoints\.arm_pivot_inner: coincides with arm_pivot_outer .*must define a link or "
+     r"an axis"),
+    ("twist centre outside the beam",
+     lambda: _edit("generic_twist_beam_rear.toml", "twist_center = [180.0, 0.0, 290.0]",
+                   "twist_center = [180.0, 650.0, 290.0]"),
+     r"hardpoints\.twist_center: y = 650 mm lies outside the beam's span"),
+    ("twist centre outside the beam, other side",
+     lambda: _edit("generic_twist_beam_rear.toml", "twist_center = [180.0, 0.0, 290.0]",
+                   "twist_center = [180.0, -600.0, 290.0]"),
+     r"hardpoints\.twist_center: y = -600 mm lies outside the beam's span"),
+    ("upper links below the lower ones",
+     lambda: _edit("generic_multilink_rear.toml", "upper_front_outer = [40.0, 700.0, 450.0]\n"
+                   "upper_rear_inner = [-170.0, 460.0, 420.0]\n"
+                   "upper_rear_outer = [-60.0, 700.0, 440.0]",
+                   "upper_front_outer = [40.0, 700.0, 150.0]\n"
+                   "upper_rear_inner = [-170.0, 460.0, 420.0]\n"
+                   "upper_rear_outer = [-60.0, 700.0, 140.0]"),
+     r"hardpoints\.upper_front_outer: the upper links' knuckle ends must be above"),
+    ("multilink type name",
+     lambda: _edit("generic_multilink_rear.toml", 'type = "five_link"', 'type = "multilink"'),
+     r"suspension\.type: Input should be 'double_wishbone' or 'macpherson', or 'five_link'.*"
+     r"\(did you mean 'five_link'\?\)"),
+    ("carrier of another type",
+     lambda: _edit("generic_multilink_rear.toml", 'spring_lower_body = "lower_rear"',
+                   'spring_lower_body = "uca"'),
+     r"suspension\.spring_lower_body: a five_link corner carries spring_lower on 'knuckle' or"),
+    ("twist line through the wheel centre in plan",
+     lambda: _edit("generic_twist_beam_rear.toml", "twist_center = [180.0, 0.0, 290.0]",
+                   "twist_center = [2466.206896551724, 0.0, 290.0]"),
+     r"hardpoints: the twist_beam linkage does not fix the wheel"),
+]
 
 
-def test_too_many_positions(capsys, tmp_path):
-    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--travel",
-                             "0:999:0.5", "--rack", "0:999:0.5")
-    assert code == 2 and written == [] and "more than 1000000" in err
-
-
-def test_output_folder_must_exist(capsys, tmp_path):
-    code = main(["kinematics", str(HP / "minicar_front.toml"), "--csv",
-                 str(tmp_path / "no" / "such" / "dir.csv"), "--quiet"])
-    err = capsys.readouterr().err
-    assert code == 2 and "--csv: output folder" in err
-
-
-def test_good_file_writes_everything(capsys, tmp_path):
-    code, err, written = run(capsys, tmp_path, HP / "minicar_front.toml", "--travel=-50:60:10")
-    assert code == 0 and err == ""
-    assert sorted(written) == ["out.csv", "out.json", "out.png"]
+@pytest.mark.parametrize("name,make,pattern", BAD, ids=[b[0] for b in BAD])
+@pytest.mark.parametrize("command", ["kinematics", "check"])
+def test_bad_new_type_input(capsys, tmp_path, name, make, pattern, command):
+    hp_file = tmp_path / "corner.toml"
+    hp_file.write_text(make())
+    if command == "kinematics":
+        argv = kinematics_argv(hp_file, tmp_path, outputs=("csv", "json"))
+    else:
+        study = tmp_path / "study.toml"
+        study.write_text(f'[study]\nname = "bad"\nmode = "analyse"\n[axle.rear]\n'
+                         f'hardpoints = "{hp_file}"\n[[targets]]\n'
+                         f'quantity = "rear.camber_deg"\nmax = 5.0\n')
+        argv = ["check", study, "--quiet"]
+    refused(capsys, tmp_path, argv, pattern, named=hp_file)

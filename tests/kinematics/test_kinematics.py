@@ -7,6 +7,7 @@ import pytest
 
 from conftest import HP, knuckle_np
 from geometries import parallel_equal_arms, planar_macpherson, planar_sla
+from references import closure_errors
 from suspopt.errors import InputError, KinematicsError
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.axle import Axle
@@ -22,27 +23,6 @@ def solver(name):
 
 # -- conservation: every link keeps its length, the strut axis keeps the top mount ---------
 
-def _closure_errors(hp, q, rack):
-    """Link-length and strut-axis errors (mm), computed here in numpy from the pose."""
-    P = hp.points
-    K = lambda X: knuckle_np(hp, q, X)  # noqa: E731
-    ti = P["tierod_inner"] + np.array([0, rack, 0])
-    err = [np.linalg.norm(K(P["lca_outer"]) - P[a]) - np.linalg.norm(P["lca_outer"] - P[a])
-           for a in ("lca_front", "lca_rear")]
-    err.append(np.linalg.norm(K(P["tierod_outer"]) - ti)
-               - np.linalg.norm(P["tierod_outer"] - P["tierod_inner"]))
-    if hp.type == "double_wishbone":
-        err += [np.linalg.norm(K(P["uca_outer"]) - P[a]) - np.linalg.norm(P["uca_outer"] - P[a])
-                for a in ("uca_front", "uca_rear")]
-    else:
-        # distance of the top mount from the strut axis carried by the knuckle
-        lower = K(P["strut_lower"])
-        axis = K(P["strut_top"]) - lower
-        d = P["strut_top"] - lower
-        err.append(np.linalg.norm(np.cross(d, axis)) / np.linalg.norm(axis))
-    return np.abs(err)
-
-
 @pytest.mark.parametrize("name", FILES)
 def test_links_and_strut_axis_held_at_every_position(name):
     s = solver(name)
@@ -51,7 +31,7 @@ def test_links_and_strut_axis_held_at_every_position(name):
     for roll in (0.0, 2.5):
         T, R = np.meshgrid(travel, rack)
         sol = s.solve(T.ravel(), R.ravel(), roll)
-        worst = max(_closure_errors(s.hp, sol.q[:, k], sol.rack_mm[k]).max()
+        worst = max(closure_errors(s.hp, sol.q[:, k], sol.rack_mm[k]).max()
                     for k in range(sol.q.shape[1]))
         assert worst < 1e-9
         # and the wheel centre really moved by the body-relative travel asked for

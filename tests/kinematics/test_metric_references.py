@@ -15,6 +15,7 @@ import pytest
 
 from conftest import HP, cayley_np, knuckle_np
 from geometries import planar_macpherson, planar_sla, side_view_planar
+from references import closure_errors
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.metrics import METRICS
 from suspopt.kinematics.continuation import TOL_MM
@@ -447,13 +448,12 @@ def test_reported_residual_is_the_worst_closure_error(minicar):
     # coarse stations force the careful continuation; the residual it reports is what
     # the closure equations (here recomputed in numpy) really leave
     from suspopt.kinematics.axle import Axle
-    from test_kinematics import _closure_errors
 
     z = np.array([-90.0, 120.0])
     res = Axle(minicar).sweep(z, np.array([-35.0, 35.0]))
     assert 0.0 <= res.max_residual_mm <= TOL_MM
     sol = CornerSolver(minicar).solve(z, 35.0)
-    worst = max(_closure_errors(minicar, sol.q[:, k], 35.0).max() for k in range(2))
+    worst = max(closure_errors(minicar, sol.q[:, k], 35.0).max() for k in range(2))
     assert worst <= TOL_MM * 1.01 and sol.max_residual_mm <= TOL_MM
 
 

@@ -9,6 +9,7 @@ import pytest
 from scipy.optimize import brentq
 
 from conftest import HP, knuckle_np
+from references import camber_toe, rodrigues_np
 from suspopt.geometry import HardpointSet, SuspensionInfo, VehicleInfo, WheelInfo, load_hardpoints
 from suspopt.geometry.layouts import FIVE_LINKS, LAYOUTS
 from suspopt.kinematics.axle import Axle
@@ -21,20 +22,9 @@ NEW_FILES = {"five_link": "generic_multilink_rear.toml",
              "twist_beam": "generic_twist_beam_rear.toml"}
 
 
-def rodrigues_np(axis, angle):
-    k = np.asarray(axis, float) / np.linalg.norm(axis)
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
-
-
 def roll_x(phi):
     c, s = math.cos(phi), math.sin(phi)
     return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def camber_toe(a, side=1.0):
-    """Camber and toe (deg) of the inboard unit spin axis a (DESIGN.md conventions)."""
-    return math.degrees(math.asin(a[2])), math.degrees(math.atan2(-a[0], -side * a[1]))
 
 
 def corner(kind, points, radius=300.0, **meta):

@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from conftest import ROOT, refused, sub
+from conftest import ROOT, study_refused, sub
 from suspopt.cli.main import main
 from suspopt.dynamics.motor import CATALOGUE
 from suspopt.dynamics.screw import is_standard_trapezoidal, nearest_trapezoidal
@@ -14,13 +14,8 @@ STUDY = ROOT / "studies" / "height_adjuster.toml"
 TEXT = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
 
 
-@pytest.fixture(scope="module")
-def run(example_run):
-    return example_run(STUDY.name)[:2]
-
-
-def test_example_meets_the_seed_constraints_verified(run):
-    code, doc = run
+def test_example_meets_the_seed_constraints_verified(example_run):
+    code, doc = example_run(STUDY.name)[:2]
     assert code == 0 and doc["status"] == "optimal"
     t = {r["name"]: r for r in doc["targets"]}
     assert all(r["pass"] and r["agrees"] is not False for r in t.values())
@@ -61,10 +56,10 @@ def test_example_meets_the_seed_constraints_verified(run):
     assert any("ISO 2902" in w for w in doc["warnings"]) == (not is_standard_trapezoidal(d, p))
 
 
-def test_example_tabulates_every_alternative(run):
+def test_example_tabulates_every_alternative(example_run):
     """One solve per catalogue motor and number of starts; the chosen one meets every
     target and has the least objective among those that do."""
-    _, doc = run
+    doc = example_run(STUDY.name)[1]
     c = doc["choices"]
     assert c["keys"] == ["adjuster.motor", "adjuster.screw.starts"]
     assert len(c["options"]) == len(CATALOGUE) * 2
@@ -81,10 +76,10 @@ def test_example_tabulates_every_alternative(run):
         doc["quantities"]["adjuster.reduction_ratio"])
 
 
-def test_the_nearest_iso_size_of_the_optimum_verifies_in_analysis(run, tmp_path):
+def test_the_nearest_iso_size_of_the_optimum_verifies_in_analysis(example_run, tmp_path):
     """The warned follow-up: the optimum rounded to its nearest ISO 2902 size (chosen
     motor and starts, the optimised reduction) analysed as given meets every limit."""
-    _, doc = run
+    doc = example_run(STUDY.name)[1]
     best = doc["choices"]["options"][doc["choices"]["chosen"]]
     v = best["variables"]
     d, p = nearest_trapezoidal(v["adjuster.screw.diameter_mm"], v["adjuster.screw.pitch_mm"])
@@ -356,7 +351,7 @@ CASES = [
 
 @pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
 def test_bad_adjuster_input(capsys, tmp_path, name, edit, pattern):
-    refused(capsys, tmp_path, edit(GOOD), pattern)
+    study_refused(capsys, tmp_path, edit(GOOD), pattern)
 
 
 def test_adjuster_quantities_are_listed_only_with_an_adjuster(capsys):

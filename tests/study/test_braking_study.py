@@ -2,27 +2,16 @@
 variable, verified by the stop simulation), a sizing input as a variable, and bad
 braking inputs (one line, exit 2, nothing written)."""
 
-import json
 import re
 
 import pytest
 
-from conftest import ROOT, refused, sub
+from conftest import ROOT, run_study, study_refused, sub
 from suspopt.cli.main import main
 
 EXAMPLE = (ROOT / "studies" / "minicar_brakes.toml").read_text().replace(
     '"../hardpoints/', f'"{ROOT}/hardpoints/')
 FF, H, L = 0.5, 0.35, 2.35
-
-
-def run(tmp_path, text, name="study.toml"):
-    f = tmp_path / name
-    f.write_text(text)
-    out = tmp_path / "out"
-    code = main(["run", str(f), "--out", str(out), "--quiet"])
-    doc = json.loads((out / "results.json").read_text()) if (out / "results.json").exists() \
-        else None
-    return code, doc
 
 
 def test_example_study_meets_its_targets_and_verifies(example_run):
@@ -73,7 +62,7 @@ def test_a_sizing_input_as_a_decision_variable(tmp_path):
     text = text.replace('[[variables]]                      # the rear piston sized so '
                         'that no valve is needed\npath = "brakes.rear_piston_area_mm2"\n'
                         'lower = 400.0\nupper = 2000.0\n', "")
-    code, doc = run(tmp_path, text)
+    code, doc, _ = run_study(tmp_path, text)
     assert code == 0, doc and doc["targets"]
     assert len(doc["variables"]) == 1
     share = 0.60                                    # the study's own, not moved here
@@ -109,7 +98,7 @@ CASES = [
 @pytest.mark.parametrize("name,edit,pattern", CASES, ids=[c[0] for c in CASES])
 @pytest.mark.parametrize("command", ["check", "run"])
 def test_bad_braking_input(capsys, tmp_path, name, edit, pattern, command):
-    refused(capsys, tmp_path, edit(EXAMPLE), pattern, command)
+    study_refused(capsys, tmp_path, edit(EXAMPLE), pattern, command)
 
 
 def test_braking_target_without_load_state_mass(capsys, tmp_path):

@@ -10,12 +10,12 @@ import re
 import numpy as np
 import pytest
 
-from conftest import ROOT, refused, sub
+from conftest import ROOT, study_refused, sub
+from references import points_np, reference_balance
 from suspopt.cli.main import main
 from suspopt.dynamics.corner_loads import corner_forces
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.solver import CornerSolver
-from test_strut import _points_np, _reference_balance
 
 STUDY = ROOT / "studies" / "sedan_macpherson_sideload.toml"
 TEXT = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
@@ -29,7 +29,8 @@ PARTS = {"static": (0.0, 0.0, 1.0), "braking": (-0.8, 0.0, 1.0),
 
 
 @pytest.fixture(scope="module")
-def run(example_run):
+def strut_optimum(example_run):
+    """The example's exit code, results.json and optimised front corner."""
     code, doc, out = example_run(STUDY.name)
     return code, doc, load_hardpoints(out / doc["hardpoint_files"]["front"])
 
@@ -40,20 +41,20 @@ def side_loads(hp, z, cases=PARTS):
     hp = hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": 550.0}))
     s = CornerSolver(hp)
     sol = s.solve(z)
-    half_track = abs(_points_np(hp, s, np.zeros(6))["contact_point"][1])
+    half_track = abs(points_np(hp, s, np.zeros(6))["contact_point"][1])
     out = np.zeros((len(cases), len(z)))
     for i, (ax, ay, n) in enumerate(cases.values()):
         Fc, Fw, _ = (np.array(v).ravel() for v in corner_forces(
             ax, ay, n, 1849.22, 0.55, 550.0, 2720.43, 2 * half_track, 0.70, 1.0, 49.5,
             1.0, True))
         for k in range(len(z)):
-            ref = _reference_balance(_points_np(hp, s, sol.q[:, k]), Fc, Fw, 1.0)
+            ref = reference_balance(points_np(hp, s, sol.q[:, k]), Fc, Fw, 1.0)
             out[i, k] = np.linalg.norm(ref["rod_top"])
     return out
 
 
-def test_side_load_study_meets_its_targets_and_the_balance_confirms(run):
-    code, doc, hp = run
+def test_side_load_study_meets_its_targets_and_the_balance_confirms(strut_optimum):
+    code, doc, hp = strut_optimum
     assert code == 0
     assert doc["status"] == "optimal"
     assert all(t["pass"] and t["agrees"] is not False for t in doc["targets"]), doc["targets"]
@@ -86,8 +87,8 @@ def test_side_load_study_meets_its_targets_and_the_balance_confirms(run):
     assert 300.0 < base[0, 30] - opt[0, 30]                 # static, design position
 
 
-def test_written_spring_seats_are_the_optimised_inclination_and_offset(run):
-    code, doc, hp = run
+def test_written_spring_seats_are_the_optimised_inclination_and_offset(strut_optimum):
+    code, doc, hp = strut_optimum
     var = {v["name"]: v["optimised"] for v in doc["variables"]}
     beta, e = var["axle.front.strut.spring_inclination_deg"], var["axle.front.strut.spring_offset_mm"]
     P = hp.points
@@ -155,7 +156,7 @@ BAD = [
 
 @pytest.mark.parametrize("name,edit,pattern", BAD, ids=[b[0] for b in BAD])
 def test_bad_strut_input(capsys, tmp_path, name, edit, pattern):
-    refused(capsys, tmp_path, edit(TEXT), pattern)
+    study_refused(capsys, tmp_path, edit(TEXT), pattern)
 
 
 def test_strut_table_on_a_double_wishbone_axle_is_refused(capsys, tmp_path):
@@ -268,14 +269,14 @@ max = 1e5
         h = hp.replace(vehicle=hp.vehicle.model_copy(update={"cg_height_mm": cg}))
         s = CornerSolver(h)
         sol = s.solve(np.array(zs))
-        half_track = abs(_points_np(h, s, np.zeros(6))["contact_point"][1])
+        half_track = abs(points_np(h, s, np.zeros(6))["contact_point"][1])
         out = []
         for ax, ay in cases:
             Fc, Fw, Fz = (np.array(v).ravel() for v in corner_forces(
                 ax, ay, 1.0, mass, ff, cg, 2720.43, 2 * half_track, 0.70, 1.0, 49.5, 1.0,
                 True))
             fz[state, ay] = float(Fz[0])
-            out += [np.linalg.norm(_reference_balance(_points_np(h, s, sol.q[:, k]), Fc, Fw,
+            out += [np.linalg.norm(reference_balance(points_np(h, s, sol.q[:, k]), Fc, Fw,
                                                       1.0)["rod_top"]) for k in range(len(zs))]
         return max(out)
 

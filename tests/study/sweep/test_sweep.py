@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from conftest import HP, ROOT
 from suspopt.cli.main import main
 from suspopt.study.loader import load_study
 from suspopt.study.schema import Sweep
@@ -25,8 +26,6 @@ from suspopt.study.sweep.points import make_plan, point_study
 from suspopt.study.sweep.run import run_sweep
 from suspopt.study.sweep.store import Store, load, load_curves
 
-ROOT = Path(__file__).resolve().parents[1]
-HP = ROOT / "hardpoints"
 
 VEHICLE = f"""
 [vehicle]

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import HP, ROOT
 from suspopt.cli.main import main
 from suspopt.errors import InputError
 from suspopt.geometry import load_hardpoints
@@ -28,8 +29,6 @@ from suspopt.study.sweep.points import make_plan
 from suspopt.study.sweep.run import SweepStopped, run_sweep
 from suspopt.study.sweep.store import Store
 
-ROOT = Path(__file__).resolve().parents[1]
-HP = ROOT / "hardpoints"
 STUDIES = sorted((ROOT / "studies").glob("*.toml"))
 
 
