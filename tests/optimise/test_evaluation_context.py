@@ -8,19 +8,19 @@ one for a design with the corners at its values; the axles are named by
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
 import pytest
 
+from conftest import ROOT
 from suspopt.axles import AXLES, AxleName
 from suspopt.optimise.context import Context, VerifyContext
 from suspopt.optimise.numeric import NumericContext, numeric_context
 from suspopt.optimise.stations import NlpContext
 from suspopt.study.loader import load_study
 
-STUDY = Path(__file__).resolve().parents[1] / "studies" / "minicar_rates.toml"
+STUDY = ROOT / "studies" / "minicar_rates.toml"
 
 
 def test_axle_names_read_and_write_as_the_strings():
