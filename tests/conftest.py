@@ -13,6 +13,18 @@ DATA = Path(__file__).resolve().parent / "data"
 os.environ.setdefault("SUSPOPT_CACHE", str(ROOT / ".pytest_cache" / "suspopt-compiled"))
 
 
+def pytest_collection_modifyitems(config, items):
+    """Under pytest-xdist (``--dist loadgroup``): each module's tests on one worker (its
+    module fixtures built once), and every module that reads ``example_run`` on the same
+    worker (the session fixture runs each example study once per worker)."""
+    if not config.pluginmanager.hasplugin("xdist"):
+        return
+    shared = {item.path for item in items if "example_run" in item.fixturenames}
+    for item in items:
+        group = "example_run" if item.path in shared else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))
+
+
 def cayley_np(g):
     """Independent numpy Cayley rotation (reference for conservation checks)."""
     g = np.asarray(g, float)
