@@ -13,12 +13,11 @@ import numpy as np
 import pytest
 from pydantic import Field
 
+from conftest import DATA, ROOT
 from suspopt.errors import InputError
 from suspopt.optimise.paths import paths
 from suspopt.validation import InputMeta
 
-ROOT = Path(__file__).resolve().parents[1]
-DATA = Path(__file__).parent / "data"
 
 
 def test_a_new_input_kind_is_one_field(tmp_path, monkeypatch):
@@ -210,8 +209,8 @@ def test_vehicle_data_lives_in_the_study_and_old_corner_files_are_read(tmp_path)
 
 
 def test_a_cg_height_with_load_states_is_refused(tmp_path, capsys):
-    from conftest import refused
+    from conftest import study_refused
     text = (ROOT / "studies" / "minicar_rates.toml").read_text().replace(
         "[vehicle]\n", "[vehicle]\ncg_height_mm = 350.0\n", 1)
-    refused(capsys, tmp_path, text, r"vehicle\.cg_height_mm: with \[load_states\], each load "
+    study_refused(capsys, tmp_path, text, r"vehicle\.cg_height_mm: with \[load_states\], each load "
             "state gives its own", command="check")

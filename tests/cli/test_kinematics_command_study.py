@@ -5,7 +5,7 @@ import csv
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, refused
 from suspopt.cli.main import main
 
 STUDY = ROOT / "studies" / "minicar_front_kinematics.toml"
@@ -35,10 +35,5 @@ def test_the_study_gives_the_steering_and_anti_features_their_vehicle_data(tmp_p
      "minicar_front_kinematics.toml: axle: the study has no rear axle \\(it has front\\)$"),
 ])
 def test_kinematics_study_refusals_are_one_line(argv, pattern, tmp_path, capsys):
-    import re
-
-    out = tmp_path / "k.csv"
-    assert main(["kinematics", *argv, "--csv", str(out), "--quiet"]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and re.search(pattern, err[0]), err
-    assert not out.exists()
+    refused(capsys, tmp_path, ["kinematics", *argv, "--csv", str(tmp_path / "k.csv"),
+                               "--quiet"], pattern, named=("hardpoints", "axle"))
