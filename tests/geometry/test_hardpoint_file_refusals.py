@@ -7,9 +7,10 @@ import re
 
 import pytest
 
-from conftest import DATA, HP, kinematics_argv, refused, run_kinematics
+from conftest import DATA, HP, kinematics_argv, old_corner_text, refused, run_kinematics
 
 GOOD = (HP / "minicar_front.toml").read_text()
+OLD = old_corner_text("minicar_front.toml")    # an older file, with its [vehicle] table
 
 
 def variant(tmp_path, text, name="case.toml"):
@@ -136,7 +137,7 @@ EDITS = [
 @pytest.mark.parametrize("name,edit,pattern", EDITS, ids=[e[0] for e in EDITS])
 def test_hostile_values(capsys, tmp_path, name, edit, pattern):
     f = tmp_path / "case.toml"
-    f.write_text(edit(GOOD))
+    f.write_text(edit(OLD))
     refused(capsys, tmp_path, kinematics_argv(f, tmp_path),
             pattern, named=f)
 
