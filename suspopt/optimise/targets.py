@@ -13,6 +13,7 @@ a study file names it by a key of the study schema's ``[[targets]]``.
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import KW_ONLY, dataclass, fields
 from typing import TYPE_CHECKING, ClassVar
 
@@ -40,7 +41,7 @@ def _num(v) -> str:
 
 
 @dataclass(frozen=True)
-class Target:
+class Target(ABC):
     """A goal on ``ref`` at the NLP's ``stations`` (mm of wheel travel), verified at
     ``verify_stations``. ``tolerance``: the band (equal) or RMS allowance (curve), and
     reported as the study gives it for any kind; ``key``: where the target is in the
@@ -106,13 +107,14 @@ class Target:
         return -np.inf, np.inf
 
     def epigraph_start(self, values) -> float:
-        """The start of its epigraph variable from its values at the NLP's start."""
-        raise NotImplementedError
+        """The start of its epigraph variable from its values at the NLP's start (only
+        a kind whose :meth:`nlp` makes an epigraph is asked)."""
+        raise TypeError(f"a {self.kind} target makes no epigraph")
 
     def pull(self, v):
         """Its objective's pull towards its goal (a soft target's term, at its own
         goal), for :func:`~suspopt.optimise.nlp.limited_by`."""
-        raise NotImplementedError(f"a {self.kind} target has no goal to pull to")
+        raise TypeError(f"a {self.kind} target has no goal to pull to")
 
     # -- the convex rate layer -------------------------------------------------------------
     convex: ClassVar[bool] = True     # the rate layer can hold it on an affine quantity
@@ -134,7 +136,9 @@ class Target:
         return float(v[0]) if v.size == 1 else self._reduce(v, z)
 
     def _reduce(self, v: np.ndarray, z) -> float:
-        raise NotImplementedError
+        """The one number from values at several stations (a kind held over travel says
+        how: its worst station, its RMS error, ...)."""
+        raise TypeError(f"a {self.kind} target has no reduction over stations")
 
     def agrees(self, v: float, predicted, spread: float) -> bool:
         """Whether the verified ``v`` confirms the NLP's ``predicted``: within
@@ -142,12 +146,12 @@ class Target:
         return predicted is not None and abs(v - predicted) <= max(
             AGREEMENT * self.ref.quantity.scale, spread * abs(predicted))
 
+    @abstractmethod
     def passes(self, v: float, values: np.ndarray, predicted, stat: float,
                fuller: float) -> bool:
         """The pass test on the verified value ``v`` and the ``values`` at the
         verification stations; ``stat`` a statistical verification's relative spread,
         ``fuller`` a fuller verification model's allowance."""
-        raise NotImplementedError
 
     # -- results.json and what a person reads --------------------------------------------------
     def goal_record(self):
