@@ -74,9 +74,17 @@ def corner(name: str):
 
 
 def old_corner_text(name: str) -> str:
-    """A shipped corner file as an old one: its vehicle data in a [vehicle] table."""
-    table = "\n".join(f"{k} = {v}" for k, v in VEHICLE[name].items())
-    return (HP / name).read_text() + f"\n[vehicle]\n{table}\n"
+    """A shipped corner file as it is: its vehicle data in its [vehicle] table (which a
+    study's values override)."""
+    text = (HP / name).read_text()
+    assert "[vehicle]" in text, name
+    return text
+
+
+def bare_corner_text(name: str) -> str:
+    """A shipped corner file without its [vehicle] table: the corner alone."""
+    return re.sub(r"\n\[vehicle\]\n(?:[^\[\n][^\n]*\n|\n)*", "\n",
+                  (HP / name).read_text())
 
 
 @pytest.fixture(scope="session")

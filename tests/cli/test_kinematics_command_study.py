@@ -1,11 +1,11 @@
-"""``suspopt kinematics --study``: a study's corner with the study's vehicle data, which
-a shipped corner file no longer carries (vehicle data lives in the study)."""
+"""``suspopt kinematics --study``: a study's corner with the study's vehicle data (the
+study's values win over a corner file's own [vehicle] table)."""
 
 import csv
 
 import pytest
 
-from conftest import ROOT, refused
+from conftest import ROOT, bare_corner_text, refused
 from suspopt.cli.main import main
 
 STUDY = ROOT / "studies" / "minicar_front_kinematics.toml"
@@ -20,11 +20,13 @@ def test_the_study_gives_the_steering_and_anti_features_their_vehicle_data(tmp_p
     # ideal inner angle for the actual outer one); its c-factor is the study's
     assert float(row["ackermann_ideal_inner_pct"]) == pytest.approx(90.0, abs=0.5)
     assert row["anti_dive_pct"] not in ("", "nan")
+    bare = tmp_path / "bare.toml"
+    bare.write_text(bare_corner_text("minicar_front.toml"))
     alone = tmp_path / "alone.csv"
-    assert main(["kinematics", str(ROOT / "hardpoints" / "minicar_front.toml"), "--rack", "48",
-                 "--travel", "0", "--csv", str(alone), "--quiet"]) == 0
+    assert main(["kinematics", str(bare), "--rack", "48", "--travel", "0", "--csv",
+                 str(alone), "--quiet"]) == 0
     (row,) = list(csv.DictReader(alone.open()))
-    assert row["anti_dive_pct"] in ("", "nan")          # the corner file alone: undefined
+    assert row["anti_dive_pct"] in ("", "nan")     # a corner without vehicle data: undefined
 
 
 @pytest.mark.parametrize("argv,pattern", [

@@ -168,17 +168,17 @@ def test_corner_model_parameters_come_from_their_declarations():
 
 # -- vehicle data lives in the study -------------------------------------------------------
 def test_vehicle_data_lives_in_the_study_and_old_corner_files_are_read(tmp_path):
-    """The shipped corner files carry no [vehicle] table; a study gives the data (a study
-    without load states its CG height too); an old corner file's [vehicle] table still
-    gives what the study leaves out, and a study's [vehicle] wins over it."""
-    from conftest import VEHICLE, corner, old_corner_text
+    """A study gives the vehicle data (a study without load states its CG height too)
+    to a corner file without any; a corner file's [vehicle] table still gives what the
+    study leaves out, and a study's [vehicle] wins over it."""
+    from conftest import VEHICLE, bare_corner_text, corner, old_corner_text
     from suspopt.kinematics.solver import CornerSolver
     from suspopt.study.loader import load_study
 
-    for f in (ROOT / "hardpoints").glob("*.toml"):
-        assert "[vehicle]" not in f.read_text(), f
     (tmp_path / "old.toml").write_text(old_corner_text("minicar_front.toml"))
-    shipped = ROOT / "hardpoints" / "minicar_front.toml"
+    shipped = tmp_path / "bare.toml"
+    shipped.write_text(bare_corner_text("minicar_front.toml"))
+    assert "[vehicle]" not in shipped.read_text()
 
     def load(vehicle: str, hp: Path):
         study = tmp_path / "s.toml"
