@@ -15,6 +15,7 @@ from pydantic import Field, field_validator
 from ..errors import InputError
 from ..validation import InputMeta, Strict
 from . import names as N
+from .bushings import Bushing, axis_in, check_bushings
 from .layouts import COINCIDENT_MM, LAYOUTS, PointLayout, unknown_type_message
 
 MAX_COORDINATE_MM = 100_000.0    # 100 m: beyond, a digit or the unit is wrong
@@ -106,7 +107,8 @@ class HardpointSet:
 
     def __init__(self, suspension: SuspensionInfo, wheel: WheelInfo,
                  points: dict[str, np.ndarray], *, spring: SpringInfo | None = None,
-                 vehicle: VehicleInfo | None = None):
+                 vehicle: VehicleInfo | None = None,
+                 bushings: dict[str, Bushing] | None = None):
         self.suspension = suspension
         self.wheel = wheel
         self.spring = spring or SpringInfo()
@@ -119,6 +121,9 @@ class HardpointSet:
         for v in self.points.values():
             v.flags.writeable = False
         _validate_points(self)
+        #: joint -> its bushing (ISO 8855 axis); a joint not named is rigid
+        self.bushings: dict[str, Bushing] = dict(bushings or {})
+        check_bushings(self.bushings, self.layout.body, self.type)
 
     # -- convenience -------------------------------------------------------------------
     @property
@@ -155,7 +160,8 @@ class HardpointSet:
         new_points.update(points or {})
         new = HardpointSet(meta.get("suspension", self.suspension), meta.get("wheel", self.wheel),
                            new_points, spring=meta.get("spring", self.spring),
-                           vehicle=meta.get("vehicle", self.vehicle))
+                           vehicle=meta.get("vehicle", self.vehicle),
+                           bushings=meta.get("bushings", self.bushings))
         new.file = self.file
         return new
 
@@ -165,7 +171,8 @@ class HardpointSet:
         side = "right" if self.suspension.side == "left" else "left"
         return HardpointSet(self.suspension.model_copy(update={"side": side}), self.wheel,
                             {k: v * flip for k, v in self.points.items()},
-                            spring=self.spring, vehicle=self.vehicle)
+                            spring=self.spring, vehicle=self.vehicle,
+                            bushings={j: axis_in(b, flip) for j, b in self.bushings.items()})
 
     def __repr__(self) -> str:
         return (f"HardpointSet({self.suspension.name!r}, {self.type}, "

@@ -29,12 +29,13 @@ from ..errors import InputError
 from ..input_files import load_toml, read_text
 from ..validation import parse_model
 from . import names as N
+from .bushings import Bushing, axis_in
 from .frames import from_iso, to_iso
 from .hardpoints import (MAX_COORDINATE_MM, HardpointSet, SpringInfo, SuspensionInfo,
                          VehicleInfo, WheelInfo)
 
 #: the tables of a hardpoint file
-TABLES = ("suspension", "wheel", "spring", "vehicle", "hardpoints", "import")
+TABLES = ("suspension", "wheel", "spring", "vehicle", "bushings", "hardpoints", "import")
 
 
 def load_hardpoints(path: str | os.PathLike) -> HardpointSet:
@@ -81,6 +82,12 @@ def hardpoints_from_dict(data: dict, *, file: str | None = None) -> HardpointSet
     wheel = parse_model(WheelInfo, data["wheel"], "wheel", file)
     spring = parse_model(SpringInfo, data.get("spring", {}), "spring", file)
     vehicle = parse_model(VehicleInfo, data.get("vehicle", {}), "vehicle", file)
+    bushings = data.get("bushings", {})
+    if not isinstance(bushings, dict):
+        raise InputError("must be a table of [bushings.<joint>] tables", file=file,
+                         key="bushings")
+    bushings = {j: axis_in(parse_model(Bushing, b, f"bushings.{j}", file),
+                           to_iso(np.ones(3), susp.frame)) for j, b in bushings.items()}
     raw = data.get("hardpoints", {})
     if not isinstance(raw, dict):
         raise InputError("must be a table of [x, y, z] points", file=file, key="hardpoints")
@@ -91,7 +98,8 @@ def hardpoints_from_dict(data: dict, *, file: str | None = None) -> HardpointSet
         raise InputError("missing table", file=file, key="[hardpoints]")
     points = {name: to_iso(xyz, susp.frame) for name, xyz in raw.items()}
     try:
-        return HardpointSet(susp, wheel, points, spring=spring, vehicle=vehicle)
+        return HardpointSet(susp, wheel, points, spring=spring, vehicle=vehicle,
+                            bushings=bushings)
     except InputError as err:
         raise err.located(file=file) from None
 
@@ -106,6 +114,9 @@ def hardpoints_to_dict(hp: HardpointSet, frame: str | None = None) -> dict:
         d = table.model_dump(exclude_none=True, exclude_defaults=True)
         if d:
             out[key] = d
+    if hp.bushings:
+        out["bushings"] = {j: axis_in(b, from_iso(np.ones(3), frame)).model_dump(
+            exclude_none=True) for j, b in hp.bushings.items()}
     out["hardpoints"] = {k: [round(float(c), 6) for c in from_iso(v, frame)]
                          for k, v in hp.points.items()}
     return out

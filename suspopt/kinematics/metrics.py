@@ -81,6 +81,13 @@ def contact_point(wc, spin_inboard, loaded_radius):
     return wc + loaded_radius * down
 
 
+def wheel_angles(spin_inboard, side_sign):
+    """(camber, toe) in rad of a wheel with unit spin axis ``spin_inboard`` (pointing
+    inboard): camber + top outward, toe + toe-in (DESIGN.md)."""
+    return (ca.asin(spin_inboard[2]),
+            ca.atan2(-spin_inboard[0], -side_sign * spin_inboard[1]))
+
+
 def roll_rotation(phi):
     """Body-to-ground rotation for body roll phi (rad, + = left side up, ISO 8855)."""
     c, s = ca.cos(phi), ca.sin(phi)
@@ -165,8 +172,7 @@ def corner_metrics(C: Corner, q, z, phi, V: dict, options, sens: dict):
     a = Rphi @ (C.R @ unit(P["spindle"] - P["wheel_center"]))
     wc = G(wc_b)
     cp = contact_point(wc, a, loaded_radius)
-    camber = ca.asin(a[2])
-    toe = ca.atan2(-a[0], -s * a[1])
+    camber, toe = wheel_angles(a, s)
 
     # wheel axes in the ground plane (SAE J670): inboard along the spin axis, heading
     inboard = unit(ca.vertcat(a[0], a[1], 0))

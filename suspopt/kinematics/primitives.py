@@ -64,3 +64,23 @@ def perpendicular_pair(k):
     """Two unit vectors spanning the plane normal to the unit vector k."""
     e1 = unit(ca.cross(k, EX))
     return e1, ca.cross(k, e1)
+
+
+def frame_of(a, b, c):
+    """Orthonormal frame (columns) of the triangle a, b, c: along a-b, then toward c."""
+    e1 = unit(b - a)
+    r = c - a
+    e2 = unit(r - ca.dot(r, e1) * e1)
+    return ca.horzcat(e1, e2, ca.cross(e1, e2))
+
+
+def triangle_rotation(a0, b0, c0, a, b, c):
+    """Rotation carrying the rigid triangle a0, b0, c0 to a, b, c."""
+    return frame_of(a, b, c) @ frame_of(a0, b0, c0).T
+
+
+def rotation_vector(R):
+    """Small-angle rotation vector of R: twice its Cayley vector, vee(R - R^T)/(1 + tr R),
+    the angle-times-axis to third order (2 tan(theta/2) for theta), rational in R."""
+    return 2.0 * ca.vertcat(R[2, 1] - R[1, 2], R[0, 2] - R[2, 0],
+                            R[1, 0] - R[0, 1]) / (1.0 + R[0, 0] + R[1, 1] + R[2, 2])

@@ -23,10 +23,12 @@ class Corner:
     hardpoints P (a dict name -> SX 3-vector, ISO 8855, design position). What differs
     by type is asked of its type ``stype`` (a :class:`~.types.SuspensionType`); ``w`` is
     the other wheel's travel minus this one's (mm), which only a coupled type (twist
-    beam) uses."""
+    beam) uses. ``offsets`` (joint -> SX 3-vector, mm) displaces bushed body-side joints
+    from their body points (the compliant corner of :mod:`.compliance`); the closure
+    reads a body point's current position through :meth:`body`."""
 
     def __init__(self, stype, P: dict, q, rack, side_sign: float,
-                 spring_lower_body: str = "lca", w=0.0):
+                 spring_lower_body: str = "lca", w=0.0, offsets: dict | None = None):
         self.type = stype
         self.P = P
         self.s = side_sign
@@ -36,6 +38,7 @@ class Corner:
         self.c = P["wheel_center"]
         self.rack = rack
         self.w = w
+        self.offsets = offsets or {}
         self.spring_lower_body = self.type.layout.carrier(spring_lower_body)
 
     def knuckle(self, X):
@@ -46,8 +49,17 @@ class Corner:
         """The lower ball joint (types with a lower arm: double wishbone, MacPherson)."""
         return self.knuckle(self.P["lca_outer"])
 
+    def body(self, name: str):
+        """Current position of the body-side joint ``name``: its body point, displaced
+        by its bushing's deflection when it has one."""
+        d = self.offsets.get(name)
+        return self.P[name] if d is None else self.P[name] + d
+
+    def bushed(self, name: str) -> bool:
+        return name in self.offsets
+
     def tierod_inner(self):
-        return self.P["tierod_inner"] + self.rack * EY
+        return self.body("tierod_inner") + self.rack * EY
 
     def steering_axis(self):
         """(lower point, upper point) of the steering axis, current position (None on

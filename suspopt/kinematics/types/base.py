@@ -12,7 +12,7 @@ from abc import ABC, abstractmethod
 import casadi as ca
 
 from ...geometry.layouts import PointLayout
-from ..primitives import EZ, link, unit
+from ..primitives import EZ, link, triangle_rotation, unit
 
 #: metrics of the steering axis (NaN on a type without one)
 STEERING_AXIS_METRICS = ("caster_deg", "kpi_deg", "scrub_radius_mm", "mechanical_trail_mm",
@@ -87,6 +87,22 @@ class SuspensionType(ABC):
     def branch_indicators(self, C) -> list:
         """Quantities whose signs fix the assembly mode (names: :attr:`branch_names`)."""
 
+    # -- bushings (the compliant corner, :mod:`..compliance`) -----------------------------
+    #: pairs of body-side joints on one rigid part other than the knuckle (an arm's
+    #: pivots): when either is bushed, the pair keeps its design distance
+    rigid_pairs: tuple[tuple[str, str], ...] = ()
+
+    def part_rotation(self, C, joint: str):
+        """Rotation of the part that the body-side ``joint`` holds (its conical and
+        torsional rates act on it), or None at a single-point joint (a link's end, the
+        top mount: translational rates only)."""
+        return None
+
+    def bushing_axis(self, P, joint: str):
+        """Default axis of a bushing at ``joint``: the pivot line of the part it holds,
+        else z."""
+        return EZ
+
     def front_view_pole(self, C, G, Rphi, x_w):
         """Homogeneous front-view (y, z, w) point of the instant centre that the
         geometric roll centre construction uses, at the plane x = x_w (ground frame;
@@ -95,6 +111,26 @@ class SuspensionType(ABC):
 
 
 # -- shared pieces -------------------------------------------------------------------------
+def arm_pivots(arms: dict, joint: str):
+    """(front pivot, rear pivot, outer joint) of the arm with pivot ``joint``, or None."""
+    return next((pts for pts in arms.values() if joint in pts[:2]), None)
+
+
+def arm_part_rotation(C, arms: dict, joint: str):
+    """Rotation of an A-arm (pivots and outer ball joint) from its design triangle."""
+    pts = arm_pivots(arms, joint)
+    if pts is None:
+        return None
+    f, r, o = pts
+    P = C.P
+    return triangle_rotation(P[f], P[r], P[o], C.body(f), C.body(r), C.knuckle(P[o]))
+
+
+def arm_bushing_axis(P, arms: dict, joint: str):
+    pts = arm_pivots(arms, joint)
+    return EZ if pts is None else unit(P[pts[1]] - P[pts[0]])
+
+
 def tie_rod_closure(C):
     P = C.P
     return link(C.knuckle(P["tierod_outer"]), C.tierod_inner(), P["tierod_outer"],

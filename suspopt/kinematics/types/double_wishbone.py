@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from ...geometry.layouts import DOUBLE_WISHBONE
 from ..primitives import arm_rotation, link
-from .base import SuspensionType, arm_side, plane_line, tie_rod_closure, tie_rod_indicator
+from .base import (SuspensionType, arm_bushing_axis, arm_part_rotation, arm_side, plane_line,
+                   tie_rod_closure, tie_rod_indicator)
 
 ARMS = {"lca": ("lca_front", "lca_rear", "lca_outer"),
         "uca": ("uca_front", "uca_rear", "uca_outer")}
@@ -14,14 +15,21 @@ ARMS = {"lca": ("lca_front", "lca_rear", "lca_outer"),
 class DoubleWishbone(SuspensionType):
     layout = DOUBLE_WISHBONE
     branch_names = ("lower arm", "upper arm", "tie rod")
+    rigid_pairs = tuple(pts[:2] for pts in ARMS.values())
+
+    def part_rotation(self, C, joint):
+        return arm_part_rotation(C, ARMS, joint)
+
+    def bushing_axis(self, P, joint):
+        return arm_bushing_axis(P, ARMS, joint)
 
     def closure(self, C):
         P = C.P
         lo, uo = C.knuckle(P["lca_outer"]), C.knuckle(P["uca_outer"])
-        return [link(lo, P["lca_front"], P["lca_outer"], P["lca_front"]),
-                link(lo, P["lca_rear"], P["lca_outer"], P["lca_rear"]),
-                link(uo, P["uca_front"], P["uca_outer"], P["uca_front"]),
-                link(uo, P["uca_rear"], P["uca_outer"], P["uca_rear"]),
+        return [link(lo, C.body("lca_front"), P["lca_outer"], P["lca_front"]),
+                link(lo, C.body("lca_rear"), P["lca_outer"], P["lca_rear"]),
+                link(uo, C.body("uca_front"), P["uca_outer"], P["uca_front"]),
+                link(uo, C.body("uca_rear"), P["uca_outer"], P["uca_rear"]),
                 tie_rod_closure(C)]
 
     def steering_axis(self, C):

@@ -53,7 +53,7 @@ class FiveLink(SuspensionType):
             if pair == "toe link":
                 res.append(tie_rod_closure(C))
             else:
-                res.append(link(C.knuckle(P[outer]), P[inner], P[outer], P[inner]))
+                res.append(link(C.knuckle(P[outer]), C.body(inner), P[outer], P[inner]))
         return res
 
     def _virtual_joint(self, C, level):

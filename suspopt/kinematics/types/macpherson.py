@@ -8,12 +8,22 @@ import casadi as ca
 
 from ...geometry.layouts import MACPHERSON
 from ..primitives import link, perpendicular_pair, unit
-from .base import SuspensionType, arm_side, plane_line, tie_rod_closure, tie_rod_indicator
+from .base import (SuspensionType, arm_bushing_axis, arm_part_rotation, arm_side, plane_line,
+                   tie_rod_closure, tie_rod_indicator)
+
+ARMS = {"lca": ("lca_front", "lca_rear", "lca_outer")}
 
 
 class MacPherson(SuspensionType):
     layout = MACPHERSON
     branch_names = ("lower arm", "strut", "tie rod")
+    rigid_pairs = (ARMS["lca"][:2],)
+
+    def part_rotation(self, C, joint):
+        return arm_part_rotation(C, ARMS, joint)
+
+    def bushing_axis(self, P, joint):
+        return arm_bushing_axis(P, ARMS, joint)
 
     def closure(self, C):
         P = C.P
@@ -21,9 +31,9 @@ class MacPherson(SuspensionType):
         # strut axis (fixed in the knuckle) passes through the top mount
         k0 = unit(P["strut_top"] - P["strut_lower"])
         e1, e2 = perpendicular_pair(k0)
-        d = P["strut_top"] - C.knuckle(P["strut_lower"])
-        return [link(lo, P["lca_front"], P["lca_outer"], P["lca_front"]),
-                link(lo, P["lca_rear"], P["lca_outer"], P["lca_rear"]),
+        d = C.body("strut_top") - C.knuckle(P["strut_lower"])
+        return [link(lo, C.body("lca_front"), P["lca_outer"], P["lca_front"]),
+                link(lo, C.body("lca_rear"), P["lca_outer"], P["lca_rear"]),
                 ca.dot(d, C.R @ e1), ca.dot(d, C.R @ e2),
                 tie_rod_closure(C)]
 

@@ -33,12 +33,20 @@ class TrailingArm(SuspensionType):
         P = C.P
         a, b = P["arm_pivot_inner"], P["arm_pivot_outer"]
         e1, e2 = perpendicular_pair(unit(b - a))
-        fixed = C.knuckle(a) - a                 # the inner bushing stays put ...
-        slide = C.knuckle(b) - b                 # ... and the outer one on the axis
+        fixed = C.knuckle(a) - C.body("arm_pivot_inner")   # the inner bushing stays put ...
+        slide = C.knuckle(b) - C.body("arm_pivot_outer")   # ... the outer on the axis
+        if C.bushed("arm_pivot_outer"):                          # a bushing holds it in all three
+            return [fixed[0], fixed[1], fixed[2], slide[0], slide[1], slide[2]]
         return [fixed[0], fixed[1], fixed[2], ca.dot(slide, e1), ca.dot(slide, e2)]
 
     def moving_points(self, C):
         return {}
+
+    def part_rotation(self, C, joint):
+        return C.R                               # the arm is the wheel carrier
+
+    def bushing_axis(self, P, joint):
+        return unit(P["arm_pivot_outer"] - P["arm_pivot_inner"])
 
     def branch_indicators(self, C):
         return [arm_angle_indicator(C, C.P["arm_pivot_inner"])]

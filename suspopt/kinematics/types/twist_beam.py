@@ -60,7 +60,7 @@ class TwistBeam(SuspensionType):
         P = C.P
         B = P["arm_pivot"]
         e_s, e_a, n = self.axes(P)
-        fixed = C.knuckle(B) - B                     # the arm turns about its bushing
+        fixed = C.knuckle(B) - C.body("arm_pivot")   # the arm turns about its bushing
         arm = ca.norm_2(C.c - B)                     # scales the rotation rows to mm
         # the rotation's parts along the bushing and twist lines (Gram system)
         k = ca.dot(e_s, e_a)
@@ -75,6 +75,12 @@ class TwistBeam(SuspensionType):
 
     def moving_points(self, C):
         return {"beam_outer": C.knuckle(C.P["beam_outer"])}
+
+    def part_rotation(self, C, joint):
+        return C.R                               # the arm is the wheel carrier
+
+    def bushing_axis(self, P, joint):
+        return self.axes(P)[0]                   # the bushing line
 
     def branch_indicators(self, C):
         return [arm_angle_indicator(C, C.P["arm_pivot"])]

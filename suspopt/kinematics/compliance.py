@@ -1,0 +1,210 @@
+"""The compliant corner and the virtual K&C rig (DESIGN.md, "Bushings and K&C").
+
+A bushed body-side joint is no longer fixed to the body: its current position is its
+body point plus a deflection d (3, mm; :meth:`~.templates.Corner.body`), so the corner's
+unknowns are x = (q, d_1, ..., d_n), the knuckle pose and one deflection per bushing.
+The type's own closure rows hold as before with the displaced joints; an arm whose pivot
+is bushed keeps its pivot distance (the type's ``rigid_pairs``). Each bushing stores
+
+    U_j = 1/2 d^T K_j d + 1/2 theta^T K_rot,j theta,
+    K_j = k_radial (I - e e^T) + k_axial e e^T,  K_rot,j likewise (conical, torsional),
+
+theta the rotation vector of the part it holds (:func:`~.primitives.rotation_vector`,
+from the design position; none at a single-point joint). The rig holds the body, the
+rack and the height of the contact point (a knuckle-fixed point where the station puts
+the contact point); springs, dampers and bars take no part.
+
+* :func:`compliance_function` -- the linear compliance at a station, the NLP's and the
+  sweeps' form: at the rigid pose (no deflection) the equilibrium's linearisation is the
+  KKT system [[H, A^T], [A, 0]] [dx; nu] = [Q; 0] with H the bushings' stiffness in x
+  (Gauss-Newton: the preload of a wound-up bushing away from the design position is
+  left out), A the constraint Jacobian and Q the generalised loads; exact derivatives
+  with respect to hardpoints and rates follow through the solve.
+* :class:`Rig` -- the verification: the full nonlinear equilibrium (the exact energy,
+  the constraints' curvature, finite loads) by Newton on the KKT conditions, at each
+  load; the compliance by central difference at +-1 kN (+-1 kN m).
+
+Loads (left corner, ISO 8855; mirrored for a right corner so that the numbers are the
+left corner's): lateral at the contact point toward the vehicle centre, braking at the
+contact point rearward, traction at the wheel centre forward, aligning moment about +z.
+Toe is positive toe-in, camber positive top outward, as in the metrics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..geometry.bushings import RATES
+from .metrics import DEG, contact_point, wheel_angles
+from .primitives import EX, EY, EZ, link, rotation_vector, unit
+from .templates import Corner
+
+N_MM_PER_RAD = 1000.0 * DEG          # 1 N m/deg in N mm/rad
+KN = 1000.0                          # N per kN (and N m per kN m)
+KN_M = 1.0e6                         # N mm per kN m
+#: the rig's tests: (where the load acts, unit load in the left corner's axes)
+TESTS = {"lateral": "cp", "braking": "cp", "traction": "wc", "aligning": "moment"}
+#: the rig's outputs: toe and camber (deg), the wheel centre's x, its displacement toward
+#: the vehicle centre and its z (mm)
+RESPONSES = ("toe", "camber", "wc_x", "wc_inboard", "wc_z")
+#: quantity key -> (test, response, sign): the DESIGN.md K&C table
+KC = {
+    "lateral_toe_deg_per_kN": ("lateral", "toe", 1.0),
+    "lateral_camber_deg_per_kN": ("lateral", "camber", 1.0),
+    "lateral_compliance_mm_per_kN": ("lateral", "wc_inboard", 1.0),
+    "braking_toe_deg_per_kN": ("braking", "toe", 1.0),
+    "braking_compliance_mm_per_kN": ("braking", "wc_x", -1.0),   # rearward
+    "traction_toe_deg_per_kN": ("traction", "toe", 1.0),
+    "aligning_toe_deg_per_kN_m": ("aligning", "toe", 1.0),
+    "aligning_camber_deg_per_kN_m": ("aligning", "camber", 1.0),
+}
+KC_UNITS = {k: ("deg/kN m" if k.endswith("kN_m") else
+                "mm/kN" if "_mm_" in k else "deg/kN") for k in KC}
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A bushed joint of a corner model: its name and explicit axis (ISO 8855), or None
+    for the type's default (the held arm's pivot line, else z)."""
+
+    name: str
+    axis: tuple[float, float, float] | None = None
+
+
+def joints_of(hp) -> tuple[Joint, ...]:
+    """The bushed joints of a hardpoint set, in the layout's order of body points."""
+    return tuple(Joint(j, None if hp.bushings[j].axis is None else
+                       tuple(float(c) for c in unit(ca.DM(hp.bushings[j].axis)).full().ravel()))
+                 for j in hp.layout.body if j in hp.bushings)
+
+
+def rate_values(hp, joints: tuple[Joint, ...]) -> np.ndarray:
+    """The rates vector (:data:`~suspopt.geometry.bushings.RATES` per joint)."""
+    return np.array([v for j in joints for v in hp.bushings[j.name].rates()], float)
+
+
+def load_directions(side_sign: float) -> dict[str, np.ndarray]:
+    """Unit load of each test (force N or moment N mm) on the corner of ``side_sign``."""
+    s = side_sign
+    return {"lateral": np.array([0.0, -s, 0.0]), "braking": np.array([-1.0, 0.0, 0.0]),
+            "traction": np.array([1.0, 0.0, 0.0]), "aligning": np.array([0.0, 0.0, s])}
+
+
+class CompliantCorner:
+    """The symbolic compliant corner of a kinematic model with bushings at ``joints``:
+    unknowns ``x``, constraints ``c(x)``, stored energy, and the points and angles the
+    rig loads and reads, for the reference (station) pose ``q0``, parameters ``p`` and
+    the joints' ``rates``."""
+
+    def __init__(self, model, joints: tuple[Joint, ...]):
+        o = model.options
+        self.model, self.joints = model, joints
+        self.q = ca.SX.sym("q", 6)
+        self.d = {j.name: ca.SX.sym(f"d_{j.name}", 3) for j in joints}
+        self.x = ca.vertcat(self.q, *self.d.values())
+        self.q0 = ca.SX.sym("q0", 6)
+        self.p = ca.SX.sym("p", len(model.layout))
+        self.rates = ca.SX.sym("rates", len(RATES) * len(joints))
+        P, V = model.layout.unpack(self.p)
+        self.P, self.s = P, o.side_sign
+        typ = o.type
+        C = Corner(typ, P, self.q, 0.0, o.side_sign, o.spring_lower_body, 0.0, self.d)
+        C0 = Corner(typ, P, self.q0, 0.0, o.side_sign, o.spring_lower_body)
+        rows = list(typ.closure(C))
+        for a, b in typ.rigid_pairs:
+            if C.bushed(a) or C.bushed(b):
+                rows.append(link(C.body(a), C.body(b), P[a], P[b]))
+        # the contact point of the reference pose, as a point of the knuckle
+        spin0 = C0.R @ unit(P["spindle"] - P["wheel_center"])
+        cp_ref = contact_point(C0.knuckle(P["wheel_center"]), spin0, V["loaded_radius_mm"])
+        self.cp_material = C0.c + C0.R.T @ (cp_ref - C0.c - C0.t)
+        self.cp = C.knuckle(self.cp_material)
+        rows.append(self.cp[2] - cp_ref[2])
+        self.c = ca.vertcat(*rows)
+        self.wc = C.knuckle(P["wheel_center"])
+        Rrel = C.R @ C0.R.T
+        self.yaw = ca.atan2(Rrel[1, 0], Rrel[0, 0])     # rotation about z since q0
+        camber, toe = wheel_angles(C.R @ unit(P["spindle"] - P["wheel_center"]), self.s)
+        self.responses = ca.vertcat(toe * DEG, camber * DEG, self.wc[0],
+                                    -self.s * self.wc[1], self.wc[2])
+        # the bushings: translational and (on a held part) rotational parts
+        self.translational, self.rotational = [], []
+        for i, j in enumerate(joints):
+            kr, ka, kc, kt = (self.rates[len(RATES) * i + k] for k in range(4))
+            e = typ.bushing_axis(P, j.name) if j.axis is None else ca.DM(j.axis)
+            E = e @ e.T
+            K = kr * (ca.DM.eye(3) - E) + ka * E
+            self.translational.append((self.d[j.name], K))
+            R = typ.part_rotation(C, j.name)
+            if R is not None:
+                Kr = N_MM_PER_RAD * (kc * (ca.DM.eye(3) - E) + kt * E)
+                self.rotational.append((rotation_vector(R), Kr))
+
+    def energy(self):
+        """The bushings' stored energy (N mm), exact."""
+        U = 0
+        for v, K in self.translational + self.rotational:
+            U += 0.5 * ca.dot(v, K @ v)
+        return U
+
+    def work(self, f_cp, f_wc, m_z):
+        """Work of dead loads: forces (N) at the contact point and the wheel centre, a
+        moment (N mm) about z."""
+        return ca.dot(f_cp, self.cp) + ca.dot(f_wc, self.wc) + m_z * self.yaw
+
+    def at_reference(self, e):
+        """``e`` at the reference pose with no deflection."""
+        return ca.substitute(e, self.x, ca.vertcat(self.q0, ca.DM.zeros(self.x.numel() - 6)))
+
+
+def _linear(cc: CompliantCorner):
+    """Linear compliance (responses x tests, per N or per N mm) at the reference pose."""
+    x, n = cc.x, cc.x.numel()
+    H = 0
+    for v, K in cc.translational + cc.rotational:
+        J = ca.jacobian(v, x)
+        H += J.T @ K @ J
+    A = ca.jacobian(cc.c, x)
+    loads = {"cp": ca.jacobian(cc.cp, x).T, "wc": ca.jacobian(cc.wc, x).T,
+             "moment": ca.jacobian(cc.yaw, x).T}
+    dirs = load_directions(cc.s)
+    Q = ca.horzcat(*(loads[TESTS[t]] @ (ca.DM(dirs[t][2:3]) if TESTS[t] == "moment"
+                                        else ca.DM(dirs[t])) for t in TESTS))
+    K = ca.vertcat(ca.horzcat(H, A.T), ca.horzcat(A, ca.SX.zeros(A.shape[0], A.shape[0])))
+    rhs = ca.vertcat(Q, ca.SX.zeros(A.shape[0], Q.shape[1]))
+    sol = ca.solve(cc.at_reference(K), cc.at_reference(rhs))
+    dx = sol[:n, :]
+    return cc.at_reference(ca.jacobian(cc.responses, x)) @ dx
+
+
+@lru_cache(maxsize=64)
+def _compliance(model, joints: tuple[Joint, ...]) -> ca.Function:
+    cc = CompliantCorner(model, joints)
+    if joints:
+        out = _linear(cc)
+    else:                                  # every joint rigid: nothing gives
+        out = ca.SX.zeros(len(RESPONSES), len(TESTS))
+    return ca.Function("compliance", [cc.q0, cc.p, cc.rates], [out],
+                       ["q0", "p", "rates"], ["C"], {"cse": True})
+
+
+def compliance_function(model, joints: tuple[Joint, ...]) -> ca.Function:
+    """``C(q0, p, rates)``: the linear compliance of the corner on the rig at pose q0,
+    one row per :data:`RESPONSES` (deg, mm) and one column per :data:`TESTS`, per N of
+    force or N mm of moment of the left corner's unit load (:func:`load_directions`)."""
+    return _compliance(model, joints)
+
+
+def kc_values(C) -> dict:
+    """The DESIGN.md K&C quantities (per kN, per kN m) from a compliance matrix C
+    (numeric or symbolic)."""
+    tests, resp = list(TESTS), list(RESPONSES)
+    out = {}
+    for key, (test, r, sign) in KC.items():
+        scale = KN_M if test == "aligning" else KN
+        out[key] = sign * scale * C[resp.index(r), tests.index(test)]
+    return out
