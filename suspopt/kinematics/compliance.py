@@ -46,7 +46,10 @@ from .templates import Corner
 N_MM_PER_RAD = 1000.0 * DEG          # 1 N m/deg in N mm/rad
 KN = 1000.0                          # N per kN (and N m per kN m)
 KN_M = 1.0e6                         # N mm per kN m
-#: the rig's tests: (where the load acts, unit load in the left corner's axes)
+#: the load components of the compliance matrix: forces (N) at the contact point and the
+#: wheel centre, ISO 8855 body axes, and the moment about z (N mm)
+LOADS = ("cp_x", "cp_y", "cp_z", "wc_x", "wc_y", "wc_z", "m_z")
+#: the rig's tests and where each load acts
 TESTS = {"lateral": "cp", "braking": "cp", "traction": "wc", "aligning": "moment"}
 #: the rig's outputs: toe and camber (deg), the wheel centre's x, its displacement toward
 #: the vehicle centre and its z (mm)
@@ -87,11 +90,31 @@ def rate_values(hp, joints: tuple[Joint, ...]) -> np.ndarray:
     return np.array([v for j in joints for v in hp.bushings[j.name].rates()], float)
 
 
-def load_directions(side_sign: float) -> dict[str, np.ndarray]:
-    """Unit load of each test (force N or moment N mm) on the corner of ``side_sign``."""
+def test_loads(side_sign: float) -> np.ndarray:
+    """Unit load of each test as a column over :data:`LOADS` (7 x 4) on the corner of
+    ``side_sign``: toward the centre, rearward, forward at the wheel centre, about +z
+    (the mirror image on a right corner, so that its numbers are the left corner's)."""
     s = side_sign
-    return {"lateral": np.array([0.0, -s, 0.0]), "braking": np.array([-1.0, 0.0, 0.0]),
-            "traction": np.array([1.0, 0.0, 0.0]), "aligning": np.array([0.0, 0.0, s])}
+    T = np.zeros((len(LOADS), len(TESTS)))
+    T[LOADS.index("cp_y"), 0] = -s
+    T[LOADS.index("cp_x"), 1] = -1.0
+    T[LOADS.index("wc_x"), 2] = 1.0
+    T[LOADS.index("m_z"), 3] = s
+    return T
+
+
+def load_directions(side_sign: float) -> dict[str, np.ndarray]:
+    """Unit load of each test (a force's direction, N, or the moment's (0, 0, M_z), N mm)
+    on the corner of ``side_sign``."""
+    T = test_loads(side_sign)
+    return {t: (T[6:7, k] * np.array([0.0, 0.0, 1.0]) if where == "moment" else
+                T[0:3, k] if where == "cp" else T[3:6, k])
+            for k, (t, where) in enumerate(TESTS.items())}
+
+
+def split_loads(load) -> tuple:
+    """(f_cp, f_wc, m_z) of a load vector over :data:`LOADS`."""
+    return load[0:3], load[3:6], load[6]
 
 
 class CompliantCorner:
@@ -162,18 +185,15 @@ class CompliantCorner:
 
 
 def _linear(cc: CompliantCorner):
-    """Linear compliance (responses x tests, per N or per N mm) at the reference pose."""
+    """Linear compliance (responses x loads, per N or per N mm) at the reference pose."""
     x, n = cc.x, cc.x.numel()
     H = 0
     for v, K in cc.translational + cc.rotational:
         J = ca.jacobian(v, x)
         H += J.T @ K @ J
     A = ca.jacobian(cc.c, x)
-    loads = {"cp": ca.jacobian(cc.cp, x).T, "wc": ca.jacobian(cc.wc, x).T,
-             "moment": ca.jacobian(cc.yaw, x).T}
-    dirs = load_directions(cc.s)
-    Q = ca.horzcat(*(loads[TESTS[t]] @ (ca.DM(dirs[t][2:3]) if TESTS[t] == "moment"
-                                        else ca.DM(dirs[t])) for t in TESTS))
+    Q = ca.horzcat(ca.jacobian(cc.cp, x).T, ca.jacobian(cc.wc, x).T,
+                   ca.jacobian(cc.yaw, x).T)               # generalised loads, per LOADS
     K = ca.vertcat(ca.horzcat(H, A.T), ca.horzcat(A, ca.SX.zeros(A.shape[0], A.shape[0])))
     rhs = ca.vertcat(Q, ca.SX.zeros(A.shape[0], Q.shape[1]))
     sol = ca.solve(cc.at_reference(K), cc.at_reference(rhs))
@@ -182,26 +202,35 @@ def _linear(cc: CompliantCorner):
 
 
 @lru_cache(maxsize=64)
-def _compliance(model, joints: tuple[Joint, ...]) -> ca.Function:
+def load_compliance_function(model, joints: tuple[Joint, ...]) -> ca.Function:
+    """``C(q0, p, rates)``: the linear compliance of the corner on the rig at pose q0,
+    one row per :data:`RESPONSES` (deg, mm) and one column per :data:`LOADS` (per N of
+    force, per N mm of moment)."""
     cc = CompliantCorner(model, joints)
     if joints:
         out = _linear(cc)
     else:                                  # every joint rigid: nothing gives
-        out = ca.SX.zeros(len(RESPONSES), len(TESTS))
-    return ca.Function("compliance", [cc.q0, cc.p, cc.rates], [out],
+        out = ca.SX.zeros(len(RESPONSES), len(LOADS))
+    return ca.Function("load_compliance", [cc.q0, cc.p, cc.rates], [out],
                        ["q0", "p", "rates"], ["C"], {"cse": True})
 
 
+@lru_cache(maxsize=64)
 def compliance_function(model, joints: tuple[Joint, ...]) -> ca.Function:
-    """``C(q0, p, rates)``: the linear compliance of the corner on the rig at pose q0,
-    one row per :data:`RESPONSES` (deg, mm) and one column per :data:`TESTS`, per N of
-    force or N mm of moment of the left corner's unit load (:func:`load_directions`)."""
-    return _compliance(model, joints)
+    """``C(q0, p, rates)``: the rig's tests, one row per :data:`RESPONSES` (deg, mm), one
+    column per :data:`TESTS`, per N (N mm) of the test's unit load
+    (:func:`load_directions`): what :func:`kc_values` reads."""
+    F = load_compliance_function(model, joints)
+    q0, p = ca.SX.sym("q0", 6), ca.SX.sym("p", F.size1_in(1))
+    rates = ca.SX.sym("rates", F.size1_in(2))
+    out = F(q0, p, rates) @ ca.DM(test_loads(model.options.side_sign))
+    return ca.Function("compliance", [q0, p, rates], [out], ["q0", "p", "rates"], ["C"],
+                       {"cse": True})
 
 
 def kc_values(C) -> dict:
-    """The DESIGN.md K&C quantities (per kN, per kN m) from a compliance matrix C
-    (numeric or symbolic)."""
+    """The DESIGN.md K&C quantities (per kN, per kN m) from the responses to the tests
+    (RESPONSES x TESTS, per N or N mm of each test's unit load; numeric or symbolic)."""
     tests, resp = list(TESTS), list(RESPONSES)
     out = {}
     for key, (test, r, sign) in KC.items():

@@ -18,8 +18,8 @@ import casadi as ca
 import numpy as np
 
 from ..errors import InputError
-from .compliance import (KN, KN_M, RESPONSES, TESTS, CompliantCorner, Joint, kc_values,
-                         load_directions)
+from .compliance import (KN, KN_M, LOADS, RESPONSES, TESTS, CompliantCorner, Joint,
+                         kc_values, split_loads, test_loads)
 
 NEWTON_TOL = 1e-9          # largest residual (N, N mm, mm) of a converged equilibrium
 NEWTON_MAX = 30
@@ -30,8 +30,8 @@ def _kkt(model, joints: tuple[Joint, ...]) -> tuple[ca.Function, int, int]:
     cc = CompliantCorner(model, joints)
     n, m = cc.x.numel(), cc.c.numel()
     nu = ca.SX.sym("nu", m)
-    load = ca.SX.sym("load", 7)             # f_cp (3), f_wc (3), m_z
-    L = cc.energy() - cc.work(load[0:3], load[3:6], load[6]) + ca.dot(nu, cc.c)
+    load = ca.SX.sym("load", len(LOADS))
+    L = cc.energy() - cc.work(*split_loads(load)) + ca.dot(nu, cc.c)
     r = ca.vertcat(ca.gradient(L, cc.x), cc.c)
     y = ca.vertcat(cc.x, nu)
     # link forces: a link row's multiplier is the force along it (rows are lengths)
@@ -78,17 +78,13 @@ class Rig:
 
     def compliance(self, q0) -> np.ndarray:
         """Responses x tests per N (N mm), by central difference at +-1 kN (+-1 kN m)."""
-        dirs = load_directions(self.model.options.side_sign)
+        T = test_loads(self.model.options.side_sign)
         rest = self.equilibrium(q0)
         cols = []
-        for t, where in TESTS.items():
+        for k, where in enumerate(TESTS.values()):
             size = KN_M if where == "moment" else KN
-            out = []
-            for sign in (1.0, -1.0):
-                load = sign * size * dirs[t]
-                kw = ({"m_z": load[2]} if where == "moment" else
-                      {"f_cp": load} if where == "cp" else {"f_wc": load})
-                out.append(self.equilibrium(q0, start=rest["y"], **kw)["responses"])
+            out = [self.equilibrium(q0, *split_loads(sign * size * T[:, k]),
+                                    start=rest["y"])["responses"] for sign in (1.0, -1.0)]
             cols.append((out[0] - out[1]) / (2 * size))
         return np.column_stack(cols)
 

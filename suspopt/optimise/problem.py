@@ -13,7 +13,9 @@ from typing import Callable
 
 
 from ..geometry import HardpointSet
+from ..geometry.bushings import RATES
 from ..kinematics.model import KinematicModel, model_for
+from .paths import paths
 from .inputs import InputSet
 from .targets import Target
 
@@ -69,8 +71,14 @@ class AxleModel:
         """The corner with every input at ``values`` (points ISO 8855 mm), as a
         hardpoint set: what the optimised file holds and the verification reads."""
         layout = self.model.layout
-        return layout.hardpoints(self.hardpoints, dict(zip(
+        hp = layout.hardpoints(self.hardpoints, dict(zip(
             layout.names, (values[p] for p in self.param_paths(state)))))
+        if not hp.bushings:
+            return hp
+        bushings = {j: b.model_copy(update={r: values[paths.axle(self.name).bushings[j][r]]
+                                            for r in RATES})
+                    for j, b in hp.bushings.items()}
+        return hp.replace(bushings=bushings)
 
 
 @dataclass

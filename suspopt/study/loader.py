@@ -20,6 +20,7 @@ import numpy as np
 from ..axles import AXLES
 from ..errors import InputError
 from ..geometry import HardpointSet, load_hardpoints
+from ..geometry.bushings import check_bushings
 from ..geometry.layouts import MACPHERSON
 from ..input_files import load_toml, read_text
 from ..kinematics.model import AXES
@@ -118,7 +119,7 @@ def _study(file: str, sha: str, data) -> Study:
         if hp.suspension.axle != axle:
             raise InputError(f"{ad.hardpoints} is a {hp.suspension.axle} corner, not {axle}",
                              file=file, key=paths.axle(axle).hardpoints)
-        hps[axle] = hp
+        hps[axle] = _bushed(hp, ad.bushings, file, axle)
     states = tuple(spec.load_states) or (IMPLICIT_STATE,)
     derived = _strut_seats(spec, hps, file)
     inputs = study_inputs(spec, hps, file)
@@ -131,6 +132,21 @@ def _study(file: str, sha: str, data) -> Study:
     notes = tuple(f"{file}: [{k}] is read and checked; it is used by {what}"
                   for k, what in READ_ONLY.items() if k in data)
     return Study(file, sha, spec, hps, inputs, states, notes, derived)
+
+
+def _bushed(hp: HardpointSet, table: dict, file: str, axle: str) -> HardpointSet:
+    """The corner with the study's ``[axle.<axle>.bushings]`` over its file's, key by key."""
+    if not table:
+        return hp
+    merged = dict(hp.bushings)
+    merged.update({j: b.over(hp.bushings.get(j)) for j, b in table.items()})
+    try:
+        check_bushings(merged, hp.layout.body, hp.type, prefix=paths.axle(axle).bushings)
+        out = hp.replace(bushings=merged)
+    except InputError as err:
+        raise err.located(file=file) from None
+    out.file, out.imported = hp.file, hp.imported
+    return out
 
 
 def _strut_seats(spec: StudyFile, hps: dict[str, HardpointSet], file: str

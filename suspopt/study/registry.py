@@ -90,8 +90,10 @@ def _walk(model: BaseModel, prefix: str, ctx: Context, out: list[Input]) -> None
         value = member(model, ctx)
         if value is ABSENT:
             continue
-        if meta.many:
-            out += [Input(str(p), _number(v), meta.unit, what, meta) for p, v, what in value]
+        if meta.many:                           # (path, value, what[, its own meta])
+            for p, v, what, *own in value:
+                m = own[0] if own else meta
+                out.append(Input(str(p), _number(v), m.unit, what, m))
         elif isinstance(value, BaseModel):
             _walk(value, f"{prefix}{meta.name}.", ctx, out)
         else:

@@ -8,10 +8,11 @@ from typing import Annotated, ClassVar, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
+from ...geometry.bushings import RATES, Bushing
 from ...geometry.hardpoints import LOADED_RADIUS, SPRING_RATE, TYRE_RATE
 from ...kinematics.model import AXES
 from ...optimise.paths import paths
-from ...validation import ABSENT, InputMeta, Strict
+from ...validation import ABSENT, InputMeta, Strict, input_meta
 
 Num = float | None
 DIAMETER = (1.0, 200.0, "a diameter (mm)")
@@ -115,6 +116,9 @@ class AxleData(Strict):
         Field(None, description="anti-roll bar, axle roll stiffness, N m/deg")
     bar: Bar | None = Field(None, description="the bar by its geometry instead")
     his: His | None = Field(None, description="hydraulic interconnection")
+    bushings: dict[str, Bushing] = Field(
+        default_factory=dict, description="[axle.<axle>.bushings.<joint>]: over the corner "
+        "file's [bushings.<joint>], key by key (axis in ISO 8855)")
 
     # inputs from the corner file alone
     loaded_radius_mm: ClassVar = InputMeta("mm", "loaded tyre radius", plausible=LOADED_RADIUS,
@@ -129,6 +133,18 @@ class AxleData(Strict):
         return [(paths.axle(ctx.key).hardpoint(n).axis(a), c,
                  f"{ctx.key} {n} {a} (ISO 8855)")
                 for n in hp.point_names() for a, c in zip(AXES, hp.points[n])]
+
+    @InputMeta("N/mm", name="bushings", many=True)
+    def _bushing_rates(self, ctx):
+        """Every bushing's rates: the corner file's bushings with this table's over them
+        (the loader has merged them into the corner, ``ctx.hp``)."""
+        out = []
+        for joint, b in ctx.hp.bushings.items():
+            for rate, value in zip(RATES, b.rates()):
+                meta = input_meta(Bushing.model_fields[rate])
+                out.append((paths.axle(ctx.key).bushings[joint][rate], value,
+                            meta.what.format(name=f"{ctx.key} {joint}"), meta))
+        return out
 
     @model_validator(mode="after")
     def _one_bar(self):
