@@ -12,7 +12,9 @@ is bushed keeps its pivot distance (the type's ``rigid_pairs``). Each bushing st
 theta the rotation vector of the part it holds (:func:`~.primitives.rotation_vector`,
 from the design position; none at a single-point joint). The rig holds the body, the
 rack and the height of the contact point (a knuckle-fixed point where the station puts
-the contact point); springs, dampers and bars take no part.
+the contact point); springs, dampers and bars take no part. In the vehicle
+(``hold="spring"``, the member loads) the spring holds the corner instead: the last row
+keeps the spring at its length in the reference pose, and carries the vertical load.
 
 * :func:`compliance_function` -- the linear compliance at a station, the NLP's and the
   sweeps' form: at the rigid pose (no deflection) the equilibrium's linearisation is the
@@ -49,6 +51,10 @@ KN_M = 1.0e6                         # N mm per kN m
 #: the load components of the compliance matrix: forces (N) at the contact point and the
 #: wheel centre, ISO 8855 body axes, and the moment about z (N mm)
 LOADS = ("cp_x", "cp_y", "cp_z", "wc_x", "wc_y", "wc_z", "m_z")
+#: what the last constraint row holds: the contact point's height (the K&C rig), or the
+#: spring's length at the reference pose (the corner in the vehicle: its multiplier is the
+#: spring's compression force, N, as a link row's is its tension)
+HOLDS = ("contact_height", "spring")
 #: the rig's tests and where each load acts
 TESTS = {"lateral": "cp", "braking": "cp", "traction": "wc", "aligning": "moment"}
 #: the rig's outputs: toe and camber (deg), the wheel centre's x, its displacement toward
@@ -123,7 +129,9 @@ class CompliantCorner:
     rig loads and reads, for the reference (station) pose ``q0``, parameters ``p`` and
     the joints' ``rates``."""
 
-    def __init__(self, model, joints: tuple[Joint, ...]):
+    def __init__(self, model, joints: tuple[Joint, ...], hold: str = "contact_height"):
+        if hold not in HOLDS:
+            raise ValueError(f"hold is one of {HOLDS}, not {hold!r}")
         o = model.options
         self.model, self.joints = model, joints
         self.q = ca.SX.sym("q", 6)
@@ -146,7 +154,11 @@ class CompliantCorner:
         cp_ref = contact_point(C0.knuckle(P["wheel_center"]), spin0, V["loaded_radius_mm"])
         self.cp_material = C0.c + C0.R.T @ (cp_ref - C0.c - C0.t)
         self.cp = C.knuckle(self.cp_material)
-        rows.append(self.cp[2] - cp_ref[2])
+        if hold == "contact_height":
+            rows.append(self.cp[2] - cp_ref[2])
+        else:       # the vehicle: the spring at its reference length, compression +
+            (a, b), (a0, b0) = C.spring_ends(), C0.spring_ends()
+            rows.append(-link(a, b, a0, b0))
         self.c = ca.vertcat(*rows)
         self.wc = C.knuckle(P["wheel_center"])
         Rrel = C.R @ C0.R.T

@@ -26,8 +26,8 @@ NEWTON_MAX = 30
 
 
 @lru_cache(maxsize=64)
-def _kkt(model, joints: tuple[Joint, ...]) -> tuple[ca.Function, int, int]:
-    cc = CompliantCorner(model, joints)
+def _kkt(model, joints: tuple[Joint, ...], hold: str) -> tuple[ca.Function, int, int]:
+    cc = CompliantCorner(model, joints, hold)
     n, m = cc.x.numel(), cc.c.numel()
     nu = ca.SX.sym("nu", m)
     load = ca.SX.sym("load", len(LOADS))
@@ -46,11 +46,12 @@ class Rig:
     """The nonlinear rig of one corner: :meth:`equilibrium` under given loads,
     :meth:`compliance` by central difference (the K&C quantities)."""
 
-    def __init__(self, model, joints: tuple[Joint, ...], p, rates, *, what: str = "corner"):
+    def __init__(self, model, joints: tuple[Joint, ...], p, rates, *, what: str = "corner",
+                 hold: str = "contact_height"):
         self.model, self.joints = model, joints
         self.p = np.asarray(p, float)
         self.rates = np.asarray(rates, float)
-        self.kkt, self.n, self.m = _kkt(model, joints)
+        self.kkt, self.n, self.m = _kkt(model, joints, hold)
         self.what = what
 
     def equilibrium(self, q0, f_cp=(0, 0, 0), f_wc=(0, 0, 0), m_z=0.0, start=None) -> dict:

@@ -40,6 +40,8 @@ class DoubleWishbone(SuspensionType):
             return C.knuckle(X)
         P = C.P
         f, r, o = ARMS[body]
+        if C.bushed(f) or C.bushed(r):          # the arm as its bushed pivots hold it
+            return C.body(f) + arm_part_rotation(C, ARMS, f) @ (X - P[f])
         Ra = arm_rotation(P[f], P[r], P[o], C.knuckle(P[o]))
         return P[f] + Ra @ (X - P[f])
 

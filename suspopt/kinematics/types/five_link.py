@@ -67,12 +67,12 @@ class FiveLink(SuspensionType):
         if body == "knuckle":
             return C.knuckle(X)
         inner, outer = FIVE_LINKS[body]
-        a = C.P[inner]
-        d0, d1 = unit(C.P[outer] - a), unit(C.knuckle(C.P[outer]) - a)
+        a0, a = C.P[inner], C.body(inner)          # a bushed body end is displaced
+        d0, d1 = unit(C.P[outer] - a0), unit(C.knuckle(C.P[outer]) - a)
         # smallest rotation taking d0 to d1, rational in both (smooth through zero)
         K = skew(ca.cross(d0, d1))
         R = ca.DM.eye(3) + K + (K @ K) / (1.0 + ca.dot(d0, d1))
-        return a + R @ (X - a)
+        return a + R @ (X - a0)
 
     def moving_points(self, C):
         return {outer: C.knuckle(C.P[outer]) for pair, (_, outer) in FIVE_LINKS.items()}
