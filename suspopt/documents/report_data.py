@@ -198,6 +198,23 @@ class Strut(Document):
         return self
 
 
+class MemberRow(Document):
+    """A member's load in one load case (the compact table: each case's outer wheel)."""
+    case: str
+    wheel: str
+    member: str
+    kind: str
+    at: str
+    F: Num = None                                   # |F|, N
+    axial_N: Num = None                             # links: tension +; the spring: compression
+
+
+class MemberLoads(Document):
+    cases: list[str]                                # in the study's order
+    #: axle -> design -> rows
+    axles: dict[str, dict[Design, list[MemberRow]]]
+
+
 class Adjuster(Document):
     kind: str
     sim: dict[Design, dict[str, Series]] = {}       # the lift simulation's traces
@@ -208,4 +225,5 @@ RIDE = register("ride", Ride, needs="ride.weighted_rms_m_s2")
 ROLL = register("roll", Roll, needs="roll_gradient_deg_per_g")
 BRAKING = register("braking", Braking, needs="braking.distance_m")
 STRUT = register("strut", Strut)
+MEMBER_LOADS = register("member_loads", MemberLoads)
 ADJUSTER = register("adjuster", Adjuster, needs="adjuster.lift_time_s")

@@ -112,6 +112,31 @@ class Choices(Document):
     options: list[Option]
 
 
+class MemberLoad(Document):
+    """One row of the member-load table (:mod:`suspopt.dynamics.member_loads`: the
+    force the member exerts on the part ``on`` at the point ``at``, ISO 8855 body axes,
+    at the design position; links: tension +, the spring: compression +)."""
+    axle: str
+    case: str
+    wheel: Literal["inner", "outer", "-"]
+    member: str
+    kind: Literal["link", "joint", "bushing", "spring", "beam"]
+    at: str
+    on: Literal["body", "knuckle"]
+    Fx: Num = None
+    Fy: Num = None
+    Fz: Num = None
+    F: Num = None
+    axial_N: Num = None
+    radial_N: Num = None
+    Mx: Num = None                        # N m
+    My: Num = None
+    Mz: Num = None
+    deflection_mm: Num = None
+    deflection_axial_mm: Num = None
+    deflection_radial_mm: Num = None
+
+
 class Results(Document):
     study: str
     description: Optional[str] = ""
@@ -128,6 +153,8 @@ class Results(Document):
     inputs: dict[str, Num] = {}
     hardpoint_files: dict[str, str] = {}
     choices: Optional[Choices] = Field(None, exclude_if=lambda v: v is None)
+    #: every axle's member loads per load case (a study with [[load_cases]])
+    member_loads: Optional[list[MemberLoad]] = Field(None, exclude_if=lambda v: v is None)
     suspopt_version: str = ""
     study_sha256: str = ""
 
@@ -142,4 +169,4 @@ class Results(Document):
 
 
 __all__ = ["RESULTS", "Results", "Target", "Variable", "Limit", "Solver", "Iteration",
-           "Choices", "Option", "OptionTarget"]
+           "Choices", "Option", "OptionTarget", "MemberLoad"]

@@ -23,7 +23,10 @@ The table's convention (ISO 8855 body axes, N and N m):
   ``radial_N``: the part normal to that axis (the top mount's: the side load).
 * a bushing's ``deflection_mm`` (|d|, the joint's displacement from its body point) and
   its axial and radial parts; ``Mx, My, Mz``: the moment its conical and torsional rates
-  put on the body, and the twist beam's crossbeam moment on the arm (about ``at``).
+  put on the body, the twist beam's crossbeam moment on the arm (about ``at``), and on a
+  five-link link that carries the spring seat the torque about its own axis that its body
+  end takes (the seat's model fixes the link's spin, :mod:`~suspopt.kinematics.types.
+  five_link`; its bushings react it).
 
 Assumptions: the damper carries nothing (quasi-static); the anti-roll bar is left out,
 so the spring carries the whole vertical load (the bar's share depends on the roll). The
@@ -62,7 +65,7 @@ RCOND = 1e-10
 ARMS = {"double_wishbone": {"lca": ("lca_front", "lca_rear", "lca_outer"),
                             "uca": ("uca_front", "uca_rear", "uca_outer")},
         "macpherson": {"lca": ("lca_front", "lca_rear", "lca_outer")}}
-BALL_JOINT = {"lca": "lower ball joint", "uca": "upper ball joint"}
+ARM_NAMES = {"lca": "lower", "uca": "upper"}
 
 
 def _vee(S):
@@ -199,11 +202,15 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
         # link's balance gives its inner end's
         F_k = wrench[0:3, row] + (0 if extra is None else extra)
         u = unit_np(at[outer] - at[inner])
+        M = None
         if extra is None:
             F_b = -F_k
-        else:           # the link's balance: knuckle's -F_k, spring's C s_hat(-), body's
+        else:           # the link's balance: the knuckle's -F_k, the spring's, the body's
             F_b = -F_k - C_s * s_hat
-        out.append(_row(member, "link", inner, "body", F_b, axial=float(F_b @ u)))
+            # and the torque about its own axis that holds its spin (the seat's model)
+            M = -np.cross(at[outer] - at[inner], F_k) \
+                - C_s * np.cross(at["spring_lower"] - at[inner], s_hat)
+        out.append(_row(member, "link", inner, "body", F_b, M=M, axial=float(F_b @ u)))
         if inner in kd:
             bushing(inner, kd[inner])
 
@@ -216,7 +223,7 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
                     F_bj = F_bj + w_rot[j][0:3]
             if carrier == arm:
                 F_bj = F_bj + spring[0:3]
-            out.append(_row(BALL_JOINT[arm], "joint", bj, "knuckle", F_bj))
+            out.append(_row(f"{ARM_NAMES[arm]} ball joint", "joint", bj, "knuckle", F_bj))
             # the arm's balance: the knuckle's -F_bj, the spring's, the bushings', and the
             # rigid pivots' reactions
             e = unit_np(at[r] - at[f])
@@ -229,11 +236,12 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
                 if j in kd:
                     kF, kM = kF - kd[j], kM - np.cross(at[j], kd[j]) - m_body.get(j, 0.0)
             rigid = [j for j in (f, r) if j not in kd]
+            name = {f: f"{ARM_NAMES[arm]} arm front pivot", r: f"{ARM_NAMES[arm]} arm rear pivot"}
             for j, R_arm in zip(rigid, _solve_unknown_forces(kF, kM, [at[j] for j in rigid])):
-                out.append(_row(f"{arm} pivot {j}", "joint", j, "body", -R_arm, e))
+                out.append(_row(name[j], "joint", j, "body", -R_arm, e))
             for j in (f, r):
                 if j in kd:
-                    bushing(j, kd[j], f"{arm} pivot {j}")
+                    bushing(j, kd[j], name[j])
         link_rows("tie rod", 4, "tierod_inner", "tierod_outer")
         if typ == "macpherson":
             F_top = -wrench[0:3, 2:4].sum(axis=1)
@@ -255,9 +263,9 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
             F = {j: F[j] - (F[j] @ e) * e + 0.5 * A * e for j in (a, b)}
         for j in (a, b):
             if j in kd:
-                bushing(j, kd[j], f"arm pivot {j}")
+                bushing(j, kd[j], f"arm {j.split('_')[-1]} pivot")
             else:
-                out.append(_row(f"arm pivot {j}", "joint", j, "body", F[j], e))
+                out.append(_row(f"arm {j.split('_')[-1]} pivot", "joint", j, "body", F[j], e))
     elif typ == "twist_beam":
         j = "arm_pivot"
         if j in kd:

@@ -21,8 +21,8 @@ import numpy as np
 
 from ..axles import AxleName
 from ..documents.base import finite
-from ..documents.report_data import (ADJUSTER, BRAKING, FORMAT, RIDE, ROLL, STRUT, AxleData,
-                                     ReportData)
+from ..documents.report_data import (ADJUSTER, BRAKING, FORMAT, MEMBER_LOADS, RIDE, ROLL,
+                                     STRUT, AxleData, ReportData)
 from ..documents.sections import SECTIONS
 from ..dynamics import brake_balance as bb
 from ..dynamics.comfort import comfort_label
@@ -40,6 +40,7 @@ from ..optimise.quantity_sets import braking as q_braking
 from ..optimise.quantity_sets import comfort as q_comfort
 from ..optimise.quantity_sets import ride as q_ride
 from ..optimise.quantity_sets.strut import case_names, load_cases
+from . import member_table
 
 MAX_POINTS = 400               # per trace: enough for a smooth curve, a small file
 DESIGNS = ("baseline", "optimised")
@@ -320,6 +321,21 @@ def _strut(ctxs, vals, problem, study) -> dict | None:
     beta = v.get(paths.axle(axle).strut.spring_inclination_deg)
     out["inclination"]["design_deg"] = _f(beta) if beta is not None else None
     return out
+
+
+# -- member loads ------------------------------------------------------------------------
+@MEMBER_LOADS.producer
+def _member_loads(ctxs, vals, problem, study) -> dict | None:
+    """Each axle's member loads per load case, baseline and optimised: the outer wheel of
+    a case with a lateral acceleration (results.json has both wheels)."""
+    tables = {d: member_table.table(ctx) for d, ctx in ctxs.items()}
+    if tables["optimised"] is None:
+        return None
+    keep = ("case", "wheel", "member", "kind", "at", "F", "axial_N")
+    out = {a: {d: [{k: r[k] for k in keep} for r in rows if r["axle"] == a
+                   and r["wheel"] != "inner"] for d, rows in tables.items()}
+           for a in problem.axles}
+    return {"cases": load_cases(vals["optimised"]), "axles": out}
 
 
 # -- adjuster ----------------------------------------------------------------------------

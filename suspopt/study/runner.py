@@ -12,15 +12,16 @@ import math
 from dataclasses import dataclass, field
 
 from .. import __version__
-from ..documents.results import Results, Solver, Target, Variable
+from ..documents.results import MemberLoad, Results, Solver, Target, Variable
 from ..dynamics.screw import size_warning
 from ..kinematics.plausibility import design_warnings
-from ..errors import InputError
+from ..errors import InputError, SuspoptError
 from ..optimise.nlp import NlpResult, limited_by, solve
 from ..optimise.paths import paths
 from ..optimise.rates import NotConvex, RateLayer, warm_start
 from ..optimise.problem import Problem
 from ..optimise.targets import target_kind
+from . import member_table
 from .loader import Study
 from .verify import (NOT_INDEPENDENT, design_quantities, optimised_hardpoints, read_back,
                      verify)
@@ -43,6 +44,8 @@ class StudyResult:
     #: every quantity by the condensed formulas of the NLP and the sweeps (``quantities``
     #: holds the verification models' values under the same names)
     predicted_quantities: dict[str, float | None] = field(default_factory=dict)
+    #: the verified design's member loads per load case (None: the study has none)
+    member_loads: list[MemberLoad] | None = None
 
     @property
     def status(self) -> str:
@@ -87,7 +90,7 @@ class StudyResult:
             predicted_quantities=self.predicted_quantities,
             inputs={p: _num(v) for p, v in n.values.items()},
             hardpoint_files=self.hardpoint_files, choices=self.choices,
-            suspopt_version=__version__, study_sha256=self.study.sha256)
+            member_loads=self.member_loads, suspopt_version=__version__, study_sha256=self.study.sha256)
 
 
 def _num(v):
@@ -172,9 +175,16 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
         w = size_warning(nlp.values[paths.adjuster.screw.diameter_mm],
                          nlp.values[paths.adjuster.screw.pitch_mm])
         warnings += [f"adjuster: {w}"] if w else []
+    try:
+        rows = member_table.table(ctx)
+        members = None if rows is None else [MemberLoad(**r) for r in rows]
+    except SuspoptError as err:
+        members = None
+        warnings.append(f"member loads: not computed ({err})")
     return StudyResult(study, problem, nlp, variables, targets, quantities, texts, warnings,
                        context=ctx,
-                       predicted_quantities=design_quantities(problem, ctx, "condensed"))
+                       predicted_quantities=design_quantities(problem, ctx, "condensed"),
+                       member_loads=members)
 
 
 def _provenance(study: Study, axle: str, status: str) -> str:
