@@ -47,7 +47,7 @@ import numpy as np
 from ..axles import AxleName
 from ..geometry.layouts import FIVE_LINKS
 from ..kinematics.compliance import CompliantCorner, joints_of, rate_values
-from ..kinematics.primitives import rotation_vector, skew, unit
+from ..kinematics.primitives import rotation_vector, skew
 from ..kinematics.rig import Rig
 from ..kinematics.templates import Corner
 from .corner_loads import corner_forces
