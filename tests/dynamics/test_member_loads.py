@@ -223,7 +223,9 @@ def bushed(name, joints, radial, axial, conical=0.0):
 
 BUSHED = {"double_wishbone": ("lca_front", "lca_rear", "uca_front", "uca_rear", "tierod_inner"),
           "macpherson": ("lca_front", "lca_rear", "strut_top", "tierod_inner"),
-          "five_link": tuple(i for i, _ in FIVE_LINKS.values())}
+          "five_link": tuple(i for i, _ in FIVE_LINKS.values()),
+          "semi_trailing_arm": ("arm_pivot_inner", "arm_pivot_outer"),
+          "twist_beam": ("arm_pivot",)}
 
 
 @pytest.mark.parametrize("name", list(BUSHED))

@@ -20,7 +20,7 @@ STUDIES = sorted(p.name for p in (ROOT / "studies").glob("*.toml"))
 TITLES = {"summary": "Summary", "variables": "Decision variables", "targets": "Targets",
           "hardpoints": "Hardpoints", "geometry": "Geometry drawings",
           "kinematics": "Kinematic curves", "ride": "Ride", "roll": "Roll and pitch",
-          "braking": "Braking", "strut": "Strut side load",
+          "braking": "Braking", "strut": "Strut side load", "member_loads": "Member loads",
           "adjuster": "Ride-height adjuster", "solver": "Solver history"}
 NUMBER = re.compile(r"[-−+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
 
@@ -38,6 +38,7 @@ def expected_sections(name) -> list[str]:
         "spring_rate_N_per_mm" in a for a in axles.values()) else []
     out += ["braking"] if "braking" in spec else []
     out += ["strut"] if "strut" in spec else []
+    out += ["member_loads"] if spec.get("load_cases") and axles else []
     out += ["adjuster"] if "adjuster" in spec else []
     return out + ["solver"]
 
