@@ -66,6 +66,9 @@ ARMS = {"double_wishbone": {"lca": ("lca_front", "lca_rear", "lca_outer"),
                             "uca": ("uca_front", "uca_rear", "uca_outer")},
         "macpherson": {"lca": ("lca_front", "lca_rear", "lca_outer")}}
 ARM_NAMES = {"lca": "lower", "uca": "upper"}
+#: the arm of each closure row of an A-arm type (its legs; None: the tie rod, the strut)
+ARM_ROWS = {"double_wishbone": ("lca", "lca", "uca", "uca", None),
+            "macpherson": ("lca", "lca", None, None, None)}
 
 
 def _vee(S):
@@ -128,6 +131,10 @@ def _np(a):
     return np.asarray(a, float)
 
 
+def _unit(v):
+    return _np(v) / np.linalg.norm(v)
+
+
 def _row(member, kind, at, on, F, axis=None, M=None, d=None, axial=None, radial=None):
     F = _np(F)
     r = {"member": member, "kind": kind, "at": at, "on": on, "Fx": float(F[0]),
@@ -186,11 +193,11 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
     m_body = {n: Mrot[:, k] for k, n in enumerate(rot_names)}
     w_rot = {n: Wrot[:, k] for k, n in enumerate(rot_names)}
     o = model.options
-    typ, carrier = o.type.name, model.options.type.layout.carrier(o.spring_lower_body)
+    typ, carrier = o.type.name, o.type.layout.carrier(o.spring_lower_body)
     wrench = Wrow * nu[None, :]                     # each row's (F, M) on the knuckle
     spring = wrench[:, -1]
     C_s = nu[-1]                                    # the spring's compression, N
-    s_hat = unit_np(at["spring_upper"] - at["spring_lower"])
+    s_hat = _unit(at["spring_upper"] - at["spring_lower"])
     out = []
 
     def bushing(j, F_body, member=None):
@@ -201,7 +208,7 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
         # force on the knuckle at the outer end; with a spring seat on the link, the
         # link's balance gives its inner end's
         F_k = wrench[0:3, row] + (0 if extra is None else extra)
-        u = unit_np(at[outer] - at[inner])
+        u = _unit(at[outer] - at[inner])
         M = None
         if extra is None:
             F_b = -F_k
@@ -216,7 +223,7 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
 
     if typ in ARMS:
         for arm, (f, r, bj) in ARMS[typ].items():
-            rows = [k for k, (a, b) in enumerate(_arm_rows(typ)) if a == arm]
+            rows = [k for k, a in enumerate(ARM_ROWS[typ]) if a == arm]
             F_bj = wrench[0:3, rows].sum(axis=1)
             for j in (f, r):
                 if j in w_rot:
@@ -226,7 +233,7 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
             out.append(_row(f"{ARM_NAMES[arm]} ball joint", "joint", bj, "knuckle", F_bj))
             # the arm's balance: the knuckle's -F_bj, the spring's, the bushings', and the
             # rigid pivots' reactions
-            e = unit_np(at[r] - at[f])
+            e = _unit(at[r] - at[f])
             kF = -F_bj
             kM = np.cross(at[bj], -F_bj)
             if carrier == arm:
@@ -236,7 +243,7 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
                 if j in kd:
                     kF, kM = kF - kd[j], kM - np.cross(at[j], kd[j]) - m_body.get(j, 0.0)
             rigid = [j for j in (f, r) if j not in kd]
-            name = {f: f"{ARM_NAMES[arm]} arm front pivot", r: f"{ARM_NAMES[arm]} arm rear pivot"}
+            name = {j: f"{ARM_NAMES[arm]} arm {k} pivot" for j, k in ((f, "front"), (r, "rear"))}
             for j, R_arm in zip(rigid, _solve_unknown_forces(kF, kM, [at[j] for j in rigid])):
                 out.append(_row(name[j], "joint", j, "body", -R_arm, e))
             for j in (f, r):
@@ -244,18 +251,18 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
                     bushing(j, kd[j], name[j])
         link_rows("tie rod", 4, "tierod_inner", "tierod_outer")
         if typ == "macpherson":
-            F_top = -wrench[0:3, 2:4].sum(axis=1)
-            u = unit_np(at["strut_top"] - at["strut_lower"])
             if "strut_top" in kd:
                 bushing("strut_top", kd["strut_top"], "top mount")
-            else:
-                out.append(_row("top mount", "joint", "strut_top", "body", F_top, u))
+            else:               # the strut rows: the top mount's force normal to the axis
+                out.append(_row("top mount", "joint", "strut_top", "body",
+                                -wrench[0:3, 2:4].sum(axis=1),
+                                _unit(at["strut_top"] - at["strut_lower"])))
     elif typ == "five_link":
         for k, (member, (inner, outer)) in enumerate(FIVE_LINKS.items()):
             link_rows(member, k, inner, outer, spring[0:3] if carrier == member else None)
     elif typ in ("trailing_arm", "semi_trailing_arm"):
         a, b = "arm_pivot_inner", "arm_pivot_outer"
-        e = unit_np(at[b] - at[a])
+        e = _unit(at[b] - at[a])
         n_out = 3 if b in kd else 2
         F = {a: -wrench[0:3, 0:3].sum(axis=1), b: -wrench[0:3, 3:3 + n_out].sum(axis=1)}
         if a not in kd and b not in kd:          # the inner takes the axial load: share it
@@ -280,17 +287,6 @@ def corner_member_loads(model, joints, p, rates, f_cp, f_wc, what="corner") -> l
         raise ValueError(f"no member table for a {typ} corner")
     out.append(_row("spring", "spring", "spring_upper", "body", C_s * s_hat, axial=C_s))
     return out
-
-
-def unit_np(v):
-    return _np(v) / np.linalg.norm(v)
-
-
-def _arm_rows(typ):
-    """The arm of each closure row of an A-arm type (None: not an arm's)."""
-    if typ == "double_wishbone":
-        return [("lca", 0), ("lca", 1), ("uca", 2), ("uca", 3), (None, 4)]
-    return [("lca", 0), ("lca", 1), (None, 2), (None, 3), (None, 4)]
 
 
 def directions(ay_g: float, side_sign: float) -> list[tuple[str, float]]:

@@ -297,3 +297,26 @@ def test_the_study_writes_the_table_and_a_strut_balance_confirms_it(example_run)
     data = (out / "report_data.json").read_text()
     assert '"member_loads"' in data
     assert "Member loads" in (out / "report.html").read_text()
+
+
+# -- the spring seat on a bushed part ----------------------------------------------------
+@pytest.mark.parametrize("name, part, joints", [
+    ("double_wishbone", "lca", ("lca_front", "lca_rear")),
+    ("five_link", "lower_rear", ("lower_rear_inner",))])
+def test_a_seat_on_a_bushed_part_moves_with_the_part(name, part, joints):
+    """The knuckle and the part's bushed body joints translated by the same t: the part
+    moves rigidly, so a point it carries moves by t (about the design pivots it would
+    turn instead)."""
+    import casadi as ca
+
+    from suspopt.kinematics.templates import Corner
+    from suspopt.kinematics.types import suspension_type
+
+    hp = corner(FILES[name])
+    P = {k: ca.DM(v) for k, v in hp.points.items()}
+    t = np.array([3.0, -2.0, 5.0])
+    C = Corner(suspension_type(hp.type), P, ca.DM(np.r_[t, 0, 0, 0]), 0.0, hp.side_sign,
+               part, 0.0, {j: ca.DM(t) for j in joints})
+    X = hp.points["spring_lower"]
+    got = np.array(C.carried(P["spring_lower"], part)).ravel()
+    assert np.abs(got - (X + t)).max() < 1e-9
