@@ -4,7 +4,8 @@ Written for issue 20, item 7, to check suspopt's compliance model against a *dif
 formulation: suspopt minimises the bushings' energy under the rigid joints' constraints
 (KKT); this module balances forces on the knuckle and solves the equilibrium with
 ``scipy.optimize.root``. Nothing here imports suspopt (the tests read the hardpoint
-files with ``suspopt.geometry.io`` and check :func:`read_corner` against it).
+files with ``suspopt.geometry.io`` and check :func:`read_corner` against it; a written
+corner's ``[bushings]`` tables are read by :func:`read_bushings`).
 
 Conventions (DESIGN.md "Frames and units", "Metric definitions", "Bushings and K&C"):
 ISO 8855 (x forward, y left, z up), mm, N, N·mm, angles in deg; ``side_sign`` +1 for a
@@ -35,7 +36,10 @@ Unknowns: knuckle translation t (of the wheel centre) and rotation vector th (X 
 t + Rot(th)(X - wc0)), the five tensions f, R, and the five bushing force vectors g
 (``g = f u`` at equilibrium; carrying g rather than d keeps the system well conditioned
 for any rate, and d = K^-1 g is explicit: 0 for a rigid joint). Equations: five link
-lengths, ``g_i - f_i u_i = 0`` (15), knuckle force (3) and moment (3) balance, CP height.
+lengths, ``g_i - f_i u_i = 0`` (15), knuckle force (3) and moment (3, about the current
+wheel centre) balance, CP height. The central difference at +-1 kN (+-1 kN·m) carries a
+cubic truncation: ~3e-5 of the braking and ~2e-3 of the aligning quantities with 2000/500
+N/mm bushings (it falls as load^2: use +-100 N to compare a linear compliance to 1e-4).
 """
 
 from __future__ import annotations
@@ -70,17 +74,41 @@ QUANTITIES = ("lateral_toe_deg_per_kN", "lateral_camber_deg_per_kN",
 
 
 # -- corner data ------------------------------------------------------------------------
+def _frame_flip(data) -> np.ndarray:
+    frame = data["suspension"].get("frame", "iso8855")
+    return np.array([-1.0, -1.0, 1.0]) if frame == "adams" else np.ones(3)
+
+
 def read_corner(path) -> tuple[dict[str, np.ndarray], float, float]:
     """(points in ISO 8855, loaded radius mm, side_sign) of a five-link hardpoint TOML,
     parsed here (``frame = "adams"``: x -> -x, y -> -y)."""
     with open(path, "rb") as fh:
         data = tomllib.load(fh)
-    susp = data["suspension"]
-    flip = (np.array([-1.0, -1.0, 1.0]) if susp.get("frame", "iso8855") == "adams"
-            else np.ones(3))
+    flip = _frame_flip(data)
     points = {k: np.asarray(v, float) * flip for k, v in data["hardpoints"].items()}
-    side = 1.0 if susp.get("side", "left") == "left" else -1.0
+    side = 1.0 if data["suspension"].get("side", "left") == "left" else -1.0
     return points, float(data["wheel"]["loaded_radius_mm"]), side
+
+
+def read_bushings(path) -> dict:
+    """The ``[bushings.<joint>]`` tables of a hardpoint TOML (DESIGN.md) as the
+    ``bushings`` argument: (radial, axial, axis in ISO 8855; None = DESIGN's default at
+    a single-point joint, the z axis). The five-link's inner joints are single-point
+    joints, where only the translational rates act: a non-zero conical or torsional
+    rate is refused rather than ignored (this reference does not model it)."""
+    with open(path, "rb") as fh:
+        data = tomllib.load(fh)
+    flip = _frame_flip(data)
+    out = {}
+    for joint, table in data.get("bushings", {}).items():
+        for key in ("conical_N_m_per_deg", "torsional_N_m_per_deg"):
+            if table.get(key, 0.0) != 0.0:
+                raise ValueError(f"{path}: bushings.{joint}.{key}: not modelled at a "
+                                 "single-point joint")
+        axis = table.get("axis")
+        out[joint] = (float(table["radial_N_per_mm"]), float(table["axial_N_per_mm"]),
+                      None if axis is None else np.asarray(axis, float) * flip)
+    return out
 
 
 def mirror(points: dict[str, np.ndarray]) -> dict[str, np.ndarray]:

@@ -12,8 +12,8 @@ import pytest
 
 from conftest import HP
 from kc_reference import (INNER, LINKS, QUANTITIES, camber_toe_deg, contact_point,
-                          mirror, one_spring_compliance, read_corner, rig_compliance,
-                          rig_equilibrium, spin_axis)
+                          mirror, one_spring_compliance, read_bushings, read_corner,
+                          rig_compliance, rig_equilibrium, spin_axis)
 from suspopt.geometry.io import hardpoints_toml, load_hardpoints
 
 FILES = ("generic_multilink_rear.toml", "sedan_multilink_rear.toml")
@@ -46,6 +46,23 @@ def test_own_reader_matches_suspopt_loader_in_both_frames(name, tmp_path):
         assert r == hp.wheel.loaded_radius_mm and side == hp.side_sign == 1.0
         for k, v in hp.points.items():
             np.testing.assert_allclose(points[k], v, atol=1e-9)
+
+
+def test_bushing_tables_read_in_the_files_frame(tmp_path):
+    path = tmp_path / "bushed.toml"
+    text = (HP / FILES[0]).read_text().replace('frame = "iso8855"', 'frame = "adams"')
+    path.write_text(text + "\n[bushings.tierod_inner]\nradial_N_per_mm = 2000.0\n"
+                    "axial_N_per_mm = 500.0\naxis = [1.0, 2.0, 3.0]\n"
+                    "[bushings.lower_front_inner]\nradial_N_per_mm = 3000.0\n"
+                    "axial_N_per_mm = 900.0\nconical_N_m_per_deg = 0.0\n")
+    b = read_bushings(path)
+    assert set(b) == {"tierod_inner", "lower_front_inner"}
+    assert b["tierod_inner"][:2] == (2000.0, 500.0) and b["lower_front_inner"][2] is None
+    np.testing.assert_array_equal(b["tierod_inner"][2], [-1.0, -2.0, 3.0])
+    path.write_text(text + "\n[bushings.tierod_inner]\nradial_N_per_mm = 2000.0\n"
+                    "axial_N_per_mm = 500.0\nconical_N_m_per_deg = 1.0\n")
+    with pytest.raises(ValueError, match="conical"):
+        read_bushings(path)
 
 
 @pytest.mark.parametrize("side", (1.0, -1.0))
@@ -214,6 +231,19 @@ def test_right_corner_mirror_gives_the_left_quantities_and_signs(name, axis):
         lat = rig_equilibrium(corner_points, r, s, all_bushed(axis),
                               force_cp=(0.0, -s * 1000.0, 0.0))["cp"]
         assert -s * (lat - zero)[1] > 0.0
+
+
+def test_translated_corner_has_the_same_compliance():
+    """The sedan rear is the generic five-link moved by (-2980.45, 0, +20) mm: with the
+    generic's loaded radius the rig sees the same corner, so every quantity is the same
+    (no hidden dependence on the origin, e.g. of the moment balance)."""
+    (gen, r, side), (sed, _, _) = corner(FILES[0]), corner(FILES[1])
+    np.testing.assert_allclose(sed["wheel_center"] - gen["wheel_center"],
+                               [-2980.45, 0.0, 20.0], atol=1e-9)
+    a = rig_compliance(gen, r, side, all_bushed(None))
+    b = rig_compliance(sed, r, side, all_bushed(None))
+    for q in QUANTITIES:
+        assert b[q] == pytest.approx(a[q], rel=1e-7), q
 
 
 def test_design_spin_axis_and_contact_point_of_the_generic_file():
