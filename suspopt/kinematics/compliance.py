@@ -185,20 +185,34 @@ class CompliantCorner:
 
 
 def _linear(cc: CompliantCorner):
-    """Linear compliance (responses x loads, per N or per N mm) at the reference pose."""
-    x, n = cc.x, cc.x.numel()
+    """Linear compliance (responses x loads, per N or per N mm) at the reference pose.
+
+    The KKT system [[H, A^T], [A, 0]] [dx; nu] = [Q; 0] is solved in its mixed form: the
+    deflections eliminated through the bushings' flexibility (H_dd^-1, the only inverse
+    of a stiffness), leaving [[S, B^T], [B, -G]] [dq; nu] = [Q_q; 0] with G = A_d H_dd^-1
+    A_d^T the constraints' flexibility. Every entry stays of the geometry's order from
+    soft bushings to the rigid limit (G -> 0: the rigid kinematics), where the stiffness
+    form's saddle point loses every digit. The loads act on the knuckle (Q_d = 0)."""
+    x, q = cc.x, cc.q
     H = 0
     for v, K in cc.translational + cc.rotational:
         J = ca.jacobian(v, x)
         H += J.T @ K @ J
-    A = ca.jacobian(cc.c, x)
-    Q = ca.horzcat(ca.jacobian(cc.cp, x).T, ca.jacobian(cc.wc, x).T,
-                   ca.jacobian(cc.yaw, x).T)               # generalised loads, per LOADS
-    K = ca.vertcat(ca.horzcat(H, A.T), ca.horzcat(A, ca.SX.zeros(A.shape[0], A.shape[0])))
-    rhs = ca.vertcat(Q, ca.SX.zeros(A.shape[0], Q.shape[1]))
-    sol = ca.solve(cc.at_reference(K), cc.at_reference(rhs))
-    dx = sol[:n, :]
-    return cc.at_reference(ca.jacobian(cc.responses, x)) @ dx
+    H = cc.at_reference(H)
+    A = cc.at_reference(ca.jacobian(cc.c, x))
+    Hqq, Hqd, Hdd = H[:6, :6], H[:6, 6:], H[6:, 6:]
+    Aq, Ad = A[:, :6], A[:, 6:]
+    Q = cc.at_reference(ca.horzcat(ca.jacobian(cc.cp, q).T, ca.jacobian(cc.wc, q).T,
+                                   ca.jacobian(cc.yaw, q).T))    # per LOADS, on q
+    X = ca.solve(Hdd, ca.horzcat(Hqd.T, Ad.T))
+    X1, X2 = X[:, :6], X[:, 6:]
+    S = Hqq - Hqd @ X1
+    B = Aq - Ad @ X1
+    G = Ad @ X2
+    m = A.shape[0]
+    M = ca.vertcat(ca.horzcat(S, B.T), ca.horzcat(B, -G))
+    sol = ca.solve(M, ca.vertcat(Q, ca.SX.zeros(m, Q.shape[1])))
+    return cc.at_reference(ca.jacobian(cc.responses, q)) @ sol[:6, :]
 
 
 @lru_cache(maxsize=64)
