@@ -177,7 +177,11 @@ def dotted(parts) -> str:
 
 def _fields_at(model, loc) -> list[str]:
     """Field names of the (nested) model at ``loc`` (best effort, for typo hints)."""
+    keyed = False
     for part in loc:
+        if keyed:                    # a table of tables: this part is its key
+            keyed = False
+            continue
         field = getattr(model, "model_fields", {}).get(part)
         if field is None:
             break
@@ -187,4 +191,5 @@ def _fields_at(model, loc) -> list[str]:
         if not sub:
             break
         model = sub[0]
+        keyed = getattr(ann, "__origin__", None) is dict
     return list(getattr(model, "model_fields", {}))
