@@ -38,9 +38,9 @@ from scipy.optimize import minimize
 from suspopt.geometry import load_hardpoints
 from suspopt.geometry.bushings import Bushing
 from suspopt.kinematics.compiled import compiled, native_enabled
-from suspopt.kinematics.compliance import (KN, KN_M, RESPONSES, TESTS, CompliantCorner,
-                                           compliance_function, joints_of, load_directions,
-                                           rate_values)
+from suspopt.kinematics.compliance import (KN, KN_M, LOADS, RESPONSES, TESTS,
+                                           CompliantCorner, compliance_function, joints_of,
+                                           rate_values, split_loads, test_loads)
 from suspopt.kinematics.rig import Rig
 from suspopt.kinematics.solver import CornerSolver
 
@@ -95,8 +95,8 @@ class ScipyRig:
 
     def __init__(self, model, joints, p, rates):
         cc = CompliantCorner(model, joints)
-        load = ca.SX.sym("load", 7)             # f_cp (3), f_wc (3), m_z
-        potential = cc.energy() - cc.work(load[0:3], load[3:6], load[6])
+        load = ca.SX.sym("load", len(LOADS))
+        potential = cc.energy() - cc.work(*split_loads(load))
         self.potential = compiled(ca.Function("kc_bench_potential",
                                               [cc.x, cc.q0, cc.p, cc.rates, load], [potential]))
         self.constraints = compiled(ca.Function("kc_bench_constraints",
@@ -105,11 +105,11 @@ class ScipyRig:
                                               [cc.x, cc.q0, cc.p], [cc.responses]))
         self.n = cc.x.numel()
         self.p, self.rates = ca.DM(p), ca.DM(rates)
-        self.dirs = load_directions(model.options.side_sign)
+        self.loads = test_loads(model.options.side_sign)       # LOADS x TESTS
         self.iterations = 0
 
     def equilibrium(self, q0, load) -> np.ndarray:
-        """The responses of the corner at reference pose q0 under ``load`` (7)."""
+        """The responses of the corner at reference pose q0 under ``load`` (over LOADS)."""
         Q0, L = ca.DM(q0), ca.DM(load)
         x0 = np.concatenate([q0, np.zeros(self.n - 6)])
         sol = minimize(lambda x: float(self.potential(x, Q0, self.p, self.rates, L)), x0,
@@ -125,18 +125,9 @@ class ScipyRig:
     def compliance(self, q0, size=KN) -> np.ndarray:
         """Responses x tests per N (N mm), central difference at +-size N (N m)."""
         cols = []
-        for test, where in TESTS.items():
+        for k, where in enumerate(TESTS.values()):
             f = size * (1000.0 if where == "moment" else 1.0)
-            out = []
-            for sign in (1.0, -1.0):
-                v, load = sign * f * self.dirs[test], np.zeros(7)
-                if where == "moment":
-                    load[6] = v[2]
-                elif where == "cp":
-                    load[0:3] = v
-                else:
-                    load[3:6] = v
-                out.append(self.equilibrium(q0, load))
+            out = [self.equilibrium(q0, sign * f * self.loads[:, k]) for sign in (1.0, -1.0)]
             cols.append((out[0] - out[1]) / (2 * f))
         return np.column_stack(cols)
 
@@ -167,7 +158,7 @@ def run_corner(file: str, label: str, bushings: dict) -> dict:
     C = C.transpose(0, 2, 1) * PER_KN[None, :, None]        # responses x tests x stations
 
     base = ScipyRig(solver.model, joints, solver.p, rates)
-    base.equilibrium(q[:, 50], np.zeros(7))                  # warm-up
+    base.equilibrium(q[:, 50], np.zeros(len(LOADS)))                  # warm-up
     base.iterations = 0
     t0 = time.perf_counter()
     C_sp = np.stack([base.compliance(q[:, k]) for k in BASELINE_STATIONS], axis=2)
@@ -200,6 +191,10 @@ def main() -> None:
           f"central difference, on {ns} of the {n} stations "
           f"({', '.join(f'{TRAVEL[k]:+.0f}' for k in BASELINE_STATIONS)} mm), "
           f"its time scaled x{n}/{ns}")
+    print("differences: scipy vs suspopt linear at +-1 kN is the central difference's "
+          "O(F^2) truncation (at +-0.1 kN it falls 100x, except the preload of conical/"
+          "torsional rates wound up by travel, which the linearisation leaves out); vs "
+          "suspopt's nonlinear rig (the same +-1 kN definition) it is the solvers' tolerance")
     ok_all = True
     for file, (label, bushings) in CORNERS.items():
         r = run_corner(file, label, bushings)
