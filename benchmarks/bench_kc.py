@@ -205,9 +205,12 @@ def main() -> None:
         ok_sweep, ok_ratio = sweep_ratio <= SWEEP_FLOOR, ratio >= RATIO_FLOOR
         ok_all &= ok_sweep and ok_ratio
         print(f"\n{r['label']} ({file})")
-        print(f"  compliance function built, compiled (one-off, cached): {r['t_build']:8.2f} s")
-        print(f"  rigid sweep, continuation solver ({n} stations):       {1e3 * r['t_sweep']:8.2f} ms")
-        print(f"  compliance, one mapped compiled call ({n} stations):   {1e3 * r['t_kc']:8.2f} ms")
+        print(f"  compliance function built, compiled (one-off, cached): "
+              f"{r['t_build']:8.2f} s")
+        print(f"  rigid sweep, continuation solver ({n} stations):       "
+              f"{1e3 * r['t_sweep']:8.2f} ms")
+        print(f"  compliance, one mapped compiled call ({n} stations):   "
+              f"{1e3 * r['t_kc']:8.2f} ms")
         print(f"    compliance / rigid sweep: {sweep_ratio:6.2f}x   floor <= {SWEEP_FLOOR:.0f}x  "
               f"{'PASS' if ok_sweep else 'FAIL'}")
         print(f"  scipy baseline: {1e3 * r['t_sp']:8.1f} ms per station "
@@ -218,9 +221,10 @@ def main() -> None:
               f"(baseline / compliance alone: {ratio_kc:.0f}x)")
         print(f"  suspopt's nonlinear rig (Newton, exact Hessian), same definition: "
               f"{1e3 * r['t_rig']:6.1f} ms per station")
-        print(f"  largest compliance |C| per test (lateral, braking, traction per kN; "
-              f"aligning per kN m): " + ", ".join(f"{v:.3f}" for v in r["scale"]))
-        print(f"  largest difference, scipy +-1 kN vs suspopt linear:      {largest(r['diff_lin'])}")
+        print("  largest compliance |C| per test (lateral, braking, traction per kN; "
+              "aligning per kN m): " + ", ".join(f"{v:.3f}" for v in r["scale"]))
+        print(f"  largest difference, scipy +-1 kN vs suspopt linear:      "
+              f"{largest(r['diff_lin'])}")
         print(f"  largest difference, scipy +-1 kN vs suspopt nonlinear rig: "
               f"{largest(r['diff_rig'])}")
         for k, d in r["diff_small"].items():
