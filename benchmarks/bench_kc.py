@@ -132,12 +132,14 @@ class ScipyRig:
         return np.column_stack(cols)
 
 
-def largest(diff: np.ndarray) -> str:
-    """The largest entry of a (responses x tests[, stations]) difference, per kN."""
+def largest(diff: np.ndarray, ref: np.ndarray) -> str:
+    """The largest entry of a (responses x tests[, stations]) difference, per kN, with
+    suspopt's linear compliance there (``ref``, the same shape)."""
     i = np.unravel_index(np.argmax(diff), diff.shape)
     unit = "deg" if RESPONSES[i[0]] in ("toe", "camber") else "mm"
     per = "kN m" if list(TESTS.values())[i[1]] == "moment" else "kN"
-    return f"{diff[i]:.1e} {unit}/{per} ({RESPONSES[i[0]]}, {list(TESTS)[i[1]]})"
+    return (f"{diff[i]:.1e} {unit}/{per} ({RESPONSES[i[0]]}, {list(TESTS)[i[1]]}; "
+            f"the compliance there {ref[i]:+.4f})")
 
 
 def run_corner(file: str, label: str, bushings: dict) -> dict:
@@ -177,6 +179,7 @@ def run_corner(file: str, label: str, bushings: dict) -> dict:
                 t_rig=t_rig, iterations=base.iterations / len(BASELINE_STATIONS),
                 diff_lin=np.abs(C_sp - C[:, :, sel]), diff_rig=np.abs(C_sp - C_rig),
                 diff_small={k: np.abs(v - C[:, :, k]) for k, v in small.items()},
+                C_sel=C[:, :, sel], C_small={k: C[:, :, k] for k in small},
                 scale=np.abs(C).max(axis=(0, 2)))
 
 
@@ -224,11 +227,12 @@ def main() -> None:
         print("  largest compliance |C| per test (lateral, braking, traction per kN; "
               "aligning per kN m): " + ", ".join(f"{v:.3f}" for v in r["scale"]))
         print(f"  largest difference, scipy +-1 kN vs suspopt linear:      "
-              f"{largest(r['diff_lin'])}")
+              f"{largest(r['diff_lin'], r['C_sel'])}")
         print(f"  largest difference, scipy +-1 kN vs suspopt nonlinear rig: "
-              f"{largest(r['diff_rig'])}")
+              f"{largest(r['diff_rig'], r['C_sel'])}")
         for k, d in r["diff_small"].items():
-            print(f"  at {TRAVEL[k]:+4.0f} mm, scipy +-0.1 kN vs suspopt linear:   {largest(d)}")
+            print(f"  at {TRAVEL[k]:+4.0f} mm, scipy +-0.1 kN vs suspopt linear:   "
+                  f"{largest(d, r['C_small'][k])}")
     print(f"\n{'all floors met' if ok_all else 'a floor was MISSED'}")
 
 
