@@ -2,7 +2,8 @@
 body and the knuckle; the fifth is the toe link (the tie rod, whose inner end the rack
 moves where there is one).
 
-Assumptions: the links are rigid and their joints spherical (no bushing compliance);
+Assumptions: the links are rigid and their joints spherical (a bushing at a link's
+inner end lets it move: :mod:`..compliance`);
 a link's spin about its own axis does not matter to the knuckle. The virtual steering
 axis runs from the lower to the upper link pair's crossing point (the points of
 closest approach of the two links' lines, their midpoint where the lines are skew): with

@@ -4,7 +4,8 @@ two body bushings, ``arm_pivot_inner`` and ``arm_pivot_outer``; the axis' inclin
 has it transverse: the wheel then keeps its camber and toe to the body in bump, and its
 camber to the ground follows body roll.
 
-Assumptions: rigid arm, ideal revolute joint (no bushing compliance); the spring,
+Assumptions: rigid arm, ideal revolute joint (bushings: :mod:`..compliance`, where a
+bushed outer pivot holds the arm in all three directions); the spring,
 damper and anti-roll-bar seats are on the arm. Not steered: no steering axis.
 """
 

@@ -6,7 +6,8 @@ travel (the model's input ``w``, the other wheel's travel minus this one's).
 Assumptions (the rigid-beam idealisation):
 
 * the arms and the beam are rigid in bending; the beam is torsionally free about its
-  twist axis; bushing compliance is not modelled;
+  twist axis; a bushing at ``arm_pivot`` (:mod:`..compliance`) translates the arm, its
+  rotation stays the rigid beam's;
 * symmetric travel turns both arms about the bushing line (through both ``arm_pivot``
   points, transverse for a symmetric axle): no camber or toe change to the body;
 * opposite travel turns each arm about its own line from its bushing to the point T0
