@@ -42,7 +42,7 @@ import numpy as np
 
 from ..geometry.bushings import RATES
 from .metrics import DEG, contact_point, wheel_angles
-from .primitives import EX, EY, EZ, link, rotation_vector, unit
+from .primitives import link, rotation_vector, unit
 from .templates import Corner
 
 N_MM_PER_RAD = 1000.0 * DEG          # 1 N m/deg in N mm/rad

@@ -79,7 +79,7 @@ def test_unit_scales_are_the_documented_nominal_sizes():
         "mm": 10.0, "deg": 1.0, "deg/mm": 0.01, "deg/deg": 0.1, "%": 10.0, "-": 0.1,
         "1/mm": 1e-4, "N/mm": 10.0, "N": 100.0, "m": 1.0, "Hz": 0.1, "s": 0.1,
         "deg/g": 0.5, "N m/deg": 100.0, "A": 1.0, "W": 10.0, "J": 10.0, "m/s2": 0.1,
-        "N m": 1.0, "mm/s": 1.0}
+        "N m": 1.0, "mm/s": 1.0, "deg/kN": 0.1, "mm/kN": 1.0, "deg/kN m": 1.0}
 
 
 def test_resolve_names_axles_states_and_cases():
