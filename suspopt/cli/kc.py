@@ -11,11 +11,6 @@ from ..errors import InputError
 from .ranges import parse_range
 
 
-def kc_files(prefix: str) -> tuple[str, str]:
-    """The CSV and XLSX names of one corner's tables (``kc`` or ``<axle>_kc``)."""
-    return f"{prefix}.csv", f"{prefix}.xlsx"
-
-
 def _corners(path: str, axle: str | None):
     """(name, inputs, {file prefix: corner}): a hardpoint file's corner, or each axle's
     corner of a study as its numeric context gives it (the study's values, its design
@@ -48,7 +43,7 @@ def _corners(path: str, axle: str | None):
 
 def cmd_kc(args) -> int:
     from ..atomic import OutputSet
-    from ..kinematics.kc_tables import kc_tables
+    from ..kinematics.kc_tables import kc_tables, require_xlsx
 
     ranges = {k: parse_range(v, f"{k}_{u}") if v is not None else None
               for k, u, v in (("travel", "mm", args.travel), ("roll", "deg", args.roll),
@@ -56,11 +51,13 @@ def cmd_kc(args) -> int:
     if args.out is not None and not args.out.strip():
         raise InputError("empty folder name (leave --out out for reports/<name>_kc)",
                          key="out")
+    require_xlsx()
     name, inputs, corners = _corners(args.input, args.axle)
     outs = OutputSet(inputs=inputs)
     folder = outs.add_folder(args.out if args.out is not None
                              else Path("reports") / f"{name}_kc", key="out")
-    files = {p: [outs.add(folder / f, key="out") for f in kc_files(p)] for p in corners}
+    files = {p: [outs.add(folder / f"{p}.{ext}", key="out") for ext in ("csv", "xlsx")]
+             for p in corners}
     tables = {p: kc_tables(hp, **ranges) for p, hp in corners.items()}
     blobs = {p: (t.csv_bytes(), t.xlsx_bytes()) for p, t in tables.items()}
     with outs.transaction() as tx:

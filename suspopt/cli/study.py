@@ -197,7 +197,8 @@ def _summary(con, result, out: Path) -> None:
                       f"{met}/{len(o['targets'])}", _g(o["objective"]),
                       "yes" if k == result.choices["chosen"] else "")
         con.print(c)
-    files = [literal(f) for f in result.hardpoint_files.values()] + [
+    kc = [f"{a}_kc.csv/.xlsx" for a in result.hardpoint_files if (out / f"{a}_kc.csv").is_file()]
+    files = [literal(f) for f in result.hardpoint_files.values()] + kc + [
         "results.json", "report_data.json", "report.html", "report.pdf"]
     con.print(f"written: {literal(out)}/ ({', '.join(files)})")
 

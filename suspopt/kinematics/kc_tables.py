@@ -112,12 +112,8 @@ class KCTables:
 
     def xlsx_bytes(self) -> bytes:
         """The workbook: one sheet per test, header row ``name [unit]``, a value a cell
-        (an undefined value an empty one). Needs openpyxl."""
-        try:
-            import openpyxl  # noqa: F401  (pandas' engine; say which library is missing)
-        except ImportError:
-            raise InputError("writing the XLSX workbook needs openpyxl (pip install "
-                             "'openpyxl>=3.1')", key="out") from None
+        (an undefined value an empty one)."""
+        require_xlsx()
         buf = io.BytesIO()
         with pd.ExcelWriter(buf, engine="openpyxl") as xw:
             for test, s in self.sheets.items():
@@ -125,6 +121,17 @@ class KCTables:
                 df.to_excel(xw, sheet_name=test, index=False)
                 xw.sheets[test].freeze_panes = "B2"
         return buf.getvalue()
+
+
+def require_xlsx() -> None:
+    """InputError unless the XLSX writer (openpyxl, pandas' engine) is installed: checked
+    before the work by the commands that write the workbook."""
+    try:
+        import openpyxl  # noqa: F401
+    except ImportError:
+        raise InputError("writing the XLSX workbook needs openpyxl, a dependency of "
+                         "suspopt that is not installed (pip install 'openpyxl>=3.1')",
+                         key="out") from None
 
 
 def _defined(df: pd.DataFrame, keep: str) -> pd.DataFrame:

@@ -1,7 +1,7 @@
 """A run's result folder, the run's recorder (:class:`suspopt.documents.recorder.
 Recorder`): checked before any solving, then the one case -- the optimised hardpoint
-files, ``results.json``, ``report_data.json`` and the reports -- written together, or
-nothing. The folder is replaced as a whole (the files in it that suspopt did not write
+files, their K&C tables (``<axle>_kc.csv``, ``<axle>_kc.xlsx``), ``results.json``,
+``report_data.json`` and the reports -- written together, or nothing. The folder is replaced as a whole (the files in it that suspopt did not write
 are carried over); one that holds another study's results is refused unless forced.
 """
 
@@ -14,14 +14,17 @@ from pathlib import Path
 # and results.json lists the quantities in that order
 from .runner import StudyResult  # noqa: I001
 from ..atomic import OutputSet
+from ..axles import AXLES
 from ..documents.base import parse
 from ..documents.report_data import REPORT_DATA, ReportData
 from ..documents.results import RESULTS, Results
-from ..errors import InputError
+from ..errors import InputError, SuspoptError
+from ..kinematics.kc_tables import kc_tables, require_xlsx
 from .loader import Study
 from .report_data import collect
 
 REPORTS = ("report.html", "report.pdf")      # drawn by suspopt.report (a layer above)
+KC_FILES = ("{axle}_kc.csv", "{axle}_kc.xlsx")   # the optimised corner's K&C tables
 MAX_RESULTS_BYTES = 64 << 20
 
 
@@ -43,6 +46,10 @@ class ResultFolder:
         for axle, hp in study.hardpoints.items():
             name = f"{axle}_{Path(hp.file).stem}_optimised.toml"
             files[axle] = outs.add(folder / name, key="out")
+            require_xlsx()
+            for pattern in KC_FILES:
+                kc = pattern.format(axle=axle)
+                files[kc] = outs.add(folder / kc, key="out")
         written = {p.name for p in files.values()}
         for name in [*REPORTS, *earlier]:        # an earlier run's, not this one's: not kept
             if name not in written:
@@ -53,6 +60,11 @@ class ResultFolder:
         """The hardpoint files, results.json, report_data.json and the reports."""
         files = self.files
         result.hardpoint_files = {a: files[a].name for a in result.hardpoint_texts}
+        tables = kc_blobs(result)
+        for axle in result.hardpoint_texts:         # none this time: an earlier run's go
+            for name in (p.format(axle=axle) for p in KC_FILES):
+                if name not in tables:
+                    self.outs.discard(files[name])
         text, data = result.document().text(), report_data(result).text()
         reports = {}
         if self.render:                  # from the documents as a reader will find them
@@ -62,6 +74,8 @@ class ResultFolder:
         with self.outs.transaction() as tx:
             for axle, hp_text in result.hardpoint_texts.items():
                 tx.write_text(files[axle], hp_text)
+            for name, blob in tables.items():
+                tx.write_bytes(files[name], blob)
             tx.write_text(files[RESULTS], text)
             tx.write_text(files[REPORT_DATA], data)
             for name, blob in reports.items():
@@ -72,6 +86,25 @@ class ResultFolder:
         whole by :meth:`record`)."""
 
 
+def kc_blobs(result: StudyResult) -> dict[str, bytes]:
+    """The K&C tables of each optimised corner, on the files as written and read back
+    (the verification's context), by file name. A corner the tables cannot be made of
+    (a failed design that does not close over travel, a rig without equilibrium) gets
+    none, and a warning saying why; a default range narrowed to close is a warning too."""
+    out = {}
+    for axle in result.hardpoint_texts:
+        try:
+            t = kc_tables(result.context.hardpoints[axle])
+            csv, xlsx = t.csv_bytes(), t.xlsx_bytes()
+        except SuspoptError as err:
+            result.warnings.append(f"{axle}: K&C tables not written: {err.reason}")
+            continue
+        result.warnings += [f"{axle}: K&C tables: {note}" for note in t.notes]
+        csv_name, xlsx_name = (p.format(axle=axle) for p in KC_FILES)
+        out[csv_name], out[xlsx_name] = csv, xlsx
+    return out
+
+
 def report_data(result: StudyResult) -> ReportData:
     """What the report draws (:mod:`.report_data`)."""
     return collect(result.problem, result.study, result.nlp.values, result.context,
@@ -79,7 +112,8 @@ def report_data(result: StudyResult) -> ReportData:
 
 
 def _earlier(study: Study, folder: Path, force: bool) -> list[str]:
-    """The optimised hardpoint files an earlier run of this study wrote in ``folder``;
+    """The optimised hardpoint files (and their K&C tables) an earlier run of this study
+    wrote in ``folder``;
     InputError when the folder holds another study's results (unless ``force``)."""
     path = folder / RESULTS
     if not path.is_file():
@@ -100,6 +134,7 @@ def _earlier(study: Study, folder: Path, force: bool) -> list[str]:
                          key="out") from None
     stale = [v for v in hp.values() if isinstance(v, str) and v == Path(v).name
              and v.endswith("_optimised.toml")]
+    stale += [p.format(axle=a) for a in hp if a in AXLES for p in KC_FILES]
     same = name == study.name and (sha == study.sha256 or _same_file(folder, study.file))
     if same or force:
         return stale
