@@ -148,8 +148,7 @@ def _sweep(axle: Axle, what: str, values, given: bool, notes: list[str]):
     values = np.asarray(values, float)
     for k in range(HALVINGS + 1):
         try:
-            kw = {col: values}
-            return axle.sweep(**kw), values
+            return axle.sweep(**{col: values}), values
         except KinematicsError as err:
             if given or k == HALVINGS:
                 raise InputError(err.reason, file=err.file, key=err.key) from None
@@ -158,7 +157,7 @@ def _sweep(axle: Axle, what: str, values, given: bool, notes: list[str]):
                          f"({err.reason}); the {what} sheet is "
                          f"{half[0]:g}..{half[-1]:g} {unit}")
             values = half
-    raise AssertionError("unreachable")
+    return None                             # not reached: the last try raises
 
 
 def _kinematic_sheet(table: pd.DataFrame, what: str) -> Sheet:
@@ -167,7 +166,8 @@ def _kinematic_sheet(table: pd.DataFrame, what: str) -> Sheet:
     if what != "roll":                      # wheel travel is the travel (no roll)
         drop.add("wheel_travel_mm")
     df = _defined(table.drop(columns=sorted(drop)), col)
-    return Sheet(col, df.reset_index(drop=True), {c: UNITS.get(c, unit) for c in df})
+    return Sheet(col, df.reset_index(drop=True),
+                 {c: unit if c == col else UNITS[c] for c in df})
 
 
 def _compliance_columns(solver: CornerSolver, joints, rates, travel) -> dict:
