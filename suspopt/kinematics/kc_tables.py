@@ -32,7 +32,7 @@ from ..geometry import HardpointSet
 from ..tables import csv_bytes
 from .axle import AXLE_METRICS, Axle
 from .compliance import (KC, KC_UNITS, KN, KN_M, RESPONSES, TESTS, compliance_function,
-                         joints_of, kc_values, load_directions, rate_values)
+                         joints_of, kc_values, rate_values, split_loads, test_loads)
 from .metrics import METRICS
 from .rig import Rig
 from .solver import CornerSolver
@@ -191,27 +191,25 @@ def _force_sheets(solver: CornerSolver, joints, rates, loads) -> dict[str, Sheet
                   what=f"{solver.hp.suspension.side} corner of {solver.hp.file}")
         q0 = np.zeros(6)
         rest = rig.equilibrium(q0)
-        dirs = load_directions(solver.model.options.side_sign)
+        T = test_loads(solver.model.options.side_sign)
     for test, (name, unit) in FORCES.items():
+        k = list(TESTS).index(test)
         resp = np.zeros((len(loads), len(RESPONSES)))
         if joints:
             scale = KN_M if TESTS[test] == "moment" else KN
             for side in (loads >= 0, loads < 0):
                 idx = np.nonzero(side)[0]
-                idx = idx[np.argsort(np.abs(loads[idx]), kind="stable")]
                 y = rest["y"]
-                for i in idx:
-                    load = loads[i] * scale * dirs[test]
-                    kw = ({"m_z": load[2]} if TESTS[test] == "moment" else
-                          {"f_cp": load} if TESTS[test] == "cp" else {"f_wc": load})
-                    eq = rig.equilibrium(q0, start=y, **kw)
+                for i in idx[np.argsort(np.abs(loads[idx]), kind="stable")]:
+                    eq = rig.equilibrium(q0, *split_loads(loads[i] * scale * T[:, k]),
+                                         start=y)
                     y = eq["y"]
                     resp[i] = eq["responses"] - rest["responses"]
         cols = {name: loads}
         units = {name: unit}
-        for k, r in enumerate(RESPONSES):
+        for j, r in enumerate(RESPONSES):
             col, u = FORCE_OUTPUTS[r]
-            cols[col], units[col] = resp[:, k], u
+            cols[col], units[col] = resp[:, j], u
         out[test] = Sheet(name, pd.DataFrame(cols), units)
     return out
 

@@ -150,3 +150,25 @@ def test_a_run_whose_corner_gives_no_tables_says_so_and_drops_the_old_ones(tmp_p
     assert "results.json" in names and not {"front_kc.csv", "front_kc.xlsx"} & names
     warnings = json.loads((out / "results.json").read_text())["warnings"]
     assert "front: K&C tables not written: wheel travel +80.00 mm, out of reach" in warnings
+
+
+def test_a_studys_bushings_reach_its_corners_tables(tmp_path):
+    """The study's [axle.front.bushings.*] over a corner file without bushings: the
+    tables are those of the corner file with the same bushings written in it."""
+    rates = "radial_N_per_mm = 1500.0\naxial_N_per_mm = 500.0\nconical_N_m_per_deg = 3.0\n"
+    corner = (HP / "minicar_front.toml").read_text()
+    study = tmp_path / "s.toml"
+    study.write_text(f'[study]\nname = "bushed"\nmode = "analyse"\n[axle.front]\n'
+                     f'hardpoints = "{HP / "minicar_front.toml"}"\n'
+                     f"[axle.front.bushings.lca_front]\n{rates}"
+                     '[[targets]]\nquantity = "front.kc.lateral_toe_deg_per_kN"\nmax = 1.0\n')
+    bushed = tmp_path / "bushed.toml"
+    bushed.write_text(corner + f"\n[bushings.lca_front]\n{rates}")
+    for f, out in ((study, "s"), (bushed, "h")):
+        assert main(["kc", str(f), "--out", str(tmp_path / out), "--travel", "-10:10:10",
+                     "--quiet"]) == 0
+    got = pd.read_csv(tmp_path / "s" / "front_kc.csv")
+    ref = pd.read_csv(tmp_path / "h" / "kc.csv")
+    pd.testing.assert_frame_equal(got, ref)
+    kc = got[got["output"].str.startswith("kc.") | (got["test"] == "lateral")]
+    assert (kc["value"].abs() > 0).sum() > len(kc) / 2      # the bushing gives
