@@ -81,7 +81,8 @@ def add_parsers(sub) -> None:
                                    "rig's lateral, braking, traction and aligning-moment "
                                    "tests at the design position (-5..5 kN, kN m). "
                                    "Writes a long-form CSV and an XLSX workbook, one sheet "
-                                   "per test, units in the headers.")
+                                   "per test, units in the headers (the rig and its "
+                                   "signs: docs/kc.md).")
     k.add_argument("input", metavar="HARDPOINTS.toml|STUDY.toml",
                    help="a hardpoint file (its corner, kc.csv/kc.xlsx) or a study (each "
                         "axle's corner as the study gives it, <axle>_kc.csv/.xlsx)")
