@@ -97,6 +97,35 @@ class ReportData(Document):
 
 
 # -- the model sections, in the report's order -------------------------------------------
+class KcTest(Document):
+    """One K&C rig test swept over its load by the nonlinear rig: the changes from the
+    unloaded corner (null where the rig found no equilibrium)."""
+    load: Series                        # kN, or kN m for the aligning moment
+    toe_deg: Series                     # toe change, + in
+    camber_deg: Series                  # camber change, + top out
+    wc_mm: Series = []                  # wheel-centre displacement along the load
+
+
+class KcAxle(Document):
+    """A bushed corner's K&C: every K&C quantity (as verified), the rig's force sweeps
+    and the linear compliance over wheel travel."""
+    quantities: dict[Design, dict[str, Num]]
+    tests: dict[Design, dict[str, KcTest]]
+    travel_mm: Series = []
+    over_travel: dict[Design, dict[str, Series]] = {}   # kc key -> value at each travel
+
+
+class KandC(Document):
+    axles: dict[str, KcAxle]
+
+    @model_validator(mode="after")
+    def check_designs(self):
+        for axle, a in self.axles.items():
+            if set(a.quantities) != {"baseline", "optimised"}:
+                raise ValueError(f"{axle[:40]!r}: quantities of both designs are needed")
+        return self
+
+
 class Mode(Document):
     kind: str
     frequency_hz: Num = None
@@ -204,6 +233,7 @@ class Adjuster(Document):
     model: dict[Design, dict[str, Num]]             # the closed form's values
 
 
+KC = register("kc", KandC)
 RIDE = register("ride", Ride, needs="ride.weighted_rms_m_s2")
 ROLL = register("roll", Roll, needs="roll_gradient_deg_per_g")
 BRAKING = register("braking", Braking, needs="braking.distance_m")

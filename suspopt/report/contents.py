@@ -13,7 +13,7 @@ from ..documents.report_data import ReportData
 from ..documents.results import Results
 from ..documents.sections import SECTIONS
 from .document import Document, Figure, Table, status_label
-from .sections import corners, models, summary  # noqa: F401  (models: the builders)
+from .sections import corners, kc, models, summary  # noqa: F401  (kc, models: the builders)
 from .sweeps import sweeps
 
 

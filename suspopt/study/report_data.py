@@ -15,7 +15,6 @@ on a design (a sweep out of reach) leaves its part out with the reason in ``note
 from __future__ import annotations
 
 import datetime as _dt
-import math
 
 import numpy as np
 
@@ -40,8 +39,10 @@ from ..optimise.quantity_sets import braking as q_braking
 from ..optimise.quantity_sets import comfort as q_comfort
 from ..optimise.quantity_sets import ride as q_ride
 from ..optimise.quantity_sets.strut import case_names, load_cases
+from . import report_kc  # noqa: F401  (attaches the K&C section's producer)
+from .traces import number as _f
+from .traces import trace as _arr
 
-MAX_POINTS = 400               # per trace: enough for a smooth curve, a small file
 DESIGNS = ("baseline", "optimised")
 #: kinematic curves (column, which sweeps)
 KIN_COLUMNS = ("camber_deg", "toe_deg", "track_change_mm", "rc_height_mm",
@@ -54,19 +55,6 @@ RACK_MM = 30.0
 FRF_HZ = (0.3, 30.0, 160)
 FRF_OUTPUTS = ("driver_acceleration", "heave_acceleration", "pitch_acceleration",
                "travel_fl", "travel_rl", "tyre_load_fl", "tyre_load_rl")
-
-
-def _arr(x, n: int = MAX_POINTS) -> list:
-    """A trace as a JSON list (at most ``n`` points, 6 significant digits, NaN -> null)."""
-    a = np.asarray(x, float).ravel()
-    if a.size > n:
-        a = a[np.unique(np.linspace(0, a.size - 1, n).round().astype(int))]
-    return [float(f"{v:.6g}") if math.isfinite(v) else None for v in a]
-
-
-def _f(v):
-    v = float(v)
-    return v if math.isfinite(v) else None
 
 
 def collect(problem, study, values_opt: dict, ctx_opt: VerifyContext, quantities: dict
