@@ -19,10 +19,19 @@ from suspopt.cli.main import main
 STUDIES = sorted(p.name for p in (ROOT / "studies").glob("*.toml"))
 TITLES = {"summary": "Summary", "variables": "Decision variables", "targets": "Targets",
           "hardpoints": "Hardpoints", "geometry": "Geometry drawings",
-          "kinematics": "Kinematic curves", "ride": "Ride", "roll": "Roll and pitch",
-          "braking": "Braking", "strut": "Strut side load",
+          "kinematics": "Kinematic curves", "kc": "Kinematics and compliance",
+          "ride": "Ride", "roll": "Roll and pitch", "braking": "Braking", "strut": "Strut side load",
           "adjuster": "Ride-height adjuster", "solver": "Solver history"}
 NUMBER = re.compile(r"[-−+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
+
+
+def _bushed(axle: dict) -> bool:
+    """The study's axle table or its corner file gives a bushing."""
+    if axle.get("bushings"):
+        return True
+    hp = axle.get("hardpoints")
+    return hp is not None and "bushings" in tomllib.loads(
+        (ROOT / "studies" / hp).read_text())
 
 
 def expected_sections(name) -> list[str]:
@@ -33,6 +42,7 @@ def expected_sections(name) -> list[str]:
     out += ["variables"] if spec.get("variables") else []
     out += ["targets"] if spec.get("targets") else []
     out += ["hardpoints", "geometry", "kinematics"] if axles else []
+    out += ["kc"] if any(_bushed(a) for a in axles.values()) else []
     out += ["ride"] if "ride" in spec else []
     out += ["roll"] if {"front", "rear"} <= set(axles) and all(
         "spring_rate_N_per_mm" in a for a in axles.values()) else []
