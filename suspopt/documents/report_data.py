@@ -4,8 +4,8 @@
 the report reads it back through them.
 
 Its fixed part (the corners' points and kinematic sweeps, the baseline's quantities
-and every quantity's unit) is :class:`ReportData`; each model section (ride, roll,
-braking, strut, adjuster, ...) is registered in :mod:`.sections` with its model here,
+and every quantity's unit) is :class:`ReportData`; each model section (K&C, ride,
+roll, braking, strut, adjuster, ...) is registered in :mod:`.sections` with its model here,
 and is present only when the study evaluates that model.
 """
 

@@ -7,7 +7,8 @@ Everything here is evaluated for two designs, the study's *baseline* (every inpu
 given) and the *optimised* one (the verification's context, on the written files read
 back), with the same models the quantities use: the continuation solver's sweeps, the
 full-car ride model, the roll ramp, the ideal-braking closed forms and the stop
-simulation, the strut balance, the adjuster's motor simulation. A section appears only
+simulation, the strut balance, the adjuster's motor simulation (the K&C rig's part is
+in :mod:`.report_kc`; the traces' rounding in :mod:`.traces`). A section appears only
 when the study can evaluate its model (its quantities exist); a model that cannot run
 on a design (a sweep out of reach) leaves its part out with the reason in ``notes``.
 """
