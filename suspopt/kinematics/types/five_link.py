@@ -2,7 +2,8 @@
 body and the knuckle; the fifth is the toe link (the tie rod, whose inner end the rack
 moves where there is one).
 
-Assumptions: the links are rigid and their joints spherical (no bushing compliance);
+Assumptions: the links are rigid and their joints spherical (a bushing at a link's
+inner end lets it move: :mod:`..compliance`);
 a link's spin about its own axis does not matter to the knuckle. The virtual steering
 axis runs from the lower to the upper link pair's crossing point (the points of
 closest approach of the two links' lines, their midpoint where the lines are skew): with
@@ -67,12 +68,12 @@ class FiveLink(SuspensionType):
         if body == "knuckle":
             return C.knuckle(X)
         inner, outer = FIVE_LINKS[body]
-        a = C.P[inner]
-        d0, d1 = unit(C.P[outer] - a), unit(C.knuckle(C.P[outer]) - a)
+        a0, a = C.P[inner], C.body(inner)          # a bushed body end is displaced
+        d0, d1 = unit(C.P[outer] - a0), unit(C.knuckle(C.P[outer]) - a)
         # smallest rotation taking d0 to d1, rational in both (smooth through zero)
         K = skew(ca.cross(d0, d1))
         R = ca.DM.eye(3) + K + (K @ K) / (1.0 + ca.dot(d0, d1))
-        return a + R @ (X - a)
+        return a + R @ (X - a0)
 
     def moving_points(self, C):
         return {outer: C.knuckle(C.P[outer]) for pair, (_, outer) in FIVE_LINKS.items()}
