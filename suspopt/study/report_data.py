@@ -42,8 +42,7 @@ from ..optimise.quantity_sets import ride as q_ride
 from ..optimise.quantity_sets.strut import case_names, load_cases
 from . import member_table
 from . import report_kc  # noqa: F401  (attaches the K&C section's producer)
-from .traces import number as _f
-from .traces import trace as _arr
+from .traces import number, trace
 
 DESIGNS = ("baseline", "optimised")
 #: kinematic curves (column, which sweeps)
@@ -120,7 +119,7 @@ def _baseline(problem, ctx) -> dict:
     for n in names:
         try:
             ref = resolve(n, tuple(problem.axles), problem.states)
-            out[n] = _f(np.ravel(ref.verify(ctx, 0.0))[0])
+            out[n] = number(np.ravel(ref.verify(ctx, 0.0))[0])
         except (SuspoptError, KeyError, ValueError, RuntimeError, ArithmeticError):
             continue
     return out
@@ -151,7 +150,7 @@ def _links(hp) -> list[list[str]]:
 def _axle(axle, hps, problem, notes) -> dict:
     base = hps["baseline"][axle]
     out = {"name": base.suspension.name, "type": base.type, "side": base.suspension.side,
-           "loaded_radius_mm": _f(base.wheel.loaded_radius_mm), "links": _links(base),
+           "loaded_radius_mm": number(base.wheel.loaded_radius_mm), "links": _links(base),
            "points": {d: {k: [round(float(c), 4) for c in v]
                           for k, v in hps[d][axle].points.items()} for d in DESIGNS},
            "sweeps": {}}
@@ -169,8 +168,8 @@ def _axle(axle, hps, problem, notes) -> dict:
                 curves = None
                 break
             x = {"travel": "travel_mm", "rack": "rack_mm", "roll": "roll_deg"}[kind]
-            curves[d] = {"x": _arr(table[x])} | {
-                c: _arr(table[c]) for c in KIN_COLUMNS
+            curves[d] = {"x": trace(table[x])} | {
+                c: trace(table[c]) for c in KIN_COLUMNS
                 if c in table and np.isfinite(table[c].to_numpy()).any()}
         if curves:
             out["sweeps"][kind] = curves
@@ -192,28 +191,28 @@ def _sweep(hp, kind, t, r, f):
 def _ride(ctxs, vals, problem, study) -> dict:
     speed = vals["optimised"][paths.ride.speed_kmh]
     f = np.geomspace(*FRF_HZ)
-    out = {"speed_kmh": speed, "f_hz": _arr(f), "frf": {}, "modes": {}, "bump": {},
+    out = {"speed_kmh": speed, "f_hz": trace(f), "frf": {}, "modes": {}, "bump": {},
            "weighted_rms_m_s2": {}, "comfort": {}}
     aw = resolve("ride.weighted_rms_m_s2", tuple(problem.axles), problem.states).quantity
     for d, ctx in ctxs.items():
         p = q_comfort.vehicle_of(ctx, "")
         frf = track_frf(p, speed / 3.6, f, "left")
-        out["frf"][d] = {k: _arr(np.hypot(*(np.asarray(c, float).ravel() for c in frf[k])))
+        out["frf"][d] = {k: trace(np.hypot(*(np.asarray(c, float).ravel() for c in frf[k])))
                          for k in FRF_OUTPUTS if k in frf}
-        out["modes"][d] = [{"kind": m.kind, "frequency_hz": _f(m.natural_frequency_hz),
-                            "damping_ratio": _f(m.damping_ratio)}
+        out["modes"][d] = [{"kind": m.kind, "frequency_hz": number(m.natural_frequency_hz),
+                            "damping_ratio": number(m.damping_ratio)}
                            for m in modes(p)]
         a = float(aw.fn(ctx, None, "", 0.0))          # the spectral integral (the NLP's)
-        out["weighted_rms_m_s2"][d] = _f(a)
+        out["weighted_rms_m_s2"][d] = number(a)
         out["comfort"][d] = comfort_label(a)
         try:
             run = q_comfort._bump_run(ctx, "")
         except (KeyError, ValueError):
             continue
-        out["bump"][d] = {"t_s": _arr(run.t_s), "driver_acc_m_s2": _arr(run.driver_acc_m_s2),
-                          "travel_fl_mm": _arr(1000 * run.travel_m[:, 0]),
-                          "travel_rl_mm": _arr(1000 * run.travel_m[:, 2]),
-                          "tyre_load_fl_N": _arr(run.tyre_load_N[:, 0])}
+        out["bump"][d] = {"t_s": trace(run.t_s), "driver_acc_m_s2": trace(run.driver_acc_m_s2),
+                          "travel_fl_mm": trace(1000 * run.travel_m[:, 0]),
+                          "travel_rl_mm": trace(1000 * run.travel_m[:, 2]),
+                          "tyre_load_fl_N": trace(run.tyre_load_N[:, 0])}
     if not out["bump"]:
         del out["bump"]
     return out
@@ -224,12 +223,12 @@ def _roll(ctxs, vals, problem, study) -> dict:
     out = {"ramp": {}}
     for d, ctx in ctxs.items():
         r = q_ride.ramp(ctx, "")
-        out["ramp"][d] = {"ay_g": _arr(r.ay_g), "roll_deg": _arr(r.roll_deg),
-                          "pitch_deg": _arr(r.pitch_deg),
-                          "roll_gradient_deg_per_g": _f(r.roll_gradient_deg_per_g),
-                          "lltd_front": _f(r.lltd_front),
-                          "camber_front_deg": _arr(r.camber_to_ground_deg[AxleName.FRONT, "right"]),
-                          "camber_rear_deg": _arr(r.camber_to_ground_deg[AxleName.REAR, "right"])}
+        out["ramp"][d] = {"ay_g": trace(r.ay_g), "roll_deg": trace(r.roll_deg),
+                          "pitch_deg": trace(r.pitch_deg),
+                          "roll_gradient_deg_per_g": number(r.roll_gradient_deg_per_g),
+                          "lltd_front": number(r.lltd_front),
+                          "camber_front_deg": trace(r.camber_to_ground_deg[AxleName.FRONT, "right"]),
+                          "camber_rear_deg": trace(r.camber_to_ground_deg[AxleName.REAR, "right"])}
     return out
 
 
@@ -246,17 +245,17 @@ def _braking(ctxs, vals, problem, study) -> dict:
     for mu in sorted({v[paths.braking.mu_min], v[paths.braking.mu], v[paths.braking.mu_max]}):
         x = np.linspace(0.0, mu * m * bb.G * 1.05, 40)
         front, rear = (np.asarray(y, float) for y in bb.lock_lines(mu, m, ff, h, L, x))
-        lines[f"{mu:g}"] = {"fx_front_N": _arr(x), "front_lock_N": _arr(front),
-                            "rear_lock_N": _arr(rear)}
+        lines[f"{mu:g}"] = {"fx_front_N": trace(x), "front_lock_N": trace(front),
+                            "rear_lock_N": trace(rear)}
     out = {"state": s0, "mass_kg": m, "mu": v[paths.braking.mu], "speed_kmh": v[paths.braking.speed_kmh],
-           "parabola": {"mu": _arr(mus), "fx_front_N": _arr(f1), "fx_rear_N": _arr(f2)},
+           "parabola": {"mu": trace(mus), "fx_front_N": trace(f1), "fx_rear_N": trace(f2)},
            "lock_lines": lines, "share": {}, "stop": {}}
     for d, ctx in ctxs.items():
         out["share"][d] = vals[d][paths.brakes.front_share]
         r = q_braking.stop_at(ctx, "")
-        out["stop"][d] = {"t_s": _arr(r.t), "speed_kmh": _arr(np.asarray(r.speed) * 3.6),
-                          "decel_g": _arr(r.decel_g), "pitch_deg": _arr(r.pitch_deg),
-                          "distance_m": _arr(r.states["s"]), "stop_distance_m": _f(r.distance),
+        out["stop"][d] = {"t_s": trace(r.t), "speed_kmh": trace(np.asarray(r.speed) * 3.6),
+                          "decel_g": trace(r.decel_g), "pitch_deg": trace(r.pitch_deg),
+                          "distance_m": trace(r.states["s"]), "stop_distance_m": number(r.distance),
                           "first_lock": r.first_lock}
     return out
 
@@ -281,17 +280,17 @@ def _strut(ctxs, vals, problem, study) -> dict | None:
     lo, hi = (min(a for a, _ in spans), max(b for _, b in spans)) if spans else \
         (-TRAVEL_MM, TRAVEL_MM)
     zs = np.linspace(lo, hi, 21)
-    out = {"axle": axle, "cases": cases, "travel_mm": _arr(zs), "side_load_N": {},
+    out = {"axle": axle, "cases": cases, "travel_mm": trace(zs), "side_load_N": {},
            "inclination": {}}
     for d, ctx in ctxs.items():
         out["side_load_N"][d] = {}
         for c in cases:
             ref = resolve(f"{axle}.strut_side_load_N.{c}", axles, states)
             try:
-                out["side_load_N"][d][c] = _arr(ref.verify(ctx, zs))
+                out["side_load_N"][d][c] = trace(ref.verify(ctx, zs))
             except KinematicsError:
-                out["side_load_N"][d][c] = _arr(ref.verify(ctx, zs * 0.5))
-                out["travel_mm"] = _arr(zs * 0.5)
+                out["side_load_N"][d][c] = trace(ref.verify(ctx, zs * 0.5))
+                out["travel_mm"] = trace(zs * 0.5)
     s0 = problem.states[0]
     v = vals["optimised"]
     spec = both_directions({c: {k: v[paths.load_case(c)[k]] for k in
@@ -303,12 +302,12 @@ def _strut(ctxs, vals, problem, study) -> dict | None:
     offset = v.get(paths.axle(axle).strut.spring_offset_mm, 0.0)
     offset = offset if offset == offset else 0.0
     df = inclination_sweep(hps["optimised"][axle], spec, veh, range(-20, 31, 2), offset)
-    out["inclination"] = {"offset_mm": offset, "deg": _arr(sorted(set(df["inclination_deg"])))}
+    out["inclination"] = {"offset_mm": offset, "deg": trace(sorted(set(df["inclination_deg"])))}
     out["inclination"]["side_load_N"] = {
-        c: _arr(df[df["case"] == c].sort_values("inclination_deg")["side_load_N"])
+        c: trace(df[df["case"] == c].sort_values("inclination_deg")["side_load_N"])
         for c in cases}
     beta = v.get(paths.axle(axle).strut.spring_inclination_deg)
-    out["inclination"]["design_deg"] = _f(beta) if beta is not None else None
+    out["inclination"]["design_deg"] = number(beta) if beta is not None else None
     return out
 
 
@@ -333,8 +332,8 @@ def _adjuster(ctxs, vals, problem, study) -> dict:
     out = {"kind": problem.settings["adjuster"]["kind"], "sim": {}, "model": {}}
     for d, ctx in ctxs.items():
         sim = q_adjuster.simulation(ctx, "")
-        out["sim"][d] = {k: _arr(sim[k]) for k in ("t", "current_A", "speed_rad_s", "lift_mm",
+        out["sim"][d] = {k: trace(sim[k]) for k in ("t", "current_A", "speed_rad_s", "lift_mm",
                                                    "load_N") if k in sim}
-        out["model"][d] = {k: _f(v) for k, v in q_adjuster.model(ctx, "").items()
+        out["model"][d] = {k: number(v) for k, v in q_adjuster.model(ctx, "").items()
                            if np.ndim(v) == 0}
     return out

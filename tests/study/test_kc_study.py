@@ -62,11 +62,15 @@ def corner():
 
 def test_rig_compliances_match_the_reference(doc):
     """Verified (suspopt's nonlinear rig, +-1 kN) against the reference's force balance
-    at +-1 kN: the same loads, two formulations, to 1e-5."""
+    at +-1 kN: the same loads, two formulations, to 1e-5; the moment to 1e-3, since the
+    two apply it differently at a finite rotation (suspopt's does work on the yaw angle,
+    the reference's is a fixed vector about z): their central differences differ by the
+    truncation, 1e-4 at 1 kN m."""
     want = ref.rig_compliance(*corner(), load=1000.0)
     for k in ("lateral_toe_deg_per_kN", "lateral_camber_deg_per_kN", "braking_toe_deg_per_kN",
               "braking_compliance_mm_per_kN", "aligning_toe_deg_per_kN_m"):
-        assert doc["quantities"][f"rear.kc.{k}"] == pytest.approx(want[k], rel=1e-5), k
+        rel = 1e-3 if k.startswith("aligning") else 1e-5
+        assert doc["quantities"][f"rear.kc.{k}"] == pytest.approx(want[k], rel=rel), k
         assert doc["predicted_quantities"][f"rear.kc.{k}"] == pytest.approx(want[k],
                                                                            rel=0.01), k
 
