@@ -70,13 +70,22 @@ class Bushing(Strict):
                 self.conical_N_m_per_deg or 0.0, self.torsional_N_m_per_deg or 0.0)
 
 
-def check_bushings(bushings: dict[str, Bushing], body: tuple[str, ...], type_name: str,
-                   prefix: str = "bushings") -> None:
-    """Every bushing on a body-side joint of the type and with both translational rates."""
+def check_bushings(bushings: dict[str, Bushing], layout, prefix: str = "bushings") -> None:
+    """Every bushing on a body-side joint of the type (a ``PointLayout``), with both
+    translational rates, and angular rates only where a part turns on it."""
+    body = layout.body
     for joint, b in bushings.items():
         if joint not in body:
-            raise InputError(f"a {type_name} corner has no body-side joint {joint!r} "
+            raise InputError(f"a {layout.name} corner has no body-side joint {joint!r} "
                              f"(bushings go on: {', '.join(body)})", key=f"{prefix}.{joint}")
+        if joint not in layout.pivots:
+            for rate in RATES[2:]:
+                if getattr(b, rate):
+                    raise InputError(
+                        f"{joint} is a single-point joint: a bushing there has only "
+                        f"translational rates (angular ones act on the arm pivots: "
+                        f"{', '.join(layout.pivots) or 'none on this type'})",
+                        key=f"{prefix}.{joint}.{rate}")
         for rate in RATES[:2]:
             if getattr(b, rate) is None:
                 raise InputError("missing key: a bushing needs both translational rates "

@@ -123,7 +123,7 @@ class HardpointSet:
         _validate_points(self)
         #: joint -> its bushing (ISO 8855 axis); a joint not named is rigid
         self.bushings: dict[str, Bushing] = dict(bushings or {})
-        check_bushings(self.bushings, self.layout.body, self.type)
+        check_bushings(self.bushings, self.layout)
 
     # -- convenience -------------------------------------------------------------------
     @property

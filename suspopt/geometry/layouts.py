@@ -44,6 +44,9 @@ class PointLayout:
     ground_above: str | None = None     # the ground must lie below this point
     checks: tuple[Callable[[dict, float], None], ...] = field(default=())
     summary: str = ""
+    #: the body-side joints that hold a part turning on them (an arm's pivots): the
+    #: only ones where a bushing's conical and torsional rates act
+    pivots: tuple[str, ...] = ()
 
     def carrier(self, value: str | None) -> str:
         """The part carrying ``spring_lower`` for a ``[suspension] spring_lower_body``
@@ -78,7 +81,8 @@ DOUBLE_WISHBONE = PointLayout(
     carriers=("lca", "uca", "knuckle"),
     above=(("uca_outer", "lca_outer", _STEER_UP),),
     ground_above="lca_outer",
-    summary="two wishbones and a tie rod; steering axis lca_outer -> uca_outer")
+    summary="two wishbones and a tie rod; steering axis lca_outer -> uca_outer",
+    pivots=("lca_front", "lca_rear", "uca_front", "uca_rear"))
 
 MACPHERSON = PointLayout(
     "macpherson",
@@ -94,7 +98,8 @@ MACPHERSON = PointLayout(
     above=(("strut_top", "lca_outer", _STEER_UP),
            ("strut_top", "strut_lower", "the strut axis points up to the top mount")),
     ground_above="lca_outer",
-    summary="lower wishbone, strut and tie rod; steering axis lca_outer -> strut_top")
+    summary="lower wishbone, strut and tie rod; steering axis lca_outer -> strut_top",
+    pivots=("lca_front", "lca_rear"))
 
 #: the five links of a five-link: name -> (body end, knuckle end); the toe link is the
 #: tie rod (its inner end moves with the rack where there is one)
@@ -157,7 +162,7 @@ def _arm_layout(name: str, summary: str) -> PointLayout:
         body=_ARM,
         distinct=((_ARM[0], _ARM[1]), ("wheel_center", "spindle"),
                   ("spring_upper", "spring_lower"), DAMPER),
-        carriers=("arm",), summary=summary)
+        carriers=("arm",), summary=summary, pivots=_ARM)
 
 
 TRAILING_ARM = _arm_layout(
@@ -191,6 +196,7 @@ TWIST_BEAM = PointLayout(
               ("wheel_center", "spindle"), ("spring_upper", "spring_lower"), DAMPER),
     carriers=("arm",),
     checks=(_twist_centre_within_beam,),
+    pivots=("arm_pivot",),
     summary="two trailing arms on one bushing each, joined by a crossbeam that twists "
             "about its shear-centre axis through twist_center")
 

@@ -141,7 +141,7 @@ def _bushed(hp: HardpointSet, table: dict, file: str, axle: str) -> HardpointSet
     merged = dict(hp.bushings)
     merged.update({j: b.over(hp.bushings.get(j)) for j, b in table.items()})
     try:
-        check_bushings(merged, hp.layout.body, hp.type, prefix=f"axle.{axle}.bushings")
+        check_bushings(merged, hp.layout, prefix=f"axle.{axle}.bushings")
         out = hp.replace(bushings=merged)
     except InputError as err:
         raise err.located(file=file) from None

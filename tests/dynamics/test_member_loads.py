@@ -214,9 +214,10 @@ def test_five_link_tensions_equal_a_hand_force_balance():
 def bushed(name, joints, radial, axial, conical=0.0):
     hp = corner(FILES[name])
     # model_construct: 1e9 N/mm is beyond a real bushing's plausible range, on purpose
-    b = {j: Bushing.model_construct(radial_N_per_mm=radial, axial_N_per_mm=axial,
-                                    conical_N_m_per_deg=conical, torsional_N_m_per_deg=0.0,
-                                    axis=None) for j in joints}
+    # (angular rates only where a part turns on the joint: the arm pivots)
+    b = {j: Bushing.model_construct(
+        radial_N_per_mm=radial, axial_N_per_mm=axial, torsional_N_m_per_deg=0.0, axis=None,
+        conical_N_m_per_deg=conical if j in hp.layout.pivots else 0.0) for j in joints}
     hp = hp.replace(bushings=b)
     return hp, CornerSolver(hp)
 

@@ -23,11 +23,14 @@ FILES = ("minicar_front", "generic_double_wishbone_front", "sedan_macpherson_fro
 
 def bushed(name, radial=2000.0, axial=600.0, conical=4.0, torsional=1.5, joints=None):
     hp = load_hardpoints(ROOT / "hardpoints" / f"{name}.toml")
-    # constructed unchecked: the rigid limit's rates are beyond the plausible ranges
-    b = Bushing.model_construct(radial_N_per_mm=radial, axial_N_per_mm=axial,
-                                conical_N_m_per_deg=conical, torsional_N_m_per_deg=torsional,
-                                axis=None)
-    return hp.replace(bushings={j: b for j in (joints or hp.layout.body)})
+
+    def one(j):       # unchecked: the rigid limit's rates are beyond the plausible ranges
+        pivot = j in hp.layout.pivots          # angular rates act on arm pivots only
+        return Bushing.model_construct(radial_N_per_mm=radial, axial_N_per_mm=axial,
+                                       conical_N_m_per_deg=conical if pivot else 0.0,
+                                       torsional_N_m_per_deg=torsional if pivot else 0.0,
+                                       axis=None)
+    return hp.replace(bushings={j: one(j) for j in (joints or hp.layout.body)})
 
 
 def linear(hp, q0=None):
@@ -186,3 +189,19 @@ def test_one_bushing_against_the_screw_closed_form(ref, joint):
     want = ref.one_spring_compliance(pts, r, s, joint=joint, bushing=(2000.0, 500.0, None))
     for k in KC:
         assert float(lin[k]) == pytest.approx(want[k], rel=1e-6, abs=1e-9), k
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_the_layouts_pivots_are_the_joints_that_hold_a_turning_part(name):
+    """Angular rates are refused off the layout's pivots (geometry), so the types must
+    give a part rotation exactly there (kinematics)."""
+    import casadi as ca
+
+    from suspopt.kinematics.templates import Corner
+
+    hp = load_hardpoints(ROOT / "hardpoints" / f"{name}.toml")
+    m = model_for(hp)
+    P, _ = m.layout.unpack(ca.SX.sym("p", len(m.layout)))
+    C = Corner(m.type, P, ca.SX.sym("q", 6), 0.0, hp.side_sign)
+    held = {j for j in hp.layout.body if m.type.part_rotation(C, j) is not None}
+    assert held == set(hp.layout.pivots)

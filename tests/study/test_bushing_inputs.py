@@ -97,3 +97,12 @@ def test_a_variable_on_a_bushing_rate(tmp_path):
         """))
     var, = load_study(f).problem().variables
     assert (var.lower, var.upper, var.unit) == (500.0, 8000.0, "N/mm")
+
+
+def test_angular_rates_off_the_pivots_are_refused(capsys, tmp_path):
+    """A tie rod's inner joint is a single point: a conical rate there acts on nothing,
+    and is refused rather than ignored."""
+    study_refused(capsys, tmp_path, HEAD + bushing(
+        "tierod_inner", radial_N_per_mm=3000.0, axial_N_per_mm=3000.0,
+        conical_N_m_per_deg=5.0) + TARGET,
+        r"tierod_inner\.conical_N_m_per_deg: tierod_inner is a single-point joint")
