@@ -35,6 +35,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import minimize
 
+from timing import best
 from suspopt.geometry import load_hardpoints
 from suspopt.geometry.bushings import Bushing
 from suspopt.kinematics.compiled import compiled, native_enabled
@@ -77,15 +78,6 @@ CORNERS = {
 }
 
 
-def best(fn, repeat=REPEAT):
-    """Shortest wall time of ``repeat`` calls after a warm-up (the machine is shared)."""
-    fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 class ScipyRig:
@@ -154,8 +146,8 @@ def run_corner(file: str, label: str, bushings: dict) -> dict:
     # the hardpoints and rates shared by every station, not repeated (as the metrics map)
     mapped = kernel.map("compliance_travel", "serial", n, [1, 2], [])
     q = solver.solve(TRAVEL).q
-    t_sweep = best(lambda: solver.solve(TRAVEL))
-    t_kc = best(lambda: mapped(q, solver.p, rates))
+    t_sweep = best(lambda: solver.solve(TRAVEL), REPEAT, warm_up=True)
+    t_kc = best(lambda: mapped(q, solver.p, rates), REPEAT, warm_up=True)
     C = np.asarray(mapped(q, solver.p, rates)).reshape(len(RESPONSES), n, len(TESTS))
     C = C.transpose(0, 2, 1) * PER_KN[None, :, None]        # responses x tests x stations
 

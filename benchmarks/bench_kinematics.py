@@ -12,7 +12,6 @@ Run: python benchmarks/bench_kinematics.py
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +19,7 @@ import warnings
 
 from scipy.optimize import fsolve
 
+from timing import best
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.compiled import native_enabled
 from suspopt.kinematics.solver import CornerSolver
@@ -35,14 +35,6 @@ ROLL = np.linspace(-5.0, 5.0, 101)
 TRAVEL = np.linspace(-50.0, 50.0, 101)
 
 
-def best_time(fn, repeat=50):
-    fn()
-    best = np.inf
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
 
 
 def baseline_sweep(solver: CornerSolver, z_all=TRAVEL, w_all=None) -> np.ndarray:
@@ -74,9 +66,9 @@ def main() -> None:
           f"{'ratio+m':>7s}  floor (<=2 ms, >=50x)")
     for label, file in CASES.items():
         s = CornerSolver(load_hardpoints(ROOT / "hardpoints" / file))
-        t_pose = best_time(lambda: s.solve(TRAVEL))
-        t_full = best_time(lambda: s.metrics(s.solve(TRAVEL)))
-        t_base = best_time(lambda: baseline_sweep(s), repeat=3)
+        t_pose = best(lambda: s.solve(TRAVEL), 50, warm_up=True)
+        t_full = best(lambda: s.metrics(s.solve(TRAVEL)), 50, warm_up=True)
+        t_base = best(lambda: baseline_sweep(s), 3, warm_up=True)
         q_ref = baseline_sweep(s)
         err = np.abs(s.solve(TRAVEL).q - q_ref).max()
         ok = t_full <= 2e-3 and t_base / t_full >= 50
@@ -87,9 +79,9 @@ def main() -> None:
         s = CornerSolver(load_hardpoints(ROOT / "hardpoints" / file))
         sol = s.solve(0.0, 0.0, ROLL)
         zt = sol.wheel_travel_mm
-        t_pose = best_time(lambda: s.solve(0.0, 0.0, ROLL))
-        t_full = best_time(lambda: s.metrics(s.solve(0.0, 0.0, ROLL)))
-        t_base = best_time(lambda: baseline_sweep(s, zt, -2 * zt), repeat=3)
+        t_pose = best(lambda: s.solve(0.0, 0.0, ROLL), 50, warm_up=True)
+        t_full = best(lambda: s.metrics(s.solve(0.0, 0.0, ROLL)), 50, warm_up=True)
+        t_base = best(lambda: baseline_sweep(s, zt, -2 * zt), 3, warm_up=True)
         err = np.abs(sol.q - baseline_sweep(s, zt, -2 * zt)).max()
         ok = t_full <= 2e-3 and t_base / t_full >= 50
         print(f"{label:28s} {t_pose * 1e3:7.3f}ms {t_full * 1e3:7.3f}ms {t_base * 1e3:7.1f}ms "

@@ -15,11 +15,11 @@ Run: python benchmarks/bench_strut.py
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
 
+from timing import best
 from suspopt.dynamics.corner_loads import G
 from suspopt.dynamics.strut_bodies import body_loads
 from suspopt.dynamics.strut_loads import side_load_table
@@ -86,14 +86,6 @@ def numpy_side_load(hp, q, case):
     return np.hypot(x[4], x[5])
 
 
-def best(fn, repeat):
-    """Shortest wall time of ``repeat`` calls (the machine is shared)."""
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def main():
