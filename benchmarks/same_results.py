@@ -99,6 +99,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--studies", nargs="*", help="study stems (default: all)")
     parser.add_argument("--sweeps", action="store_true", help="also the sweep studies")
     parser.add_argument("--rtol", type=float, default=1e-6)
+    parser.add_argument("--added-ok", action="store_true",
+                        help="a key only the new results have is not a difference (a "
+                             "feature adds quantities; none of the old may change)")
     parser.add_argument("--ignore", nargs="*", default=[], metavar="KEY",
                         help="more keys to leave out (e.g. study_sha256 when the study "
                              "files themselves changed)")
@@ -118,6 +121,9 @@ def main(argv: list[str] | None = None) -> int:
                        cwd=ROOT, check=True, capture_output=True)
         try:
             for verb, study in jobs:
+                if not (base_tree / "studies" / study.name).exists():
+                    print(f"{study.stem:40s} new (not in the base)")
+                    continue
                 a = base_out / study.stem
                 if not (a / ".done").exists():
                     _run(base_tree, verb, base_tree / "studies" / study.name, a)
@@ -132,7 +138,11 @@ def main(argv: list[str] | None = None) -> int:
                 else:
                     _compare_csv(a / "sweep.csv", b / "sweep.csv", study.stem,
                                  args.rtol, found)
-                print(f"{study.stem:40s} {'same' if not found else f'{len(found)} differences'}")
+                added = [f for f in found if f.endswith("only in new")] if args.added_ok else []
+                found = [f for f in found if f not in added]
+                more = f" ({len(added)} keys added)" if added else ""
+                print(f"{study.stem:40s} "
+                      f"{'same' if not found else f'{len(found)} differences'}{more}")
                 problems += found
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(base_tree)],
