@@ -23,6 +23,7 @@ from .compliance import (KN, KN_M, LOADS, RESPONSES, TESTS, CompliantCorner, Joi
 
 NEWTON_TOL = 1e-9          # largest residual (N, N mm, mm) of a converged equilibrium
 NEWTON_MAX = 30
+STEP_TOL = 1e-11           # a Newton step this small (mm, Cayley) has converged
 
 
 @lru_cache(maxsize=64)
@@ -66,7 +67,12 @@ class Rig:
             r = np.asarray(r).ravel()
             if np.max(np.abs(r)) < NEWTON_TOL * max(1.0, np.max(np.abs(load))):
                 break
-            y = y - np.linalg.solve(np.asarray(J), r)
+            step = np.linalg.solve(np.asarray(J), r)
+            y = y - step
+            # stiff angular rates put the residual's round-off above NEWTON_TOL: then the
+            # pose and deflections no longer move (mm, rad)
+            if np.max(np.abs(step[:self.n])) < STEP_TOL:
+                break
         else:
             raise InputError(f"the {self.what} on the K&C rig found no equilibrium under "
                              f"{np.max(np.abs(load)):g} N (N mm): a bushing too soft for "
