@@ -43,7 +43,8 @@ def bicycle_car(sigma_mm):
 
 
 def bicycle_tf(v: HandlingVehicle, U: float):
-    """Yaw rate per road-wheel steer of the linear 2-DOF bicycle with first-order slip
+    """Yaw rate and lateral acceleration per road-wheel steer (numerators, common
+    denominator; descending powers) of the linear 2-DOF bicycle with first-order slip
     lags L(s) = 1 + (σ/U)·s, derived by Cramer's rule on
       m·(s·V + U·R) = Y_f + Y_r,  I_z·s·R = a·Y_f − b·Y_r,
       Y_f = C_f·(δ − (V + a·R)/U)/L_f,  Y_r = −C_r·(V − b·R)/(U·L_r)."""
@@ -59,21 +60,25 @@ def bicycle_tf(v: HandlingVehicle, U: float):
     A21 = (a * Cf * Lr - b * Cr * Lf) / U
     A22 = P.polyadd(P.polymul([0, Iz], LL), (a * a * Cf * Lr + b * b * Cr * Lf) / U)
     det = P.polysub(P.polymul(A11, A22), P.polymul(A12, A21))
-    num = P.polysub(P.polymul(A11, a * Cf * Lr), P.polymul(A21, Cf * Lr))
-    return num[::-1], det[::-1]
+    num_r = P.polysub(P.polymul(A11, a * Cf * Lr), P.polymul(A21, Cf * Lr))
+    num_v = P.polysub(P.polymul(Cf * Lr, A22), P.polymul(A12, a * Cf * Lr))
+    num_ay = P.polyadd(P.polymul([0, 1], num_v), U * num_r)     # a_y = s·V + U·R
+    return num_r[::-1], num_ay[::-1], det[::-1]
 
 
-@pytest.mark.parametrize("sigma_mm", [30.0, 300.0])   # 30 mm: U/σ·DT ≈ 0.7
+@pytest.mark.parametrize("sigma_mm", [60.0, 300.0])   # 60 mm: nearly none, U/σ·DT ≈ 0.37
 def test_small_step_matches_the_linear_bicycle_transfer_function(sigma_mm):
     U = 80 / 3.6
     v = bicycle_car(sigma_mm)
     sw = 1e-3
     run = simulate(v, U, 3.0, steer=lambda t: sw + 0 * t)
-    num, den = bicycle_tf(v, U)
-    _, r_ref = signal.step(signal.lti(num, den), T=run.t)
+    num_r, num_ay, den = bicycle_tf(v, U)
+    _, r_ref = signal.step(signal.lti(num_r, den), T=run.t)
+    _, ay_ref = signal.step(signal.lti(num_ay, den), T=run.t)
     r_ref = r_ref * sw * v.steering_ratio
-    scale = abs(r_ref[-1])
-    assert np.max(np.abs(run["r"] - r_ref)) <= 1e-3 * scale
+    ay_ref = ay_ref * sw * v.steering_ratio
+    assert np.max(np.abs(run["r"] - r_ref)) <= 1e-3 * abs(r_ref[-1])
+    assert np.max(np.abs(run["ay"] - ay_ref)) <= 1e-3 * abs(ay_ref[-1])
     # the transfer function's own steady state is the closed form U/(L + K·U²)
     K = v.linear_understeer_rad_per_m_s2()
     assert r_ref[-1] / (sw * v.steering_ratio) == pytest.approx(U / (2.35 + K * U ** 2),
@@ -169,15 +174,47 @@ def test_iso3888_2_layout():
 def test_iso7401_measures_of_a_second_order_response():
     """y = 1 − e^(−ζωt)(cos ω_d t + ζ/√(1−ζ²) sin ω_d t): overshoot e^(−ζπ/√(1−ζ²)),
     peak at π/ω_d; the 90 % time from the closed form solved by bisection."""
-    z, wn, t50 = 0.5, 8.0, 0.2
-    wd = wn * math.sqrt(1 - z * z)
-    t = np.arange(0, 6, 1e-4)
-    tt = np.clip(t - t50, 0, None)
-    y = 1 - np.exp(-z * wn * tt) * (np.cos(wd * tt) + z / math.sqrt(1 - z * z) * np.sin(wd * tt))
-    m = step_measures(t, 3.0 * y, t50)
-    assert m.steady == pytest.approx(3.0, rel=1e-6)
-    assert m.overshoot == pytest.approx(math.exp(-z * math.pi / math.sqrt(1 - z * z)), abs=1e-6)
-    assert m.peak_response_time_s == pytest.approx(math.pi / wd, abs=2e-4)
     from scipy.optimize import brentq
-    f = lambda s: 1 - math.exp(-z * wn * s) * (math.cos(wd * s) + z / math.sqrt(1 - z * z) * math.sin(wd * s)) - 0.9
-    assert m.response_time_s == pytest.approx(brentq(f, 1e-6, math.pi / wd), abs=1e-6)
+    z, wn, t50 = 0.5, 8.0, 0.2
+    wd, q = wn * math.sqrt(1 - z * z), z / math.sqrt(1 - z * z)
+
+    def y(s):
+        return 1 - np.exp(-z * wn * s) * (np.cos(wd * s) + q * np.sin(wd * s))
+    t = np.arange(0, 6, 1e-4)
+    m = step_measures(t, 3.0 * y(np.clip(t - t50, 0, None)), t50)
+    assert m.steady == pytest.approx(3.0, rel=1e-6)
+    assert m.overshoot == pytest.approx(math.exp(-z * math.pi / math.sqrt(1 - z * z)),
+                                        abs=1e-6)
+    assert m.peak_response_time_s == pytest.approx(math.pi / wd, abs=2e-4)
+    t90 = brentq(lambda s: y(s) - 0.9, 1e-6, math.pi / wd)
+    assert m.response_time_s == pytest.approx(t90, abs=1e-6)
+
+
+def test_steady_loads_carry_the_overturning_moment():
+    """In the steady state of a step steer the four loads hold the weight, and their
+    moment about the centre line is the whole car's overturning moment (a conservation
+    check, not the load-transfer formula): m_s·a_y·h_s + m_s·g·e·φ (the sprung CG
+    moved sideways by the roll) + Σ m_u·a_y·h_u, with a_y = ΣF_y/m."""
+    v = minicar()
+    r = step_steer(v, 80 / 3.6, math.radians(27)).run
+    fz = {w: r[f"fz_{w}"][-1] for w in ("fl", "fr", "rl", "rr")}
+    fy = sum(r[f"fy_{w}"][-1] for w in ("fl", "fr", "rl", "rr"))
+    phi = r["phi"][-1]
+    assert sum(fz.values()) == pytest.approx(v.mass_kg * G, rel=1e-12)
+    moment = ((fz["fr"] - fz["fl"]) * v.front.track_m + (fz["rr"] - fz["rl"]) * v.rear.track_m) / 2
+    ay = fy / v.mass_kg
+    h_ra = 0.100 + (0.120 - 0.100) * v.a / v.wheelbase_m
+    e = v.sprung_cg_height_m - h_ra
+    expected = (v.sprung_mass_kg * (ay * v.sprung_cg_height_m + G * e * phi)
+                + 2 * 72.0 * ay * 0.300)
+    assert moment == pytest.approx(expected, rel=1e-3)
+    assert ay > 0.4 * G
+
+
+def test_bad_record_is_refused_by_name():
+    from suspopt.errors import InputError
+    from suspopt.dynamics.handling_sim.params import params_vector
+    v = minicar()
+    bad = HandlingVehicle(700.0, 1.2, 2.35, 556.0, 0.38, 1 / 16, v.front, v.rear)
+    with pytest.raises(InputError, match="front_share"):
+        params_vector(bad, 20.0)

@@ -1,0 +1,39 @@
+"""The nonlinear handling model in the time domain, for verifying the condensed
+steady-state handling quantities: constant forward speed U, lateral velocity v_y, yaw
+rate r, roll φ (positive left side up, ISO 8855) and roll rate p, four wheels with
+Magic Formula lateral tyres and relaxation, the car's position X, Y and heading ψ.
+
+Equations (:mod:`.equations`, CasADi SX, written once; SI units; wheels i at
+x_i = a (front) or −b (rear), y_i = ±t/2 (+ left)):
+
+- steer:  δ_i = ratio·δ_sw (front) + ε_axle·φ + c_axle·F_y,i  (roll steer; compliance
+  steer on the wheel's own lateral force);
+- slip:  α_ss,i = δ_i − atan2(v_y + r·x_i, U − r·y_i);  relaxation
+  α_i' = (U/σ_axle)·(α_ss,i − α_i);
+- tyre:  F_y,i = D·sin(C·atan(B·α_e)), D = μ·F_z,i, B·C·D = C_α(F_z,i) =
+  C_α0·max(1 + λ·(F_z,i/F_z0 − 1), 0) (F_z0 the static load, λ the load sensitivity),
+  camber as the equivalent slip α_e = α_i + C_γ·γ_i/C_α0 with γ_i = κ_axle·φ (the
+  wheel's inclination towards +y); aligning moment −t_p·F_y,i;
+- loads:  F_z,i = W_axle/2 ∓ ΔF_axle (− left, + right), ΔF = [m_s,axle·a_y·h_rc
+  (geometric, m_s,f = m_s·b/L) + m_u,axle·a_y·h_u (unsprung) + K_φ,axle·φ + C_φ,axle·p
+  (elastic: the roll moment shared as the roll stiffnesses and dampers)]/t. The forces
+  depend on the loads and the loads on a_y = ΣF_y/m: the loop is closed by
+  :data:`.equations.LOAD_PASSES` fixed-point passes from a_y = 0 (it contracts by
+  about h·λ·|F_y|/(t·F_z) per pass, a few per cent; with λ = 0 and below the friction
+  limit the forces do not depend on the loads and the first pass is exact);
+- body (the sprung CG e = h_s − h_ra above the roll axis, h_ra the roll centres'
+  height at the CG; I_x the sprung mass's roll inertia about its CG; I_xz neglected):
+      m·(v_y' + U·r) − m_s·e·p' = Σ F_y,i·cos δ_i
+      I_z·r' = Σ [x_i·F_y,i·cos δ_i + y_i·F_y,i·sin δ_i − t_p·F_y,i]
+      (I_x + m_s·e²)·p' − m_s·e·(v_y' + U·r) = (m_s·g·e − ΣK_φ)·φ − ΣC_φ·p
+  and X' = U·cos ψ − v_y·sin ψ, Y' = U·sin ψ + v_y·cos ψ, ψ' = r. The forward speed
+  is held (the tyres' drag components are taken by the speed controller).
+
+Integration (:mod:`.simulate`): fixed-step RK4 (1 ms), repeated with ``mapaccum`` and
+compiled to C (:func:`suspopt.kinematics.compiled.compiled`), 1000 steps per call; the
+steering either open loop (a steering-wheel trace, linear within a step) or from the
+single-point preview driver (:func:`.simulate.driver_steer`) on a path of S-curves.
+Events (:mod:`.events`): ISO 7401 step steer, a ramp steer fitted in its linear range,
+the ISO 3888-2 double lane change with cone hits by the body's plan rectangle.
+The vehicle: :class:`.params.HandlingVehicle` (:mod:`.params`).
+"""

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...errors import InputError
 from ..springs import G
 from .params import HandlingVehicle
 from .simulate import Driver, Path, Run, simulate
@@ -106,7 +107,8 @@ def ramp_steer(vehicle: HandlingVehicle, speed_m_s: float,
     excess = vehicle.steering_ratio * run["delta_sw"] - vehicle.wheelbase_m * run["r"] / speed_m_s
     sel = (ay >= fit_range_m_s2[0]) & (ay <= fit_range_m_s2[1])
     if sel.sum() < 10:
-        raise ValueError("the ramp does not cover the fit range of lateral acceleration")
+        raise InputError("the ramp does not reach the fit range of lateral acceleration",
+                         key="fit_range_m_s2")
     slope = float(np.polyfit(ay[sel], excess[sel], 1)[0])
     return RampSteer(slope, fit_range_m_s2, run)
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...errors import InputError
 from ..springs import G
 
 DEG = math.pi / 180
@@ -133,19 +134,19 @@ class HandlingVehicle:
         return (self.axle_weight_N("front") / cf - self.axle_weight_N("rear") / cr) / G
 
     def check(self) -> "HandlingVehicle":
-        """The record itself, or ValueError naming the first unusable field."""
+        """The record itself, or :class:`InputError` naming the first unusable field."""
+        if not 0 < self.front_share < 1:
+            raise InputError("must be between 0 and 1", key="front_share")
         for name in ("mass_kg", "wheelbase_m", "sprung_mass_kg", "steering_ratio",
                      "yaw_inertia", "roll_inertia"):
             if not getattr(self, name) > 0:
-                raise ValueError(f"{name} must be positive")
-        if not 0 < self.front_share < 1:
-            raise ValueError("front_share must be between 0 and 1")
+                raise InputError("must be positive", key=name)
         for axle in ("front", "rear"):
             ax = getattr(self, axle)
             for name in ("cornering_stiffness_N_per_rad", "peak_mu", "shape_factor",
                          "relaxation_length_m", "track_m", "roll_stiffness_N_m_per_rad"):
                 if not getattr(ax, name) > 0:
-                    raise ValueError(f"{axle}.{name} must be positive")
+                    raise InputError("must be positive", key=f"{axle}.{name}")
         return self
 
 

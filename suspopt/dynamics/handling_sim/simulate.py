@@ -10,6 +10,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from ...errors import InputError
 from ...kinematics.compiled import compiled
 from .equations import N_STATE, STATE_NAMES, Y_NAMES, rhs_function
 from .params import P_NAMES, HandlingVehicle, params_vector
@@ -158,12 +159,12 @@ class Path:
 
     def vector(self) -> np.ndarray:
         if len(self.transitions) > N_TRANS:
-            raise ValueError(f"at most {N_TRANS} transitions")
+            raise InputError(f"at most {N_TRANS} transitions", key="path")
         out = [self.y0]
         for k in range(N_TRANS):
             xs, xe, dy = self.transitions[k] if k < len(self.transitions) else (0.0, 1.0, 0.0)
             if not xe > xs:
-                raise ValueError("a transition must end after it starts")
+                raise InputError("a transition must end after it starts", key="path")
             out += [xs, xe, dy]
         return np.array(out, float)
 
