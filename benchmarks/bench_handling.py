@@ -2,7 +2,7 @@
 compiled fixed-step RK4 (the right-hand side written once in CasADi, stepped by
 ``mapaccum`` in native code) against scipy ``solve_ivp`` on the same equations (the same
 CasADi right-hand side and driver called from Python at every evaluation, adaptive
-RK45 and LSODA, rtol 1e-8), in the same run; prints both times, the ratio and the
+RK45 and LSODA at rtol 1e-6 and 1e-8), in the same run; prints both times, the ratio and the
 largest difference in the path (lateral position Y at the same instants).
 
 The car: seed 001-sized (tests/dynamics/test_handling_sim.py ``minicar``): 700 kg,
@@ -45,7 +45,7 @@ def closed_loop_rhs() -> ca.Function:
     return ca.Function("closed_rhs", [x, P, D, path], [xd])
 
 
-def scipy_lane_change(v, method):
+def scipy_lane_change(v, method, rtol):
     f = closed_loop_rhs()
     drv = Driver()
     P = params_vector(v, U)
@@ -57,7 +57,7 @@ def scipy_lane_change(v, method):
 
     def rhs(t, x):
         return np.array(f(x, P, D, pv)).ravel()
-    return solve_ivp(rhs, (0.0, T_END), x0, method=method, rtol=1e-8, atol=1e-10,
+    return solve_ivp(rhs, (0.0, T_END), x0, method=method, rtol=rtol, atol=rtol * 1e-2,
                      dense_output=True)
 
 
@@ -70,16 +70,16 @@ def main():
     lc = ours()
     print(f"suspopt RK4 (compiled mapaccum): {t_ours * 1e3:8.1f} ms  cones hit {lc.cones_hit}  "
           f"peak a_y {lc.peak_lateral_acceleration / 9.80665:.3f} g  ({len(lc.run.t)} samples)")
-    for method in ("RK45", "LSODA"):
+    for method, rtol in (("RK45", 1e-6), ("RK45", 1e-8), ("LSODA", 1e-6), ("LSODA", 1e-8)):
         sol = None
 
         def theirs():
             nonlocal sol
-            sol = scipy_lane_change(v, method)
+            sol = scipy_lane_change(v, method, rtol)
         t_ref = best(theirs, 1)
         Y = sol.sol(lc.run.t)[9]
         dy = np.max(np.abs(Y - lc.run["Y"]))
-        print(f"scipy solve_ivp {method:5s}:           {t_ref * 1e3:8.1f} ms  "
+        print(f"scipy solve_ivp {method:5s} rtol {rtol:.0e}: {t_ref * 1e3:8.1f} ms  "
               f"({sol.nfev} evaluations)  ratio {t_ref / t_ours:6.1f}x  "
               f"largest path difference |ΔY| {dy * 1e3:.2e} mm")
 

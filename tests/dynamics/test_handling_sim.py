@@ -131,8 +131,19 @@ def test_ramp_steer_gradient_is_the_closed_form(corner):
         W = v.mass_kg * G / 2
         tyres_only = (W / 600.0 - W / 700.0) / G        # W_f/C_f − W_r/C_r, deg per m/s²
         assert math.degrees(K) == pytest.approx(tyres_only, rel=1e-12)
-    rs = ramp_steer(v, 80 / 3.6)
+    U = 80 / 3.6
+    rs = ramp_steer(v, U)
     assert rs.understeer_rad_per_m_s2 == pytest.approx(K, rel=0.02)
+    # roll: φ = m_s·e·a_y/(K_φ − m_s·g·e)
+    e = v.sprung_cg_height_m - 0.110                 # roll axis at the CG, a = b
+    phi_g = v.sprung_mass_kg * e / (v.front.roll_stiffness_N_m_per_rad
+                                    + v.rear.roll_stiffness_N_m_per_rad
+                                    - v.sprung_mass_kg * G * e)
+    assert rs.roll_rad_per_m_s2 == pytest.approx(phi_g, rel=0.02)
+    if not corner:
+        # sideslip of the bicycle: β = b·r/U − α_r, α_r = m·a/(L·C_r)·a_y
+        beta = v.b / U ** 2 - v.mass_kg * v.a / (v.wheelbase_m * 700.0 / math.radians(1))
+        assert rs.sideslip_rad_per_m_s2 == pytest.approx(beta, rel=0.02)
 
 
 def test_driver_on_a_straight_line_has_zero_error():
@@ -218,3 +229,14 @@ def test_bad_record_is_refused_by_name():
     bad = HandlingVehicle(700.0, 1.2, 2.35, 556.0, 0.38, 1 / 16, v.front, v.rear)
     with pytest.raises(InputError, match="front_share"):
         params_vector(bad, 20.0)
+
+
+def test_neutral_car_has_the_kinematic_yaw_gain():
+    """Equal W/C front and rear, no roll steer or camber: the steady yaw rate per
+    road-wheel steer is U/L (the limiting case of the closed form)."""
+    f = axle(350.0, 600.0, 100.0, load_sensitivity=0.7)
+    r = axle(350.0, 500.0, 120.0, load_sensitivity=0.7)
+    v = minicar(f, r)
+    U = 60 / 3.6
+    s = step_steer(v, U, math.radians(2.0), duration_s=6.0)
+    assert s.yaw_rate_gain_per_s / v.steering_ratio == pytest.approx(U / 2.35, rel=2e-3)

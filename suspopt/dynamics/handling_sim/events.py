@@ -82,9 +82,13 @@ def step_steer(vehicle: HandlingVehicle, speed_m_s: float, steer_sw_rad: float,
 class RampSteer:
     """Steer vs lateral acceleration: the front road-wheel angle from the steering
     (ratio·δ_sw) beyond the Ackermann angle L·r/U, fitted linearly against a_y over the
-    fit range: the understeer gradient (rad per m/s², and deg/g); the run."""
+    fit range: the understeer gradient (rad per m/s², and deg/g); over the same range
+    the gradients of the body sideslip at the CG, atan(v_y/U) (positive = velocity
+    left of the heading), and of the roll angle (rad per m/s²); the run."""
 
     understeer_rad_per_m_s2: float
+    sideslip_rad_per_m_s2: float
+    roll_rad_per_m_s2: float
     fit_range_m_s2: tuple[float, float]
     run: Run
 
@@ -109,8 +113,10 @@ def ramp_steer(vehicle: HandlingVehicle, speed_m_s: float,
     if sel.sum() < 10:
         raise InputError("the ramp does not reach the fit range of lateral acceleration",
                          key="fit_range_m_s2")
-    slope = float(np.polyfit(ay[sel], excess[sel], 1)[0])
-    return RampSteer(slope, fit_range_m_s2, run)
+
+    def slope(y):
+        return float(np.polyfit(ay[sel], y[sel], 1)[0])
+    return RampSteer(slope(excess), slope(run["beta"]), slope(run["phi"]), fit_range_m_s2, run)
 
 
 # -- ISO 3888-2 -------------------------------------------------------------------------
