@@ -5,6 +5,7 @@ straight line and the ISO 3888-2 lane change; the ISO 7401 measures on a synthet
 second-order response."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -144,6 +145,32 @@ def test_ramp_steer_gradient_is_the_closed_form(corner):
         # sideslip of the bicycle: β = b·r/U − α_r, α_r = m·a/(L·C_r)·a_y
         beta = v.b / U ** 2 - v.mass_kg * v.a / (v.wheelbase_m * 700.0 / math.radians(1))
         assert rs.sideslip_rad_per_m_s2 == pytest.approx(beta, rel=0.02)
+
+
+def test_roll_steer_and_camber_lookups_act_by_their_slope_at_zero():
+    """Lookups (deg over deg) that are the coefficients of the corner case plus a cubic:
+    at small a_y the gradient is the closed form's with the coefficients; a lookup
+    whose slope at zero differs moves it by the closed form's roll-steer term."""
+    def cubic(c, k=0.5):
+        phi = np.linspace(-4.0, 4.0, 9)
+        return tuple(phi), tuple(c * phi + k * c * phi ** 3 / 16)
+    kw_f = dict(roll_camber_deg_per_deg=cubic(-0.6), camber_stiffness_N_per_deg=40.0)
+    kw_r = dict(roll_camber_deg_per_deg=cubic(-0.3), camber_stiffness_N_per_deg=45.0)
+    coeff = minicar(axle(300.0, 600.0, 100.0, roll_steer_deg_per_deg=-0.08,
+                         roll_camber_deg_per_deg=-0.6, camber_stiffness_N_per_deg=40.0),
+                    axle(350.0, 500.0, 120.0, roll_steer_deg_per_deg=0.05,
+                         roll_camber_deg_per_deg=-0.3, camber_stiffness_N_per_deg=45.0))
+    looked = minicar(axle(300.0, 600.0, 100.0, roll_steer_deg_per_deg=cubic(-0.08), **kw_f),
+                     axle(350.0, 500.0, 120.0, roll_steer_deg_per_deg=cubic(0.05), **kw_r))
+    K = steady_understeer(coeff)
+    assert ramp_steer(looked, 80 / 3.6).understeer_rad_per_m_s2 == pytest.approx(K, rel=0.02)
+    # a two-point lookup of twice the front roll steer: the term −φ'·Δε
+    twice = minicar(axle(300.0, 600.0, 100.0, roll_steer_deg_per_deg=((-1.0, 1.0), (0.16, -0.16)),
+                         roll_camber_deg_per_deg=-0.6, camber_stiffness_N_per_deg=40.0),
+                    coeff.rear)
+    assert ramp_steer(twice, 80 / 3.6).understeer_rad_per_m_s2 == pytest.approx(
+        steady_understeer(replace(coeff, front=replace(coeff.front, roll_steer=-0.16))),
+        rel=0.02)
 
 
 def test_driver_on_a_straight_line_has_zero_error():

@@ -6,14 +6,15 @@ Magic Formula lateral tyres and relaxation, the car's position X, Y and heading 
 Equations (:mod:`.equations`, CasADi SX, written once; SI units; wheels i at
 x_i = a (front) or −b (rear), y_i = ±t/2 (+ left)):
 
-- steer:  δ_i = ratio·δ_sw (front) + ε_axle·φ + c_axle·F_y,i  (roll steer; compliance
-  steer on the wheel's own lateral force);
+- steer:  δ_i = ratio·δ_sw (front) + ε_axle(φ) + c_axle·F_y,i  (roll steer, a
+  coefficient ε·φ or the caller's lookup over φ; compliance steer on the wheel's own
+  lateral force);
 - slip:  α_ss,i = δ_i − atan2(v_y + r·x_i, U − r·y_i);  relaxation
   α_i' = (U/σ_axle)·(α_ss,i − α_i);
 - tyre:  F_y,i = D·sin(C·atan(B·α_e)), D = μ·F_z,i, B·C·D = C_α(F_z,i) =
   C_α0·max(1 + λ·(F_z,i/F_z0 − 1), 0) (F_z0 the static load, λ the load sensitivity),
-  camber as the equivalent slip α_e = α_i + C_γ·γ_i/C_α0 with γ_i = κ_axle·φ (the
-  wheel's inclination towards +y); aligning moment −t_p·F_y,i;
+  camber as the equivalent slip α_e = α_i + C_γ·γ_i/C_α0 with γ_i = κ_axle(φ) (the
+  wheel's inclination towards +y, a coefficient κ·φ or a lookup); aligning moment −t_p·F_y,i;
 - loads:  F_z,i = W_axle/2 ∓ ΔF_axle (− left, + right), ΔF = [m_s,axle·a_y·h_rc
   (geometric, m_s,f = m_s·b/L) + m_u,axle·a_y·h_u (unsprung) + K_φ,axle·φ + C_φ,axle·p
   (elastic: the roll moment shared as the roll stiffnesses and dampers)]/t. The forces

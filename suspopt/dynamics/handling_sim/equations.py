@@ -11,7 +11,7 @@ from functools import lru_cache
 import casadi as ca
 
 from ..springs import G
-from .params import P_NAMES
+from .params import N_LOOKUP, P_NAMES
 
 STATE_NAMES = ("vy", "r", "phi", "p", "alpha_fl", "alpha_fr", "alpha_rl", "alpha_rr",
                "X", "Y", "psi")
@@ -48,13 +48,19 @@ def _equations(x, delta_sw, P):
     ms_ax = {"f": ms * b / L, "r": ms * a / L}
     fz0 = {ax: p[f"W_{ax}"] / 2 for ax in "fr"}
 
+    def lookup(tab, ax):
+        return ca.pw_lin(phi, ca.vertcat(*(p[f"{tab}_phi{i}_{ax}"] for i in range(N_LOOKUP))),
+                         ca.vertcat(*(p[f"{tab}_val{i}_{ax}"] for i in range(N_LOOKUP))))
+    roll_steer = {ax: lookup("eps", ax) for ax in "fr"}
+    gamma = {ax: lookup("kap", ax) for ax in "fr"}
+
     def forces(ay_est):
         fz, fy = [], []
         for i, ax in enumerate(ax_of):
             dfz = (ms_ax[ax] * ay_est * p[f"hrc_{ax}"] + p[f"mu_kg_{ax}"] * ay_est * p[f"hu_{ax}"]
                    + p[f"K_{ax}"] * phi + p[f"Cphi_{ax}"] * pr) / p[f"t_{ax}"]
             fz.append(fz0[ax] - side[i] * dfz)
-            fy.append(tyre_force(alphas[i], p[f"kap_{ax}"] * phi, fz[i], fz0[ax],
+            fy.append(tyre_force(alphas[i], gamma[ax], fz[i], fz0[ax],
                                  p[f"C0_{ax}"], p[f"lam_{ax}"], p[f"mu_{ax}"], p[f"C_{ax}"],
                                  p[f"Cg_{ax}"]))
         return fz, fy
@@ -64,7 +70,7 @@ def _equations(x, delta_sw, P):
         fz, fy = forces(ay_est)
         ay_est = (fy[0] + fy[1] + fy[2] + fy[3]) / m
     # steer of each wheel: the driver's (front), roll steer, compliance steer
-    delta = [(p["ratio"] * delta_sw if ax == "f" else 0.0) + p[f"eps_{ax}"] * phi
+    delta = [(p["ratio"] * delta_sw if ax == "f" else 0.0) + roll_steer[ax]
              + p[f"cs_{ax}"] * fy[i] for i, ax in enumerate(ax_of)]
     slip = [delta[i] - ca.atan2(vy + r * xw[i], U - r * yw[i]) for i in range(4)]
     alpha_dot = [U / p[f"sigma_{ax}"] * (slip[i] - alphas[i]) for i, ax in enumerate(ax_of)]

@@ -36,6 +36,9 @@ class AxleHandling:
     ``roll_steer``: the mean road-wheel steer (positive left) per rad of body roll
     (positive left side up), dδ/dφ; ``roll_camber``: the wheels' inclination towards
     +y per rad of body roll, dγ/dφ (a solid axle 0, a wheel fixed to the body −1).
+    Either may instead be a lookup ``((φ_1, φ_2, ...), (value_1, value_2, ...))``
+    (rad, φ increasing, at most :data:`N_LOOKUP` points, 0 at φ = 0) of the steer or
+    inclination over the roll, linear between its points and beyond its ends.
     ``compliance_steer_rad_per_N``: a wheel's steer (positive left) per N of its own
     lateral force (positive left). :meth:`from_practical_units` takes deg and deg/kN.
     """
@@ -53,8 +56,8 @@ class AxleHandling:
     roll_damping_N_m_s_per_rad: float = 0.0
     unsprung_mass_kg: float = 0.0
     unsprung_cg_height_m: float = 0.0
-    roll_steer: float = 0.0
-    roll_camber: float = 0.0
+    roll_steer: float | tuple = 0.0
+    roll_camber: float | tuple = 0.0
     compliance_steer_rad_per_N: float = 0.0
 
     @classmethod
@@ -66,14 +69,43 @@ class AxleHandling:
                              unsprung_cg_height_mm=0.0, roll_steer_deg_per_deg=0.0,
                              roll_camber_deg_per_deg=0.0,
                              compliance_steer_deg_per_kN=0.0) -> "AxleHandling":
-        """The record from the study's units (N/deg, mm, N·m/deg, deg/kN)."""
+        """The record from the study's units (N/deg, mm, N·m/deg, deg/kN; a roll
+        steer or roll camber lookup in deg over deg)."""
         return cls(cornering_stiffness_N_per_deg / DEG, peak_mu, shape_factor,
                    relaxation_length_mm / 1000, track_mm / 1000,
                    roll_stiffness_N_m_per_deg / DEG, roll_centre_height_mm / 1000,
                    load_sensitivity, camber_stiffness_N_per_deg / DEG,
                    pneumatic_trail_mm / 1000, roll_damping_N_m_s_per_deg / DEG,
-                   unsprung_mass_kg, unsprung_cg_height_mm / 1000, roll_steer_deg_per_deg,
-                   roll_camber_deg_per_deg, compliance_steer_deg_per_kN * DEG / 1000)
+                   unsprung_mass_kg, unsprung_cg_height_mm / 1000,
+                   _lookup_to_rad(roll_steer_deg_per_deg),
+                   _lookup_to_rad(roll_camber_deg_per_deg),
+                   compliance_steer_deg_per_kN * DEG / 1000)
+
+
+N_LOOKUP = 9             # points of a roll steer / roll camber lookup in P
+
+
+def _lookup_to_rad(value):
+    if isinstance(value, (int, float)):
+        return value                       # deg/deg = rad/rad
+    phi, val = value
+    return (tuple(x * DEG for x in phi), tuple(x * DEG for x in val))
+
+
+def lookup_table(value, key: str) -> tuple[np.ndarray, np.ndarray]:
+    """A coefficient or lookup as :data:`N_LOOKUP` points (φ, value), the same function
+    everywhere: a coefficient c as the line c·φ, a shorter lookup extended along its last
+    segment (where it is extrapolated anyway)."""
+    if isinstance(value, (int, float)):
+        phi = np.linspace(-0.2, 0.2, N_LOOKUP)
+        return phi, value * phi
+    phi, val = (np.asarray(v, float) for v in value)
+    if (phi.ndim != 1 or phi.shape != val.shape or not 2 <= phi.size <= N_LOOKUP
+            or np.any(np.diff(phi) <= 0) or not np.all(np.isfinite(val))):
+        raise InputError(f"a lookup needs 2 to {N_LOOKUP} points, roll increasing", key=key)
+    slope = (val[-1] - val[-2]) / (phi[-1] - phi[-2])
+    extra = phi[-1] + 0.1 * np.arange(1, N_LOOKUP - phi.size + 1)
+    return np.append(phi, extra), np.append(val, val[-1] + slope * (extra - phi[-1]))
 
 
 @dataclass(frozen=True)
@@ -151,7 +183,9 @@ class HandlingVehicle:
 
 
 AXLE_FIELDS = ("C0", "lam", "mu", "C", "sigma", "t", "K", "hrc", "Cg", "tp", "Cphi",
-               "mu_kg", "hu", "eps", "kap", "cs", "W")
+               "mu_kg", "hu", "cs", "W") + tuple(
+    f"{tab}{i}" for tab in ("eps_phi", "eps_val", "kap_phi", "kap_val")
+    for i in range(N_LOOKUP))
 P_NAMES = ("U", "m", "ms", "hs", "a", "b", "Iz", "Ix", "ratio", "Kus") + tuple(
     f"{k}_{ax}" for ax in "fr" for k in AXLE_FIELDS)
 
@@ -169,8 +203,13 @@ def params_vector(v: HandlingVehicle, speed_m_s: float) -> np.ndarray:
                  hrc=axle.roll_centre_height_m, Cg=axle.camber_stiffness_N_per_rad,
                  tp=axle.pneumatic_trail_m, Cphi=axle.roll_damping_N_m_s_per_rad,
                  mu_kg=axle.unsprung_mass_kg, hu=axle.unsprung_cg_height_m,
-                 eps=axle.roll_steer, kap=axle.roll_camber,
                  cs=axle.compliance_steer_rad_per_N,
                  W=v.axle_weight_N("front" if ax == "f" else "rear"))
+        name = "front" if ax == "f" else "rear"
+        for tab, value, key in (("eps", axle.roll_steer, "roll_steer"),
+                                ("kap", axle.roll_camber, "roll_camber")):
+            phi, val = lookup_table(value, f"{name}.{key}")
+            x.update({f"{tab}_phi{i}": phi[i] for i in range(N_LOOKUP)})
+            x.update({f"{tab}_val{i}": val[i] for i in range(N_LOOKUP)})
         vals.update({f"{k}_{ax}": val for k, val in x.items()})
     return np.array([vals[k] for k in P_NAMES], float)
