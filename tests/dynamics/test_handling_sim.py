@@ -267,3 +267,15 @@ def test_neutral_car_has_the_kinematic_yaw_gain():
     U = 60 / 3.6
     s = step_steer(v, U, math.radians(2.0), duration_s=6.0)
     assert s.yaw_rate_gain_per_s / v.steering_ratio == pytest.approx(U / 2.35, rel=2e-3)
+
+
+def test_path_s_curve_is_two_parabolas():
+    """Half the offset at mid-transition, curvature 4·Δy/ℓ² on each half, flat outside."""
+    p = Path(0.2, ((10.0, 30.0, 3.0),))
+    x = np.array([0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0])
+    y = p.y(x)
+    assert np.allclose(y, [0.2, 0.2, 0.2 + 2 * 3.0 / 16, 1.7, 3.2 - 2 * 3.0 / 16, 3.2, 3.2],
+                       rtol=0, atol=1e-12)
+    h = 1e-3
+    y0, y1, y2 = p.y(np.array([14.0 - h, 14.0, 14.0 + h]))
+    assert (y0 - 2 * y1 + y2) / h ** 2 == pytest.approx(4 * 3.0 / 20.0 ** 2, rel=1e-5)
