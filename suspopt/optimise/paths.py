@@ -46,6 +46,7 @@ class Paths:
     brakes = InputPath("brakes")
     braking = InputPath("braking")
     ride = InputPath("ride")
+    handling = InputPath("handling")
     adjuster = InputPath("adjuster")
 
     @staticmethod

@@ -154,8 +154,9 @@ def _pitch(ctx, state, anti):
 
 
 # -- verification: the lateral-acceleration ramp on the re-solved kinematics -------------
-def ramp(ctx: VerifyContext, state) -> RollRamp:
-    """The roll ramp of a load state on the numeric context's (re-solved) corners."""
+def ramp(ctx: VerifyContext, state, ay_g=RAMP_G) -> RollRamp:
+    """The roll ramp of a load state on the numeric context's (re-solved) corners, at
+    the lateral accelerations ``ay_g``."""
     s = _state(ctx, state)
 
     def build():
@@ -176,8 +177,8 @@ def ramp(ctx: VerifyContext, state) -> RollRamp:
                                 ctx.input(paths.axle(a).tyre_rate_N_per_mm))
         return RollRamp(axles, ctx.input(paths.load_state(s).mass_kg),
                         ctx.input(paths.load_state(s).front_fraction),
-                        ctx.input(paths.load_state(s).cg_height_mm)).run(RAMP_G)
-    return ctx.memo(("roll_ramp", s), build)
+                        ctx.input(paths.load_state(s).cg_height_mm)).run(ay_g)
+    return ctx.memo(("roll_ramp", s, tuple(np.asarray(ay_g, float))), build)
 
 
 def _needs_axle(*keys):

@@ -13,6 +13,7 @@ from ...geometry.hardpoints import LOADED_RADIUS, SPRING_RATE, TYRE_RATE
 from ...kinematics.model import AXES
 from ...optimise.paths import paths
 from ...validation import ABSENT, InputMeta, Strict, input_meta
+from .handling import Tyre
 
 Num = float | None
 DIAMETER = (1.0, 200.0, "a diameter (mm)")
@@ -116,6 +117,7 @@ class AxleData(Strict):
         Field(None, description="anti-roll bar, axle roll stiffness, N m/deg")
     bar: Bar | None = Field(None, description="the bar by its geometry instead")
     his: His | None = Field(None, description="hydraulic interconnection")
+    tyre: Tyre | None = Field(None, description="the tyres' lateral data (handling)")
     bushings: dict[str, Bushing] = Field(
         default_factory=dict, description="[axle.<axle>.bushings.<joint>]: over the corner "
         "file's [bushings.<joint>], key by key (axis in ISO 8855)")

@@ -16,6 +16,7 @@ from ...validation import ABSENT, MAX_LABEL, InputMeta, Strict
 from .adjuster import Adjuster
 from .axle import AxleData, Strut
 from .brakes import Brakes, Braking
+from .handling import Handling
 from .ride import Ride
 from .sweep import Sweep
 from .targets import Packaging, SolverOptions, Target, Variable
@@ -83,6 +84,7 @@ class StudyFile(Strict):
     brakes: Brakes = Brakes()
     braking: Braking | None = None
     ride: Ride | None = None
+    handling: Handling | None = None
     load_cases: list[LoadCase] = Field(default_factory=list)
     strut: Strut | None = None
     sweep: Sweep | None = None
