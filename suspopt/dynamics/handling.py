@@ -6,14 +6,18 @@ roll gradient φ′ > 0), an axle's steer is + to the left, its slip angle α th
 from the wheel's velocity to its heading (+ gives a lateral force to the left).
 
 **Understeer gradient.** With δ the front road-wheel steer, s_a an axle's own steer
-(roll steer ε_a·φ, compliance steer) and F_a = W_a·a_y/g its lateral force,
+(roll steer ε_a·φ, compliance steer) and F_a its lateral force (W_a·a_y/g; with
+pneumatic trail from the yaw balance with the aligning moments,
+:func:`axle_lateral_forces_N_per_g`),
 α_f = δ + s_f − (v + a·r)/U, α_r = s_r − (v − b·r)/U, so
 δ = L/R + α_f − α_r − s_f + s_r. Each axle's force is C_a·α_a + T_a (T_a camber
 thrust), so α_a = (F_a − T_a)/C_a and per g
 
-    K = (W_f − τ_f)/C_f − (W_r − τ_r)/C_r + (ε_r − ε_f)·φ′ + (c_r − c_f)   [rad/g]
+    K = (F_f − τ_f)/C_f − (F_r − τ_r)/C_r + (ε_r − ε_f)·φ′_s + (c_r − c_f)   [rad/g]
 
-τ_a the camber thrust per g, c_a the compliance steer per g. Per tyre, for the
+τ_a the camber thrust per g, c_a the compliance steer per g, φ′_s the suspension's
+share of the roll (K_a/K_s·φ′: the tyres in series roll the rest, which turns the
+wheels with the body but moves no wheel travel). Per tyre, for the
 left wheel (the right one is its mirror; rig loads of the K&C quantities toward the
 centre, moments counter-clockwise from above, left corner):
 
@@ -23,8 +27,11 @@ centre, moments counter-clockwise from above, left corner):
 - aligning-torque steer: M_z = −t_p·F_y (the force acts t_p behind the contact point);
   the left wheel's rig moment is M_z, the right's −M_z (mirror): c = k_mz·t_p·F_a/2.
 - camber thrust T = C_γ·(γ_L − γ_R) (camber + top outward; the thrust points where the
-  top leans): roll camber γ_L = κ·φ, γ_R = −κ·φ (κ = ``roll_camber_coeff``) gives
-  2·C_γ·κ·φ; the lateral-force camber compliance −C_γ·k_γ·F_a, the aligning one
+  top leans): roll camber γ_L = κ·φ, γ_R = −κ·φ (κ = ``roll_camber_coeff``, to the
+  ground; with tyre roll (κ + 1)·φ_s − φ) gives 2·C_γ·κ·φ;
+- static toe-in τ_0 (left wheel steered −τ_0, right +τ_0) under the transfer Δ:
+  τ_0·(C(F_0 + Δ) − C(F_0 − Δ)) = 2·τ_0·Δ·dC/dF_z, a thrust of the first order in a_y
+  that the load dependence of C gives even without λ; the lateral-force camber compliance −C_γ·k_γ·F_a, the aligning one
   −C_γ·k_γm·t_p·F_a.
 
 **Load sensitivity through the lateral load transfer.** A tyre's cornering stiffness
@@ -60,19 +67,28 @@ def cornering_stiffness_N_per_rad(c0_N_per_deg, load_N, design_load_N, sensitivi
         1 - sensitivity_per_kN * (load_N - design_load_N) / 1000)
 
 
-def understeer_gradient_rad_per_g(weight_front_N, weight_rear_N, cf_N_per_rad, cr_N_per_rad,
-                                  roll_steer_front, roll_steer_rear, roll_rad_per_g,
+def axle_lateral_forces_N_per_g(mass_kg, cg_to_front_mm, cg_to_rear_mm, trail_front_mm=0.0,
+                                trail_rear_mm=0.0):
+    """(front, rear) axle lateral force per g of a steady turn, N: the lateral balance
+    F_f + F_r = m·g and the yaw balance with each tyre's aligning moment −t_p·F_y (the
+    force acts t_p behind its axle), F_f·(a − t_f) = F_r·(b + t_r). Without trail the
+    static axle loads W_f = m·g·b/L, W_r = m·g·a/L."""
+    arm = cg_to_front_mm + cg_to_rear_mm - trail_front_mm + trail_rear_mm
+    w = mass_kg * G
+    return w * (cg_to_rear_mm + trail_rear_mm) / arm, w * (cg_to_front_mm - trail_front_mm) / arm
+
+
+def understeer_gradient_rad_per_g(force_front_N, force_rear_N, cf_N_per_rad, cr_N_per_rad,
                                   thrust_front_N_per_g=0.0, thrust_rear_N_per_g=0.0,
-                                  compliance_steer_front_rad_per_g=0.0,
-                                  compliance_steer_rear_rad_per_g=0.0):
-    """K = (W_f − τ_f)/C_f − (W_r − τ_r)/C_r + (ε_r − ε_f)·φ′ + (c_r − c_f), rad/g: W the
-    axle static loads (N), C the axle cornering stiffnesses (two tyres, N/rad), ε the roll
-    steer (rad/rad), φ′ the roll gradient (rad/g), τ the camber thrust (N/g), c the
-    compliance steer (rad/g, + left)."""
-    return ((weight_front_N - thrust_front_N_per_g) / cf_N_per_rad
-            - (weight_rear_N - thrust_rear_N_per_g) / cr_N_per_rad
-            + (roll_steer_rear - roll_steer_front) * roll_rad_per_g
-            + compliance_steer_rear_rad_per_g - compliance_steer_front_rad_per_g)
+                                  steer_front_rad_per_g=0.0, steer_rear_rad_per_g=0.0):
+    """K = (F_f − τ_f)/C_f − (F_r − τ_r)/C_r − s_f + s_r, rad/g: F the axle lateral forces
+    per g (:func:`axle_lateral_forces_N_per_g`: the static axle loads W without
+    pneumatic trail), C the axle cornering stiffnesses (two tyres, N/rad), τ the camber
+    thrust (N/g), s the axle's own steer per g (+ left): roll steer ε·φ′ and compliance
+    steer; DESIGN.md's W_f/C_f − W_r/C_r + (ε_r − ε_f)·φ′ + ... ."""
+    return ((force_front_N - thrust_front_N_per_g) / cf_N_per_rad
+            - (force_rear_N - thrust_rear_N_per_g) / cr_N_per_rad
+            - steer_front_rad_per_g + steer_rear_rad_per_g)
 
 
 def axle_compliance_steer_rad_per_g(weight_N, lateral_toe_deg_per_kN, aligning_toe_deg_per_kN_m,

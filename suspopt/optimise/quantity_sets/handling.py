@@ -26,6 +26,7 @@ from ..quantities import QUANTITIES, Quantity, register
 from ..stations import StationFunction
 from . import kc as _kc  # noqa: F401  (the K&C quantities this module reads)
 from .ride import _load_transfer, ramp
+from .ride import roll_stiffness as ride_roll_stiffness
 
 ROLL_STEP_DEG = 0.5                      # the roll-steer verification's central difference
 RAMP_STEER_G = np.round(np.arange(0.0, 0.401, 0.025), 3)   # the ramp steer's a_y
@@ -54,17 +55,24 @@ def _roll_steer_build(model):
     spin = roll_rotation(phi) @ (C.R @ unit(P["spindle"] - P["wheel_center"]))
     yaw = -o.side_sign * wheel_angles(spin, o.side_sign)[1]
     dz_dphi = ca.jacobian(roll_travel(phi, P, V["loaded_radius_mm"], o.side_sign), phi)
-    eps = ca.jacobian(yaw, phi) + ca.jacobian(yaw, q) @ q_roll * dz_dphi
-    eps = ca.substitute(eps, ca.vertcat(phi, w), ca.DM.zeros(2))
-    return ca.Function("roll_steer", [q, z, p, a], [eps], {"cse": True})
+    body = ca.jacobian(yaw, phi)         # the wheel turned with the body, travel apart
+    eps = body + ca.jacobian(yaw, q) @ q_roll * dz_dphi
+    out = ca.substitute(ca.vertcat(eps, body), ca.vertcat(phi, w), ca.DM.zeros(2))
+    return ca.Function("roll_steer", [q, z, p, a], [out], {"cse": True})
 
 
-_ROLL_STEER = StationFunction("roll_steer", 1, _roll_steer_build)
+_ROLL_STEER = StationFunction("roll_steer", 2, _roll_steer_build)
 
 
 def roll_steer(ctx, axle, state, z=0.0):
     """The axle's roll steer, deg/deg (the corner's and its mirror's mean: the same)."""
     return ctx.station(axle, _ROLL_STEER, z, state, [])[0]
+
+
+def _roll_steer_parts(ctx, axle, state):
+    """(through the suspension's travel, with the body's rotation) of the roll steer."""
+    out = ctx.station(axle, _ROLL_STEER, 0.0, state, [])
+    return out[0] - out[1], out[1]
 
 
 def roll_steer_by_difference(ctx, axle, state, z=0.0):
@@ -102,6 +110,7 @@ def _terms(ctx, state):
     lt = _load_transfer(ctx, state)
     phi = lt.roll_deg_per_g
     out = {"roll_deg_per_g": phi}
+    loads = _axle_forces(ctx, state)
     for a in AXLES:
         t = _tyre(a)
         f0 = _static_tyre_load(ctx, a, "")
@@ -111,19 +120,37 @@ def _terms(ctx, state):
         c_tyre = hd.cornering_stiffness_N_per_rad(c0, fz, f0, lam)
         kc = {k: _kc_value(ctx, a, state, k) if _bushed(ctx, a) else 0.0 for k in KC_KEYS}
         tp = ctx.input(t.pneumatic_trail_mm)
-        w = 2 * fz
+        w = loads[a]
+        # the suspension's share of the roll (the tyres, in series, roll the rest):
+        # the travel's steer and camber follow it, the body's rotation the whole roll
+        phi_s = lt.k_axle[a] * phi / ride_roll_stiffness(ctx, a, state)
+        eps_travel, eps_body = _roll_steer_parts(ctx, a, state)
+        camber = (ctx.metric(a, "roll_camber_coeff", 0.0, state) + 1) * phi_s - phi
         thrust = hd.axle_camber_thrust_N_per_g(
-            ctx.input(t.camber_stiffness_N_per_deg),
-            ctx.metric(a, "roll_camber_coeff", 0.0, state), phi, w,
+            ctx.input(t.camber_stiffness_N_per_deg), camber, 1.0, w,
             kc["lateral_camber_deg_per_kN"], kc["aligning_camber_deg_per_kN_m"], tp)
         # static toe-in τ0 under the transfer Δ: C(F0+Δ)·τ0 − C(F0−Δ)·τ0 per g
         toe = ctx.metric(a, "toe_deg", 0.0, state) * hd.DEG
         dC_dF = c0 / hd.DEG / f0 * (1 - lam * (2 * fz - f0) / 1000)   # dC/dF_z at fz
         thrust = thrust + 2 * toe * dC_dF * lt.transfer_N[a]
-        out[a] = dict(W=w, C=2 * c_tyre, eps=roll_steer(ctx, a, state), tau=thrust,
-                      c=hd.axle_compliance_steer_rad_per_g(
-                          w, kc["lateral_toe_deg_per_kN"], kc["aligning_toe_deg_per_kN_m"], tp))
+        roll_steer_per_g = (eps_travel * phi_s + eps_body * phi) * hd.DEG     # rad/g
+        out[a] = dict(W=w, C=2 * c_tyre, tau=thrust, s=roll_steer_per_g + (
+            hd.axle_compliance_steer_rad_per_g(
+                w, kc["lateral_toe_deg_per_kN"], kc["aligning_toe_deg_per_kN_m"], tp)))
     return out
+
+
+def _axle_forces(ctx, state):
+    """Each axle's lateral force per g, N: the yaw balance with the aligning moments
+    −t_p·F_y, F_f·(a − t_f) = F_r·(b + t_r) (:func:`~suspopt.dynamics.handling.
+    axle_lateral_forces_N_per_g`)."""
+    s = ctx.problem.state(state)
+    ff = ctx.input(paths.load_state(s).front_fraction)
+    L = ctx.input(paths.vehicle.wheelbase_mm)
+    f, r = hd.axle_lateral_forces_N_per_g(
+        ctx.input(paths.load_state(s).mass_kg), L * (1 - ff), L * ff,
+        *(ctx.input(_tyre(a).pneumatic_trail_mm) for a in AXLES))
+    return dict(zip(AXLES, (f, r)))
 
 
 def _bushed(ctx, axle):
@@ -135,9 +162,8 @@ def _bushed(ctx, axle):
 def understeer_rad_per_g(ctx, state):
     t = _terms(ctx, state)
     f, r = t[AxleName.FRONT], t[AxleName.REAR]
-    return hd.understeer_gradient_rad_per_g(
-        f["W"], r["W"], f["C"], r["C"], f["eps"], r["eps"], t["roll_deg_per_g"] * hd.DEG,
-        f["tau"], r["tau"], f["c"], r["c"])
+    return hd.understeer_gradient_rad_per_g(f["W"], r["W"], f["C"], r["C"], f["tau"],
+                                            r["tau"], f["s"], r["s"])
 
 
 def _speed(ctx):
@@ -153,8 +179,7 @@ def sideslip_rad_per_g(ctx, state):
     r = t[AxleName.REAR]
     s = ctx.problem.state(state)
     b = _wheelbase(ctx) * ctx.input(paths.load_state(s).front_fraction)
-    return hd.sideslip_gradient_rad_per_g(_speed(ctx), b, r["W"], r["C"], r["tau"],
-                                          r["eps"] * t["roll_deg_per_g"] * hd.DEG + r["c"])
+    return hd.sideslip_gradient_rad_per_g(_speed(ctx), b, r["W"], r["C"], r["tau"], r["s"])
 
 
 # -- the verification: the ramp steer ----------------------------------------------------
