@@ -1,0 +1,107 @@
+"""The handling quantities on seed 001's minicar (studies/minicar_handling.toml): roll
+steer against the re-solved kinematics and the corner's closed form, the understeer
+gradient against the ramp steer, the study run through the command, bad tyre inputs."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, study_refused
+from suspopt.axles import AXLES
+from suspopt.dynamics.handling import DEG
+from suspopt.optimise.numeric import numeric_context
+from suspopt.optimise.quantities import QUANTITIES
+from suspopt.optimise.quantity_sets import handling as H
+from suspopt.optimise.quantity_sets.ride import roll_stiffness
+from suspopt.study.loader import load_study
+
+STUDY = ROOT / "studies" / "minicar_handling.toml"
+
+
+@pytest.fixture(scope="module")
+def ctx():
+    return numeric_context(load_study(STUDY).problem())
+
+
+@pytest.mark.parametrize("axle", AXLES)
+def test_roll_steer_against_the_kinematics(ctx, axle, monkeypatch):
+    """The exact derivative against (a) the central difference of the re-solved
+    road-wheel angles at ±0.5 deg of roll and (b) an independent corner's closed form:
+    the right wheel bumps by t/2·φ, the left rebounds, each toe change d(toe)/dz·t/2·φ
+    steers the axle left for toe-in in bump (plus the body's rotation of a toed,
+    cambered wheel, tan γ·sin τ)."""
+    q = QUANTITIES["{axle}.roll_steer_deg_per_deg"]
+    exact = float(q.fn(ctx, axle, "", 0.0))
+    # the difference's truncation error falls as the step squared
+    assert q.verify(ctx, axle, "", 0.0) == pytest.approx(exact, rel=5e-3)
+    monkeypatch.setattr(H, "ROLL_STEP_DEG", 0.1)
+    assert q.verify(ctx, axle, "", 0.0) == pytest.approx(exact, rel=2.5e-4)
+    d = ctx.solver(axle, "").design()
+    closed = d["bump_steer_deg_per_mm"] * d["half_track_mm"] * DEG + math.tan(
+        math.radians(d["camber_deg"])) * math.sin(math.radians(d["toe_deg"]))
+    assert exact == pytest.approx(closed, rel=1e-6, abs=1e-9)
+    if axle == "rear":       # Table 10's toe-out in bump: the rear steers out of the turn
+        assert exact < -0.1
+
+
+def test_understeer_gradient_against_the_ramp_steer(ctx):
+    """The ramp steer's gradient (odd fit, 0.05-0.4 g) against the condensed K, within
+    2 % once the condensed roll is replaced by the ramp's own suspension roll per axle
+    (the roll ramp rolls 8-10 % more than the roll-gradient formula, a difference
+    roll_gradient_deg_per_g's own verification shows); without that, the known gap
+    (ε_r Δφ_r − ε_f Δφ_f, plus its camber thrust) is all there is."""
+    K = H.understeer_rad_per_g(ctx, "") / DEG
+    ramp = H.ramp_steer_result(ctx, "")
+    K_ramp = ramp.understeer_rad_per_g(H.FIT_G) / DEG
+    lt = H._load_transfer(ctx, "")
+    rr = H.ramp(ctx, "", H.RAMP_STEER_G)
+    shift = 0.0
+    for a, sign in zip(AXLES, (-1.0, 1.0)):
+        half = ctx.solver(a, "").design()["half_track_mm"]
+        phi_s = np.degrees((rr.travel_mm[a, "right"] - rr.travel_mm[a, "left"]) / (2 * half))
+        ramp_phi_s = np.linalg.lstsq(np.column_stack([rr.ay_g, rr.ay_g ** 3]), phi_s,
+                                     rcond=None)[0][0]
+        d_phi_s = ramp_phi_s - lt.k_axle[a] * lt.roll_deg_per_g / roll_stiffness(ctx, a, "")
+        d_phi = np.polyfit(rr.ay_g, rr.roll_deg, 3)[-2] - lt.roll_deg_per_g
+        eps_travel, eps_body = H._roll_steer_parts(ctx, a, "")
+        t = ctx.problem.inputs.get(f"axle.{a}.tyre.camber_stiffness_N_per_deg").value
+        rcc = ctx.metric(a, "roll_camber_coeff", 0.0, "")
+        c_axle = H._terms(ctx, "")[a]["C"]
+        d_thrust = 2 * t * ((rcc + 1) * d_phi_s - d_phi)
+        shift += sign * (eps_travel * d_phi_s + eps_body * d_phi) + sign * d_thrust / c_axle / DEG
+    assert K_ramp == pytest.approx(K + shift, rel=0.02)
+    assert abs(K_ramp - K) > abs(K_ramp - (K + shift))
+
+
+def test_the_study_runs_and_verifies(example_run):
+    """The analyse-mode study: every handling quantity predicted and verified; the
+    yaw gain and characteristic speed of the verification follow from its own K."""
+    code, doc, _ = example_run("minicar_handling.toml")
+    assert code in (0, 1)
+    t = {r["name"]: r for r in doc["targets"]}
+    assert all(r["verification"] == "independent" for r in t.values())
+    K = t["handling.understeer_gradient_deg_per_g@unladen"]
+    assert K["predicted"] < 0 and K["verified"] < 0                  # this car oversteers
+    assert K["verified"] == pytest.approx(K["predicted"], rel=0.08)
+    v = t["handling.characteristic_speed_kmh@unladen"]["verified"]
+    assert v == pytest.approx(3.6 * math.sqrt(9.80665 * 2.35 / abs(K["verified"] * DEG)),
+                              rel=1e-6)
+    assert t["front.roll_steer_deg_per_deg"]["verified"] == pytest.approx(
+        t["front.roll_steer_deg_per_deg"]["predicted"], rel=0.01)
+
+
+@pytest.mark.parametrize("edit, pattern", [
+    (("cornering_stiffness_N_per_deg = 690.0", "cornering_stiffness_N_per_deg = 0.69"),
+     r"cornering_stiffness_N_per_deg"),
+    (("pneumatic_trail_mm = 25.0", "pneumatic_trail_mm = -25.0"), r"pneumatic_trail_mm"),
+    (("peak_mu = 0.9", "peak_mu = 90.0"), r"peak_mu"),
+    (("speed_kmh = 80.0 ", "speed_kmh = -80.0 "), r"speed_kmh"),
+])
+def test_bad_tyre_input_is_refused_in_one_line(capsys, tmp_path, edit, pattern):
+    text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    assert edit[0] in text
+    study_refused(capsys, tmp_path, text.replace(edit[0], edit[1], 1), pattern, "check")
