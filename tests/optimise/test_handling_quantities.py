@@ -54,27 +54,78 @@ def test_understeer_gradient_against_the_ramp_steer(ctx):
     (the roll ramp rolls 8-10 % more than the roll-gradient formula, a difference
     roll_gradient_deg_per_g's own verification shows); without that, the known gap
     (ε_r Δφ_r − ε_f Δφ_f, plus its camber thrust) is all there is."""
+    K, K_ramp, shift = _with_the_ramps_roll(ctx)
+    assert K_ramp == pytest.approx(K + shift, rel=0.02)
+    assert abs(K_ramp - K) > abs(K_ramp - (K + shift))
+
+
+def _with_the_ramps_roll(ctx):
+    """(condensed K, the ramp steer's K, the condensed K's change with the roll ramp's
+    suspension and body roll in place of the roll-gradient formula's), deg/g."""
     K = H.understeer_rad_per_g(ctx, "") / DEG
-    ramp = H.ramp_steer_result(ctx, "")
-    K_ramp = ramp.understeer_rad_per_g(H.FIT_G) / DEG
+    K_ramp = H.ramp_steer_result(ctx, "").understeer_rad_per_g(H.FIT_G) / DEG
     lt = H._load_transfer(ctx, "")
     rr = H.ramp(ctx, "", H.RAMP_STEER_G)
+    odd = np.column_stack([rr.ay_g, rr.ay_g ** 3])
+    terms = H._terms(ctx, "")
     shift = 0.0
     for a, sign in zip(AXLES, (-1.0, 1.0)):
         half = ctx.solver(a, "").design()["half_track_mm"]
         phi_s = np.degrees((rr.travel_mm[a, "right"] - rr.travel_mm[a, "left"]) / (2 * half))
-        ramp_phi_s = np.linalg.lstsq(np.column_stack([rr.ay_g, rr.ay_g ** 3]), phi_s,
-                                     rcond=None)[0][0]
-        d_phi_s = ramp_phi_s - lt.k_axle[a] * lt.roll_deg_per_g / roll_stiffness(ctx, a, "")
-        d_phi = np.polyfit(rr.ay_g, rr.roll_deg, 3)[-2] - lt.roll_deg_per_g
+        d_phi_s = np.linalg.lstsq(odd, phi_s, rcond=None)[0][0] \
+            - lt.k_axle[a] * lt.roll_deg_per_g / roll_stiffness(ctx, a, "")
+        d_phi = np.linalg.lstsq(odd, rr.roll_deg, rcond=None)[0][0] - lt.roll_deg_per_g
         eps_travel, eps_body = H._roll_steer_parts(ctx, a, "")
-        t = ctx.problem.inputs.get(f"axle.{a}.tyre.camber_stiffness_N_per_deg").value
+        c_gamma = ctx.input(f"axle.{a}.tyre.camber_stiffness_N_per_deg")
         rcc = ctx.metric(a, "roll_camber_coeff", 0.0, "")
-        c_axle = H._terms(ctx, "")[a]["C"]
-        d_thrust = 2 * t * ((rcc + 1) * d_phi_s - d_phi)
-        shift += sign * (eps_travel * d_phi_s + eps_body * d_phi) + sign * d_thrust / c_axle / DEG
-    assert K_ramp == pytest.approx(K + shift, rel=0.02)
-    assert abs(K_ramp - K) > abs(K_ramp - (K + shift))
+        d_thrust = 2 * c_gamma * ((rcc + 1) * d_phi_s - d_phi)          # N per g
+        shift += sign * (eps_travel * d_phi_s + eps_body * d_phi) \
+            + sign * d_thrust / terms[a]["C"] / DEG
+    return K, K_ramp, float(shift)
+
+
+def test_optimised_roll_steer_and_bar_for_a_target_understeer(tmp_path):
+    """Optimise mode: IPOPT moves the rear toe link's inner z (roll-steer geometry) and
+    the front bar to a target understeer gradient of 0.5 deg/g; on the written design
+    the ramp steer confirms the condensed gradient within 2 % once it has the ramp's
+    roll (the roll-gradient formula's own gap, about 10 % here, apart)."""
+    import json
+
+    from suspopt.cli.main import main
+
+    text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    text = text.replace('mode = "analyse"', 'mode = "optimise"')
+    text = text[:text.index("# reported, not bounded")] + """
+[[variables]]
+path = "axle.rear.hardpoints.tierod_inner.z"
+range = [-30.0, 30.0]
+[[variables]]
+path = "axle.front.arb_N_m_per_deg"
+lower = 0.0
+upper = 400.0
+[[targets]]
+quantity = "handling.understeer_gradient_deg_per_g@unladen"
+equal = 0.5
+tolerance = 0.05
+[[targets]]
+quantity = "roll_gradient_deg_per_g@unladen"
+max = 4.5
+"""
+    f = tmp_path / "study.toml"
+    f.write_text(text)
+    code = main(["run", str(f), "--out", str(tmp_path / "out"), "--quiet"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert code in (0, 1)
+    moved = {v["name"]: v["optimised"] for v in doc["variables"]}
+    assert moved["axle.rear.hardpoints.tierod_inner.z"] != pytest.approx(-104.51, abs=1.0)
+    K = next(t for t in doc["targets"] if t["name"].startswith("handling."))
+    assert K["predicted"] == pytest.approx(0.5, abs=0.05 + 1e-6)
+    problem = load_study(f).problem()
+    ctx = numeric_context(problem, problem.values(moved))
+    K_num, K_ramp, shift = _with_the_ramps_roll(ctx)
+    assert K_num == pytest.approx(K["predicted"], rel=1e-6)     # the NLP's own formula
+    assert K_ramp == pytest.approx(K["verified"], rel=1e-5)     # the files as written
+    assert K_ramp == pytest.approx(K_num + shift, rel=0.02)
 
 
 def test_the_study_runs_and_verifies(example_run):

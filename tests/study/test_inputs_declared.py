@@ -120,7 +120,7 @@ def _built_paths():
     return out
 
 
-TABLES = ("strut", "his", "bar", "bump", "seat", "screw", "motor", "limits")
+TABLES = ("strut", "his", "bar", "bump", "seat", "screw", "motor", "limits", "tyre")
 
 
 def test_every_path_the_package_builds_is_declared():
