@@ -156,3 +156,14 @@ def test_bad_tyre_input_is_refused_in_one_line(capsys, tmp_path, edit, pattern):
     text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
     assert edit[0] in text
     study_refused(capsys, tmp_path, text.replace(edit[0], edit[1], 1), pattern, "check")
+
+
+def test_roll_steer_of_a_coupled_axle():
+    """A twist beam: in roll the other wheel moves opposite (the beam twists); the exact
+    derivative along that motion against the re-solved road-wheel angles."""
+    ctx = numeric_context(load_study(ROOT / "studies" / "twist_beam_rear_kinematics.toml")
+                          .problem())
+    q = QUANTITIES["{axle}.roll_steer_deg_per_deg"]
+    exact = float(q.fn(ctx, "rear", "", 0.0))
+    assert abs(exact) > 0.01
+    assert q.verify(ctx, "rear", "", 0.0) == pytest.approx(exact, rel=5e-3)
