@@ -28,11 +28,12 @@ centre, moments counter-clockwise from above, left corner):
   the left wheel's rig moment is M_z, the right's −M_z (mirror): c = k_mz·t_p·F_a/2.
 - camber thrust T = C_γ·(γ_L − γ_R) (camber + top outward; the thrust points where the
   top leans): roll camber γ_L = κ·φ, γ_R = −κ·φ (κ = ``roll_camber_coeff``, to the
-  ground; with tyre roll (κ + 1)·φ_s − φ) gives 2·C_γ·κ·φ;
+  ground; with tyre roll (κ + 1)·φ_s − φ) gives 2·C_γ·κ·φ; the lateral-force camber
+  compliance −C_γ·k_γ·F_a, the aligning one −C_γ·k_γm·t_p·F_a;
 - static toe-in τ_0 (left wheel steered −τ_0, right +τ_0) under the transfer Δ:
   τ_0·(C(F_0 + Δ) − C(F_0 − Δ)) = 2·τ_0·Δ·dC/dF_z, a thrust of the first order in a_y
-  that the load dependence of C gives even without λ; the lateral-force camber compliance −C_γ·k_γ·F_a, the aligning one
-  −C_γ·k_γm·t_p·F_a.
+  that the load dependence of C gives (dC/dF_z = C_0/F_0·(1 − λ·(2F_z − F_0)), so the
+  LLTD acts here at first order through λ), zero for zero static toe.
 
 **Load sensitivity through the lateral load transfer.** A tyre's cornering stiffness
 at load F_z = F_0 + ΔF is C(F_z) = C_0·(F_z/F_0)·(1 − λ·ΔF) (λ per kN,
@@ -44,8 +45,8 @@ at load F_z = F_0 + ΔF is C(F_z) = C_0·(F_z/F_0)·(1 − λ·ΔF) (λ per kN,
 (the terms odd in Δ cancel between the sides): it drops with the square of the
 transfer, so the front-to-rear balance moves with the LLTD, but only at second order
 in a_y. The gradient at a_y → 0 of DESIGN.md (:func:`understeer_gradient_rad_per_g`)
-has no LLTD term; the load sensitivity enters it through the load state's static tyre
-loads (:func:`cornering_stiffness_N_per_rad` at F_0 of the state against the design
+has no LLTD term of the axle stiffness; the load sensitivity enters it through the
+static toe's thrust above and the load state's static tyre loads (:func:`cornering_stiffness_N_per_rad` at F_0 of the state against the design
 state's), and the transfer's effect is the cubic term of the steer against a_y,
 :func:`lltd_steer_cubic_rad` (what the ramp steer of :mod:`.steady_state` shows beyond
 its linear range).

@@ -253,7 +253,10 @@ register(Quantity(
 register(Quantity(
     "handling.understeer_gradient_deg_per_g", "deg/g",
     "K = (W_f − τ_f)/C_f − (W_r − τ_r)/C_r + (ε_r − ε_f)·φ′ + (c_r − c_f) at a_y → 0 "
-    "(camber thrust τ, compliance steer c from the K&C quantities); verified by the "
+    "(W the axle forces per g, the aligning moments in the yaw balance; camber thrust τ "
+    "from roll camber, camber compliance and static toe under the load transfer; roll "
+    "steer on the suspension's share of the roll; compliance steer c from the K&C "
+    "quantities); verified by the "
     "constant-speed ramp steer's steady states (Magic Formula tyres, roll-ramp loads, "
     "kinematics at the roll), the linear term of an odd fit over 0.05-0.4 g",
     lambda ctx, axle, state, z: _deg(understeer_rad_per_g(ctx, state)),
