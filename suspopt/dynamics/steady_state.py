@@ -115,7 +115,6 @@ def ramp_steer(wheels: list[SteadyWheel], mass_kg, speed_m_per_s, wheelbase_m, a
     x = np.array([w.x_m for w in wheels])
     y = np.array([w.y_m for w in wheels])
     front = np.array([w.axle == "front" for w in wheels], float)
-    side = np.array([w.side for w in wheels])
     out_d, out_b, out_f = [], [], []
     guess = np.zeros(6)
     for k, a in enumerate(ay_g):
