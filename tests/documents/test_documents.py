@@ -105,7 +105,9 @@ def test_every_registered_section_has_a_producer_and_a_builder():
 
 
 #: a quantity name's unit suffix (the naming rule of docs/) -> its unit
-SUFFIX = {"_N_m_per_deg": "N m/deg", "_deg_per_mm": "deg/mm", "_N_per_mm": "N/mm",
+SUFFIX = {"_deg_per_kN_m": "deg/kN m", "_deg_per_kN": "deg/kN", "_mm_per_kN": "mm/kN",
+          "_deg_per_deg": "deg/deg", "_deg_per_g": "deg/g",
+          "_N_m_per_deg": "N m/deg", "_deg_per_mm": "deg/mm", "_N_per_mm": "N/mm",
           "_per_mm": "1/mm", "_mm": "mm", "_deg": "deg", "_pct": "%", "_hz": "Hz"}
 
 
