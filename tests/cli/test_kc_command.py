@@ -13,9 +13,6 @@ from suspopt.cli.main import main
 
 STUDY = ROOT / "studies" / "minicar_front_kinematics.toml"
 
-pytestmark = pytest.mark.skipif(__import__("importlib").util.find_spec("openpyxl") is None,
-                                reason="openpyxl (a dependency) not installed")
-
 
 def sheet(csv, test):
     """One test of a long-form CSV as a wide table (input first)."""

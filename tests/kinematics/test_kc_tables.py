@@ -160,7 +160,6 @@ def test_rigid_metrics_are_the_kinematics_commands(tmp_path, capsys):
 
 
 def test_csv_and_xlsx_hold_the_same_numbers_with_units(corner):
-    pytest.importorskip("openpyxl")
     _, t = corner
     long = pd.read_csv(io.BytesIO(t.csv_bytes()))
     assert tuple(long.columns) == LONG_COLUMNS
