@@ -25,7 +25,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ..axles import AXLES
+from ..axles import AXLES, AxleName
+from ..kinematics.metrics import design_values
 from .springs import G
 from .vehicle import axle_mass_kg
 
@@ -68,3 +69,19 @@ def corner_forces(ax_g, ay_g, vertical_factor, mass_kg, front_fraction, cg_heigh
     F_cp = ca.vertcat(at_cp * Fx, Fy, Fz)
     F_wc = ca.vertcat((1 - at_cp) * Fx - mg * ax_g, -mg * ay_g, -vertical_factor * mg)
     return F_cp, F_wc, Fz
+
+
+def model_corner_forces(model, p, case, mirror: bool = False):
+    """:func:`corner_forces` of a kinematic model's corner with parameters ``p`` (its
+    track, CG height, wheelbase and brake and drive shares) for ``case`` = (ax_g, ay_g,
+    vertical_factor, mass_kg, front_fraction, unsprung_mass_kg), the lateral acceleration
+    reversed when ``mirror`` (the turn the other way). Symbols or numbers."""
+    P, V = model.layout.unpack(p)
+    s = model.side_sign
+    _, half_track = design_values(P, V["loaded_radius_mm"], s)
+    o = model.options
+    return corner_forces(
+        case[0], -case[1] if mirror else case[1], case[2], case[3], case[4],
+        V["cg_height_mm"], V["wheelbase_mm"], 2 * half_track, V["brake_front_fraction"],
+        V["drive_front_fraction"], case[5], s, front=o.axle == AxleName.FRONT,
+        brakes_inboard=o.brakes == "inboard")

@@ -15,14 +15,12 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from ..axles import AxleName
 from ..errors import InputError
 from ..geometry.layouts import MACPHERSON
 from ..kinematics.batched import evaluate
 from ..kinematics.compiled import compiled
-from ..kinematics.metrics import design_values
 from ..kinematics.solver import CornerSolver
-from .corner_loads import corner_forces
+from .corner_loads import model_corner_forces
 from .strut import (corner_positions, guide_piston_spacing, rod_friction, rod_reactions,
                     strut_balance)
 
@@ -72,16 +70,10 @@ def strut_function(model, outputs=tuple(OUTPUTS), mirror: bool = False) -> ca.Fu
     na = len(CASE_INPUTS) + (len(ROD_INPUTS) if rod else 0)
     q, z = ca.SX.sym("q", 6), ca.SX.sym("z")
     p, a = ca.SX.sym("p", len(model.layout)), ca.SX.sym("a", na)
-    P, V = model.layout.unpack(p)
+    P, _ = model.layout.unpack(p)
     s = model.side_sign
     pts = corner_positions(model, q, p)
-    _, half_track = design_values(P, V["loaded_radius_mm"], s)
-    o = model.options
-    ay = -a[1] if mirror else a[1]
-    F_cp, F_wc, Fz = corner_forces(
-        a[0], ay, a[2], a[3], a[4], V["cg_height_mm"], V["wheelbase_mm"], 2 * half_track,
-        V["brake_front_fraction"], V["drive_front_fraction"], a[5], s,
-        front=o.axle == AxleName.FRONT, brakes_inboard=o.brakes == "inboard")
+    F_cp, F_wc, Fz = model_corner_forces(model, p, a[:len(CASE_INPUTS)], mirror)
     b = strut_balance(pts, F_cp, F_wc, s)
     side = smooth_norm(b["rod_top"])
     val = {"side_load_N": side,

@@ -18,8 +18,8 @@ import casadi as ca
 import numpy as np
 
 from ..errors import InputError
-from .compliance import (KN, KN_M, LOADS, RESPONSES, TESTS, CompliantCorner, Joint,
-                         kc_values, split_loads, test_loads)
+from .compliance import (KN, KN_M, LOADS, TESTS, CompliantCorner, Joint, kc_values,
+                         split_loads, test_loads)
 
 NEWTON_TOL = 1e-9          # largest residual (N, N mm, mm) of a converged equilibrium
 NEWTON_MAX = 30
@@ -99,5 +99,3 @@ class Rig:
         """The K&C quantities at q0 by the nonlinear rig."""
         return kc_values(self.compliance(q0))
 
-
-__all__ = ["Rig", "RESPONSES"]

@@ -21,20 +21,19 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ...axles import AxleName
-from ...dynamics.corner_loads import corner_forces
+from ...dynamics.corner_loads import model_corner_forces
 from ...geometry.bushings import RATES
 from ...kinematics.compliance import (DEG, KC, KC_UNITS, RESPONSES, joints_of, kc_values,
                                       load_compliance_function, compliance_function,
                                       rate_values, split_loads)
-from ...kinematics.metrics import design_values, wheel_angles
+from ...kinematics.metrics import wheel_angles
 from ...kinematics.primitives import unit
 from ...kinematics.rig import Rig
 from ...kinematics.templates import Corner
 from ..paths import paths
 from ..quantities import Quantity, register
 from ..stations import StationFunction
-from .strut import DIRECTIONS, _case_paths, case_names
+from .strut import DIRECTIONS, _case_paths, case_names, parts
 
 _STATIONS: dict = {}
 #: predicted (linear) and verified (nonlinear, +-1 kN) agree within this: the central
@@ -122,15 +121,7 @@ for _key, (_test, _resp, _) in KC.items():
 def case_forces(model, p, a, mirror: bool):
     """The load case's forces on the corner over :data:`~suspopt.kinematics.compliance.
     LOADS` (contact point, wheel centre, no moment), ``a`` the strut loads' case inputs."""
-    P, V = model.layout.unpack(p)
-    s = model.side_sign
-    _, half_track = design_values(P, V["loaded_radius_mm"], s)
-    o = model.options
-    F_cp, F_wc, _ = corner_forces(
-        a[0], -a[1] if mirror else a[1], a[2], a[3], a[4], V["cg_height_mm"],
-        V["wheelbase_mm"], 2 * half_track, V["brake_front_fraction"],
-        V["drive_front_fraction"], a[5], s, front=o.axle == AxleName.FRONT,
-        brakes_inboard=o.brakes == "inboard")
+    F_cp, F_wc, _ = model_corner_forces(model, p, a, mirror)
     return ca.vertcat(F_cp, F_wc, 0.0)
 
 
@@ -158,30 +149,27 @@ def _case_station(joints, mirror: bool) -> StationFunction:
     return _STATIONS[key]
 
 
-def _wheel_parts(ctx, axle, case):
-    """(case, mirrored) of ``<case>`` (the laden wheel), ``<case>.inner``, ``.outer``."""
+def _wheel_part(ctx, axle, state, case):
+    """(case, mirrored) of ``<case>`` (the laden, outer wheel of a turn), ``<case>.inner``
+    or ``.outer``: the strut loads' parts, one direction."""
     c, _, side = case.partition(".")
-    ay = ctx.problem.inputs.get(paths.load_case(c).ay_g).value
-    if ay == 0.0:
-        return c, False
-    sign = ctx.problem.axles[axle].hardpoints.side_sign
-    inner_mirrored = sign * ay < 0          # as given, the corner is the inner wheel ...
-    return c, (inner_mirrored if side == "inner" else not inner_mirrored)
+    (_, c, mirror), = parts(ctx, axle, state, case if side else f"{c}.outer")
+    return c, mirror
 
 
 def _under_case(k):
     def value(ctx, axle, state, z, case):
         joints = _joints(ctx, axle)
-        c, mirror = _wheel_parts(ctx, axle, case)
         st = ctx.problem.state(state)
+        c, mirror = _wheel_part(ctx, axle, st, case)
         out = ctx.station(axle, _case_station(joints, mirror), z, state,
                           _case_paths(axle, st, c) + _rate_paths(axle, joints))
         return out[k]
 
     def verify(ctx, axle, state, z, case):
         zs = np.atleast_1d(np.asarray(z, float))
-        c, mirror = _wheel_parts(ctx, axle, case)
         st = ctx.problem.state(state)
+        c, mirror = _wheel_part(ctx, axle, st, case)
         rows = ctx.memo(("kc_case", axle, st, c, mirror, zs.tobytes()),
                         lambda: _rig_case(ctx, axle, st, c, mirror, zs))
         col = rows[:, k]
