@@ -32,7 +32,7 @@ def minicar() -> HandlingVehicle:
         return AxleHandling.from_practical_units(
             cornering_stiffness_N_per_deg=cs, peak_mu=1.0, shape_factor=1.3,
             relaxation_length_mm=300.0, track_mm=1300.0, roll_stiffness_N_m_per_deg=k,
-            roll_centre_height_mm=hrc, load_sensitivity=0.7, unsprung_mass_kg=72.0,
+            roll_centre_height_mm=hrc, load_sensitivity_per_kN=0.175, unsprung_mass_kg=72.0,
             unsprung_cg_height_mm=300.0, roll_damping_N_m_s_per_deg=40.0)
     return HandlingVehicle(700.0, 0.5, 2.35, 556.0, 0.38, 1 / 16,
                            axle(300.0, 600.0, 100.0), axle(350.0, 500.0, 120.0))

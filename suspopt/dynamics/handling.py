@@ -46,7 +46,7 @@ at load F_z = F_0 + ΔF is C(F_z) = C_0·(F_z/F_0)·(1 − λ·ΔF) (λ per kN,
 transfer, so the front-to-rear balance moves with the LLTD, but only at second order
 in a_y. The gradient at a_y → 0 of DESIGN.md (:func:`understeer_gradient_rad_per_g`)
 has no LLTD term of the axle stiffness; the load sensitivity enters it through the
-static toe's thrust above and the load state's static tyre loads (:func:`cornering_stiffness_N_per_rad` at F_0 of the state against the design
+static toe's thrust above and the load state's static tyre loads (:func:`.tyre_lateral.cornering_stiffness_N_per_rad` at F_0 of the state against the design
 state's), and the transfer's effect is the cubic term of the steer against a_y,
 :func:`lltd_steer_cubic_rad` (what the ramp steer of :mod:`.steady_state` shows beyond
 its linear range).
@@ -59,13 +59,6 @@ import math
 from .springs import G
 
 DEG = math.pi / 180
-
-
-def cornering_stiffness_N_per_rad(c0_N_per_deg, load_N, design_load_N, sensitivity_per_kN):
-    """One tyre's cornering stiffness at vertical load ``load_N``, N/rad:
-    C_0·(F_z/F_0)·(1 − λ·(F_z − F_0)), C_0 at the design state's static load F_0."""
-    return c0_N_per_deg / DEG * load_N / design_load_N * (
-        1 - sensitivity_per_kN * (load_N - design_load_N) / 1000)
 
 
 def axle_lateral_forces_N_per_g(mass_kg, cg_to_front_mm, cg_to_rear_mm, trail_front_mm=0.0,

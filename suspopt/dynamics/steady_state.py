@@ -11,9 +11,9 @@ outside, per a_y: its vertical load, its road-wheel angle and its camber to the 
 (linear, the nonlinear K&C rig's central difference). Nothing of the bicycle model's
 axle stiffnesses, roll gradient or roll-steer coefficients enters.
 
-Simplifications: the longitudinal balance (the drive force at constant speed) is not
-solved, the steering is parallel (both front wheels at δ plus their own angles), camber
-thrust is C_γ·γ at any load, the aligning moment −t_p·F_y.
+The tyres: :mod:`.tyre_lateral` (the time-domain model's law). Simplifications: the
+longitudinal balance (the drive force at constant speed) is not solved, the steering is
+parallel (both front wheels at δ plus their own angles), the aligning moment −t_p·F_y.
 """
 
 from __future__ import annotations
@@ -23,8 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import root
 
-from .handling import DEG, cornering_stiffness_N_per_rad
+from .handling import DEG
 from .springs import G
+from .tyre_lateral import lateral_force_N
 
 
 RESIDUAL_KN = 1e-9         # largest force / moment residual of a steady state (kN, kN m)
@@ -41,15 +42,14 @@ class SteadyTyre:
     shape_factor: float = 1.3
 
     def force_N(self, slip_rad, load_N, camber_deg, side):
-        """Lateral force (+ left) of a tyre on the side ``side`` (+1 left, -1 right):
-        Magic Formula in slip (E = 0) plus the camber thrust toward the top's lean."""
-        c_alpha = cornering_stiffness_N_per_rad(self.cornering_stiffness_N_per_deg, load_N,
-                                                self.design_load_N,
-                                                self.load_sensitivity_per_kN)
-        d = self.peak_mu * load_N
-        b = c_alpha / (self.shape_factor * d)
-        return d * np.sin(self.shape_factor * np.arctan(b * slip_rad)) \
-            + side * self.camber_stiffness_N_per_deg * camber_deg
+        """Lateral force (+ left) of a tyre on the side ``side`` (+1 left, -1 right) at
+        camber ``camber_deg`` (+ top outward): :func:`.tyre_lateral.lateral_force_N`."""
+        return lateral_force_N(
+            slip_rad, side * camber_deg * DEG, load_N,
+            c0_N_per_deg=self.cornering_stiffness_N_per_deg, design_load_N=self.design_load_N,
+            sensitivity_per_kN=self.load_sensitivity_per_kN,
+            camber_stiffness_N_per_deg=self.camber_stiffness_N_per_deg, peak_mu=self.peak_mu,
+            shape_factor=self.shape_factor)
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ import pytest
 from suspopt.dynamics import handling as hd
 from suspopt.dynamics.springs import G
 from suspopt.dynamics.steady_state import SteadyTyre, SteadyWheel, ramp_steer
+from suspopt.dynamics.tyre_lateral import cornering_stiffness_N_per_rad
 
 AY = np.round(np.arange(0.0, 0.401, 0.025), 3)
 MASS, L, A, HALF = 625.0, 2.35, 1.0, 0.65          # kg, m, CG to front axle, half track
@@ -118,7 +119,7 @@ def test_load_sensitivity_acts_at_second_order():
     f0 = w_f / 2
     c0 = 700.0 / hd.DEG
     lam, d = 0.3, 900.0                                   # 1/kN, N per g on the front
-    c = hd.cornering_stiffness_N_per_rad
+    c = cornering_stiffness_N_per_rad
     assert c(700.0, f0 + 300, f0, lam) + c(700.0, f0 - 300, f0, lam) == pytest.approx(
         2 * c0 * (1 - lam * 0.3 ** 2 / (f0 / 1000)))
     fast = 300 / 3.6

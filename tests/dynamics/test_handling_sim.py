@@ -5,7 +5,6 @@ straight line and the ISO 3888-2 lane change; the ISO 7401 measures on a synthet
 second-order response."""
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -29,9 +28,9 @@ def axle(cs, k_roll, hrc, **kw):
 def minicar(front=None, rear=None, hs=0.38):
     """Seed 001-sized: 700 kg, a = b = 1.175 m, 1.3 m tracks, 556 kg sprung at 0.38 m,
     steering ratio 1/16; front tyres 300 N/deg, rear 350 N/deg per tyre."""
-    front = front or axle(300.0, 600.0, 100.0, load_sensitivity=0.7, unsprung_mass_kg=72.0,
+    front = front or axle(300.0, 600.0, 100.0, load_sensitivity_per_kN=0.175, unsprung_mass_kg=72.0,
                           unsprung_cg_height_mm=300.0, roll_damping_N_m_s_per_deg=40.0)
-    rear = rear or axle(350.0, 500.0, 120.0, load_sensitivity=0.7, unsprung_mass_kg=72.0,
+    rear = rear or axle(350.0, 500.0, 120.0, load_sensitivity_per_kN=0.175, unsprung_mass_kg=72.0,
                         unsprung_cg_height_mm=300.0, roll_damping_N_m_s_per_deg=40.0)
     return HandlingVehicle(700.0, 0.5, 2.35, 556.0, hs, 1 / 16, front, rear)
 
@@ -99,10 +98,11 @@ def test_left_and_right_steps_mirror():
                                                            abs=1e-9)
 
 
-def steady_understeer(v: HandlingVehicle) -> float:
+def steady_understeer(v: HandlingVehicle, eps=(0.0, 0.0), kappa=(0.0, 0.0)) -> float:
     """K = d(δ − L·r/U)/da_y of the linear two-axle car with roll: per axle the slip
     α = (F/2 − C_γ·κ·φ)/C_α of each tyre carrying half the axle's m·a_y share, the
-    wheels steered by ε·φ and cs·F/2, φ = m_s·e·a_y/(K_φ − m_s·g·e)."""
+    wheels steered by ε·φ and cs·F/2, φ = m_s·e·a_y/(K_φ − m_s·g·e); ``eps`` and
+    ``kappa`` the (front, rear) roll steer and roll camber the record was made from."""
     m, a, b, L = v.mass_kg, v.a, v.b, v.wheelbase_m
     f, r = v.front, v.rear
     h_ra = f.roll_centre_height_m + (r.roll_centre_height_m - f.roll_centre_height_m) * a / L
@@ -112,9 +112,9 @@ def steady_understeer(v: HandlingVehicle) -> float:
     Ff, Fr = m * b / L / 2, m * a / L / 2          # per tyre per unit a_y
     Cf, Cr = f.cornering_stiffness_N_per_rad, r.cornering_stiffness_N_per_rad
     return (Ff / Cf - Fr / Cr
-            - phi_g * (f.camber_stiffness_N_per_rad * f.roll_camber / Cf
-                       - r.camber_stiffness_N_per_rad * r.roll_camber / Cr
-                       + f.roll_steer - r.roll_steer)
+            - phi_g * (f.camber_stiffness_N_per_rad * kappa[0] / Cf
+                       - r.camber_stiffness_N_per_rad * kappa[1] / Cr
+                       + eps[0] - eps[1])
             - f.compliance_steer_rad_per_N * Ff + r.compliance_steer_rad_per_N * Fr)
 
 
@@ -127,7 +127,7 @@ def test_ramp_steer_gradient_is_the_closed_form(corner):
         kw_r = dict(roll_steer_deg_per_deg=0.05, roll_camber_deg_per_deg=-0.3,
                     camber_stiffness_N_per_deg=45.0, compliance_steer_deg_per_kN=0.05)
     v = minicar(axle(300.0, 600.0, 100.0, **kw_f), axle(350.0, 500.0, 120.0, **kw_r))
-    K = steady_understeer(v)
+    K = steady_understeer(v, (-0.08, 0.05), (-0.6, -0.3)) if corner else steady_understeer(v)
     if not corner:
         W = v.mass_kg * G / 2
         tyres_only = (W / 600.0 - W / 700.0) / G        # W_f/C_f − W_r/C_r, deg per m/s²
@@ -162,14 +162,14 @@ def test_roll_steer_and_camber_lookups_act_by_their_slope_at_zero():
                          roll_camber_deg_per_deg=-0.3, camber_stiffness_N_per_deg=45.0))
     looked = minicar(axle(300.0, 600.0, 100.0, roll_steer_deg_per_deg=cubic(-0.08), **kw_f),
                      axle(350.0, 500.0, 120.0, roll_steer_deg_per_deg=cubic(0.05), **kw_r))
-    K = steady_understeer(coeff)
+    K = steady_understeer(coeff, (-0.08, 0.05), (-0.6, -0.3))
     assert ramp_steer(looked, 80 / 3.6).understeer_rad_per_m_s2 == pytest.approx(K, rel=0.02)
     # a two-point lookup of twice the front roll steer: the term −φ'·Δε
     twice = minicar(axle(300.0, 600.0, 100.0, roll_steer_deg_per_deg=((-1.0, 1.0), (0.16, -0.16)),
                          roll_camber_deg_per_deg=-0.6, camber_stiffness_N_per_deg=40.0),
                     coeff.rear)
     assert ramp_steer(twice, 80 / 3.6).understeer_rad_per_m_s2 == pytest.approx(
-        steady_understeer(replace(coeff, front=replace(coeff.front, roll_steer=-0.16))),
+        steady_understeer(coeff, (-0.16, 0.05), (-0.6, -0.3)),
         rel=0.02)
 
 
@@ -261,8 +261,8 @@ def test_bad_record_is_refused_by_name():
 def test_neutral_car_has_the_kinematic_yaw_gain():
     """Equal W/C front and rear, no roll steer or camber: the steady yaw rate per
     road-wheel steer is U/L (the limiting case of the closed form)."""
-    f = axle(350.0, 600.0, 100.0, load_sensitivity=0.7)
-    r = axle(350.0, 500.0, 120.0, load_sensitivity=0.7)
+    f = axle(350.0, 600.0, 100.0, load_sensitivity_per_kN=0.175)
+    r = axle(350.0, 500.0, 120.0, load_sensitivity_per_kN=0.175)
     v = minicar(f, r)
     U = 60 / 3.6
     s = step_steer(v, U, math.radians(2.0), duration_s=6.0)

@@ -11,28 +11,26 @@ from functools import lru_cache
 import casadi as ca
 
 from ..springs import G
+from ..tyre_lateral import DEG, lateral_force_N
 from .params import N_LOOKUP, P_NAMES
 
 STATE_NAMES = ("vy", "r", "phi", "p", "alpha_fl", "alpha_fr", "alpha_rl", "alpha_rr",
                "X", "Y", "psi")
 N_STATE = len(STATE_NAMES)
-Y_NAMES = ("ay", "r", "phi", "beta", "delta_f", "delta_r",
+Y_NAMES = ("ay", "r", "phi", "beta", "steer_f", "delta_f", "delta_r",
            "fz_fl", "fz_fr", "fz_rl", "fz_rr", "fy_fl", "fy_fr", "fy_rl", "fy_rr",
            "slip_fl", "slip_fr", "slip_rl", "slip_rr")
 WHEELS = ("fl", "fr", "rl", "rr")
 LOAD_PASSES = 3          # fixed-point passes of the loads <-> forces loop (see the package)
-MIN_LOAD = 1e-3          # share of the wheel's static load below which D is floored
 
 
-def tyre_force(alpha, gamma, fz, fz0, C0, lam, mu, C, Cg):
-    """A wheel's lateral force (N): the Magic Formula D·sin(C·atan(B·α_e)) with
-    D = μ·F_z, B·C·D = C_α(F_z) = C_α0·max(1 + λ·(F_z/F_z0 − 1), 0) and the camber as
-    an equivalent slip α_e = α + C_γ·γ/C_α0 (so F_y = C_α·α + C_γ·γ·C_α/C_α0 at
-    small angles, sharing the friction limit)."""
-    c_alpha = C0 * ca.fmax(1 + lam * (fz / fz0 - 1), 0)
-    d = mu * ca.fmax(fz, MIN_LOAD * fz0)
-    alpha_e = alpha + Cg * gamma / C0
-    return d * ca.sin(C * ca.atan(c_alpha * alpha_e / (C * d)))
+def tyre_force(alpha, inclination, fz, p, ax):
+    """A wheel's lateral force (N) by :func:`~suspopt.dynamics.tyre_lateral.lateral_force_N`
+    with the axle ``ax``'s tyre parameters from ``p``."""
+    return lateral_force_N(alpha, inclination, fz, c0_N_per_deg=p[f"C0_{ax}"] * DEG,
+                           design_load_N=p[f"F0_{ax}"], sensitivity_per_kN=p[f"lam_{ax}"],
+                           camber_stiffness_N_per_deg=p[f"Cg_{ax}"] * DEG,
+                           peak_mu=p[f"mu_{ax}"], shape_factor=p[f"C_{ax}"])
 
 
 def _equations(x, delta_sw, P):
@@ -48,30 +46,37 @@ def _equations(x, delta_sw, P):
     ms_ax = {"f": ms * b / L, "r": ms * a / L}
     fz0 = {ax: p[f"W_{ax}"] / 2 for ax in "fr"}
 
-    def lookup(tab, ax):
-        return ca.pw_lin(phi, ca.vertcat(*(p[f"{tab}_phi{i}_{ax}"] for i in range(N_LOOKUP))),
-                         ca.vertcat(*(p[f"{tab}_val{i}_{ax}"] for i in range(N_LOOKUP))))
-    roll_steer = {ax: lookup("eps", ax) for ax in "fr"}
-    gamma = {ax: lookup("kap", ax) for ax in "fr"}
+    def lookup(tab, at, ax=None):
+        end = "" if ax is None else f"_{ax}"
+        return ca.pw_lin(at, ca.vertcat(*(p[f"{tab}_x{i}{end}"] for i in range(N_LOOKUP))),
+                         ca.vertcat(*(p[f"{tab}_v{i}{end}"] for i in range(N_LOOKUP))))
+    # each corner at its travel z = −s·share·φ·t/2 (the right one the left's mirror)
+    travel = [-side[i] * p[f"share_{ax}"] * phi * p[f"t_{ax}"] / 2
+              for i, ax in enumerate(ax_of)]
+    kin_steer = [side[i] * lookup("steer", travel[i], ax) for i, ax in enumerate(ax_of)]
+    kin_incl = [side[i] * lookup("camber", travel[i], ax) - phi
+                for i, ax in enumerate(ax_of)]
+    # the rack: each front wheel's own angle (the right the mirror of the left)
+    steer_in = [side[i] * lookup("sw", side[i] * delta_sw) if ax == "f" else 0.0
+                for i, ax in enumerate(ax_of)]
 
-    def forces(ay_est):
+    def forces(ay_est, fy_est):
         fz, fy = [], []
         for i, ax in enumerate(ax_of):
             dfz = (ms_ax[ax] * ay_est * p[f"hrc_{ax}"] + p[f"mu_kg_{ax}"] * ay_est * p[f"hu_{ax}"]
                    + p[f"K_{ax}"] * phi + p[f"Cphi_{ax}"] * pr) / p[f"t_{ax}"]
             fz.append(fz0[ax] - side[i] * dfz)
-            fy.append(tyre_force(alphas[i], gamma[ax], fz[i], fz0[ax],
-                                 p[f"C0_{ax}"], p[f"lam_{ax}"], p[f"mu_{ax}"], p[f"C_{ax}"],
-                                 p[f"Cg_{ax}"]))
+            fy.append(tyre_force(alphas[i], kin_incl[i] + p[f"cg_{ax}"] * fy_est[i], fz[i],
+                                 p, ax))
         return fz, fy
 
-    ay_est = 0.0
+    # the loads depend on a_y and the camber compliance on the wheel's own force
+    ay_est, fy = 0.0, [0.0] * 4
     for _ in range(LOAD_PASSES):
-        fz, fy = forces(ay_est)
+        fz, fy = forces(ay_est, fy)
         ay_est = (fy[0] + fy[1] + fy[2] + fy[3]) / m
     # steer of each wheel: the driver's (front), roll steer, compliance steer
-    delta = [(p["ratio"] * delta_sw if ax == "f" else 0.0) + roll_steer[ax]
-             + p[f"cs_{ax}"] * fy[i] for i, ax in enumerate(ax_of)]
+    delta = [steer_in[i] + kin_steer[i] + p[f"cs_{ax}"] * fy[i] for i, ax in enumerate(ax_of)]
     slip = [delta[i] - ca.atan2(vy + r * xw[i], U - r * yw[i]) for i in range(4)]
     alpha_dot = [U / p[f"sigma_{ax}"] * (slip[i] - alphas[i]) for i, ax in enumerate(ax_of)]
     fy_body = [fy[i] * ca.cos(delta[i]) for i in range(4)]
@@ -92,7 +97,8 @@ def _equations(x, delta_sw, P):
     X_dot = U * ca.cos(psi) - vy * ca.sin(psi)
     Y_dot = U * ca.sin(psi) + vy * ca.cos(psi)
     xd = ca.vertcat(vy_dot, r_dot, pr, p_dot, *alpha_dot, X_dot, Y_dot, r)
-    y = ca.vertcat(ay, r, phi, ca.atan2(vy, U), (delta[0] + delta[1]) / 2,
+    y = ca.vertcat(ay, r, phi, ca.atan2(vy, U), (steer_in[0] + steer_in[1]) / 2,
+                   (delta[0] + delta[1]) / 2,
                    (delta[2] + delta[3]) / 2, *fz, *fy, *slip)
     return xd, y
 

@@ -81,7 +81,7 @@ def step_steer(vehicle: HandlingVehicle, speed_m_s: float, steer_sw_rad: float,
 @dataclass(frozen=True)
 class RampSteer:
     """Steer vs lateral acceleration: the front road-wheel angle from the steering
-    (ratio·δ_sw) beyond the Ackermann angle L·r/U, fitted linearly against a_y over the
+    (the two front wheels' mean through the rack, roll and compliance steer apart) beyond the Ackermann angle L·r/U, fitted linearly against a_y over the
     fit range: the understeer gradient (rad per m/s², and deg/g); over the same range
     the gradients of the body sideslip at the CG, atan(v_y/U) (positive = velocity
     left of the heading), and of the roll angle (rad per m/s²); the run."""
@@ -108,7 +108,7 @@ def ramp_steer(vehicle: HandlingVehicle, speed_m_s: float,
     Magic Formula's curvature is still below 0.5 % of the slope."""
     run = simulate(vehicle, speed_m_s, duration_s, steer=lambda t: rate_sw_rad_s * t)
     ay = run["ay"]
-    excess = vehicle.steering_ratio * run["delta_sw"] - vehicle.wheelbase_m * run["r"] / speed_m_s
+    excess = run["steer_f"] - vehicle.wheelbase_m * run["r"] / speed_m_s
     sel = (ay >= fit_range_m_s2[0]) & (ay <= fit_range_m_s2[1])
     if sel.sum() < 10:
         raise InputError("the ramp does not reach the fit range of lateral acceleration",

@@ -22,25 +22,26 @@ DEG = math.pi / 180
 class AxleHandling:
     """One axle's data for the handling model (both wheels alike, mirrored).
 
-    ``cornering_stiffness_N_per_rad``: one tyre, at its static load F_z0.
-    ``load_sensitivity``: λ in C_α(F_z) = C_α0·(1 + λ·(F_z/F_z0 − 1)) (0: the
-    stiffness does not change with load; 1: proportional to load), floored at 0.
-    ``peak_mu``: the Magic Formula's D = μ·F_z; ``shape_factor`` its C.
-    ``relaxation_length_m``: σ, the slip angle lags with the time constant σ/U.
-    ``camber_stiffness_N_per_rad``: thrust per rad of the wheel's inclination towards +y
-    (vehicle frame, positive = top leaning left), one tyre.
-    ``pneumatic_trail_m``: the aligning moment M_z = −t_p·F_y of each tyre on the body.
-    ``track_m``; ``roll_stiffness_N_m_per_rad`` and ``roll_damping_N_m_s_per_rad``
-    (the axle's, to the ground); ``roll_centre_height_m``; ``unsprung_mass_kg`` (the
-    axle's two corners) at ``unsprung_cg_height_m``.
-    ``roll_steer``: the mean road-wheel steer (positive left) per rad of body roll
-    (positive left side up), dδ/dφ; ``roll_camber``: the wheels' inclination towards
-    +y per rad of body roll, dγ/dφ (a solid axle 0, a wheel fixed to the body −1).
-    Either may instead be a lookup ``((φ_1, φ_2, ...), (value_1, value_2, ...))``
-    (rad, φ increasing, at most :data:`N_LOOKUP` points, 0 at φ = 0) of the steer or
-    inclination over the roll, linear between its points and beyond its ends.
-    ``compliance_steer_rad_per_N``: a wheel's steer (positive left) per N of its own
-    lateral force (positive left). :meth:`from_practical_units` takes deg and deg/kN.
+    Tyres (:mod:`suspopt.dynamics.tyre_lateral`): ``cornering_stiffness_N_per_rad`` of
+    one tyre at ``design_load_N`` (None: the axle's static load in the simulated state);
+    ``load_sensitivity_per_kN`` λ; ``peak_mu``, ``shape_factor`` the Magic Formula's
+    D = μ·F_z and C; ``relaxation_length_m`` σ (the slip lags with σ/U);
+    ``camber_stiffness_N_per_rad`` (thrust per rad of inclination towards +y);
+    ``pneumatic_trail_m`` (aligning moment −t_p·F_y of each tyre on the body).
+    Roll: ``track_m``; ``roll_stiffness_N_m_per_rad`` and ``roll_damping_N_m_s_per_rad``
+    (the axle's, body to ground, tyres included); ``suspension_roll_share`` the share of
+    the body's roll that the suspension takes (K_a/K_s,a; the tyres roll the rest);
+    ``roll_centre_height_m``; ``unsprung_mass_kg`` (two corners) at
+    ``unsprung_cg_height_m``.
+    The corner (the left one; the right is its mirror), over its wheel travel z (m, +
+    bump; z = ∓share·φ·t/2 left/right): ``steer_over_travel`` its road-wheel angle (rad,
+    + left) and ``camber_over_travel`` its camber (rad, + top outward, to the body), each
+    a lookup ``((z_1, z_2, ...), (value_1, ...))`` (z increasing, at most
+    :data:`N_LOOKUP` points, linear between and beyond) or a coefficient per m of travel.
+    Compliance on the wheel's own lateral force F (N, + left):
+    ``compliance_steer_rad_per_N`` (steer + left) and ``compliance_inclination_rad_per_N``
+    (inclination towards +y). :meth:`from_practical_units` takes the study's units and
+    the roll steer and roll camber per degree of body roll instead of the travel curves.
     """
 
     cornering_stiffness_N_per_rad: float
@@ -50,62 +51,76 @@ class AxleHandling:
     track_m: float
     roll_stiffness_N_m_per_rad: float
     roll_centre_height_m: float
-    load_sensitivity: float = 0.0
+    load_sensitivity_per_kN: float = 0.0
     camber_stiffness_N_per_rad: float = 0.0
     pneumatic_trail_m: float = 0.0
     roll_damping_N_m_s_per_rad: float = 0.0
     unsprung_mass_kg: float = 0.0
     unsprung_cg_height_m: float = 0.0
-    roll_steer: float | tuple = 0.0
-    roll_camber: float | tuple = 0.0
+    suspension_roll_share: float = 1.0
+    steer_over_travel: float | tuple = 0.0
+    camber_over_travel: float | tuple = 0.0
     compliance_steer_rad_per_N: float = 0.0
+    compliance_inclination_rad_per_N: float = 0.0
+    design_load_N: float | None = None
 
     @classmethod
     def from_practical_units(cls, *, cornering_stiffness_N_per_deg, peak_mu, shape_factor,
                              relaxation_length_mm, track_mm, roll_stiffness_N_m_per_deg,
-                             roll_centre_height_mm, load_sensitivity=0.0,
+                             roll_centre_height_mm, load_sensitivity_per_kN=0.0,
                              camber_stiffness_N_per_deg=0.0, pneumatic_trail_mm=0.0,
                              roll_damping_N_m_s_per_deg=0.0, unsprung_mass_kg=0.0,
                              unsprung_cg_height_mm=0.0, roll_steer_deg_per_deg=0.0,
                              roll_camber_deg_per_deg=0.0,
                              compliance_steer_deg_per_kN=0.0) -> "AxleHandling":
-        """The record from the study's units (N/deg, mm, N·m/deg, deg/kN; a roll
-        steer or roll camber lookup in deg over deg)."""
+        """The record from the study's units (N/deg, mm, N·m/deg, deg/kN), the tyres
+        rigid in roll, the corner from its roll steer ε (axle steer + left per body
+        roll) and roll camber κ (inclination towards +y per body roll; a solid axle 0, a
+        wheel fixed to the body −1), each a coefficient or a lookup in deg over deg of
+        roll: as travel curves, steer_L(z) = ε(φ) and camber_L(z) = κ(φ) + φ at
+        z = −φ·t/2."""
+        t = track_mm / 1000
         return cls(cornering_stiffness_N_per_deg / DEG, peak_mu, shape_factor,
-                   relaxation_length_mm / 1000, track_mm / 1000,
+                   relaxation_length_mm / 1000, t,
                    roll_stiffness_N_m_per_deg / DEG, roll_centre_height_mm / 1000,
-                   load_sensitivity, camber_stiffness_N_per_deg / DEG,
+                   load_sensitivity_per_kN, camber_stiffness_N_per_deg / DEG,
                    pneumatic_trail_mm / 1000, roll_damping_N_m_s_per_deg / DEG,
                    unsprung_mass_kg, unsprung_cg_height_mm / 1000,
-                   _lookup_to_rad(roll_steer_deg_per_deg),
-                   _lookup_to_rad(roll_camber_deg_per_deg),
-                   compliance_steer_deg_per_kN * DEG / 1000)
+                   steer_over_travel=_roll_to_travel(roll_steer_deg_per_deg, t, 0.0),
+                   camber_over_travel=_roll_to_travel(roll_camber_deg_per_deg, t, 1.0),
+                   compliance_steer_rad_per_N=compliance_steer_deg_per_kN * DEG / 1000)
 
 
-N_LOOKUP = 9             # points of a roll steer / roll camber lookup in P
+N_LOOKUP = 13            # points of a lookup in P
+TRAVEL_SPAN_M = 0.15     # a coefficient's line is tabulated over ±this (extrapolated beyond)
+STEER_SPAN_RAD = 8.0     # a steering ratio's line over ±this steering-wheel angle
 
 
-def _lookup_to_rad(value):
+def _roll_to_travel(value, track_m, body):
+    """A per-roll coefficient or lookup (deg over deg) as the left wheel's curve over
+    its travel z = −φ·t/2 (rad over m), ``body`` times the roll added (the body's
+    rotation of the wheel's camber)."""
     if isinstance(value, (int, float)):
-        return value                       # deg/deg = rad/rad
-    phi, val = value
-    return (tuple(x * DEG for x in phi), tuple(x * DEG for x in val))
+        return -2 * (value + body) / track_m        # rad/rad of roll -> rad/m of travel
+    phi, val = (np.radians(np.asarray(v, float)) for v in value)
+    z = -phi * track_m / 2
+    return tuple(z[::-1]), tuple((val + body * phi)[::-1])
 
 
-def lookup_table(value, key: str) -> tuple[np.ndarray, np.ndarray]:
-    """A coefficient or lookup as :data:`N_LOOKUP` points (φ, value), the same function
-    everywhere: a coefficient c as the line c·φ, a shorter lookup extended along its last
-    segment (where it is extrapolated anyway)."""
+def lookup_table(value, key: str, span: float) -> tuple[np.ndarray, np.ndarray]:
+    """A coefficient or lookup as :data:`N_LOOKUP` points (x, value), the same function
+    everywhere: a coefficient c as the line c·x over ±``span``, a shorter lookup
+    extended along its last segment (where it is extrapolated anyway)."""
     if isinstance(value, (int, float)):
-        phi = np.linspace(-0.2, 0.2, N_LOOKUP)
-        return phi, value * phi
-    phi, val = (np.asarray(v, float) for v in value)
-    if (phi.ndim != 1 or phi.shape != val.shape or not 2 <= phi.size <= N_LOOKUP
-            or np.any(np.diff(phi) <= 0) or not np.all(np.isfinite(val))):
-        raise InputError(f"a lookup needs 2 to {N_LOOKUP} points, roll increasing", key=key)
-    slope = (val[-1] - val[-2]) / (phi[-1] - phi[-2])
-    extra = phi[-1] + 0.1 * np.arange(1, N_LOOKUP - phi.size + 1)
-    return np.append(phi, extra), np.append(val, val[-1] + slope * (extra - phi[-1]))
+        x = np.linspace(-span, span, N_LOOKUP)
+        return x, value * x
+    x, val = (np.asarray(v, float) for v in value)
+    if (x.ndim != 1 or x.shape != val.shape or not 2 <= x.size <= N_LOOKUP
+            or np.any(np.diff(x) <= 0) or not np.all(np.isfinite(val))):
+        raise InputError(f"a lookup needs 2 to {N_LOOKUP} points, increasing", key=key)
+    slope = (val[-1] - val[-2]) / (x[-1] - x[-2])
+    extra = x[-1] + span * np.arange(1, N_LOOKUP - x.size + 1)
+    return np.append(x, extra), np.append(val, val[-1] + slope * (extra - x[-1]))
 
 
 @dataclass(frozen=True)
@@ -113,7 +128,11 @@ class HandlingVehicle:
     """The vehicle: ``mass_kg`` (total), ``front_share`` of the static weight on the
     front axle (so the CG is a = L·(1 − share) behind the front axle), ``wheelbase_m``,
     ``sprung_mass_kg`` at ``sprung_cg_height_m``, ``steering_ratio`` (road-wheel angle
-    per steering-wheel angle, e.g. 1/16), the axles, and optionally ``yaw_inertia_kg_m2``
+    per steering-wheel angle at the centre, e.g. 1/16), the axles, optionally
+    ``steering``: the left front wheel's road-wheel angle (rad, + left) over the
+    steering-wheel angle (rad), a lookup as :class:`AxleHandling`'s (the rack and the
+    steering linkage; the right wheel is its mirror, so the two differ by the
+    Ackermann geometry; None: ``steering_ratio``·δ_sw on both), ``yaw_inertia_kg_m2``
     (default m·a·b: a dynamic index k_z²/(a·b) of 1, the usual passenger-car value) and
     ``roll_inertia_kg_m2`` of the sprung mass about its own CG (default
     m_s·(0.39·mean track)²: seed 001's 160 kg·m² for 625 kg on a 1.3 m track). The
@@ -129,6 +148,7 @@ class HandlingVehicle:
     rear: AxleHandling
     yaw_inertia_kg_m2: float | None = None
     roll_inertia_kg_m2: float | None = None
+    steering: tuple | None = None
     name: str = field(default="vehicle", compare=False)
 
     @property
@@ -176,18 +196,26 @@ class HandlingVehicle:
         for axle in ("front", "rear"):
             ax = getattr(self, axle)
             for name in ("cornering_stiffness_N_per_rad", "peak_mu", "shape_factor",
-                         "relaxation_length_m", "track_m", "roll_stiffness_N_m_per_rad"):
+                         "relaxation_length_m", "track_m", "roll_stiffness_N_m_per_rad",
+                         "suspension_roll_share"):
                 if not getattr(ax, name) > 0:
                     raise InputError("must be positive", key=f"{axle}.{name}")
         return self
 
 
-AXLE_FIELDS = ("C0", "lam", "mu", "C", "sigma", "t", "K", "hrc", "Cg", "tp", "Cphi",
-               "mu_kg", "hu", "cs", "W") + tuple(
-    f"{tab}{i}" for tab in ("eps_phi", "eps_val", "kap_phi", "kap_val")
-    for i in range(N_LOOKUP))
+LOOKUPS = ("steer", "camber")            # per axle, over the wheel's travel
+AXLE_FIELDS = ("C0", "F0", "lam", "mu", "C", "sigma", "t", "K", "share", "hrc", "Cg", "tp",
+               "Cphi", "mu_kg", "hu", "cs", "cg", "W") + tuple(
+    f"{tab}_{xy}{i}" for tab in LOOKUPS for xy in "xv" for i in range(N_LOOKUP))
 P_NAMES = ("U", "m", "ms", "hs", "a", "b", "Iz", "Ix", "ratio", "Kus") + tuple(
+    f"sw_{xy}{i}" for xy in "xv" for i in range(N_LOOKUP)) + tuple(
     f"{k}_{ax}" for ax in "fr" for k in AXLE_FIELDS)
+
+
+def _put(vals, prefix, table):
+    x, v = table
+    vals.update({f"{prefix}_x{i}": x[i] for i in range(N_LOOKUP)})
+    vals.update({f"{prefix}_v{i}": v[i] for i in range(N_LOOKUP)})
 
 
 def params_vector(v: HandlingVehicle, speed_m_s: float) -> np.ndarray:
@@ -196,20 +224,23 @@ def params_vector(v: HandlingVehicle, speed_m_s: float) -> np.ndarray:
     vals = dict(U=speed_m_s, m=v.mass_kg, ms=v.sprung_mass_kg, hs=v.sprung_cg_height_m,
                 a=v.a, b=v.b, Iz=v.yaw_inertia, Ix=v.roll_inertia, ratio=v.steering_ratio,
                 Kus=v.linear_understeer_rad_per_m_s2())
+    _put(vals, "sw", lookup_table(v.steering_ratio if v.steering is None else v.steering,
+                                  "steering", STEER_SPAN_RAD))
     for ax, axle in (("f", v.front), ("r", v.rear)):
-        x = dict(C0=axle.cornering_stiffness_N_per_rad, lam=axle.load_sensitivity,
-                 mu=axle.peak_mu, C=axle.shape_factor, sigma=axle.relaxation_length_m,
-                 t=axle.track_m, K=axle.roll_stiffness_N_m_per_rad,
+        name = "front" if ax == "f" else "rear"
+        w = v.axle_weight_N(name)
+        x = dict(C0=axle.cornering_stiffness_N_per_rad,
+                 F0=w / 2 if axle.design_load_N is None else axle.design_load_N,
+                 lam=axle.load_sensitivity_per_kN, mu=axle.peak_mu, C=axle.shape_factor,
+                 sigma=axle.relaxation_length_m, t=axle.track_m,
+                 K=axle.roll_stiffness_N_m_per_rad, share=axle.suspension_roll_share,
                  hrc=axle.roll_centre_height_m, Cg=axle.camber_stiffness_N_per_rad,
                  tp=axle.pneumatic_trail_m, Cphi=axle.roll_damping_N_m_s_per_rad,
                  mu_kg=axle.unsprung_mass_kg, hu=axle.unsprung_cg_height_m,
                  cs=axle.compliance_steer_rad_per_N,
-                 W=v.axle_weight_N("front" if ax == "f" else "rear"))
-        name = "front" if ax == "f" else "rear"
-        for tab, value, key in (("eps", axle.roll_steer, "roll_steer"),
-                                ("kap", axle.roll_camber, "roll_camber")):
-            phi, val = lookup_table(value, f"{name}.{key}")
-            x.update({f"{tab}_phi{i}": phi[i] for i in range(N_LOOKUP)})
-            x.update({f"{tab}_val{i}": val[i] for i in range(N_LOOKUP)})
+                 cg=axle.compliance_inclination_rad_per_N, W=w)
+        for tab in LOOKUPS:
+            _put(x, tab, lookup_table(getattr(axle, f"{tab}_over_travel"),
+                                      f"{name}.{tab}_over_travel", TRAVEL_SPAN_M))
         vals.update({f"{k}_{ax}": val for k, val in x.items()})
     return np.array([vals[k] for k in P_NAMES], float)

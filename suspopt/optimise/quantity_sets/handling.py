@@ -18,6 +18,7 @@ from ...axles import AXLES, AxleName
 from ...dynamics import handling as hd
 from ...dynamics.springs import G
 from ...dynamics.steady_state import SteadyTyre, SteadyWheel, ramp_steer
+from ...dynamics.tyre_lateral import cornering_stiffness_N_per_rad
 from ...kinematics.metrics import roll_rotation, roll_travel, wheel_angles
 from ...kinematics.primitives import unit
 from ...kinematics.templates import Corner
@@ -117,7 +118,7 @@ def _terms(ctx, state):
         fz = _static_tyre_load(ctx, a, state)
         lam = ctx.input(t.load_sensitivity_per_kN)
         c0 = ctx.input(t.cornering_stiffness_N_per_deg)
-        c_tyre = hd.cornering_stiffness_N_per_rad(c0, fz, f0, lam)
+        c_tyre = cornering_stiffness_N_per_rad(c0, fz, f0, lam)
         kc = {k: _kc_value(ctx, a, state, k) if _bushed(ctx, a) else 0.0 for k in KC_KEYS}
         tp = ctx.input(t.pneumatic_trail_mm)
         w = loads[a]

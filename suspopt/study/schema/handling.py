@@ -57,3 +57,19 @@ class Handling(Strict):
     speed_kmh: Annotated[float, InputMeta(
         "km/h", "speed of the handling quantities", plausible=SPEED)] = Field(
         100.0, gt=0, le=500, description="constant speed of the steady-state cornering, km/h")
+    step_steer_deg: Annotated[float | None, InputMeta(
+        "deg", "step steer: steering-wheel angle",
+        plausible=(0.5, 360.0, "a steering-wheel step (deg)"))] = Field(
+        None, gt=0, le=720, description="ISO 7401 step steer amplitude at the steering "
+        "wheel, deg (default: the angle for 4 m/s² on the linear tyres-only car, the "
+        "standard's level)")
+    step_rate_deg_per_s: Annotated[float, InputMeta(
+        "deg/s", "step steer: steering-wheel rate",
+        plausible=(10.0, 2000.0, "a steering-wheel rate (deg/s)"))] = Field(
+        200.0, gt=0, le=5000, description="steering-wheel rate of the step, deg/s "
+        "(ISO 7401 asks at least 200)")
+    lane_change_speed_kmh: Annotated[float | None, InputMeta(
+        "km/h", "ISO 3888-2 lane change speed", plausible=SPEED)] = Field(
+        None, gt=0, le=300, description="constant speed of the ISO 3888-2 double lane "
+        "change with the preview driver, km/h (needs [vehicle] overall_width_mm and "
+        "overall_length_mm)")

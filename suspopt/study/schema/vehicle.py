@@ -38,6 +38,9 @@ class VehicleData(Strict):
         "mm", "overall length", plausible=(1000.0, 25000.0, "a vehicle length (mm)"))] = \
         Field(None, description="overall length, mm (empirical pitch and yaw inertias, "
               "seed 001 Eqs. 25-26)")
+    overall_width_mm: Annotated[Num, InputMeta(
+        "mm", "overall width", plausible=(500.0, 5000.0, "a vehicle width (mm)"))] = \
+        Field(None, description="overall width, mm (the ISO 3888-2 lanes and cones)")
     roof_height_mm: Annotated[Num, InputMeta(
         "mm", "roof height", plausible=(500.0, 5000.0, "a vehicle (roof) height (mm)"))] = \
         Field(None, description="roof height, mm (empirical roll inertia, seed 001 Eq. 24)")
@@ -62,6 +65,9 @@ class LoadState(Strict):
         None, gt=0, description="about the CG (default: seed 001 Eq. 25 from [vehicle] "
         "overall_length_mm; the stop simulation without it: 1.36 wheelbases, the seed's "
         "3.2 m / 2.35 m)")
+    yaw_inertia_kg_m2: Annotated[Num, InputMeta("kg m2", "{name}: yaw inertia")] = Field(
+        None, gt=0, description="about the CG (default: seed 001 Eq. 26 from [vehicle] "
+        "overall_length_mm; the handling model without it: m·a·b)")
 
 
 class LoadCase(Strict):
