@@ -38,7 +38,9 @@ def cmd_check(args) -> int:
         return 0
     if not args.quiet:
         print(f"{study.file}: ok: {study.spec.study.mode}, {len(problem.variables)} "
-              f"variable(s), {len(problem.targets)} target(s), axles "
+              f"variable(s), {len(problem.targets)} target(s)"
+              + (f" and {len(problem.checks)} simulation check(s)" if problem.checks else "")
+              + ", axles "
               f"{', '.join(problem.axles) or 'none'}, load state(s) "
               f"{', '.join(problem.states)}"
               + (f", {len(study.choices)} alternatives ([[choose]])" if study.choices else ""))
@@ -171,7 +173,7 @@ def _summary(con, result, out: Path) -> None:
         over = f" over {r.over_travel_mm[0]:g}..{r.over_travel_mm[1]:g} mm" \
             if r.over_travel_mm else ""
         agrees = {True: "yes", False: "[bold red]NO[/]",
-                  None: "not independently verified"}[r.agrees]
+                  None: r.verification or "not independently verified"}[r.agrees]
         t.add_row(literal(r.name + over), target_kind(r.kind).goal_text(r.goal, r.tolerance),
                   _g(r.predicted), _g(r.verified),
                   literal(r.unit), "yes" if r.passed else "[bold red]NO[/]", agrees)

@@ -53,7 +53,9 @@ class Target(Document):
     unit: str
     passed: bool = Field(alias="pass")
     agrees: Optional[bool] = None         # null: not independently verified
-    verification: Optional[str] = None    # "independent" or "not independently verified"
+    #: "independent", "not independently verified" or "checked by the simulation" (a
+    #: bound on an analysis output, which no NLP value predicts)
+    verification: Optional[str] = None
     over_travel_mm: Optional[list[float]] = None
     verified_range: Optional[list[Num]] = None
     message: Optional[str] = ""

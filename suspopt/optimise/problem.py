@@ -96,6 +96,9 @@ class Problem:
     #: the screw type and the corner that loads it)
     settings: dict = field(default_factory=dict)
     derived: tuple[Derived, ...] = ()
+    #: bounds on analysis outputs (a simulation's result, no NLP expression): judged on
+    #: the verification alone, never rows of the NLP
+    checks: list[Target] = field(default_factory=list)
 
     def state(self, name: str) -> str:
         """'' (the design state) or a named one, as a concrete state name."""

@@ -49,11 +49,11 @@ class _Build:
             axles[a] = AxleModel(a, AxleModel(a, hp, source).hardpoints_at(
                 values, self.states[0]), source)
         variables = [] if self.spec.study.mode == "analyse" else self._variables()
-        targets = self._targets(axles)
+        targets, checks = self._targets(axles)
         s = self.spec.solver
         problem = Problem(self.inputs, axles, self.states, variables, targets,
                           s.max_iterations, s.tolerance, s.multi_start, s.seed,
-                          self.study.settings(), self.derived)
+                          self.study.settings(), self.derived, checks)
         self._check_reach(problem)
         self._check_defined(problem)
         return problem
@@ -140,7 +140,7 @@ class _Build:
     # -- targets --------------------------------------------------------------------------
     def _targets(self, axles) -> list[Target]:
         s = self.spec.solver
-        out = []
+        out, checks = [], []
         names = limits.target_names(self.spec.targets, self._limit_quantities(),
                                     file=self.file)
         for k, t in enumerate(self.spec.targets):
@@ -154,9 +154,12 @@ class _Build:
                     "maximise it or give it a min"
                 raise InputError(f"{t.quantity} is the {what} of several values: a target "
                                  f"can {goal}", file=self.file, key=key)
-            if not ref.quantity.target:
-                raise InputError(f"{t.quantity} is an analysis output (a simulation's), "
-                                 "not something a target can hold", file=self.file,
+            check = not ref.quantity.target
+            if check and (t.kind != "bounds" or t.over_travel_mm is not None
+                          or t.curve is not None):
+                raise InputError(f"{t.quantity} is an analysis output (a simulation's): a "
+                                 "target can only bound it (min/max), which the simulation "
+                                 "checks and the optimiser does not hold", file=self.file,
                                  key=f"{key}.quantity")
             missing = ref.missing({i.path: i.value for i in self.inputs}, self.states)
             if missing:
@@ -191,11 +194,12 @@ class _Build:
                 verify = _grid(a, b, s.verify_spacing_mm)
             else:
                 stations = verify = np.array([0.0])
-            out.append(target_kind(t.kind).make(
+            made = target_kind(t.kind).make(
                 names[k], ref, stations, verify, goal=t.equal, tolerance=t.tolerance,
                 lower=t.min, upper=t.max, weight=t.minimise or t.maximise, curve=curve,
-                key=key, margin=t.margin))
-        return out + self._adjuster_limits(names[len(out):])
+                key=key, margin=t.margin)
+            (checks if check else out).append(made)
+        return out + self._adjuster_limits(names[len(self.spec.targets):]), checks
 
     #: the limits the verification's fuller lift model judges (``margin_pct`` applies)
     LIFT_LIMITS = ("lift_time_s", "mean_power_W", "peak_current_A", "mean_current_A",

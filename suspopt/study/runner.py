@@ -23,7 +23,7 @@ from ..optimise.problem import Problem
 from ..optimise.targets import target_kind
 from . import member_table
 from .loader import Study
-from .verify import (NOT_INDEPENDENT, design_quantities, optimised_hardpoints, read_back,
+from .verify import (NOT_INDEPENDENT, SIMULATION, design_quantities, optimised_hardpoints, read_back,
                      verify)
 
 
@@ -151,7 +151,7 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
     variables = [Variable.of(v.path, v.baseline, nlp.values[v.path], v.lower, v.upper,
                              v.unit) for v in problem.variables]
     targets = {}
-    for t in problem.targets:
+    for t in problem.targets + problem.checks:
         ver = verified[t.name]
         goal = t.goal_record()
         over = [float(t.stations[0]), float(t.stations[-1])] if len(t.stations) > 1 else None
@@ -160,8 +160,8 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
             predicted=_num(nlp.predicted.get(t.name)), verified=ver.value, unit=t.unit,
             passed=ver.passed, agrees=ver.agrees, over_travel_mm=over,
             verified_range=list(ver.range) if ver.range else None, message=ver.message,
-            verification="independent" if t.ref.quantity.verified_independently
-            else NOT_INDEPENDENT)
+            verification=SIMULATION if not t.ref.quantity.target else "independent"
+            if t.ref.quantity.verified_independently else NOT_INDEPENDENT)
         if problem.variables and nlp.status == "optimal" and t.soft and not ver.passed:
             targets[t.name].limited_by = limited_by(problem, nlp, t.name)
     warnings = []

@@ -25,6 +25,8 @@ from ..optimise.quantities import names, resolve
 from ..optimise.targets import AGREEMENT, Target
 
 NOT_INDEPENDENT = "not independently verified"
+SIMULATION = "checked by the simulation"
+CHECKED = SIMULATION + " (an analysis output: no NLP expression to agree with)"
 
 
 @dataclass
@@ -56,7 +58,8 @@ def verify(problem: Problem, values, texts: dict[str, str], predicted: dict[str,
     its verification model. ``ctx``: the read-back context to use (its simulations are
     kept for the report)."""
     ctx = ctx or read_back(problem, values, texts)
-    out = {t.name: _verify_target(t, ctx, predicted.get(t.name)) for t in problem.targets}
+    out = {t.name: _verify_target(t, ctx, predicted.get(t.name))
+           for t in problem.targets + problem.checks}
     return out, design_quantities(problem, ctx, "verify")
 
 
@@ -92,6 +95,8 @@ def _verify_target(t: Target, ctx, predicted) -> Verified:
     stat = t.ref.quantity.verify_rel_tol      # a statistical verification's own spread
     fuller = t.ref.quantity.model_rel_tol     # a fuller verification model's allowance
     passed = t.passes(v, vals, predicted, stat, fuller)
+    if not t.ref.quantity.target:          # a bound on a simulation's result
+        return Verified(v, bool(passed), None, CHECKED, (float(vals.min()), float(vals.max())))
     agrees = t.agrees(v, predicted, stat + fuller)
     msg = "" if agrees else (f"prediction {predicted:.6g} and verification {v:.6g} "
                              "disagree" if predicted is not None else "")

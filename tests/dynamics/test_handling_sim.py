@@ -5,6 +5,7 @@ straight line and the ISO 3888-2 lane change; the ISO 7401 measures on a synthet
 second-order response."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -279,3 +280,32 @@ def test_path_s_curve_is_two_parabolas():
     h = 1e-3
     y0, y1, y2 = p.y(np.array([14.0 - h, 14.0, 14.0 + h]))
     assert (y0 - 2 * y1 + y2) / h ** 2 == pytest.approx(4 * 3.0 / 20.0 ** 2, rel=1e-5)
+
+
+def test_tyres_in_series_roll_the_body_by_the_two_spring_statics():
+    """Compliant tyres (k_t·t²/2 per axle): the ramp steer's roll gradient against the
+    statics of the roll-centre model solved by hand, each axle's tyres carrying its
+    whole transfer (elastic K_s·φ_s, geometric m_s,a·a_y·h_rc, unsprung m_u·a_y·h_u) and
+    its suspension the elastic part, the body's moment about the roll axis held by the
+    suspensions alone: m_s·e·(a_y + g·φ) = Σ K_s·φ_s, φ = φ_s,a + (transfer moment)/K_t,a
+    (a 3×3 linear system per unit a_y)."""
+    kt = {"f": 200e3 * 1.3 ** 2 / 2, "r": 200e3 * 1.3 ** 2 / 2}        # N m/rad
+    f = replace(axle(300.0, 600.0, 100.0, unsprung_mass_kg=72.0, unsprung_cg_height_mm=300.0),
+                tyre_roll_stiffness_N_m_per_rad=kt["f"])
+    r = replace(axle(350.0, 500.0, 120.0, unsprung_mass_kg=72.0, unsprung_cg_height_mm=300.0),
+                tyre_roll_stiffness_N_m_per_rad=kt["r"])
+    v = minicar(f, r)
+    ms, e = v.sprung_mass_kg, v.sprung_cg_height_m - 0.110
+    ks = {"f": f.roll_stiffness_N_m_per_rad, "r": r.roll_stiffness_N_m_per_rad}
+    gu = {"f": ms / 2 * 0.100 + 72.0 * 0.300, "r": ms / 2 * 0.120 + 72.0 * 0.300}
+    # unknowns (φ, φ_s,f, φ_s,r) per m/s² of a_y
+    A = np.array([[ms * G * e, -ks["f"], -ks["r"]],
+                  [1.0, -1 - ks["f"] / kt["f"], 0.0],
+                  [1.0, 0.0, -1 - ks["r"] / kt["r"]]])
+    rhs = np.array([-ms * e, gu["f"] / kt["f"], gu["r"] / kt["r"]])
+    phi = np.linalg.solve(A, rhs)[0]
+    rs = ramp_steer(v, 80 / 3.6)
+    assert rs.roll_rad_per_m_s2 == pytest.approx(phi, rel=5e-3)
+    rigid = ramp_steer(minicar(replace(f, tyre_roll_stiffness_N_m_per_rad=None),
+                               replace(r, tyre_roll_stiffness_N_m_per_rad=None)), 80 / 3.6)
+    assert rs.roll_rad_per_m_s2 > 1.05 * rigid.roll_rad_per_m_s2

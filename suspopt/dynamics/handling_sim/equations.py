@@ -50,30 +50,38 @@ def _equations(x, delta_sw, P):
         end = "" if ax is None else f"_{ax}"
         return ca.pw_lin(at, ca.vertcat(*(p[f"{tab}_x{i}{end}"] for i in range(N_LOOKUP))),
                          ca.vertcat(*(p[f"{tab}_v{i}{end}"] for i in range(N_LOOKUP))))
-    # each corner at its travel z = −s·share·φ·t/2 (the right one the left's mirror)
-    travel = [-side[i] * p[f"share_{ax}"] * phi * p[f"t_{ax}"] / 2
-              for i, ax in enumerate(ax_of)]
-    kin_steer = [side[i] * lookup("steer", travel[i], ax) for i, ax in enumerate(ax_of)]
-    kin_incl = [side[i] * lookup("camber", travel[i], ax) - phi
-                for i, ax in enumerate(ax_of)]
     # the rack: each front wheel's own angle (the right the mirror of the left)
     steer_in = [side[i] * lookup("sw", side[i] * delta_sw) if ax == "f" else 0.0
                 for i, ax in enumerate(ax_of)]
 
+    def suspension_roll(ay_est):
+        """Each axle's suspension roll φ_s: the tyres (1/K_t = ft) deflect under the
+        axle's whole transfer moment K_s·φ_s + G + U, the body rolls φ = φ_s + φ_t."""
+        out = {}
+        for ax in "fr":
+            gu = ay_est * (ms_ax[ax] * p[f"hrc_{ax}"] + p[f"mu_kg_{ax}"] * p[f"hu_{ax}"])
+            out[ax] = (phi - p[f"ft_{ax}"] * gu) / (1 + p[f"ft_{ax}"] * p[f"K_{ax}"])
+        return out
+
     def forces(ay_est, fy_est):
+        phi_s = suspension_roll(ay_est)
+        # each corner at its travel z = −s·φ_s·t/2 (the right one the left's mirror)
+        travel = [-side[i] * phi_s[ax] * p[f"t_{ax}"] / 2 for i, ax in enumerate(ax_of)]
+        steer = [side[i] * lookup("steer", travel[i], ax) for i, ax in enumerate(ax_of)]
+        incl = [side[i] * lookup("camber", travel[i], ax) - phi for i, ax in enumerate(ax_of)]
         fz, fy = [], []
         for i, ax in enumerate(ax_of):
             dfz = (ms_ax[ax] * ay_est * p[f"hrc_{ax}"] + p[f"mu_kg_{ax}"] * ay_est * p[f"hu_{ax}"]
-                   + p[f"K_{ax}"] * phi + p[f"Cphi_{ax}"] * pr) / p[f"t_{ax}"]
+                   + p[f"K_{ax}"] * phi_s[ax] + p[f"Cphi_{ax}"] * pr) / p[f"t_{ax}"]
             fz.append(fz0[ax] - side[i] * dfz)
-            fy.append(tyre_force(alphas[i], kin_incl[i] + p[f"cg_{ax}"] * fy_est[i], fz[i],
-                                 p, ax))
-        return fz, fy
+            fy.append(tyre_force(alphas[i], incl[i] + p[f"cg_{ax}"] * fy_est[i], fz[i], p, ax))
+        return fz, fy, steer, phi_s
 
-    # the loads depend on a_y and the camber compliance on the wheel's own force
+    # the loads and the suspension's roll depend on a_y, the camber compliance on the
+    # wheel's own force
     ay_est, fy = 0.0, [0.0] * 4
     for _ in range(LOAD_PASSES):
-        fz, fy = forces(ay_est, fy)
+        fz, fy, kin_steer, phi_s = forces(ay_est, fy)
         ay_est = (fy[0] + fy[1] + fy[2] + fy[3]) / m
     # steer of each wheel: the driver's (front), roll steer, compliance steer
     delta = [steer_in[i] + kin_steer[i] + p[f"cs_{ax}"] * fy[i] for i, ax in enumerate(ax_of)]
@@ -86,10 +94,9 @@ def _equations(x, delta_sw, P):
     # roll about the roll axis: the sprung CG e above it
     h_ra = p["hrc_f"] + (p["hrc_r"] - p["hrc_f"]) * a / L
     e = p["hs"] - h_ra
-    k_roll = p["K_f"] + p["K_r"]
     c_roll = p["Cphi_f"] + p["Cphi_r"]
     ix = p["Ix"] + ms * e ** 2
-    roll_rhs = ms * G * e * phi - k_roll * phi - c_roll * pr
+    roll_rhs = ms * G * e * phi - p["K_f"] * phi_s["f"] - p["K_r"] * phi_s["r"] - c_roll * pr
     p_dot = (roll_rhs + ms * e * sum_fy / m) / (ix - (ms * e) ** 2 / m)
     ay = (sum_fy + ms * e * p_dot) / m          # v_y' + U·r
     vy_dot = ay - U * r

@@ -98,14 +98,15 @@ class RampSteer:
 
 
 def ramp_steer(vehicle: HandlingVehicle, speed_m_s: float,
-               rate_sw_rad_s: float = math.radians(1.0), duration_s: float = 5.0,
-               fit_range_m_s2: tuple[float, float] = (0.3, 0.6)) -> RampSteer:
-    """Constant-speed ramp steer from straight running; the gradient fitted where a_y
-    lies in ``fit_range`` (the linear range). Once the start's transient has decayed a
-    ramp's lag shifts the line, not its slope; at seed 001's 10 deg/s (Table 25) small
-    lateral accelerations are reached within that transient (0.2 s to 0.3 m/s² on the
-    minicar), so the default ramp is 1 deg/s and the fit ends at 0.6 m/s², where the
-    Magic Formula's curvature is still below 0.5 % of the slope."""
+               rate_sw_rad_s: float = math.radians(1.0), duration_s: float = 6.0,
+               fit_range_m_s2: tuple[float, float] = (0.6, 2.0)) -> RampSteer:
+    """Constant-speed ramp steer from straight running; each gradient is the linear
+    term of c0 + k1·a_y + k3·a_y³ fitted where a_y lies in ``fit_range``. The constant
+    takes the ramp's lag (steer = a_y/gain + rate·τ once the start's transient has
+    decayed: it shifts the line, not its slope), the cubic the tyres' and the loads'
+    curvature. The range starts where that transient has decayed: a car near its
+    critical speed has a slow yaw mode (seed 001's minicar at 80 km/h: ~1 s), and at
+    the default 1 deg/s of steering wheel a_y reaches 0.6 m/s² after about 1 s."""
     run = simulate(vehicle, speed_m_s, duration_s, steer=lambda t: rate_sw_rad_s * t)
     ay = run["ay"]
     excess = run["steer_f"] - vehicle.wheelbase_m * run["r"] / speed_m_s
@@ -113,9 +114,10 @@ def ramp_steer(vehicle: HandlingVehicle, speed_m_s: float,
     if sel.sum() < 10:
         raise InputError("the ramp does not reach the fit range of lateral acceleration",
                          key="fit_range_m_s2")
+    A = np.column_stack([np.ones(sel.sum()), ay[sel], ay[sel] ** 3])
 
     def slope(y):
-        return float(np.polyfit(ay[sel], y[sel], 1)[0])
+        return float(np.linalg.lstsq(A, y[sel], rcond=None)[0][1])
     return RampSteer(slope(excess), slope(run["beta"]), slope(run["phi"]), fit_range_m_s2, run)
 
 

@@ -28,13 +28,14 @@ class AxleHandling:
     D = μ·F_z and C; ``relaxation_length_m`` σ (the slip lags with σ/U);
     ``camber_stiffness_N_per_rad`` (thrust per rad of inclination towards +y);
     ``pneumatic_trail_m`` (aligning moment −t_p·F_y of each tyre on the body).
-    Roll: ``track_m``; ``roll_stiffness_N_m_per_rad`` and ``roll_damping_N_m_s_per_rad``
-    (the axle's, body to ground, tyres included); ``suspension_roll_share`` the share of
-    the body's roll that the suspension takes (K_a/K_s,a; the tyres roll the rest);
+    Roll: ``track_m``; ``roll_stiffness_N_m_per_rad`` the suspension's (springs, bar,
+    HIS: body to axle) and ``roll_damping_N_m_s_per_rad``; ``tyre_roll_stiffness_N_m_per_rad``
+    (the two tyres' vertical rates, k_t·t²/2; None: rigid tyres), in series: the tyres
+    carry the axle's whole transfer, the suspension its elastic part;
     ``roll_centre_height_m``; ``unsprung_mass_kg`` (two corners) at
     ``unsprung_cg_height_m``.
     The corner (the left one; the right is its mirror), over its wheel travel z (m, +
-    bump; z = ∓share·φ·t/2 left/right): ``steer_over_travel`` its road-wheel angle (rad,
+    bump; z = ∓φ_s·t/2 left/right, φ_s the suspension's roll): ``steer_over_travel`` its road-wheel angle (rad,
     + left) and ``camber_over_travel`` its camber (rad, + top outward, to the body), each
     a lookup ``((z_1, z_2, ...), (value_1, ...))`` (z increasing, at most
     :data:`N_LOOKUP` points, linear between and beyond) or a coefficient per m of travel.
@@ -57,7 +58,7 @@ class AxleHandling:
     roll_damping_N_m_s_per_rad: float = 0.0
     unsprung_mass_kg: float = 0.0
     unsprung_cg_height_m: float = 0.0
-    suspension_roll_share: float = 1.0
+    tyre_roll_stiffness_N_m_per_rad: float | None = None
     steer_over_travel: float | tuple = 0.0
     camber_over_travel: float | tuple = 0.0
     compliance_steer_rad_per_N: float = 0.0
@@ -196,15 +197,14 @@ class HandlingVehicle:
         for axle in ("front", "rear"):
             ax = getattr(self, axle)
             for name in ("cornering_stiffness_N_per_rad", "peak_mu", "shape_factor",
-                         "relaxation_length_m", "track_m", "roll_stiffness_N_m_per_rad",
-                         "suspension_roll_share"):
+                         "relaxation_length_m", "track_m", "roll_stiffness_N_m_per_rad"):
                 if not getattr(ax, name) > 0:
                     raise InputError("must be positive", key=f"{axle}.{name}")
         return self
 
 
 LOOKUPS = ("steer", "camber")            # per axle, over the wheel's travel
-AXLE_FIELDS = ("C0", "F0", "lam", "mu", "C", "sigma", "t", "K", "share", "hrc", "Cg", "tp",
+AXLE_FIELDS = ("C0", "F0", "lam", "mu", "C", "sigma", "t", "K", "ft", "hrc", "Cg", "tp",
                "Cphi", "mu_kg", "hu", "cs", "cg", "W") + tuple(
     f"{tab}_{xy}{i}" for tab in LOOKUPS for xy in "xv" for i in range(N_LOOKUP))
 P_NAMES = ("U", "m", "ms", "hs", "a", "b", "Iz", "Ix", "ratio", "Kus") + tuple(
@@ -233,7 +233,9 @@ def params_vector(v: HandlingVehicle, speed_m_s: float) -> np.ndarray:
                  F0=w / 2 if axle.design_load_N is None else axle.design_load_N,
                  lam=axle.load_sensitivity_per_kN, mu=axle.peak_mu, C=axle.shape_factor,
                  sigma=axle.relaxation_length_m, t=axle.track_m,
-                 K=axle.roll_stiffness_N_m_per_rad, share=axle.suspension_roll_share,
+                 K=axle.roll_stiffness_N_m_per_rad,
+                 ft=0.0 if axle.tyre_roll_stiffness_N_m_per_rad is None
+                 else 1 / axle.tyre_roll_stiffness_N_m_per_rad,
                  hrc=axle.roll_centre_height_m, Cg=axle.camber_stiffness_N_per_rad,
                  tp=axle.pneumatic_trail_m, Cphi=axle.roll_damping_N_m_s_per_rad,
                  mu_kg=axle.unsprung_mass_kg, hu=axle.unsprung_cg_height_m,

@@ -9,8 +9,7 @@ condensed formulas: each corner's road-wheel angle and camber over its wheel tra
 over the steering-wheel angle (the rack through ``c_factor_mm_per_rev``: the Ackermann
 geometry and the kinematic steering ratio), the K&C rig's lateral-force and aligning
 compliances (bushed corners), the roll centres at the design position, the roll
-stiffnesses of springs, bars and HIS in series with the tyres and the share of the roll
-the suspension takes. Both directions of travel enter because each wheel reads its own
+stiffnesses of springs, bars and HIS and the tyres' in series. Both directions of travel enter because each wheel reads its own
 travel (the outer in bump, the inner in rebound).
 
 The events' results are analysis outputs (``target=False``): no NLP expression stands
@@ -43,7 +42,7 @@ from ..paths import paths
 from ..quantities import Quantity, register
 from .braking import DEFAULT_DAMPING_RATIO
 from .handling import KC_KEYS, _bushed, _kc_value, _speed, _static_tyre_load, _tyre
-from .ride import RAMP_TRAVEL_MM, _given, _load_transfer
+from .ride import RAMP_TRAVEL_MM, _given, _load_transfer, tyre_roll_stiffness
 from .ride import roll_stiffness as suspension_roll_stiffness
 
 STEER_SPAN_REV = 0.5       # the steering lookup's steering-wheel range, ± turns
@@ -70,21 +69,18 @@ def _travel_curves(ctx, axle, state):
 
 
 def _steering(ctx, state):
-    """The left front wheel's road-wheel angle change over the steering-wheel angle
-    (rad over rad) through the rack, and the ratio at the centre (road per wheel)."""
+    """The left front wheel's road-wheel angle change (rad, + left) over the
+    steering-wheel angle (rad, + left) through the rack, ±STEER_SPAN_REV."""
     s = _left_corner(ctx, AxleName.FRONT, state)
     c = ctx.input(paths.vehicle.c_factor_mm_per_rev)
     rack = np.linspace(-STEER_SPAN_REV, STEER_SPAN_REV, N_LOOKUP) * c
     yaw = np.radians(s.metrics(s.solve(np.zeros_like(rack), rack_mm=rack))[
         "road_wheel_angle_deg"].to_numpy())
     yaw = yaw - yaw[N_LOOKUP // 2]
-    mean = (yaw - yaw[::-1]) / 2              # the right wheel at x: −left(−x)
-    sign = 1.0 if mean[-1] > 0 else -1.0      # + steering wheel turns left
+    sign = 1.0 if yaw[-1] - yaw[0] > 0 else -1.0      # + steering wheel turns left
     sw = sign * rack / c * 2 * math.pi
     order = np.argsort(sw)
-    k = N_LOOKUP // 2
-    ratio = (mean[k + 1] - mean[k - 1]) / (sw[k + 1] - sw[k - 1])
-    return (tuple(sw[order]), tuple(yaw[order])), float(ratio)
+    return tuple(sw[order]), tuple(yaw[order])
 
 
 def handling_vehicle(ctx, state) -> HandlingVehicle:
@@ -105,20 +101,20 @@ def handling_vehicle(ctx, state) -> HandlingVehicle:
                   for k in KC_KEYS}
             tp = ctx.input(t.pneumatic_trail_mm)
             track = ctx.solver(a, s).design()["half_track_mm"] * 2
-            k_series = lt.k_axle[a] / DEG                     # N·m/rad, to the ground
             damping = ctx.input(paths.axle(a).damping_N_s_per_m)
             c_roll = damping * (track / 1000) ** 2 / 2 if _given(
                 ctx, paths.axle(a).damping_N_s_per_m) else math.nan
             axles[a] = AxleHandling(
                 ctx.input(t.cornering_stiffness_N_per_deg) / DEG, ctx.input(t.peak_mu),
                 ctx.input(t.shape_factor), ctx.input(t.relaxation_length_mm) / 1000,
-                track / 1000, k_series, ctx.metric(a, "rc_height_mm", 0.0, "") / 1000,
+                track / 1000, suspension_roll_stiffness(ctx, a, s) / DEG,
+                ctx.metric(a, "rc_height_mm", 0.0, "") / 1000,
                 load_sensitivity_per_kN=ctx.input(t.load_sensitivity_per_kN),
                 camber_stiffness_N_per_rad=ctx.input(t.camber_stiffness_N_per_deg) / DEG,
                 pneumatic_trail_m=tp / 1000, roll_damping_N_m_s_per_rad=c_roll,
                 unsprung_mass_kg=2 * ctx.input(paths.axle(a).unsprung_mass_kg),
                 unsprung_cg_height_m=ctx.input(paths.axle(a).loaded_radius_mm) / 1000,
-                suspension_roll_share=lt.k_axle[a] / suspension_roll_stiffness(ctx, a, s),
+                tyre_roll_stiffness_N_m_per_rad=tyre_roll_stiffness(ctx, a) / DEG,
                 steer_over_travel=(z, steer), camber_over_travel=(z, camber),
                 # the rig's left-corner signs (loads toward the centre): module docstring
                 # of suspopt.dynamics.handling
@@ -129,7 +125,9 @@ def handling_vehicle(ctx, state) -> HandlingVehicle:
                     kc["lateral_camber_deg_per_kN"]
                     + kc["aligning_camber_deg_per_kN_m"] * tp / 1000) * DEG / 1000,
                 design_load_N=_static_tyre_load(ctx, a, ""))
-        steering, ratio = _steering(ctx, s)
+        steering = _steering(ctx, s)
+        # the kinematics' own steering ratio (steering wheel per road wheel) at the centre
+        ratio = 1 / ctx.metric(AxleName.FRONT, "steering_ratio", 0.0, s)
         iz = ctx.input(pre.yaw_inertia_kg_m2) if _given(ctx, pre.yaw_inertia_kg_m2) else (
             vehicle_data.yaw_inertia_kg_m2(m, L, ctx.input(paths.vehicle.overall_length_mm))
             if _given(ctx, paths.vehicle.overall_length_mm) else None)
@@ -243,7 +241,7 @@ def _event(pattern, unit, description, fn, needs=_needs):
 _TD = "the time-domain handling model on the corners' kinematics and compliance"
 _event("handling.ramp.understeer_gradient_deg_per_g", "deg/g",
        f"constant-speed ramp steer ({_TD}): the front road-wheel steer from the steering "
-       "beyond L·r/U against a_y, fitted over 0.3-0.6 m/s² (the check of "
+       "beyond L·r/U against a_y, fitted over 0.6-2 m/s² (with a constant for the lag and a cubic) (the check of "
        "handling.understeer_gradient_deg_per_g)",
        lambda ctx, s: ramp_event(ctx, s).understeer_deg_per_g)
 _event("handling.ramp.sideslip_gradient_deg_per_g", "deg/g",

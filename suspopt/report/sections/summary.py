@@ -93,7 +93,8 @@ def targets(results, data) -> Section | None:
         b = base.get(x.quantity) if not x.over_travel_mm else None
         rows.append([x.name, _where(x), _goal(x), fmt(b), fmt(x.predicted),
                      fmt(x.verified), x.unit, PASS if x.passed else FAIL,
-                     {True: "yes", False: "NO"}.get(x.agrees, "not independently verified")])
+                     {True: "yes", False: "NO"}.get(
+                         x.agrees, x.verification or "not independently verified")])
         cls.append("pass" if x.passed else "fail")
     blocks = [
         "Baseline: the design as given, verified the same way (design-position targets). "
@@ -103,7 +104,9 @@ def targets(results, data) -> Section | None:
         "worst station. 'Agrees' flags predicted and verified values more than 1 % of "
         "the quantity's scale apart; 'not independently verified': the verification "
         "evaluates the NLP's own expression on the written design, so agreement would "
-        "follow by construction.",
+        "follow by construction; 'checked by the simulation': a bound on a simulation's "
+        "result (an event of the handling model, say), which the optimiser does not "
+        "hold and no NLP value predicts.",
         Table("Targets: predicted vs verified vs tolerance",
               ["target", "where", "goal", "baseline", "predicted", "verified",
                "unit", "result", "agrees"], rows,

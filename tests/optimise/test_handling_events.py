@@ -1,0 +1,116 @@
+"""The handling events on a study's own corners (quantity_sets/handling_events.py): the
+vehicle the time-domain model is built from, and bounds on the events' results as
+simulation checks."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from suspopt.errors import InputError
+from suspopt.optimise.numeric import numeric_context
+from suspopt.optimise.quantities import resolve
+from suspopt.optimise.quantity_sets import handling_events as he
+from suspopt.study.loader import load_study
+from suspopt.study.runner import evaluate
+
+ROOT = Path(__file__).resolve().parents[2]
+STUDY = ROOT / "studies" / "minicar_handling.toml"
+
+
+@pytest.fixture(scope="module")
+def ctx():
+    return numeric_context(load_study(STUDY).problem())
+
+
+def test_steering_lookup_turns_at_the_kinematic_ratio(ctx):
+    """The steering lookup (the rack solved at ±half a turn) against the kinematics'
+    own steering ratio (the exact derivative at the centre): its central slope."""
+    v = he.handling_vehicle(ctx, "unladen")
+    sw, road = (np.asarray(x) for x in v.steering)
+    k = len(sw) // 2
+    slope = (road[k + 1] - road[k - 1]) / (sw[k + 1] - sw[k - 1])
+    assert slope == pytest.approx(v.steering_ratio, rel=1e-2)
+    assert 1 / v.steering_ratio == pytest.approx(ctx.metric("front", "steering_ratio", 0.0, ""))
+    # the right wheel is the mirror (-left(-x)): the outer wheel of a left turn (the
+    # right) steers less than the inner one when the linkage has Ackermann
+    assert road[-1] > 0 and road[0] < 0
+
+
+def test_travel_curves_are_the_corners_solved_angles(ctx):
+    """The toe curve the model reads, at its points, against the corner solver's own
+    toe (toe-in + on the left wheel is a steer to the right)."""
+    v = he.handling_vehicle(ctx, "unladen")
+    z, steer = (np.asarray(x) for x in v.front.steer_over_travel)
+    s = ctx.solver("front", "unladen")
+    toe = s.metrics(s.solve(z * 1000))["toe_deg"].to_numpy()
+    assert np.allclose(steer, -np.radians(toe), atol=1e-9)
+
+
+def test_time_domain_ramp_steer_against_the_condensed_gradient(ctx):
+    """The time-domain ramp steer (its own tyres, loads and roll, the corners' curves)
+    against the condensed closed form within the issue's 2 %."""
+    for state in ("unladen", "laden"):
+        K = resolve(f"handling.understeer_gradient_deg_per_g@{state}", ("front", "rear"),
+                    ("unladen", "laden")).condensed(ctx)
+        assert he.ramp_event(ctx, state).understeer_deg_per_g == pytest.approx(K, rel=0.02)
+
+
+def _study(tmp_path, extra, mode="analyse"):
+    text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    text = text.replace('mode = "analyse"', f'mode = "{mode}"') + extra
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    return load_study(path)
+
+
+CHECK = """
+[[targets]]
+quantity = "handling.step.yaw_response_time_s@unladen"
+max = {limit}
+"""
+
+
+def test_a_bound_on_an_event_is_checked_by_the_simulation(tmp_path, ctx):
+    step = he.step_event(ctx, "unladen")
+    t90 = step.yaw_rate.response_time_s
+    for limit, passes in ((t90 + 0.05, True), (t90 - 0.05, False)):
+        r = evaluate(_study(tmp_path, CHECK.format(limit=limit)))
+        t = r.targets["handling.step.yaw_response_time_s@unladen"]
+        assert t.predicted is None and t.agrees is None
+        assert t.verification == "checked by the simulation"
+        assert t.verified == pytest.approx(t90, rel=1e-9)
+        assert t.passed is passes
+
+
+def test_an_event_is_not_held_by_the_optimiser(tmp_path):
+    """An optimise study moving the front bar: the same optimum with and without a
+    bound on an event (the check adds no row to the NLP), and the check judged."""
+    var = """
+[[variables]]
+path = "axle.front.arb_N_m_per_deg"
+lower = 0.0
+upper = 400.0
+[[targets]]
+quantity = "handling.understeer_gradient_deg_per_g@unladen"
+min = -1.2
+"""
+    plain = evaluate(_study(tmp_path, var, "optimise"))
+    checked = evaluate(_study(tmp_path, var + CHECK.format(limit=0.01), "optimise"))
+    bar = "axle.front.arb_N_m_per_deg"
+    assert {v.name: v.optimised for v in checked.variables}[bar] == pytest.approx(
+        {v.name: v.optimised for v in plain.variables}[bar], rel=1e-9)
+    assert not checked.targets["handling.step.yaw_response_time_s@unladen"].passed
+
+
+@pytest.mark.parametrize("extra, why", [
+    ('minimise = 1.0', "can only bound it"),
+    ('max = 1.0\nover_travel_mm = [-10.0, 10.0]', "can only bound it")])
+def test_an_event_target_that_is_not_a_bound_is_refused(tmp_path, extra, why):
+    text = '\n[[targets]]\nquantity = "handling.step.yaw_overshoot_pct"\n' + extra + "\n"
+    with pytest.raises(InputError, match=why) as e:
+        _study(tmp_path, text).problem()
+    assert e.value.key.endswith(".quantity")
