@@ -116,7 +116,7 @@ def steady_understeer(v: HandlingVehicle, eps=(0.0, 0.0), kappa=(0.0, 0.0)) -> f
             - phi_g * (f.camber_stiffness_N_per_rad * kappa[0] / Cf
                        - r.camber_stiffness_N_per_rad * kappa[1] / Cr
                        + eps[0] - eps[1])
-            - f.compliance_steer_rad_per_N * Ff + r.compliance_steer_rad_per_N * Fr)
+            - f.steer_over_force * Ff + r.steer_over_force * Fr)
 
 
 @pytest.mark.parametrize("corner", [False, True])

@@ -114,3 +114,48 @@ def test_an_event_target_that_is_not_a_bound_is_refused(tmp_path, extra, why):
     with pytest.raises(InputError, match=why) as e:
         _study(tmp_path, text).problem()
     assert e.value.key.endswith(".quantity")
+
+
+def test_default_step_reaches_the_standards_lateral_acceleration(ctx):
+    """ISO 7401's 4 m/s² steady state, found on the model by secant steps."""
+    step = he.step_event(ctx, "laden")
+    assert step.lateral_acceleration.steady == pytest.approx(he.STEP_AY, rel=he.STEP_AY_TOL)
+
+
+def _bushed_sedan(tmp_path):
+    """studies/sedan_kc.toml's bushed corners in analyse mode with tyres and steering."""
+    s = (ROOT / "studies" / "sedan_kc.toml").read_text()
+    s = s[:s.index("[[load_cases]]")].replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    s = s.replace('mode = "optimise"', 'mode = "analyse"').replace(
+        "drive_front_share = 1.0", "drive_front_share = 1.0\nc_factor_mm_per_rev = 50.0")
+    for axle in ("front", "rear"):
+        s = s.replace(f"[axle.{axle}]\n", f"[axle.{axle}.tyre]\ncornering_stiffness_N_per_deg"
+                      f" = 1300.0\npneumatic_trail_mm = 30.0\n\n[axle.{axle}]\n", 1)
+    path = tmp_path / "sedan.toml"
+    path.write_text(s + "\n[handling]\nspeed_kmh = 100.0\n")
+    return numeric_context(load_study(path).problem())
+
+
+def test_compliance_lookups_have_the_rigs_slope(tmp_path):
+    """The steer and inclination lookups over the wheel's own force (the nonlinear rig
+    under the force and its aligning moment −t_p·F) against the K&C quantities (the
+    rig's compliance at ±1 kN): their slope at zero, within the curvature between
+    ±1 kN and the lookup's first points."""
+    c = _bushed_sedan(tmp_path)
+    v = he.handling_vehicle(c, "")
+    tp = 30.0
+    for axle, rec in (("front", v.front), ("rear", v.rear)):
+        kc = {k: resolve(f"{axle}.kc.{k}", ("front", "rear"), ("unladen",)).verify(c)
+              for k in ("lateral_toe_deg_per_kN", "aligning_toe_deg_per_kN_m",
+                        "lateral_camber_deg_per_kN", "aligning_camber_deg_per_kN_m")}
+        for lookup, toe_or_camber, sign in ((rec.steer_over_force, "toe", 1.0),
+                                            (rec.inclination_over_force, "camber", -1.0)):
+            f, val = (np.asarray(x) for x in lookup)
+            k = len(f) // 2
+            slope = (val[k + 1] - val[k - 1]) / (f[k + 1] - f[k - 1])     # rad/N
+            # the rig's lateral load points to the centre (−F on the left wheel), its
+            # moment is the aligning one: steer = −Δtoe, inclination = +Δcamber
+            kn = kc[f"lateral_{toe_or_camber}_deg_per_kN"] \
+                + kc[f"aligning_{toe_or_camber}_deg_per_kN_m"] * tp / 1000
+            assert slope == pytest.approx(sign * math.radians(kn) / 1000, rel=0.03), \
+                (axle, toe_or_camber)

@@ -6,27 +6,35 @@ Magic Formula lateral tyres and relaxation, the car's position X, Y and heading 
 Equations (:mod:`.equations`, CasADi SX, written once; SI units; wheels i at
 x_i = a (front) or −b (rear), y_i = ±t/2 (+ left)):
 
-- steer:  δ_i = ratio·δ_sw (front) + ε_axle(φ) + c_axle·F_y,i  (roll steer, a
-  coefficient ε·φ or the caller's lookup over φ; compliance steer on the wheel's own
-  lateral force);
+- steer:  δ_i = δ_rack,i(δ_sw) (front: each wheel's own angle over the steering-wheel
+  angle, the rack and linkage; the right wheel the mirror of the left, so Ackermann)
+  + δ_kin,i(z_i) (the corner's road-wheel angle over its own travel) + δ_c,i(F_y,i)
+  (the compliance under the wheel's own lateral force and aligning moment), each a
+  lookup of the left corner (mirrored: s·f(s·x), s = +1 left, −1 right) or a line;
+- travel:  z_i = −s·φ_s,axle·t/2, φ_s the suspension's roll: with the tyres in series
+  (1/K_t), φ_s = (φ − (G + U)/K_t)/(1 + K_s/K_t), G + U the axle's geometric and
+  unsprung transfer moments (below), so the body's roll to the ground φ is the
+  suspension's plus the tyres' under the axle's whole transfer;
 - slip:  α_ss,i = δ_i − atan2(v_y + r·x_i, U − r·y_i);  relaxation
   α_i' = (U/σ_axle)·(α_ss,i − α_i);
-- tyre:  F_y,i = D·sin(C·atan(B·α_e)), D = μ·F_z,i, B·C·D = C_α(F_z,i) =
-  C_α0·max(1 + λ·(F_z,i/F_z0 − 1), 0) (F_z0 the static load, λ the load sensitivity),
-  camber as the equivalent slip α_e = α_i + C_γ·γ_i/C_α0 with γ_i = κ_axle(φ) (the
-  wheel's inclination towards +y, a coefficient κ·φ or a lookup); aligning moment −t_p·F_y,i;
+- tyre (:mod:`suspopt.dynamics.tyre_lateral`, the quasi-static ramp steer's law too):
+  F_y,i = D·sin(C·atan(B·α_e)), D = μ·F_z,i, B·C·D = C_α(F_z,i) =
+  C_α0·(F_z/F_z0)·(1 − λ·(F_z − F_z0)), camber as the equivalent slip
+  α_e = α_i + C_γ·γ_i/C_α, γ_i = s·camber(z_i) − φ + γ_c,i(F_y,i) the wheel's
+  inclination towards +y (the corner's camber over travel, the body's roll, the
+  compliance); aligning moment −t_p·F_y,i;
 - loads:  F_z,i = W_axle/2 ∓ ΔF_axle (− left, + right), ΔF = [m_s,axle·a_y·h_rc
-  (geometric, m_s,f = m_s·b/L) + m_u,axle·a_y·h_u (unsprung) + K_φ,axle·φ + C_φ,axle·p
-  (elastic: the roll moment shared as the roll stiffnesses and dampers)]/t. The forces
-  depend on the loads and the loads on a_y = ΣF_y/m: the loop is closed by
+  (geometric, m_s,f = m_s·b/L) + m_u,axle·a_y·h_u (unsprung) + K_s,axle·φ_s + C_φ,axle·p
+  (elastic)]/t. The forces depend on the loads (and the suspension's roll, the camber
+  compliance) and those on a_y = ΣF_y/m: the loop is closed by
   :data:`.equations.LOAD_PASSES` fixed-point passes from a_y = 0 (it contracts by
-  about h·λ·|F_y|/(t·F_z) per pass, a few per cent; with λ = 0 and below the friction
-  limit the forces do not depend on the loads and the first pass is exact);
+  about h·λ·|F_y|/(t·F_z) per pass, a few per cent; with λ = 0, rigid tyres and below
+  the friction limit the forces do not depend on the loads and the first pass is exact);
 - body (the sprung CG e = h_s − h_ra above the roll axis, h_ra the roll centres'
   height at the CG; I_x the sprung mass's roll inertia about its CG; I_xz neglected):
       m·(v_y' + U·r) − m_s·e·p' = Σ F_y,i·cos δ_i
       I_z·r' = Σ [x_i·F_y,i·cos δ_i + y_i·F_y,i·sin δ_i − t_p·F_y,i]
-      (I_x + m_s·e²)·p' − m_s·e·(v_y' + U·r) = (m_s·g·e − ΣK_φ)·φ − ΣC_φ·p
+      (I_x + m_s·e²)·p' − m_s·e·(v_y' + U·r) = m_s·g·e·φ − ΣK_s·φ_s − ΣC_φ·p
   and X' = U·cos ψ − v_y·sin ψ, Y' = U·sin ψ + v_y·cos ψ, ψ' = r. The forward speed
   is held (the tyres' drag components are taken by the speed controller).
 

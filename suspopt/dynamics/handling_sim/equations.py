@@ -74,7 +74,8 @@ def _equations(x, delta_sw, P):
             dfz = (ms_ax[ax] * ay_est * p[f"hrc_{ax}"] + p[f"mu_kg_{ax}"] * ay_est * p[f"hu_{ax}"]
                    + p[f"K_{ax}"] * phi_s[ax] + p[f"Cphi_{ax}"] * pr) / p[f"t_{ax}"]
             fz.append(fz0[ax] - side[i] * dfz)
-            fy.append(tyre_force(alphas[i], incl[i] + p[f"cg_{ax}"] * fy_est[i], fz[i], p, ax))
+            comp = side[i] * lookup("cincl", side[i] * fy_est[i], ax)
+            fy.append(tyre_force(alphas[i], incl[i] + comp, fz[i], p, ax))
         return fz, fy, steer, phi_s
 
     # the loads and the suspension's roll depend on a_y, the camber compliance on the
@@ -84,7 +85,8 @@ def _equations(x, delta_sw, P):
         fz, fy, kin_steer, phi_s = forces(ay_est, fy)
         ay_est = (fy[0] + fy[1] + fy[2] + fy[3]) / m
     # steer of each wheel: the driver's (front), roll steer, compliance steer
-    delta = [steer_in[i] + kin_steer[i] + p[f"cs_{ax}"] * fy[i] for i, ax in enumerate(ax_of)]
+    delta = [steer_in[i] + kin_steer[i] + side[i] * lookup("csteer", side[i] * fy[i], ax)
+             for i, ax in enumerate(ax_of)]
     slip = [delta[i] - ca.atan2(vy + r * xw[i], U - r * yw[i]) for i in range(4)]
     alpha_dot = [U / p[f"sigma_{ax}"] * (slip[i] - alphas[i]) for i, ax in enumerate(ax_of)]
     fy_body = [fy[i] * ca.cos(delta[i]) for i in range(4)]

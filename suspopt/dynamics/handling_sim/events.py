@@ -15,12 +15,15 @@ from .simulate import Driver, Path, Run, simulate
 
 
 # -- step steer -------------------------------------------------------------------------
+NO_PEAK = 0.005        # an overshoot below this is a monotone response: no peak time
 @dataclass(frozen=True)
 class StepResponse:
     """ISO 7401 measures of one signal: the steady state (the mean over the last 0.5 s),
     the response time (first reaching 90 % of the steady state, from the instant the
     steering reached 50 % of its step), the peak response time (the peak of the same
-    sign, from that instant), the overshoot (peak − steady)/steady (fraction)."""
+    sign, from that instant; NaN when the overshoot is below :data:`NO_PEAK`: a response
+    that creeps up to its steady state has no peak), the overshoot (peak −
+    steady)/steady (fraction)."""
 
     steady: float
     response_time_s: float
@@ -43,7 +46,10 @@ def step_measures(t: np.ndarray, s: np.ndarray, t50: float, tail_s: float = 0.5)
     else:
         t90 = t[k]
     kp = int(np.argmax(z))
-    return StepResponse(steady, float(t90 - t50), float(t[kp] - t50), float(z[kp] - 1.0))
+    over = float(z[kp] - 1.0)
+    # a response that only creeps up to its steady state has no peak to time
+    peak = float(t[kp] - t50) if over >= NO_PEAK else math.nan
+    return StepResponse(steady, float(t90 - t50), peak, over)
 
 
 @dataclass(frozen=True)

@@ -39,9 +39,10 @@ class AxleHandling:
     + left) and ``camber_over_travel`` its camber (rad, + top outward, to the body), each
     a lookup ``((z_1, z_2, ...), (value_1, ...))`` (z increasing, at most
     :data:`N_LOOKUP` points, linear between and beyond) or a coefficient per m of travel.
-    Compliance on the wheel's own lateral force F (N, + left):
-    ``compliance_steer_rad_per_N`` (steer + left) and ``compliance_inclination_rad_per_N``
-    (inclination towards +y). :meth:`from_practical_units` takes the study's units and
+    Compliance under the wheel's own lateral force F (N, + left) and its aligning
+    moment: ``steer_over_force`` (the left wheel's steer, rad, + left) and
+    ``inclination_over_force`` (its inclination towards +y, rad), lookups over F
+    (increasing) or coefficients per N. :meth:`from_practical_units` takes the study's units and
     the roll steer and roll camber per degree of body roll instead of the travel curves.
     """
 
@@ -61,8 +62,8 @@ class AxleHandling:
     tyre_roll_stiffness_N_m_per_rad: float | None = None
     steer_over_travel: float | tuple = 0.0
     camber_over_travel: float | tuple = 0.0
-    compliance_steer_rad_per_N: float = 0.0
-    compliance_inclination_rad_per_N: float = 0.0
+    steer_over_force: float | tuple = 0.0
+    inclination_over_force: float | tuple = 0.0
     design_load_N: float | None = None
 
     @classmethod
@@ -89,11 +90,12 @@ class AxleHandling:
                    unsprung_mass_kg, unsprung_cg_height_mm / 1000,
                    steer_over_travel=_roll_to_travel(roll_steer_deg_per_deg, t, 0.0),
                    camber_over_travel=_roll_to_travel(roll_camber_deg_per_deg, t, 1.0),
-                   compliance_steer_rad_per_N=compliance_steer_deg_per_kN * DEG / 1000)
+                   steer_over_force=compliance_steer_deg_per_kN * DEG / 1000)
 
 
 N_LOOKUP = 13            # points of a lookup in P
 TRAVEL_SPAN_M = 0.15     # a coefficient's line is tabulated over ±this (extrapolated beyond)
+FORCE_SPAN_N = 5000.0
 STEER_SPAN_RAD = 8.0     # a steering ratio's line over ±this steering-wheel angle
 
 
@@ -203,10 +205,14 @@ class HandlingVehicle:
         return self
 
 
-LOOKUPS = ("steer", "camber")            # per axle, over the wheel's travel
+#: per axle: (name in P, the record's field, its span)
+LOOKUPS = (("steer", "steer_over_travel", TRAVEL_SPAN_M),
+           ("camber", "camber_over_travel", TRAVEL_SPAN_M),
+           ("csteer", "steer_over_force", FORCE_SPAN_N),
+           ("cincl", "inclination_over_force", FORCE_SPAN_N))
 AXLE_FIELDS = ("C0", "F0", "lam", "mu", "C", "sigma", "t", "K", "ft", "hrc", "Cg", "tp",
-               "Cphi", "mu_kg", "hu", "cs", "cg", "W") + tuple(
-    f"{tab}_{xy}{i}" for tab in LOOKUPS for xy in "xv" for i in range(N_LOOKUP))
+               "Cphi", "mu_kg", "hu", "W") + tuple(
+    f"{tab}_{xy}{i}" for tab, _, _ in LOOKUPS for xy in "xv" for i in range(N_LOOKUP))
 P_NAMES = ("U", "m", "ms", "hs", "a", "b", "Iz", "Ix", "ratio", "Kus") + tuple(
     f"sw_{xy}{i}" for xy in "xv" for i in range(N_LOOKUP)) + tuple(
     f"{k}_{ax}" for ax in "fr" for k in AXLE_FIELDS)
@@ -238,11 +244,8 @@ def params_vector(v: HandlingVehicle, speed_m_s: float) -> np.ndarray:
                  else 1 / axle.tyre_roll_stiffness_N_m_per_rad,
                  hrc=axle.roll_centre_height_m, Cg=axle.camber_stiffness_N_per_rad,
                  tp=axle.pneumatic_trail_m, Cphi=axle.roll_damping_N_m_s_per_rad,
-                 mu_kg=axle.unsprung_mass_kg, hu=axle.unsprung_cg_height_m,
-                 cs=axle.compliance_steer_rad_per_N,
-                 cg=axle.compliance_inclination_rad_per_N, W=w)
-        for tab in LOOKUPS:
-            _put(x, tab, lookup_table(getattr(axle, f"{tab}_over_travel"),
-                                      f"{name}.{tab}_over_travel", TRAVEL_SPAN_M))
+                 mu_kg=axle.unsprung_mass_kg, hu=axle.unsprung_cg_height_m, W=w)
+        for tab, fld, span in LOOKUPS:
+            _put(x, tab, lookup_table(getattr(axle, fld), f"{name}.{fld}", span))
         vals.update({f"{k}_{ax}": val for k, val in x.items()})
     return np.array([vals[k] for k in P_NAMES], float)

@@ -41,14 +41,20 @@ from ...dynamics.tyre_lateral import DEG
 from ..paths import paths
 from ..quantities import Quantity, register
 from .braking import DEFAULT_DAMPING_RATIO
-from .handling import KC_KEYS, _bushed, _kc_value, _speed, _static_tyre_load, _tyre
+from ...errors import SuspoptError
+from ...kinematics.compliance import RESPONSES, joints_of, rate_values
+from ...kinematics.rig import Rig
+from .handling import _bushed, _speed, _static_tyre_load, _tyre
 from .ride import RAMP_TRAVEL_MM, _given, _load_transfer, tyre_roll_stiffness
 from .ride import roll_stiffness as suspension_roll_stiffness
 
 STEER_SPAN_REV = 0.5       # the steering lookup's steering-wheel range, ± turns
 STEP_AY = 4.0              # m/s²: ISO 7401's level for the default step
 STEP_START_S = 1.0         # seed 001's Table 27
-STEP_HOLD_S = 4.0
+STEP_HOLD_S = 6.0          # long enough for a slow yaw mode near the critical speed
+STEP_SECANTS = 5           # at most this many runs to find the step for STEP_AY
+STEP_AY_TOL = 0.01         # ... within this share of it
+FORCE_SPAN_FZ = 1.5        # the compliance lookups' lateral force, ± static tyre loads
 
 
 def _left_corner(ctx, axle, state):
@@ -83,6 +89,40 @@ def _steering(ctx, state):
     return tuple(sw[order]), tuple(yaw[order])
 
 
+def _compliance_curves(ctx, axle, state, trail_mm) -> dict:
+    """The left wheel's steer and inclination (rad) under its own lateral force F at
+    the contact point and its aligning moment −t_p·F, over ±FORCE_SPAN_FZ static tyre
+    loads: the nonlinear K&C rig at the design position, each equilibrium started from
+    its neighbour's; a force it cannot carry ends that side. No bushings: none."""
+    if not _bushed(ctx, axle):
+        return {}
+    hp = ctx.hardpoints[axle]
+    joints = joints_of(hp)
+    s = ctx.solver(axle, state)
+    rig = Rig(s.model, joints, s.p, rate_values(hp, joints), what=f"{axle} corner")
+    q0 = ctx.poses(axle, np.array([0.0]), state)[:, 0]
+    span = FORCE_SPAN_FZ * _static_tyre_load(ctx, axle, state)
+    forces = np.linspace(-span, span, N_LOOKUP)
+    rest = rig.equilibrium(q0)
+    out = {}
+    toe, camber = RESPONSES.index("toe"), RESPONSES.index("camber")
+    i0 = N_LOOKUP // 2
+    for step in (1, -1):
+        start = rest["y"]
+        for i in range(i0, N_LOOKUP if step > 0 else -1, step):
+            try:
+                eq = rig.equilibrium(q0, f_cp=(0.0, forces[i], 0.0),
+                                     m_z=-trail_mm * forces[i], start=start)
+            except SuspoptError:
+                break
+            out[i], start = eq["responses"] - rest["responses"], eq["y"]
+    keep = sorted(out)
+    f = tuple(forces[keep])
+    # toe-in + turns the left wheel to the right; its camber + leans it to +y
+    return {"steer_over_force": (f, tuple(-np.radians([out[i][toe] for i in keep]))),
+            "inclination_over_force": (f, tuple(np.radians([out[i][camber] for i in keep])))}
+
+
 def handling_vehicle(ctx, state) -> HandlingVehicle:
     """The time-domain model's vehicle at a load state, from the study's corners."""
     s = ctx.problem.state(state)
@@ -97,8 +137,6 @@ def handling_vehicle(ctx, state) -> HandlingVehicle:
         for a in AXLES:
             t = _tyre(a)
             z, steer, camber = _travel_curves(ctx, a, s)
-            kc = {k: _kc_value(ctx, a, s, k, verify=True) if _bushed(ctx, a) else 0.0
-                  for k in KC_KEYS}
             tp = ctx.input(t.pneumatic_trail_mm)
             track = ctx.solver(a, s).design()["half_track_mm"] * 2
             damping = ctx.input(paths.axle(a).damping_N_s_per_m)
@@ -116,14 +154,7 @@ def handling_vehicle(ctx, state) -> HandlingVehicle:
                 unsprung_cg_height_m=ctx.input(paths.axle(a).loaded_radius_mm) / 1000,
                 tyre_roll_stiffness_N_m_per_rad=tyre_roll_stiffness(ctx, a) / DEG,
                 steer_over_travel=(z, steer), camber_over_travel=(z, camber),
-                # the rig's left-corner signs (loads toward the centre): module docstring
-                # of suspopt.dynamics.handling
-                compliance_steer_rad_per_N=(kc["lateral_toe_deg_per_kN"]
-                                            + kc["aligning_toe_deg_per_kN_m"] * tp / 1000)
-                * DEG / 1000,
-                compliance_inclination_rad_per_N=-(
-                    kc["lateral_camber_deg_per_kN"]
-                    + kc["aligning_camber_deg_per_kN_m"] * tp / 1000) * DEG / 1000,
+                **_compliance_curves(ctx, a, s, tp),
                 design_load_N=_static_tyre_load(ctx, a, ""))
         steering = _steering(ctx, s)
         # the kinematics' own steering ratio (steering wheel per road wheel) at the centre
@@ -166,26 +197,33 @@ def ramp_event(ctx, state) -> RampSteer:
                                                           _speed(ctx)))
 
 
-def step_amplitude_rad(ctx, v: HandlingVehicle) -> float:
-    """[handling] step_steer_deg, or the steering-wheel angle for STEP_AY in the steady
-    state of the linear car with its tyres alone: δ = a_y·(L + K_us·U²)/U² at the
-    road wheels."""
-    if _given(ctx, paths.handling.step_steer_deg):
-        return math.radians(ctx.input(paths.handling.step_steer_deg))
-    U = _speed(ctx)
-    road = STEP_AY * (v.wheelbase_m + v.linear_understeer_rad_per_m_s2() * U ** 2) / U ** 2
-    return road / v.steering_ratio
-
-
 def step_event(ctx, state) -> StepSteer:
-    """The ISO 7401 step steer at [handling] speed_kmh (seed 001's Table 27 timing)."""
+    """The ISO 7401 step steer at [handling] speed_kmh (seed 001's Table 27 timing):
+    [handling] step_steer_deg, or the steering-wheel angle whose steady state is
+    STEP_AY (the standard's 4 m/s²), found by secant steps on the model itself from the
+    ramp steer's slope at small a_y (the tyres' curvature makes it larger)."""
     s = ctx.problem.state(state)
 
     def build():
         v = handling_vehicle(ctx, s)
-        return step_steer(v, _speed(ctx), step_amplitude_rad(ctx, v),
-                          math.radians(ctx.input(paths.handling.step_rate_deg_per_s)),
-                          start_s=STEP_START_S, duration_s=STEP_HOLD_S)
+        U = _speed(ctx)
+        rate = math.radians(ctx.input(paths.handling.step_rate_deg_per_s))
+
+        def run(sw):
+            return step_steer(v, U, sw, rate, start_s=STEP_START_S, duration_s=STEP_HOLD_S)
+        if _given(ctx, paths.handling.step_steer_deg):
+            return run(math.radians(ctx.input(paths.handling.step_steer_deg)))
+        ramp = ramp_event(ctx, s).run
+        k = int(np.argmax(ramp["ay"] >= 0.25 * STEP_AY)) or -1
+        sw, out = [STEP_AY / ramp["ay"][k] * ramp["delta_sw"][k]], []
+        for _ in range(STEP_SECANTS):
+            out.append(run(sw[-1]))
+            ay = [o.lateral_acceleration.steady for o in out]
+            if abs(ay[-1] / STEP_AY - 1) < STEP_AY_TOL or len(out) == STEP_SECANTS:
+                break
+            sw.append(sw[-1] * STEP_AY / ay[-1] if len(out) == 1 else
+                      sw[-1] + (STEP_AY - ay[-1]) * (sw[-1] - sw[-2]) / (ay[-1] - ay[-2]))
+        return out[-1]
     return ctx.memo(("step_event", s), build)
 
 
