@@ -5,8 +5,8 @@ the report reads it back through them.
 
 Its fixed part (the corners' points and kinematic sweeps, the baseline's quantities
 and every quantity's unit) is :class:`ReportData`; each model section (K&C, ride,
-roll, braking, strut, adjuster, ...) is registered in :mod:`.sections` with its model here,
-and is present only when the study evaluates that model.
+roll, handling, braking, strut, adjuster, ...) is registered in :mod:`.sections` with
+its model here, and is present only when the study evaluates that model.
 """
 
 from __future__ import annotations
@@ -250,9 +250,73 @@ class Adjuster(Document):
     model: dict[Design, dict[str, Num]]             # the closed form's values
 
 
+class HandlingRamp(Document):
+    """The time-domain ramp steer: the front road-wheel steer from the steering beyond
+    L·r/U against a_y, the line fitted over the fit range, the condensed gradient (the
+    NLP's) and the quasi-static ramp steer's steady states (its verification)."""
+    ay_g: Series = []                   # the time-domain ramp (none without its inputs)
+    excess_steer_deg: Series = []
+    fit_ay_g: list[Num] = []            # its fit range, g
+    gradient_deg_per_g: Num = None      # the fitted line's slope
+    intercept_deg: Num = None
+    condensed_deg_per_g: Num = None
+    static_ay_g: Series = []
+    static_excess_steer_deg: Series = []
+
+
+class HandlingStep(Document):
+    """The ISO 7401 step steer's traces and measures (measure name -> value)."""
+    t_s: Series
+    steer_sw_deg: Series
+    yaw_rate_deg_s: Series
+    ay_g: Series
+    roll_deg: Series
+    measures: dict[str, Num]
+
+
+class HandlingLane(Document):
+    """The ISO 3888-2 double lane change: the CG path, the cones (x, y; hit or not),
+    the lanes (x0, x1, y_right, y_left) and the driver's steering over distance."""
+    x_m: Series
+    y_m: Series
+    steer_sw_deg: Series
+    yaw_rate_deg_s: Series
+    cones: list[list[float]]
+    hit: list[bool]
+    lanes: list[list[float]]
+    cones_hit: int
+    peak_yaw_rate_deg_s: Num = None
+    peak_ay_g: Num = None
+
+
+class HandlingRun(Document):
+    """One design at one load state: the events that ran, every handling quantity
+    (verified), and why an event is missing."""
+    ramp: Optional[HandlingRamp] = None
+    step: Optional[HandlingStep] = None
+    lane: Optional[HandlingLane] = None
+    quantities: dict[str, Num] = {}
+    notes: list[str] = []
+
+
+class Handling(Document):
+    speed_kmh: Num = None
+    lane_change_speed_kmh: Num = None
+    #: load state -> design -> its runs
+    states: dict[str, dict[Design, HandlingRun]]
+
+    @model_validator(mode="after")
+    def check_designs(self):
+        for s, d in self.states.items():
+            if set(d) != {"baseline", "optimised"}:
+                raise ValueError(f"{s[:40]!r}: both designs are needed")
+        return self
+
+
 KC = register("kc", KandC)
 RIDE = register("ride", Ride, needs="ride.weighted_rms_m_s2")
 ROLL = register("roll", Roll, needs="roll_gradient_deg_per_g")
+HANDLING = register("handling", Handling, needs="handling.understeer_gradient_deg_per_g")
 BRAKING = register("braking", Braking, needs="braking.distance_m")
 STRUT = register("strut", Strut)
 MEMBER_LOADS = register("member_loads", MemberLoads)

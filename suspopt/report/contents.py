@@ -13,7 +13,7 @@ from ..documents.report_data import ReportData
 from ..documents.results import Results
 from ..documents.sections import SECTIONS
 from .document import Document, Figure, Table, status_label
-from .sections import corners, kc, members, models, summary  # noqa: F401  (the builders)
+from .sections import corners, handling, kc, members, models, summary  # noqa: F401
 from .sweeps import sweeps
 
 

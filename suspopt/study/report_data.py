@@ -8,9 +8,10 @@ given) and the *optimised* one (the verification's context, on the written files
 back), with the same models the quantities use: the continuation solver's sweeps, the
 full-car ride model, the roll ramp, the ideal-braking closed forms and the stop
 simulation, the strut balance, the adjuster's motor simulation (the K&C rig's part is
-in :mod:`.report_kc`; the traces' rounding in :mod:`.traces`). A section appears only
-when the study can evaluate its model (its quantities exist); a model that cannot run
-on a design (a sweep out of reach) leaves its part out with the reason in ``notes``.
+in :mod:`.report_kc`, the handling events' in :mod:`.report_handling`; the traces'
+rounding in :mod:`.traces`). A section appears only when the study can evaluate its
+model (its quantities exist); a model that cannot run on a design (a sweep out of
+reach) leaves its part out with the reason in ``notes``.
 """
 
 from __future__ import annotations
@@ -41,7 +42,7 @@ from ..optimise.quantity_sets import comfort as q_comfort
 from ..optimise.quantity_sets import ride as q_ride
 from ..optimise.quantity_sets.strut import case_names, load_cases
 from . import member_table
-from . import report_kc  # noqa: F401  (attaches the K&C section's producer)
+from . import report_handling, report_kc  # noqa: F401  (attach their sections' producers)
 from .traces import number, trace
 
 DESIGNS = ("baseline", "optimised")
