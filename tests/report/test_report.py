@@ -20,7 +20,8 @@ STUDIES = sorted(p.name for p in (ROOT / "studies").glob("*.toml"))
 TITLES = {"summary": "Summary", "variables": "Decision variables", "targets": "Targets",
           "hardpoints": "Hardpoints", "geometry": "Geometry drawings",
           "kinematics": "Kinematic curves", "kc": "Kinematics and compliance",
-          "ride": "Ride", "roll": "Roll and pitch", "braking": "Braking",
+          "ride": "Ride", "roll": "Roll and pitch", "handling": "Handling",
+          "braking": "Braking",
           "strut": "Strut side load", "member_loads": "Member loads",
           "adjuster": "Ride-height adjuster", "solver": "Solver history"}
 NUMBER = re.compile(r"[-−+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
@@ -47,6 +48,8 @@ def expected_sections(name) -> list[str]:
     out += ["ride"] if "ride" in spec else []
     out += ["roll"] if {"front", "rear"} <= set(axles) and all(
         "spring_rate_N_per_mm" in a for a in axles.values()) else []
+    out += ["handling"] if {"front", "rear"} <= set(axles) and all(
+        "tyre" in a for a in axles.values()) else []
     out += ["braking"] if "braking" in spec else []
     out += ["strut"] if "strut" in spec else []
     out += ["member_loads"] if spec.get("load_cases") and axles else []
