@@ -16,6 +16,7 @@ import pytest
 from conftest import ROOT
 from suspopt.documents.report_data import HANDLING
 from suspopt.errors import KinematicsError
+from suspopt.report import contents  # noqa: F401  (attaches the section's builder)
 from suspopt.study import report_handling
 from suspopt.study.loader import load_study
 from suspopt.study.result_folder import report_data
