@@ -53,8 +53,12 @@ def test_section_has_its_figures_and_tables(handling_run):
              or n.endswith(".roll_steer_deg_per_deg")]
     assert len(names) >= 20
     for n in names:
-        assert close(rows[n][2], doc["quantities"][n]), n
-        assert close(rows[n][1], doc["quantities"][n]), n      # analysis: the same design
+        v = doc["quantities"][n]
+        if v is None:                   # undefined (a monotone step has no peak time)
+            assert rows[n][1] == rows[n][2] == "—", n
+            continue
+        assert close(rows[n][2], v), n
+        assert close(rows[n][1], v), n      # analysis: the same design
     assert any(n.endswith("@laden") for n in rows)
     assert data["notes"] == []
 
@@ -118,6 +122,12 @@ def _optimise_study(tmp_path):
     return load_study(f)
 
 
+def _same(v, expected, rel):
+    """Equal within ``rel``, or both undefined."""
+    return v is None and expected is None or (
+        v is not None and expected is not None and v == pytest.approx(expected, rel=rel))
+
+
 @pytest.fixture(scope="module")
 def optimised(tmp_path_factory):
     result = evaluate(_optimise_study(tmp_path_factory.mktemp("hopt")))
@@ -133,10 +143,10 @@ def test_optimisation_draws_the_given_design_and_the_optimised(optimised, handli
     # the baseline is the design as given: the analysis of the same file's numbers
     for n, v in base.quantities.items():
         if not n.startswith("handling.lane_change"):
-            assert v == pytest.approx(doc["quantities"][n], rel=1e-6), n
+            assert _same(v, doc["quantities"][n], 1e-6), n
     # the optimised is the verified optimum
     for n, v in opt.quantities.items():
-        assert v == pytest.approx(result.quantities[n], rel=1e-9), n
+        assert _same(v, result.quantities[n], 1e-9), n
     assert opt.quantities["handling.understeer_gradient_deg_per_g"] <= -1.6
     assert opt.ramp.gradient_deg_per_g < base.ramp.gradient_deg_per_g - 0.1
     assert opt.step.measures["yaw_rate.steady_deg_s"] != pytest.approx(
