@@ -124,3 +124,87 @@ def pitch_gradient_deg_per_g(mass_kg, cg_height_mm, wheelbase_mm, wheel_rates_N_
     dz = sum(dF * ((1 - a / 100) / kw + 1 / kt)
              for kw, kt, a in zip(wheel_rates_N_per_mm, tyre_rates_N_per_mm, anti_pct))
     return dz / wheelbase_mm / DEG                               # small angle
+
+
+# -- the roll with the tyres' deflection under the whole transfer ------------------------
+class AxleRoll:
+    """One axle in the two-axle roll model with roll centres, the tyres as vertical
+    springs in series and the unsprung masses at wheel-centre height (the statics of
+    :func:`roll_with_tyres`); floats or CasADi symbols.
+
+    ``suspension_N_m_per_deg`` springs + bar + HIS (the suspension's roll stiffness),
+    ``tyre_N_m_per_deg`` the tyres' (k_t·t²/2), ``sprung_mass_kg`` the axle's share of
+    the sprung mass, ``unsprung_mass_kg`` per corner, ``track_mm``, ``rc_height_mm`` the
+    kinematic roll centre, ``wheel_centre_height_mm`` (the loaded radius),
+    ``camber_gain_deg_per_mm`` (body frame, + top outward in bump), and the contact
+    point's height in the body frame against wheel travel: ``contact_rise`` its slope
+    dz_cp/dz (1 when the travel is the contact's) and ``contact_rise_curvature_per_mm``
+    d²z_cp/dz² (r·γ′² for an upright wheel: a cambering wheel lifts its contact)."""
+
+    def __init__(self, suspension_N_m_per_deg, tyre_N_m_per_deg, sprung_mass_kg,
+                 unsprung_mass_kg, track_mm, rc_height_mm, wheel_centre_height_mm,
+                 camber_gain_deg_per_mm, contact_rise=1.0, contact_rise_curvature_per_mm=0.0):
+        t = track_mm / 1000
+        self.track_m = t
+        self.tyre_N_m_per_rad = tyre_N_m_per_deg / DEG
+        self.contact_rise = contact_rise
+        # the tyres' static load F_0 on the contact's curvature c_2: the potential
+        # F_0·c_2·u²/2 per wheel at the antisymmetric travel u = t/2·φ_s softens the roll
+        static_tyre_load_N = (sprung_mass_kg / 2 + unsprung_mass_kg) * G
+        self.stiffness_N_m_per_rad = suspension_N_m_per_deg / DEG - static_tyre_load_N \
+            * contact_rise_curvature_per_mm * 1000 * t ** 2 / 2
+        # G_a: the mass moment (kg m) the linkage passes to the contact patches without
+        # the springs: the sprung axle load through the roll centre and each wheel's
+        # inertia and weight about its instant centre (its centre moves r·γ' sideways
+        # per travel against the contact: none for parallel links, all of it for a
+        # swing axle pivoted at the centre plane)
+        self.linkage_kg_m = sprung_mass_kg * contact_rise * rc_height_mm / 1000 \
+            - unsprung_mass_kg * wheel_centre_height_mm / 1000 \
+            * camber_gain_deg_per_mm * DEG * 1000 * t
+
+    def _suspension_share(self):
+        """φ_s = α·φ − β·(1 + φ) (per g, rad): (α, β)."""
+        d = self.contact_rise * self.tyre_N_m_per_rad + self.stiffness_N_m_per_rad
+        return self.contact_rise * self.tyre_N_m_per_rad / d, G * self.linkage_kg_m / d
+
+
+def roll_with_tyres(mass_kg, cg_height_mm, axles):
+    """(body roll to the ground φ′, {axle: suspension roll φ′_s,a}, {axle: lateral load
+    transfer ΔF_a}) per g of a steady turn: deg/g, deg/g, N/g per tyre; ``axles``
+    {name: :class:`AxleRoll`}, ``mass_kg`` and ``cg_height_mm`` the whole vehicle's.
+
+    Statics to first order in a_y (φ in rad, a_y in g), per axle with the overturning
+    moment M_a = ΔF_a·t_a at its contact patches:
+
+    - the tyres: M_a = K_t,a·(φ − φ_s,a), their roll under the whole transfer;
+    - the wheels (virtual work of each wheel about the body, the tyres' static loads F_0
+      turned with the body): c_a·M_a = K′_s,a·φ_s,a + g·G_a·(a_y + φ), with K′_s the
+      suspension's stiffness less F_0·c_2·t²/2 and G_a = m_s,a·c_a·h_rc − m_u·r·γ′·t
+      (:class:`AxleRoll`);
+    - the vehicle about the road's centre line (the contact patches fixed on average):
+      Σ M_a = g·m·h·(a_y + φ) − g·Σ G_a·φ_s,a, the weights displaced with the body's
+      roll about the roll centres (φ_s) and on the tyres (φ − φ_s), and the wheel
+      centres' sideways motion against their contacts.
+
+    So φ_s,a = α_a·φ − β_a·(a_y + φ) (α = c·K_t/(c·K_t + K′_s), β = g·G/(c·K_t + K′_s))
+    and φ follows from the vehicle's balance. With rigid tyres and no unsprung mass
+    φ/a_y = g·m_s·(h_s − h_ra) / (K_s − g·m_s·(h_s − h_ra) + g·m_s·h_ra): the static
+    loads through the roll centres stabilise (g·m_s·h_ra) what
+    :func:`roll_gradient_deg_per_g` leaves out, and the tyres' roll under the geometric
+    and unsprung transfer, and the wheels' couples the linkage passes to the body, add
+    roll it does not see."""
+    gm_h = G * mass_kg * cg_height_mm / 1000
+    num, den = gm_h, -gm_h
+    for ax in axles.values():
+        al, be = ax._suspension_share()
+        kt, g_link = ax.tyre_N_m_per_rad, G * ax.linkage_kg_m
+        num = num - be * (kt + g_link)
+        den = den + kt * (1 - al) + kt * be + g_link * al - g_link * be
+    phi = num / den                                                 # rad per g
+    suspension, transfer = {}, {}
+    for name, ax in axles.items():
+        al, be = ax._suspension_share()
+        phi_s = al * phi - be * (1 + phi)
+        suspension[name] = phi_s / DEG
+        transfer[name] = ax.tyre_N_m_per_rad * (phi - phi_s) / ax.track_m
+    return phi / DEG, suspension, transfer

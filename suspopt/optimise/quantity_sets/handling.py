@@ -16,16 +16,18 @@ import numpy as np
 
 from ...axles import AXLES, AxleName
 from ...dynamics import handling as hd
+from ...dynamics.roll import AxleRoll, roll_with_tyres
 from ...dynamics.springs import G
 from ...dynamics.steady_state import SteadyTyre, SteadyWheel, ramp_steer
-from ...kinematics.metrics import roll_rotation, roll_travel, wheel_angles
+from ...kinematics.metrics import (contact_point, roll_rotation, roll_travel, total_dz,
+                                   wheel_angles)
 from ...kinematics.primitives import unit
 from ...kinematics.templates import Corner
 from ..paths import paths
 from ..quantities import QUANTITIES, Quantity, register
 from ..stations import StationFunction
 from . import kc as _kc  # noqa: F401  (the K&C quantities this module reads)
-from .ride import _load_transfer, ramp
+from .ride import _corner_mass, ramp, tyre_roll_stiffness
 from .ride import roll_stiffness as ride_roll_stiffness
 
 ROLL_STEP_DEG = 0.5                      # the roll-steer verification's central difference
@@ -102,13 +104,60 @@ def _static_tyre_load(ctx, axle, state):
     return ctx.input(paths.load_state(s).mass_kg) * G * share / 2
 
 
+def _contact_rise_build(model):
+    """(dz_cp/dz, d²z_cp/dz² in 1/mm) of the contact point's height in the body frame
+    against the wheel-centre travel at the station, exact (the pose's first and second
+    sensitivities): a cambering wheel lifts its contact."""
+    q, z = ca.SX.sym("q", 6), ca.SX.sym("z")
+    p, a = ca.SX.sym("p", len(model.layout)), ca.SX.sym("a", 0)
+    o = model.options
+    P, V = model.layout.unpack(p)
+    C = Corner(o.type, P, q, 0.0, o.side_sign, o.spring_lower_body, 0.0)
+    qz, qzz = ca.SX.sym("qz", 6), ca.SX.sym("qzz", 6)
+    res = C.closure(z)
+    Jq = ca.jacobian(res, q)
+    r_z = Jq @ qz + ca.jacobian(res, z)                  # = 0 along the travel
+    qz_sol = -ca.solve(Jq, ca.jacobian(res, z))
+    qzz_sol = -ca.solve(Jq, ca.substitute(total_dz(r_z, q, z, qz, ca.DM.zeros(6)), qz,
+                                          qz_sol))
+    spin = C.R @ unit(P["spindle"] - P["wheel_center"])
+    height = contact_point(C.knuckle(P["wheel_center"]), spin, V["loaded_radius_mm"])[2]
+    rise = total_dz(height, q, z, qz, qzz)
+    curvature = total_dz(rise, q, z, qz, qzz)
+    out = ca.substitute(ca.substitute(ca.vertcat(rise, curvature), qzz, qzz_sol), qz, qz_sol)
+    return ca.Function("contact_rise", [q, z, p, a], [out], {"cse": True})
+
+
+_CONTACT_RISE = StationFunction("contact_rise", 2, _contact_rise_build)
+
+
+def roll_per_g(ctx, state):
+    """(body roll to the ground, {axle: suspension roll}, {axle: load transfer}) per g,
+    deg/g and N/g: :func:`~suspopt.dynamics.roll.roll_with_tyres` on the kinematics
+    (roll centre, camber gain, the contact's rise) at the load state."""
+    def build():
+        s = ctx.problem.state(state)
+        axles = {}
+        for a in AXLES:
+            rise = ctx.station(a, _CONTACT_RISE, 0.0, state, [])
+            axles[a] = AxleRoll(
+                ride_roll_stiffness(ctx, a, state), tyre_roll_stiffness(ctx, a),
+                2 * _corner_mass(ctx, a, state), ctx.input(paths.axle(a).unsprung_mass_kg),
+                2 * ctx.metric(a, "half_track_mm", 0.0, state),
+                ctx.metric(a, "rc_height_mm", 0.0, state),
+                ctx.input(paths.axle(a).loaded_radius_mm),
+                ctx.metric(a, "camber_gain_deg_per_mm", 0.0, state), rise[0], rise[1])
+        return roll_with_tyres(ctx.input(paths.load_state(s).mass_kg),
+                               ctx.input(paths.load_state(s).cg_height_mm), axles)
+    return ctx.memo(("roll_with_tyres", state), build)
+
+
 def _terms(ctx, state):
     """Every axle's part of the bicycle model at the load state: weight W, axle
     cornering stiffness C (N/rad), roll steer ε, camber thrust τ (N/g, roll camber,
     compliance camber and the static toe under the load transfer), compliance steer c
-    (rad/g); and the roll gradient φ′ (deg/g)."""
-    lt = _load_transfer(ctx, state)
-    phi = lt.roll_deg_per_g
+    (rad/g); and the body's roll φ′ (deg/g, :func:`roll_per_g`)."""
+    phi, phi_s, transfer = roll_per_g(ctx, state)
     out = {"roll_deg_per_g": phi}
     loads = _axle_forces(ctx, state)
     for a in AXLES:
@@ -121,19 +170,18 @@ def _terms(ctx, state):
         kc = {k: _kc_value(ctx, a, state, k) if _bushed(ctx, a) else 0.0 for k in KC_KEYS}
         tp = ctx.input(t.pneumatic_trail_mm)
         w = loads[a]
-        # the suspension's share of the roll (the tyres, in series, roll the rest):
-        # the travel's steer and camber follow it, the body's rotation the whole roll
-        phi_s = lt.k_axle[a] * phi / ride_roll_stiffness(ctx, a, state)
+        # the travel's steer and camber follow the suspension's roll, the body's
+        # rotation and the tyres' tilt the whole roll (module docstring of .handling)
         eps_travel, eps_body = _roll_steer_parts(ctx, a, state)
-        camber = (ctx.metric(a, "roll_camber_coeff", 0.0, state) + 1) * phi_s - phi
+        camber = (ctx.metric(a, "roll_camber_coeff", 0.0, state) + 1) * phi_s[a] - phi
         thrust = hd.axle_camber_thrust_N_per_g(
             ctx.input(t.camber_stiffness_N_per_deg), camber, 1.0, w,
             kc["lateral_camber_deg_per_kN"], kc["aligning_camber_deg_per_kN_m"], tp)
         # static toe-in τ0 under the transfer Δ: C(F0+Δ)·τ0 − C(F0−Δ)·τ0 per g
         toe = ctx.metric(a, "toe_deg", 0.0, state) * hd.DEG
         dC_dF = c0 / hd.DEG / f0 * (1 - lam * (2 * fz - f0) / 1000)   # dC/dF_z at fz
-        thrust = thrust + 2 * toe * dC_dF * lt.transfer_N[a]
-        roll_steer_per_g = (eps_travel * phi_s + eps_body * phi) * hd.DEG     # rad/g
+        thrust = thrust + 2 * toe * dC_dF * transfer[a]
+        roll_steer_per_g = (eps_travel * phi_s[a] + eps_body * phi) * hd.DEG     # rad/g
         out[a] = dict(W=w, C=2 * c_tyre, tau=thrust, s=roll_steer_per_g + (
             hd.axle_compliance_steer_rad_per_g(
                 w, kc["lateral_toe_deg_per_kN"], kc["aligning_toe_deg_per_kN_m"], tp)))
