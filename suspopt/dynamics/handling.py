@@ -13,11 +13,26 @@ pneumatic trail from the yaw balance with the aligning moments,
 δ = L/R + α_f − α_r − s_f + s_r. Each axle's force is C_a·α_a + T_a (T_a camber
 thrust), so α_a = (F_a − T_a)/C_a and per g
 
-    K = (F_f − τ_f)/C_f − (F_r − τ_r)/C_r + (ε_r − ε_f)·φ′_s + (c_r − c_f)   [rad/g]
+    K = (F_f − τ_f)/C_f − (F_r − τ_r)/C_r + (s′_r − s′_f)   [rad/g]
 
-τ_a the camber thrust per g, c_a the compliance steer per g, φ′_s the suspension's
-share of the roll (K_a/K_s·φ′: the tyres in series roll the rest, which turns the
-wheels with the body but moves no wheel travel). Per tyre, for the
+τ_a the camber thrust per g, s′_a = ε_travel,a·φ′_s,a + ε_body,a·φ′ + c_a the axle's
+steer per g (roll steer through the travel and with the body, c_a the compliance steer);
+DESIGN.md's (ε_r − ε_f)·φ′ + (c_r − c_f) with each roll as below.
+
+**Which roll.** DESIGN.md writes the roll-steer term with "φ′ the roll gradient"; the
+handling quantities split it per axle a into the suspension's roll φ′_s,a (the body
+against the wheels: the wheel travel ±t/2·φ_s that the travel's steer ε_travel and
+camber follow) and the body's roll to the ground φ′ (the body's rotation of the wheels,
+ε_body·φ, and the tyres' tilt, φ − φ_s, in the camber to the ground), both from
+:func:`suspopt.dynamics.roll.roll_with_tyres`: the two-axle statics with the roll
+centres, each axle's tyres as vertical springs under the whole lateral transfer, the
+unsprung masses at wheel-centre height with their couples about the instant centres,
+the static loads through the roll centres and the contact's rise with camber. Not
+``roll_gradient_deg_per_g`` (DESIGN.md's condensed formula, its tyres rolled by the
+elastic moment alone, φ_s = K_a/K_s·φ′): on seed 001's minicar it rolls the suspension
+8-10 % less than the kinematics do (the roll ramp), which through the rear's roll
+steer is 5 % of the understeer gradient; with the fuller roll the condensed gradient
+meets the ramp steer within 0.05 %. Per tyre, for the
 left wheel (the right one is its mirror; rig loads of the K&C quantities toward the
 centre, moments counter-clockwise from above, left corner):
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from suspopt.dynamics import handling as hd
+from suspopt.dynamics import roll
 from suspopt.dynamics.springs import G
 from suspopt.dynamics.steady_state import SteadyTyre, SteadyWheel, ramp_steer
 
@@ -129,3 +130,58 @@ def test_load_sensitivity_acts_at_second_order():
     odd = np.column_stack([AY, AY ** 3, AY ** 5])
     cubic = np.linalg.lstsq(odd, r.steer_rad - base.steer_rad, rcond=None)[0][1]
     assert cubic == pytest.approx(hd.lltd_steer_cubic_rad(w_f, c0, lam, f0, d), rel=0.05)
+
+
+def _axle(k_s, k_t, m_s, *, rc=0.0, m_u=0.0, track=1300.0, r=300.0, gain=0.0, c2=0.0):
+    return roll.AxleRoll(k_s, k_t, m_s, m_u, track, rc, r, gain, 1.0, c2)
+
+
+def test_roll_with_tyres_without_roll_centres_is_the_condensed_gradient():
+    """No roll centre and no unsprung mass: the tyres carry only the elastic moment,
+    and the roll is roll_gradient_deg_per_g on the series stiffnesses, the suspension
+    its share K_a/K_s."""
+    axles = {"front": _axle(300.0, 2500.0, 280.0), "rear": _axle(150.0, 2500.0, 270.0)}
+    phi, phi_s, transfer = roll.roll_with_tyres(550.0, 400.0, axles)
+    k = {a: roll.series_roll_stiffness(ax.stiffness_N_m_per_rad * hd.DEG,
+                                       ax.tyre_N_m_per_rad * hd.DEG) for a, ax in axles.items()}
+    assert phi == pytest.approx(roll.roll_gradient_deg_per_g(550.0, 400.0, sum(k.values())),
+                                rel=1e-12)
+    for a in axles:
+        assert phi_s[a] == pytest.approx(k[a] / (300.0 if a == "front" else 150.0) * phi,
+                                         rel=1e-12)
+        assert transfer[a] == pytest.approx(k[a] * phi / 1.3, rel=1e-12)
+
+
+def test_roll_of_a_swing_axle_against_its_exact_potential():
+    """A swing axle in front view (both half-shafts pivoted at one point on the centre
+    plane at the roll-centre height, rigid tyres, contacts pinned): the body turns
+    about the pivot, the springs (wheel rate at the contacts, preloaded with the static
+    load) and the weight in their exact trigonometric potential, minimised at small a_y;
+    the statics' closed form gives the same slope, the static loads through the roll
+    centre stabilising by g·m·h_rc."""
+    from scipy.optimize import minimize
+
+    m, h_s, h_rc, t, k_w = 500.0, 0.5, 0.12, 1.3, 30e3          # kg, m, m, m, N/m
+
+    def potential(x, ay):
+        phi, h = x
+        z_r = t / 2 * np.sin(phi) - h * np.cos(phi) + h_rc      # body-frame travels
+        z_l = -t / 2 * np.sin(phi) - h * np.cos(phi) + h_rc
+        spring = m * G / 2 * (z_r + z_l) + k_w / 2 * (z_r ** 2 + z_l ** 2)
+        return m * G * (h + (h_s - h_rc) * np.cos(phi) - ay * (h_s - h_rc) * np.sin(phi)) \
+            + spring
+
+    ay = 1e-3
+    x = minimize(potential, [0.0, h_rc], args=(ay,), method="BFGS", tol=1e-14,
+                 options={"gtol": 1e-12}).x
+    k_s = k_w * t ** 2 / 2 * hd.DEG                                   # N m/deg
+    # one axle as two identical halves of the car; the wheels' couples: none (c2 = 0,
+    # the travel measured at the contact, no unsprung mass)
+    axles = {a: _axle(k_s / 2, 1e12, m / 2, rc=1000 * h_rc, track=1000 * t)
+             for a in ("front", "rear")}
+    phi, phi_s, _ = roll.roll_with_tyres(m, 1000 * h_s, axles)
+    assert phi == pytest.approx(np.degrees(x[0]) / ay, rel=5e-4)     # measured: 8e-5
+    assert phi_s["front"] == pytest.approx(phi, rel=1e-9)
+    arm = m * G * (h_s - h_rc)
+    assert phi == pytest.approx(np.degrees(arm / (k_s / hd.DEG - arm + m * G * h_rc)),
+                                rel=1e-6)

@@ -16,7 +16,7 @@ from suspopt.dynamics.handling import DEG
 from suspopt.optimise.numeric import numeric_context
 from suspopt.optimise.quantities import QUANTITIES
 from suspopt.optimise.quantity_sets import handling as H
-from suspopt.optimise.quantity_sets.ride import roll_stiffness
+from suspopt.optimise.quantity_sets.ride import _load_transfer, roll_stiffness
 from suspopt.study.loader import load_study
 
 STUDY = ROOT / "studies" / "minicar_handling.toml"
@@ -48,47 +48,69 @@ def test_roll_steer_against_the_kinematics(ctx, axle, monkeypatch):
         assert exact < -0.1
 
 
-def test_understeer_gradient_against_the_ramp_steer(ctx):
-    """The ramp steer's gradient (odd fit, 0.05-0.4 g) against the condensed K, within
-    0.2 % (the issue asks 2 %) once the condensed roll is replaced by the ramp's own suspension roll per axle
-    (the roll ramp rolls 8-10 % more than the roll-gradient formula, a difference
-    roll_gradient_deg_per_g's own verification shows); without that, the known gap
-    (ε_r Δφ_r − ε_f Δφ_f, plus its camber thrust) is all there is."""
-    K, K_ramp, shift = _with_the_ramps_roll(ctx)
-    assert K_ramp == pytest.approx(K + shift, rel=2e-3)           # measured: 0.01 %
-    assert abs(K_ramp - K) > abs(K_ramp - (K + shift))
-
-
-def _with_the_ramps_roll(ctx):
-    """(condensed K, the ramp steer's K, the condensed K's change with the roll ramp's
-    suspension and body roll in place of the roll-gradient formula's), deg/g."""
-    K = H.understeer_rad_per_g(ctx, "") / DEG
-    K_ramp = H.ramp_steer_result(ctx, "").understeer_rad_per_g(H.FIT_G) / DEG
-    lt = H._load_transfer(ctx, "")
-    rr = H.ramp(ctx, "", H.RAMP_STEER_G)
+def _ramp_roll(ctx, state, ay_g):
+    """The roll ramp's linear terms (odd fit): body roll (deg/g), {axle: suspension
+    roll (deg/g)}, {axle: load transfer per tyre (N/g)}."""
+    rr = H.ramp(ctx, state, ay_g)
     odd = np.column_stack([rr.ay_g, rr.ay_g ** 3])
-    terms = H._terms(ctx, "")
-    shift = 0.0
-    for a, sign in zip(AXLES, (-1.0, 1.0)):
-        half = ctx.solver(a, "").design()["half_track_mm"]
-        phi_s = np.degrees((rr.travel_mm[a, "right"] - rr.travel_mm[a, "left"]) / (2 * half))
-        d_phi_s = np.linalg.lstsq(odd, phi_s, rcond=None)[0][0] \
-            - lt.k_axle[a] * lt.roll_deg_per_g / roll_stiffness(ctx, a, "")
-        d_phi = np.linalg.lstsq(odd, rr.roll_deg, rcond=None)[0][0] - lt.roll_deg_per_g
-        eps_travel, eps_body = H._roll_steer_parts(ctx, a, "")
-        c_gamma = ctx.input(f"axle.{a}.tyre.camber_stiffness_N_per_deg")
-        rcc = ctx.metric(a, "roll_camber_coeff", 0.0, "")
-        d_thrust = 2 * c_gamma * ((rcc + 1) * d_phi_s - d_phi)          # N per g
-        shift += sign * (eps_travel * d_phi_s + eps_body * d_phi) \
-            + sign * d_thrust / terms[a]["C"] / DEG
-    return K, K_ramp, float(shift)
+
+    def fit(v):
+        return np.linalg.lstsq(odd, v, rcond=None)[0][0]
+    phi_s, transfer = {}, {}
+    for a in AXLES:
+        half = ctx.solver(a, state).design()["half_track_mm"]
+        phi_s[a] = fit(np.degrees((rr.travel_mm[a, "right"] - rr.travel_mm[a, "left"])
+                                  / (2 * half)))
+        transfer[a] = fit((rr.fz_N[a, "right"] - rr.fz_N[a, "left"]) / 2)
+    return fit(rr.roll_deg), phi_s, transfer
+
+
+def _assert_roll_against_the_ramp(ctx, state, ay_g, rel_roll, rel_transfer):
+    phi, phi_s, transfer = H.roll_per_g(ctx, state)
+    r_phi, r_phi_s, r_transfer = _ramp_roll(ctx, state, ay_g)
+    assert float(phi) == pytest.approx(r_phi, rel=rel_roll)
+    for a in AXLES:
+        assert float(phi_s[a]) == pytest.approx(r_phi_s[a], rel=rel_roll)
+        assert float(transfer[a]) == pytest.approx(r_transfer[a], rel=rel_transfer)
+    # DESIGN.md's condensed roll gradient (the tyres under the elastic moment only, the
+    # suspension its share K_a/K_s) rolls the suspension 5-10 % less
+    lt = _load_transfer(ctx, state)
+    for a in AXLES:
+        condensed = lt.k_axle[a] * lt.roll_deg_per_g / roll_stiffness(ctx, a, state)
+        assert float(condensed) < 0.96 * r_phi_s[a]
+
+
+@pytest.mark.parametrize("state", ["", "laden"])
+def test_roll_with_tyres_against_the_roll_ramp(ctx, state):
+    """The closed-form body and per-axle suspension roll and load transfer
+    (dynamics.roll.roll_with_tyres on the kinematics' roll centres, camber gains and
+    contact rise) against the roll ramp's linear terms (the energy of both axles'
+    re-solved kinematics, no roll centre in it): measured 0.05 %, 0.15 % (transfer)."""
+    _assert_roll_against_the_ramp(ctx, state, H.RAMP_STEER_G, 1e-3, 3e-3)
+
+
+def test_roll_with_tyres_on_the_sedan():
+    """Seed 003's sedan (MacPherson front, five-link rear, cambered wheels whose
+    contacts rise unlike an upright wheel's r·γ′²): measured 0.25 %."""
+    from suspopt.optimise.quantity_sets.ride import RAMP_G
+
+    sedan = numeric_context(load_study(ROOT / "studies" / "full_vehicle.toml").problem())
+    _assert_roll_against_the_ramp(sedan, "", RAMP_G, 4e-3, 4e-3)
+
+
+def test_understeer_gradient_against_the_ramp_steer(ctx):
+    """The ramp steer's gradient (odd fit, 0.05-0.4 g) against the condensed K, both
+    load states, within 0.2 % (the issue asks 2 %; measured 0.03 %)."""
+    for state in ("", "laden"):
+        K = H.understeer_rad_per_g(ctx, state) / DEG
+        K_ramp = H.ramp_steer_result(ctx, state).understeer_rad_per_g(H.FIT_G) / DEG
+        assert float(K) == pytest.approx(K_ramp, rel=2e-3)
 
 
 def test_optimised_roll_steer_and_bar_for_a_target_understeer(tmp_path):
     """Optimise mode: IPOPT moves the rear toe link's inner z (roll-steer geometry) and
     the front bar to a target understeer gradient of 0.5 deg/g; on the written design
-    the ramp steer confirms the condensed gradient within 2 % once it has the ramp's
-    roll (the roll-gradient formula's own gap, about 10 % here, apart)."""
+    the ramp steer confirms the condensed gradient within 0.5 %."""
     import json
 
     from suspopt.cli.main import main
@@ -122,10 +144,11 @@ max = 4.5
     assert K["predicted"] == pytest.approx(0.5, abs=0.05 + 1e-6)
     problem = load_study(f).problem()
     ctx = numeric_context(problem, problem.values(moved))
-    K_num, K_ramp, shift = _with_the_ramps_roll(ctx)
+    K_num = float(H.understeer_rad_per_g(ctx, "")) / DEG
+    K_ramp = H.ramp_steer_result(ctx, "").understeer_rad_per_g(H.FIT_G) / DEG
     assert K_num == pytest.approx(K["predicted"], rel=1e-6)     # the NLP's own formula
     assert K_ramp == pytest.approx(K["verified"], rel=1e-5)     # the files as written
-    assert K_ramp == pytest.approx(K_num + shift, rel=0.02)
+    assert K_ramp == pytest.approx(K_num, rel=5e-3)
 
 
 def test_the_study_runs_and_verifies(example_run):
@@ -137,7 +160,8 @@ def test_the_study_runs_and_verifies(example_run):
     assert all(r["verification"] == "independent" for r in t.values())
     K = t["handling.understeer_gradient_deg_per_g@unladen"]
     assert K["predicted"] < 0 and K["verified"] < 0                  # this car oversteers
-    assert K["verified"] == pytest.approx(K["predicted"], rel=0.08)
+    assert K["verified"] == pytest.approx(K["predicted"], rel=5e-3)
+    assert all(r["agrees"] for r in t.values())
     v = t["handling.characteristic_speed_kmh@unladen"]["verified"]
     assert v == pytest.approx(3.6 * math.sqrt(9.80665 * 2.35 / abs(K["verified"] * DEG)),
                               rel=1e-6)

@@ -2,8 +2,10 @@
 of the linear two-axle model (:mod:`suspopt.dynamics.handling`).
 
 The NLP's values are the condensed relations on the kinematics (roll steer and roll
-camber at the station's pose, exact derivatives), the roll gradient and the lateral
-load transfer of :mod:`.ride`, and the K&C compliances of :mod:`.kc`. The roll steer is
+camber at the station's pose, exact derivatives), the body's and each axle's suspension
+roll and lateral load transfer of :func:`suspopt.dynamics.roll.roll_with_tyres` (on the
+roll and tyre stiffnesses of :mod:`.ride`, the roll centres, camber gains and the
+contact's rise of the kinematics), and the K&C compliances of :mod:`.kc`. The roll steer is
 verified by the central difference of the re-solved kinematics' road-wheel angles at
 ±0.5 deg of body roll; the cornering quantities by the constant-speed ramp steer of
 :mod:`suspopt.dynamics.steady_state` on the roll ramp of both axles' kinematics.
@@ -35,7 +37,7 @@ RAMP_STEER_G = np.round(np.arange(0.0, 0.401, 0.025), 3)   # the ramp steer's a_
 FIT_G = (0.05, 0.4)                      # its fitted range
 #: the ramp steer is a fuller model (Magic Formula curvature, nonlinear roll kinematics,
 #: load transfer at finite a_y): predicted and verified agree within this
-HANDLING_MODEL_TOL = 0.02
+HANDLING_MODEL_TOL = 0.01
 KC_KEYS = ("lateral_toe_deg_per_kN", "lateral_camber_deg_per_kN",
            "aligning_toe_deg_per_kN_m", "aligning_camber_deg_per_kN_m")
 
@@ -303,7 +305,8 @@ register(Quantity(
     "K = (W_f − τ_f)/C_f − (W_r − τ_r)/C_r + (ε_r − ε_f)·φ′ + (c_r − c_f) at a_y → 0 "
     "(W the axle forces per g, the aligning moments in the yaw balance; camber thrust τ "
     "from roll camber, camber compliance and static toe under the load transfer; roll "
-    "steer on the suspension's share of the roll; compliance steer c from the K&C "
+    "steer on each axle's suspension roll and the body's roll of the roll model with "
+    "the tyres under the whole transfer; compliance steer c from the K&C "
     "quantities); verified by the "
     "constant-speed ramp steer's steady states (Magic Formula tyres, roll-ramp loads, "
     "kinematics at the roll), the linear term of an odd fit over 0.05-0.4 g",
