@@ -191,3 +191,22 @@ def test_roll_steer_of_a_coupled_axle():
     exact = float(q.fn(ctx, "rear", "", 0.0))
     assert abs(exact) > 0.01
     assert q.verify(ctx, "rear", "", 0.0) == pytest.approx(exact, rel=5e-3)
+
+
+@pytest.mark.parametrize("axle", AXLES)
+def test_contact_rise_against_the_kinematics(ctx, axle):
+    """The contact's rise and its curvature over travel (exact, the pose's first and
+    second sensitivities) against central differences of the re-solved contact point's
+    height; the upright minicar wheels' curvature is r·γ′² (a cambering wheel lifts
+    its contact)."""
+    s = ctx.solver(axle, "")
+    h = 1.0
+    z = s.metrics(s.solve(np.array([-h, 0.0, h])))["contact_point_z_mm"].to_numpy()
+    rise = ctx.station(axle, H._CONTACT_RISE, 0.0, "", [])
+    assert rise[0] == pytest.approx((z[2] - z[0]) / (2 * h), rel=1e-5)
+    assert rise[1] == pytest.approx((z[2] - 2 * z[1] + z[0]) / h ** 2, rel=1e-3)
+    d = s.design()
+    gain = math.radians(d["camber_gain_deg_per_mm"])
+    assert d["camber_deg"] == pytest.approx(0.0, abs=1e-9)
+    assert rise[1] == pytest.approx(ctx.input(f"axle.{axle}.loaded_radius_mm") * gain ** 2,
+                                    rel=1e-3)
