@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
+from suspopt.dynamics.roll import AxleRoll, roll_with_tyres
 from suspopt.dynamics.handling_sim.events import (iso3888_2_lanes, lane_change, ramp_steer,
                                                   step_measures, step_steer)
 from suspopt.dynamics.handling_sim.params import AxleHandling, HandlingVehicle
@@ -99,17 +100,36 @@ def test_left_and_right_steps_mirror():
                                                            abs=1e-9)
 
 
+def roll_per_m_s2(v: HandlingVehicle, kappa=(0.0, 0.0), kt=(1e15, 1e15)):
+    """(body roll, {axle: suspension roll}) per m/s², rad: the closed form
+    :func:`suspopt.dynamics.roll.roll_with_tyres` (verified against the roll ramp on
+    the kinematics) on the record's numbers, its camber gain from the roll camber κ
+    the record was made from (camber (κ + 1)·φ at the travel −φ·t/2: −2·(κ+1)/t)."""
+    axles = {}
+    for name, ax, k, tyre in zip(("front", "rear"), (v.front, v.rear), kappa, kt):
+        share = v.front_share if name == "front" else 1 - v.front_share
+        gain = -2 * (k + 1) / ax.track_m                       # rad per m of travel
+        axles[name] = AxleRoll(ax.roll_stiffness_N_m_per_rad * math.pi / 180,
+                               tyre * math.pi / 180, v.mass_kg * share - ax.unsprung_mass_kg,
+                               ax.unsprung_mass_kg / 2, ax.track_m * 1000,
+                               ax.roll_centre_height_m * 1000, ax.unsprung_cg_height_m * 1000,
+                               math.degrees(gain) / 1000)
+    h = (v.sprung_mass_kg * v.sprung_cg_height_m + v.front.unsprung_mass_kg
+         * v.front.unsprung_cg_height_m + v.rear.unsprung_mass_kg
+         * v.rear.unsprung_cg_height_m) / v.mass_kg
+    phi, phi_s, _ = roll_with_tyres(v.mass_kg, h * 1000, axles)
+    return math.radians(phi) / G, {a: math.radians(x) / G for a, x in phi_s.items()}
+
+
 def steady_understeer(v: HandlingVehicle, eps=(0.0, 0.0), kappa=(0.0, 0.0)) -> float:
     """K = d(δ − L·r/U)/da_y of the linear two-axle car with roll: per axle the slip
     α = (F/2 − C_γ·κ·φ)/C_α of each tyre carrying half the axle's m·a_y share, the
-    wheels steered by ε·φ and cs·F/2, φ = m_s·e·a_y/(K_φ − m_s·g·e); ``eps`` and
-    ``kappa`` the (front, rear) roll steer and roll camber the record was made from."""
+    wheels steered by ε·φ and cs·F/2, φ the closed form's (:func:`roll_per_m_s2`, rigid
+    tyres); ``eps`` and ``kappa`` the (front, rear) roll steer and roll camber the
+    record was made from."""
     m, a, b, L = v.mass_kg, v.a, v.b, v.wheelbase_m
     f, r = v.front, v.rear
-    h_ra = f.roll_centre_height_m + (r.roll_centre_height_m - f.roll_centre_height_m) * a / L
-    e = v.sprung_cg_height_m - h_ra
-    ms = v.sprung_mass_kg
-    phi_g = ms * e / (f.roll_stiffness_N_m_per_rad + r.roll_stiffness_N_m_per_rad - ms * G * e)
+    phi_g = roll_per_m_s2(v, kappa)[0]
     Ff, Fr = m * b / L / 2, m * a / L / 2          # per tyre per unit a_y
     Cf, Cr = f.cornering_stiffness_N_per_rad, r.cornering_stiffness_N_per_rad
     return (Ff / Cf - Fr / Cr
@@ -136,11 +156,7 @@ def test_ramp_steer_gradient_is_the_closed_form(corner):
     U = 80 / 3.6
     rs = ramp_steer(v, U)
     assert rs.understeer_rad_per_m_s2 == pytest.approx(K, rel=0.02)
-    # roll: φ = m_s·e·a_y/(K_φ − m_s·g·e)
-    e = v.sprung_cg_height_m - 0.110                 # roll axis at the CG, a = b
-    phi_g = v.sprung_mass_kg * e / (v.front.roll_stiffness_N_m_per_rad
-                                    + v.rear.roll_stiffness_N_m_per_rad
-                                    - v.sprung_mass_kg * G * e)
+    phi_g = roll_per_m_s2(v, (-0.6, -0.3) if corner else (0.0, 0.0))[0]
     assert rs.roll_rad_per_m_s2 == pytest.approx(phi_g, rel=0.02)
     if not corner:
         # sideslip of the bicycle: β = b·r/U − α_r, α_r = m·a/(L·C_r)·a_y
@@ -282,30 +298,35 @@ def test_path_s_curve_is_two_parabolas():
     assert (y0 - 2 * y1 + y2) / h ** 2 == pytest.approx(4 * 3.0 / 20.0 ** 2, rel=1e-5)
 
 
-def test_tyres_in_series_roll_the_body_by_the_two_spring_statics():
-    """Compliant tyres (k_t·t²/2 per axle): the ramp steer's roll gradient against the
-    statics of the roll-centre model solved by hand, each axle's tyres carrying its
-    whole transfer (elastic K_s·φ_s, geometric m_s,a·a_y·h_rc, unsprung m_u·a_y·h_u) and
-    its suspension the elastic part, the body's moment about the roll axis held by the
-    suspensions alone: m_s·e·(a_y + g·φ) = Σ K_s·φ_s, φ = φ_s,a + (transfer moment)/K_t,a
-    (a 3×3 linear system per unit a_y)."""
-    kt = {"f": 200e3 * 1.3 ** 2 / 2, "r": 200e3 * 1.3 ** 2 / 2}        # N m/rad
+def test_tyres_in_series_roll_the_body_as_the_closed_form():
+    """Compliant tyres (k_t·t²/2 per axle): the time-domain ramp steer's roll and each
+    axle's load transfer against :func:`suspopt.dynamics.roll.roll_with_tyres` (its
+    statics solved in closed form and checked against the roll ramp on the kinematics),
+    and more roll than on rigid tyres."""
+    kt = 200e3 * 1.3 ** 2 / 2                                   # N m/rad, each axle
     f = replace(axle(300.0, 600.0, 100.0, unsprung_mass_kg=72.0, unsprung_cg_height_mm=300.0),
-                tyre_roll_stiffness_N_m_per_rad=kt["f"])
+                tyre_roll_stiffness_N_m_per_rad=kt)
     r = replace(axle(350.0, 500.0, 120.0, unsprung_mass_kg=72.0, unsprung_cg_height_mm=300.0),
-                tyre_roll_stiffness_N_m_per_rad=kt["r"])
+                tyre_roll_stiffness_N_m_per_rad=kt)
     v = minicar(f, r)
-    ms, e = v.sprung_mass_kg, v.sprung_cg_height_m - 0.110
-    ks = {"f": f.roll_stiffness_N_m_per_rad, "r": r.roll_stiffness_N_m_per_rad}
-    gu = {"f": ms / 2 * 0.100 + 72.0 * 0.300, "r": ms / 2 * 0.120 + 72.0 * 0.300}
-    # unknowns (φ, φ_s,f, φ_s,r) per m/s² of a_y
-    A = np.array([[ms * G * e, -ks["f"], -ks["r"]],
-                  [1.0, -1 - ks["f"] / kt["f"], 0.0],
-                  [1.0, 0.0, -1 - ks["r"] / kt["r"]]])
-    rhs = np.array([-ms * e, gu["f"] / kt["f"], gu["r"] / kt["r"]])
-    phi = np.linalg.solve(A, rhs)[0]
+    phi, _ = roll_per_m_s2(v, kt=(kt, kt))
     rs = ramp_steer(v, 80 / 3.6)
     assert rs.roll_rad_per_m_s2 == pytest.approx(phi, rel=5e-3)
+    # the loads: the run's transfer against a_y over the fit range, per axle
+    run, sel = rs.run, (rs.run["ay"] >= 0.6) & (rs.run["ay"] <= 2.0)
+    for ax, t in (("f", f.track_m), ("r", r.track_m)):
+        transfer = (run[f"fz_{ax}r"] - run[f"fz_{ax}l"]) / 2
+        slope = np.polyfit(run["ay"][sel], transfer[sel], 1)[0]
+        axles = {}
+        for name, a_ in (("front", f), ("rear", r)):
+            share = v.front_share if name == "front" else 1 - v.front_share
+            axles[name] = AxleRoll(a_.roll_stiffness_N_m_per_rad * math.pi / 180,
+                                   kt * math.pi / 180, v.mass_kg * share - 72.0, 36.0,
+                                   1300.0, a_.roll_centre_height_m * 1000, 300.0,
+                                   math.degrees(-2 / 1.3) / 1000)
+        h = (v.sprung_mass_kg * v.sprung_cg_height_m + 144.0 * 0.3) / v.mass_kg
+        closed = roll_with_tyres(v.mass_kg, h * 1000, axles)[2]["front" if ax == "f" else "rear"]
+        assert slope == pytest.approx(closed / G, rel=5e-3), ax
     rigid = ramp_steer(minicar(replace(f, tyre_roll_stiffness_N_m_per_rad=None),
                                replace(r, tyre_roll_stiffness_N_m_per_rad=None)), 80 / 3.6)
     assert rs.roll_rad_per_m_s2 > 1.05 * rigid.roll_rad_per_m_s2

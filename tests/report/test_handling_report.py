@@ -106,8 +106,7 @@ def test_no_section_without_tyres(example_run):
 
 def _optimise_study(tmp_path):
     """minicar_handling at one load state, optimising the front bar to a more
-    oversteering gradient (a max: the verification, about 5 % more oversteer than the
-    condensed gradient, then confirms it), no lane change (fast)."""
+    oversteering gradient (-1.5 deg/g as given), no lane change (fast)."""
     text = (ROOT / "studies" / "minicar_handling.toml").read_text()
     text = text.replace('mode = "analyse"', 'mode = "optimise"').replace(
         '"../hardpoints/', f'"{ROOT / "hardpoints"}/')
@@ -116,7 +115,7 @@ def _optimise_study(tmp_path):
     text = text[:text.index("# reported, not bounded")] + (
         '[[variables]]\npath = "axle.front.arb_N_m_per_deg"\nlower = 0.0\nupper = 3000.0\n'
         '[[targets]]\nquantity = "handling.understeer_gradient_deg_per_g@unladen"\n'
-        "max = -1.6\n")
+        "max = -1.65\n")
     f = tmp_path / "study.toml"
     f.write_text(text)
     return load_study(f)
@@ -147,8 +146,8 @@ def test_optimisation_draws_the_given_design_and_the_optimised(optimised, handli
     # the optimised is the verified optimum
     for n, v in opt.quantities.items():
         assert _same(v, result.quantities[n], 1e-9), n
-    assert opt.quantities["handling.understeer_gradient_deg_per_g"] <= -1.6
-    assert opt.ramp.gradient_deg_per_g < base.ramp.gradient_deg_per_g - 0.1
+    assert opt.quantities["handling.understeer_gradient_deg_per_g"] <= -1.65 + 1e-3
+    assert opt.ramp.gradient_deg_per_g < base.ramp.gradient_deg_per_g - 0.05
     assert opt.step.measures["yaw_rate.steady_deg_s"] != pytest.approx(
         base.step.measures["yaw_rate.steady_deg_s"], rel=1e-3)
 

@@ -43,7 +43,6 @@ def _equations(x, delta_sw, P):
     side = (1, -1, 1, -1)                       # +1 left wheel (y > 0)
     xw = (a, a, -b, -b)
     yw = tuple(s * p[f"t_{ax}"] / 2 for s, ax in zip(side, ax_of))
-    ms_ax = {"f": ms * b / L, "r": ms * a / L}
     fz0 = {ax: p[f"W_{ax}"] / 2 for ax in "fr"}
 
     def lookup(tab, at, ax=None):
@@ -54,35 +53,37 @@ def _equations(x, delta_sw, P):
     steer_in = [side[i] * lookup("sw", side[i] * delta_sw) if ax == "f" else 0.0
                 for i, ax in enumerate(ax_of)]
 
-    def suspension_roll(ay_est):
-        """Each axle's suspension roll φ_s: the tyres (1/K_t = ft) deflect under the
-        axle's whole transfer moment K_s·φ_s + G + U, the body rolls φ = φ_s + φ_t."""
-        out = {}
+    def roll_statics(ay_est):
+        """Each axle's suspension roll φ_s and overturning moment M at its contact
+        patches (:func:`suspopt.dynamics.roll.roll_with_tyres`' statics): the wheels
+        c·M = K′_s·φ_s + G·(a_y + g·φ), the tyres M = K_t·(φ − φ_s) (1/K_t = ft)."""
+        phi_s, moment = {}, {}
         for ax in "fr":
-            gu = ay_est * (ms_ax[ax] * p[f"hrc_{ax}"] + p[f"mu_kg_{ax}"] * p[f"hu_{ax}"])
-            out[ax] = (phi - p[f"ft_{ax}"] * gu) / (1 + p[f"ft_{ax}"] * p[f"K_{ax}"])
-        return out
+            c, ks, gl, ft = p[f"rise_{ax}"], p[f"Ks_{ax}"], p[f"Glink_{ax}"], p[f"ft_{ax}"]
+            link = gl * (ay_est + G * phi)
+            phi_s[ax] = (c * phi - ft * link) / (c + ft * ks)
+            moment[ax] = (ks * phi_s[ax] + link) / c
+        return phi_s, moment
 
     def forces(ay_est, fy_est):
-        phi_s = suspension_roll(ay_est)
+        phi_s, moment = roll_statics(ay_est)
         # each corner at its travel z = −s·φ_s·t/2 (the right one the left's mirror)
         travel = [-side[i] * phi_s[ax] * p[f"t_{ax}"] / 2 for i, ax in enumerate(ax_of)]
         steer = [side[i] * lookup("steer", travel[i], ax) for i, ax in enumerate(ax_of)]
         incl = [side[i] * lookup("camber", travel[i], ax) - phi for i, ax in enumerate(ax_of)]
         fz, fy = [], []
         for i, ax in enumerate(ax_of):
-            dfz = (ms_ax[ax] * ay_est * p[f"hrc_{ax}"] + p[f"mu_kg_{ax}"] * ay_est * p[f"hu_{ax}"]
-                   + p[f"K_{ax}"] * phi_s[ax] + p[f"Cphi_{ax}"] * pr) / p[f"t_{ax}"]
+            dfz = (moment[ax] + p[f"Cphi_{ax}"] * pr) / p[f"t_{ax}"]
             fz.append(fz0[ax] - side[i] * dfz)
             comp = side[i] * lookup("cincl", side[i] * fy_est[i], ax)
             fy.append(tyre_force(alphas[i], incl[i] + comp, fz[i], p, ax))
-        return fz, fy, steer, phi_s
+        return fz, fy, steer
 
     # the loads and the suspension's roll depend on a_y, the camber compliance on the
     # wheel's own force
     ay_est, fy = 0.0, [0.0] * 4
     for _ in range(LOAD_PASSES):
-        fz, fy, kin_steer, phi_s = forces(ay_est, fy)
+        fz, fy, kin_steer = forces(ay_est, fy)
         ay_est = (fy[0] + fy[1] + fy[2] + fy[3]) / m
     # steer of each wheel: the driver's (front), roll steer, compliance steer
     delta = [steer_in[i] + kin_steer[i] + side[i] * lookup("csteer", side[i] * fy[i], ax)
@@ -98,8 +99,17 @@ def _equations(x, delta_sw, P):
     e = p["hs"] - h_ra
     c_roll = p["Cphi_f"] + p["Cphi_r"]
     ix = p["Ix"] + ms * e ** 2
-    roll_rhs = ms * G * e * phi - p["K_f"] * phi_s["f"] - p["K_r"] * phi_s["r"] - c_roll * pr
-    p_dot = (roll_rhs + ms * e * sum_fy / m) / (ix - (ms * e) ** 2 / m)
+
+    def unbalanced(ay):
+        """The vehicle's moment about the road's centre line that the contact patches
+        do not hold (zero in a steady state): m·h·(a_y + g·φ) − g·ΣG·φ_s − ΣM."""
+        phi_s, moment = roll_statics(ay)
+        return (m * p["h"] * (ay + G * phi) - sum(G * p[f"Glink_{ax}"] * phi_s[ax]
+                                                  + moment[ax] for ax in "fr"))
+    # affine in a_y; a_y = (ΣF_y + m_s·e·p')/m couples the roll to the lateral motion
+    r0 = unbalanced(sum_fy / m)
+    r1 = unbalanced(1.0) - unbalanced(0.0)
+    p_dot = (r0 - c_roll * pr) / (ix - r1 * ms * e / m)
     ay = (sum_fy + ms * e * p_dot) / m          # v_y' + U·r
     vy_dot = ay - U * r
     r_dot = mz / p["Iz"]

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...errors import InputError
+from ..roll import AxleRoll
 from ..springs import G
 
 DEG = math.pi / 180
@@ -33,7 +34,10 @@ class AxleHandling:
     (the two tyres' vertical rates, k_t·t²/2; None: rigid tyres), in series: the tyres
     carry the axle's whole transfer, the suspension its elastic part;
     ``roll_centre_height_m``; ``unsprung_mass_kg`` (two corners) at
-    ``unsprung_cg_height_m``.
+    ``unsprung_cg_height_m``; the contact point's rise in the body frame per wheel
+    travel, ``contact_rise`` (dz_cp/dz) and ``contact_rise_curvature_per_m``
+    (d²z_cp/dz²): with the camber gain (the camber curve's slope at the design position)
+    the terms of :class:`suspopt.dynamics.roll.AxleRoll`, whose statics the roll follows.
     The corner (the left one; the right is its mirror), over its wheel travel z (m, +
     bump; z = ∓φ_s·t/2 left/right, φ_s the suspension's roll): ``steer_over_travel`` its road-wheel angle (rad,
     + left) and ``camber_over_travel`` its camber (rad, + top outward, to the body), each
@@ -60,6 +64,8 @@ class AxleHandling:
     unsprung_mass_kg: float = 0.0
     unsprung_cg_height_m: float = 0.0
     tyre_roll_stiffness_N_m_per_rad: float | None = None
+    contact_rise: float = 1.0
+    contact_rise_curvature_per_m: float = 0.0
     steer_over_travel: float | tuple = 0.0
     camber_over_travel: float | tuple = 0.0
     steer_over_force: float | tuple = 0.0
@@ -210,10 +216,10 @@ LOOKUPS = (("steer", "steer_over_travel", TRAVEL_SPAN_M),
            ("camber", "camber_over_travel", TRAVEL_SPAN_M),
            ("csteer", "steer_over_force", FORCE_SPAN_N),
            ("cincl", "inclination_over_force", FORCE_SPAN_N))
-AXLE_FIELDS = ("C0", "F0", "lam", "mu", "C", "sigma", "t", "K", "ft", "hrc", "Cg", "tp",
-               "Cphi", "mu_kg", "hu", "W") + tuple(
+AXLE_FIELDS = ("C0", "F0", "lam", "mu", "C", "sigma", "t", "Ks", "ft", "rise", "Glink",
+               "hrc", "Cg", "tp", "Cphi", "W") + tuple(
     f"{tab}_{xy}{i}" for tab, _, _ in LOOKUPS for xy in "xv" for i in range(N_LOOKUP))
-P_NAMES = ("U", "m", "ms", "hs", "a", "b", "Iz", "Ix", "ratio", "Kus") + tuple(
+P_NAMES = ("U", "m", "h", "ms", "hs", "a", "b", "Iz", "Ix", "ratio", "Kus") + tuple(
     f"sw_{xy}{i}" for xy in "xv" for i in range(N_LOOKUP)) + tuple(
     f"{k}_{ax}" for ax in "fr" for k in AXLE_FIELDS)
 
@@ -224,10 +230,32 @@ def _put(vals, prefix, table):
     vals.update({f"{prefix}_v{i}": v[i] for i in range(N_LOOKUP)})
 
 
+def camber_gain_rad_per_m(axle: AxleHandling) -> float:
+    """The camber curve's slope at the design position (its lookup's, piecewise
+    linear: the mean of the segments on either side of z = 0)."""
+    z, v = lookup_table(axle.camber_over_travel, "camber_over_travel", TRAVEL_SPAN_M)
+    h = 1e-6
+    return float((np.interp(h, z, v) - np.interp(-h, z, v)) / (2 * h))
+
+
+def axle_roll(axle: AxleHandling, sprung_mass_kg: float) -> AxleRoll:
+    """The axle's terms of the roll statics (:class:`~suspopt.dynamics.roll.AxleRoll`):
+    ``sprung_mass_kg`` its share of the sprung mass."""
+    kt = axle.tyre_roll_stiffness_N_m_per_rad
+    return AxleRoll(axle.roll_stiffness_N_m_per_rad * DEG, math.inf if kt is None else kt * DEG,
+                    sprung_mass_kg, axle.unsprung_mass_kg / 2, axle.track_m * 1000,
+                    axle.roll_centre_height_m * 1000, axle.unsprung_cg_height_m * 1000,
+                    camber_gain_rad_per_m(axle) / 1000 / DEG, axle.contact_rise,
+                    axle.contact_rise_curvature_per_m / 1000)
+
+
 def params_vector(v: HandlingVehicle, speed_m_s: float) -> np.ndarray:
     """P (:data:`P_NAMES`) for the equations at the constant speed U."""
     v.check()
-    vals = dict(U=speed_m_s, m=v.mass_kg, ms=v.sprung_mass_kg, hs=v.sprung_cg_height_m,
+    h = (v.sprung_mass_kg * v.sprung_cg_height_m + v.front.unsprung_mass_kg
+         * v.front.unsprung_cg_height_m + v.rear.unsprung_mass_kg
+         * v.rear.unsprung_cg_height_m) / v.mass_kg
+    vals = dict(U=speed_m_s, m=v.mass_kg, h=h, ms=v.sprung_mass_kg, hs=v.sprung_cg_height_m,
                 a=v.a, b=v.b, Iz=v.yaw_inertia, Ix=v.roll_inertia, ratio=v.steering_ratio,
                 Kus=v.linear_understeer_rad_per_m_s2())
     _put(vals, "sw", lookup_table(v.steering_ratio if v.steering is None else v.steering,
@@ -235,16 +263,16 @@ def params_vector(v: HandlingVehicle, speed_m_s: float) -> np.ndarray:
     for ax, axle in (("f", v.front), ("r", v.rear)):
         name = "front" if ax == "f" else "rear"
         w = v.axle_weight_N(name)
+        roll = axle_roll(axle, w / G - axle.unsprung_mass_kg)
         x = dict(C0=axle.cornering_stiffness_N_per_rad,
                  F0=w / 2 if axle.design_load_N is None else axle.design_load_N,
                  lam=axle.load_sensitivity_per_kN, mu=axle.peak_mu, C=axle.shape_factor,
                  sigma=axle.relaxation_length_m, t=axle.track_m,
-                 K=axle.roll_stiffness_N_m_per_rad,
-                 ft=0.0 if axle.tyre_roll_stiffness_N_m_per_rad is None
-                 else 1 / axle.tyre_roll_stiffness_N_m_per_rad,
+                 Ks=roll.stiffness_N_m_per_rad, ft=1 / roll.tyre_N_m_per_rad,
+                 rise=roll.contact_rise, Glink=roll.linkage_kg_m,
                  hrc=axle.roll_centre_height_m, Cg=axle.camber_stiffness_N_per_rad,
                  tp=axle.pneumatic_trail_m, Cphi=axle.roll_damping_N_m_s_per_rad,
-                 mu_kg=axle.unsprung_mass_kg, hu=axle.unsprung_cg_height_m, W=w)
+                 W=w)
         for tab, fld, span in LOOKUPS:
             _put(x, tab, lookup_table(getattr(axle, fld), f"{name}.{fld}", span))
         vals.update({f"{k}_{ax}": val for k, val in x.items()})

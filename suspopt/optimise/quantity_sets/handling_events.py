@@ -44,7 +44,7 @@ from .braking import DEFAULT_DAMPING_RATIO
 from ...errors import SuspoptError
 from ...kinematics.compliance import RESPONSES, joints_of, rate_values
 from ...kinematics.rig import Rig
-from .handling import _bushed, _speed, _static_tyre_load, _tyre
+from .handling import _CONTACT_RISE, _bushed, _speed, _static_tyre_load, _tyre
 from .ride import RAMP_TRAVEL_MM, _given, _load_transfer, tyre_roll_stiffness
 from .ride import roll_stiffness as suspension_roll_stiffness
 
@@ -138,6 +138,7 @@ def handling_vehicle(ctx, state) -> HandlingVehicle:
             t = _tyre(a)
             z, steer, camber = _travel_curves(ctx, a, s)
             tp = ctx.input(t.pneumatic_trail_mm)
+            rise = ctx.station(a, _CONTACT_RISE, 0.0, s, [])
             track = ctx.solver(a, s).design()["half_track_mm"] * 2
             damping = ctx.input(paths.axle(a).damping_N_s_per_m)
             c_roll = damping * (track / 1000) ** 2 / 2 if _given(
@@ -153,6 +154,7 @@ def handling_vehicle(ctx, state) -> HandlingVehicle:
                 unsprung_mass_kg=2 * ctx.input(paths.axle(a).unsprung_mass_kg),
                 unsprung_cg_height_m=ctx.input(paths.axle(a).loaded_radius_mm) / 1000,
                 tyre_roll_stiffness_N_m_per_rad=tyre_roll_stiffness(ctx, a) / DEG,
+                contact_rise=rise[0], contact_rise_curvature_per_m=rise[1] * 1000,
                 steer_over_travel=(z, steer), camber_over_travel=(z, camber),
                 **_compliance_curves(ctx, a, s, tp),
                 design_load_N=_static_tyre_load(ctx, a, ""))
