@@ -287,6 +287,10 @@ class HandlingLane(Document):
     cones_hit: int
     peak_yaw_rate_deg_s: Num = None
     peak_ay_g: Num = None
+    #: the driver of the reported run (preview s, gain) and how many drivers tried
+    driver_preview_s: Num = None
+    driver_gain: Num = None
+    attempts: int = 1
 
 
 class HandlingRun(Document):

@@ -61,7 +61,8 @@ at load F_z = F_0 + ΔF is C(F_z) = C_0·(F_z/F_0)·(1 − λ·ΔF) (λ per kN,
 transfer, so the front-to-rear balance moves with the LLTD, but only at second order
 in a_y. The gradient at a_y → 0 of DESIGN.md (:func:`understeer_gradient_rad_per_g`)
 has no LLTD term of the axle stiffness; the load sensitivity enters it through the
-static toe's thrust above and the load state's static tyre loads (:func:`.tyre_lateral.cornering_stiffness_N_per_rad` at F_0 of the state against the design
+static toe's thrust above and the load state's static tyre loads
+(:func:`.tyre_lateral.cornering_stiffness_N_per_rad` at F_0 of the state against the design
 state's), and the transfer's effect is the cubic term of the steer against a_y,
 :func:`lltd_steer_cubic_rad` (what the ramp steer of :mod:`.steady_state` shows beyond
 its linear range).

@@ -153,4 +153,6 @@ def _lane(ctx, state) -> dict:
             "lanes": [[ln.x0, ln.x1, ln.y_right, ln.y_left] for ln in ev.lanes],
             "cones_hit": int(ev.cones_hit),
             "peak_yaw_rate_deg_s": number(math.degrees(ev.peak_yaw_rate)),
-            "peak_ay_g": number(ev.peak_lateral_acceleration / G)}
+            "peak_ay_g": number(ev.peak_lateral_acceleration / G),
+            "driver_preview_s": ev.driver.preview_time_s, "driver_gain": ev.driver.gain,
+            "attempts": ev.attempts}

@@ -208,7 +208,7 @@ def test_driver_settles_on_an_offset_straight_line():
 def test_iso3888_2_lane_change_at_60_kmh_clears_the_cones():
     v = minicar()
     lc = lane_change(v, 60 / 3.6, width_m=1.5, length_m=3.2, front_overhang_m=0.6)
-    assert lc.cones_hit == 0
+    assert lc.cones_hit == 0 and lc.attempts == 1
     assert 0.3 * G < lc.peak_lateral_acceleration < 1.0 * G
     # the car is in the exit lane at its end
     exit_ = lc.lanes[2]
@@ -330,3 +330,14 @@ def test_tyres_in_series_roll_the_body_as_the_closed_form():
     rigid = ramp_steer(minicar(replace(f, tyre_roll_stiffness_N_m_per_rad=None),
                                replace(r, tyre_roll_stiffness_N_m_per_rad=None)), 80 / 3.6)
     assert rs.roll_rad_per_m_s2 > 1.05 * rigid.roll_rad_per_m_s2
+
+
+def test_lane_change_tries_drivers_until_one_clears():
+    """A late-previewing driver touches cones (its own run's body-rectangle test); the
+    next one clears them and is the run reported, after two attempts."""
+    v = minicar()
+    late = Driver(preview_time_s=0.6)
+    lc = lane_change(v, 60 / 3.6, 1.5, 3.2, 0.6, drivers=(late, Driver()))
+    assert (lc.cones_hit, lc.attempts, lc.driver) == (0, 2, Driver())
+    alone = lane_change(v, 60 / 3.6, 1.5, 3.2, 0.6, drivers=(late,))
+    assert alone.cones_hit > 0 and alone.driver == late

@@ -11,10 +11,15 @@ x_i = a (front) or −b (rear), y_i = ±t/2 (+ left)):
   + δ_kin,i(z_i) (the corner's road-wheel angle over its own travel) + δ_c,i(F_y,i)
   (the compliance under the wheel's own lateral force and aligning moment), each a
   lookup of the left corner (mirrored: s·f(s·x), s = +1 left, −1 right) or a line;
-- travel:  z_i = −s·φ_s,axle·t/2, φ_s the suspension's roll: with the tyres in series
-  (1/K_t), φ_s = (φ − (G + U)/K_t)/(1 + K_s/K_t), G + U the axle's geometric and
-  unsprung transfer moments (below), so the body's roll to the ground φ is the
-  suspension's plus the tyres' under the axle's whole transfer;
+- roll statics per axle (:class:`suspopt.dynamics.roll.AxleRoll`, the closed form
+  :func:`~suspopt.dynamics.roll.roll_with_tyres` checks against the roll ramp on the
+  kinematics): the wheels c·M = K′_s·φ_s + G·(a_y + g·φ), the tyres in series
+  M = K_t·(φ − φ_s); φ_s the suspension's roll, φ the body's to the ground, M the
+  overturning moment at the axle's contact patches, c the contact's rise per travel,
+  K′_s the suspension's roll stiffness less the static loads on the contact's
+  curvature, G the mass moment the linkage passes to the contacts (the sprung axle load
+  through the roll centre, the wheels about their instant centres);
+- travel:  z_i = −s·φ_s,axle·t/2;
 - slip:  α_ss,i = δ_i − atan2(v_y + r·x_i, U − r·y_i);  relaxation
   α_i' = (U/σ_axle)·(α_ss,i − α_i);
 - tyre (:mod:`suspopt.dynamics.tyre_lateral`, the quasi-static ramp steer's law too):
@@ -23,18 +28,22 @@ x_i = a (front) or −b (rear), y_i = ±t/2 (+ left)):
   α_e = α_i + C_γ·γ_i/C_α, γ_i = s·camber(z_i) − φ + γ_c,i(F_y,i) the wheel's
   inclination towards +y (the corner's camber over travel, the body's roll, the
   compliance); aligning moment −t_p·F_y,i;
-- loads:  F_z,i = W_axle/2 ∓ ΔF_axle (− left, + right), ΔF = [m_s,axle·a_y·h_rc
-  (geometric, m_s,f = m_s·b/L) + m_u,axle·a_y·h_u (unsprung) + K_s,axle·φ_s + C_φ,axle·p
-  (elastic)]/t. The forces depend on the loads (and the suspension's roll, the camber
-  compliance) and those on a_y = ΣF_y/m: the loop is closed by
-  :data:`.equations.LOAD_PASSES` fixed-point passes from a_y = 0 (it contracts by
-  about h·λ·|F_y|/(t·F_z) per pass, a few per cent; with λ = 0, rigid tyres and below
-  the friction limit the forces do not depend on the loads and the first pass is exact);
+- loads:  F_z,i = W_axle/2 ∓ (M_axle + C_φ,axle·p)/t (− left, + right). The forces
+  depend on the loads (and the suspension's roll, the camber compliance) and those on
+  a_y = ΣF_y/m: the loop is closed by :data:`.equations.LOAD_PASSES` fixed-point
+  passes from a_y = 0 (it contracts by about h·λ·|F_y|/(t·F_z) per pass, a few per
+  cent; with λ = 0, rigid tyres and below the friction limit the forces do not depend
+  on the loads and the first pass is exact);
 - body (the sprung CG e = h_s − h_ra above the roll axis, h_ra the roll centres'
   height at the CG; I_x the sprung mass's roll inertia about its CG; I_xz neglected):
       m·(v_y' + U·r) − m_s·e·p' = Σ F_y,i·cos δ_i
       I_z·r' = Σ [x_i·F_y,i·cos δ_i + y_i·F_y,i·sin δ_i − t_p·F_y,i]
-      (I_x + m_s·e²)·p' − m_s·e·(v_y' + U·r) = m_s·g·e·φ − ΣK_s·φ_s − ΣC_φ·p
+      (I_x + m_s·e²)·p' = R(v_y' + U·r) − ΣC_φ·p,
+  R(a_y) = m·h·(a_y + g·φ) − g·ΣG·φ_s − ΣM the vehicle's moment about the road's centre
+  line that the contact patches do not hold (zero in a steady state: the statics above;
+  with rigid tyres, no unsprung mass and upright wheels R = m_s·e·a_y + m_s·g·e·φ −
+  ΣK_s·φ − g·m_s·h_ra·φ, the textbook roll equation plus the static loads' moment
+  about the roll centres)
   and X' = U·cos ψ − v_y·sin ψ, Y' = U·sin ψ + v_y·cos ψ, ψ' = r. The forward speed
   is held (the tyres' drag components are taken by the speed controller).
 

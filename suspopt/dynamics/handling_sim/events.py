@@ -4,7 +4,7 @@ vs lateral acceleration) and the ISO 3888-2 double lane change with the preview 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -87,7 +87,8 @@ def step_steer(vehicle: HandlingVehicle, speed_m_s: float, steer_sw_rad: float,
 @dataclass(frozen=True)
 class RampSteer:
     """Steer vs lateral acceleration: the front road-wheel angle from the steering
-    (the two front wheels' mean through the rack, roll and compliance steer apart) beyond the Ackermann angle L·r/U, fitted linearly against a_y over the
+    (the two front wheels' mean through the rack, roll and compliance steer apart)
+    beyond the Ackermann angle L·r/U, fitted linearly against a_y over the
     fit range: the understeer gradient (rad per m/s², and deg/g); over the same range
     the gradients of the body sideslip at the CG, atan(v_y/U) (positive = velocity
     left of the heading), and of the roll angle (rad per m/s²); the run."""
@@ -200,11 +201,19 @@ def body_hits(run: Run, cone_xy: np.ndarray, width_m: float, length_m: float,
     return inside.any(axis=0)
 
 
+#: the drivers a lane change tries, in order, until one clears the cones: the
+#: standard's test is passed by a valid run, and a test driver adapts preview and gain
+#: to the car (a car that cannot pass gets all of them, the best reported)
+DRIVERS = tuple(Driver(preview_time_s=t, gain=g) for t, g in (
+    (0.35, 1.0), (0.30, 0.8), (0.30, 1.0), (0.40, 1.0), (0.35, 0.8), (0.35, 1.2),
+    (0.30, 1.2), (0.40, 0.8), (0.25, 0.8)))
+
+
 @dataclass(frozen=True)
 class LaneChange:
     """The lane change: how many cones the body touched (and which), the peaks of yaw
     rate (rad/s) and lateral acceleration (m/s²), the lanes, cones and the run (its
-    path: run["X"], run["Y"])."""
+    path: run["X"], run["Y"]); the driver of that run and how many were tried."""
 
     cones_hit: int
     hit: np.ndarray
@@ -213,20 +222,33 @@ class LaneChange:
     lanes: tuple[Lane, ...]
     cones: np.ndarray
     run: Run
+    driver: Driver = Driver()
+    attempts: int = 1
 
 
 def lane_change(vehicle: HandlingVehicle, speed_m_s: float, width_m: float,
-                length_m: float, front_overhang_m: float, driver: Driver = Driver(),
-                run_in_m: float = 30.0, duration_s: float = 10.0) -> LaneChange:
+                length_m: float, front_overhang_m: float,
+                drivers: tuple[Driver, ...] = DRIVERS, run_in_m: float = 30.0,
+                duration_s: float = 10.0) -> LaneChange:
     """The ISO 3888-2 double lane change at constant speed, the car starting ``run_in``
-    before the entry lane on its reference line, heading straight, the driver
-    (:class:`.simulate.Driver`) following :func:`iso3888_2_path`."""
+    before the entry lane on its reference line, heading straight, a driver
+    (:class:`.simulate.Driver`) following :func:`iso3888_2_path`: the first of
+    ``drivers`` whose run clears the cones, or the run with the fewest hits (then the
+    lowest peak lateral acceleration) when none does."""
     lanes = iso3888_2_lanes(width_m)
     path = iso3888_2_path(width_m)
     x0 = np.zeros(11)
     x0[8], x0[9] = -run_in_m, path.y0
-    run = simulate(vehicle, speed_m_s, duration_s, driver=driver, path=path, x0=x0)
     cone_xy = cones(lanes)
-    hit = body_hits(run, cone_xy, width_m, length_m, front_overhang_m, vehicle.a)
-    return LaneChange(int(hit.sum()), hit, float(np.max(np.abs(run["r"]))),
-                      float(np.max(np.abs(run["ay"]))), lanes, cone_xy, run)
+    best = None
+    for k, driver in enumerate(drivers, start=1):
+        run = simulate(vehicle, speed_m_s, duration_s, driver=driver, path=path, x0=x0)
+        hit = body_hits(run, cone_xy, width_m, length_m, front_overhang_m, vehicle.a)
+        out = LaneChange(int(hit.sum()), hit, float(np.max(np.abs(run["r"]))),
+                         float(np.max(np.abs(run["ay"]))), lanes, cone_xy, run, driver, k)
+        if best is None or (out.cones_hit, out.peak_lateral_acceleration) < (
+                best.cones_hit, best.peak_lateral_acceleration):
+            best = out
+        if out.cones_hit == 0:
+            break
+    return replace(best, attempts=k)

@@ -39,8 +39,9 @@ class AxleHandling:
     (d²z_cp/dz²): with the camber gain (the camber curve's slope at the design position)
     the terms of :class:`suspopt.dynamics.roll.AxleRoll`, whose statics the roll follows.
     The corner (the left one; the right is its mirror), over its wheel travel z (m, +
-    bump; z = ∓φ_s·t/2 left/right, φ_s the suspension's roll): ``steer_over_travel`` its road-wheel angle (rad,
-    + left) and ``camber_over_travel`` its camber (rad, + top outward, to the body), each
+    bump; z = ∓φ_s·t/2 left/right, φ_s the suspension's roll): ``steer_over_travel``
+    its road-wheel angle (rad, + left) and ``camber_over_travel`` its camber (rad, + top
+    outward, to the body), each
     a lookup ``((z_1, z_2, ...), (value_1, ...))`` (z increasing, at most
     :data:`N_LOOKUP` points, linear between and beyond) or a coefficient per m of travel.
     Compliance under the wheel's own lateral force F (N, + left) and its aligning

@@ -9,8 +9,9 @@ condensed formulas: each corner's road-wheel angle and camber over its wheel tra
 over the steering-wheel angle (the rack through ``c_factor_mm_per_rev``: the Ackermann
 geometry and the kinematic steering ratio), the K&C rig's lateral-force and aligning
 compliances (bushed corners), the roll centres at the design position, the roll
-stiffnesses of springs, bars and HIS and the tyres' in series. Both directions of travel enter because each wheel reads its own
-travel (the outer in bump, the inner in rebound).
+stiffnesses of springs, bars and HIS and the tyres' in series. Both directions of
+travel enter because each wheel reads its own travel (the outer in bump, the inner in
+rebound).
 
 The events' results are analysis outputs (``target=False``): no NLP expression stands
 for them, a target may bound them and the simulation checks it. The ramp steer's
@@ -281,7 +282,7 @@ def _event(pattern, unit, description, fn, needs=_needs):
 _TD = "the time-domain handling model on the corners' kinematics and compliance"
 _event("handling.ramp.understeer_gradient_deg_per_g", "deg/g",
        f"constant-speed ramp steer ({_TD}): the front road-wheel steer from the steering "
-       "beyond L·r/U against a_y, fitted over 0.6-2 m/s² (with a constant for the lag and a cubic) (the check of "
+       "beyond L·r/U against a_y, the linear term of a fit over 0.6-2 m/s² (the check of "
        "handling.understeer_gradient_deg_per_g)",
        lambda ctx, s: ramp_event(ctx, s).understeer_deg_per_g)
 _event("handling.ramp.sideslip_gradient_deg_per_g", "deg/g",

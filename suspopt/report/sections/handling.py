@@ -75,11 +75,25 @@ def handling(results, data, h: Handling) -> Section:
                 f"handling_lane_{state}", f"ISO 3888-2 double lane change at {state}: the "
                 f"CG path in plan (y drawn {F.Y_STRETCH:g}× the scale of x), lanes grey, "
                 "cones the body's rectangle touched red; below, steering-wheel angle and "
-                "yaw rate over the distance (lanes shaded).", partial(F.lane, h, state)))
+                "yaw rate over the distance (lanes shaded). " + _drivers(runs),
+                partial(F.lane, h, state)))
     s.blocks.append(Table("Handling quantities (verified; baseline, optimised, change)",
                           ["quantity", "baseline", "optimised", "change", "unit"],
                           _quantity_rows(h, data), [False, True, True, True, False]))
     return s
+
+
+def _drivers(runs) -> str:
+    """Which preview driver each design's run is (the first of the drivers tried that
+    clears the cones, else the best)."""
+    parts = []
+    for design, r in runs.items():
+        if r.lane is not None:
+            ln = r.lane
+            parts.append(f"{design}: {ln.cones_hit} cone(s) hit, preview "
+                         f"{ln.driver_preview_s:g} s, "
+                         f"gain {ln.driver_gain:g} ({ln.attempts} of the drivers tried)")
+    return "Driver: " + "; ".join(parts) + "." if parts else ""
 
 
 def _step_rows(runs) -> list[list[str]]:
