@@ -69,6 +69,7 @@ def _study(tmp_path, extra, mode="analyse"):
 
 CHECK = """
 [[targets]]
+name = "check"
 quantity = "handling.step.yaw_response_time_s@unladen"
 max = {limit}
 """
@@ -79,7 +80,7 @@ def test_a_bound_on_an_event_is_checked_by_the_simulation(tmp_path, ctx):
     t90 = step.yaw_rate.response_time_s
     for limit, passes in ((t90 + 0.05, True), (t90 - 0.05, False)):
         r = evaluate(_study(tmp_path, CHECK.format(limit=limit)))
-        t = r.targets["handling.step.yaw_response_time_s@unladen"]
+        t = r.targets["check"]
         assert t.predicted is None and t.agrees is None
         assert t.verification == "checked by the simulation"
         assert t.verified == pytest.approx(t90, rel=1e-9)
@@ -103,7 +104,7 @@ min = -1.2
     bar = "axle.front.arb_N_m_per_deg"
     assert {v.name: v.optimised for v in checked.variables}[bar] == pytest.approx(
         {v.name: v.optimised for v in plain.variables}[bar], rel=1e-9)
-    assert not checked.targets["handling.step.yaw_response_time_s@unladen"].passed
+    assert not checked.targets["check"].passed
 
 
 @pytest.mark.parametrize("extra, why", [

@@ -23,11 +23,20 @@ def test_the_example_solves_and_its_targets_are_verified(run):
             # the objective: springs + bar, an input sum (nothing to verify it against)
             assert t["agrees"] is None
             continue
+        if t["verification"] == "checked by the simulation":     # an event's bound
+            assert t["predicted"] is None and t["agrees"] is None
+            continue
         assert t["verification"] == "independent", t["name"]
         assert t["agrees"], (t["name"], t["predicted"], t["verified"])
+    checked = {t["name"] for t in doc["targets"]
+               if t["verification"] == "checked by the simulation"}
+    assert checked == {"time-domain ramp steer", "yaw response time", "ISO 3888-2 cones"}
     K = next(t for t in doc["targets"] if t["name"].startswith("handling.understeer"))
     assert K["verified"] == pytest.approx(K["predicted"], rel=5e-3)
     assert K["verified"] == pytest.approx(-0.5, abs=0.05)
+    # the time-domain ramp steer against the condensed gradient (issue 21: within 2 %)
+    ramp = next(t for t in doc["targets"] if t["name"] == "time-domain ramp steer")
+    assert ramp["verified"] == pytest.approx(K["predicted"], rel=0.02)
 
 
 def test_the_trade(run):

@@ -116,7 +116,9 @@ def _equations(x, delta_sw, P):
     X_dot = U * ca.cos(psi) - vy * ca.sin(psi)
     Y_dot = U * ca.sin(psi) + vy * ca.cos(psi)
     xd = ca.vertcat(vy_dot, r_dot, pr, p_dot, *alpha_dot, X_dot, Y_dot, r)
-    y = ca.vertcat(ay, r, phi, ca.atan2(vy, U), (steer_in[0] + steer_in[1]) / 2,
+    # the vehicle CG's lateral acceleration (ΣF_y/m; the roll axis' point, ay, differs
+    # by m_s·e·p'/m while the body's roll accelerates)
+    y = ca.vertcat(sum_fy / m, r, phi, ca.atan2(vy, U), (steer_in[0] + steer_in[1]) / 2,
                    (delta[0] + delta[1]) / 2,
                    (delta[2] + delta[3]) / 2, *fz, *fy, *slip)
     return xd, y
