@@ -160,3 +160,27 @@ def test_compliance_lookups_have_the_rigs_slope(tmp_path):
                 + kc[f"aligning_{toe_or_camber}_deg_per_kN_m"] * tp / 1000
             assert slope == pytest.approx(sign * math.radians(kn) / 1000, rel=0.03), \
                 (axle, toe_or_camber)
+
+
+@pytest.mark.parametrize("extra, key, why", [
+    ('\n[[targets]]\nquantity = "handling.lane_change.cones_hit"\nminimise = 1.0\n',
+     "targets[", "can only bound it"),
+    ("", "handling.step_steer_deg", "greater than 0"),
+    ("", "handling.lane_change_speed_kmh", "unknown key")])
+def test_bad_handling_input_is_one_line_and_exit_2(tmp_path, capsys, extra, key, why):
+    """The command's answer to a bad handling input: one line naming the file, the key
+    and the reason, exit 2, nothing written."""
+    from suspopt.cli.main import main
+    text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/') + extra
+    if key == "handling.step_steer_deg":
+        text = text.replace("[handling]\n", "[handling]\nstep_steer_deg = 0.0\n")
+    elif key == "handling.lane_change_speed_kmh":
+        text = text.replace("lane_change_speed_kmh", "lane_change_speed_km_h")
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and not out.exists()
+    assert len(err.splitlines()) == 1 and str(path) in err and why in err, err
+    assert (key in err) if key != "handling.lane_change_speed_kmh" else "lane_change" in err
