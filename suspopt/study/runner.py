@@ -9,6 +9,7 @@ variables and targets are the records of ``results.json`` (:mod:`suspopt.documen
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 
 from .. import __version__
@@ -151,7 +152,7 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
     variables = [Variable.of(v.path, v.baseline, nlp.values[v.path], v.lower, v.upper,
                              v.unit) for v in problem.variables]
     targets = {}
-    for t in problem.targets + problem.checks:
+    for t in _in_file_order(problem.targets + problem.checks):
         ver = verified[t.name]
         goal = t.goal_record()
         over = [float(t.stations[0]), float(t.stations[-1])] if len(t.stations) > 1 else None
@@ -185,6 +186,16 @@ def _evaluate(study: Study, progress=None) -> StudyResult:
                        context=ctx,
                        predicted_quantities=design_quantities(problem, ctx, "condensed"),
                        member_loads=members)
+
+
+def _in_file_order(targets: list) -> list:
+    """The study's targets as its file lists them (a simulation check among the
+    others), the rest ([adjuster.limits]) after them in their own order."""
+    def place(k_t):
+        k, t = k_t
+        m = re.fullmatch(r"targets\[(\d+)\]", t.key)
+        return (0, int(m.group(1))) if m else (1, k)
+    return [t for _, t in sorted(enumerate(targets), key=place)]
 
 
 def _provenance(study: Study, axle: str, status: str) -> str:

@@ -184,3 +184,23 @@ def test_bad_handling_input_is_one_line_and_exit_2(tmp_path, capsys, extra, key,
     assert code == 2 and not out.exists()
     assert len(err.splitlines()) == 1 and str(path) in err and why in err, err
     assert (key in err) if key != "handling.lane_change_speed_kmh" else "lane_change" in err
+
+
+def test_results_list_the_targets_in_the_files_order(tmp_path):
+    """A check among the targets keeps its place in results.json (the NLP's targets
+    and the checks are two lists in the problem)."""
+    extra = """
+[[targets]]
+name = "first"
+quantity = "handling.step.roll_response_time_s@unladen"
+max = 5.0
+[[targets]]
+name = "second"
+quantity = "front.camber_deg"
+min = -10.0
+"""
+    r = evaluate(_study(tmp_path, extra))
+    names = list(r.targets)
+    assert names[-2:] == ["first", "second"]
+    assert names.index("handling.step.yaw_response_time_s@unladen") < names.index(
+        "front.roll_steer_deg_per_deg")
