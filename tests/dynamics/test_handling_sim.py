@@ -313,7 +313,7 @@ def test_tyres_in_series_roll_the_body_as_the_closed_form():
     rs = ramp_steer(v, 80 / 3.6)
     assert rs.roll_rad_per_m_s2 == pytest.approx(phi, rel=5e-3)
     # the loads: the run's transfer against a_y over the fit range, per axle
-    run, sel = rs.run, (rs.run["ay"] >= 0.6) & (rs.run["ay"] <= 2.0)
+    run, sel = rs.run, (rs.run["ay"] >= 0.3) & (rs.run["ay"] <= 1.2)
     for ax, t in (("f", f.track_m), ("r", r.track_m)):
         transfer = (run[f"fz_{ax}r"] - run[f"fz_{ax}l"]) / 2
         slope = np.polyfit(run["ay"][sel], transfer[sel], 1)[0]

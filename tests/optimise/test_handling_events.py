@@ -52,11 +52,11 @@ def test_travel_curves_are_the_corners_solved_angles(ctx):
 
 def test_time_domain_ramp_steer_against_the_condensed_gradient(ctx):
     """The time-domain ramp steer (its own tyres, loads and roll, the corners' curves)
-    against the condensed closed form within the issue's 2 %."""
+    against the condensed closed form: the issue asks 2 %, measured 0.02 %."""
     for state in ("unladen", "laden"):
         K = resolve(f"handling.understeer_gradient_deg_per_g@{state}", ("front", "rear"),
                     ("unladen", "laden")).condensed(ctx)
-        assert he.ramp_event(ctx, state).understeer_deg_per_g == pytest.approx(K, rel=0.02)
+        assert he.ramp_event(ctx, state).understeer_deg_per_g == pytest.approx(K, rel=5e-3)
 
 
 def _study(tmp_path, extra, mode="analyse"):
@@ -204,3 +204,13 @@ min = -10.0
     assert names[-2:] == ["first", "second"]
     assert names.index("handling.step.yaw_response_time_s@unladen") < names.index(
         "front.roll_steer_deg_per_deg")
+
+
+def test_time_domain_ramp_steer_on_bushed_corners(tmp_path):
+    """The bushed sedan (compliance steer from the rig's lookups, a MacPherson front and
+    a five-link rear): the time-domain ramp steer against the condensed gradient (the
+    K&C quantities' linear compliance) within 2 %."""
+    c = _bushed_sedan(tmp_path)
+    K = resolve("handling.understeer_gradient_deg_per_g", ("front", "rear"),
+                ("unladen",)).condensed(c)
+    assert he.ramp_event(c, "").understeer_deg_per_g == pytest.approx(K, rel=0.02)

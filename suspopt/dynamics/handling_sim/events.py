@@ -104,23 +104,37 @@ class RampSteer:
         return math.degrees(self.understeer_rad_per_m_s2) * G
 
 
+RAMP_AY_RATE = 0.075   # m/s² per s: the ramp's rise in a_y (reaches 0.3 m/s² in 4 s)
+RAMP_PROBE_S = 3.0     # the probe run that measures the car's steer gain
+
+
 def ramp_steer(vehicle: HandlingVehicle, speed_m_s: float,
-               rate_sw_rad_s: float = math.radians(1.0), duration_s: float = 6.0,
-               fit_range_m_s2: tuple[float, float] = (0.6, 2.0)) -> RampSteer:
+               fit_range_m_s2: tuple[float, float] = (0.3, 1.2)) -> RampSteer:
     """Constant-speed ramp steer from straight running; each gradient is the linear
     term of c0 + k1·a_y + k3·a_y³ fitted where a_y lies in ``fit_range``. The constant
     takes the ramp's lag (steer = a_y/gain + rate·τ once the start's transient has
     decayed: it shifts the line, not its slope), the cubic the tyres' and the loads'
-    curvature. The range starts where that transient has decayed: a car near its
-    critical speed has a slow yaw mode (seed 001's minicar at 80 km/h: ~1 s), and at
-    the default 1 deg/s of steering wheel a_y reaches 0.6 m/s² after about 1 s."""
-    run = simulate(vehicle, speed_m_s, duration_s, steer=lambda t: rate_sw_rad_s * t)
+    curvature. The start's transient must have decayed in the fit range: a car near its
+    critical speed has a slow yaw mode (seed 001's minicar at 80 km/h: ~1 s). So a
+    probe (1 deg/s of steering wheel for RAMP_PROBE_S) measures the car's lateral
+    acceleration per steering-wheel angle, and the ramp's rate is set from it for a_y to
+    rise at RAMP_AY_RATE: the range's start is reached after a few seconds."""
+    lo, hi = fit_range_m_s2
+    probe = simulate(vehicle, speed_m_s, RAMP_PROBE_S, steer=lambda t: math.radians(1.0) * t)
+    gain = probe["ay"][-1] / probe["delta_sw"][-1]
+    if not gain > 0:
+        raise InputError("the ramp steer's probe turned the car the wrong way (unstable)",
+                         key="handling.speed_kmh")
+    rate = RAMP_AY_RATE / gain
+    run = simulate(vehicle, speed_m_s, 1.15 * hi / RAMP_AY_RATE, steer=lambda t: rate * t)
     ay = run["ay"]
-    excess = run["steer_f"] - vehicle.wheelbase_m * run["r"] / speed_m_s
-    sel = (ay >= fit_range_m_s2[0]) & (ay <= fit_range_m_s2[1])
-    if sel.sum() < 10:
+    top = np.nonzero(ay >= hi)[0]
+    end = top[0] if top.size else ay.size
+    sel = (ay >= lo) & (np.arange(ay.size) < end)
+    if sel.sum() < 10 or ay.max() < 0.5 * (lo + hi):
         raise InputError("the ramp does not reach the fit range of lateral acceleration",
                          key="fit_range_m_s2")
+    excess = run["steer_f"] - vehicle.wheelbase_m * run["r"] / speed_m_s
     A = np.column_stack([np.ones(sel.sum()), ay[sel], ay[sel] ** 3])
 
     def slope(y):

@@ -282,7 +282,7 @@ def _event(pattern, unit, description, fn, needs=_needs):
 _TD = "the time-domain handling model on the corners' kinematics and compliance"
 _event("handling.ramp.understeer_gradient_deg_per_g", "deg/g",
        f"constant-speed ramp steer ({_TD}): the front road-wheel steer from the steering "
-       "beyond L·r/U against a_y, the linear term of a fit over 0.6-2 m/s² (the check of "
+       "beyond L·r/U against a_y, the linear term of a fit over 0.3-1.2 m/s² (the check of "
        "handling.understeer_gradient_deg_per_g)",
        lambda ctx, s: ramp_event(ctx, s).understeer_deg_per_g)
 _event("handling.ramp.sideslip_gradient_deg_per_g", "deg/g",
