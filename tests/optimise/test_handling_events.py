@@ -214,3 +214,22 @@ def test_time_domain_ramp_steer_on_bushed_corners(tmp_path):
     K = resolve("handling.understeer_gradient_deg_per_g", ("front", "rear"),
                 ("unladen",)).condensed(c)
     assert he.ramp_event(c, "").understeer_deg_per_g == pytest.approx(K, rel=0.02)
+
+
+def test_a_right_hand_corner_file_leaves_the_handling_undefined(tmp_path):
+    """The handling models take left corners: a right-hand file gives no handling
+    values (None in results.json), not a traceback."""
+    from suspopt.geometry.io import hardpoints_from_toml, hardpoints_toml
+    src = ROOT / "hardpoints" / "minicar_front.toml"
+    right = hardpoints_from_toml(src.read_text(), str(src)).mirrored()
+    (tmp_path / "front_right.toml").write_text(hardpoints_toml(right))
+    text = STUDY.read_text().replace('"../hardpoints/minicar_front.toml"',
+                                     f'"{tmp_path / "front_right.toml"}"')
+    text = text.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    text = text[:text.index("# reported, not bounded")]
+    path = tmp_path / "study.toml"
+    path.write_text(text + '[[targets]]\nquantity = "front.camber_deg"\nmin = -10.0\n')
+    r = evaluate(load_study(path))
+    assert r.quantities["handling.understeer_gradient_deg_per_g"] is None
+    assert r.quantities["handling.step.yaw_response_time_s"] is None
+    assert r.predicted_quantities["handling.understeer_gradient_deg_per_g"] is not None

@@ -22,6 +22,7 @@ from ...dynamics.roll import AxleRoll, roll_with_tyres
 from ...dynamics.springs import G
 from ...dynamics.steady_state import SteadyTyre, SteadyWheel, ramp_steer
 from ...dynamics.tyre_lateral import cornering_stiffness_N_per_rad
+from ...errors import KinematicsError
 from ...kinematics.metrics import (contact_point, roll_rotation, roll_travel, total_dz,
                                    wheel_angles)
 from ...kinematics.primitives import unit
@@ -258,7 +259,8 @@ def ramp_steer_result(ctx, state):
         wheels = []
         for a in AXLES:
             if ctx.solver(a, s).hp.suspension.side != "left":
-                raise ValueError("the ramp steer takes the corner files as left corners")
+                raise KinematicsError(f"the ramp steer takes the corner files as left "
+                                      f"corners; the {a} file is a right one: not verified")
             t = _tyre(a)
             tyre = SteadyTyre(ctx.input(t.cornering_stiffness_N_per_deg),
                               _static_tyre_load(ctx, a, ""),

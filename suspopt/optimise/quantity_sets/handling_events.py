@@ -42,7 +42,7 @@ from ...dynamics.tyre_lateral import DEG
 from ..paths import paths
 from ..quantities import Quantity, register
 from .braking import DEFAULT_DAMPING_RATIO
-from ...errors import SuspoptError
+from ...errors import KinematicsError, SuspoptError
 from ...kinematics.compliance import RESPONSES, joints_of, rate_values
 from ...kinematics.rig import Rig
 from .handling import _CONTACT_RISE, _bushed, _speed, _static_tyre_load, _tyre
@@ -61,7 +61,8 @@ FORCE_SPAN_FZ = 1.5        # the compliance lookups' lateral force, ± static ty
 def _left_corner(ctx, axle, state):
     s = ctx.solver(axle, state)
     if s.hp.suspension.side != "left":
-        raise ValueError("the handling model takes the corner files as left corners")
+        raise KinematicsError(f"the handling model takes the corner files as left corners; "
+                              f"the {axle} file is a right one: not simulated")
     return s
 
 
