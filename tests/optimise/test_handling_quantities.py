@@ -156,7 +156,8 @@ def test_the_study_runs_and_verifies(example_run):
     yaw gain and characteristic speed of the verification follow from its own K."""
     code, doc, _ = example_run("minicar_handling.toml")
     assert code in (0, 1)
-    t = {r["name"]: r for r in doc["targets"]}
+    t = {r["name"]: r for r in doc["targets"]
+         if r["verification"] != "checked by the simulation"}     # the events' bounds
     assert all(r["verification"] == "independent" for r in t.values())
     K = t["handling.understeer_gradient_deg_per_g@unladen"]
     assert K["predicted"] < 0 and K["verified"] < 0                  # this car oversteers

@@ -148,8 +148,10 @@ def test_optimisation_draws_the_given_design_and_the_optimised(optimised, handli
         assert _same(v, result.quantities[n], 1e-9), n
     assert opt.quantities["handling.understeer_gradient_deg_per_g"] <= -1.65 + 1e-3
     assert opt.ramp.gradient_deg_per_g < base.ramp.gradient_deg_per_g - 0.05
-    assert opt.step.measures["yaw_rate.steady_deg_s"] != pytest.approx(
-        base.step.measures["yaw_rate.steady_deg_s"], rel=1e-3)
+    # both steps are to ISO 7401's 4 m/s² (the same steady yaw rate a_y/U), by a
+    # steering-wheel angle of each design's own
+    assert opt.step.measures["yaw_rate_gain_per_s"] != pytest.approx(
+        base.step.measures["yaw_rate_gain_per_s"], rel=1e-3)
 
 
 def test_failed_event_is_a_note(optimised, monkeypatch):
