@@ -5,6 +5,7 @@ simulation checks."""
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -60,7 +61,12 @@ def test_time_domain_ramp_steer_against_the_condensed_gradient(ctx):
 
 
 def _study(tmp_path, extra, mode="analyse"):
+    """minicar_handling at its design state alone, without the lane change and without
+    its own targets (fast), and ``extra``."""
     text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    text = re.sub(r"\[load_states\.laden\].*?(?=\[handling\])", "", text, flags=re.S)
+    text = re.sub(r"lane_change_speed_kmh = .*\n", "", text)
+    text = text[:text.index("# reported, not bounded")]
     text = text.replace('mode = "analyse"', f'mode = "{mode}"') + extra
     path = tmp_path / "study.toml"
     path.write_text(text)
@@ -191,6 +197,12 @@ def test_results_list_the_targets_in_the_files_order(tmp_path):
     and the checks are two lists in the problem)."""
     extra = """
 [[targets]]
+quantity = "handling.step.yaw_response_time_s@unladen"
+max = 5.0
+[[targets]]
+quantity = "front.roll_steer_deg_per_deg"
+min = -1.0
+[[targets]]
 name = "first"
 quantity = "handling.step.roll_response_time_s@unladen"
 max = 5.0
@@ -226,6 +238,7 @@ def test_a_right_hand_corner_file_leaves_the_handling_undefined(tmp_path):
     text = STUDY.read_text().replace('"../hardpoints/minicar_front.toml"',
                                      f'"{tmp_path / "front_right.toml"}"')
     text = text.replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
+    text = re.sub(r"\[load_states\.laden\].*?(?=\[handling\])", "", text, flags=re.S)
     text = text[:text.index("# reported, not bounded")]
     path = tmp_path / "study.toml"
     path.write_text(text + '[[targets]]\nquantity = "front.camber_deg"\nmin = -10.0\n')

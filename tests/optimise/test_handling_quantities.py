@@ -117,6 +117,9 @@ def test_optimised_roll_steer_and_bar_for_a_target_understeer(tmp_path):
 
     text = STUDY.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
     text = text.replace('mode = "analyse"', 'mode = "optimise"')
+    # the design state alone and no lane change: the report's events stay few
+    text = re.sub(r"\[load_states\.laden\].*?(?=\[handling\])", "", text, flags=re.S)
+    text = re.sub(r"lane_change_speed_kmh = .*\n", "", text)
     text = text[:text.index("# reported, not bounded")] + """
 [[variables]]
 path = "axle.rear.hardpoints.tierod_inner.z"
