@@ -149,7 +149,7 @@ def handling_vehicle(ctx, state) -> HandlingVehicle:
                 ctx.input(t.cornering_stiffness_N_per_deg) / DEG, ctx.input(t.peak_mu),
                 ctx.input(t.shape_factor), ctx.input(t.relaxation_length_mm) / 1000,
                 track / 1000, suspension_roll_stiffness(ctx, a, s) / DEG,
-                ctx.metric(a, "rc_height_mm", 0.0, "") / 1000,
+                ctx.metric(a, "rc_height_mm", 0.0, s) / 1000,
                 load_sensitivity_per_kN=ctx.input(t.load_sensitivity_per_kN),
                 camber_stiffness_N_per_rad=ctx.input(t.camber_stiffness_N_per_deg) / DEG,
                 pneumatic_trail_m=tp / 1000, roll_damping_N_m_s_per_rad=c_roll,
