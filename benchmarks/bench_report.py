@@ -11,6 +11,7 @@ Run: python benchmarks/bench_report.py   (solves the study once first, not timed
 from __future__ import annotations
 
 import io
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -23,7 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from suspopt.cli.main import main  # noqa: E402
 from suspopt.report.contents import build, load  # noqa: E402
 from suspopt.report.document import Figure  # noqa: E402
-from suspopt.report.render import render_folder  # noqa: E402
+from suspopt.report.render import _DRAWN, render_folder, report_workers  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -71,6 +72,17 @@ def main_():
               f"(runs {', '.join(f'{t:.2f}' for t in times)})")
         print(f"baseline (pyplot, constrained layout, PNG only): {t_base:.2f} s; "
               f"ratio baseline / suspopt {t_base / best:.2f}x")
+        # every figure drawn anew: in this process, then in forked workers
+        fresh = {}
+        for workers in ("1", str(report_workers())):
+            os.environ["SUSPOPT_REPORT_WORKERS"] = workers
+            _DRAWN.clear()
+            t0 = time.perf_counter()
+            render_folder(out)
+            fresh[workers] = time.perf_counter() - t0
+        one, many = fresh["1"], fresh[str(report_workers())]
+        print(f"figures drawn anew: 1 process {one:.2f} s, {report_workers()} worker "
+              f"processes {many:.2f} s; ratio {one / many:.2f}x")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,9 @@ HP = ROOT / "hardpoints"
 DATA = Path(__file__).resolve().parent / "data"
 
 os.environ.setdefault("SUSPOPT_CACHE", str(ROOT / ".pytest_cache" / "suspopt-compiled"))
+# the suite's xdist workers already use the cores: reports draw in their own process
+# (tests/report/test_render_workers.py sets the workers itself)
+os.environ.setdefault("SUSPOPT_REPORT_WORKERS", "1")
 
 
 def pytest_collection_modifyitems(config, items):

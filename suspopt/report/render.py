@@ -14,8 +14,12 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import multiprocessing
+import os
 import sys
 from collections import OrderedDict
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import matplotlib
@@ -54,8 +58,9 @@ def _remember(key: str, value):
 
 
 def _figures(doc: Document, want_svg: bool, want_pdf: bool) -> tuple[dict, dict]:
-    """Every figure of the document drawn once, saved as SVG and/or PDF."""
-    svgs, pdfs = {}, {}
+    """Every figure of the document drawn once, saved as SVG and/or PDF; the ones not
+    drawn before in this process are drawn by :func:`_draw_all` (in parallel)."""
+    svgs, pdfs, jobs = {}, {}, []
     for s in doc.sections:
         for b in s.blocks:
             if not isinstance(b, Figure):
@@ -71,24 +76,83 @@ def _figures(doc: Document, want_svg: bool, want_pdf: bool) -> tuple[dict, dict]
                 if want_pdf:
                     pdfs[b.key] = _DRAWN[keys["pdf"]]
                 continue
-            fig = b.draw()
-            if fig is None:
-                continue
-            if want_pdf:
-                with matplotlib.rc_context({"pdf.fonttype": 3}):
-                    buf = io.BytesIO()
-                    fig.savefig(buf, format="pdf", metadata={"CreationDate": None})
-                pdfs[b.key] = buf.getvalue()
-                _remember(keys["pdf"], pdfs[b.key])
-            if want_svg:
-                with matplotlib.rc_context({"svg.fonttype": "none",
-                                            "svg.hashsalt": b.key}):
-                    buf = io.StringIO()
-                    fig.savefig(buf, format="svg", metadata={"Date": None})
-                text = buf.getvalue()
-                svgs[b.key] = text[text.index("<svg"):]    # no XML prolog inside HTML
-                _remember(keys["svg"], svgs[b.key])
+            jobs.append((b, keys))
+    for (b, keys), (svg, pdf) in zip(jobs, _draw_all([b for b, _ in jobs], want_svg,
+                                                     want_pdf)):
+        if svg is None and pdf is None:
+            continue
+        if want_pdf:
+            pdfs[b.key] = pdf
+            _remember(keys["pdf"], pdf)
+        if want_svg:
+            svgs[b.key] = svg
+            _remember(keys["svg"], svg)
     return svgs, pdfs
+
+
+def _draw(b: Figure, want_svg: bool, want_pdf: bool) -> tuple[str | None, bytes | None]:
+    """One figure as (SVG text, PDF bytes), each None when not wanted; (None, None)
+    when it has nothing to draw."""
+    fig = b.draw()
+    if fig is None:
+        return None, None
+    pdf = svg = None
+    if want_pdf:
+        with matplotlib.rc_context({"pdf.fonttype": 3}):
+            buf = io.BytesIO()
+            fig.savefig(buf, format="pdf", metadata={"CreationDate": None})
+        pdf = buf.getvalue()
+    if want_svg:
+        with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": b.key}):
+            buf = io.StringIO()
+            fig.savefig(buf, format="svg", metadata={"Date": None})
+        text = buf.getvalue()
+        svg = text[text.index("<svg"):]          # no XML prolog inside HTML
+    return svg, pdf
+
+
+#: the figures a pool's forked workers draw, by index (set before the pool forks: the
+#: draw functions and their data are inherited, nothing is pickled but the results)
+_JOBS: list = []
+
+
+def _draw_job(i: int):
+    b, want_svg, want_pdf = _JOBS[i]
+    return _draw(b, want_svg, want_pdf)
+
+
+def report_workers() -> int:
+    """Processes that draw a report's figures: ``SUSPOPT_REPORT_WORKERS``, or the
+    machine's cores (at most 4); 1 draws in this process. Forked workers only (where
+    the platform has no fork, 1)."""
+    env = os.environ.get("SUSPOPT_REPORT_WORKERS")
+    if env is not None:
+        try:
+            return max(1, int(env))
+        except ValueError:
+            return 1
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return 1
+    return max(1, min(os.cpu_count() or 1, 4))
+
+
+def _draw_all(figures: list[Figure], want_svg: bool, want_pdf: bool) -> list:
+    """Each figure's (SVG, PDF), in order: across :func:`report_workers` forked
+    processes when there are several figures, else here. Matplotlib spends most of a
+    report's time in savefig, one figure at a time and single-threaded; the workers
+    inherit this process's rcParams (the report's fonts) with the fork."""
+    n = min(report_workers(), len(figures))
+    if n <= 1:
+        return [_draw(b, want_svg, want_pdf) for b in figures]
+    global _JOBS
+    _JOBS = [(b, want_svg, want_pdf) for b in figures]
+    try:
+        with ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("fork")) as ex:
+            return list(ex.map(_draw_job, range(len(figures))))
+    except BrokenProcessPool:                   # a worker died (memory): draw here
+        return [_draw(b, want_svg, want_pdf) for b in figures]
+    finally:
+        _JOBS = []
 
 
 def _drop_missing(doc: Document, have: dict) -> None:

@@ -1,0 +1,34 @@
+"""The report's figures drawn in forked worker processes are the figures drawn in the
+process itself, byte for byte (SVG and PDF), and the files the same."""
+
+import re
+
+from suspopt.report import render
+
+
+def _files(out, workers, monkeypatch):
+    monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", str(workers))
+    render._DRAWN.clear()                     # draw anew, not from this process's cache
+    return render.render_folder(out)
+
+
+def test_workers_draw_the_same_report(example_run, monkeypatch):
+    code, _, out = example_run("minicar_front_kinematics.toml")
+    assert code == 0
+    here = _files(out, 1, monkeypatch)
+    pool = _files(out, 2, monkeypatch)
+    assert here[render.HTML] == pool[render.HTML]
+    assert here[render.HTML].count(b"<svg") >= 5
+
+    def stable(pdf):                          # the file's own dates and id apart
+        return re.sub(rb"/(CreationDate|ModDate|ID) *[^/>]*", b"", pdf)
+    assert stable(here[render.PDF]) == stable(pool[render.PDF])
+
+
+def test_worker_count_from_the_environment(monkeypatch):
+    monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", "3")
+    assert render.report_workers() == 3
+    monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", "0")
+    assert render.report_workers() == 1
+    monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", "many")
+    assert render.report_workers() == 1
