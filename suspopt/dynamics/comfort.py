@@ -21,7 +21,6 @@ from functools import lru_cache
 
 import casadi as ca
 import numpy as np
-from scipy import signal
 
 from suspopt.dynamics.lti import c_abs2, simulate, trapezoid_weights
 from suspopt.errors import InputError
@@ -121,6 +120,7 @@ def weighting_gain(f_hz, name: str = "Wk"):
 @lru_cache(maxsize=None)
 def state_space(name: str):
     """(A, B, C, D) of the weighting filter (the sections in series), numpy arrays."""
+    from scipy import signal            # on first use: scipy.signal takes ~1 s to import
     A = np.zeros((0, 0)); B = np.zeros((0, 1)); C = np.zeros((1, 0)); D = np.ones((1, 1))
     for num, den in sections(name):
         a2, b2, c2, d2 = signal.tf2ss(num, den)

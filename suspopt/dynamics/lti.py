@@ -17,7 +17,6 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 from scipy.linalg import expm
-from scipy.signal import lfilter
 
 
 # -- complex arithmetic on (re, im) pairs, elementwise ---------------------------------
@@ -171,6 +170,7 @@ def _recursion_modal(Phi, G, uu, x0, out_matrix, max_condition: float = 1e6):
     f = _mm(uu, np.vstack([VG.real, VG.imag]).T)
     seq = np.vstack([Vinv @ x0, f[:, :m] + 1j * f[:, m:]])  # z_0, then the forcing
     z = np.empty((seq.shape[0], 2 * m))
+    from scipy.signal import lfilter    # on first use: scipy.signal takes ~1 s to import
     for j, lj in enumerate(lam[keep]):
         zj = lfilter([1.0], [1.0, -lj], seq[:, j])
         z[:, j], z[:, m + j] = zj.real, zj.imag

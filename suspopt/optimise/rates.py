@@ -25,7 +25,6 @@ from __future__ import annotations
 import math
 import time
 
-import cvxpy as cp
 import numpy as np
 
 from ..axles import AXLES, AxleName
@@ -43,6 +42,13 @@ ON_WHEEL_RATE = {"{axle}.ride_rate_N_per_mm", "{axle}.ride_frequency_hz",
                  "{axle}.static_deflection_mm", "{axle}.added_deflection_mm",
                  "{axle}.damping_ratio"}
 COUPLED = {"roll_gradient_deg_per_g", "lltd_front", "ride_frequency_ratio"}
+
+
+def _cvxpy():
+    """cvxpy, imported on first use: a run that never reaches the rate layer (a study
+    that moves hardpoints) does not pay for its import (about 2 s)."""
+    import cvxpy
+    return cvxpy
 
 
 class NotConvex(Exception):
@@ -126,6 +132,7 @@ class RateLayer:
     def _series(self, axle, state, x, linear: bool):
         """The axle's roll stiffness to the ground, suspension and tyres in series: the
         exact concave expression, or its tangent at the previous solution."""
+        cp = _cvxpy()
         ks = self._roll(axle, state, x)
         kt = float(ride.tyre_roll_stiffness(self.ctx, axle))
         if not linear:
@@ -218,6 +225,7 @@ class RateLayer:
         front), beta = alpha²·m_X/m_Y; an upper bound swaps them with 1/alpha. In
         compliances 1/k_wX <= (1/beta)/k_wY + c0, c0 = 1/(beta·k_tY) - 1/k_tX; for c0 <= 0
         k_wX >= beta·k_wY/(1 - beta·d·k_wY), d = -c0, which is convex in k_wY."""
+        cp = _cvxpy()
         out = []
         for alpha, (X, Y) in ((lo, AXLES[::-1]),
                               (None if hi is None else 1 / hi, AXLES)):
@@ -271,6 +279,7 @@ class RateLayer:
 
     def _program(self, x0, sc):
         """The convex program at the current linearisation point; solved."""
+        cp = _cvxpy()
         self.linearised = False
         x = cp.Variable(len(self.vars))
         obj = MOVE_WEIGHT * cp.sum_squares(cp.multiply(1 / sc, x - x0))

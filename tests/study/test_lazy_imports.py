@@ -1,0 +1,34 @@
+"""A study that needs neither the convex rate layer, the spectral comfort model, the
+report nor a cluster loads none of their libraries (issue 22: cvxpy, scipy.signal,
+matplotlib, ReportLab and Dask cost seconds to import, paid only when used)."""
+
+import json
+import subprocess
+import sys
+
+from conftest import ROOT
+
+HEAVY = ("cvxpy", "scipy.signal", "matplotlib", "reportlab", "dask", "distributed")
+
+
+def _loaded_after(code: str) -> list[str]:
+    probe = (f"import sys\n{code}\n"
+             f"import json; print(json.dumps([m for m in {HEAVY!r} if m in sys.modules]))")
+    out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True,
+                         text=True, check=True).stdout
+    return json.loads(out.splitlines()[-1])
+
+
+def test_a_kinematics_study_solves_and_verifies_without_them():
+    assert _loaded_after(
+        "from suspopt.study.loader import load_study\n"
+        "from suspopt.study.runner import evaluate\n"
+        "assert evaluate(load_study('studies/minicar_front_kinematics.toml')).ok") == []
+
+
+def test_the_rate_layer_loads_cvxpy_when_it_solves():
+    """The probe can see an import: a rates study through the convex layer loads cvxpy."""
+    assert "cvxpy" in _loaded_after(
+        "from suspopt.study.loader import load_study\n"
+        "from suspopt.study.runner import evaluate\n"
+        "evaluate(load_study('studies/minicar_rates.toml'))")
