@@ -47,6 +47,17 @@ def cmd_check(args) -> int:
     return 0
 
 
+def _moves_title(variables) -> str:
+    """The moves table's title: what its rows are (the hardpoints' frame only when it
+    has hardpoints)."""
+    hardpoints = any(".hardpoints." in v.name for v in variables)
+    others = any(".hardpoints." not in v.name for v in variables)
+    frame = "hardpoints in ISO 8855 mm: x forward, y left, z up"
+    if hardpoints and others:
+        return f"moves ({frame}; the rest in their units)"
+    return f"moves ({frame})" if hardpoints else "moves (in their units)"
+
+
 def cmd_run(args) -> int:
     from ..report.render import render
     from ..study.result_folder import ResultFolder
@@ -179,14 +190,13 @@ def _summary(con, result, out: Path) -> None:
                   literal(r.unit), "yes" if r.passed else "[bold red]NO[/]", agrees)
     con.print(t)
     if result.variables:
-        v = Table(title="moves (hardpoints in ISO 8855 mm: x forward, y left, z up)",
-                  box=box.SIMPLE_HEAD)
-        for col in ("variable", "baseline", "optimised", "move", "bounds", "active"):
-            v.add_column(col, justify="left" if col == "variable" else "right")
+        v = Table(title=_moves_title(result.variables), box=box.SIMPLE_HEAD)
+        for col in ("variable", "baseline", "optimised", "move", "unit", "bounds", "active"):
+            v.add_column(col, justify="left" if col in ("variable", "unit") else "right")
         for r in result.variables:
             v.add_row(literal(r.name), _g(r.baseline), _g(r.optimised),
-                      f"{r.optimised - r.baseline:+.4g}", f"[{_g(r.lower)}, {_g(r.upper)}]",
-                      "yes" if r.active else "")
+                      f"{r.optimised - r.baseline:+.4g}", literal(r.unit or ""),
+                      f"[{_g(r.lower)}, {_g(r.upper)}]", "yes" if r.active else "")
         con.print(v)
     if result.choices:
         c = Table(title=literal("alternatives ([[choose]]): one solve each"),

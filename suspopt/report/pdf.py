@@ -6,6 +6,7 @@ captions), the figures merged in afterwards as matplotlib's vector PDF pages (py
 from __future__ import annotations
 
 import io
+import re
 from pathlib import Path
 from xml.sax.saxutils import escape
 
@@ -199,6 +200,13 @@ def _figure(b: Figure, reader, slots: dict, st: dict, width: float):
     return KeepTogether([FigureSlot(b.key, w, hgt, slots), Spacer(1, 3), cap])
 
 
+def _pdf_date(date: str) -> str | None:
+    """The report data's "YYYY-MM-DD HH:MM UTC" as a PDF date (D:YYYYMMDDHHmmSSZ), or
+    None when it is not one."""
+    m = re.fullmatch(r"(\d{4})-(\d{2})-(\d{2}) (\d{2}):(\d{2}) UTC", date.strip())
+    return "D:" + "".join(m.groups()) + "00Z" if m else None
+
+
 def pdf(doc: Document, figures: dict) -> bytes:
     """The PDF's bytes; ``figures``: key -> the figure's one-page PDF."""
     _fonts()
@@ -261,8 +269,12 @@ def pdf(doc: Document, figures: dict) -> bytes:
         writer.pages[page].merge_transformed_page(
             src, Transformation().translate(-float(box.left), -float(box.bottom))
             .scale(sx, sy).translate(x, y))
-    writer.add_metadata({"/Title": f"{t['study']} — suspopt design report",
-                         "/Producer": f"suspopt {t['version']} (ReportLab, pypdf)"})
+    meta = {"/Title": f"{t['study']} — suspopt design report",
+            "/Producer": f"suspopt {t['version']} (ReportLab, pypdf)"}
+    when = _pdf_date(t.get("date") or "")
+    if when:                       # the run's date (ReportLab's invariant mode has 2000)
+        meta.update({"/CreationDate": when, "/ModDate": when})
+    writer.add_metadata(meta)
     out = io.BytesIO()
     writer.write(out)
     return out.getvalue()

@@ -32,3 +32,17 @@ def test_worker_count_from_the_environment(monkeypatch):
     assert render.report_workers() == 1
     monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", "many")
     assert render.report_workers() == 1
+
+
+def test_the_pdf_is_dated_by_its_run(example_run):
+    """The PDF's creation date is the run's (report_data.json's date), not ReportLab's
+    invariant 2000-01-01."""
+    import io
+    import json
+
+    from pypdf import PdfReader
+    _, _, out = example_run("minicar_front_kinematics.toml")
+    date = json.loads((out / "report_data.json").read_text())["date"]   # "YYYY-MM-DD HH:MM UTC"
+    meta = PdfReader(io.BytesIO((out / "report.pdf").read_bytes())).metadata
+    created = meta.creation_date.strftime("%Y-%m-%d %H:%M UTC")
+    assert created == date and meta.creation_date.year > 2000
