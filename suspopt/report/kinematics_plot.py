@@ -16,6 +16,7 @@ PANELS = (("camber_deg", "camber [deg]"), ("toe_deg", "toe [deg] (+ in)"),
           ("track_change_mm", "track change [mm]"), ("rc_height_mm", "roll-centre height [mm]"),
           ("spring_mr", "spring motion ratio [-]"), ("caster_deg", "caster [deg]"),
           ("scrub_radius_mm", "scrub radius [mm]"), ("kpi_deg", "KPI [deg]"))
+LEGEND_MAX = 8          # curves a legend lists; more of one input: a colour bar
 AXES = (("travel_mm", "wheel travel [mm] (+ bump)"), ("rack_mm", "rack travel [mm] (+ left)"),
         ("roll_deg", "body roll [deg] (+ left up)"))
 
@@ -30,13 +31,21 @@ def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "", *, tx
         panels[3] = ("axle_rc_height_mm", "axle roll-centre height [mm]")
     others = [c for c, _ in AXES if c != x and df[c].nunique() > 1]
     fig, axes = plt.subplots(2, 4, figsize=(15, 7.5), constrained_layout=True)
-    groups = df.groupby(others) if others else [((), df)]
+    groups = list(df.groupby(others)) if others else [((), df)]
+    # many curves of one other input: coloured by its value, a colour bar for the key
+    shade = len(others) == 1 and len(groups) > LEGEND_MAX
+    if shade:
+        values = [float(k[0] if isinstance(k, tuple) else k) for k, _ in groups]
+        norm = matplotlib.colors.Normalize(min(values), max(values))
+        cmap = matplotlib.colormaps["viridis"]
     for key, g in groups:
         key = key if isinstance(key, tuple) else (key,)
         label = ", ".join(f"{c} {v:g}" for c, v in zip(others, key)) or None
         g = g.sort_values(x)
+        color = cmap(norm(float(key[0]))) if shade else None
         for ax, (col, ylabel) in zip(axes.flat, panels):
-            ax.plot(g[x], g[col], marker="." if len(g) < 30 else None, label=label)
+            ax.plot(g[x], g[col], marker="." if len(g) < 30 else None, label=label,
+                    color=color)
     for ax, (col, ylabel) in zip(axes.flat, panels):
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
@@ -49,8 +58,15 @@ def plot_sheet(df: pd.DataFrame, path: str | os.PathLike, title: str = "", *, tx
         if hi - lo < 1e-6:                      # a flat curve: show a sensible band
             mid = 0.5 * (hi + lo)
             ax.set_ylim(mid - 1, mid + 1)
-    if others and len(groups) <= 8:
+    if shade:
+        bar = fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap),
+                           ax=axes, shrink=0.6, pad=0.01)
+        bar.set_label(dict(AXES)[others[0]])
+    elif others and len(groups) <= LEGEND_MAX:
         axes.flat[0].legend(fontsize=7)
+    elif others:                                # several inputs, many curves: below
+        fig.legend(*axes.flat[0].get_legend_handles_labels(), loc="outside lower center",
+                   ncol=6, fontsize=6)
     fig.suptitle(title or "suspopt kinematics", parse_math=False)   # a name is text, not TeX
     fmt = os.path.splitext(str(path))[1][1:].lower() or "png"
     try:
