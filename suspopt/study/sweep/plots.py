@@ -52,6 +52,28 @@ def _dots(ax, x, y, c=None, size=2.5, alpha=1.0):
                                  cmap=cmap)
 
 
+def axis_label(name: str, unit: str) -> str:
+    """A column's name as an axis reads it: the words of its name without the unit
+    suffix the naming rule gives it, the load state in parentheses, the unit in
+    brackets ("roll_gradient_deg_per_g@laden", "deg/g" -> "roll gradient (laden)
+    [deg/g]"; "axle.front.spring_rate_N_per_mm" -> "front spring rate [N/mm]")."""
+    if name.startswith("targets."):             # a target's goal: "targets.<name>.<field>"
+        target, _, goal = name[len("targets."):].rpartition(".")
+        unitless = axis_label(target, unit).removesuffix(f" [{unit}]" if unit else "")
+        return f"{unitless}, target {goal}" + (f" [{unit}]" if unit else "")
+    base, _, state = name.partition("@")
+    base = base.removeprefix("axle.")
+    if unit and unit != "-":
+        s = unit.replace("km/h", "kmh").replace("%", "pct").replace("Hz", "hz")
+        s = "_" + re.sub(r"^1/", "per_", s).replace("/", "_per_").replace(" ", "_")
+        for suffix in (s, s.replace("_per_s2", "_s2")):
+            if base.endswith(suffix) and len(base) > len(suffix):
+                base = base[:-len(suffix)]
+                break
+    words = base.replace(".", " ").replace("_", " ")
+    return words + (f" ({state})" if state else "") + (f" [{unit}]" if unit else "")
+
+
 def _safe(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_")[:80]
 
@@ -90,6 +112,9 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
     ok = df[df["status"] == "ok"]
     index = []
 
+    def label(name):
+        return axis_label(name, plan.units.get(name, ""))
+
     def save(fig, stem, kind, title, **extra):
         files = {}
         for ext in ("svg", "pdf", "png"):
@@ -119,11 +144,11 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
                 ax.plot(g["travel_mm"], g["value"], lw=0.8, alpha=0.7,
                         color=plt.cm.viridis(norm(cval[pid])))
             ax.set_xlabel("wheel travel [mm] (+ bump)")
-            ax.set_ylabel(name)
+            ax.set_ylabel(label(name))
             ax.grid(alpha=0.3)
             fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax,
-                         label=first)
-            ax.set_title(f"{name} over travel, {len(ids)} points")
+                         label=label(first))
+            ax.set_title(f"{label(name)} over travel, {len(ids)} points")
             save(fig, f"curves_{_safe(name)}", "overlay", f"{name} over wheel travel",
                  x="travel_mm", y=name, colour=first)
     mains = main_quantities(df, plan)
@@ -136,12 +161,12 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
             c = ok[other[0]].to_numpy(float) if other else None
             for ax, q in zip(axes[:, 0], mains):
                 bands = _dots(ax, x, ok[q], c)
-                ax.set_ylabel(q, fontsize=8)
+                ax.set_ylabel(label(q), fontsize=8)
                 ax.grid(alpha=0.3)
-            axes[-1, 0].set_xlabel(f"{path} [{plan.units.get(path, '')}]")
-            axes[0, 0].set_title(f"against {path}")
+            axes[-1, 0].set_xlabel(label(path))
+            axes[0, 0].set_title(f"against {label(path)}")
             if bands is not None:
-                fig.colorbar(bands, ax=list(axes[:, 0]), label=other[0])
+                fig.colorbar(bands, ax=list(axes[:, 0]), label=label(other[0]))
             save(fig, f"vs_{_safe(path)}", "metric_vs_parameter", f"quantities against {path}",
                  x=path, y=mains)
         effects = sensitivity(ok, plan.paths, mains)
@@ -154,7 +179,7 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
                 ax.barh([plan.paths[k] for k in order], e[order],
                         color=["#c44" if v < 0 else "#48c" for v in e[order]])
                 ax.axvline(0, color="k", lw=0.6)
-                ax.set_title(q, fontsize=8, loc="left")
+                ax.set_title(label(q), fontsize=8, loc="left")
                 ax.tick_params(axis="y", labelsize=7)
             axes[-1, 0].set_xlabel("change over each parameter's swept range (linear fit), "
                                    "in the quantity's unit", fontsize=8)
@@ -174,11 +199,11 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
         front = np.nonzero(keep)[0]
         front = front[np.argsort(a[front])]
         ax.plot(a[front], b[front], "r.-", lw=1.2, label=f"Pareto front ({len(front)})")
-        ax.set_xlabel(qa + (" (maximised)" if sa < 0 else ""))
-        ax.set_ylabel(qb + (" (maximised)" if sb < 0 else ""))
+        ax.set_xlabel(label(qa) + (" (maximised)" if sa < 0 else ""))
+        ax.set_ylabel(label(qb) + (" (maximised)" if sb < 0 else ""))
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.colorbar(bands, ax=ax, label=first)
+        fig.colorbar(bands, ax=ax, label=label(first))
         save(fig, "pareto", "pareto", f"{qa} against {qb}", x=qa, y=qb,
              front=[int(i) for i in ok["point_id"].to_numpy()[front]])
     return index

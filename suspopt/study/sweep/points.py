@@ -20,6 +20,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ...errors import InputError
+from ...kinematics.metrics import METRICS
 from ...optimise.quantities import names as quantity_names
 from ...optimise.quantities import resolve
 from ..loader import Study
@@ -160,6 +161,7 @@ def make_plan(study: Study, sweep: Sweep | None = None, *, params=None, mode=Non
     points = _points(sw, file)
     quantities = _quantities(study, problem, sw, file)
     curves = _curves(problem, sw, file)
+    units.update(_column_units(problem, quantities, curves))
     pareto = None
     if sw.pareto:
         columns = set(quantities)
@@ -179,6 +181,22 @@ def make_plan(study: Study, sweep: Sweep | None = None, *, params=None, mode=Non
     return Plan(file, study.sha256, sw.mode, sw.method, tuple(paths), points,
                 tuple(quantities), tuple(sw.travel_mm) if sw.travel_mm else None,
                 sw.stations, tuple(curves), pareto, sw.batch, sw.seed, units)
+
+
+def _column_units(problem, quantities, curves) -> dict[str, str]:
+    """The unit of each quantity column and curve (the plots' axis labels); the solver's
+    and the moves' columns have none."""
+    out = {}
+    for q in quantities:
+        try:
+            out[q] = resolve(q, tuple(problem.axles), problem.states).quantity.unit
+        except InputError:
+            pass
+    for c in curves:
+        metric = c.partition(".")[2]
+        if metric in METRICS:
+            out[c] = METRICS[metric][0]
+    return out
 
 
 def _points(sw: Sweep, file) -> np.ndarray:

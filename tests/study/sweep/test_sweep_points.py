@@ -205,7 +205,10 @@ def test_a_plans_refusals_name_the_file_and_the_key(minicar):
     assert goal_target(minicar, "targets.front.kpi_deg.tolerance") is None
     plan = make_plan(minicar, sweep(mode="optimise", parameters=[dict(path=g, values=[
         -0.06, -0.04])]))
-    assert plan.paths == (g,) and plan.units == {g: "deg/mm"}
+    assert plan.paths == (g,) and plan.units[g] == "deg/mm"
+    # and each quantity column's unit, for the plots' labels
+    assert plan.units["front.bump_steer_deg_per_mm"] == "deg/mm"
+    assert plan.units["front.anti_dive_pct"] == "%"
     s = point_study(minicar, plan.paths, [-0.06])
     assert s.spec.targets[0].equal == -0.06 and minicar.spec.targets[0].equal == -0.05
     rr = "axle.front.loaded_radius_mm"
@@ -259,3 +262,16 @@ def test_a_column_missing_its_inputs_lists_them(minicar):
     with pytest.raises(InputError) as e:
         make_plan(minicar, sweep(quantities=["braking.distance_m"]))
     assert re.fullmatch(r"'braking\.distance_m' needs [\w.*]+(, [\w.*]+)+", e.value.reason)
+
+
+def test_axis_labels_read_the_name_without_its_unit_suffix():
+    """The sweep plots' labels (issue 22: they showed ride.weighted_rms_m_s2 and
+    roll_gradient_deg_per_g@laden): words, the load state, the unit."""
+    from suspopt.study.sweep.plots import axis_label
+    assert axis_label("roll_gradient_deg_per_g@laden", "deg/g") == "roll gradient (laden) [deg/g]"
+    assert axis_label("ride.weighted_rms_m_s2", "m/s2") == "ride weighted rms [m/s2]"
+    assert axis_label("axle.front.arb_N_m_per_deg", "N m/deg") == "front arb [N m/deg]"
+    assert axis_label("handling.yaw_rate_gain_per_s", "1/s") == "handling yaw rate gain [1/s]"
+    assert axis_label("solver.objective", "") == "solver objective"
+    assert axis_label("targets.front.rc_height_mm.equal", "mm") == \
+        "front rc height, target equal [mm]"
