@@ -77,10 +77,15 @@ def cmd_run(args) -> int:
     else:
         with con.status(f"solving {literal(study.name)} ...") as status:
             def progress(k, f, viol):
-                status.update(f"IPOPT iteration {k}: objective {f:.6g}, "
+                status.update(f"solving: IPOPT iteration {k}: objective {f:.6g}, "
                               f"infeasibility {viol:.3g}")
-            result = evaluate(study, progress=progress)
-    folder.record(result)
+            result = evaluate(study, progress=progress,
+                              phase=lambda text: status.update(literal(text) + " ..."))
+    if con is None:
+        folder.record(result)
+    else:
+        with con.status("writing the results, the tables and the report ..."):
+            folder.record(result)
     for line in result.warnings:                   # suspicious, not wrong: exit unchanged
         print(f"suspopt: warning: {line}", file=sys.stderr)
     if con is not None:

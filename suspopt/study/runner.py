@@ -113,14 +113,14 @@ def _solve(study: Study, problem: Problem, progress) -> NlpResult:
     return solve(problem, progress=progress, start=start)
 
 
-def evaluate(study: Study, progress=None) -> StudyResult:
+def evaluate(study: Study, progress=None, phase=None) -> StudyResult:
     """Solve (or analyse) and verify; nothing is written. With ``[[choose]]``, every
     alternative is solved and verified, and the best is the result: verified as meeting
     every target first, then the lowest objective, then the first listed; the table of
     all of them is ``result.choices``."""
     if not study.choices:
-        return _evaluate(study, progress)
-    runs = [(over, _evaluate(alt, progress)) for over, alt in study.choices]
+        return _evaluate(study, progress, phase)
+    runs = [(over, _evaluate(alt, progress, phase)) for over, alt in study.choices]
 
     def rank(k):
         r = runs[k][1]
@@ -142,9 +142,11 @@ def evaluate(study: Study, progress=None) -> StudyResult:
     return result
 
 
-def _evaluate(study: Study, progress=None) -> StudyResult:
+def _evaluate(study: Study, progress=None, phase=None) -> StudyResult:
     problem = study.problem()
     nlp = _solve(study, problem, progress)
+    if phase is not None:                        # the console names what runs now
+        phase("verifying: the written design re-solved, its simulations run")
     texts = {a: _provenance(study, a, nlp.status) + t
              for a, t in optimised_hardpoints(problem, nlp.values).items()}
     ctx = read_back(problem, nlp.values, texts)

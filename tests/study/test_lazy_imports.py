@@ -32,3 +32,4 @@ def test_the_rate_layer_loads_cvxpy_when_it_solves():
         "from suspopt.study.loader import load_study\n"
         "from suspopt.study.runner import evaluate\n"
         "evaluate(load_study('studies/minicar_rates.toml'))")
+

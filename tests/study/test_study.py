@@ -509,3 +509,14 @@ def test_a_suspicious_final_design_warns_in_the_run_and_the_results(tmp_path, ca
     assert main(["run", str(STUDIES / EXAMPLES[0]), "--out", str(tmp_path / "ok"),
                  "--quiet"]) == 0
     assert "warning" not in capsys.readouterr().err      # the examples are plausible
+
+
+def test_the_run_names_its_phases():
+    """evaluate tells its caller when the solve ends and the verification begins (the
+    console's status line; issue 22)."""
+    from suspopt.study.loader import load_study
+    from suspopt.study.runner import evaluate
+    phases, iterations = [], []
+    r = evaluate(load_study(ROOT / "studies" / "minicar_front_kinematics.toml"),
+                 progress=lambda k, f, v: iterations.append(k), phase=phases.append)
+    assert r.ok and iterations and len(phases) == 1 and phases[0].startswith("verifying")
