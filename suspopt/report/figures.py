@@ -37,6 +37,7 @@ PANELS = {
     "rack": ("road_wheel_angle_deg", "camber_deg", "toe_deg", "caster_deg", "kpi_deg",
              "scrub_radius_mm", "mechanical_trail_mm"),
 }
+ZERO = 1e-12             # |value| below which a panel is zero throughout
 XLABEL = {"travel": "wheel travel [mm] (+ bump)", "roll": "body roll [deg] (+ left up)",
           "rack": "rack travel [mm] (+ left)"}
 
@@ -75,6 +76,11 @@ def kinematics(curves: dict, kind: str, bands: dict) -> Figure | None:
     """Panels of metrics over one sweep; ``bands``: column -> [(x0, x1, lo, hi, label)]."""
     cols = [c for c in PANELS[kind] if all(c in curves[d] and any(
         v is not None for v in curves[d][c]) for d in curves)]
+    # a panel zero over the whole sweep in both designs says nothing (an undriven axle's
+    # anti-lift, a rigid corner's compliance): left out, and named below the figure
+    zero = [c for c in cols if not bands.get(c) and all(
+        v is None or abs(v) < ZERO for d in curves for v in curves[d][c])]
+    cols = [c for c in cols if c not in zero]
     if not cols:
         return None
     ncol = 3
@@ -112,6 +118,9 @@ def kinematics(curves: dict, kind: str, bands: dict) -> Figure | None:
                 handles.append(h)
                 labels.append(lab)
     fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=7, frameon=False)
+    if zero:
+        fig.text(0.01, 0.005, "left out, zero over the whole sweep in both designs: "
+                 + ", ".join(LABELS.get(c, c) for c in zero), fontsize=6, color="0.35")
     return fig
 
 
