@@ -101,6 +101,16 @@ def _kc_value(ctx, axle, state, key, verify=False):
     return (q.verify if verify else q.fn)(ctx, axle, state, 0.0)
 
 
+def _left_corner(ctx, axle, state):
+    """The axle's corner solver; the handling models take left corners, a right-hand
+    file leaves them undefined (a reason, not a traceback)."""
+    s = ctx.solver(axle, state)
+    if s.hp.suspension.side != "left":
+        raise KinematicsError(f"the handling models take the corner files as left corners; "
+                              f"the {axle} file is a right one")
+    return s
+
+
 def _static_tyre_load(ctx, axle, state):
     s = ctx.problem.state(state)
     share = ctx.input(paths.load_state(s).front_fraction)
@@ -258,9 +268,7 @@ def ramp_steer_result(ctx, state):
         L = _wheelbase(ctx)
         wheels = []
         for a in AXLES:
-            if ctx.solver(a, s).hp.suspension.side != "left":
-                raise KinematicsError(f"the ramp steer takes the corner files as left "
-                                      f"corners; the {a} file is a right one: not verified")
+            _left_corner(ctx, a, s)
             t = _tyre(a)
             tyre = SteadyTyre(ctx.input(t.cornering_stiffness_N_per_deg),
                               _static_tyre_load(ctx, a, ""),

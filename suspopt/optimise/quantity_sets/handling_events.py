@@ -42,10 +42,11 @@ from ...dynamics.tyre_lateral import DEG
 from ..paths import paths
 from ..quantities import Quantity, register
 from .braking import DEFAULT_DAMPING_RATIO
-from ...errors import KinematicsError, SuspoptError
+from ...errors import SuspoptError
 from ...kinematics.compliance import RESPONSES, joints_of, rate_values
 from ...kinematics.rig import Rig
-from .handling import _CONTACT_RISE, _bushed, _speed, _static_tyre_load, _tyre
+from .handling import (_CONTACT_RISE, _bushed, _left_corner, _needs_speed, _speed,
+                       _static_tyre_load, _tyre)
 from .ride import RAMP_TRAVEL_MM, _given, _load_transfer, tyre_roll_stiffness
 from .ride import roll_stiffness as suspension_roll_stiffness
 
@@ -56,14 +57,6 @@ STEP_HOLD_S = 6.0          # long enough for a slow yaw mode near the critical s
 STEP_SECANTS = 5           # at most this many runs to find the step for STEP_AY
 STEP_AY_TOL = 0.01         # ... within this share of it
 FORCE_SPAN_FZ = 1.5        # the compliance lookups' lateral force, ± static tyre loads
-
-
-def _left_corner(ctx, axle, state):
-    s = ctx.solver(axle, state)
-    if s.hp.suspension.side != "left":
-        raise KinematicsError(f"the handling model takes the corner files as left corners; "
-                              f"the {axle} file is a right one: not simulated")
-    return s
 
 
 def _travel_curves(ctx, axle, state):
@@ -261,12 +254,8 @@ def step_yaw_gain_per_s(step: StepSteer) -> float:
 
 # -- the quantities ----------------------------------------------------------------------
 def _needs(axle, state):
-    keys = ("tyre_rate_N_per_mm", "unsprung_mass_kg", "spring_rate_N_per_mm",
-            "loaded_radius_mm")
-    return [paths.axle(a)[k] for a in AXLES for k in keys] + [
-        _tyre(a).cornering_stiffness_N_per_deg for a in AXLES] + [
-        paths.load_state(state).mass_kg, paths.vehicle.wheelbase_mm,
-        paths.vehicle.c_factor_mm_per_rev, paths.handling.speed_kmh]
+    """The steady-state quantities' inputs, and the rack's (the steering lookup)."""
+    return _needs_speed(axle, state) + [paths.vehicle.c_factor_mm_per_rev]
 
 
 def _needs_lane(axle, state):
