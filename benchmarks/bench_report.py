@@ -1,6 +1,6 @@
-"""Report generation for the full-vehicle study: `suspopt report` (figures drawn once,
-saved as SVG for the HTML and as PDF for the PDF, laid out by ReportLab, merged by
-pypdf) against a baseline in the same run: the same figures through matplotlib's
+"""Report generation for the full-vehicle study: `suspopt report` (figures drawn once
+by forked workers, saved as SVG for the HTML and as PDF for the PDF in one pass, laid
+out by ReportLab, placed by pypdf) against a baseline in the same run: the same figures through matplotlib's
 usual pyplot path (``plt.figure``, constrained layout, one PNG at 150 dpi per figure,
 the way a script writes a plot sheet), which is what a hand-written report does.
 
@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from suspopt.cli.main import main  # noqa: E402
 from suspopt.report.contents import build, load  # noqa: E402
 from suspopt.report.document import Figure  # noqa: E402
+from suspopt.report import render  # noqa: E402
 from suspopt.report.render import _DRAWN, render_folder, report_workers  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -72,10 +73,14 @@ def main_():
               f"(runs {', '.join(f'{t:.2f}' for t in times)})")
         print(f"baseline (pyplot, constrained layout, PNG only): {t_base:.2f} s; "
               f"ratio baseline / suspopt {t_base / best:.2f}x")
+        import json
+        ipopt = json.loads((out / "results.json").read_text())["solver"]["time_s"]
+        print(f"the study's IPOPT time {ipopt:.2f} s: the report is {best / ipopt:.1f}x it")
         # every figure drawn anew: in this process, then in forked workers
         fresh = {}
         for workers in ("1", str(report_workers())):
             os.environ["SUSPOPT_REPORT_WORKERS"] = workers
+            render._stop_workers()             # started anew with this count
             _DRAWN.clear()
             t0 = time.perf_counter()
             render_folder(out)

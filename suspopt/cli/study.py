@@ -59,7 +59,7 @@ def _moves_title(variables) -> str:
 
 
 def cmd_run(args) -> int:
-    from ..report.render import render
+    from ..report.render import draw_ahead, render, start_workers
     from ..study.result_folder import ResultFolder
     from ..study.runner import evaluate
 
@@ -70,7 +70,9 @@ def cmd_run(args) -> int:
                          key="out")
     study = _load(args.study)
     out = Path(args.out) if args.out is not None else Path("reports") / study.name
-    folder = ResultFolder(study, out, force=args.force, render=render)  # checked first
+    folder = ResultFolder(study, out, force=args.force, render=render,  # checked first
+                          draw_ahead=draw_ahead)
+    start_workers()                    # the figure workers set up while this one solves
     con = None if args.quiet else console()
     if con is None:
         result = evaluate(study)

@@ -30,7 +30,6 @@ from functools import lru_cache
 
 import casadi as ca
 import numpy as np
-from scipy.optimize import brentq
 
 from . import motor as dc
 from . import screw as sc
@@ -240,6 +239,8 @@ def simulate(kind: str, p, load=None, current_limit_A=None, direction: str = "ra
     to the breakaway torque) to the end of the lift. The start of motion, the lift's
     end and the current peak (where ``L İ = 0``) are located by root-finding on the
     integrated solution."""
+    from scipy.optimize import brentq    # on first use: scipy.optimize takes ~1 s to import
+
     par = simulation_parameters(kind, p, load, current_limit_A, direction)
     step, grid, aux = _model()
     v, i_lim, k_t, k_e, r = (par[_I[k]] for k in ("V", "I_lim", "k_t", "k_e", "R"))

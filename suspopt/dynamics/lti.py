@@ -16,7 +16,6 @@ from functools import lru_cache
 
 import casadi as ca
 import numpy as np
-from scipy.linalg import expm
 
 
 # -- complex arithmetic on (re, im) pairs, elementwise ---------------------------------
@@ -111,6 +110,8 @@ def discretise_foh(A, B, dt: float):
     F = np.zeros((nx + 2 * nu, nx + 2 * nu))
     F[:nx, :nx], F[:nx, nx:nx + nu] = A, B
     F[nx:nx + nu, nx + nu:] = np.eye(nu)
+    from scipy.linalg import expm       # on first use (scipy.linalg: ~0.5 s to import)
+
     E = expm(F * dt)
     Phi, E12, E13 = E[:nx, :nx], E[:nx, nx:nx + nu], E[:nx, nx + nu:]
     return Phi, E12 - E13 / dt, E13 / dt

@@ -21,7 +21,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import root
 
 from .handling import DEG
 from .springs import G
@@ -146,6 +145,8 @@ def ramp_steer(wheels: list[SteadyWheel], mass_kg, speed_m_per_s, wheelbase_m, a
         # one Newton step first: MINPACK's first trust region scales with |x0|, which the
         # straight run's round-off would make vanishingly small
         guess = guess - np.linalg.solve(_jacobian(residual, guess), residual(guess))
+        from scipy.optimize import root     # on first use (~1 s to import)
+
         sol = root(residual, guess, method="hybr", tol=1e-12,
                    jac=lambda u: _jacobian(residual, u))
         # hybr's step test can stop at the round-off of a converged state: judge by the

@@ -32,7 +32,6 @@ import math
 from dataclasses import dataclass
 
 import casadi as ca
-from scipy.optimize import brentq
 
 CARCASS_DAMPING_S = 0.003      # t_c (s): MF 6.2 DAMP_RESIDUAL 0.002 + DAMP_VLOW 0.001
 
@@ -70,6 +69,8 @@ class MagicFormula:
     @property
     def peak_slip(self) -> float:
         """κ of the force peak: C·atan(φ) = π/2 (needs C > 1)."""
+        from scipy.optimize import brentq    # on first use (~1 s to import)
+
         phi = math.tan(math.pi / (2 * self.C))
         return brentq(lambda k: self.B * k - self.E * (self.B * k - math.atan(self.B * k))
                       - phi, 1e-6, 1.0)

@@ -11,11 +11,14 @@ from __future__ import annotations
 import math
 from itertools import cycle
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from matplotlib.figure import Figure
-from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d projection)
 
 from .style import BAND, CASE_COLOURS, DESIGNS_STYLE
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 WIDTH_IN = 7.0
 TYRE_WIDTH_MM = 205.0        # the drawings' tyre outline (a sketch: upright, no toe)
@@ -43,6 +46,10 @@ XLABEL = {"travel": "wheel travel [mm] (+ bump)", "roll": "body roll [deg] (+ le
 
 
 def _fig(h_in: float, w_in: float = WIDTH_IN) -> Figure:
+    # matplotlib on first use: the process that only lays the report out never loads it
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d projection)
+
     return Figure(figsize=(w_in, h_in))
 
 

@@ -5,11 +5,15 @@ to the other (an analysis: baseline = optimised) is drawn once."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from matplotlib.figure import Figure
 
 from .figures import _finish, _fig, _layout, _plot
 from .style import BASELINE, OPTIMISED
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 COLOUR = {"baseline": BASELINE, "optimised": OPTIMISED}
 HIT = "#d62728"

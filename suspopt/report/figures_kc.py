@@ -4,11 +4,13 @@ blue solid): the rig's force sweeps and the linear compliance over wheel travel.
 from __future__ import annotations
 
 import math
-
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING
 
 from .figures import _finish, _fig, _layout, _plot
 from .style import unit_text
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 TESTS = {                     # where each acts: the section's text
     "lateral": "lateral force [kN] (+ inward)",

@@ -1,17 +1,20 @@
 """The PDF report: ReportLab's page layout (A4, a table of contents, tables whose rows
 never split and whose header repeats on every page, numbered figures kept with their
-captions), the figures merged in afterwards as matplotlib's vector PDF pages (pypdf).
+captions), the figures placed afterwards as matplotlib's vector PDF pages (pypdf), each
+as a form XObject: its content stream copied as it is, not parsed and rewritten.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import io
 import re
 from pathlib import Path
 from xml.sax.saxutils import escape
 
-import matplotlib
-from pypdf import PdfReader, PdfWriter, Transformation
+from pypdf import PdfReader, PdfWriter
+from pypdf.generic import (ArrayObject, DecodedStreamObject, FloatObject, NameObject,
+                           RectangleObject)
 from reportlab.lib import colors
 from reportlab.lib.pagesizes import A4
 from reportlab.lib.styles import ParagraphStyle
@@ -27,7 +30,9 @@ from .document import Document, Figure
 from .document import Table as DocTable
 from .style import OPTIMISED
 
-FONT_DIR = Path(matplotlib.get_data_path()) / "fonts" / "ttf"
+# matplotlib's fonts, found without importing it (this process may never draw)
+FONT_DIR = Path(importlib.util.find_spec("matplotlib").submodule_search_locations[0]) / \
+    "mpl-data" / "fonts" / "ttf"
 MARGIN = 16 * mm
 
 
@@ -200,6 +205,35 @@ def _figure(b: Figure, reader, slots: dict, st: dict, width: float):
     return KeepTogether([FigureSlot(b.key, w, hgt, slots), Spacer(1, 3), cap])
 
 
+def _place(writer: PdfWriter, page, src, name: str, x, y, w, h) -> None:
+    """``src`` (a one-page figure PDF) drawn on ``page`` scaled into the box at (x, y)
+    of w x h points: its page as a form XObject of the writer (the content stream as it
+    is, the resources copied), painted by one ``Do``."""
+    box = src.mediabox
+    data = src.get_contents().get_data()
+    form = DecodedStreamObject()
+    form.set_data(data)
+    form = form.flate_encode()
+    form.update({NameObject("/Type"): NameObject("/XObject"),
+                 NameObject("/Subtype"): NameObject("/Form"),
+                 NameObject("/BBox"): RectangleObject(box),
+                 NameObject("/Resources"): src["/Resources"].clone(writer)})
+    resources = page["/Resources"]
+    if "/XObject" not in resources:
+        resources[NameObject("/XObject")] = type(resources)()
+    resources["/XObject"][NameObject(name)] = writer._add_object(form)
+    sx, sy = w / float(box.width), h / float(box.height)
+    cm = [sx, 0, 0, sy, x - sx * float(box.left), y - sy * float(box.bottom)]
+    paint = DecodedStreamObject()
+    paint.set_data(("q " + " ".join(f"{FloatObject(v)}" for v in cm)
+                    + f" cm {name} Do Q").encode())
+    contents = page.raw_get("/Contents")
+    if not isinstance(contents.get_object(), ArrayObject):
+        contents = ArrayObject([contents])
+    contents.get_object().append(writer._add_object(paint))
+    page[NameObject("/Contents")] = contents
+
+
 def _pdf_date(date: str) -> str | None:
     """The report data's "YYYY-MM-DD HH:MM UTC" as a PDF date (D:YYYYMMDDHHmmSSZ), or
     None when it is not one."""
@@ -261,14 +295,9 @@ def pdf(doc: Document, figures: dict) -> bytes:
          subject=t["description"], creator=f"suspopt {t['version']}",
          invariant=1).multiBuild(story)
     writer = PdfWriter(clone_from=PdfReader(io.BytesIO(buf.getvalue())))
-    for key, (page, x, y, w, h) in slots.items():
-        src = readers[key].pages[0]
-        box = src.mediabox
-        sx = w / float(box.width)
-        sy = h / float(box.height)
-        writer.pages[page].merge_transformed_page(
-            src, Transformation().translate(-float(box.left), -float(box.bottom))
-            .scale(sx, sy).translate(x, y))
+    for n, (key, (page, x, y, w, h)) in enumerate(slots.items()):
+        _place(writer, writer.pages[page], readers[key].pages[0], f"/SuspoptFigure{n}",
+               x, y, w, h)
     meta = {"/Title": f"{t['study']} — suspopt design report",
             "/Producer": f"suspopt {t['version']} (ReportLab, pypdf)"}
     when = _pdf_date(t.get("date") or "")

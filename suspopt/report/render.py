@@ -4,15 +4,19 @@ folder's ``results.json`` and ``report_data.json``.
 
 The PDF renderer is ReportLab (pure Python, wheels with no system libraries: a fresh
 ``pip install`` produces PDFs anywhere; WeasyPrint would need the OS's pango). Its
-figures are matplotlib's own PDF output, merged as vector page content with pypdf at
-the places ReportLab reserved for them, so the PDF's figures are the HTML's, vector,
-with the same fonts.
+figures are matplotlib's own PDF output, placed with pypdf at the places ReportLab
+reserved for them, so the PDF's figures are the HTML's, vector, with the same fonts.
+
+Drawing the figures is most of a report's time: each is drawn once for both formats
+(:mod:`.figure_files`), by forked worker processes that a run starts before it solves
+(:func:`start_workers`; their imports overlap the solve) and that start on the figures
+as soon as the report data exists (:func:`draw_ahead`), while the run writes its other
+files. matplotlib is imported by the workers only (or here, with one worker).
 """
 
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import multiprocessing
 import os
@@ -22,28 +26,29 @@ from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
-import matplotlib
+import jinja2
+from pydantic import BaseModel
 
-matplotlib.use("Agg")
-import jinja2  # noqa: E402
-
-from pydantic import BaseModel  # noqa: E402
-
-from .contents import build, load  # noqa: E402
-from .document import Document, Figure  # noqa: E402
+from .contents import build, load
+from .document import Document, Figure
 
 HTML, PDF = "report.html", "report.pdf"
 TEMPLATES = Path(__file__).parent / "templates"
-#: drawn figures by (function, data, format): a report redrawn from the same data in one
-#: process (`run`, then `report`; a batch of runs) reuses them
+#: the report's text in its figures (the PDF's and the HTML's font)
+REPORT_RC = {"font.family": "DejaVu Sans", "font.size": 8, "axes.titlesize": 8}
+#: drawn figures, (SVG, PDF), by (key, function, data): a report redrawn from the same
+#: data in one process (`run`, then `report`; a batch of runs) reuses them
 _DRAWN: OrderedDict = OrderedDict()
 _DRAWN_MAX = 64
+#: figures being drawn by the workers: cache key -> (future, svg wanted, pdf wanted)
+_PENDING: dict = {}
+_POOL: list = []                 # the figure workers, once started
 
 
-def _cache_key(b: Figure, fmt: str) -> str:
+def _cache_key(b: Figure) -> str:
     f = b.draw
-    blob = json.dumps([b.key, f.func.__qualname__, f.args, fmt], sort_keys=True,
-                      default=_plain)
+    blob = json.dumps([b.key, f.func.__module__, f.func.__qualname__, f.args],
+                      sort_keys=True, default=_plain)
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -51,74 +56,15 @@ def _plain(node):
     return node.model_dump() if isinstance(node, BaseModel) else str(node)
 
 
-def _remember(key: str, value):
+def _has(drawn, want_svg: bool, want_pdf: bool) -> bool:
+    return drawn is not None and (not want_svg or drawn[0] is not None) and (
+        not want_pdf or drawn[1] is not None)
+
+
+def _remember(key: str, value) -> None:
     _DRAWN[key] = value
     while len(_DRAWN) > _DRAWN_MAX:
         _DRAWN.popitem(last=False)
-
-
-def _figures(doc: Document, want_svg: bool, want_pdf: bool) -> tuple[dict, dict]:
-    """Every figure of the document drawn once, saved as SVG and/or PDF; the ones not
-    drawn before in this process are drawn by :func:`_draw_all` (in parallel)."""
-    svgs, pdfs, jobs = {}, {}, []
-    for s in doc.sections:
-        for b in s.blocks:
-            if not isinstance(b, Figure):
-                continue
-            if b.draw is None:                     # ready-made (sweep plots)
-                svgs[b.key], pdfs[b.key] = b.svg or "", b.pdf
-                continue
-            keys = {fmt: _cache_key(b, fmt) for fmt, on in (("svg", want_svg),
-                                                              ("pdf", want_pdf)) if on}
-            if all(k in _DRAWN for k in keys.values()):
-                if want_svg:
-                    svgs[b.key] = _DRAWN[keys["svg"]]
-                if want_pdf:
-                    pdfs[b.key] = _DRAWN[keys["pdf"]]
-                continue
-            jobs.append((b, keys))
-    for (b, keys), (svg, pdf) in zip(jobs, _draw_all([b for b, _ in jobs], want_svg,
-                                                     want_pdf)):
-        if svg is None and pdf is None:
-            continue
-        if want_pdf:
-            pdfs[b.key] = pdf
-            _remember(keys["pdf"], pdf)
-        if want_svg:
-            svgs[b.key] = svg
-            _remember(keys["svg"], svg)
-    return svgs, pdfs
-
-
-def _draw(b: Figure, want_svg: bool, want_pdf: bool) -> tuple[str | None, bytes | None]:
-    """One figure as (SVG text, PDF bytes), each None when not wanted; (None, None)
-    when it has nothing to draw."""
-    fig = b.draw()
-    if fig is None:
-        return None, None
-    pdf = svg = None
-    if want_pdf:
-        with matplotlib.rc_context({"pdf.fonttype": 3}):
-            buf = io.BytesIO()
-            fig.savefig(buf, format="pdf", metadata={"CreationDate": None})
-        pdf = buf.getvalue()
-    if want_svg:
-        with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": b.key}):
-            buf = io.StringIO()
-            fig.savefig(buf, format="svg", metadata={"Date": None})
-        text = buf.getvalue()
-        svg = text[text.index("<svg"):]          # no XML prolog inside HTML
-    return svg, pdf
-
-
-#: the figures a pool's forked workers draw, by index (set before the pool forks: the
-#: draw functions and their data are inherited, nothing is pickled but the results)
-_JOBS: list = []
-
-
-def _draw_job(i: int):
-    b, want_svg, want_pdf = _JOBS[i]
-    return _draw(b, want_svg, want_pdf)
 
 
 def report_workers() -> int:
@@ -136,23 +82,121 @@ def report_workers() -> int:
     return max(1, min(os.cpu_count() or 1, 4))
 
 
-def _draw_all(figures: list[Figure], want_svg: bool, want_pdf: bool) -> list:
-    """Each figure's (SVG, PDF), in order: across :func:`report_workers` forked
-    processes when there are several figures, else here. Matplotlib spends most of a
-    report's time in savefig, one figure at a time and single-threaded; the workers
-    inherit this process's rcParams (the report's fonts) with the fork."""
-    n = min(report_workers(), len(figures))
-    if n <= 1:
-        return [_draw(b, want_svg, want_pdf) for b in figures]
-    global _JOBS
-    _JOBS = [(b, want_svg, want_pdf) for b in figures]
+def _warm() -> None:
+    """A worker's start: matplotlib and the figure modules imported, the fonts' caches
+    filled (the first text drawn costs a few tenths of a second), in the worker, while
+    the process that forked it goes on (solving)."""
+    import matplotlib
+
+    from . import contents  # noqa: F401  (every section's figure module)
+    from .figure_files import save
+    from .figures import _fig
+
+    with matplotlib.rc_context(REPORT_RC):
+        fig = _fig(1.0, 1.0)
+        fig.add_subplot(projection="3d").set_title("±→μ 0.5")
+        save(fig, "warm", True, True)
+
+
+def start_workers() -> None:
+    """Fork the figure workers now (at most once): call it before the solve, so their
+    imports and font set-up overlap it. Nothing happens with one worker."""
+    n = report_workers()
+    if _POOL or n <= 1:
+        return
+    pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("fork"),
+                               initializer=_warm)
+    pool.submit(int)                      # forks every worker (fork: all at once)
+    _POOL.append(pool)
+
+
+def _stop_workers() -> None:
+    if _POOL:
+        _POOL.pop().shutdown(wait=False, cancel_futures=True)
+
+
+def _draw(b: Figure, want_svg: bool, want_pdf: bool) -> tuple[str | None, bytes | None]:
+    """One figure as (SVG text, PDF bytes), each None when not wanted; (None, None)
+    when it has nothing to draw. Here or in a worker (the block arrives pickled)."""
+    import matplotlib
+
+    from .figure_files import save
+
+    with matplotlib.rc_context(REPORT_RC):
+        fig = b.draw()
+        if fig is None:
+            return None, None
+        return save(fig, b.key, want_svg, want_pdf)
+
+
+def _submit(b: Figure, key: str, want_svg: bool, want_pdf: bool) -> None:
+    _PENDING[key] = (_POOL[0].submit(_draw, b, want_svg, want_pdf), want_svg, want_pdf)
+
+
+def _drawables(doc: Document):
+    for s in doc.sections:
+        for b in s.blocks:
+            if isinstance(b, Figure) and b.draw is not None:
+                yield b, _cache_key(b)
+
+
+def draw_ahead(results, data, result_dir=None, formats=(HTML, PDF)) -> None:
+    """Start drawing the report's figures in the workers (when they run) and return:
+    :func:`render` of the same documents picks them up. The caller goes on meanwhile
+    (the K&C tables, results.json). A figure whose data then changes is drawn anew."""
+    if not _POOL:
+        return
+    want_svg, want_pdf = HTML in formats, PDF in formats
+    for b, key in _drawables(build(results, data, None)):
+        pending = _PENDING.get(key)
+        if not _has(_DRAWN.get(key), want_svg, want_pdf) and not (
+                pending and pending[1] >= want_svg and pending[2] >= want_pdf):
+            _submit(b, key, want_svg, want_pdf)
+
+
+def _collect(key: str):
+    """A pending figure's drawing, or None when its worker died (drawn here then)."""
+    future = _PENDING.pop(key)[0]
     try:
-        with ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("fork")) as ex:
-            return list(ex.map(_draw_job, range(len(figures))))
-    except BrokenProcessPool:                   # a worker died (memory): draw here
-        return [_draw(b, want_svg, want_pdf) for b in figures]
-    finally:
-        _JOBS = []
+        drawn = future.result()
+    except BrokenProcessPool:             # a worker died (memory): the rest drawn here
+        _stop_workers()
+        return None
+    _remember(key, drawn)
+    return drawn
+
+
+def _figures(doc: Document, want_svg: bool, want_pdf: bool, progress=None
+             ) -> tuple[dict, dict]:
+    """Every figure of the document, saved as SVG and/or PDF: from this process's
+    cache, from the workers (:func:`draw_ahead`, or submitted now), or drawn here.
+    ``progress(done, total)`` after each."""
+    svgs, pdfs, todo = {}, {}, []
+    for b in (b for s in doc.sections for b in s.blocks):
+        if isinstance(b, Figure) and b.draw is None:       # ready-made (sweep plots)
+            svgs[b.key], pdfs[b.key] = b.svg or "", b.pdf
+    drawables = list(_drawables(doc))
+    if sum(not _has(_DRAWN.get(k), want_svg, want_pdf) for _, k in drawables) > 1:
+        start_workers()                   # `suspopt report`: the workers start here
+    for b, key in drawables:
+        if not _has(_DRAWN.get(key), want_svg, want_pdf):
+            pending = _PENDING.get(key)
+            if pending and not (pending[1] >= want_svg and pending[2] >= want_pdf):
+                _PENDING.pop(key)
+            if _POOL and key not in _PENDING:
+                _submit(b, key, want_svg, want_pdf)
+        todo.append((b, key))
+    for done, (b, key) in enumerate(todo, 1):
+        drawn = _DRAWN.get(key)
+        if not _has(drawn, want_svg, want_pdf):
+            drawn = _collect(key) if key in _PENDING else None
+        if not _has(drawn, want_svg, want_pdf):
+            drawn = _draw(b, want_svg, want_pdf)
+            _remember(key, drawn)
+        svgs[b.key], pdfs[b.key] = drawn
+        if progress is not None:
+            progress(done, len(todo))
+    return svgs, pdfs
 
 
 def _drop_missing(doc: Document, have: dict) -> None:
@@ -177,15 +221,14 @@ def _warn(reason: str) -> None:
 
 
 def render(results, data, result_dir=None, formats=(HTML, PDF),
-           warn=_warn) -> dict:
+           warn=_warn, progress=None) -> dict:
     """{file name: bytes} of the requested report files from the two documents
     (:class:`~suspopt.documents.results.Results`, :class:`~suspopt.documents.
     report_data.ReportData`). A sweep plot that cannot be
-    embedded is left out with ``warn(reason)`` (by default a warning line on stderr)."""
+    embedded is left out with ``warn(reason)`` (by default a warning line on stderr).
+    ``progress(done, total)`` hears of each figure drawn."""
     doc = build(results, data, result_dir, warn)
-    with matplotlib.rc_context({"font.family": "DejaVu Sans", "font.size": 8,
-                                "axes.titlesize": 8}):
-        svgs, pdfs = _figures(doc, HTML in formats, PDF in formats)
+    svgs, pdfs = _figures(doc, HTML in formats, PDF in formats, progress)
     _drop_missing(doc, svgs if HTML in formats else pdfs)
     out = {}
     if HTML in formats:

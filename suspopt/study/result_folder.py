@@ -30,11 +30,14 @@ MAX_RESULTS_BYTES = 64 << 20
 
 class ResultFolder:
     """``render(results, data, folder) -> {file name: bytes}`` draws the reports from the
-    two documents as written (without it, or with ``reports=False``, none are)."""
+    two documents as written (without it, or with ``reports=False``, none are);
+    ``draw_ahead(results, data)``, when given, is told of them as soon as they exist,
+    before the K&C tables are made (it may start drawing meanwhile)."""
 
     def __init__(self, study: Study, out_dir, *, reports: bool = True, force: bool = False,
-                 render=None):
+                 render=None, draw_ahead=None):
         self.study, self.render = study, render if reports else None
+        self.draw_ahead = draw_ahead if reports else None
         outs = OutputSet(inputs=[study.file] + [f for hp in study.hardpoints.values()
                                                 for f in hp.sources])
         folder = outs.add_folder(out_dir, key="out", whole=True)
@@ -60,12 +63,17 @@ class ResultFolder:
         """The hardpoint files, results.json, report_data.json and the reports."""
         files = self.files
         result.hardpoint_files = {a: files[a].name for a in result.hardpoint_texts}
+        data = report_data(result).text()
+        if self.draw_ahead:              # the figures need the report data, not the tables
+            self.draw_ahead(parse(Results, json.loads(result.document().text()),
+                                  files[RESULTS]),
+                            ReportData.of(json.loads(data), files[REPORT_DATA]))
         tables = kc_blobs(result)
         for axle in result.hardpoint_texts:         # none this time: an earlier run's go
             for name in (p.format(axle=axle) for p in KC_FILES):
                 if name not in tables:
                     self.outs.discard(files[name])
-        text, data = result.document().text(), report_data(result).text()
+        text = result.document().text()          # with the tables' warnings
         reports = {}
         if self.render:                  # from the documents as a reader will find them
             reports = self.render(parse(Results, json.loads(text), files[RESULTS]),

@@ -2,13 +2,25 @@
 process itself, byte for byte (SVG and PDF), and the files the same."""
 
 import re
+from concurrent.futures import wait
+
+import pytest
 
 from suspopt.report import render
+from suspopt.report.contents import load
+
+
+@pytest.fixture(autouse=True)
+def _no_workers_left():
+    yield
+    render._stop_workers()                    # the other tests draw here
+    render._PENDING.clear()
 
 
 def _files(out, workers, monkeypatch):
     monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", str(workers))
     render._DRAWN.clear()                     # draw anew, not from this process's cache
+    render._stop_workers()
     return render.render_folder(out)
 
 
@@ -23,6 +35,27 @@ def test_workers_draw_the_same_report(example_run, monkeypatch):
     def stable(pdf):                          # the file's own dates and id apart
         return re.sub(rb"/(CreationDate|ModDate|ID) *[^/>]*", b"", pdf)
     assert stable(here[render.PDF]) == stable(pool[render.PDF])
+
+
+def test_figures_drawn_ahead_are_not_drawn_again(example_run, monkeypatch):
+    """A run's workers start on the figures before the K&C tables are made; the report
+    then takes their drawings (drawing one here would fail) and is the same report."""
+    code, _, out = example_run("minicar_front_kinematics.toml")
+    here = _files(out, 1, monkeypatch)
+    monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", "2")
+    render._DRAWN.clear()
+    render.start_workers()
+    results, data = load(out)
+    render.draw_ahead(results, data)
+    assert len(render._PENDING) >= 5
+    wait([f for f, *_ in render._PENDING.values()])     # sent and drawn
+
+    def drawn_here(*args):
+        raise AssertionError("a figure drawn again")
+    monkeypatch.setattr(render, "_draw", drawn_here)
+    ahead = render.render(results, data, out)
+    assert not render._PENDING
+    assert ahead[render.HTML] == here[render.HTML]
 
 
 def test_worker_count_from_the_environment(monkeypatch):

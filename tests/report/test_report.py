@@ -197,8 +197,15 @@ def test_pdf_opens_with_sections_numbers_and_vector_figures(reports, name):
     for page in reader.pages:
         assert not _xobjects_have_images(page.get("/Resources"))
         assert list(page.images) == []
-    # a figure's page carries its drawing: many path operators in the content stream
-    ops = sum(page.get_contents().get_data().count(b" l\n") for page in reader.pages)
+    # a figure's page carries its drawing: many path operators in its content streams
+    # (the page's own and the figures' forms it paints)
+    def forms(page):
+        xo = (page.get("/Resources") or {}).get("/XObject") or {}
+        return [x.get_object() for x in xo.values()
+                if x.get_object().get("/Subtype") == "/Form"]
+    ops = sum(page.get_contents().get_data().count(b" l\n")
+              + sum(f.get_data().count(b" l\n") for f in forms(page))
+              for page in reader.pages)
     assert ops > 200 * n_fig
 
 

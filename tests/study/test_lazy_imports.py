@@ -1,6 +1,7 @@
 """A study that needs neither the convex rate layer, the spectral comfort model, the
 report nor a cluster loads none of their libraries (issue 22: cvxpy, scipy.signal,
-matplotlib, ReportLab and Dask cost seconds to import, paid only when used)."""
+scipy.optimize, .interpolate and .linalg, matplotlib, ReportLab and Dask
+cost seconds to import, paid only when used)."""
 
 import json
 import subprocess
@@ -8,7 +9,8 @@ import sys
 
 from conftest import ROOT
 
-HEAVY = ("cvxpy", "scipy.signal", "matplotlib", "reportlab", "dask", "distributed")
+HEAVY = ("cvxpy", "scipy.signal", "scipy.optimize", "scipy.interpolate", "scipy.linalg",
+         "matplotlib", "reportlab", "dask", "distributed")
 
 
 def _loaded_after(code: str) -> list[str]:

@@ -7,7 +7,6 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
-from scipy.linalg import eigh
 
 from ...axles import AxleName
 from ...errors import InputError
@@ -54,6 +53,8 @@ def modes(v: Vehicle) -> list[Mode]:
     n = M.shape[0]
     A = np.asarray(lti.state_space(*(ca.DM(X) for X in (M, C, K, Bk, Bc)))[0])
     lam, vec = np.linalg.eig(A)
+    from scipy.linalg import eigh       # on first use (scipy.linalg: ~0.5 s to import)
+
     w_und, phi_und = eigh(K, M)
     w_und = np.sqrt(np.maximum(w_und, 0.0))
     names = dof_names(v)

@@ -23,8 +23,6 @@ import math
 
 import casadi as ca
 import numpy as np
-from scipy.interpolate import CubicSpline
-from scipy.optimize import brentq
 
 from ...dynamics import adjuster as ad
 from ...dynamics import screw as sc
@@ -91,6 +89,9 @@ def load_over_lift(ctx, state: str) -> np.ndarray | None:
     lift = float(ctx.input(paths.adjuster.lift_mm))
     mr0 = float(ctx.metric(axle, "spring_mr", 0.0, state))
     zg = np.linspace(5.0, -(1.3 * lift / mr0 + 10.0), 33)
+    from scipy.interpolate import CubicSpline  # on first use: ~1 s to import
+    from scipy.optimize import brentq
+
     length = CubicSpline(zg[::-1], ctx.metric(axle, "spring_length_mm", zg, state)[::-1])
     mr = CubicSpline(zg[::-1], ctx.metric(axle, "spring_mr", zg, state)[::-1])
     l0 = float(length(0.0))
