@@ -5,9 +5,11 @@ from __future__ import annotations
 import json
 import math
 import sys
+from functools import partial
 from pathlib import Path
 
 from ..console import console, literal
+from .live import live
 
 
 def _load(path):
@@ -70,24 +72,20 @@ def cmd_run(args) -> int:
                          key="out")
     study = _load(args.study)
     out = Path(args.out) if args.out is not None else Path("reports") / study.name
-    folder = ResultFolder(study, out, force=args.force, render=render,  # checked first
-                          draw_ahead=draw_ahead)
-    start_workers()                    # the figure workers set up while this one solves
     con = None if args.quiet else console()
-    if con is None:
-        result = evaluate(study)
-    else:
-        with con.status(f"solving {literal(study.name)} ...") as status:
-            def progress(k, f, viol):
-                status.update(f"solving: IPOPT iteration {k}: objective {f:.6g}, "
-                              f"infeasibility {viol:.3g}")
-            result = evaluate(study, progress=progress,
-                              phase=lambda text: status.update(literal(text) + " ..."))
-    if con is None:
-        folder.record(result)
-    else:
-        with con.status("writing the results, the tables and the report ..."):
-            folder.record(result)
+    with live(con) as line:
+        folder = ResultFolder(study, out, force=args.force,          # checked first
+                              render=partial(render, progress=line.step),
+                              draw_ahead=draw_ahead)
+        start_workers()                # the figure workers set up while this one solves
+        line.phase(f"solving {study.name} ...")
+
+        def progress(k, f, viol):
+            line.phase(f"solving: IPOPT iteration {k}: objective {f:.6g}, "
+                       f"infeasibility {viol:.3g}")
+        result = evaluate(study, progress=progress, phase=line.phase)
+        line.phase("writing the results")
+        folder.record(result, phase=line.phase)
     for line in result.warnings:                   # suspicious, not wrong: exit unchanged
         print(f"suspopt: warning: {line}", file=sys.stderr)
     if con is not None:
@@ -146,7 +144,9 @@ def cmd_report(args) -> int:
     def refuse(reason):                    # a plot the report cannot embed
         raise InputError(reason, key="RESULT_DIR")
     try:
-        blobs = render(results, data, folder, formats, warn=refuse)
+        with live(None if args.quiet else console()) as line:
+            blobs = render(results, data, folder, formats, warn=refuse,
+                           progress=line.step)
     except (ValueError, KeyError, TypeError, IndexError, AttributeError,
             ZeroDivisionError, RecursionError) as err:
         if isinstance(err, InputError):

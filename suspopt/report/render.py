@@ -170,7 +170,7 @@ def _figures(doc: Document, want_svg: bool, want_pdf: bool, progress=None
              ) -> tuple[dict, dict]:
     """Every figure of the document, saved as SVG and/or PDF: from this process's
     cache, from the workers (:func:`draw_ahead`, or submitted now), or drawn here.
-    ``progress(done, total)`` after each."""
+    ``progress(what, done, total)`` before the first and after each."""
     svgs, pdfs, todo = {}, {}, []
     for b in (b for s in doc.sections for b in s.blocks):
         if isinstance(b, Figure) and b.draw is None:       # ready-made (sweep plots)
@@ -186,6 +186,8 @@ def _figures(doc: Document, want_svg: bool, want_pdf: bool, progress=None
             if _POOL and key not in _PENDING:
                 _submit(b, key, want_svg, want_pdf)
         todo.append((b, key))
+    if progress is not None:
+        progress("drawing the report's figures", 0, len(todo))
     for done, (b, key) in enumerate(todo, 1):
         drawn = _DRAWN.get(key)
         if not _has(drawn, want_svg, want_pdf):
@@ -195,7 +197,7 @@ def _figures(doc: Document, want_svg: bool, want_pdf: bool, progress=None
             _remember(key, drawn)
         svgs[b.key], pdfs[b.key] = drawn
         if progress is not None:
-            progress(done, len(todo))
+            progress("drawing the report's figures", done, len(todo))
     return svgs, pdfs
 
 
@@ -226,7 +228,8 @@ def render(results, data, result_dir=None, formats=(HTML, PDF),
     (:class:`~suspopt.documents.results.Results`, :class:`~suspopt.documents.
     report_data.ReportData`). A sweep plot that cannot be
     embedded is left out with ``warn(reason)`` (by default a warning line on stderr).
-    ``progress(done, total)`` hears of each figure drawn."""
+    ``progress(what, done, total)`` hears of each figure drawn, then of the PDF's
+    layout (``done`` and ``total`` None: not counted)."""
     doc = build(results, data, result_dir, warn)
     svgs, pdfs = _figures(doc, HTML in formats, PDF in formats, progress)
     _drop_missing(doc, svgs if HTML in formats else pdfs)
@@ -235,11 +238,13 @@ def render(results, data, result_dir=None, formats=(HTML, PDF),
         out[HTML] = html(doc, svgs).encode("utf-8")
     if PDF in formats:
         from .pdf import pdf
+        if progress is not None:
+            progress("laying out report.pdf", None, None)
         out[PDF] = pdf(doc, pdfs)
     return out
 
 
-def render_folder(result_dir, formats=(HTML, PDF)) -> dict:
+def render_folder(result_dir, formats=(HTML, PDF), progress=None) -> dict:
     results, data = load(result_dir)
-    return render(results, data, result_dir, formats)
+    return render(results, data, result_dir, formats, progress=progress)
 

@@ -59,15 +59,19 @@ class ResultFolder:
                 outs.discard(folder / name)
         self.outs, self.files, self.folder = outs, files, folder
 
-    def record(self, result: StudyResult) -> None:
-        """The hardpoint files, results.json, report_data.json and the reports."""
+    def record(self, result: StudyResult, phase=None) -> None:
+        """The hardpoint files, results.json, report_data.json and the reports;
+        ``phase(text)`` hears what is being made."""
         files = self.files
+        phase = phase or (lambda text: None)
         result.hardpoint_files = {a: files[a].name for a in result.hardpoint_texts}
         data = report_data(result).text()
         if self.draw_ahead:              # the figures need the report data, not the tables
             self.draw_ahead(parse(Results, json.loads(result.document().text()),
                                   files[RESULTS]),
                             ReportData.of(json.loads(data), files[REPORT_DATA]))
+        if result.hardpoint_texts:
+            phase("making the K&C tables of the optimised corners")
         tables = kc_blobs(result)
         for axle in result.hardpoint_texts:         # none this time: an earlier run's go
             for name in (p.format(axle=axle) for p in KC_FILES):

@@ -79,3 +79,15 @@ def test_the_pdf_is_dated_by_its_run(example_run):
     meta = PdfReader(io.BytesIO((out / "report.pdf").read_bytes())).metadata
     created = meta.creation_date.strftime("%Y-%m-%d %H:%M UTC")
     assert created == date and meta.creation_date.year > 2000
+
+
+def test_render_reports_its_progress(example_run, monkeypatch):
+    """`suspopt report` and `run` show a bar: each figure counted, then the PDF's layout."""
+    _, _, out = example_run("minicar_front_kinematics.toml")
+    monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", "1")
+    calls = []
+    render.render_folder(out, progress=lambda *a: calls.append(a))
+    figures = [c for c in calls if c[0] == "drawing the report's figures"]
+    n = figures[-1][2]
+    assert n >= 5 and [c[1] for c in figures] == list(range(n + 1))
+    assert calls[-1] == ("laying out report.pdf", None, None)

@@ -4,6 +4,7 @@ scipy.optimize, .interpolate and .linalg, matplotlib, ReportLab and Dask
 cost seconds to import, paid only when used)."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -13,11 +14,12 @@ HEAVY = ("cvxpy", "scipy.signal", "scipy.optimize", "scipy.interpolate", "scipy.
          "matplotlib", "reportlab", "dask", "distributed")
 
 
-def _loaded_after(code: str) -> list[str]:
+def _loaded_after(code: str, env=None) -> list[str]:
     probe = (f"import sys\n{code}\n"
              f"import json; print(json.dumps([m for m in {HEAVY!r} if m in sys.modules]))")
     out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True,
-                         text=True, check=True).stdout
+                         text=True, check=True,
+                         env=None if env is None else {**os.environ, **env}).stdout
     return json.loads(out.splitlines()[-1])
 
 
@@ -35,3 +37,14 @@ def test_the_rate_layer_loads_cvxpy_when_it_solves():
         "from suspopt.study.runner import evaluate\n"
         "evaluate(load_study('studies/minicar_rates.toml'))")
 
+
+
+def test_a_run_whose_workers_draw_the_figures_never_loads_matplotlib(tmp_path):
+    """With figure workers, the run's own process lays the report out (ReportLab) and
+    never draws: matplotlib is imported in the workers only."""
+    loaded = _loaded_after(
+        "from suspopt.cli.main import main\n"
+        f"assert main(['run', 'studies/minicar_front_kinematics.toml', '--out', "
+        f"{str(tmp_path / 'out')!r}, '--quiet']) == 0\n", env={"SUSPOPT_REPORT_WORKERS": "2"})
+    assert "matplotlib" not in loaded and "reportlab" in loaded
+    assert (tmp_path / "out" / "report.pdf").stat().st_size > 10_000
