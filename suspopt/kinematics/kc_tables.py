@@ -21,6 +21,7 @@ note); a range the caller gave is used as given or refused.
 
 from __future__ import annotations
 
+import importlib.util
 import io
 from dataclasses import dataclass, field
 
@@ -125,13 +126,16 @@ class KCTables:
 
 def require_xlsx() -> None:
     """InputError unless the XLSX writer (openpyxl, pandas' engine) is installed: checked
-    before the work by the commands that write the workbook."""
+    before the work by the commands that write the workbook (found, not imported: the
+    import costs most of a second, paid when the workbook is written)."""
     try:
-        import openpyxl  # noqa: F401
-    except ImportError:
+        missing = importlib.util.find_spec("openpyxl") is None
+    except ValueError:                        # in sys.modules as None: blocked
+        missing = True
+    if missing:
         raise InputError("writing the XLSX workbook needs openpyxl, a dependency of "
                          "suspopt that is not installed (pip install 'openpyxl>=3.1')",
-                         key="out") from None
+                         key="out")
 
 
 def _defined(df: pd.DataFrame, keep: str) -> pd.DataFrame:
