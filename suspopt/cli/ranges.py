@@ -41,3 +41,35 @@ def parse_range(text: str, key: str) -> np.ndarray:
                          key=key)
     n = int(math.floor(count + 1e-9)) + 1
     return np.round(a + step * np.arange(n), 9)     # 0.1 steps without 0.30000000000000004
+
+
+#: every range flag's help says the same (kinematics --travel/--rack/--roll, sweep --param)
+RANGE_HELP = "A:B:STEP from A to B in steps of STEP (B included when on the grid)"
+
+
+def parse_param(text: str):
+    """``--param PATH=A:B:STEP`` (the same range as every other flag, :func:`parse_range`),
+    ``PATH=V`` or ``PATH=V1,V2,...``: a :class:`~suspopt.study.schema.sweep.
+    SweepParameter` (a range as [A, its last station] with the stations' count)."""
+    from ..study.schema.sweep import SweepParameter
+
+    path, eq, spec = text.partition("=")
+    if not eq or not path.strip() or not spec.strip():
+        raise InputError(f"--param {text!r}: write PATH=A:B:STEP or PATH=V1,V2,...",
+                         key="param")
+    try:
+        if ":" in spec:
+            x = parse_range(spec, "param")
+            if len(x) == 1:
+                return SweepParameter(path=path.strip(), values=[float(x[0])])
+            return SweepParameter(path=path.strip(), range=[float(x[0]), float(x[-1])],
+                                  steps=len(x))
+        return SweepParameter(path=path.strip(),
+                              values=[float(v) for v in spec.split(",") if v.strip()])
+    except InputError as err:
+        raise InputError(f"--param {text!r}: {err.reason}", key="param") from None
+    except (ValueError, TypeError) as err:
+        # pydantic: its first error's message (the text's last line is a help URL)
+        why = err.errors()[0]["msg"].removeprefix("Value error, ") \
+            if hasattr(err, "errors") else str(err)
+        raise InputError(f"--param {text!r}: {why}", key="param") from None
