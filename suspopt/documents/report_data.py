@@ -52,6 +52,10 @@ class AxleData(Document):
     points: Points
     #: sweep kind -> design -> column -> trace ("x": travel_mm, rack_mm or roll_deg)
     sweeps: dict[Literal["travel", "roll", "rack"], dict[Design, dict[str, Series]]]
+    #: the K&C summary: every kinematic metric of the corner at the design position
+    #: (and its compliance where it has bushings), quantity name -> value, per design;
+    #: the optimised values are the verification's (results.json's quantities)
+    design: dict[Design, dict[str, Num]] = {}
 
 
 def described(model: type[Document], field: str) -> tuple[str, str]:
@@ -107,9 +111,8 @@ class KcTest(Document):
 
 
 class KcAxle(Document):
-    """A bushed corner's K&C: every K&C quantity (as verified), the rig's force sweeps
-    and the linear compliance over wheel travel."""
-    quantities: dict[Design, dict[str, Num]]
+    """A bushed corner's K&C: the rig's force sweeps and the linear compliance over
+    wheel travel (its K&C quantities are in the corner's :attr:`AxleData.design`)."""
     tests: dict[Design, dict[str, KcTest]]
     travel_mm: Series = []
     over_travel: dict[Design, dict[str, Series]] = {}   # kc key -> value at each travel
@@ -121,8 +124,8 @@ class KandC(Document):
     @model_validator(mode="after")
     def check_designs(self):
         for axle, a in self.axles.items():
-            if set(a.quantities) != {"baseline", "optimised"}:
-                raise ValueError(f"{axle[:40]!r}: quantities of both designs are needed")
+            if set(a.tests) != {"baseline", "optimised"}:
+                raise ValueError(f"{axle[:40]!r}: the rig tests of both designs are needed")
         return self
 
 
@@ -185,6 +188,8 @@ class Stop(Document):
     decel_g: Series = []
     pitch_deg: Series = []
     distance_m: Series = []
+    slip_front: Series = []             # each axle's longitudinal wheel slip (+ braking)
+    slip_rear: Series = []
     stop_distance_m: Num = Field(None, description="stopping distance (stop simulation)",
                                  json_schema_extra={"unit": "m"})
     first_lock: Optional[str] = Field(None, description="first axle to lock")
@@ -200,6 +205,12 @@ class Braking(Document):
     share: Pair = Field(description="front share of the braking force",
                         json_schema_extra={"unit": "-"})
     stop: dict[Design, Stop]
+    abs: Optional[bool] = None          # the stop's ABS (None: not recorded)
+    #: the ABS's slip band (it releases above the high slip and reapplies below the
+    #: low) and the speed below which it hands back to the plain brake
+    abs_slip_high: Num = None
+    abs_slip_low: Num = None
+    abs_min_speed_kmh: Num = None
 
 
 class Inclination(Document):

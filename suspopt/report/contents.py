@@ -13,7 +13,8 @@ from ..documents.report_data import ReportData
 from ..documents.results import Results
 from ..documents.sections import SECTIONS
 from .document import Document, Figure, Table, status_label
-from .sections import corners, handling, kc, members, models, summary  # noqa: F401
+from .sections import (corners, design, handling, kc, members, models,  # noqa: F401
+                       steering, summary)
 from .sweeps import sweeps
 
 
@@ -33,7 +34,8 @@ def build(results: Results, data: ReportData, result_dir=None, warn=None) -> Doc
              "label": status_label(results), "study_file": data.study_file}
     sections = [summary.summary(results, data), summary.variables(results),
                 summary.targets(results, data), corners.hardpoints(data),
-                corners.geometry(data), corners.kinematics(results, data)]
+                corners.geometry(data), corners.kinematics(results, data),
+                design.kc_summary(results, data), steering.steering(data)]
     for key, s in SECTIONS.items():
         part = data.section(key)
         if part is not None and s.build is not None:

@@ -249,21 +249,6 @@ def braking_parabola(b) -> Figure:
     return fig
 
 
-def braking_stop(b) -> Figure:
-    fig = _fig(4.2)
-    axes = fig.subplots(2, 2)
-    _layout(fig, 2, 2)
-    for ax, (k, lab) in zip(axes.flat, (("speed_kmh", "speed [km/h]"),
-                                        ("decel_g", "deceleration [g]"),
-                                        ("distance_m", "distance [m]"),
-                                        ("pitch_deg", "body pitch [deg]"))):
-        for d in ("baseline", "optimised"):
-            _plot(ax, b.stop[d].t_s, getattr(b.stop[d], k), d)
-        _finish(ax, "time [s]", lab)
-    axes.flat[0].legend(fontsize=7)
-    return fig
-
-
 def strut_travel(s) -> Figure:
     fig = _fig(3.4)
     ax = fig.subplots()

@@ -29,9 +29,12 @@ from ..dynamics import brake_balance as bb
 from ..dynamics.comfort import comfort_label
 from ..dynamics.full_car.frequency_response import track_frf
 from ..dynamics.full_car.modal import modes
+from ..dynamics.stop.brakes import BrakeCommand
+from ..dynamics.stop.equations import ABS_MIN_SPEED
 from ..dynamics.strut_loads import both_directions, inclination_sweep
 from ..errors import KinematicsError, SuspoptError
 from ..kinematics.axle import Axle
+from ..kinematics.metrics import METRICS
 from ..optimise.context import VerifyContext
 from ..optimise.numeric import numeric_context
 from ..optimise.paths import paths
@@ -43,6 +46,7 @@ from ..optimise.quantity_sets import ride as q_ride
 from ..optimise.quantity_sets.strut import case_names, load_cases
 from . import member_table
 from . import report_handling, report_kc  # noqa: F401  (attach their sections' producers)
+from .report_kc import kc_names
 from .traces import number, trace
 
 DESIGNS = ("baseline", "optimised")
@@ -51,6 +55,10 @@ KIN_COLUMNS = ("camber_deg", "toe_deg", "track_change_mm", "rc_height_mm",
                "axle_rc_height_mm", "spring_mr", "anti_dive_pct", "anti_lift_pct",
                "anti_squat_pct", "caster_deg", "kpi_deg", "scrub_radius_mm",
                "mechanical_trail_mm", "road_wheel_angle_deg", "wheel_travel_mm")
+#: the steering curves of the rack sweep (the axle's two wheels: :class:`~suspopt.
+#: kinematics.axle.Axle`)
+STEER_COLUMNS = ("ackermann_pct", "ackermann_ideal_inner_pct", "turning_circle_m",
+                 "steering_ratio")
 TRAVEL_MM = 50.0
 ROLL_DEG = 4.0
 RACK_MM = 30.0
@@ -70,7 +78,9 @@ def collect(problem, study, values_opt: dict, ctx_opt: VerifyContext, quantities
             "optimised": ctx_opt}
     vals = {"baseline": values_base, "optimised": values_opt}
     notes: list[str] = []
-    axles = {axle: AxleData.model_validate(finite(_axle(axle, hps, problem, notes)))
+    axles = {axle: AxleData.model_validate(finite(
+        _axle(axle, hps, problem, notes) | {"design": _design(axle, problem, ctxs, vals,
+                                                                quantities)}))
              for axle in problem.axles}
     baseline = _baseline(problem, ctxs["baseline"])
     have = {k for k, v in quantities.items() if v is not None}
@@ -126,6 +136,27 @@ def _baseline(problem, ctx) -> dict:
     return out
 
 
+def _design(axle, problem, ctxs, vals, quantities) -> dict:
+    """The K&C summary of a corner at the design position: every kinematic metric, the
+    roll steer and, where the corner has bushings, its K&C quantities. The optimised
+    values are the verification's own (``quantities``, results.json's), the baseline's
+    are evaluated here by the same verification models on the design as given."""
+    have = [n for n in quantities if n.startswith(axle + ".") and "@" not in n]
+    rows = [f"{axle}.{m}" for m in METRICS if m != "wheel_rate_N_per_mm"]
+    rows.append(f"{axle}.roll_steer_deg_per_deg")
+    if any(ctx.hardpoints[axle].bushings for ctx in ctxs.values()):
+        rows += kc_names(axle, vals["optimised"])
+    rows = [n for n in rows if n in have]
+    base = {}
+    for n in rows:
+        ref = resolve(n, tuple(problem.axles), problem.states)
+        try:
+            base[n] = number(np.ravel(ref.verify(ctxs["baseline"], 0.0))[0])
+        except KinematicsError:
+            base[n] = None
+    return {"baseline": base, "optimised": {n: quantities[n] for n in rows}}
+
+
 def _vehicle(study, problem) -> str:
     names = []
     for a, am in problem.axles.items():
@@ -169,8 +200,9 @@ def _axle(axle, hps, problem, notes) -> dict:
                 curves = None
                 break
             x = {"travel": "travel_mm", "rack": "rack_mm", "roll": "roll_deg"}[kind]
+            cols = KIN_COLUMNS + (STEER_COLUMNS if kind == "rack" else ())
             curves[d] = {"x": trace(table[x])} | {
-                c: trace(table[c]) for c in KIN_COLUMNS
+                c: trace(table[c]) for c in cols
                 if c in table and np.isfinite(table[c].to_numpy()).any()}
         if curves:
             out["sweeps"][kind] = curves
@@ -251,13 +283,21 @@ def _braking(ctxs, vals, problem, study) -> dict:
     out = {"state": s0, "mass_kg": m, "mu": v[paths.braking.mu], "speed_kmh": v[paths.braking.speed_kmh],
            "parabola": {"mu": trace(mus), "fx_front_N": trace(f1), "fx_rear_N": trace(f2)},
            "lock_lines": lines, "share": {}, "stop": {}}
+    on = bool(v[paths.braking.abs] > 0.5)         # as the stop simulation reads it
+    out["abs"] = on
+    if on:
+        out |= {"abs_slip_high": BrakeCommand.abs_slip_high,
+                "abs_slip_low": BrakeCommand.abs_slip_low,
+                "abs_min_speed_kmh": ABS_MIN_SPEED * 3.6}
     for d, ctx in ctxs.items():
         out["share"][d] = vals[d][paths.brakes.front_share]
         r = q_braking.stop_at(ctx, "")
         out["stop"][d] = {"t_s": trace(r.t), "speed_kmh": trace(np.asarray(r.speed) * 3.6),
                           "decel_g": trace(r.decel_g), "pitch_deg": trace(r.pitch_deg),
-                          "distance_m": trace(r.states["s"]), "stop_distance_m": number(r.distance),
-                          "first_lock": r.first_lock}
+                          "distance_m": trace(r.states["s"]),
+                          "slip_front": trace(r.outputs["slip_f"]),
+                          "slip_rear": trace(r.outputs["slip_r"]),
+                          "stop_distance_m": number(r.distance), "first_lock": r.first_lock}
     return out
 
 

@@ -1,8 +1,9 @@
 """The report's K&C section (``report_data.json``'s ``kc``): for each bushed corner,
-every K&C quantity of both designs as the verification computes it (the nonlinear rig
-on the written file), each rig test swept over its load by the nonlinear rig, and the
-linear compliance (the NLP's) over wheel travel. A corner without bushings has no part;
-a study without any has no section.
+each rig test swept over its load by the nonlinear rig, and the linear compliance (the
+NLP's) over wheel travel. A corner without bushings has no part; a study without any
+has no section. The K&C quantities at the design position (:func:`kc_names`) are in
+the corner's K&C summary (:func:`.report_data.collect`), the optimised ones as the
+verification computed them.
 """
 
 from __future__ import annotations
@@ -14,9 +15,8 @@ from ..errors import KinematicsError, SuspoptError
 from ..kinematics.compliance import (KC, KN, KN_M, RESPONSES, TESTS, compliance_function,
                                      joints_of, kc_values, load_directions, rate_values)
 from ..kinematics.rig import Rig
-from ..optimise.quantities import resolve
 from ..optimise.quantity_sets.strut import DIRECTIONS, case_names
-from .traces import number, trace
+from .traces import trace
 
 FORCE_KN = np.linspace(-3.0, 3.0, 13)          # the force tests' sweep
 MOMENT_KN_M = np.linspace(-1.0, 1.0, 13)       # the aligning test's
@@ -44,12 +44,8 @@ def _kc(ctxs, vals, problem, study) -> dict | None:
     for axle in problem.axles:
         if not any(ctx.hardpoints[axle].bushings for ctx in ctxs.values()):
             continue
-        names = kc_names(axle, vals["optimised"])
-        refs = [resolve(n, tuple(problem.axles), problem.states) for n in names]
-        part = {"quantities": {}, "tests": {}, "over_travel": {}}
+        part = {"tests": {}, "over_travel": {}}
         for d, ctx in ctxs.items():
-            part["quantities"][d] = {n: number(np.ravel(r.verify(ctx, 0.0))[0])
-                                     for n, r in zip(names, refs)}
             rig, q0 = _rig(ctx, axle, s0)
             part["tests"][d] = {t: _sweep(rig, q0, t) for t in TESTS}
             zs, kc = _over_travel(ctx, axle, s0)

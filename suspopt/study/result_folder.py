@@ -16,6 +16,7 @@ from .runner import StudyResult  # noqa: I001
 from ..atomic import OutputSet
 from ..axles import AXLES
 from ..documents.base import parse
+from ..documents.report_curves import CURVES, csv_text
 from ..documents.report_data import REPORT_DATA, ReportData
 from ..documents.results import RESULTS, Results
 from ..errors import InputError, SuspoptError
@@ -40,7 +41,8 @@ class ResultFolder:
         folder = outs.add_folder(out_dir, key="out", whole=True)
         earlier = _earlier(study, folder, force)
         files = {RESULTS: outs.add(folder / RESULTS, key="out"),
-                 REPORT_DATA: outs.add(folder / REPORT_DATA, key="out")}
+                 REPORT_DATA: outs.add(folder / REPORT_DATA, key="out"),
+                 CURVES: outs.add(folder / CURVES, key="out")}
         for name in REPORTS if reports else ():
             files[name] = outs.add(folder / name, key="out")
         for axle, hp in study.hardpoints.items():
@@ -57,7 +59,8 @@ class ResultFolder:
         self.outs, self.files, self.folder = outs, files, folder
 
     def record(self, result: StudyResult) -> None:
-        """The hardpoint files, results.json, report_data.json and the reports."""
+        """The hardpoint files, results.json, report_data.json, its curves as CSV and
+        the reports."""
         files = self.files
         result.hardpoint_files = {a: files[a].name for a in result.hardpoint_texts}
         tables = kc_blobs(result)
@@ -66,10 +69,12 @@ class ResultFolder:
                 if name not in tables:
                     self.outs.discard(files[name])
         text, data = result.document().text(), report_data(result).text()
+        # the curves and the reports from the documents as a reader will find them
+        read = ReportData.of(json.loads(data), files[REPORT_DATA])
+        curves = csv_text(read)
         reports = {}
-        if self.render:                  # from the documents as a reader will find them
-            reports = self.render(parse(Results, json.loads(text), files[RESULTS]),
-                                  ReportData.of(json.loads(data), files[REPORT_DATA]),
+        if self.render:
+            reports = self.render(parse(Results, json.loads(text), files[RESULTS]), read,
                                   self.folder)
         with self.outs.transaction() as tx:
             for axle, hp_text in result.hardpoint_texts.items():
@@ -78,6 +83,7 @@ class ResultFolder:
                 tx.write_bytes(files[name], blob)
             tx.write_text(files[RESULTS], text)
             tx.write_text(files[REPORT_DATA], data)
+            tx.write_text(files[CURVES], curves)
             for name, blob in reports.items():
                 tx.write_bytes(files[name], blob)
 

@@ -1,6 +1,7 @@
 """The K&C section's builder (attached to its registration, :mod:`suspopt.documents.
-sections`): per bushed corner, every K&C quantity baseline and optimised, the rig's
-force sweeps and the linear compliance over travel."""
+sections`): per bushed corner, the rig's force sweeps and the linear compliance over
+travel (the K&C quantities at the design position are in the K&C summary,
+:mod:`.design`)."""
 
 from __future__ import annotations
 
@@ -8,11 +9,7 @@ from functools import partial
 
 from ...documents.report_data import KC, KandC
 from .. import figures_kc as F
-from ..document import Figure, Section, Table
-from ..style import fmt, unit_text
-
-COLUMNS = ["quantity", "baseline", "optimised", "unit"]
-NUMERIC = [False, True, True, False]
+from ..document import Figure, Section
 
 
 @KC.builder
@@ -27,13 +24,9 @@ def kc(results, data, k: KandC) -> Section:
         "the verification's: the nonlinear rig on the written corner files, central "
         "differences at ±1 kN (±1 kN m); toe and camber under a load case are the static "
         "angle plus the bushings' deflection under that case's tyre and wheel-centre "
-        "forces at the design position (inner and outer wheel of a turn).")
+        "forces at the design position (inner and outer wheel of a turn); they are tabled "
+        "with the kinematics in the K&C summary at the design position.")
     for axle, a in k.axles.items():
-        base, opt = a.quantities["baseline"], a.quantities["optimised"]
-        rows = [[n, fmt(base.get(n)), fmt(v), unit_text(data.units.get(n, ""))]
-                for n, v in opt.items()]
-        s.blocks.append(Table(f"{axle} axle: K&C quantities at the design position "
-                              "(baseline, optimised)", COLUMNS, rows, NUMERIC))
         s.blocks.append(Figure(
             f"kc_{axle}_tests", f"{axle} axle on the rig: toe, camber and wheel-centre "
             "displacement against each test's load, from the unloaded corner (the "

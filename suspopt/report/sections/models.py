@@ -11,6 +11,7 @@ from ...axles import AXLES
 from ...documents.report_data import (ADJUSTER, BRAKING, RIDE, ROLL, STRUT, Braking, Ramp,
                                       Ride, Stop, described)
 from .. import figures as F
+from .. import figures_stop
 from ..document import Figure, Section, Table
 from ..style import fmt, unit_text
 
@@ -105,9 +106,24 @@ def braking(results, data, b) -> Section:
                            "of both designs and the front/rear lock lines: below the "
                            "parabola the front axle locks first where the bias line meets "
                            "a front lock line first.", partial(F.braking_parabola, b)))
-    s.blocks.append(Figure("braking_stop", "The simulated stop (load transfer, tyre slip, "
-                           "brake lag).", partial(F.braking_stop, b)))
+    s.blocks.append(Figure("braking_stop", stop_caption(b),
+                           partial(figures_stop.braking_stop, b)))
     return s
+
+
+def stop_caption(b: Braking) -> str:
+    """The stop figure's caption: what the simulation holds, and whether its ABS is on."""
+    text = ("The simulated stop (load transfer, tyre slip, brake lag) and each axle's "
+            "wheel slip. ")
+    if b.abs:
+        return text + (f"ABS on: it releases a wheel's brake above {fmt(b.abs_slip_high)} "
+                       f"slip and reapplies it below {fmt(b.abs_slip_low)} (the shaded "
+                       f"band), down to {fmt(b.abs_min_speed_kmh)} km/h, below which the "
+                       "plain brake stops the car.")
+    if b.abs is None:
+        return text + "Whether ABS was on is not recorded (an older result folder)."
+    return text + ("ABS off: a wheel braked past its tyre's peak slip locks (slip 1) "
+                   "and slides.")
 
 
 @STRUT.builder

@@ -1,0 +1,66 @@
+"""The steering figure (:mod:`.figures`' style: baseline grey dashed, optimised blue
+solid): Ackermann, turning circle and steering ratio over rack travel."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .figures import _finish, _fig, _layout, _plot
+
+XLABEL = "rack travel [mm] (+ left)"
+PANELS = (("ackermann_pct", "Ackermann [%]\n(ideal outer angle)"),
+          ("turning_circle_m", "turning-circle\ndiameter [m]"),
+          ("steering_ratio", "steering ratio [-]\n(left wheel)"))
+#: the turning circle's axis ends at this multiple of its smallest value (it grows
+#: without bound toward the straight-ahead)
+CIRCLE_SPAN = 2.5
+
+
+def steering(rack: dict) -> Figure | None:
+    """Three panels over rack travel, both designs; ``rack``: design -> column -> trace
+    (the rack sweep of :class:`~suspopt.documents.report_data.AxleData`)."""
+    if not all(c in rack[d] for c, _ in PANELS for d in rack):
+        return None
+    fig = _fig(2.5)
+    axes = fig.subplots(1, 3)
+    _layout(fig, 1, 3, bottom=0.3, left=0.75, gap_x=0.85)
+    for ax, (col, label) in zip(axes, PANELS):
+        for d in ("baseline", "optimised"):
+            if d in rack:
+                _plot(ax, rack[d]["x"], rack[d][col], d)
+        if col == "turning_circle_m":
+            low = min(v for d in rack for v in rack[d][col] if v is not None and v > 0)
+            ax.set_ylim(0.9 * low, CIRCLE_SPAN * low)
+        ax.axvline(0, color="0.6", lw=0.6)
+        _finish(ax, XLABEL, label)
+    h, lab = axes[0].get_legend_handles_labels()
+    fig.legend(h, lab, loc="lower center", ncol=2, fontsize=7, frameon=False)
+    return fig
+
+
+def full_lock(rack: dict) -> dict | None:
+    """The values at the sweep's ends in a left turn: the left wheel (the described
+    corner) inner at the end where it steers left, the right wheel outer (the left's
+    mirror image at the other end): design -> name -> value (None where undefined)."""
+    out = {}
+    for d, c in rack.items():
+        x = np.asarray(c["x"], float)
+        rwa = c.get("road_wheel_angle_deg", [])
+        ends = (int(np.argmax(x)), int(np.argmin(x)))
+        if x[ends[0]] <= 0 or x[ends[1]] >= 0 or len(rwa) != len(x) or None in (
+                rwa[ends[0]], rwa[ends[1]]):
+            return None
+        inner, outer = ends if rwa[ends[0]] > 0 else ends[::-1]
+
+        def at(col, i):
+            v = c.get(col, [None] * len(x))[i]
+            return None if v is None else float(v)
+        out[d] = {"rack_mm": float(x[inner]), "inner_deg": abs(rwa[inner]),
+                  "outer_deg": abs(rwa[outer]),
+                  "ackermann_pct": at("ackermann_pct", inner),
+                  "ackermann_ideal_inner_pct": at("ackermann_ideal_inner_pct", inner),
+                  "turning_circle_m": at("turning_circle_m", inner),
+                  "ratio_inner": at("steering_ratio", inner),
+                  "ratio_outer": at("steering_ratio", outer)}
+    return out

@@ -1,0 +1,39 @@
+"""The simulated stop's figure (:mod:`.figures`' style: baseline grey dashed, optimised
+blue solid): speed, deceleration, distance, body pitch and each axle's wheel slip over
+time, the ABS's slip band drawn where it is on."""
+
+from __future__ import annotations
+
+from matplotlib.figure import Figure
+
+from .figures import _finish, _fig, _layout, _plot
+from .style import BAND
+
+PANELS = (("speed_kmh", "speed [km/h]"), ("decel_g", "deceleration [g]"),
+          ("distance_m", "distance [m]"), ("pitch_deg", "body pitch [deg]"),
+          ("slip_front", "front wheel slip [-]\n(+ braking)"),
+          ("slip_rear", "rear wheel slip [-]\n(+ braking)"))
+
+
+def braking_stop(b) -> Figure:
+    """``b``: the braking section (:class:`~suspopt.documents.report_data.Braking`)."""
+    panels = [(k, lab) for k, lab in PANELS
+              if any(getattr(b.stop[d], k) for d in b.stop)]
+    nrow = (len(panels) + 1) // 2
+    fig = _fig(2.0 * nrow + 0.2)
+    axes = fig.subplots(nrow, 2, squeeze=False)
+    _layout(fig, nrow, 2, left=0.75)
+    for ax, (k, lab) in zip(axes.flat, panels):
+        for d in ("baseline", "optimised"):
+            if d in b.stop:
+                _plot(ax, b.stop[d].t_s, getattr(b.stop[d], k), d)
+        if k.startswith("slip_") and b.abs and b.abs_slip_high is not None:
+            ax.axhspan(b.abs_slip_low, b.abs_slip_high, color=BAND, alpha=0.15, lw=0,
+                       label="ABS slip band")
+        _finish(ax, "time [s]", lab)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
+    axes.flat[0].legend(fontsize=7)
+    if len(panels) > 4:
+        axes.flat[4].legend(fontsize=7)
+    return fig
