@@ -20,14 +20,17 @@ CIRCLE_SPAN = 2.5
 def steering(rack: dict) -> Figure | None:
     """Three panels over rack travel, both designs; ``rack``: design -> column -> trace
     (the rack sweep of :class:`~suspopt.documents.report_data.AxleData`)."""
-    if not all(c in rack[d] for c, _ in PANELS for d in rack):
+    panels = [(c, lab) for c, lab in PANELS if any(c in rack[d] for d in rack)]
+    if not panels:
         return None
     fig = _fig(2.5)
     axes = fig.subplots(1, 3)
     _layout(fig, 1, 3, bottom=0.3, left=0.75, gap_x=0.85)
-    for ax, (col, label) in zip(axes, PANELS):
+    for ax in axes[len(panels):]:
+        ax.set_visible(False)
+    for ax, (col, label) in zip(axes, panels):
         for d in ("baseline", "optimised"):
-            if d in rack:
+            if col in rack.get(d, {}):
                 _plot(ax, rack[d]["x"], rack[d][col], d)
         if col == "turning_circle_m":
             low = min(v for d in rack for v in rack[d][col] if v is not None and v > 0)

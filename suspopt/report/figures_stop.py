@@ -20,9 +20,9 @@ def braking_stop(b) -> Figure:
     panels = [(k, lab) for k, lab in PANELS
               if any(getattr(b.stop[d], k) for d in b.stop)]
     nrow = (len(panels) + 1) // 2
-    fig = _fig(2.0 * nrow + 0.2)
+    fig = _fig(2.0 * nrow + 0.45)
     axes = fig.subplots(nrow, 2, squeeze=False)
-    _layout(fig, nrow, 2, left=0.75)
+    _layout(fig, nrow, 2, left=0.75, bottom=0.25)
     for ax, (k, lab) in zip(axes.flat, panels):
         for d in ("baseline", "optimised"):
             if d in b.stop:
@@ -33,7 +33,11 @@ def braking_stop(b) -> Figure:
         _finish(ax, "time [s]", lab)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
-    axes.flat[0].legend(fontsize=7)
-    if len(panels) > 4:
-        axes.flat[4].legend(fontsize=7)
+    handles, labels = [], []                 # one legend below the panels, off the data
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
     return fig

@@ -175,7 +175,7 @@ def test_an_adjuster_study_needs_no_axle_when_its_load_is_given(tmp_path):
     assert 17.0 <= q["adjuster.mean_current_A"] <= 21.0
     assert 200.0 <= q["adjuster.mean_power_W"] <= 250.0
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [
-        "report.html", "report.pdf", "report_data.json", "results.json"]
+        "report.html", "report.pdf", "report_curves.csv", "report_data.json", "results.json"]
 
 
 def test_a_current_limit_is_verified_and_disagrees_visibly(tmp_path):

@@ -56,13 +56,15 @@ def test_both_hardpoints_and_bushing_rates_move(run):
 
 
 def test_report_data_k_and_c_section_carries_the_results_numbers(run):
-    """Plumbing, not verification: the section's values are the ones results.json (the
-    optimised design) and the baseline's headline record hold, by identity."""
+    """Plumbing, not verification: the K&C summary's optimised values are results.json's
+    (the verification's, by identity), its baseline ones the baseline's headline record's
+    where it has them; the K&C section has every rig test of both designs."""
     _, doc, _, data = run
     kc = data["kc"]["axles"]
     assert set(kc) == {"front", "rear"}
     for axle, part in kc.items():
-        opt, base = part["quantities"]["optimised"], part["quantities"]["baseline"]
+        design = data["axles"][axle]["design"]
+        opt, base = design["optimised"], design["baseline"]
         assert [n for n in opt if ".kc." in n] == [f"{axle}.kc.{k}" for k in KC]
         for a in ("toe_deg", "camber_deg"):
             assert {f"{axle}.{a}.cornering.inner", f"{axle}.{a}.cornering.outer",

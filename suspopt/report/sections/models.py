@@ -116,9 +116,9 @@ def stop_caption(b: Braking) -> str:
     text = ("The simulated stop (load transfer, tyre slip, brake lag) and each axle's "
             "wheel slip. ")
     if b.abs:
-        return text + (f"ABS on: it releases a wheel's brake above {fmt(b.abs_slip_high)} "
-                       f"slip and reapplies it below {fmt(b.abs_slip_low)} (the shaded "
-                       f"band), down to {fmt(b.abs_min_speed_kmh)} km/h, below which the "
+        return text + (f"ABS on: it releases a wheel's brake above {b.abs_slip_high:g} "
+                       f"slip and reapplies it below {b.abs_slip_low:g} (the shaded "
+                       f"band), down to {b.abs_min_speed_kmh:g} km/h, below which the "
                        "plain brake stops the car.")
     if b.abs is None:
         return text + "Whether ABS was on is not recorded (an older result folder)."

@@ -40,16 +40,20 @@ def steering(data) -> Section | None:
             b, o = lock["baseline"], lock["optimised"]
             rows = [[label, fmt(b[k]), fmt(o[k]),
                      signed(None if b[k] is None or o[k] is None else o[k] - b[k]), unit]
-                    for k, label, unit in ROWS]
+                    for k, label, unit in ROWS if (b[k], o[k]) != (None, None)]
             s.blocks.append(Table(
                 f"{axle} axle at full lock, a left turn at {fmt(o['rack_mm'])} mm of rack "
                 "travel (the end of the drawn sweep: the corner file gives no rack stop): "
                 "baseline, optimised, change", ["quantity", "baseline", "optimised",
                                                 "change", "unit"], rows,
                 [False, True, True, True, False]))
+        ratio = any("steering_ratio" in c for c in rack.values())
         s.blocks.append(Figure(
             f"steering_{axle}", f"{axle} axle over rack travel: Ackermann percentage, "
-            "turning-circle diameter and the left wheel's steering ratio (the right "
-            "wheel's is its mirror image); baseline grey dashed, optimised blue.",
+            "turning-circle diameter" + (" and the left wheel's steering ratio (the right "
+                                         "wheel's is its mirror image)" if ratio else
+                                         "; no steering ratio: the study gives no rack "
+                                         "travel per steering-wheel turn (c_factor_mm_per_"
+                                         "rev)") + "; baseline grey dashed, optimised blue.",
             partial(F.steering, rack)))
     return s
