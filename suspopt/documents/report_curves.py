@@ -17,13 +17,12 @@ import csv
 import io
 from typing import Iterator
 
-from ..kinematics.axle import AXLE_METRICS
-from ..kinematics.metrics import METRICS
 from .report_data import ReportData
 
 CURVES = "report_curves.csv"
 COLUMNS = ("figure", "design", "case", "x", "x_unit", "x_value", "y", "y_unit", "y_value")
-#: the unit of each trace the sections store (the kinematic columns' are the metrics')
+#: the unit of each trace the sections store (a corner metric's is its quantity's, in
+#: ``data.units``; the axle's own sweep columns are here)
 UNITS = {
     "travel_mm": "mm", "rack_mm": "mm", "roll_deg": "deg", "t_s": "s", "t": "s",
     "f_hz": "Hz", "ay_g": "g", "speed_kmh": "km/h", "decel_g": "g", "distance_m": "m",
@@ -37,16 +36,18 @@ UNITS = {
     "steer_sw_deg": "deg", "yaw_rate_deg_s": "deg/s", "x_m": "m", "y_m": "m",
     "driver_acceleration": "(m/s2)/m", "heave_acceleration": "(m/s2)/m",
     "pitch_acceleration": "(rad/s2)/m", "travel_fl": "m/m", "travel_rl": "m/m",
-    "tyre_load_fl": "N/m", "tyre_load_rl": "N/m",
-} | {k: u for k, (u, _) in (METRICS | AXLE_METRICS).items()}
+    "tyre_load_fl": "N/m", "tyre_load_rl": "N/m", "wheel_travel_mm": "mm",
+    "ackermann_pct": "%", "ackermann_ideal_inner_pct": "%", "turning_circle_m": "m",
+    "axle_rc_height_mm": "mm",
+}
 SWEEP_X = {"travel": "travel_mm", "rack": "rack_mm", "roll": "roll_deg"}
 #: the steering figure's curves (of the rack sweep)
 STEERING = ("ackermann_pct", "turning_circle_m", "steering_ratio")
 
 
-def _unit(name: str, kc_units: dict | None = None) -> str:
-    if kc_units and name in kc_units:
-        return kc_units[name]
+def _unit(name: str, units: dict | None = None) -> str:
+    if units and name in units:
+        return units[name]
     return UNITS.get(name, "")
 
 
@@ -64,17 +65,20 @@ def _series(figure, design, case, xname, x, ys: dict, units: dict | None = None
 def curves(data: ReportData) -> Iterator[tuple]:
     """Every figure's curves as rows of :data:`COLUMNS`, in the report's order."""
     for axle, a in data.axles.items():
+        units = {k.removeprefix(f"{axle}."): u for k, u in data.units.items()
+                 if k.startswith(f"{axle}.")}
         for kind, by_design in a.sweeps.items():
             for d, c in by_design.items():
-                yield from _series(f"kin_{axle}_{kind}", d, "", SWEEP_X[kind], c["x"], c)
+                yield from _series(f"kin_{axle}_{kind}", d, "", SWEEP_X[kind], c["x"], c,
+                                   units)
         for d, c in a.sweeps.get("rack", {}).items():
             yield from _series(f"steering_{axle}", d, "", "rack_mm", c["x"],
-                               {k: c[k] for k in STEERING if k in c})
+                               {k: c[k] for k in STEERING if k in c}, units)
     kc = data.section("kc")
     if kc is not None:
-        units = {k.removeprefix(f"{axle}.kc."): u for axle in kc.axles
-                 for k, u in data.units.items() if k.startswith(f"{axle}.kc.")}
         for axle, a in kc.axles.items():
+            units = {k.removeprefix(f"{axle}.kc."): u for k, u in data.units.items()
+                     if k.startswith(f"{axle}.kc.")}
             for d, tests in a.tests.items():
                 for test, t in tests.items():
                     load = {"load": "kN m" if test == "aligning" else "kN"}

@@ -15,6 +15,9 @@ PANELS = (("ackermann_pct", "Ackermann [%]\n(ideal outer angle)"),
 #: the turning circle's axis ends at this multiple of its smallest value (it grows
 #: without bound toward the straight-ahead)
 CIRCLE_SPAN = 2.5
+#: Ackermann's axis spans its values beyond this share of the rack travel: toward the
+#: straight-ahead it is a ratio of small angle differences that static toe dominates
+ACKERMANN_FROM = 0.5
 
 
 def steering(rack: dict) -> Figure | None:
@@ -35,11 +38,21 @@ def steering(rack: dict) -> Figure | None:
         if col == "turning_circle_m":
             low = min(v for d in rack for v in rack[d][col] if v is not None and v > 0)
             ax.set_ylim(0.9 * low, CIRCLE_SPAN * low)
+        elif col == "ackermann_pct":
+            far = [v for d in rack for x, v in zip(rack[d]["x"], rack[d][col])
+                   if v is not None and abs(x) >= ACKERMANN_FROM * _reach(rack)]
+            if far:
+                pad = 0.1 * (max(far) - min(far)) + 1.0
+                ax.set_ylim(min(far) - pad, max(far) + pad)
         ax.axvline(0, color="0.6", lw=0.6)
         _finish(ax, XLABEL, label)
     h, lab = axes[0].get_legend_handles_labels()
     fig.legend(h, lab, loc="lower center", ncol=2, fontsize=7, frameon=False)
     return fig
+
+
+def _reach(rack: dict) -> float:
+    return max(abs(x) for c in rack.values() for x in c["x"])
 
 
 def full_lock(rack: dict) -> dict | None:

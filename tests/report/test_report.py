@@ -19,7 +19,8 @@ from suspopt.cli.main import main
 STUDIES = sorted(p.name for p in (ROOT / "studies").glob("*.toml"))
 TITLES = {"summary": "Summary", "variables": "Decision variables", "targets": "Targets",
           "hardpoints": "Hardpoints", "geometry": "Geometry drawings",
-          "kinematics": "Kinematic curves", "kc": "Kinematics and compliance",
+          "kinematics": "Kinematic curves", "kc_summary": "K&C summary at the design position",
+          "steering": "Steering", "kc": "Kinematics and compliance",
           "ride": "Ride", "roll": "Roll and pitch", "handling": "Handling",
           "braking": "Braking",
           "strut": "Strut side load", "member_loads": "Member loads",
@@ -43,7 +44,10 @@ def expected_sections(name) -> list[str]:
     out = ["summary"]
     out += ["variables"] if spec.get("variables") else []
     out += ["targets"] if spec.get("targets") else []
-    out += ["hardpoints", "geometry", "kinematics"] if axles else []
+    out += ["hardpoints", "geometry", "kinematics", "kc_summary"] if axles else []
+    front = axles.get("front", {}).get("hardpoints")      # a steered front: its rack
+    out += ["steering"] if front and tomllib.loads((ROOT / "studies" / front).read_text())[
+        "suspension"]["type"] not in ("trailing_arm", "semi_trailing_arm", "twist_beam") else []
     out += ["kc"] if any(_bushed(a) for a in axles.values()) else []
     out += ["ride"] if "ride" in spec else []
     out += ["roll"] if {"front", "rear"} <= set(axles) and all(

@@ -42,6 +42,6 @@ def kc_summary(results, data) -> Section | None:
                               "position (baseline, optimised, change)", COLUMNS, rows,
                               NUMERIC))
         if undefined:
-            s.blocks.append(f"{axle} axle, undefined in both designs (see `suspopt "
-                            f"kinematics` for the reason): {', '.join(undefined)}.")
+            s.blocks.append(f"{axle} axle, undefined in both designs (suspopt kinematics "
+                            f"--json names the reason): {', '.join(undefined)}.")
     return s

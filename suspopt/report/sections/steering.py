@@ -31,7 +31,7 @@ def steering(data) -> Section | None:
         "corner is the left's mirror image). Ackermann: with d_i the inner and d_o the "
         "outer road-wheel angle, pure Ackermann is cot d_o − cot d_i = t/L (t the track, "
         "L the wheelbase); 100 % is pure Ackermann, 0 % parallel steer (docs/"
-        "conventions.md). Turning circle: 2 L / sin d_o, the outer front wheel's path. "
+        "conventions.md; the road-wheel angles include the static toe). Turning circle: 2 L / sin d_o, the outer front wheel's path. "
         "Steering ratio: d(steering-wheel angle)/d(road-wheel angle), from the rack "
         "travel per steering-wheel turn.")
     for axle, rack in racks.items():
@@ -54,6 +54,9 @@ def steering(data) -> Section | None:
                                          "wheel's is its mirror image)" if ratio else
                                          "; no steering ratio: the study gives no rack "
                                          "travel per steering-wheel turn (c_factor_mm_per_"
-                                         "rev)") + "; baseline grey dashed, optimised blue.",
+                                         "rev)") + "; baseline grey dashed, optimised blue. Ackermann's axis spans its "
+            f"values beyond {100 * F.ACKERMANN_FROM:g} % of the rack travel: toward the "
+            "straight-ahead it is a ratio of small angle differences that static toe "
+            "dominates.",
             partial(F.steering, rack)))
     return s
