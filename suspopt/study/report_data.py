@@ -141,7 +141,7 @@ def _design(axle, problem, ctxs, vals, quantities) -> dict:
     roll steer and, where the corner has bushings, its K&C quantities. The optimised
     values are the verification's own (``quantities``, results.json's), the baseline's
     are evaluated here by the same verification models on the design as given."""
-    have = [n for n in quantities if n.startswith(axle + ".") and "@" not in n]
+    have = {n for n in quantities if n.startswith(axle + ".") and "@" not in n}
     rows = [f"{axle}.{m}" for m in METRICS if m != "wheel_rate_N_per_mm"]
     rows.append(f"{axle}.roll_steer_deg_per_deg")
     if any(ctx.hardpoints[axle].bushings for ctx in ctxs.values()):
@@ -152,8 +152,8 @@ def _design(axle, problem, ctxs, vals, quantities) -> dict:
         ref = resolve(n, tuple(problem.axles), problem.states)
         try:
             base[n] = number(np.ravel(ref.verify(ctxs["baseline"], 0.0))[0])
-        except KinematicsError:
-            base[n] = None
+        except (SuspoptError, ValueError, RuntimeError, ArithmeticError):
+            base[n] = None                   # undefined on the design as given
     return {"baseline": base, "optimised": {n: quantities[n] for n in rows}}
 
 
