@@ -55,7 +55,7 @@ def _series(figure, design, case, xname, x, ys: dict, units: dict | None = None
             ) -> Iterator[tuple]:
     """Each y trace against x, a row per point (x and y of one length)."""
     for yname, y in ys.items():
-        if yname == "x" or not y or len(y) != len(x):
+        if yname in ("x", xname) or not y or len(y) != len(x):
             continue
         xu, yu = _unit(xname, units), _unit(yname, units)
         for xv, yv in zip(x, y):
