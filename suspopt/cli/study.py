@@ -125,6 +125,7 @@ def cmd_report(args) -> int:
     from ..report.render import HTML, PDF, render
 
     from ..atomic import recover
+    from ..documents.report_curves import CURVES, csv_text
     from ..report.contents import load
 
     folder = Path(args.result_dir)
@@ -139,6 +140,7 @@ def cmd_report(args) -> int:
     # the two report files of the same results: renamed one by one (the folder is not
     # swapped: `suspopt report .` is fine, and the results do not change)
     targets = {f: outs.add(folder / f, key="RESULT_DIR") for f in formats}
+    curves = outs.add(folder / CURVES, key="RESULT_DIR")
     results, data = load(folder)           # typed: one line when tampered with
 
     def refuse(reason):                    # a plot the report cannot embed
@@ -157,8 +159,9 @@ def cmd_report(args) -> int:
     with outs.transaction() as tx:
         for f, blob in blobs.items():
             tx.write_bytes(targets[f], blob)
+        tx.write_text(curves, csv_text(data))
     if not args.quiet:
-        print(f"written: {', '.join(str(targets[f]) for f in blobs)}")
+        print(f"written: {', '.join(str(p) for p in [*(targets[f] for f in blobs), curves])}")
     return 0
 
 
@@ -218,7 +221,7 @@ def _summary(con, result, out: Path) -> None:
         con.print(c)
     kc = [f"{a}_kc.csv/.xlsx" for a in result.hardpoint_files if (out / f"{a}_kc.csv").is_file()]
     files = [literal(f) for f in result.hardpoint_files.values()] + kc + [
-        "results.json", "report_data.json", "report.html", "report.pdf"]
+        "results.json", "report_data.json", "report_curves.csv", "report.html", "report.pdf"]
     con.print(f"written: {literal(out)}/ ({', '.join(files)})")
 
 
