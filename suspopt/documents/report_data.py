@@ -69,6 +69,8 @@ class ReportData(Document):
     design_state: str = ""
     axles: dict[str, AxleData] = {}
     baseline_quantities: dict[str, Num] = {}
+    baseline_targets: dict[str, Num] = {}      # by target name, judged as its verified value
+    target_curves: dict[str, list[Series]] = {}    # a curve target's [travel_mm, goal]
     #: the unit of every quantity in results.json and baseline_quantities (the registry's)
     units: dict[str, str] = {}
     # then each model section the study evaluates (:mod:`.sections`), under its key

@@ -13,6 +13,7 @@ from itertools import cycle
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d projection)
 
 from .style import BAND, CASE_COLOURS, DESIGNS_STYLE
@@ -72,38 +73,76 @@ def _finish(ax, xlabel, ylabel):
     ax.grid(True, alpha=0.3)
 
 
-def kinematics(curves: dict, kind: str, bands: dict) -> Figure | None:
-    """Panels of metrics over one sweep; ``bands``: column -> [(x0, x1, lo, hi, label)]."""
+LEGEND_ROW_IN = 0.19      # one row of a 7-pt legend below the panels
+NOTE_IN = 0.16            # one line of 6-pt note text below that
+
+
+def _legend_in(n: int, ncol: int) -> float:
+    """The height a legend of ``n`` entries in ``ncol`` columns takes below the panels."""
+    return LEGEND_ROW_IN * math.ceil(n / ncol) + 0.04
+
+
+def _keys(axes) -> tuple[list, list]:
+    """Every labelled artist of ``axes``, each label once."""
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    return handles, labels
+
+
+def _legend_below(fig: Figure, handles, labels, ncol: int, y_in: float = 0.0) -> None:
+    """The figure's legend in the band its layout keeps below the panels (``y_in``
+    above the figure's bottom edge): outside every axes, so it covers no data."""
+    if not handles:
+        return
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=7, frameon=False,
+               bbox_to_anchor=(0.5, y_in / fig.get_size_inches()[1]), borderaxespad=0.1)
+
+
+def _band(ax, x0, x1, lo, hi, width) -> None:
+    """A target's band shaded between its bounds over the travel it applies to (a strip
+    ``width`` wide at a design-position target's station); an open side reaches the
+    axes' edge."""
+    if x0 == x1:
+        x0, x1 = x0 - 0.5 * width, x1 + 0.5 * width
+    ylim = ax.get_ylim()
+    ax.fill_between([x0, x1], [-1e9 if lo is None else lo] * 2, [1e9 if hi is None else hi] * 2,
+                    facecolor=BAND, alpha=0.22, edgecolor=BAND, lw=0.8, label="target band")
+    ax.set_ylim(min(ylim[0], lo if lo is not None else ylim[0]),
+                max(ylim[1], hi if hi is not None else ylim[1]))
+
+
+def kinematics(curves: dict, kind: str, bands: dict, goals: dict | None = None
+               ) -> Figure | None:
+    """Panels of metrics over one sweep; ``bands``: column -> [(x0, x1, lo, hi)] (x0 = x1:
+    at that station only), ``goals``: column -> [(travel, value)] of curve targets."""
+    goals = goals or {}
     cols = [c for c in PANELS[kind] if all(c in curves[d] and any(
         v is not None for v in curves[d][c]) for d in curves)]
     # a panel zero over the whole sweep in both designs says nothing (an undriven axle's
     # anti-lift, a rigid corner's compliance): left out, and named below the figure
-    zero = [c for c in cols if not bands.get(c) and all(
+    zero = [c for c in cols if not bands.get(c) and not goals.get(c) and all(
         v is None or abs(v) < ZERO for d in curves for v in curves[d][c])]
     cols = [c for c in cols if c not in zero]
     if not cols:
         return None
     ncol = 3
     nrow = math.ceil(len(cols) / ncol)
-    fig = _fig(1.9 * nrow + 0.45)
+    note = NOTE_IN if zero else 0.0
+    fig = _fig(1.9 * nrow + 0.45 + note)
     axes = fig.subplots(nrow, ncol, squeeze=False)
-    _layout(fig, nrow, ncol, bottom=0.3)
+    _layout(fig, nrow, ncol, bottom=0.3 + note)
+    x = np.asarray(curves["optimised"]["x"], float)
     for ax, col in zip(axes.flat, cols):
         for d in ("baseline", "optimised"):
             _plot(ax, curves[d]["x"], curves[d][col], d)
-        for x0, x1, lo, hi, label in bands.get(col, ()):
-            lo_, hi_ = (-1e9 if lo is None else lo), (1e9 if hi is None else hi)
-            ylim = ax.get_ylim()
-            if x0 == x1:                         # at the design position only
-                ax.errorbar([x0], [0.5 * (lo_ + hi_) if lo is not None and hi is not None
-                                   else (lo if lo is not None else hi)],
-                            yerr=[[0.5 * (hi_ - lo_)] * 1] if lo is not None and hi is not None
-                            else None, fmt="s", color=BAND, ms=4, capsize=3, label=label)
-            else:
-                ax.fill_between([x0, x1], [lo_] * 2, [hi_] * 2, color=BAND, alpha=0.15,
-                                lw=0, label=label)
-            ax.set_ylim(min(ylim[0], lo if lo is not None else ylim[0]),
-                        max(ylim[1], hi if hi is not None else ylim[1]))
+        for x0, x1, lo, hi in bands.get(col, ()):
+            _band(ax, x0, x1, lo, hi, 0.03 * np.ptp(x))
+        for z, v in goals.get(col, ()):
+            ax.plot(z, v, color=BAND, lw=1.6, ls=":", marker=".", ms=3, label="target curve")
         lo, hi = ax.get_ylim()
         if hi - lo < 1e-6:
             ax.set_ylim(lo - 1, hi + 1)
@@ -111,75 +150,138 @@ def kinematics(curves: dict, kind: str, bands: dict) -> Figure | None:
         _finish(ax, XLABEL[kind], LABELS[col])
     for ax in list(axes.flat)[len(cols):]:
         ax.set_visible(False)
-    handles, labels = [], []
-    for ax in axes.flat:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            if lab not in labels:
-                handles.append(h)
-                labels.append(lab)
-    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=7, frameon=False)
+    _legend_below(fig, *_keys(axes.flat), ncol=4, y_in=note)
     if zero:
-        fig.text(0.01, 0.005, "left out, zero over the whole sweep in both designs: "
-                 + ", ".join(LABELS.get(c, c) for c in zero), fontsize=6, color="0.35")
+        fig.text(0.01, 0.02 / fig.get_size_inches()[1], "left out, zero over the whole "
+                 "sweep in both designs: " + ", ".join(LABELS.get(c, c) for c in zero),
+                 fontsize=6, color="0.35", va="bottom")
     return fig
 
 
+def _names(ax, pts: dict, i: int, j: int) -> None:
+    """Each hardpoint named once in a view: points within 5 % of the view's span of each
+    other share one label, set off away from the points' centre."""
+    xy = {k: np.array([p[i], p[j]]) for k, p in pts.items()}
+    span = max(np.ptp(np.array(list(xy.values())), axis=0).max(), 1.0)
+    groups: list[list[str]] = []
+    for k in xy:
+        near = [g for g in groups if np.hypot(*(xy[g[0]] - xy[k])) < 0.05 * span]
+        near[0].append(k) if near else groups.append([k])
+    centre = np.mean(list(xy.values()), axis=0)
+    for g in groups:
+        p = np.mean([xy[k] for k in g], axis=0)
+        d = p - centre
+        u = d / np.hypot(*d) if np.hypot(*d) > 1e-9 else np.array([0.0, 1.0])
+        ax.annotate(", ".join(g), p, xytext=(5 * u[0], 5 * u[1]), textcoords="offset points",
+                    fontsize=4.8, color="0.2", ha="left" if u[0] > 0.4 else "right"
+                    if u[0] < -0.4 else "center", va="bottom" if u[1] > 0.4 else "top"
+                    if u[1] < -0.4 else "center")
+
+
+def _rc_z(axle, d, cp_z) -> float | None:
+    """The design's roll-centre height at the design position, as a z coordinate."""
+    c = axle.sweeps.get("travel", {}).get(d)
+    if not c or "rc_height_mm" not in c:
+        return None
+    h = np.interp(0.0, c["x"], [np.nan if v is None else v for v in c["rc_height_mm"]])
+    return cp_z + float(h) if np.isfinite(h) else None
+
+
+#: the drawings' markers besides the hardpoints: (label, marker, size)
+MARKS = {"wheel_center": ("wheel centre", "P", 6), "contact": ("contact patch", "^", 5),
+         "rc": ("roll centre, dotted: its force line", "D", 4.5)}
+
+
+def _mark(ax, x, y, key, d):
+    label, m, ms = MARKS[key]
+    ax.plot(x, y, m, ms=ms, color=DESIGNS_STYLE[d]["color"], ls="none",
+            mfc="none" if d == "baseline" else DESIGNS_STYLE[d]["color"],
+            label=label if d == "optimised" else None)
+
+
 def geometry(axle) -> Figure:
-    """Front (y-z), side (x-z), top (x-y) views and a 3D view of one corner."""
-    fig = _fig(6.6)
-    grid = fig.add_gridspec(2, 2, left=0.1, right=0.98, bottom=0.08, top=0.95, wspace=0.3,
-                            hspace=0.3)
-    views = (("front view (from ahead)", 1, 2, grid[0, 0]), ("side view (from the left)", 0, 2,
-             grid[0, 1]), ("top view", 0, 1, grid[1, 0]))
+    """Front (y-z), side (x-z) and top (x-y) views of one corner, each hardpoint named
+    once per view, and a larger 3D view; the key below says what each marker is."""
+    H = 8.0
+    fig = _fig(H)
+    outer = fig.add_gridspec(2, 1, left=0.09, right=0.985, bottom=1.05 / H, top=1 - 0.22 / H,
+                             hspace=0.75 / 3.2, height_ratios=[1, 1.3])
+    top_row = outer[0].subgridspec(1, 2, wspace=0.25)
+    low_row = outer[1].subgridspec(1, 2, wspace=0.05, width_ratios=[1, 1.45])
+    views = (("front view (from ahead)", 1, 2, top_row[0]), ("side view (from the left)",
+             0, 2, top_row[1]), ("top view", 0, 1, low_row[0]))
     R = axle.loaded_radius_mm or 0.0
+    pts = {d: {k: np.array(v) for k, v in getattr(axle.points, d).items()}
+           for d in ("baseline", "optimised")}
     for title, i, j, cell in views:
         ax = fig.add_subplot(cell)
         for d in ("baseline", "optimised"):
-            pts = {k: np.array(v) for k, v in getattr(axle.points, d).items()}
-            st = dict(DESIGNS_STYLE[d])
+            p, st = pts[d], DESIGNS_STYLE[d]
             for a, b in axle.links:
-                ax.plot([pts[a][i], pts[b][i]], [pts[a][j], pts[b][j]], color=st["color"],
-                        ls=st["ls"], lw=st["lw"])
-            xy = np.array(list(pts.values()))
-            ax.plot(xy[:, i], xy[:, j], "o", ms=2.5, color=st["color"], label=st["label"])
-            wc = pts["wheel_center"]
-            if (i, j) != (0, 2) and R:           # the tyre's outline (upright, no toe)
-                half = {0: R, 1: 0.5 * TYRE_WIDTH_MM, 2: R}
-                xs = wc[i] + half[i] * np.array([-1, 1, 1, -1, -1])
-                ys = wc[j] + half[j] * np.array([-1, -1, 1, 1, -1])
-                ax.plot(xs, ys, color=st["color"], lw=0.7, ls=st["ls"], alpha=0.6)
-            if (i, j) == (0, 2) and R:
-                t = np.linspace(0, 2 * np.pi, 90)
+                ax.plot([p[a][i], p[b][i]], [p[a][j], p[b][j]], color=st["color"],
+                        ls=st["ls"], lw=st["lw"] * 0.8, alpha=0.75 if d == "baseline" else 1)
+            xy = np.array(list(p.values()))
+            ax.plot(xy[:, i], xy[:, j], "o", ms=3, color=st["color"], ls="none",
+                    mfc="none" if d == "baseline" else st["color"])
+            wc = p["wheel_center"]
+            _mark(ax, wc[i], wc[j], "wheel_center", d)
+            if not R:
+                continue
+            cp = wc - np.array([0.0, 0.0, R])
+            _mark(ax, cp[i], cp[j], "contact", d)
+            if (i, j) == (0, 2):                 # the tyre's outline (upright, no toe)
+                t = np.linspace(0, 2 * np.pi, 60)
                 ax.plot(wc[0] + R * np.cos(t), wc[2] + R * np.sin(t), color=st["color"],
-                        lw=0.7, ls=st["ls"], alpha=0.6)
+                        lw=0.6, ls=st["ls"], alpha=0.5,
+                        label="tyre outline" if d == "optimised" else None)
+            else:
+                half = {0: R, 1: 0.5 * TYRE_WIDTH_MM, 2: R}
+                ax.plot(wc[i] + half[i] * np.array([-1, 1, 1, -1, -1]),
+                        wc[j] + half[j] * np.array([-1, -1, 1, 1, -1]), color=st["color"],
+                        lw=0.6, ls=st["ls"], alpha=0.5)
+            rc = _rc_z(axle, d, cp[2]) if (i, j) == (1, 2) else None
+            if rc is not None:
+                ax.plot([cp[1], 0.0], [cp[2], rc], color=st["color"], lw=0.7, ls=":")
+                _mark(ax, 0.0, rc, "rc", d)
         if j == 2 and R:
-            ground = np.array(axle.points.baseline["wheel_center"])[2] - R
-            ax.axhline(ground, color="0.4", lw=0.8)
+            ax.axhline(pts["baseline"]["wheel_center"][2] - R, color="0.4", lw=0.8,
+                       label="ground")
+        _names(ax, pts["optimised"], i, j)
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(title, fontsize=8)
         _finish(ax, "xyz"[i] + " [mm]", "xyz"[j] + " [mm]")
-        if i == 1:
-            ax.legend(fontsize=7, loc="best")
-    ax = fig.add_subplot(grid[1, 1], projection="3d")
-    for d in ("baseline", "optimised"):
-        pts = {k: np.array(v) for k, v in getattr(axle.points, d).items()}
+        ax.locator_params(nbins=5)
+    handles, labels = _keys(fig.axes)
+    for d, what in (("optimised", "filled markers"), ("baseline", "hollow markers")):
         st = DESIGNS_STYLE[d]
+        handles.insert(0, Line2D([], [], color=st["color"], ls=st["ls"], lw=st["lw"],
+                                 marker="o", ms=3, mfc="none" if d == "baseline" else None))
+        labels.insert(0, f"{d} ({what})")
+    ax = fig.add_subplot(low_row[1], projection="3d")
+    for d in ("baseline", "optimised"):
+        p, st = pts[d], DESIGNS_STYLE[d]
         for a, b in axle.links:
-            ax.plot(*zip(pts[a], pts[b]), color=st["color"], ls=st["ls"], lw=st["lw"])
-    ax.set_title("3D view (ISO 8855)", fontsize=8)
+            ax.plot(*zip(p[a], p[b]), color=st["color"], ls=st["ls"], lw=st["lw"] * 0.8,
+                    alpha=0.75 if d == "baseline" else 1)
+        xyz = np.array(list(p.values()))
+        ax.plot(*xyz.T, "o", ms=2.5, color=st["color"], ls="none",
+                mfc="none" if d == "baseline" else st["color"])
+    ax.set_title("3D view (ISO 8855: x forward, y left, z up)", fontsize=8)
     for setl, n in ((ax.set_xlabel, "x"), (ax.set_ylabel, "y"), (ax.set_zlabel, "z")):
-        setl(f"{n} [mm]", fontsize=7)
-    ax.tick_params(labelsize=6)
+        setl(f"{n} [mm]", fontsize=7, labelpad=2)
+    ax.tick_params(labelsize=6, pad=0)
     ax.locator_params(nbins=4)
-    xyz = np.array(list(axle.points.optimised.values()))
-    ax.set_box_aspect(np.ptp(xyz, axis=0) + 1e-6)
+    xyz = np.array(list(pts["optimised"].values()))
+    ax.set_box_aspect(np.ptp(xyz, axis=0) + 1e-6, zoom=0.86)
+    _legend_below(fig, handles, labels, ncol=3)
     return fig
 
 
 def ride_frf(ride) -> Figure:
-    fig = _fig(4.6)
+    key = _legend_in(2, 2)
+    fig = _fig(4.6 + key)
     axes = fig.subplots(2, 2)
-    _layout(fig, 2, 2, left=0.75, gap_x=0.85)
+    _layout(fig, 2, 2, left=0.75, gap_x=0.85, bottom=key)
     f = ride.f_hz
     panels = (("driver_acceleration", "driver acceleration\n[(m/s²)/m]"),
               ("heave_acceleration", "body heave acceleration\n[(m/s²)/m]"),
@@ -192,22 +294,23 @@ def ride_frf(ride) -> Figure:
         ax.set_xscale("log")
         ax.set_yscale("log")
         _finish(ax, "frequency [Hz]", lab)
-    axes.flat[0].legend(fontsize=7)
+    _legend_below(fig, *_keys(axes.flat), ncol=2)
     return fig
 
 
 def _three_panels(runs: dict, x: str, xlabel: str, panels) -> Figure:
     """Three traces side by side, baseline and optimised overlaid: ``runs`` maps each
     design to its traces (a model), ``panels`` is ((field, axis label), ...)."""
-    fig = _fig(2.8)
+    key = _legend_in(2, 2)
+    fig = _fig(2.8 + key)
     axes = fig.subplots(1, 3)
-    _layout(fig, 1, 3)
+    _layout(fig, 1, 3, bottom=key)
     for ax, (k, lab) in zip(axes, panels):
         for d in ("baseline", "optimised"):
             if d in runs:
                 _plot(ax, getattr(runs[d], x), getattr(runs[d], k), d)
         _finish(ax, xlabel, lab)
-    axes[0].legend(fontsize=7)
+    _legend_below(fig, *_keys(axes), ncol=2)
     return fig
 
 
@@ -226,9 +329,10 @@ def roll_ramp(roll) -> Figure:
 
 
 def braking_parabola(b) -> Figure:
-    fig = _fig(5.0, 6.0)
+    key = _legend_in(3 + 2 * len(b.lock_lines), 3)
+    fig = _fig(4.4 + key, 6.0)
     ax = fig.subplots()
-    _layout(fig, 1, 1, left=0.75, bottom=0.75)
+    _layout(fig, 1, 1, left=0.75, bottom=key)
     p = b.parabola
     ax.plot(p.fx_front_N, p.fx_rear_N, color="k", lw=1.6, label="ideal braking")
     fmax = max(p.fx_front_N)
@@ -244,15 +348,15 @@ def braking_parabola(b) -> Figure:
     ax.set_xlim(0, 1.05 * fmax)
     ax.set_ylim(0, 1.7 * max(p.fx_rear_N))
     _finish(ax, "front braking force F_x1 [N]", "rear braking force F_x2 [N]")
-    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=3, fontsize=6.5,
-               frameon=False)
+    _legend_below(fig, *_keys([ax]), ncol=3)
     return fig
 
 
 def braking_stop(b) -> Figure:
-    fig = _fig(4.2)
+    key = _legend_in(2, 2)
+    fig = _fig(4.2 + key)
     axes = fig.subplots(2, 2)
-    _layout(fig, 2, 2)
+    _layout(fig, 2, 2, bottom=key)
     for ax, (k, lab) in zip(axes.flat, (("speed_kmh", "speed [km/h]"),
                                         ("decel_g", "deceleration [g]"),
                                         ("distance_m", "distance [m]"),
@@ -260,28 +364,32 @@ def braking_stop(b) -> Figure:
         for d in ("baseline", "optimised"):
             _plot(ax, b.stop[d].t_s, getattr(b.stop[d], k), d)
         _finish(ax, "time [s]", lab)
-    axes.flat[0].legend(fontsize=7)
+    _legend_below(fig, *_keys(axes.flat), ncol=2)
     return fig
 
 
 def strut_travel(s) -> Figure:
-    fig = _fig(3.4)
+    key = _legend_in(len(s.cases) + 2, 4)
+    fig = _fig(3.4 + key)
     ax = fig.subplots()
-    _layout(fig, 1, 1, left=0.75)
-    for c, col in zip(s.cases, cycle(CASE_COLOURS)):
+    _layout(fig, 1, 1, left=0.75, bottom=key)
+    handles = [Line2D([], [], color="0.3", ls=st["ls"], lw=st["lw"])
+               for st in DESIGNS_STYLE.values()]
+    for c, col in zip(s.cases, cycle(CASE_COLOURS)):     # a colour per case, a line per design
         for d in ("baseline", "optimised"):
             st = DESIGNS_STYLE[d]
-            ax.plot(s.travel_mm, s.side_load_N[d][c], color=col, ls=st["ls"],
-                    lw=st["lw"], label=f"{c} ({d})")
+            ax.plot(s.travel_mm, s.side_load_N[d][c], color=col, ls=st["ls"], lw=st["lw"])
+        handles.append(Line2D([], [], color=col, lw=1.8))
     _finish(ax, "wheel travel [mm] (+ bump)", "top-mount side load [N]")
-    ax.legend(fontsize=6.5, ncol=2)
+    _legend_below(fig, handles, [*DESIGNS_STYLE, *s.cases], ncol=4)
     return fig
 
 
 def strut_inclination(s) -> Figure:
-    fig = _fig(3.0)
+    key = _legend_in(len(s.cases) + 1, 4)
+    fig = _fig(3.0 + key)
     ax = fig.subplots()
-    _layout(fig, 1, 1, left=0.75)
+    _layout(fig, 1, 1, left=0.75, bottom=key)
     inc = s.inclination
     for c, col in zip(s.cases, cycle(CASE_COLOURS)):
         ax.plot(inc.deg, inc.side_load_N[c], color=col, lw=1.4, label=c)
@@ -290,14 +398,15 @@ def strut_inclination(s) -> Figure:
                    ls="--", label="optimised inclination")
     _finish(ax, "spring-axis inclination [deg] (+ lower seat outboard)",
             "side load at design [N]")
-    ax.legend(fontsize=7)
+    _legend_below(fig, *_keys([ax]), ncol=4)
     return fig
 
 
 def adjuster_lift(a) -> Figure:
-    fig = _fig(4.6)
+    key = _legend_in(2, 2)
+    fig = _fig(4.6 + key)
     axes = fig.subplots(2, 2).ravel()
-    _layout(fig, 2, 2, left=0.75, gap_x=0.95, bottom=0.0)
+    _layout(fig, 2, 2, left=0.75, gap_x=0.95, bottom=key)
     for ax, (k, lab) in zip(axes, (("lift_mm", "lift [mm]"), ("current_A", "motor current [A]"),
                                    ("speed_rad_s", "motor speed [rad/s]"),
                                    ("load_N", "screw load [N]"))):
@@ -305,16 +414,17 @@ def adjuster_lift(a) -> Figure:
             if k in a.sim.get(d, {}):
                 _plot(ax, a.sim[d]["t"], a.sim[d][k], d)
         _finish(ax, "time [s]", lab)
-    axes[0].legend(fontsize=7)
+    _legend_below(fig, *_keys(axes), ncol=2)
     return fig
 
 
 def solver_history(history) -> Figure | None:
     if not history:
         return None
-    fig = _fig(2.6)
+    key = _legend_in(2, 2)
+    fig = _fig(2.6 + key)
     ax1, ax2 = fig.subplots(1, 2)
-    _layout(fig, 1, 2, left=0.75, gap_x=0.85)
+    _layout(fig, 1, 2, left=0.75, gap_x=0.85, bottom=key)
     k = [h.iteration for h in history]
     obj = np.array([np.nan if h.objective is None else h.objective for h in history])
     ax1.plot(k, obj, color=DESIGNS_STYLE["optimised"]["color"], marker=".", ms=3)
@@ -325,5 +435,5 @@ def solver_history(history) -> Figure | None:
                       for h in history])
         ax2.semilogy(k, v, color=c, marker=".", ms=3, label=lab)
     _finish(ax2, "IPOPT iteration", "infeasibility [-]")
-    ax2.legend(fontsize=7)
+    _legend_below(fig, *_keys([ax2]), ncol=2)
     return fig

@@ -44,6 +44,7 @@ from ..optimise.quantity_sets.strut import case_names, load_cases
 from . import member_table
 from . import report_handling, report_kc  # noqa: F401  (attach their sections' producers)
 from .traces import number, trace
+from .verify import target_values
 
 DESIGNS = ("baseline", "optimised")
 #: kinematic curves (column, which sweeps)
@@ -90,6 +91,8 @@ def collect(problem, study, values_opt: dict, ctx_opt: VerifyContext, quantities
         date=_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         study_file=str(study.file), vehicle=_vehicle(study, problem), design_state=s0,
         axles=axles, baseline_quantities=baseline,
+        baseline_targets=_baseline_targets(problem, ctxs["baseline"]),
+        target_curves={t.name: _curve(t) for t in problem.targets if t.kind == "curve"},
         units=_units(problem, [*quantities, *baseline]), **parts)
 
 
@@ -124,6 +127,27 @@ def _baseline(problem, ctx) -> dict:
         except (SuspoptError, KeyError, ValueError, RuntimeError, ArithmeticError):
             continue
     return out
+
+
+def _baseline_targets(problem, ctx) -> dict:
+    """Each target's baseline value, judged as its verified value is (its verification
+    stations and reduction: a target over travel its worst station or RMS error)."""
+    out = {}
+    for t in problem.targets + problem.checks:
+        try:
+            v = target_values(t, ctx)
+            out[t.name] = number(t.reduce(v, t.verify_stations)) if np.isfinite(v).all() \
+                else None
+        except (SuspoptError, KeyError, ValueError, RuntimeError, ArithmeticError):
+            out[t.name] = None
+    return out
+
+
+def _curve(t) -> list:
+    """A curve target's goal over its travel: its given points there and both ends."""
+    z0, z1 = float(t.stations[0]), float(t.stations[-1])
+    z = np.union1d([z0, z1], [c for c in t.curve[0] if z0 <= c <= z1])
+    return [trace(z), trace(t.curve_at(z))]
 
 
 def _vehicle(study, problem) -> str:

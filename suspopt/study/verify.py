@@ -82,10 +82,17 @@ def design_quantities(problem: Problem, ctx: NumericContext, model: str = "verif
     return out
 
 
+def target_values(t: Target, ctx) -> np.ndarray:
+    """A target's values at its verification stations on ``ctx``, by its quantity's
+    verification model (the report's baseline is judged by this too)."""
+    zs = t.verify_stations
+    return np.asarray(t.ref.verify(ctx, zs if len(zs) > 1 else 0.0), float).ravel()
+
+
 def _verify_target(t: Target, ctx, predicted) -> Verified:
     zs = t.verify_stations
     try:
-        vals = np.asarray(t.ref.verify(ctx, zs if len(zs) > 1 else 0.0), float).ravel()
+        vals = target_values(t, ctx)
     except KinematicsError as err:
         return Verified(None, False, False, f"verification could not solve: {err.reason}")
     if not np.all(np.isfinite(vals)):

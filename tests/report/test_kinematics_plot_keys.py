@@ -33,7 +33,7 @@ def test_a_panel_zero_throughout_is_left_out_and_named():
     curve = {"x": x, "camber_deg": [0.5, 0.0, -0.5], "toe_deg": [0.1, 0.0, 0.1],
              "anti_lift_pct": [0.0, 0.0, 0.0], "anti_dive_pct": [0.0, 0.0, 0.0]}
     fig = F.kinematics({"baseline": curve, "optimised": curve}, "travel",
-                       {"anti_dive_pct": [(0.0, 0.0, 10.0, 40.0, "target")]})
+                       {"anti_dive_pct": [(0.0, 0.0, 10.0, 40.0)]})
     shown = [ax.get_ylabel() for ax in fig.axes if ax.get_visible()]
     assert F.LABELS["anti_lift_pct"] not in shown and F.LABELS["anti_dive_pct"] in shown
     assert F.LABELS["camber_deg"] in shown and F.LABELS["toe_deg"] in shown

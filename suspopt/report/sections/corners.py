@@ -38,29 +38,39 @@ def geometry(data) -> Section | None:
     s = Section("geometry", "Geometry drawings")
     for axle, a in data.axles.items():
         s.blocks.append(Figure(f"geometry_{axle}",
-                               f"{axle} axle ({a.type}): front, side and top views and a "
-                               f"3D view, baseline (grey, dashed) and optimised (blue) "
-                               f"overlaid; the grey line is the ground, the thin outline the "
-                               f"tyre (a sketch: drawn upright, without toe).",
+                               f"{axle} axle ({a.type}): front, side and top views, each "
+                               f"hardpoint named once per view (points close together share "
+                               f"a label), and a 3D view; baseline grey dashed with hollow "
+                               f"markers, optimised blue with filled ones. The wheel centre "
+                               f"is a cross, the contact patch a triangle (under the wheel "
+                               f"centre by the loaded radius: the wheel drawn upright, "
+                               f"without toe or camber, as is the tyre's thin outline), the "
+                               f"front view's diamond the roll centre at the design "
+                               f"position on the vehicle's centreline with its force line "
+                               f"to the contact patch (through the front-view instant "
+                               f"centre); the grey line is the ground.",
                                partial(F.geometry, a)))
     return s
 
 
-def _bands(results, axle) -> dict:
-    """Target bands of an axle's kinematic targets, by metric."""
-    out: dict = {}
+def _targets(results, data, axle) -> tuple[dict, dict]:
+    """An axle's kinematic targets by metric: bands [(x0, x1, lo, hi)] over the travel
+    each applies to (x0 = x1: at the design position), curves [(travel, goal)]."""
+    bands: dict = {}
+    goals: dict = {}
     for t in results.targets:
         q = t.quantity
         if "@" in q or not q.startswith(axle + "."):
             continue
         col = q.split(".", 1)[1]
+        if t.name in data.target_curves:
+            goals.setdefault(col, []).append(tuple(data.target_curves[t.name]))
         band = target_kind(t.kind).record_band(t.goal, t.tolerance)
         if band is None:
             continue
-        lo, hi = band
         o = t.over_travel_mm or [0.0, 0.0]
-        out.setdefault(col, []).append((o[0], o[1], lo, hi, "target"))
-    return out
+        bands.setdefault(col, []).append((o[0], o[1], *band))
+    return bands, goals
 
 
 def kinematics(results, data) -> Section | None:
@@ -68,14 +78,17 @@ def kinematics(results, data) -> Section | None:
         return None
     s = Section("kinematics", "Kinematic curves")
     s.blocks.append("Per corner over wheel travel (both wheels together), body roll and "
-                    "rack travel; baseline grey dashed, optimised blue, target bands "
-                    "shaded green (a square with bars: a target at the design position).")
+                    "rack travel; baseline grey dashed, optimised blue. A target's band is "
+                    "shaded green between its bounds over the travel it applies to (a "
+                    "narrow strip at zero travel: a target at the design position; an open "
+                    "bound reaches the panel's edge), a curve target's goal is the green "
+                    "dotted line.")
     what = {"travel": "wheel travel", "roll": "body roll", "rack": "rack travel"}
     for axle, a in data.axles.items():
-        bands = _bands(results, axle)
+        bands, goals = _targets(results, data, axle)
         for kind, curves in a.sweeps.items():
-            b = bands if kind == "travel" else {}
+            b, g = (bands, goals) if kind == "travel" else ({}, {})
             s.blocks.append(Figure(
                 f"kin_{axle}_{kind}", f"{axle} axle: metrics vs {what[kind]}",
-                partial(F.kinematics, curves, kind, b)))
+                partial(F.kinematics, curves, kind, b, g)))
     return s

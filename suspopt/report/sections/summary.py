@@ -87,17 +87,16 @@ def targets(results, data) -> Section | None:
     t = results.targets
     if not t:
         return None
-    base = data.baseline_quantities
     rows, cls = [], []
     for x in t:
-        b = base.get(x.quantity) if not x.over_travel_mm else None
-        rows.append([x.name, _where(x), _goal(x), fmt(b), fmt(x.predicted),
-                     fmt(x.verified), x.unit, PASS if x.passed else FAIL,
+        rows.append([x.name, _where(x), _goal(x), fmt(data.baseline_targets.get(x.name)),
+                     fmt(x.predicted), fmt(x.verified), x.unit, PASS if x.passed else FAIL,
                      {True: "yes", False: "NO"}.get(
                          x.agrees, x.verification or "not independently verified")])
         cls.append("pass" if x.passed else "fail")
     blocks = [
-        "Baseline: the design as given, verified the same way (design-position targets). "
+        "Baseline: the design as given, verified the same way (a target over travel: "
+        "at the same stations, reduced the same way). "
         "Predicted: the NLP's value at its optimum (condensed models, the NLP's stations). "
         "Verified: the independent evaluation of the written design (continuation solver "
         "at dense stations, time-domain simulations); a target over travel shows its "
