@@ -158,9 +158,14 @@ def kinematics(curves: dict, kind: str, bands: dict, goals: dict | None = None
     return fig
 
 
+NAME_PT = 4.8            # the hardpoints' names: font size [pt]
+
+
 def _names(ax, pts: dict, i: int, j: int) -> None:
-    """Each hardpoint named once in a view: points within 5 % of the view's span of each
-    other share one label, set off away from the points' centre."""
+    """Each hardpoint named once in a view (call it with the view's limits final):
+    points within 5 % of the view's span of each other share one label, set off away
+    from the points' centre, further out where it would overlap a label placed before
+    (its box estimated from the text's length: no drawing needed)."""
     xy = {k: np.array([p[i], p[j]]) for k, p in pts.items()}
     span = max(np.ptp(np.array(list(xy.values())), axis=0).max(), 1.0)
     groups: list[list[str]] = []
@@ -168,14 +173,36 @@ def _names(ax, pts: dict, i: int, j: int) -> None:
         near = [g for g in groups if np.hypot(*(xy[g[0]] - xy[k])) < 0.05 * span]
         near[0].append(k) if near else groups.append([k])
     centre = np.mean(list(xy.values()), axis=0)
+    ax.apply_aspect()
+    to_pt = ax.transData + ax.figure.dpi_scale_trans.inverted()
+    placed: list[tuple] = []
     for g in groups:
         p = np.mean([xy[k] for k in g], axis=0)
         d = p - centre
         u = d / np.hypot(*d) if np.hypot(*d) > 1e-9 else np.array([0.0, 1.0])
-        ax.annotate(", ".join(g), p, xytext=(5 * u[0], 5 * u[1]), textcoords="offset points",
-                    fontsize=4.8, color="0.2", ha="left" if u[0] > 0.4 else "right"
-                    if u[0] < -0.4 else "center", va="bottom" if u[1] > 0.4 else "top"
-                    if u[1] < -0.4 else "center")
+        text = ", ".join(g) if len(g) < 3 else ",\n".join(g)
+        lines = text.split("\n")
+        w, h = 0.55 * NAME_PT * max(map(len, lines)), 1.25 * NAME_PT * len(lines)
+        ha = "left" if u[0] > 0.4 else "right" if u[0] < -0.4 else "center"
+        va = "bottom" if u[1] > 0.4 else "top" if u[1] < -0.4 else "center"
+        fx, fy = {"left": 0.0, "right": -1.0, "center": -0.5}[ha], \
+            {"bottom": 0.0, "top": -1.0, "center": -0.5}[va]
+        anchor = 72.0 * to_pt.transform(p)
+        for r in (5.0, 10.0, 15.0, 20.0):
+            x0, y0 = anchor + r * u + (fx * w, fy * h)
+            box = (x0, y0, x0 + w, y0 + h)
+            if not any(box[0] < q[2] and q[0] < box[2] and box[1] < q[3] and q[1] < box[3]
+                       for q in placed):
+                break
+        placed.append(box)
+        ax.annotate(text, p, xytext=tuple(r * u), textcoords="offset points",
+                    fontsize=NAME_PT, color="0.2", ha=ha, va=va)
+
+
+def _segments(p: dict, links) -> np.ndarray:
+    """The links as one polyline, NaN between them (one artist per design and view)."""
+    gap = np.full(3, np.nan)
+    return np.array([q for a, b in links for q in (p[a], p[b], gap)]).reshape(-1, 3)
 
 
 def _rc_z(axle, d, cp_z) -> float | None:
@@ -217,9 +244,9 @@ def geometry(axle) -> Figure:
         ax = fig.add_subplot(cell)
         for d in ("baseline", "optimised"):
             p, st = pts[d], DESIGNS_STYLE[d]
-            for a, b in axle.links:
-                ax.plot([p[a][i], p[b][i]], [p[a][j], p[b][j]], color=st["color"],
-                        ls=st["ls"], lw=st["lw"] * 0.8, alpha=0.75 if d == "baseline" else 1)
+            seg = _segments(p, axle.links)
+            ax.plot(seg[:, i], seg[:, j], color=st["color"], ls=st["ls"], lw=st["lw"] * 0.8,
+                    alpha=0.75 if d == "baseline" else 1)
             xy = np.array(list(p.values()))
             ax.plot(xy[:, i], xy[:, j], "o", ms=3, color=st["color"], ls="none",
                     mfc="none" if d == "baseline" else st["color"])
@@ -246,11 +273,12 @@ def geometry(axle) -> Figure:
         if j == 2 and R:
             ax.axhline(pts["baseline"]["wheel_center"][2] - R, color="0.4", lw=0.8,
                        label="ground")
-        _names(ax, pts["optimised"], i, j)
+        ax.margins(0.12)                          # room for the names at the edges
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(title, fontsize=8)
         _finish(ax, "xyz"[i] + " [mm]", "xyz"[j] + " [mm]")
         ax.locator_params(nbins=5)
+        _names(ax, pts["optimised"], i, j)
     handles, labels = _keys(fig.axes)
     for d, what in (("optimised", "filled markers"), ("baseline", "hollow markers")):
         st = DESIGNS_STYLE[d]
@@ -260,9 +288,8 @@ def geometry(axle) -> Figure:
     ax = fig.add_subplot(low_row[1], projection="3d")
     for d in ("baseline", "optimised"):
         p, st = pts[d], DESIGNS_STYLE[d]
-        for a, b in axle.links:
-            ax.plot(*zip(p[a], p[b]), color=st["color"], ls=st["ls"], lw=st["lw"] * 0.8,
-                    alpha=0.75 if d == "baseline" else 1)
+        ax.plot(*_segments(p, axle.links).T, color=st["color"], ls=st["ls"],
+                lw=st["lw"] * 0.8, alpha=0.75 if d == "baseline" else 1)
         xyz = np.array(list(p.values()))
         ax.plot(*xyz.T, "o", ms=2.5, color=st["color"], ls="none",
                 mfc="none" if d == "baseline" else st["color"])
