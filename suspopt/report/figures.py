@@ -12,6 +12,7 @@ import math
 from itertools import cycle
 
 import numpy as np
+from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d projection)
@@ -110,7 +111,7 @@ def _band(ax, x0, x1, lo, hi, width) -> None:
         x0, x1 = x0 - 0.5 * width, x1 + 0.5 * width
     ylim = ax.get_ylim()
     ax.fill_between([x0, x1], [-1e9 if lo is None else lo] * 2, [1e9 if hi is None else hi] * 2,
-                    facecolor=BAND, alpha=0.22, edgecolor=BAND, lw=0.8, label="target band")
+                    facecolor=to_rgba(BAND, 0.22), edgecolor=BAND, lw=0.9, label="target band")
     ax.set_ylim(min(ylim[0], lo if lo is not None else ylim[0]),
                 max(ylim[1], hi if hi is not None else ylim[1]))
 
@@ -140,9 +141,10 @@ def kinematics(curves: dict, kind: str, bands: dict, goals: dict | None = None
         for d in ("baseline", "optimised"):
             _plot(ax, curves[d]["x"], curves[d][col], d)
         for x0, x1, lo, hi in bands.get(col, ()):
-            _band(ax, x0, x1, lo, hi, 0.03 * np.ptp(x))
+            _band(ax, x0, x1, lo, hi, 0.05 * np.ptp(x))
         for z, v in goals.get(col, ()):
-            ax.plot(z, v, color=BAND, lw=1.6, ls=":", marker=".", ms=3, label="target curve")
+            ax.plot(z, v, color=BAND, lw=1.6, ls=":", marker=".", ms=4, zorder=3,
+                    label="target curve")
         lo, hi = ax.get_ylim()
         if hi - lo < 1e-6:
             ax.set_ylim(lo - 1, hi + 1)

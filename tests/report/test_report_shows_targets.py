@@ -9,6 +9,7 @@ import pytest
 from matplotlib.collections import PolyCollection
 
 from conftest import HP
+from test_report import close, parse, table
 from suspopt.geometry import load_hardpoints
 from suspopt.kinematics.axle import Axle
 from suspopt.report import figures as F
@@ -85,7 +86,7 @@ def test_a_curve_target_keeps_its_goal_over_its_travel():
 def minicar(example_run):
     code, doc, out = example_run("minicar_front_kinematics.toml")
     assert code == 0
-    return doc, json.loads((out / "report_data.json").read_text())
+    return doc, json.loads((out / "report_data.json").read_text()), out
 
 
 def _worst(values, lo, hi):
@@ -98,11 +99,11 @@ def test_a_target_over_travel_gets_the_baseline_designs_value(minicar):
     hardpoint file, solved on its own by the kinematics sweep) at 1 mm steps over the
     target's travel, its worst value against the bounds. Both baselines end past their
     bounds at an end of the travel, where the verification's stations reach too."""
-    doc, data = minicar
-    table = Axle(load_hardpoints(HP / "minicar_front.toml")).sweep(
+    doc, data, out = minicar
+    sweep = Axle(load_hardpoints(HP / "minicar_front.toml")).sweep(
         np.linspace(-40.0, 40.0, 81)).table
-    z = table["travel_mm"].to_numpy()
-    assert table["rc_height_mm"].to_numpy()[z == 0.0][0] == pytest.approx(
+    z = sweep["travel_mm"].to_numpy()
+    assert sweep["rc_height_mm"].to_numpy()[z == 0.0][0] == pytest.approx(
         data["baseline_quantities"]["front.rc_height_mm"], rel=1e-6)  # the same corner
     targets = {t["name"]: t for t in doc["targets"]}
     for name, col in (("roll-centre migration", "rc_height_mm"),
@@ -110,9 +111,12 @@ def test_a_target_over_travel_gets_the_baseline_designs_value(minicar):
         t = targets[name]
         a, b = t["over_travel_mm"]
         inside = (z >= a) & (z <= b)
-        expect = _worst(table[col].to_numpy()[inside], *t["goal"])
+        expect = _worst(sweep[col].to_numpy()[inside], *t["goal"])
         assert not t["goal"][0] <= expect <= t["goal"][1]      # the baseline misses it
         assert data["baseline_targets"][name] == pytest.approx(expect, rel=1e-5)
+        rows = table(parse((out / "report.html").read_text()), "Targets:")
+        (row,) = [r for r in rows if r[0] == name]
+        assert close(row[3], expect), row                       # the baseline column
     # a design-position target: its value at zero travel
     assert data["baseline_targets"]["front.kpi_deg"] == pytest.approx(
-        table["kpi_deg"].to_numpy()[z == 0.0][0], rel=1e-6)
+        sweep["kpi_deg"].to_numpy()[z == 0.0][0], rel=1e-6)
