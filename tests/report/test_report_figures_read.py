@@ -10,6 +10,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from suspopt.documents.report_data import AxleData
 from suspopt.report import figures as F
+from suspopt.report.figures_geometry import geometry
 from suspopt.report.style import BASELINE
 
 POINTS = {"wheel_center": [0.0, 700.0, 0.0], "spindle": [0.0, 640.0, 0.0],
@@ -35,7 +36,7 @@ def _axle():
 
 
 def test_the_corner_drawing_names_every_hardpoint_and_keys_its_markers():
-    fig = F.geometry(_axle())
+    fig = geometry(_axle())
     views = [ax for ax in fig.axes if ax.name != "3d"]
     assert len(views) == 3
     for ax in views:                     # every hardpoint named in each view, once
@@ -102,7 +103,7 @@ def _figures():
          "toe_deg": list(np.linspace(-0.1, 0.1, 21))}
     yield F.kinematics({"baseline": c, "optimised": c}, "travel",
                        {"toe_deg": [(-30.0, 30.0, -0.05, 0.05)]})
-    yield F.geometry(_axle())
+    yield geometry(_axle())
 
 
 def test_no_legend_covers_data_or_a_panel():

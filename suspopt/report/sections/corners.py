@@ -9,6 +9,7 @@ from functools import partial
 from ...optimise.targets import target_kind
 from .. import figures as F
 from ..document import Figure, Section, Table
+from ..figures_geometry import geometry as drawing
 from ..style import fmt_mm
 
 
@@ -49,7 +50,7 @@ def geometry(data) -> Section | None:
                                f"position on the vehicle's centreline with its force line "
                                f"to the contact patch (through the front-view instant "
                                f"centre); the grey line is the ground.",
-                               partial(F.geometry, a)))
+                               partial(drawing, a)))
     return s
 
 
