@@ -3,7 +3,9 @@ parts, :mod:`suspopt.documents.report_data`).
 
 Every function returns a :class:`matplotlib.figure.Figure` (no pyplot state); the
 document saves it as SVG for the HTML and as PDF for the PDF, both vector. Baseline
-grey dashed, optimised blue solid (:mod:`.style`), target bands shaded green.
+grey dashed, optimised blue solid (:mod:`.style`), target bands shaded green. A
+figure's legend sits below its panels, in a band its layout keeps for it
+(:func:`_legend_below`), so it never covers a curve.
 """
 
 from __future__ import annotations
