@@ -3,10 +3,14 @@ solid): Ackermann, turning circle and steering ratio over rack travel."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from matplotlib.figure import Figure
 
 from .figures import _finish, _fig, _layout, _plot
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 XLABEL = "rack travel [mm] (+ left)"
 PANELS = (("ackermann_pct", "Ackermann [%]\n(ideal outer angle)"),

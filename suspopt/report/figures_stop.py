@@ -4,10 +4,14 @@ time, the ABS's slip band drawn where it is on."""
 
 from __future__ import annotations
 
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING
+
 
 from .figures import _finish, _fig, _layout, _plot
 from .style import BAND
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 PANELS = (("speed_kmh", "speed [km/h]"), ("decel_g", "deceleration [g]"),
           ("distance_m", "distance [m]"), ("pitch_deg", "body pitch [deg]"),
