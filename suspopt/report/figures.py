@@ -112,6 +112,8 @@ def _band(ax, x0, x1, lo, hi, width) -> None:
     """A target's band shaded between its bounds over the travel it applies to (a strip
     ``width`` wide at a design-position target's station); an open side reaches the
     axes' edge."""
+    from matplotlib.colors import to_rgba
+
     if x0 == x1:
         x0, x1 = x0 - 0.5 * width, x1 + 0.5 * width
     ylim = ax.get_ylim()
@@ -125,8 +127,6 @@ def kinematics(curves: dict, kind: str, bands: dict, goals: dict | None = None
                ) -> Figure | None:
     """Panels of metrics over one sweep; ``bands``: column -> [(x0, x1, lo, hi)] (x0 = x1:
     at that station only), ``goals``: column -> [(travel, value)] of curve targets."""
-    from matplotlib.colors import to_rgba
-
     goals = goals or {}
     cols = [c for c in PANELS[kind] if all(c in curves[d] and any(
         v is not None for v in curves[d][c]) for d in curves)]
