@@ -6,8 +6,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-
-from .figures import _finish, _fig, _layout, _plot
+from .figures import _fig, _finish, _keys, _layout, _legend_below, _legend_in, _plot
 from .style import BAND
 
 if TYPE_CHECKING:
@@ -24,9 +23,10 @@ def braking_stop(b) -> Figure:
     panels = [(k, lab) for k, lab in PANELS
               if any(getattr(b.stop[d], k) for d in b.stop)]
     nrow = (len(panels) + 1) // 2
-    fig = _fig(2.0 * nrow + 0.45)
+    key = _legend_in(3, 3)
+    fig = _fig(2.0 * nrow + 0.2 + key)
     axes = fig.subplots(nrow, 2, squeeze=False)
-    _layout(fig, nrow, 2, left=0.75, bottom=0.25)
+    _layout(fig, nrow, 2, left=0.75, bottom=key)
     for ax, (k, lab) in zip(axes.flat, panels):
         for d in ("baseline", "optimised"):
             if d in b.stop:
@@ -37,11 +37,5 @@ def braking_stop(b) -> Figure:
         _finish(ax, "time [s]", lab)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
-    handles, labels = [], []                 # one legend below the panels, off the data
-    for ax in axes.flat:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            if lab not in labels:
-                handles.append(h)
-                labels.append(lab)
-    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
+    _legend_below(fig, *_keys(axes.flat), ncol=3)       # below the panels, off the data
     return fig

@@ -11,6 +11,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from suspopt.documents.report_data import AxleData
 from suspopt.report import figures as F
 from suspopt.report.figures_geometry import geometry
+from suspopt.report.figures_stop import braking_stop
 from suspopt.report.style import BASELINE
 
 POINTS = {"wheel_center": [0.0, 700.0, 0.0], "spindle": [0.0, 640.0, 0.0],
@@ -66,7 +67,8 @@ def test_the_corner_drawing_names_every_hardpoint_and_keys_its_markers():
 def _series(n=40):
     t = np.linspace(0.0, 1.0, n)
     return t, {k: list(np.sin(3 * t + i) * (i + 1)) for i, k in enumerate(
-        ("speed_kmh", "decel_g", "distance_m", "pitch_deg", "lift_mm", "current_A",
+        ("speed_kmh", "decel_g", "distance_m", "pitch_deg", "slip_front", "slip_rear",
+         "lift_mm", "current_A",
          "speed_rad_s", "load_N", "driver_acc_m_s2", "travel_fl_mm", "tyre_load_fl_N",
          "roll_deg", "camber_front_deg", "camber_rear_deg"))}
 
@@ -94,7 +96,7 @@ def _figures():
     yield F.ride_frf(NS(f_hz=f, frf=frf))
     yield F.ride_bump(runs)
     yield F.roll_ramp(NS(ramp=runs))
-    yield F.braking_stop(NS(stop=runs))
+    yield braking_stop(NS(stop=runs, abs=True, abs_slip_low=0.14, abs_slip_high=0.25))
     yield F.strut_travel(NS(cases=cases, travel_mm=z, side_load_N=side))
     yield F.strut_inclination(NS(cases=cases, inclination=inc))
     yield F.adjuster_lift(NS(sim={d: {"t": list(t), **y} for d in ("baseline", "optimised")}))
