@@ -10,7 +10,7 @@ from ...optimise.targets import target_kind
 from .. import figures as F
 from ..document import Figure, Section, Table
 from ..figures_geometry import geometry as drawing
-from ..style import fmt_mm
+from ..style import fmt, fmt_mm
 
 
 def hardpoints(data) -> Section | None:
@@ -87,9 +87,52 @@ def kinematics(results, data) -> Section | None:
     what = {"travel": "wheel travel", "roll": "body roll", "rack": "rack travel"}
     for axle, a in data.axles.items():
         bands, goals = _targets(results, data, axle)
-        for kind, curves in a.sweeps.items():
+        sweeps = a.sweeps
+        if not bands and not goals and _unmoved(a.points):
+            # nothing of the corner's geometry moves: the unchanged curves in a table,
+            # only what the study changes (anti-dive with the brake split) drawn
+            s.blocks.append(_condensed(axle, sweeps, what))
+            sweeps = {k: _changed(c) for k, c in sweeps.items()}
+            sweeps = {k: c for k, c in sweeps.items() if len(c["baseline"]) > 1}
+        for kind, curves in sweeps.items():
             b, g = (bands, goals) if kind == "travel" else ({}, {})
             s.blocks.append(Figure(
                 f"kin_{axle}_{kind}", f"{axle} axle: metrics vs {what[kind]}",
                 partial(F.kinematics, curves, kind, b, g)))
     return s
+
+
+def _unmoved(points) -> bool:
+    """Whether the study moves none of the corner's hardpoints (a brakes-only or
+    adjuster-only study)."""
+    return all(max(abs(p - q) for p, q in zip(b, points.optimised[name])) < 1e-9
+               for name, b in points.baseline.items())
+
+
+def _changed(curves) -> dict:
+    """The designs' curves reduced to the columns that differ between them."""
+    keep = [c for c in curves["baseline"] if c != "x" and
+            curves["baseline"][c] != curves["optimised"].get(c)]
+    return {d: {"x": v["x"], **{c: v[c] for c in keep}} for d, v in curves.items()}
+
+
+def _condensed(axle, sweeps, what) -> Table:
+    """An unmoved corner's curves that are the same in both designs as one table: each
+    metric at the design position and its range over each sweep (the whole curves are
+    in report_curves.csv)."""
+    rows = []
+    for kind, curves in sweeps.items():
+        c, o = curves["baseline"], curves["optimised"]
+        x = c["x"]
+        i0 = min(range(len(x)), key=lambda i: abs(x[i]))
+        for col in F.PANELS[kind]:
+            y = [v for v in c.get(col, []) if v is not None]
+            if not y or c[col] != o.get(col) or max(abs(v) for v in y) < F.ZERO:
+                continue
+            rows.append([F.LABELS[col], f"{what[kind]} {x[0]:g} to {x[-1]:g}",
+                         fmt(c[col][i0]), fmt(min(y)), fmt(max(y))])
+    return Table(f"{axle} axle: kinematic curves the study does not change (none of the "
+                 f"corner's hardpoints is among its variables: baseline = optimised), at "
+                 f"the design position and their range over each sweep; the curves are in "
+                 f"report_curves.csv", ["metric", "sweep", "design", "min", "max"], rows,
+                 [False, False, True, True, True])
