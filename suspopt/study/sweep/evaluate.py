@@ -47,8 +47,9 @@ from ...kinematics.model import SENSITIVITIES
 from ..loader import Study
 from .points import Plan, goal_target, point_study
 
-HEAVY_NODES = 150       # MX nodes above which a quantity stays an MX graph: the full-car
-                        # spectral ride model (300-400 nodes, millions of SX operations)
+HEAVY_NODES = 150       # MX nodes above which a quantity is compiled as an MX graph, not
+                        # expanded to SX: the full-car spectral ride model (300-400 nodes,
+                        # a mapped solve per frequency: millions of SX operations expanded)
 OK = "ok"
 #: optimise mode's columns after the quantities: the solve, and the variables' moves
 #: from their study values (RMS and largest, in the variables' units)
@@ -117,8 +118,9 @@ class Analyser:
             v = ref.evaluate(ctx, 0.0)
             v = v if isinstance(v, ca.MX) else ca.MX(v)
             vals.append(reduce_parts(ref, v))
-        # a quantity whose graph is large (the full-car spectral ride model) stays an MX
-        # graph; the rest is expanded to SX and compiled
+        # a quantity whose graph is large (the full-car spectral ride model) is compiled
+        # as an MX graph (its per-frequency solve a loop in C); the rest is expanded to SX
+        # and compiled
         sizes = [ca.Function("size", ca.symvar(v), [v]).n_nodes() if ca.symvar(v) else 0
                  for v in vals]
         self.heavy = np.array([n > HEAVY_NODES for n in sizes], bool)
@@ -155,8 +157,13 @@ class Analyser:
             except RuntimeError:
                 pass
         self.F = light
-        self.F_heavy = ca.Function("sweep_quantities_heavy", inputs, [groups[1]]) \
-            if self.heavy.any() else None
+        self.F_heavy = None
+        if self.heavy.any():
+            # the quantities of one load state share one spectral model, built once per
+            # quantity (each its own identical graph, the two wheel tracks each their own
+            # frequency responses): common subexpressions merged, it is computed once
+            heavy = ca.Function("sweep_quantities_heavy", inputs, [ca.cse(groups[1])])
+            self.F_heavy = compiled(heavy) if expand else heavy
         self.axle_order = [st.axle for st in stations]
         # each axle's design-state parameter vector, as a function of the swept values
         self.curve_axles = sorted({c.split(".")[0] for c in self.curve_names},
