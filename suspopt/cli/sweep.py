@@ -34,26 +34,26 @@ def cmd_sweep(args) -> int:
                             resume=args.resume, plots=not args.no_plots)
     else:
         from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
-                                   TimeElapsedColumn, TimeRemainingColumn)
+                                   TimeElapsedColumn)
+
+        from ..study.sweep.progress import Pace, eta_text, rate_text
 
         with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                       TextColumn("{task.fields[rate]}"), TimeElapsedColumn(),
-                      TextColumn("ETA"), TimeRemainingColumn(), console=con,
+                      TextColumn("{task.fields[eta]}"), console=con,
                       transient=False) as bar:
             task = bar.add_task(f"{literal(study.name)} ({plan.mode}, {plan.method})",
-                                total=plan.n, rate="")
-            start = {}
+                                total=plan.n, rate="", eta=eta_text(None))
+            pace = Pace()
 
             def progress(done, total):
-                import time
-                now = time.perf_counter()
-                start.setdefault("t", now)
-                start.setdefault("n", done)
-                dt = now - start["t"]
-                rate = (done - start["n"]) / dt if dt > 0 else 0.0
-                bar.update(task, completed=done, rate=f"{rate:,.0f} points/s" if rate else "")
+                rate, left = pace.update(done, total)
+                bar.update(task, completed=done, rate=rate_text(rate), eta=eta_text(left))
+
+            def announce(where):
+                bar.console.print(f"sweeping {plan.n} points {literal(where)}")
             outcome = run_sweep(study, plan, out, workers=args.workers, dask=args.dask,
-                                resume=args.resume, progress=progress,
+                                resume=args.resume, progress=progress, announce=announce,
                                 plots=not args.no_plots)
         _summary(con, outcome, plan)
     for line in outcome.warnings:
@@ -72,7 +72,7 @@ def _summary(con, outcome, plan) -> None:
     df = outcome.frame
     ok = df[df["status"] == "ok"]
     t = Table(title=f"sweep: {outcome.total} points ({outcome.computed} computed now, "
-                    f"{outcome.failed} failed), {outcome.seconds:.1f} s",
+                    f"{outcome.failed} failed), {outcome.seconds:.1f} s {outcome.where}",
               box=box.SIMPLE_HEAD)
     for col in ("column", "min", "mean", "max", "at min: point"):
         t.add_column(col, justify="left" if col == "column" else "right")

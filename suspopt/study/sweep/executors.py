@@ -35,6 +35,11 @@ class _InProcess:
     def __init__(self, spec, plan):
         self.spec, self.plan = spec, plan
 
+    @property
+    def where(self) -> str:
+        """Where the batches run, as the console says it."""
+        return "in this process"
+
     def __enter__(self):
         return self
 
@@ -55,6 +60,10 @@ class _Pool(_InProcess):
         super().__init__(spec, plan)
         self.workers = workers
         self.pool = None
+
+    @property
+    def where(self) -> str:
+        return f"on {self.workers} local worker processes"
 
     def __enter__(self):
         import multiprocessing as mp
@@ -139,6 +148,7 @@ class _Dask:
     def __init__(self, spec, plan, address, warnings):
         self.spec, self.plan, self.address, self.warnings = spec, plan, address, warnings
         self.client = None
+        self.n_workers = 0
         self._muted: list = []
 
     def __enter__(self):
@@ -159,17 +169,27 @@ class _Dask:
                                  f"{_one_line(err)}", key="dask") from None
             self.own = True
         try:
-            threaded = {w: n for w, n in self.client.nthreads().items() if n > 1}
+            nthreads = self.client.nthreads()
+            threaded = {w: n for w, n in nthreads.items() if n > 1}
         except (OSError, TimeoutError) as err:
             self.__exit__(None)
             raise InputError(f"cannot reach the Dask scheduler {self.address!r}: "
                              f"{_one_line(err)}", key="dask") from None
+        self.n_workers = len(nthreads)
         if threaded:
             self.warnings.append(
                 f"{len(threaded)} Dask worker(s) have several threads and run one batch "
                 "at a time each (CasADi and IPOPT are not shared between threads): start "
                 "them with --nthreads 1 --nworkers N to use every core")
         return self
+
+    @property
+    def where(self) -> str:
+        """'on Dask at tcp://host:port: 2 workers' (the workers when the sweep started)."""
+        address = self.address if isinstance(self.address, str) else \
+            getattr(getattr(self.client, "scheduler", None), "address", None) or "a client"
+        n = self.n_workers
+        return f"on Dask at {address}: {n} worker{'' if n == 1 else 's'}"
 
     def __exit__(self, *_):
         if getattr(self, "own", False) and self.client is not None:

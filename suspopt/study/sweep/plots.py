@@ -25,31 +25,67 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+DPI = {"png": 110, "svg": 150, "pdf": 150}   # in SVG and PDF: the rasterised point clouds
+PAD_INCHES = 0.1           # around the tight frame (matplotlib's default)
 MAX_LINES = 200            # curve overlays: at most this many points (evenly chosen)
 MAIN = 4
-LEVELS = 8                 # colour levels of a coloured point cloud
+LEVELS = 8                 # at most this many colour bands in a coloured point cloud
 
 
 def _dots(ax, x, y, c=None, size=2.5, alpha=1.0):
-    """A point cloud, coloured by ``c`` in :data:`LEVELS` bands: one marker line per
-    band, drawn (in SVG and PDF too) as one marker repeated, several times faster than a
-    scatter of thousands of individually coloured points. Returns the bands' colour map
-    for a colour bar (None without ``c``)."""
+    """A point cloud, coloured by ``c`` in bands of round edges (:func:`band_edges`):
+    one marker line per band, several times faster than a scatter of thousands of
+    individually coloured points, and rasterised in SVG and PDF (thousands of vector
+    markers are slow to write and to display; the axes and text stay vector). Returns
+    the bands' colour map for a colour bar (None without ``c``)."""
     x, y = np.asarray(x, float), np.asarray(y, float)
     if c is None:
-        ax.plot(x, y, "o", ms=size, ls="none", color="#3465a4", alpha=alpha)
+        ax.plot(x, y, "o", ms=size, ls="none", color="#3465a4", alpha=alpha,
+                rasterized=True)
         return None
     c = np.asarray(c, float)
-    lo, hi = float(np.nanmin(c)), float(np.nanmax(c))
-    edges = np.linspace(lo, hi if hi > lo else lo + 1.0, LEVELS + 1)
-    band = np.clip(np.searchsorted(edges, c, side="right") - 1, 0, LEVELS - 1)
-    cmap = plt.get_cmap("viridis", LEVELS)
-    for k in range(LEVELS):
+    edges = band_edges(float(np.nanmin(c)), float(np.nanmax(c)))
+    levels = len(edges) - 1
+    band = np.clip(np.searchsorted(edges, c, side="right") - 1, 0, levels - 1)
+    cmap = plt.get_cmap("viridis", levels)
+    for k in range(levels):
         m = band == k
         if m.any():
-            ax.plot(x[m], y[m], "o", ms=size, ls="none", color=cmap(k), alpha=alpha)
-    return plt.cm.ScalarMappable(norm=matplotlib.colors.BoundaryNorm(edges, LEVELS),
+            ax.plot(x[m], y[m], "o", ms=size, ls="none", color=cmap(k), alpha=alpha,
+                    rasterized=True)
+    return plt.cm.ScalarMappable(norm=matplotlib.colors.BoundaryNorm(edges, levels),
                                  cmap=cmap)
+
+
+def band_edges(lo: float, hi: float, levels: int = LEVELS) -> np.ndarray:
+    """At most ``levels`` colour bands covering [lo, hi] whose edges are round numbers
+    (steps of 1, 2, 2.5 or 5 times a power of ten): the colour bar's ticks read "20,
+    25, 30", not the range cut in eight ("23.12, 26.25")."""
+    from matplotlib.ticker import MaxNLocator
+
+    hi = hi if hi > lo else lo + 1.0
+    edges = MaxNLocator(nbins=levels, steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi)
+    first = np.nonzero(edges <= lo)[0][-1]            # the locator may add edges beyond
+    last = np.nonzero(edges >= hi)[0][0]
+    return edges[first:last + 1]
+
+
+def _colorbar(fig, mappable, ax, label):
+    """A colour bar whose ticks are at most a handful of round numbers, formatted
+    without an offset (the values read as they are)."""
+    from matplotlib.ticker import MaxNLocator, ScalarFormatter
+
+    bar = fig.colorbar(mappable, ax=ax, label=label)
+    norm = mappable.norm
+    if isinstance(norm, matplotlib.colors.BoundaryNorm):
+        edges = norm.boundaries
+        step = max(1, int(np.ceil((len(edges) - 1) / LEVELS)))
+        bar.set_ticks(edges[::step])
+    else:
+        bar.locator = MaxNLocator(nbins=6, steps=[1, 2, 2.5, 5, 10])
+    bar.formatter = ScalarFormatter(useOffset=False)
+    bar.update_ticks()
+    return bar
 
 
 def axis_label(name: str, unit: str) -> str:
@@ -117,11 +153,13 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
 
     def save(fig, stem, kind, title, **extra):
         files = {}
+        # the tight frame found once (a layout pass without drawing), not once per format
+        fig.draw_without_rendering()
+        bbox = fig.get_tightbbox().padded(PAD_INCHES)
         for ext in ("svg", "pdf", "png"):
             path = outs.add(folder / f"{stem}.{ext}", key="out")
             with tx.temp_path(path) as tmp:
-                fig.savefig(tmp, format=ext, dpi=110 if ext == "png" else None,
-                            bbox_inches="tight")
+                fig.savefig(tmp, format=ext, dpi=DPI[ext], bbox_inches=bbox)
             files[ext] = path.name
         plt.close(fig)
         index.append({"kind": kind, "title": title, "files": files, **extra})
@@ -146,8 +184,8 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
             ax.set_xlabel("wheel travel [mm] (+ bump)")
             ax.set_ylabel(label(name))
             ax.grid(alpha=0.3)
-            fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax,
-                         label=label(first))
+            _colorbar(fig, plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax,
+                      label(first))
             ax.set_title(f"{label(name)} over travel, {len(ids)} points")
             save(fig, f"curves_{_safe(name)}", "overlay", f"{name} over wheel travel",
                  x="travel_mm", y=name, colour=first)
@@ -166,7 +204,7 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
             axes[-1, 0].set_xlabel(label(path))
             axes[0, 0].set_title(f"against {label(path)}")
             if bands is not None:
-                fig.colorbar(bands, ax=list(axes[:, 0]), label=label(other[0]))
+                _colorbar(fig, bands, list(axes[:, 0]), label(other[0]))
             save(fig, f"vs_{_safe(path)}", "metric_vs_parameter", f"quantities against {path}",
                  x=path, y=mains)
         effects = sensitivity(ok, plan.paths, mains)
@@ -203,7 +241,7 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
         ax.set_ylabel(label(qb) + (" (maximised)" if sb < 0 else ""))
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.colorbar(bands, ax=ax, label=label(first))
+        _colorbar(fig, bands, ax, label(first))
         save(fig, "pareto", "pareto", f"{qa} against {qb}", x=qa, y=qb,
              front=[int(i) for i in ok["point_id"].to_numpy()[front]])
     return index

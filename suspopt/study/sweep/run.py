@@ -63,6 +63,7 @@ class SweepOutcome:
     seconds: float = 0.0
     busy_s: float = 0.0      # the busiest worker's time evaluating its batches
     warnings: list = field(default_factory=list)     # suspicious, not wrong
+    where: str = ""          # where the batches ran (executors: ``where``)
 
     @property
     def failed(self) -> int:
@@ -132,9 +133,11 @@ def batches(plan: Plan, todo: list[int], workers: int) -> list[list[int]]:
 
 def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
               dask: str | None = None, resume: bool = False, progress=None,
-              plots: bool = True) -> SweepOutcome:
+              announce=None, plots: bool = True) -> SweepOutcome:
     """Run (or resume) the sweep, commit every batch as it finishes, then export
-    sweep.csv, sweep.parquet, the curves and the plots. ``progress(done, total)``.
+    sweep.csv, sweep.parquet, the curves and the plots. ``progress(done, total)``;
+    ``announce(where)`` once the workers are reached ("on Dask at tcp://...: 2 workers",
+    "on 2 local worker processes", "in this process"; also the outcome's ``where``).
 
     Nothing is written before the workers (or the Dask scheduler) are reached. Every
     point not in the store is computed, wherever the gaps are. A sweep that cannot go
@@ -149,6 +152,9 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
         workers = workers or default_workers()
         spec = worker_spec(plan, study)
         with executor(spec, plan, workers, dask, warnings) as ex:   # reached first
+            where = ex.where
+            if announce:
+                announce(where)
             if store is None:
                 folder.mkdir(parents=True, exist_ok=True)
                 store = Store.create(path, meta)
@@ -178,7 +184,8 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
         if store is not None:
             store.close()
     outcome = SweepOutcome(folder, plan.n, len(todo), frame,
-                           busy_s=max(busy.values(), default=0.0), warnings=warnings)
+                           busy_s=max(busy.values(), default=0.0), warnings=warnings,
+                           where=where)
     _export(outcome, plan, outs, files, curves, plots)
     outcome.seconds = time.perf_counter() - t0
     return outcome
