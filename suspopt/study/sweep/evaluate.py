@@ -107,7 +107,7 @@ class Analyser:
         self._build()
 
     # -- building -------------------------------------------------------------------------
-    def _build(self, expand=True):
+    def _build(self):
         prob = self.problem
         xs = ca.MX.sym("xs", len(self.paths))
         ctx = NlpContext(prob, xs)
@@ -151,19 +151,17 @@ class Analyser:
         if syms:
             groups = ca.graph_substitute(groups, syms, exprs)
         light = ca.Function("sweep_quantities", inputs, [groups[0]])
-        if expand:
-            try:                              # SX, compiled: ~100x faster than the MX VM
-                light = compiled(light.expand())
-            except RuntimeError:
-                pass
-        self.F = light
+        try:                              # SX, compiled: ~100x faster than the MX VM
+            self.F = compiled(light.expand())
+        except RuntimeError:              # a part SX cannot hold: the MX graph compiled
+            self.F = _compiled_graph(light)
         self.F_heavy = None
         if self.heavy.any():
-            # the quantities of one load state share one spectral model, built once per
-            # quantity (each its own identical graph, the two wheel tracks each their own
-            # frequency responses): common subexpressions merged, it is computed once
-            heavy = ca.Function("sweep_quantities_heavy", inputs, [ca.cse(groups[1])])
-            self.F_heavy = compiled(heavy) if expand else heavy
+            # the spectral model's quantities of one load state share its frequency
+            # responses, but the two wheel tracks' are built as two identical solves:
+            # common subexpressions merged, each frequency is solved once
+            self.F_heavy = _compiled_graph(ca.Function(
+                "sweep_quantities_heavy", inputs, [ca.cse(groups[1])]))
         self.axle_order = [st.axle for st in stations]
         # each axle's design-state parameter vector, as a function of the swept values
         self.curve_axles = sorted({c.split(".")[0] for c in self.curve_names},
@@ -349,6 +347,15 @@ class Analyser:
 
 
 METRICS_INDEX = {name: k for k, name in enumerate(METRICS)}
+
+
+def _compiled_graph(fn: ca.Function) -> ca.Function:
+    """An MX function compiled (its mapped calls loops in C), or itself if a node of it
+    has no C code."""
+    try:
+        return compiled(fn)
+    except RuntimeError:
+        return fn
 
 
 def _cond_1(J: np.ndarray) -> np.ndarray:
