@@ -27,11 +27,21 @@
    solves with the NLP built anew for each point (the NLP cache cleared), as when a
    goal was a constant of the NLP. No floor.
 
+4. Designs per second for each quantity family (issue 22): the example studies' design-
+   state quantities, grouped by the module that defines them (kinematics, ride and roll,
+   comfort spectra, K&C, handling, braking, adjuster, strut, handling events), each
+   family alone over a grid of designs of one swept input: the batched, compiled
+   evaluation (the corners' continuation included) against, in the same run, the loop
+   over designs calling the single-design analysis on a few of them; the comfort
+   spectra also against their MX graph on CasADi's virtual machine (how a sweep
+   evaluated them before issue 22). No floor.
+
 Run: python benchmarks/bench_sweep.py
 """
 
 from __future__ import annotations
 
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -203,8 +213,84 @@ def bench_goal_sweep() -> None:
           f"built per point, {rebuilt / plan.n * 1e3:.0f} ms ({rebuilt / shared:.1f}x)")
 
 
+#: (study, swept input, its range): each study's families over a grid of that input
+FAMILY_STUDIES = (("minicar_rates.toml", "axle.front.spring_rate_N_per_mm", (20.0, 45.0)),
+                  ("minicar_brakes.toml", "brakes.front_share", (0.5, 0.8)),
+                  ("height_adjuster.toml", "adjuster.lift_mm", (40.0, 60.0)),
+                  ("minicar_handling.toml", "axle.front.arb_N_m_per_deg", (0.0, 300.0)))
+FAMILY_DESIGNS = 1000
+FAMILY_BASELINE = 5
+
+
+def _family(q) -> str:
+    module = q.quantity.fn.__module__.rpartition(".")[2]
+    return {"quantities": "kinematics", "ride": "ride and roll",
+            "comfort": "comfort spectra", "kc": "K&C"}.get(module, module)
+
+
+def bench_families() -> None:
+    import dataclasses
+
+    from suspopt.kinematics.batched import evaluate
+    from suspopt.optimise.quantities import resolve
+    from suspopt.study.schema.sweep import Sweep, SweepParameter
+    from suspopt.study.sweep.evaluate import Analyser, analysis_study
+
+    print(f"designs per second by quantity family ({FAMILY_DESIGNS} designs each, one "
+          f"process; baseline: the single-design loop on {FAMILY_BASELINE})")
+    seen = set()
+    for name, path, (lo, hi) in FAMILY_STUDIES:
+        study = analysis_study(load_study(ROOT / "studies" / name))
+        sweep = Sweep(parameters=[SweepParameter(path=path, range=[lo, hi],
+                                                 steps=FAMILY_DESIGNS)])
+        plan = make_plan(study, sweep)
+        problem = study.problem()
+        families: dict[str, list[str]] = {}
+        for q in plan.quantities:
+            fam = _family(resolve(q, tuple(problem.axles), problem.states))
+            families.setdefault(fam, []).append(q)
+        for fam, names in families.items():
+            if fam in seen:
+                continue
+            seen.add(fam)
+            sub = dataclasses.replace(plan, quantities=tuple(names), curves=(), pareto=None)
+            a = Analyser(study, sub)
+            a.run([0], plan.points[:1])                   # mapped functions built
+            t = time.perf_counter()
+            b = a.run(list(range(plan.n)), plan.points)
+            rate = plan.n / (time.perf_counter() - t)
+            ok = b.status.count("ok")
+            t = time.perf_counter()
+            for x in plan.points[:FAMILY_BASELINE]:
+                single_point(study, sub, x)
+            base = FAMILY_BASELINE / (time.perf_counter() - t)
+            print(f"  {fam:16s} {len(names):3d} quantities ({name}): {rate:9.0f} designs/s "
+                  f"compiled, batched; baseline {base:7.1f} designs/s ({rate / base:.0f}x)"
+                  + ("" if ok == plan.n else f"; {plan.n - ok} designs failed"))
+            if a.F_heavy is not None:
+                # the large graphs on CasADi's VM (how a sweep evaluated them before; the
+                # spectral model's two wheel tracks were then two solves, twice the work)
+                os.environ["SUSPOPT_NO_COMPILE"] = "1"
+                try:
+                    vm = Analyser(study, sub).F_heavy
+                finally:
+                    del os.environ["SUSPOPT_NO_COMPILE"]
+                n = 50
+                args = [np.zeros((vm.size1_in(i), n)) for i in range(vm.n_in())]
+                args[0] = (plan.points[:n] - a.x0).T
+                rates = []
+                for f in (a.F_heavy, vm):
+                    t = time.perf_counter()
+                    evaluate(f.map(n), *args)
+                    rates.append(n / (time.perf_counter() - t))
+                print(f"    its {int(a.heavy.sum())} quantities of large graphs alone (compiled "
+                      f"as MX graphs, not expanded): compiled "
+                      f"{rates[0]:7.0f} designs/s; baseline, the same graph on the VM "
+                      f"{rates[1]:6.0f} ({rates[0] / rates[1]:.1f}x)")
+
 if __name__ == "__main__":
     with tempfile.TemporaryDirectory() as d:
+        bench_families()
         bench_kinematics_csv(Path(d))
         bench_goal_sweep()
         bench_sweep(Path(d))
