@@ -29,12 +29,12 @@
 
 4. Designs per second for each quantity family (issue 22): the example studies' design-
    state quantities, grouped by the module that defines them (kinematics, ride and roll,
-   comfort spectra, K&C, handling, braking, adjuster, strut, handling events), each
-   family alone over a grid of designs of one swept input: the batched, compiled
-   evaluation (the corners' continuation included) against, in the same run, the loop
-   over designs calling the single-design analysis on a few of them; the comfort
-   spectra also against their MX graph on CasADi's virtual machine (how a sweep
-   evaluated them before issue 22). No floor.
+   comfort spectra, K&C, handling, braking, adjuster, strut), each family alone over a
+   grid of designs of one swept input: the batched, compiled evaluation (the corners'
+   continuation included) against, in the same run, the loop over designs calling the
+   single-design analysis on a few of them; the quantities of large graphs (the comfort
+   spectra, the handling model's) also against their MX graph on CasADi's virtual
+   machine (how a sweep evaluated them before issue 22). No floor.
 
 Run: python benchmarks/bench_sweep.py
 """
