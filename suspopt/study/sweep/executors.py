@@ -40,6 +40,11 @@ class _InProcess:
         """Where the batches run, as the console says it."""
         return "in this process"
 
+    @property
+    def drawing_pool(self):
+        """The local worker processes (``submit``) that may draw the plots, or None."""
+        return None
+
     def __enter__(self):
         return self
 
@@ -64,6 +69,10 @@ class _Pool(_InProcess):
     @property
     def where(self) -> str:
         return f"on {self.workers} local worker processes"
+
+    @property
+    def drawing_pool(self):
+        return self.pool
 
     def __enter__(self):
         import multiprocessing as mp
@@ -182,6 +191,9 @@ class _Dask:
                 "at a time each (CasADi and IPOPT are not shared between threads): start "
                 "them with --nthreads 1 --nworkers N to use every core")
         return self
+
+    drawing_pool = None          # the plots are drawn here: the cluster's workers may
+                                 # not see the output folder
 
     @property
     def where(self) -> str:

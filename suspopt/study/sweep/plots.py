@@ -13,79 +13,24 @@ reports.
 
 The main quantities: the pareto pair, then the quantities with the largest relative
 spread over the sweep (at most four in all). Only points with status "ok" are plotted.
+
+This module chooses what each figure shows (numbers only, no matplotlib); the figures
+are drawn by :mod:`.drawing`, in the sweep's worker processes when it has them (each
+figure a task: matplotlib spends most of a figure's time laying out and writing text,
+once per format).
 """
 
 from __future__ import annotations
 
+import contextlib
 import re
+from concurrent.futures import BrokenExecutor
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-DPI = {"png": 110, "svg": 150, "pdf": 150}   # in SVG and PDF: the rasterised point clouds
-PAD_INCHES = 0.1           # around the tight frame (matplotlib's default)
 MAX_LINES = 200            # curve overlays: at most this many points (evenly chosen)
 MAIN = 4
-LEVELS = 8                 # at most this many colour bands in a coloured point cloud
-
-
-def _dots(ax, x, y, c=None, size=2.5, alpha=1.0):
-    """A point cloud, coloured by ``c`` in bands of round edges (:func:`band_edges`):
-    one marker line per band, several times faster than a scatter of thousands of
-    individually coloured points, and rasterised in SVG and PDF (thousands of vector
-    markers are slow to write and to display; the axes and text stay vector). Returns
-    the bands' colour map for a colour bar (None without ``c``)."""
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    if c is None:
-        ax.plot(x, y, "o", ms=size, ls="none", color="#3465a4", alpha=alpha,
-                rasterized=True)
-        return None
-    c = np.asarray(c, float)
-    edges = band_edges(float(np.nanmin(c)), float(np.nanmax(c)))
-    levels = len(edges) - 1
-    band = np.clip(np.searchsorted(edges, c, side="right") - 1, 0, levels - 1)
-    cmap = plt.get_cmap("viridis", levels)
-    for k in range(levels):
-        m = band == k
-        if m.any():
-            ax.plot(x[m], y[m], "o", ms=size, ls="none", color=cmap(k), alpha=alpha,
-                    rasterized=True)
-    return plt.cm.ScalarMappable(norm=matplotlib.colors.BoundaryNorm(edges, levels),
-                                 cmap=cmap)
-
-
-def band_edges(lo: float, hi: float, levels: int = LEVELS) -> np.ndarray:
-    """At most ``levels`` colour bands covering [lo, hi] whose edges are round numbers
-    (steps of 1, 2, 2.5 or 5 times a power of ten): the colour bar's ticks read "20,
-    25, 30", not the range cut in eight ("23.12, 26.25")."""
-    from matplotlib.ticker import MaxNLocator
-
-    hi = hi if hi > lo else lo + 1.0
-    edges = MaxNLocator(nbins=levels, steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi)
-    first = np.nonzero(edges <= lo)[0][-1]            # the locator may add edges beyond
-    last = np.nonzero(edges >= hi)[0][0]
-    return edges[first:last + 1]
-
-
-def _colorbar(fig, mappable, ax, label):
-    """A colour bar whose ticks are at most a handful of round numbers, formatted
-    without an offset (the values read as they are)."""
-    from matplotlib.ticker import MaxNLocator, ScalarFormatter
-
-    bar = fig.colorbar(mappable, ax=ax, label=label)
-    norm = mappable.norm
-    if isinstance(norm, matplotlib.colors.BoundaryNorm):
-        edges = norm.boundaries
-        step = max(1, int(np.ceil((len(edges) - 1) / LEVELS)))
-        bar.set_ticks(edges[::step])
-    else:
-        bar.locator = MaxNLocator(nbins=6, steps=[1, 2, 2.5, 5, 10])
-    bar.formatter = ScalarFormatter(useOffset=False)
-    bar.update_ticks()
-    return bar
+FORMATS = ("svg", "pdf", "png")
 
 
 def axis_label(name: str, unit: str) -> str:
@@ -142,33 +87,52 @@ def pareto_mask(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return keep
 
 
-def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
+def make_plots(df, curves, plan, tx, outs, folder, pool=None) -> list[dict]:
     """Write every plot (SVG, PDF and PNG) in the transaction; return the index entries
-    (the design report embeds the SVG in HTML and the PDF in its PDF)."""
-    ok = df[df["status"] == "ok"]
+    (the design report embeds the SVG in HTML and the PDF in its PDF). ``pool``: an
+    executor (``submit``) whose processes draw the figures, else they are drawn here."""
+    from .drawing import draw
+
+    jobs = plot_jobs(df, curves, plan)
     index = []
+    with contextlib.ExitStack() as stack:
+        for job in jobs:
+            files = {}
+            for ext in FORMATS:
+                path = outs.add(folder / f"{job['stem']}.{ext}", key="out")
+                files[ext] = stack.enter_context(tx.temp_path(path))
+            job["paths"] = files
+            index.append({"kind": job["kind"], "title": job["title"],
+                          "files": {ext: f"{job['stem']}.{ext}" for ext in FORMATS},
+                          **job.pop("extra")})
+        if pool is not None and len(jobs) > 1:
+            for job, f in [(job, pool.submit(draw, job)) for job in jobs]:
+                try:
+                    f.result()
+                except BrokenExecutor:           # a worker process lost: drawn here
+                    draw(job)
+        else:
+            for job in jobs:
+                draw(job)
+    return index
+
+
+def plot_jobs(df, curves, plan) -> list[dict]:
+    """The figures to draw, each as plain data (a task for a worker process): its file
+    stem, index entry and what :func:`.drawing.draw` needs."""
+    ok = df[df["status"] == "ok"]
+    jobs = []
 
     def label(name):
         return axis_label(name, plan.units.get(name, ""))
 
-    def save(fig, stem, kind, title, **extra):
-        files = {}
-        # the tight frame found once (a layout pass without drawing), not once per format
-        fig.draw_without_rendering()
-        bbox = fig.get_tightbbox().padded(PAD_INCHES)
-        for ext in ("svg", "pdf", "png"):
-            path = outs.add(folder / f"{stem}.{ext}", key="out")
-            with tx.temp_path(path) as tmp:
-                fig.savefig(tmp, format=ext, dpi=DPI[ext], bbox_inches=bbox)
-            files[ext] = path.name
-        plt.close(fig)
-        index.append({"kind": kind, "title": title, "files": files, **extra})
+    def job(stem, kind, title, extra, **data):
+        jobs.append({"stem": stem, "kind": kind, "title": title, "extra": extra, **data})
 
     if ok.empty:
-        return index
+        return jobs
     first = plan.paths[0]
     colour = ok[first].to_numpy(float)
-    norm = plt.Normalize(colour.min(), colour.max() if np.ptp(colour) else colour.min() + 1)
     if curves is not None and len(curves):
         ids = ok["point_id"].to_numpy()
         if len(ids) > MAX_LINES:
@@ -177,54 +141,29 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
         cval = dict(zip(ok["point_id"], colour))
         for name in plan.curves:
             part = sel[sel["curve"] == name]
-            fig, ax = plt.subplots(figsize=(6.4, 4.2))
-            for pid, g in part.groupby("point_id"):
-                ax.plot(g["travel_mm"], g["value"], lw=0.8, alpha=0.7,
-                        color=plt.cm.viridis(norm(cval[pid])))
-            ax.set_xlabel("wheel travel [mm] (+ bump)")
-            ax.set_ylabel(label(name))
-            ax.grid(alpha=0.3)
-            _colorbar(fig, plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax,
-                      label(first))
-            ax.set_title(f"{label(name)} over travel, {len(ids)} points")
-            save(fig, f"curves_{_safe(name)}", "overlay", f"{name} over wheel travel",
-                 x="travel_mm", y=name, colour=first)
+            lines = [(g["travel_mm"].to_numpy(float), g["value"].to_numpy(float), cval[pid])
+                     for pid, g in part.groupby("point_id")]
+            job(f"curves_{_safe(name)}", "overlay", f"{name} over wheel travel",
+                dict(x="travel_mm", y=name, colour=first), draw="curves", lines=lines,
+                colour_range=(float(colour.min()), float(colour.max())),
+                ylabel=label(name), clabel=label(first),
+                title_text=f"{label(name)} over travel, {len(ids)} points")
     mains = main_quantities(df, plan)
     if mains:
         for path in plan.paths:
-            fig, axes = plt.subplots(len(mains), 1, figsize=(6.4, 2.2 * len(mains)),
-                                     sharex=True, squeeze=False)
-            x = ok[path].to_numpy(float)
             other = [p for p in plan.paths if p != path]
-            c = ok[other[0]].to_numpy(float) if other else None
-            for ax, q in zip(axes[:, 0], mains):
-                bands = _dots(ax, x, ok[q], c)
-                ax.set_ylabel(label(q), fontsize=8)
-                ax.grid(alpha=0.3)
-            axes[-1, 0].set_xlabel(label(path))
-            axes[0, 0].set_title(f"against {label(path)}")
-            if bands is not None:
-                _colorbar(fig, bands, list(axes[:, 0]), label(other[0]))
-            save(fig, f"vs_{_safe(path)}", "metric_vs_parameter", f"quantities against {path}",
-                 x=path, y=mains)
+            job(f"vs_{_safe(path)}", "metric_vs_parameter", f"quantities against {path}",
+                dict(x=path, y=mains), draw="vs", x=ok[path].to_numpy(float),
+                ys=[(label(q), ok[q].to_numpy(float)) for q in mains],
+                c=ok[other[0]].to_numpy(float) if other else None,
+                xlabel=label(path), clabel=label(other[0]) if other else "")
         effects = sensitivity(ok, plan.paths, mains)
         if effects is not None:
-            fig, axes = plt.subplots(len(mains), 1, figsize=(7.0, len(mains) * (
-                0.7 + 0.35 * len(plan.paths))), squeeze=False)
-            for ax, q in zip(axes[:, 0], mains):
-                e = effects[q]
-                order = np.argsort(np.abs(e))
-                ax.barh([plan.paths[k] for k in order], e[order],
-                        color=["#c44" if v < 0 else "#48c" for v in e[order]])
-                ax.axvline(0, color="k", lw=0.6)
-                ax.set_title(label(q), fontsize=8, loc="left")
-                ax.tick_params(axis="y", labelsize=7)
-            axes[-1, 0].set_xlabel("change over each parameter's swept range (linear fit), "
-                                   "in the quantity's unit", fontsize=8)
-            fig.tight_layout()
-            save(fig, "tornado", "tornado", "sensitivity of the main quantities",
-                 y=mains, effects={q: dict(zip(plan.paths, map(float, effects[q])))
-                                   for q in mains})
+            job("tornado", "tornado", "sensitivity of the main quantities",
+                dict(y=mains, effects={q: dict(zip(plan.paths, map(float, effects[q])))
+                                       for q in mains}),
+                draw="tornado", bars=[(label(q), effects[q]) for q in mains],
+                names=[label(p) for p in plan.paths])
     if plan.pareto:
         (qa, sa), (qb, sb) = [(q.lstrip("-"), -1.0 if q.startswith("-") else 1.0)
                               for q in plan.pareto]
@@ -232,19 +171,14 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
         fin = np.isfinite(a) & np.isfinite(b)
         keep = np.zeros(len(a), bool)
         keep[fin] = pareto_mask(sa * a[fin], sb * b[fin])
-        fig, ax = plt.subplots(figsize=(6.4, 4.6))
-        bands = _dots(ax, a, b, colour, size=3.0, alpha=0.6)
         front = np.nonzero(keep)[0]
         front = front[np.argsort(a[front])]
-        ax.plot(a[front], b[front], "r.-", lw=1.2, label=f"Pareto front ({len(front)})")
-        ax.set_xlabel(label(qa) + (" (maximised)" if sa < 0 else ""))
-        ax.set_ylabel(label(qb) + (" (maximised)" if sb < 0 else ""))
-        ax.grid(alpha=0.3)
-        ax.legend()
-        _colorbar(fig, bands, ax, label(first))
-        save(fig, "pareto", "pareto", f"{qa} against {qb}", x=qa, y=qb,
-             front=[int(i) for i in ok["point_id"].to_numpy()[front]])
-    return index
+        job("pareto", "pareto", f"{qa} against {qb}",
+            dict(x=qa, y=qb, front=[int(i) for i in ok["point_id"].to_numpy()[front]]),
+            draw="pareto", a=a, b=b, c=colour, front=front,
+            xlabel=label(qa) + (" (maximised)" if sa < 0 else ""),
+            ylabel=label(qb) + (" (maximised)" if sb < 0 else ""), clabel=label(first))
+    return jobs
 
 
 def sensitivity(ok, paths, quantities):

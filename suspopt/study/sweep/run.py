@@ -178,20 +178,26 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
             except Lost as err:
                 raise SweepStopped(f"{err}: {store.count()} of {plan.n} points are "
                                    "committed; --resume continues", key=ex.key) from None
-        frame = store.frame()
-        curves = store.curves() if plan.curves else None
+            frame = store.frame()
+            curves = store.curves() if plan.curves else None
+            store.close()
+            store = None
+            outcome = SweepOutcome(folder, plan.n, len(todo), frame,
+                                   busy_s=max(busy.values(), default=0.0),
+                                   warnings=warnings, where=where)
+            # the workers, idle now, draw the figures (none were started for a sweep
+            # found complete)
+            _export(outcome, plan, outs, files, curves, plots,
+                    ex.drawing_pool if todo else None)
     finally:
         if store is not None:
             store.close()
-    outcome = SweepOutcome(folder, plan.n, len(todo), frame,
-                           busy_s=max(busy.values(), default=0.0), warnings=warnings,
-                           where=where)
-    _export(outcome, plan, outs, files, curves, plots)
     outcome.seconds = time.perf_counter() - t0
     return outcome
 
 
-def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, plots):
+def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, plots,
+            pool=None):
     import io
     import json
 
@@ -206,7 +212,8 @@ def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, p
             f.write(buf.getvalue())
         if CURVES_CSV in files:
             tx.write_text(files[CURVES_CSV], csv_text(curves))
-        index = make_plots(df, curves, plan, tx, outs, outcome.folder) if plots else []
+        index = make_plots(df, curves, plan, tx, outs, outcome.folder, pool) if plots \
+            else []
         tx.write_text(files[PLOTS_JSON], json.dumps({"study": plan.study_file,
                                                      "plots": index}, indent=2) + "\n")
     outcome.files = {k: str(v) for k, v in files.items()}
