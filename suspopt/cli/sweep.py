@@ -110,7 +110,9 @@ def add_parsers(sub) -> None:
     s.add_argument("--out", metavar="DIR",
                    help="output folder (default reports/<study name>_sweep)")
     s.add_argument("--workers", type=int, metavar="N",
-                   help="local worker processes (default: the number of cores, at most 8)")
+                   help="local worker processes (default: the number of cores, at most 8; "
+                        "an analysis this process finishes in a few seconds runs here, "
+                        "without the workers' start-up)")
     s.add_argument("--dask", metavar="ADDRESS",
                    help="run on an existing Dask cluster (tcp://host:port)")
     s.add_argument("--resume", action="store_true",

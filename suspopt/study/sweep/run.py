@@ -27,6 +27,7 @@ streams, so a killed sweep leaves no idle process holding its pipes.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -41,7 +42,7 @@ from .evaluate import output_names
 from .executors import Lost, default_workers, executor
 from .points import Plan
 from .store import STORE, Case, Store, StoreError, check_path
-from .workers import worker_spec
+from .workers import run_batch, worker_spec
 
 CSV, CURVES_CSV, PARQUET, PLOTS_JSON = ("sweep.csv", "sweep_curves.csv", "sweep.parquet",
                                         "plots.json")
@@ -138,6 +139,9 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
     sweep.csv, sweep.parquet, the curves and the plots. ``progress(done, total)``;
     ``announce(where)`` once the workers are reached ("on Dask at tcp://...: 2 workers",
     "on 2 local worker processes", "in this process"; also the outcome's ``where``).
+    ``workers`` None: the cores for an optimise sweep; an analysis runs in this process
+    unless its points would take it longer than starting workers costs (its first
+    points timed here: :func:`_workers_worth_it`).
 
     Nothing is written before the workers (or the Dask scheduler) are reached. Every
     point not in the store is computed, wherever the gaps are. A sweep that cannot go
@@ -149,8 +153,16 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
     warnings: list = []
     busy: dict = {}
     try:
-        workers = workers or default_workers()
         spec = worker_spec(plan, study)
+        stored = store.done() if store is not None else set()
+        todo = [i for i in range(plan.n) if i not in stored]
+        done = plan.n - len(todo)
+        if progress:
+            progress(done, plan.n)
+        probe = None
+        if workers is None and dask is None:
+            workers, probe = _workers_worth_it(spec, plan, todo)
+        workers = workers or default_workers()        # (Dask: the batches' count)
         with executor(spec, plan, workers, dask, warnings) as ex:   # reached first
             where = ex.where
             if announce:
@@ -158,14 +170,13 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
             if store is None:
                 folder.mkdir(parents=True, exist_ok=True)
                 store = Store.create(path, meta)
-            done_ids = store.done()
-            todo = [i for i in range(plan.n) if i not in done_ids]
-            jobs = batches(plan, todo, 1 if dask is None and workers == 1 else workers)
-            done = plan.n - len(todo)
-            if progress:
-                progress(done, plan.n)
+            rest = todo[len(probe[0]):] if probe else todo
+            jobs = batches(plan, rest, 1 if dask is None and workers == 1 else workers)
+            results = ex.results(jobs)
+            if probe:
+                results = itertools.chain([probe], results)
             try:
-                for ids, (batch, secs, pid) in ex.results(jobs):
+                for ids, (batch, secs, pid) in results:
                     busy[pid] = busy.get(pid, 0.0) + secs
                     store.record(Case(batch, plan.points[ids], secs))
                     done += len(ids)
@@ -194,6 +205,26 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
             store.close()
     outcome.seconds = time.perf_counter() - t0
     return outcome
+
+
+PROBE_POINTS = 100       # an analysis first times this many points in this process
+POOL_WORTH_S = 8.0       # and starts worker processes only for more work than this: each
+                         # imports suspopt and builds the evaluator (~3 s quiet), so two
+                         # workers pay off on two cores beyond about twice that
+
+
+def _workers_worth_it(spec, plan: Plan, todo: list[int]):
+    """The default worker count, and the probe batch (ids, result) if one was run: an
+    optimise sweep (seconds a point) always takes the cores; an analysis (thousands of
+    designs a second) times its first points here and stays here unless the rest would
+    take longer than POOL_WORTH_S."""
+    cores = default_workers()
+    if plan.mode != "analyse" or cores == 1 or len(todo) <= PROBE_POINTS:
+        return (cores if plan.mode != "analyse" else 1), None
+    ids = todo[:PROBE_POINTS]
+    result = run_batch(spec, ids, plan.points[ids])
+    rest_s = result[1] / len(ids) * (len(todo) - len(ids))
+    return (1 if rest_s < POOL_WORTH_S else cores), (ids, result)
 
 
 def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, plots,

@@ -11,6 +11,7 @@ from suspopt.cli.main import main
 from suspopt.study.loader import load_study
 from suspopt.study.sweep.points import make_plan
 from suspopt.study.sweep.progress import Pace, eta_text, rate_text
+from suspopt.study.sweep import executors, run
 from suspopt.study.sweep.run import run_sweep
 
 STUDY = f"""[study]
@@ -112,3 +113,33 @@ def test_a_dask_run_names_the_scheduler_and_its_workers(tmp_path):
         address = cluster.scheduler_address
     assert said == [f"on Dask at {address}: 2 workers"] == [outcome.where]
     assert (outcome.frame["status"] == "ok").all()
+
+
+def _many(tmp_path, steps=150):
+    f = tmp_path / "progress_test.toml"
+    f.write_text(STUDY.replace("steps = 4", f"steps = {steps}"))
+    study = load_study(f)
+    return study, make_plan(study)
+
+
+def test_a_quick_analysis_stays_in_this_process(tmp_path):
+    """Worker processes take seconds to start (suspopt imported, the evaluator built):
+    an analysis this process finishes sooner is not sent to them (the rates sweep's
+    3025 designs took 24 s on two workers, 14 s here)."""
+    study, plan = _many(tmp_path)
+    said = []
+    outcome = run_sweep(study, plan, tmp_path / "o", plots=False, announce=said.append)
+    assert said == ["in this process"] and (outcome.frame["status"] == "ok").all()
+    assert len(outcome.frame) == 150
+
+
+@pytest.mark.skipif(executors.default_workers() < 2, reason="one core: no worker pool")
+def test_a_long_analysis_goes_to_the_workers(tmp_path, monkeypatch):
+    study, plan = _many(tmp_path)
+    monkeypatch.setattr(run, "POOL_WORTH_S", 0.0)      # any rest is worth the workers
+    said = []
+    outcome = run_sweep(study, plan, tmp_path / "o", plots=False, announce=said.append)
+    assert said == [f"on {executors.default_workers()} local worker processes"]
+    alone = run_sweep(study, plan, tmp_path / "one", workers=1, plots=False).frame
+    cols = [c for c in alone.columns if c != "elapsed_s"]
+    assert outcome.frame[cols].equals(alone[cols])     # the probe's points kept, once
