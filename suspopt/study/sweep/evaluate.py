@@ -47,8 +47,9 @@ from ...kinematics.model import SENSITIVITIES
 from ..loader import Study
 from .points import Plan, goal_target, point_study
 
-HEAVY_NODES = 150       # MX nodes above which a quantity stays an MX graph: the full-car
-                        # spectral ride model (300-400 nodes, millions of SX operations)
+HEAVY_NODES = 150       # MX nodes above which a quantity is compiled as an MX graph, not
+                        # expanded to SX: the full-car spectral ride model (300-400 nodes,
+                        # a mapped solve per frequency: millions of SX operations expanded)
 OK = "ok"
 #: optimise mode's columns after the quantities: the solve, and the variables' moves
 #: from their study values (RMS and largest, in the variables' units)
@@ -106,7 +107,7 @@ class Analyser:
         self._build()
 
     # -- building -------------------------------------------------------------------------
-    def _build(self, expand=True):
+    def _build(self):
         prob = self.problem
         xs = ca.MX.sym("xs", len(self.paths))
         ctx = NlpContext(prob, xs)
@@ -117,8 +118,9 @@ class Analyser:
             v = ref.evaluate(ctx, 0.0)
             v = v if isinstance(v, ca.MX) else ca.MX(v)
             vals.append(reduce_parts(ref, v))
-        # a quantity whose graph is large (the full-car spectral ride model) stays an MX
-        # graph; the rest is expanded to SX and compiled
+        # a quantity whose graph is large (the full-car spectral ride model) is compiled
+        # as an MX graph (its per-frequency solve a loop in C); the rest is expanded to SX
+        # and compiled
         sizes = [ca.Function("size", ca.symvar(v), [v]).n_nodes() if ca.symvar(v) else 0
                  for v in vals]
         self.heavy = np.array([n > HEAVY_NODES for n in sizes], bool)
@@ -149,14 +151,17 @@ class Analyser:
         if syms:
             groups = ca.graph_substitute(groups, syms, exprs)
         light = ca.Function("sweep_quantities", inputs, [groups[0]])
-        if expand:
-            try:                              # SX, compiled: ~100x faster than the MX VM
-                light = compiled(light.expand())
-            except RuntimeError:
-                pass
-        self.F = light
-        self.F_heavy = ca.Function("sweep_quantities_heavy", inputs, [groups[1]]) \
-            if self.heavy.any() else None
+        try:                              # SX, compiled: ~100x faster than the MX VM
+            self.F = compiled(light.expand())
+        except RuntimeError:              # a part SX cannot hold: the MX graph compiled
+            self.F = _compiled_graph(light)
+        self.F_heavy = None
+        if self.heavy.any():
+            # the spectral model's quantities of one load state share its frequency
+            # responses, but the two wheel tracks' are built as two identical solves:
+            # common subexpressions merged, each frequency is solved once
+            self.F_heavy = _compiled_graph(ca.Function(
+                "sweep_quantities_heavy", inputs, [ca.cse(groups[1])]))
         self.axle_order = [st.axle for st in stations]
         # each axle's design-state parameter vector, as a function of the swept values
         self.curve_axles = sorted({c.split(".")[0] for c in self.curve_names},
@@ -342,6 +347,15 @@ class Analyser:
 
 
 METRICS_INDEX = {name: k for k, name in enumerate(METRICS)}
+
+
+def _compiled_graph(fn: ca.Function) -> ca.Function:
+    """An MX function compiled (its mapped calls loops in C), or itself if a node of it
+    has no C code."""
+    try:
+        return compiled(fn)
+    except RuntimeError:
+        return fn
 
 
 def _cond_1(J: np.ndarray) -> np.ndarray:

@@ -13,43 +13,24 @@ reports.
 
 The main quantities: the pareto pair, then the quantities with the largest relative
 spread over the sweep (at most four in all). Only points with status "ok" are plotted.
+
+This module chooses what each figure shows (numbers only, no matplotlib); the figures
+are drawn by :mod:`.drawing`, in the sweep's worker processes when it has them (each
+figure a task: matplotlib spends most of a figure's time laying out and writing text,
+once per format).
 """
 
 from __future__ import annotations
 
+import contextlib
 import re
+from concurrent.futures import BrokenExecutor
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
 
 MAX_LINES = 200            # curve overlays: at most this many points (evenly chosen)
 MAIN = 4
-LEVELS = 8                 # colour levels of a coloured point cloud
-
-
-def _dots(ax, x, y, c=None, size=2.5, alpha=1.0):
-    """A point cloud, coloured by ``c`` in :data:`LEVELS` bands: one marker line per
-    band, drawn (in SVG and PDF too) as one marker repeated, several times faster than a
-    scatter of thousands of individually coloured points. Returns the bands' colour map
-    for a colour bar (None without ``c``)."""
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    if c is None:
-        ax.plot(x, y, "o", ms=size, ls="none", color="#3465a4", alpha=alpha)
-        return None
-    c = np.asarray(c, float)
-    lo, hi = float(np.nanmin(c)), float(np.nanmax(c))
-    edges = np.linspace(lo, hi if hi > lo else lo + 1.0, LEVELS + 1)
-    band = np.clip(np.searchsorted(edges, c, side="right") - 1, 0, LEVELS - 1)
-    cmap = plt.get_cmap("viridis", LEVELS)
-    for k in range(LEVELS):
-        m = band == k
-        if m.any():
-            ax.plot(x[m], y[m], "o", ms=size, ls="none", color=cmap(k), alpha=alpha)
-    return plt.cm.ScalarMappable(norm=matplotlib.colors.BoundaryNorm(edges, LEVELS),
-                                 cmap=cmap)
+FORMATS = ("svg", "pdf", "png")
 
 
 def axis_label(name: str, unit: str) -> str:
@@ -106,31 +87,52 @@ def pareto_mask(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return keep
 
 
-def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
+def make_plots(df, curves, plan, tx, outs, folder, pool=None) -> list[dict]:
     """Write every plot (SVG, PDF and PNG) in the transaction; return the index entries
-    (the design report embeds the SVG in HTML and the PDF in its PDF)."""
-    ok = df[df["status"] == "ok"]
+    (the design report embeds the SVG in HTML and the PDF in its PDF). ``pool``: an
+    executor (``submit``) whose processes draw the figures, else they are drawn here."""
+    from .drawing import draw
+
+    jobs = plot_jobs(df, curves, plan)
     index = []
+    with contextlib.ExitStack() as stack:
+        for job in jobs:
+            files = {}
+            for ext in FORMATS:
+                path = outs.add(folder / f"{job['stem']}.{ext}", key="out")
+                files[ext] = stack.enter_context(tx.temp_path(path))
+            job["paths"] = files
+            index.append({"kind": job["kind"], "title": job["title"],
+                          "files": {ext: f"{job['stem']}.{ext}" for ext in FORMATS},
+                          **job.pop("extra")})
+        if pool is not None and len(jobs) > 1:
+            for job, f in [(job, pool.submit(draw, job)) for job in jobs]:
+                try:
+                    f.result()
+                except BrokenExecutor:           # a worker process lost: drawn here
+                    draw(job)
+        else:
+            for job in jobs:
+                draw(job)
+    return index
+
+
+def plot_jobs(df, curves, plan) -> list[dict]:
+    """The figures to draw, each as plain data (a task for a worker process): its file
+    stem, index entry and what :func:`.drawing.draw` needs."""
+    ok = df[df["status"] == "ok"]
+    jobs = []
 
     def label(name):
         return axis_label(name, plan.units.get(name, ""))
 
-    def save(fig, stem, kind, title, **extra):
-        files = {}
-        for ext in ("svg", "pdf", "png"):
-            path = outs.add(folder / f"{stem}.{ext}", key="out")
-            with tx.temp_path(path) as tmp:
-                fig.savefig(tmp, format=ext, dpi=110 if ext == "png" else None,
-                            bbox_inches="tight")
-            files[ext] = path.name
-        plt.close(fig)
-        index.append({"kind": kind, "title": title, "files": files, **extra})
+    def job(stem, kind, title, extra, **data):
+        jobs.append({"stem": stem, "kind": kind, "title": title, "extra": extra, **data})
 
     if ok.empty:
-        return index
+        return jobs
     first = plan.paths[0]
     colour = ok[first].to_numpy(float)
-    norm = plt.Normalize(colour.min(), colour.max() if np.ptp(colour) else colour.min() + 1)
     if curves is not None and len(curves):
         ids = ok["point_id"].to_numpy()
         if len(ids) > MAX_LINES:
@@ -139,54 +141,29 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
         cval = dict(zip(ok["point_id"], colour))
         for name in plan.curves:
             part = sel[sel["curve"] == name]
-            fig, ax = plt.subplots(figsize=(6.4, 4.2))
-            for pid, g in part.groupby("point_id"):
-                ax.plot(g["travel_mm"], g["value"], lw=0.8, alpha=0.7,
-                        color=plt.cm.viridis(norm(cval[pid])))
-            ax.set_xlabel("wheel travel [mm] (+ bump)")
-            ax.set_ylabel(label(name))
-            ax.grid(alpha=0.3)
-            fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax,
-                         label=label(first))
-            ax.set_title(f"{label(name)} over travel, {len(ids)} points")
-            save(fig, f"curves_{_safe(name)}", "overlay", f"{name} over wheel travel",
-                 x="travel_mm", y=name, colour=first)
+            lines = [(g["travel_mm"].to_numpy(float), g["value"].to_numpy(float), cval[pid])
+                     for pid, g in part.groupby("point_id")]
+            job(f"curves_{_safe(name)}", "overlay", f"{name} over wheel travel",
+                dict(x="travel_mm", y=name, colour=first), draw="curves", lines=lines,
+                colour_range=(float(colour.min()), float(colour.max())),
+                ylabel=label(name), clabel=label(first),
+                title_text=f"{label(name)} over travel, {len(ids)} points")
     mains = main_quantities(df, plan)
     if mains:
         for path in plan.paths:
-            fig, axes = plt.subplots(len(mains), 1, figsize=(6.4, 2.2 * len(mains)),
-                                     sharex=True, squeeze=False)
-            x = ok[path].to_numpy(float)
             other = [p for p in plan.paths if p != path]
-            c = ok[other[0]].to_numpy(float) if other else None
-            for ax, q in zip(axes[:, 0], mains):
-                bands = _dots(ax, x, ok[q], c)
-                ax.set_ylabel(label(q), fontsize=8)
-                ax.grid(alpha=0.3)
-            axes[-1, 0].set_xlabel(label(path))
-            axes[0, 0].set_title(f"against {label(path)}")
-            if bands is not None:
-                fig.colorbar(bands, ax=list(axes[:, 0]), label=label(other[0]))
-            save(fig, f"vs_{_safe(path)}", "metric_vs_parameter", f"quantities against {path}",
-                 x=path, y=mains)
+            job(f"vs_{_safe(path)}", "metric_vs_parameter", f"quantities against {path}",
+                dict(x=path, y=mains), draw="vs", x=ok[path].to_numpy(float),
+                ys=[(label(q), ok[q].to_numpy(float)) for q in mains],
+                c=ok[other[0]].to_numpy(float) if other else None,
+                xlabel=label(path), clabel=label(other[0]) if other else "")
         effects = sensitivity(ok, plan.paths, mains)
         if effects is not None:
-            fig, axes = plt.subplots(len(mains), 1, figsize=(7.0, len(mains) * (
-                0.7 + 0.35 * len(plan.paths))), squeeze=False)
-            for ax, q in zip(axes[:, 0], mains):
-                e = effects[q]
-                order = np.argsort(np.abs(e))
-                ax.barh([plan.paths[k] for k in order], e[order],
-                        color=["#c44" if v < 0 else "#48c" for v in e[order]])
-                ax.axvline(0, color="k", lw=0.6)
-                ax.set_title(label(q), fontsize=8, loc="left")
-                ax.tick_params(axis="y", labelsize=7)
-            axes[-1, 0].set_xlabel("change over each parameter's swept range (linear fit), "
-                                   "in the quantity's unit", fontsize=8)
-            fig.tight_layout()
-            save(fig, "tornado", "tornado", "sensitivity of the main quantities",
-                 y=mains, effects={q: dict(zip(plan.paths, map(float, effects[q])))
-                                   for q in mains})
+            job("tornado", "tornado", "sensitivity of the main quantities",
+                dict(y=mains, effects={q: dict(zip(plan.paths, map(float, effects[q])))
+                                       for q in mains}),
+                draw="tornado", bars=[(label(q), effects[q]) for q in mains],
+                names=[label(p) for p in plan.paths])
     if plan.pareto:
         (qa, sa), (qb, sb) = [(q.lstrip("-"), -1.0 if q.startswith("-") else 1.0)
                               for q in plan.pareto]
@@ -194,19 +171,14 @@ def make_plots(df, curves, plan, tx, outs, folder) -> list[dict]:
         fin = np.isfinite(a) & np.isfinite(b)
         keep = np.zeros(len(a), bool)
         keep[fin] = pareto_mask(sa * a[fin], sb * b[fin])
-        fig, ax = plt.subplots(figsize=(6.4, 4.6))
-        bands = _dots(ax, a, b, colour, size=3.0, alpha=0.6)
         front = np.nonzero(keep)[0]
         front = front[np.argsort(a[front])]
-        ax.plot(a[front], b[front], "r.-", lw=1.2, label=f"Pareto front ({len(front)})")
-        ax.set_xlabel(label(qa) + (" (maximised)" if sa < 0 else ""))
-        ax.set_ylabel(label(qb) + (" (maximised)" if sb < 0 else ""))
-        ax.grid(alpha=0.3)
-        ax.legend()
-        fig.colorbar(bands, ax=ax, label=label(first))
-        save(fig, "pareto", "pareto", f"{qa} against {qb}", x=qa, y=qb,
-             front=[int(i) for i in ok["point_id"].to_numpy()[front]])
-    return index
+        job("pareto", "pareto", f"{qa} against {qb}",
+            dict(x=qa, y=qb, front=[int(i) for i in ok["point_id"].to_numpy()[front]]),
+            draw="pareto", a=a, b=b, c=colour, front=front,
+            xlabel=label(qa) + (" (maximised)" if sa < 0 else ""),
+            ylabel=label(qb) + (" (maximised)" if sb < 0 else ""), clabel=label(first))
+    return jobs
 
 
 def sensitivity(ok, paths, quantities):

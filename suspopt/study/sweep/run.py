@@ -27,6 +27,7 @@ streams, so a killed sweep leaves no idle process holding its pipes.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -41,7 +42,7 @@ from .evaluate import output_names
 from .executors import Lost, default_workers, executor
 from .points import Plan
 from .store import STORE, Case, Store, StoreError, check_path
-from .workers import worker_spec
+from .workers import run_batch, worker_spec
 
 CSV, CURVES_CSV, PARQUET, PLOTS_JSON = ("sweep.csv", "sweep_curves.csv", "sweep.parquet",
                                         "plots.json")
@@ -63,6 +64,7 @@ class SweepOutcome:
     seconds: float = 0.0
     busy_s: float = 0.0      # the busiest worker's time evaluating its batches
     warnings: list = field(default_factory=list)     # suspicious, not wrong
+    where: str = ""          # where the batches ran (executors: ``where``)
 
     @property
     def failed(self) -> int:
@@ -132,9 +134,14 @@ def batches(plan: Plan, todo: list[int], workers: int) -> list[list[int]]:
 
 def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
               dask: str | None = None, resume: bool = False, progress=None,
-              plots: bool = True) -> SweepOutcome:
+              announce=None, plots: bool = True) -> SweepOutcome:
     """Run (or resume) the sweep, commit every batch as it finishes, then export
-    sweep.csv, sweep.parquet, the curves and the plots. ``progress(done, total)``.
+    sweep.csv, sweep.parquet, the curves and the plots. ``progress(done, total)``;
+    ``announce(where)`` once the workers are reached ("on Dask at tcp://...: 2 workers",
+    "on 2 local worker processes", "in this process"; also the outcome's ``where``).
+    ``workers`` None: the cores for an optimise sweep; an analysis runs in this process
+    unless its points would take it longer than starting workers costs (its first
+    points timed here: :func:`_workers_worth_it`).
 
     Nothing is written before the workers (or the Dask scheduler) are reached. Every
     point not in the store is computed, wherever the gaps are. A sweep that cannot go
@@ -146,20 +153,30 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
     warnings: list = []
     busy: dict = {}
     try:
-        workers = workers or default_workers()
         spec = worker_spec(plan, study)
+        stored = store.done() if store is not None else set()
+        todo = [i for i in range(plan.n) if i not in stored]
+        done = plan.n - len(todo)
+        if progress:
+            progress(done, plan.n)
+        probe = None
+        if workers is None and dask is None:
+            workers, probe = _workers_worth_it(spec, plan, todo)
+        workers = workers or default_workers()        # (Dask: the batches' count)
         with executor(spec, plan, workers, dask, warnings) as ex:   # reached first
+            where = ex.where
+            if announce:
+                announce(where)
             if store is None:
                 folder.mkdir(parents=True, exist_ok=True)
                 store = Store.create(path, meta)
-            done_ids = store.done()
-            todo = [i for i in range(plan.n) if i not in done_ids]
-            jobs = batches(plan, todo, 1 if dask is None and workers == 1 else workers)
-            done = plan.n - len(todo)
-            if progress:
-                progress(done, plan.n)
+            rest = todo[len(probe[0]):] if probe else todo
+            jobs = batches(plan, rest, 1 if dask is None and workers == 1 else workers)
+            results = ex.results(jobs)
+            if probe:
+                results = itertools.chain([probe], results)
             try:
-                for ids, (batch, secs, pid) in ex.results(jobs):
+                for ids, (batch, secs, pid) in results:
                     busy[pid] = busy.get(pid, 0.0) + secs
                     store.record(Case(batch, plan.points[ids], secs))
                     done += len(ids)
@@ -172,19 +189,46 @@ def run_sweep(study: Study, plan: Plan, out_dir, *, workers: int | None = None,
             except Lost as err:
                 raise SweepStopped(f"{err}: {store.count()} of {plan.n} points are "
                                    "committed; --resume continues", key=ex.key) from None
-        frame = store.frame()
-        curves = store.curves() if plan.curves else None
+            frame = store.frame()
+            curves = store.curves() if plan.curves else None
+            store.close()
+            store = None
+            outcome = SweepOutcome(folder, plan.n, len(todo), frame,
+                                   busy_s=max(busy.values(), default=0.0),
+                                   warnings=warnings, where=where)
+            # the workers, idle now, draw the figures (none were started for a sweep
+            # found complete)
+            _export(outcome, plan, outs, files, curves, plots,
+                    ex.drawing_pool if todo else None)
     finally:
         if store is not None:
             store.close()
-    outcome = SweepOutcome(folder, plan.n, len(todo), frame,
-                           busy_s=max(busy.values(), default=0.0), warnings=warnings)
-    _export(outcome, plan, outs, files, curves, plots)
     outcome.seconds = time.perf_counter() - t0
     return outcome
 
 
-def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, plots):
+PROBE_POINTS = 100       # an analysis first times this many points in this process
+POOL_WORTH_S = 8.0       # and starts worker processes only for more work than this: each
+                         # imports suspopt and builds the evaluator (~3 s quiet), so two
+                         # workers pay off on two cores beyond about twice that
+
+
+def _workers_worth_it(spec, plan: Plan, todo: list[int]):
+    """The default worker count, and the probe batch (ids, result) if one was run: an
+    optimise sweep (seconds a point) always takes the cores; an analysis (thousands of
+    designs a second) times its first points here and stays here unless the rest would
+    take longer than POOL_WORTH_S."""
+    cores = default_workers()
+    if plan.mode != "analyse" or cores == 1 or len(todo) <= PROBE_POINTS:
+        return (cores if plan.mode != "analyse" else 1), None
+    ids = todo[:PROBE_POINTS]
+    result = run_batch(spec, ids, plan.points[ids])
+    rest_s = result[1] / len(ids) * (len(todo) - len(ids))
+    return (1 if rest_s < POOL_WORTH_S else cores), (ids, result)
+
+
+def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, plots,
+            pool=None):
     import io
     import json
 
@@ -199,7 +243,8 @@ def _export(outcome: SweepOutcome, plan: Plan, outs: OutputSet, files, curves, p
             f.write(buf.getvalue())
         if CURVES_CSV in files:
             tx.write_text(files[CURVES_CSV], csv_text(curves))
-        index = make_plots(df, curves, plan, tx, outs, outcome.folder) if plots else []
+        index = make_plots(df, curves, plan, tx, outs, outcome.folder, pool) if plots \
+            else []
         tx.write_text(files[PLOTS_JSON], json.dumps({"study": plan.study_file,
                                                      "plots": index}, indent=2) + "\n")
     outcome.files = {k: str(v) for k, v in files.items()}
