@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..axles import AXLES
 from ..errors import InputError
-from .ranges import parse_range
+from .ranges import RANGE_HELP, parse_range
 
 
 def _corners(path: str, axle: str | None):
@@ -82,7 +82,8 @@ def add_parsers(sub) -> None:
                                    "tests at the design position (-5..5 kN, kN m). "
                                    "Writes a long-form CSV and an XLSX workbook, one sheet "
                                    "per test, units in the headers (the rig and its "
-                                   "signs: docs/kc.md).")
+                                   "signs: docs/kc.md).",
+                       epilog=f"Ranges: {RANGE_HELP}, or one value A.")
     k.add_argument("input", metavar="HARDPOINTS.toml|STUDY.toml",
                    help="a hardpoint file (its corner, kc.csv/kc.xlsx) or a study (each "
                         "axle's corner as the study gives it, <axle>_kc.csv/.xlsx)")

@@ -13,7 +13,7 @@ import numpy as np
 from .. import __version__
 from ..axles import AXLES
 from ..errors import InputError, SuspoptError
-from .ranges import MAX_POSITIONS, parse_range
+from .ranges import MAX_POSITIONS, RANGE_HELP, parse_range
 
 # (column, header, format) of the terminal sweep table
 TABLE_COLUMNS = (("travel_mm", "travel\nmm", ".1f"), ("rack_mm", "rack\nmm", ".1f"),
@@ -135,7 +135,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     k = sub.add_parser("kinematics", help="kinematic sweep of a hardpoint file",
                        description="Solve a corner over wheel travel, rack travel and/or body "
-                                   "roll (full factorial) and report the metrics (docs/conventions.md).")
+                                   "roll (full factorial) and report the metrics (docs/conventions.md).",
+                       epilog=f"Ranges: {RANGE_HELP}, or one value A.")
     k.add_argument("hardpoints", nargs="?", help="hardpoint TOML file (or --study)")
     k.add_argument("--study", metavar="STUDY", help="solve this study's corner instead, "
                    "with the study's vehicle data (wheelbase, CG height, brake and drive "

@@ -8,17 +8,19 @@ from pathlib import Path
 
 from ..console import console, literal
 from ..errors import InputError
+from .ranges import RANGE_HELP
 
 
 def cmd_sweep(args) -> int:
-    from ..study.sweep.points import make_plan, parse_cli_param
+    from ..study.sweep.points import make_plan
+    from .ranges import parse_param
     from ..study.sweep.run import run_sweep
     from ..study.loader import load_study
 
     study = load_study(args.study)
     for note in study.notes:
         print(f"suspopt: note: {note}", file=sys.stderr)
-    params = [parse_cli_param(p) for p in args.param] if args.param else None
+    params = [parse_param(p) for p in args.param] if args.param else None
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers must be at least 1, got {args.workers}", key="workers")
     if args.batch is not None and args.batch < 1:
@@ -117,9 +119,9 @@ def add_parsers(sub) -> None:
                    help="run on an existing Dask cluster (tcp://host:port)")
     s.add_argument("--resume", action="store_true",
                    help="continue the sweep stored in the output folder")
-    s.add_argument("--param", action="append", metavar="PATH=A:B:N",
-                   help="sweep PATH over N values from A to B, or PATH=V1,V2,... "
-                        "(repeatable; replaces the study's [[sweep.parameters]])")
+    s.add_argument("--param", action="append", metavar="PATH=A:B:STEP",
+                   help=f"sweep PATH={RANGE_HELP}, or PATH=V1,V2,... (repeatable; "
+                        "replaces the study's [[sweep.parameters]])")
     s.add_argument("--mode", choices=("analyse", "optimise"))
     s.add_argument("--method", choices=("grid", "lhs", "list"))
     s.add_argument("--samples", type=int, metavar="N", help="lhs: number of points")

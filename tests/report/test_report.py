@@ -255,7 +255,7 @@ def test_sweep_plots_are_embedded_when_the_folder_has_them(reports, tmp_path):
     text = sweep.read_text().replace('"../hardpoints/', f'"{ROOT}/hardpoints/')
     (tmp_path / "s.toml").write_text(text)
     assert main(["sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / (copy.name + "_sweep")),
-                 "--param", "targets.front.rc_height_mm.equal=72:76:2", "--workers", "1",
+                 "--param", "targets.front.rc_height_mm.equal=72:76:4", "--workers", "1",
                  "--quiet"]) == 0
     plots = json.loads((tmp_path / (copy.name + "_sweep") / "plots.json").read_text())["plots"]
     assert main(["report", str(copy), "--quiet"]) == 0

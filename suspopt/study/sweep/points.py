@@ -24,7 +24,7 @@ from ...kinematics.metrics import METRICS
 from ...optimise.quantities import names as quantity_names
 from ...optimise.quantities import resolve
 from ..loader import Study
-from ..schema.sweep import Sweep, SweepParameter
+from ..schema.sweep import Sweep
 
 GOAL_FIELDS = ("equal", "min", "max")
 DEFAULT_CURVES = ("camber_deg", "toe_deg", "rc_height_mm")
@@ -86,26 +86,6 @@ def goal_target(study: Study, path: str):
         if (t.name or t.quantity) == name:
             return k, fld
     return -1, fld
-
-
-def parse_cli_param(text: str) -> SweepParameter:
-    """``PATH=a:b:n`` (n values from a to b) or ``PATH=v1,v2,...``."""
-    path, eq, spec = text.partition("=")
-    if not eq or not path or not spec:
-        raise InputError(f"--param {text!r}: write PATH=a:b:n or PATH=v1,v2,...",
-                         key="param")
-    try:
-        if ":" in spec:
-            a, b, n = spec.split(":")
-            return SweepParameter(path=path.strip(), range=[float(a), float(b)],
-                                  steps=int(n))
-        return SweepParameter(path=path.strip(),
-                              values=[float(v) for v in spec.split(",") if v.strip()])
-    except (ValueError, TypeError) as err:
-        # pydantic: its first error's message (the text's last line is a help URL)
-        why = err.errors()[0]["msg"].removeprefix("Value error, ") \
-            if hasattr(err, "errors") else str(err)
-        raise InputError(f"--param {text!r}: {why}", key="param") from None
 
 
 def make_plan(study: Study, sweep: Sweep | None = None, *, params=None, mode=None,

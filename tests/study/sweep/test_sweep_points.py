@@ -64,28 +64,6 @@ def test_a_grid_of_more_than_a_million_points_is_refused_a_million_is_not():
     assert _points(sweep(parameters=ok), "s.toml").shape == (1_000_000, 2)
 
 
-def test_cli_params_parse_and_refuse_with_one_line():
-    from suspopt.study.sweep.points import parse_cli_param
-    p = parse_cli_param("axle.front.loaded_radius_mm=250:270:5")
-    assert (p.path, list(p.range), p.steps, p.values) == \
-        ("axle.front.loaded_radius_mm", [250.0, 270.0], 5, None)
-    p = parse_cli_param(" vehicle.wheelbase_mm =2500,2600,,2700")
-    assert p.path == "vehicle.wheelbase_mm" and p.values == [2500.0, 2600.0, 2700.0]
-    for text in ("=1,2", "x=", "x", "a=b=1"):
-        with pytest.raises(InputError) as e:
-            parse_cli_param(text)
-        assert e.value.key == "param" and e.value.reason.startswith(f"--param {text!r}: ")
-    # pydantic's message, not the help URL its text ends with
-    with pytest.raises(InputError) as e:
-        parse_cli_param("x=1:2:1")
-    assert e.value.key == "param"
-    assert e.value.reason == "--param 'x=1:2:1': Input should be greater than or equal to 2"
-    with pytest.raises(InputError) as e:
-        parse_cli_param("x=3:2:4")
-    assert e.value.reason == "--param 'x=3:2:4': range [3.0, 2.0] must be [low, high]"
-    with pytest.raises(InputError) as e:                 # not a number: float's message
-        parse_cli_param("x=1:b:3")
-    assert e.value.reason == "--param 'x=1:b:3': could not convert string to float: 'b'"
 
 
 def test_command_line_overrides_replace_the_files_sweep(minicar):
