@@ -181,8 +181,7 @@ def ride_frf(ride) -> Figure:
         for d in ("baseline", "optimised"):
             if k in ride.frf.get(d, {}):
                 _plot(ax, f, ride.frf[d][k], d)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        _log_axes(ax)
         _finish(ax, "frequency [Hz]", lab)
     _legend_below(fig, *_keys(axes.flat), ncol=2)
     return fig
@@ -294,6 +293,35 @@ def adjuster_lift(a) -> Figure:
     return fig
 
 
+SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _decade(v, _pos=None) -> str:
+    """A log axis' tick label: 10ⁿ at a decade, else the number."""
+    if v <= 0:
+        return ""
+    n = round(math.log10(v))
+    return f"10{str(n).translate(SUPERSCRIPT)}" if abs(math.log10(v) - n) < 1e-9 else f"{v:g}"
+
+
+def _log_axes(ax, x: bool = True, y: bool = True) -> None:
+    """Log scales without mathtext, whose parser took most of a log figure's drawing
+    time (matplotlib's default labels): x at 1, 3, 10, 30 ... as numbers (frequencies),
+    y at decades as 10⁻⁸; no minor ticks."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
+
+    if x:
+        ax.set_xscale("log")
+        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 3.0), numticks=8))
+        ax.xaxis.set_minor_locator(NullLocator())
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
+    if y:
+        ax.set_yscale("log")
+        ax.yaxis.set_major_locator(LogLocator(numticks=8))
+        ax.yaxis.set_minor_locator(NullLocator())
+        ax.yaxis.set_major_formatter(FuncFormatter(_decade))
+
+
 def solver_history(history) -> Figure | None:
     if not history:
         return None
@@ -309,7 +337,8 @@ def solver_history(history) -> Figure | None:
                         ("inf_du", "dual infeasibility", "#9467bd")):
         v = np.array([np.nan if getattr(h, key) is None else max(getattr(h, key), 1e-16)
                       for h in history])
-        ax2.semilogy(k, v, color=c, marker=".", ms=3, label=lab)
+        ax2.plot(k, v, color=c, marker=".", ms=3, label=lab)
     _finish(ax2, "IPOPT iteration", "infeasibility [-]")
+    _log_axes(ax2, x=False)
     _legend_below(fig, *_keys([ax2]), ncol=2)
     return fig

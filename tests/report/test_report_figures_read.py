@@ -129,3 +129,16 @@ def test_no_legend_covers_data_or_a_panel():
                     shown = np.isfinite(xy).all(axis=1) & (xy[:, 0] >= ext.x0) & (
                         xy[:, 0] <= ext.x1) & (xy[:, 1] >= ext.y0) & (xy[:, 1] <= ext.y1)
                     assert not box.count_contains(xy[shown]), ln.get_label()
+
+
+def test_log_axes_are_labelled_without_mathtext():
+    """Decades as 10⁻⁸ in plain text (mathtext's parser was most of a log figure's
+    drawing time), frequencies as plain numbers; the labels say the tick's value."""
+    from suspopt.report.figures import _decade
+    assert [_decade(v) for v in (1e-8, 1.0, 1e3, 3.0)] == ["10⁻⁸", "10⁰", "10³", "3"]
+    history = [NS(iteration=k, objective=1.0, inf_pr=10.0 ** -k, inf_du=10.0 ** -k)
+               for k in range(12)]
+    fig = F.solver_history(history)
+    FigureCanvasAgg(fig).draw()
+    labels = [t.get_text() for t in fig.axes[1].get_yticklabels() if t.get_text()]
+    assert labels and all("$" not in t for t in labels) and "10⁻⁴" in labels
