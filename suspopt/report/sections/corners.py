@@ -92,7 +92,7 @@ def kinematics(results, data) -> Section | None:
             # nothing of the corner's geometry moves: the unchanged curves in a table,
             # only what the study changes (anti-dive with the brake split) drawn
             s.blocks.append(_condensed(axle, sweeps, what))
-            sweeps = {k: _changed(c) for k, c in sweeps.items()}
+            sweeps = {k: _changed(c, F.PANELS[k]) for k, c in sweeps.items()}
             sweeps = {k: c for k, c in sweeps.items() if len(c["baseline"]) > 1}
         for kind, curves in sweeps.items():
             b, g = (bands, goals) if kind == "travel" else ({}, {})
@@ -109,9 +109,9 @@ def _unmoved(points) -> bool:
                for name, b in points.baseline.items())
 
 
-def _changed(curves) -> dict:
-    """The designs' curves reduced to the columns that differ between them."""
-    keep = [c for c in curves["baseline"] if c != "x" and
+def _changed(curves, panels) -> dict:
+    """The designs' curves reduced to the panels' columns that differ between them."""
+    keep = [c for c in panels if c in curves["baseline"] and
             curves["baseline"][c] != curves["optimised"].get(c)]
     return {d: {"x": v["x"], **{c: v[c] for c in keep}} for d, v in curves.items()}
 

@@ -190,7 +190,7 @@ def _small(tmp_path, n=N_SMALL, workers=1, batch=2):
     f = _copy_example(tmp_path)
     return f, ["sweep", str(f), "--workers", str(workers), "--quiet", "--no-plots",
                "--mode", "analyse", "--batch", str(batch), "--param",
-               f"axle.front.spring_rate_N_per_mm=20:40:{n}"]
+               f"axle.front.spring_rate_N_per_mm=20:{20 + 0.5 * (n - 1)}:0.5"]   # n points
 
 
 @pytest.mark.parametrize("name", ["sweep.sqlite", "sweep.sqlite-wal"])
@@ -287,7 +287,8 @@ def test_resume_fills_exactly_the_gaps(tmp_path, whole_run):
         kept = dict(c.execute("SELECT point_id, finished FROM points"))
     study = load_study(f)
     plan = make_plan(study, params=[SweepParameter(path="axle.front.spring_rate_N_per_mm",
-                                                   range=[20.0, 40.0], steps=N_SMALL)],
+                                                   range=[20.0, 20.0 + 0.5 * (N_SMALL - 1)],
+                                                   steps=N_SMALL)],   # _small's points
                      mode="analyse")
     plan.batch = 2
     out_come = run_sweep(study, plan, out, workers=1, resume=True, plots=False)
