@@ -36,8 +36,16 @@ def _suspopt(args, env) -> float:
     return time.perf_counter() - t0
 
 
-def _best(args, env) -> float:
-    return min(_suspopt(args, env) for _ in range(REPEAT))
+def _best(args, env, out=None) -> tuple[float, float | None]:
+    """(the shortest wall time of REPEAT runs, that run's IPOPT time when ``out`` is
+    its result folder)."""
+    runs = []
+    for _ in range(REPEAT):
+        wall = _suspopt(args, env)
+        ipopt = json.loads((out / "results.json").read_text())["solver"]["time_s"] \
+            if out is not None else None
+        runs.append((wall, ipopt))
+    return min(runs)
 
 
 def study(path: Path, tmp: Path) -> None:
@@ -46,13 +54,11 @@ def study(path: Path, tmp: Path) -> None:
     env.pop("SUSPOPT_REPORT_WORKERS", None)
     run = ["run", str(path), "--out", str(out)]
     _suspopt(run, env)                             # fills the compile cache
-    t_run = _best(run, env)
-    ipopt = json.loads((out / "results.json").read_text())["solver"]["time_s"]
-    t_report = _best(["report", str(out)], {k: v for k, v in env.items()
-                                            if k != "SUSPOPT_REPORT_WORKERS"})
-    serial = dict(env, SUSPOPT_REPORT_WORKERS="1")
-    t_serial = _best(run, serial)
-    print(f"{path.name}: IPOPT {ipopt:.2f} s")
+    t_run, ipopt = _best(run, env, out)
+    t_report, _ = _best(["report", str(out)], env)
+    t_serial, ipopt_serial = _best(run, dict(env, SUSPOPT_REPORT_WORKERS="1"), out)
+    print(f"{path.name}: IPOPT {ipopt:.2f} s in the timed run ({ipopt_serial:.2f} s "
+          f"without workers starting beside it)")
     print(f"  suspopt run (fresh process, HTML + PDF): best of {REPEAT} {t_run:.2f} s = "
           f"{t_run / ipopt:.1f}x IPOPT")
     print(f"  baseline, figures drawn in-process one by one: {t_serial:.2f} s; "
