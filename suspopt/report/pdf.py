@@ -171,12 +171,23 @@ def _table(t: DocTable, st: dict, width: float) -> list:
     cap = Paragraph(f"Table {t.number}: {escape(_clip(t.caption, MAX_META))}", st["tcaption"])
     head = [Paragraph(f"<b>{escape(_clip(c))}</b>", st["cellr" if r else "cell"])
             for c, r in zip(t.columns, right)]
-    body = [[Paragraph(escape(_clip(c)), st["cellr" if r else "cell"])
-             for c, r in zip(row, right)] for row in t.rows]
+    widths = _widths(t, width)
+
+    def cell(text, r, w):
+        # a cell that fits on one line is a plain string (ReportLab draws it in a
+        # fraction of a Paragraph's time: tables were most of the PDF's layout);
+        # only what wraps is a Paragraph
+        text = _clip(text)
+        if pdfmetrics.stringWidth(text, "DejaVu", 7.5) + 2 * CELL_PAD <= w:
+            return text
+        return Paragraph(escape(text), st["cellr" if r else "cell"])
+    body = [[cell(c, r, w) for c, r, w in zip(row, right, widths)] for row in t.rows]
     n = len(t.columns)
-    table = Table([[cap] + [""] * (n - 1), head] + body, colWidths=_widths(t, width),
+    table = Table([[cap] + [""] * (n - 1), head] + body, colWidths=widths,
                   repeatRows=2, splitByRow=1)
     style = [("SPAN", (0, 0), (-1, 0)),
+             ("FONT", (0, 2), (-1, -1), "DejaVu", 7.5, 9),
+             *[("ALIGN", (i, 2), (i, -1), "RIGHT") for i, r in enumerate(right) if r],
              ("LEFTPADDING", (0, 1), (-1, -1), CELL_PAD),
              ("RIGHTPADDING", (0, 1), (-1, -1), CELL_PAD),
              ("LEFTPADDING", (0, 0), (-1, 0), 0), ("BOTTOMPADDING", (0, 0), (-1, 0), 3),
