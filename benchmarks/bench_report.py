@@ -80,7 +80,7 @@ def main_():
         fresh = {}
         for workers in ("1", str(report_workers())):
             os.environ["SUSPOPT_REPORT_WORKERS"] = workers
-            render._stop_workers()             # started anew with this count
+            render.stop_workers()             # started anew with this count
             _DRAWN.clear()
             t0 = time.perf_counter()
             render_folder(out)

@@ -32,8 +32,9 @@ class _Line:
 
 @contextmanager
 def live(con):
-    """A :class:`_Line` on ``con`` (a rich console), or one that shows nothing (None)."""
-    if con is None:
+    """A :class:`_Line` on ``con`` (a rich console), or one that shows nothing (None, or
+    not a terminal: a log gets the result, not the spinner's blank line)."""
+    if con is None or not con.is_terminal:
         yield _Line()
         return
     from rich.progress import (BarColumn, Progress, SpinnerColumn, TextColumn,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -267,3 +268,27 @@ def main(argv: list[str] | None = None) -> int:
         print("suspopt: interrupted", file=sys.stderr)
         return 130
 
+
+#: the commands whose process ends without the interpreter's teardown (below)
+FAST_EXIT = ("run", "report")
+
+
+def entry() -> None:
+    """The ``suspopt`` command: :func:`main`, then the exit. After ``run`` and
+    ``report`` every file is written and closed, and the figure workers are stopped;
+    the interpreter's teardown (freeing CasADi's and pandas' objects one by one) took
+    0.5-0.7 s of a 7 s run, so the process ends at once (``os._exit``), its streams
+    flushed. Other commands (a sweep's store and Dask client) exit normally."""
+    code = main()
+    argv = sys.argv[1:]
+    if not argv or argv[0] not in FAST_EXIT:
+        sys.exit(code)
+    from ..report.render import stop_workers
+
+    stop_workers()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code)

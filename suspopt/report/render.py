@@ -110,9 +110,10 @@ def start_workers() -> None:
     _POOL.append(pool)
 
 
-def _stop_workers() -> None:
+def stop_workers(wait: bool = True) -> None:
+    """Stop the figure workers (idle ones exit at once; queued figures are dropped)."""
     if _POOL:
-        _POOL.pop().shutdown(wait=False, cancel_futures=True)
+        _POOL.pop().shutdown(wait=wait, cancel_futures=True)
 
 
 def _draw(b: Figure, want_svg: bool, want_pdf: bool) -> tuple[str | None, bytes | None]:
@@ -160,7 +161,7 @@ def _collect(key: str):
     try:
         drawn = future.result()
     except BrokenProcessPool:             # a worker died (memory): the rest drawn here
-        _stop_workers()
+        stop_workers(wait=False)
         return None
     _remember(key, drawn)
     return drawn

@@ -13,14 +13,14 @@ from suspopt.report.contents import load
 @pytest.fixture(autouse=True)
 def _no_workers_left():
     yield
-    render._stop_workers()                    # the other tests draw here
+    render.stop_workers()                    # the other tests draw here
     render._PENDING.clear()
 
 
 def _files(out, workers, monkeypatch):
     monkeypatch.setenv("SUSPOPT_REPORT_WORKERS", str(workers))
     render._DRAWN.clear()                     # draw anew, not from this process's cache
-    render._stop_workers()
+    render.stop_workers()
     return render.render_folder(out)
 
 
