@@ -81,7 +81,6 @@ def test_one_format_alone():
         assert svg is None and pdf.startswith(b"%PDF")
 
 
-@pytest.mark.skipif(shutil.which("pdftoppm") is None, reason="poppler not installed")
 def test_a_placed_figure_lands_where_pypdfs_merge_puts_it(tmp_path):
     from PIL import Image, ImageChops
     from pypdf import PdfReader, PdfWriter, Transformation
@@ -97,6 +96,22 @@ def test_a_placed_figure_lands_where_pypdfs_merge_puts_it(tmp_path):
     c.showPage()
     c.save()
     x, y, w, h = 40.0, 60.0, 420.0, 245.0
+    # the painting matrix is pypdf's own composition of the same placement
+    writer = PdfWriter(clone_from=PdfReader(io.BytesIO(buf.getvalue())))
+    src = PdfReader(io.BytesIO(figure)).pages[0]
+    box = src.mediabox
+    _place(writer, writer.pages[0], src, "/F0", x, y, w, h)
+    ctm = Transformation().translate(-float(box.left), -float(box.bottom)).scale(
+        w / float(box.width), h / float(box.height)).translate(x, y).ctm
+    paint = writer.pages[0]["/Contents"][-1].get_object().get_data().split()
+    assert paint[0] == b"q" and paint[-3:] == [b"/F0", b"Do", b"Q"] and paint[-4] == b"cm"
+    np.testing.assert_allclose([float(v) for v in paint[1:7]], ctm, atol=1e-9)
+    form = writer.pages[0]["/Resources"]["/XObject"]["/F0"].get_object()
+    assert form["/Subtype"] == "/Form" and [float(v) for v in form["/BBox"]] == \
+        [float(v) for v in box]
+    assert form.get_data() == src.get_contents().get_data()     # the drawing, as it is
+    if shutil.which("pdftoppm") is None:      # poppler absent: the pixels are not compared
+        return
     pngs = []
     for how in ("merge", "place"):
         writer = PdfWriter(clone_from=PdfReader(io.BytesIO(buf.getvalue())))

@@ -36,12 +36,15 @@ def rates():
     return study, plan, Analyser(study, plan)
 
 
-@pytest.mark.skipif(not native_enabled(), reason="no C compiler: the VM runs instead")
 def test_every_quantity_function_of_the_sweep_is_compiled(rates):
+    """Compiled to C where the machine has a compiler (the project's compile cache);
+    without one, both functions are CasADi's VM as every other compiled function is."""
     _, _, a = rates
     assert set(COMFORT) <= {n for n, h in zip(a.names, a.heavy) if h}
-    assert a.F.class_name() == "External"            # kinematics, ride, roll
-    assert a.F_heavy.class_name() == "External"      # the spectral comfort quantities
+    native = native_enabled()
+    # kinematics, ride, roll; and the spectral comfort quantities
+    for f in (a.F, a.F_heavy):
+        assert (f.class_name() == "External") == native, f.class_name()
 
 
 def test_the_compiled_comfort_values_equal_each_design_alone(rates):

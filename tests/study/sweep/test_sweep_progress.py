@@ -11,7 +11,7 @@ from suspopt.cli.main import main
 from suspopt.study.loader import load_study
 from suspopt.study.sweep.points import make_plan
 from suspopt.study.sweep.progress import Pace, eta_text, rate_text
-from suspopt.study.sweep import executors, run
+from suspopt.study.sweep import run
 from suspopt.study.sweep.run import run_sweep
 
 STUDY = f"""[study]
@@ -99,7 +99,7 @@ def test_the_console_says_where_the_sweep_runs(tmp_path, capsys):
 
 
 def test_a_dask_run_names_the_scheduler_and_its_workers(tmp_path):
-    distributed = pytest.importorskip("dask.distributed")
+    from dask import distributed                      # a dependency: never skipped
     f = tmp_path / "progress_test.toml"
     f.write_text(STUDY)
     study = load_study(f)
@@ -133,13 +133,13 @@ def test_a_quick_analysis_stays_in_this_process(tmp_path):
     assert len(outcome.frame) == 150
 
 
-@pytest.mark.skipif(executors.default_workers() < 2, reason="one core: no worker pool")
 def test_a_long_analysis_goes_to_the_workers(tmp_path, monkeypatch):
     study, plan = _many(tmp_path)
     monkeypatch.setattr(run, "POOL_WORTH_S", 0.0)      # any rest is worth the workers
+    monkeypatch.setattr(run, "default_workers", lambda: 2)   # two cores, on any machine
     said = []
     outcome = run_sweep(study, plan, tmp_path / "o", plots=False, announce=said.append)
-    assert said == [f"on {executors.default_workers()} local worker processes"]
+    assert said == ["on 2 local worker processes"]
     alone = run_sweep(study, plan, tmp_path / "one", workers=1, plots=False).frame
     cols = [c for c in alone.columns if c != "elapsed_s"]
     assert outcome.frame[cols].equals(alone[cols])     # the probe's points kept, once
