@@ -10,7 +10,6 @@ import subprocess
 
 import matplotlib
 import numpy as np
-import pytest
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401
 
